@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.22)
+# C as well as C++: the DDS issue's idlc_generate emits C.
+project(tdswitch VERSION 0.1.0 LANGUAGES C CXX)
+
+option(TDSWITCH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TDSWITCH_BUILD_BENCH "Build the benchmarks" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+
+add_subdirectory(facl)
+add_subdirectory(plant)
+add_subdirectory(controllers)
+add_subdirectory(switch)
+add_subdirectory(app)
+add_subdirectory(tools)
+
+if(TDSWITCH_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(TDSWITCH_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

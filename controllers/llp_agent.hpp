@@ -1,0 +1,58 @@
+#pragma once
+// The lower-level policy (LLP) of one agent: a FACL actor-critic over the agent's observation,
+// plus the TD statistics of the current episode (SPEC sections 1 and 4).
+//
+// While learning, the executed action is u' = clip(u + N(0, sigma), u_min, u_max) and both the
+// actor (4) and critic (8) are updated with it; with learning off the action is the greedy clip(u),
+// nothing is updated, and the TD is still computed with the frozen critic and recorded.
+#include <array>
+#include <random>
+#include <span>
+
+#include "facl/actor_critic.hpp"
+#include "facl/random.hpp"
+#include "facl/td_stats.hpp"
+#include "plant/ports.hpp"
+
+namespace tdswitch::controllers {
+
+struct LlpParams {
+  facl::ActorCriticParams learning;  // alpha, beta, gamma; the weight clip is set to the action range
+  double sigma = 0.9;  // exploration noise
+  double action_min = -1.0;
+  double action_max = 1.0;
+};
+
+class LlpAgent final {
+ public:
+  LlpAgent(facl::RuleBase rules, const LlpParams& params, facl::Rng rng);
+
+  void start_episode(bool learning);
+  // One step of the control loop: `observation` was reached with `reward` (ignored when `status`
+  // is kFirst). Computes the TD of that transition, learns if on, and returns the next action
+  // (0 once the episode is over). Hot path: no allocation.
+  double observe(std::span<const double> observation, double reward, plant::StepStatus status);
+  facl::TdSummary td_summary() const { return td_.summary(); }
+  double last_td() const { return last_td_; }
+  bool learning() const { return learning_; }
+
+  facl::ActorCritic& policy() { return policy_; }
+  const facl::ActorCritic& policy() const { return policy_; }
+
+ private:
+  facl::ActorCritic policy_;
+  double sigma_;
+  double action_min_;
+  double action_max_;
+  facl::Rng rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+  bool learning_ = false;
+  std::array<facl::Firing, 2> firing_;
+  int now_ = 0;  // firing_[now_] is the state the last action was taken in
+  double greedy_ = 0.0;  // u at that state
+  double executed_ = 0.0;  // u' at that state
+  double last_td_ = 0.0;
+  facl::TdStats td_;
+};
+
+}  // namespace tdswitch::controllers

@@ -1,0 +1,33 @@
+#include "facl/fuzzy_partition.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace tdswitch::facl {
+
+FuzzyPartition::FuzzyPartition(double lo, double hi, int count)
+    : lo_(lo), hi_(hi), count_(count) {
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo < hi))
+    throw std::invalid_argument("fuzzy partition: range [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "] must be finite with lo < hi");
+  if (count < 2)
+    throw std::invalid_argument("fuzzy partition: " + std::to_string(count) +
+                                " membership functions; at least 2 are needed");
+  spacing_ = (hi - lo) / (count - 1);
+  inv_spacing_ = 1.0 / spacing_;
+  last_ = count - 1;
+}
+
+double FuzzyPartition::membership(int k, double x) const {
+  if (std::isnan(x)) throw_nan();
+  const double clamped = std::fmin(std::fmax(x, lo_), hi_);
+  const double distance = std::fabs(clamped - centre(k)) / spacing_;
+  return distance >= 1.0 ? 0.0 : 1.0 - distance;
+}
+
+void FuzzyPartition::throw_nan() {
+  throw std::domain_error("fuzzy partition: input is NaN");
+}
+
+}  // namespace tdswitch::facl

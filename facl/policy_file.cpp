@@ -1,0 +1,216 @@
+#include "facl/policy_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+namespace tdswitch::facl {
+namespace {
+
+constexpr char kMagic[8] = {'T', 'D', 'S', 'W', 'P', 'O', 'L', '\n'};
+
+std::uint64_t fnv1a(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : bytes) h = (h ^ c) * 0x100000001b3ULL;
+  return h;
+}
+
+class Writer {
+ public:
+  template <typename T>
+  void put(T v) {
+    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void put_string(const std::string& s) {
+    put(static_cast<std::uint32_t>(s.size()));
+    out_ += s;
+  }
+  std::string& bytes() { return out_; }
+
+ private:
+  std::string out_;
+};
+
+class Reader {
+ public:
+  Reader(const std::string& bytes, std::string source) : in_(bytes), source_(std::move(source)) {}
+  template <typename T>
+  T get() {
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, in_.data() + pos_, sizeof v);
+    pos_ += sizeof v;
+    return v;
+  }
+  std::string get_string() {
+    const auto n = get<std::uint32_t>();
+    need(n);
+    std::string s = in_.substr(pos_, n);
+    pos_ += n;
+    return s;
+  }
+  bool at_end() const { return pos_ == in_.size(); }
+
+ private:
+  void need(size_t n) const {
+    if (in_.size() - pos_ < n)
+      throw PolicyFileError("policy file " + source_ + ": payload ends early (corrupt)");
+  }
+  const std::string& in_;
+  std::string source_;
+  size_t pos_ = 0;
+};
+
+std::string describe(const std::vector<FuzzyPartition>& inputs) {
+  std::ostringstream s;
+  s << inputs.size() << " inputs (";
+  for (size_t i = 0; i < inputs.size(); ++i)
+    s << (i ? ", " : "") << "[" << inputs[i].lo() << ", " << inputs[i].hi() << "] x "
+      << inputs[i].count();
+  s << ")";
+  return s.str();
+}
+
+}  // namespace
+
+const PolicyEntry& PolicyFile::entry(const std::string& name, const std::string& source) const {
+  for (const auto& e : entries)
+    if (e.name == name) return e;
+  throw PolicyFileError("policy file " + source + ": no entry '" + name + "'");
+}
+
+double PolicyFile::meta_value(const std::string& key, const std::string& source) const {
+  for (const auto& [k, v] : meta)
+    if (k == key) return v;
+  throw PolicyFileError("policy file " + source + ": no metadata '" + key + "'");
+}
+
+void write_policy_file(const std::filesystem::path& path, const PolicyFile& file) {
+  Writer payload;
+  payload.put_string(file.kind);
+  payload.put(static_cast<std::uint32_t>(file.meta.size()));
+  for (const auto& [k, v] : file.meta) {
+    payload.put_string(k);
+    payload.put(v);
+  }
+  payload.put(static_cast<std::uint32_t>(file.entries.size()));
+  for (const auto& e : file.entries) {
+    payload.put_string(e.name);
+    payload.put(static_cast<std::uint32_t>(e.inputs.size()));
+    for (const auto& p : e.inputs) {
+      payload.put(p.lo());
+      payload.put(p.hi());
+      payload.put(static_cast<std::uint32_t>(p.count()));
+    }
+    payload.put(static_cast<std::uint32_t>(e.params.size()));
+    for (Eigen::Index i = 0; i < e.params.size(); ++i) payload.put(e.params[i]);
+  }
+  Writer whole;
+  whole.bytes().append(kMagic, sizeof kMagic);
+  whole.put(kPolicyFileVersion);
+  whole.put(static_cast<std::uint64_t>(payload.bytes().size()));
+  whole.bytes() += payload.bytes();
+  whole.put(fnv1a(payload.bytes()));
+
+  const std::string target = path.string();
+  const std::string tmp = target + ".tmp." + std::to_string(::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw PolicyFileError("cannot write policy file " + target + ": " + std::strerror(errno));
+  const std::string& bytes = whole.bytes();
+  size_t done = 0;
+  bool ok = true;
+  while (ok && done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    ok = n > 0;
+    if (ok) done += static_cast<size_t>(n);
+  }
+  const int saved = errno;
+  ok = ok && ::fsync(fd) == 0;
+  ::close(fd);
+  if (!ok || ::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int err = ok ? errno : saved;
+    ::unlink(tmp.c_str());
+    throw PolicyFileError("cannot write policy file " + target + ": " + std::strerror(err));
+  }
+}
+
+PolicyFile read_policy_file(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw PolicyFileError("cannot open policy file " + source + ": " + std::strerror(errno));
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  constexpr size_t kHeader = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
+  if (bytes.size() < kHeader || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    throw PolicyFileError("policy file " + source + ": not a tdswitch policy file");
+  std::uint32_t version;
+  std::uint64_t size;
+  std::memcpy(&version, bytes.data() + sizeof kMagic, sizeof version);
+  std::memcpy(&size, bytes.data() + sizeof kMagic + sizeof version, sizeof size);
+  if (version != kPolicyFileVersion)
+    throw PolicyFileError("policy file " + source + ": version " + std::to_string(version) +
+                          ", this build reads version " + std::to_string(kPolicyFileVersion));
+  if (bytes.size() != kHeader + size + sizeof(std::uint64_t))
+    throw PolicyFileError("policy file " + source + ": " + std::to_string(bytes.size()) +
+                          " bytes, the header promises " +
+                          std::to_string(kHeader + size + sizeof(std::uint64_t)) + " (truncated?)");
+  const std::string payload = bytes.substr(kHeader, size);
+  std::uint64_t checksum;
+  std::memcpy(&checksum, bytes.data() + kHeader + size, sizeof checksum);
+  if (checksum != fnv1a(payload))
+    throw PolicyFileError("policy file " + source + ": checksum mismatch (corrupt)");
+
+  Reader r(payload, source);
+  PolicyFile file;
+  file.kind = r.get_string();
+  const auto meta_count = r.get<std::uint32_t>();
+  for (std::uint32_t i = 0; i < meta_count; ++i) {
+    std::string key = r.get_string();
+    file.meta.emplace_back(std::move(key), r.get<double>());
+  }
+  const auto entry_count = r.get<std::uint32_t>();
+  for (std::uint32_t i = 0; i < entry_count; ++i) {
+    PolicyEntry e;
+    e.name = r.get_string();
+    const auto n = r.get<std::uint32_t>();
+    std::int64_t rules = 1;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const double lo = r.get<double>();
+      const double hi = r.get<double>();
+      const auto count = r.get<std::uint32_t>();
+      try {
+        e.inputs.emplace_back(lo, hi, static_cast<int>(count));
+      } catch (const std::invalid_argument& ex) {
+        throw PolicyFileError("policy file " + source + ": entry '" + e.name + "': " + ex.what());
+      }
+      rules *= count;
+    }
+    const auto params = r.get<std::uint32_t>();
+    if (params != rules)
+      throw PolicyFileError("policy file " + source + ": entry '" + e.name + "' has " +
+                            std::to_string(params) + " parameters for " + std::to_string(rules) +
+                            " rules");
+    e.params.resize(params);
+    for (std::uint32_t k = 0; k < params; ++k) e.params[k] = r.get<double>();
+    file.entries.push_back(std::move(e));
+  }
+  if (!r.at_end()) throw PolicyFileError("policy file " + source + ": trailing bytes (corrupt)");
+  return file;
+}
+
+void check_entry_shape(const PolicyEntry& entry, const std::vector<FuzzyPartition>& inputs,
+                       const std::string& source) {
+  if (entry.inputs != inputs)
+    throw PolicyFileError("policy file " + source + ": entry '" + entry.name + "' has " +
+                          describe(entry.inputs) + ", the configuration expects " +
+                          describe(inputs));
+}
+
+}  // namespace tdswitch::facl

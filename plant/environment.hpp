@@ -1,0 +1,57 @@
+#pragma once
+// The environment of a game (hallway: mass, friction) and the schedule of its changes: a fixed list
+// of changes at given episodes, or random changes every N episodes drawn from ranges (seeded).
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace tdswitch::plant {
+
+// Named parameters in the game's order. Small (2-4 entries): looked up once per episode.
+class Environment final {
+ public:
+  Environment() = default;
+  explicit Environment(std::vector<std::pair<std::string, double>> values) : values_(std::move(values)) {}
+
+  double get(const std::string& name) const;  // throws std::out_of_range naming it
+  void set(const std::string& name, double value);  // throws std::out_of_range naming it
+  const std::vector<std::pair<std::string, double>>& values() const { return values_; }
+  bool operator==(const Environment&) const = default;
+
+ private:
+  std::vector<std::pair<std::string, double>> values_;
+};
+
+struct EnvChange {
+  int episode = 0;  // first episode (1-based) played in the changed environment
+  std::vector<std::pair<std::string, double>> set;  // the parameters that change; others are kept
+};
+
+struct ParameterRange {
+  std::string name;
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+class EnvironmentSchedule final {
+ public:
+  // Changes must be in strictly increasing episode order, at episodes >= 2.
+  static EnvironmentSchedule fixed(Environment initial, std::vector<EnvChange> changes);
+  // A change at episodes 1 + k * every, for k >= 1, up to `episodes`; each change draws every
+  // parameter in `ranges` uniformly.
+  static EnvironmentSchedule random(Environment initial, int every, const std::vector<ParameterRange>& ranges,
+                                    std::uint64_t seed, int episodes);
+
+  const Environment& at(int episode) const;
+  bool changes_at(int episode) const;
+  const std::vector<EnvChange>& changes() const { return changes_; }
+  const Environment& initial() const { return segments_.front(); }
+
+ private:
+  EnvironmentSchedule(Environment initial, std::vector<EnvChange> changes);
+  std::vector<EnvChange> changes_;
+  std::vector<Environment> segments_;  // segments_[i] is in force from changes_[i-1].episode on
+};
+
+}  // namespace tdswitch::plant

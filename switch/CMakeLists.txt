@@ -1,0 +1,3 @@
+# The learning switch (HLP). No DDS.
+add_library(tdswitch_switch learning_switch.cpp)
+target_link_libraries(tdswitch_switch PUBLIC tdswitch_facl)

@@ -1,0 +1,64 @@
+#include "switch/learning_switch.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace tdswitch::learning_switch {
+
+double switch_reward(const facl::TdSummary& td, bool learning_was_on, const SwitchParams& p) {
+  const double m = td.mean / p.a;
+  const double s = td.std / p.d;
+  return std::exp(-m * m) + std::exp(-s * s) - (learning_was_on ? p.cost_on : 0.0);
+}
+
+LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params, facl::Rng rng, bool training)
+    : policy_(std::move(rules), params.learning), params_(params), rng_(rng), training_(training) {
+  if (policy_.rules().input_count() != 2)
+    throw std::invalid_argument("learning switch: the rule base must have 2 inputs (TD mean, TD std)");
+  if (!(params.a > 0.0) || !(params.d > 0.0))
+    throw std::invalid_argument("learning switch: reward scales a and d must be > 0");
+  if (!(params.filter >= 0.0 && params.filter < 1.0))
+    throw std::invalid_argument("learning switch: filter must be in [0, 1)");
+}
+
+Decision LearningSwitch::first_decision() {
+  state_ = {0.0, 0.0};
+  policy_.rules().fire(state_, firing_);
+  return decide();
+}
+
+LearningSwitch::Step LearningSwitch::after_episode(const facl::TdSummary& td, bool period_ends) {
+  const double reward = switch_reward(td, learning_on_, params_);
+  const double lambda = filter_started_ ? params_.filter : 0.0;
+  filter_started_ = true;
+  const std::array<double, 2> next_state{lambda * state_[0] + (1.0 - lambda) * td.mean,
+                                         lambda * state_[1] + (1.0 - lambda) * td.std};
+  facl::Firing next;
+  policy_.rules().fire(next_state, next);
+  if (training_) {
+    const double delta = policy_.temporal_difference(reward, firing_, period_ends ? nullptr : &next);
+    policy_.update(firing_, delta, direction_);
+  }
+  state_ = next_state;
+  firing_ = next;
+  return {reward, decide()};
+}
+
+Decision LearningSwitch::decide() {
+  const double u = policy_.action(firing_);
+  if (!training_) {
+    learning_on_ = u > 0.0;
+    direction_ = 0.0;
+  } else if (params_.rule == DecisionRule::kPaper) {
+    const double explored = u + params_.sigma * noise_(rng_);
+    learning_on_ = explored > 0.0;
+    direction_ = explored - u;
+  } else {
+    const double p_on = 1.0 / (1.0 + std::exp(-u));
+    learning_on_ = uniform_(rng_) < p_on;
+    direction_ = (learning_on_ ? 1.0 : 0.0) - p_on;
+  }
+  return {learning_on_, u};
+}
+
+}  // namespace tdswitch::learning_switch

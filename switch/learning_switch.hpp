@@ -1,0 +1,78 @@
+#pragma once
+// The learning switch (higher-level policy, HLP) of SPEC section 4: FACL over the TD statistics
+// of the LLP's last episode, deciding whether the LLP learns in the next one.
+//
+//   state   s_e = (mu_e, sigma_e): mean (16) and std (17) of episode e's TDs, optionally smoothed
+//           by an exponential filter f_e = lambda f_e-1 + (1 - lambda) s_e ("a filter on TD").
+//   reward  (18) R_e = exp(-mu_e^2 / a^2) + exp(-sigma_e^2 / d^2) - c_on k_e, on the raw statistics.
+//   update  once per LLP episode with the transition (s_e-1, k_e, R_e, s_e); terminal when episode
+//           e+1 starts a scheduled change (the HLP's episode is one environment period).
+//   rule    paper:     k = [u + N(0, sigma) > 0],            actor direction u' - u
+//           bernoulli: k ~ Bernoulli(p_on = 1/(1 + e^-u)),   actor direction k - p_on
+// Deployed (not training) it acts greedily: k = [u > 0] under both rules, and nothing is updated.
+#include <array>
+#include <random>
+
+#include "facl/actor_critic.hpp"
+#include "facl/random.hpp"
+#include "facl/td_stats.hpp"
+
+namespace tdswitch::learning_switch {
+
+enum class DecisionRule { kPaper, kBernoulli };
+
+struct SwitchParams {
+  facl::ActorCriticParams learning;  // alpha, beta, gamma, actor weight clip
+  DecisionRule rule = DecisionRule::kPaper;
+  double sigma = 0.5;  // exploration of the paper rule
+  double a = 0.01;  // reward (18) scale of the TD mean
+  double d = 0.05;  // reward (18) scale of the TD std
+  double cost_on = 0.0;  // subtracted from the reward of an episode played with learning on
+  double filter = 0.0;  // lambda of the exponential TD filter; 0 = off
+};
+
+struct Decision {
+  bool learning_on = false;
+  double output = 0.0;  // u, the actor's output at the state the decision was made in
+};
+
+// Reward (18) minus the learning cost.
+double switch_reward(const facl::TdSummary& td, bool learning_was_on, const SwitchParams& p);
+
+class LearningSwitch final {
+ public:
+  // `rules` has two inputs: TD mean, TD std.
+  LearningSwitch(facl::RuleBase rules, const SwitchParams& params, facl::Rng rng, bool training);
+
+  // The decision for the first episode, from the state (0, 0).
+  Decision first_decision();
+  struct Step {
+    double reward;  // R_e
+    Decision next;  // k_e+1
+  };
+  // Episode e ended with `td`; `period_ends` when episode e+1 starts a scheduled change.
+  Step after_episode(const facl::TdSummary& td, bool period_ends);
+
+  bool training() const { return training_; }
+  void set_training(bool on) { training_ = on; }
+  const std::array<double, 2>& state() const { return state_; }
+  facl::ActorCritic& policy() { return policy_; }
+  const facl::ActorCritic& policy() const { return policy_; }
+
+ private:
+  Decision decide();
+
+  facl::ActorCritic policy_;
+  SwitchParams params_;
+  facl::Rng rng_;
+  bool training_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  std::array<double, 2> state_{0.0, 0.0};
+  bool filter_started_ = false;
+  facl::Firing firing_;  // of state_
+  bool learning_on_ = false;  // k of the episode being played
+  double direction_ = 0.0;  // its actor direction
+};
+
+}  // namespace tdswitch::learning_switch
