@@ -49,7 +49,7 @@ std::span<const EpisodeRecord> EpisodeDriver::play_episode() {
   agents_.finish_episode(episode_, td_);
 
   for (int a = 0; a < n; ++a) records_[a].hlp_output = decisions_[a].output;  // the decision behind this episode
-  switches_.decide({episode_, td_, schedule_.changes_at(episode_ + 1)}, switch_rewards_, decisions_);
+  switches_.decide({episode_, td_, learning_, schedule_.changes_at(episode_ + 1)}, switch_rewards_, decisions_);
 
   for (int a = 0; a < n; ++a) {
     const bool success = game_.succeeded(a, result.outcome);

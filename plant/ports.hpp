@@ -54,6 +54,7 @@ struct SwitchDecision {
 struct SwitchInput {
   int episode = 0;
   std::span<const facl::TdSummary> td;  // per agent, of this episode
+  std::span<const std::uint8_t> learning;  // per agent: was the LLP learning in this episode
   bool period_ends = false;  // the next episode starts a scheduled change
 };
 

@@ -1,1 +1,14 @@
+# Plotting tool: tools/plot_run.py, installed into the runtime output directory as tdswitch-plot.
+# configure_file makes CMake re-run (and re-copy) whenever plot_run.py changes.
+set(TDSWITCH_PLOT ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-plot)
+configure_file(plot_run.py ${TDSWITCH_PLOT} COPYONLY
+  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
+                   GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 
+if(TDSWITCH_BUILD_TESTS)
+  # The top-level file calls enable_testing() only after this directory; enabling it here too
+  # makes CMake write this directory's CTestTestfile (harmless if already enabled).
+  enable_testing()
+  add_test(NAME plot_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_run.sh ${TDSWITCH_PLOT})
+  set_tests_properties(plot_run PROPERTIES LABELS "unit" TIMEOUT 60)
+endif()

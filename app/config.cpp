@@ -1,0 +1,250 @@
+#include "app/config.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+namespace tdswitch::app {
+namespace {
+
+KeySpec integer_key(std::string name, std::int64_t def, double lo, double hi, std::string doc) {
+  return {std::move(name), KeyType::kInt, std::to_string(def), lo, hi, {}, std::move(doc)};
+}
+KeySpec real_key(std::string name, double def, double lo, double hi, std::string doc, bool lo_open = false) {
+  KeySpec k{std::move(name), KeyType::kReal, fmt::format("{}", def), lo, hi, {}, std::move(doc)};
+  k.lo_open = lo_open;
+  return k;
+}
+KeySpec bool_key(std::string name, bool def, std::string doc) {
+  return {std::move(name), KeyType::kBool, def ? "true" : "false", 0, 0, {}, std::move(doc)};
+}
+KeySpec choice_key(std::string name, std::string def, std::vector<std::string> choices, std::string doc) {
+  return {std::move(name), KeyType::kChoice, std::move(def), 0, 0, std::move(choices), std::move(doc)};
+}
+
+constexpr double kBig = 1e9;
+
+const KeySpec& spec_of(const std::string& key) {
+  for (const auto& s : config_schema())
+    if (s.name == key) return s;
+  std::string known;
+  for (const auto& s : config_schema()) known += (known.empty() ? "" : ", ") + s.name;
+  throw ConfigError(fmt::format("config: unknown key '{}' (known keys: {})", key, known));
+}
+
+std::string allowed(const KeySpec& s) {
+  switch (s.type) {
+    case KeyType::kInt: return fmt::format("an integer in [{}, {}]", s.lo, s.hi);
+    case KeyType::kReal: return fmt::format("a number in {}{}, {}]", s.lo_open ? "(" : "[", s.lo, s.hi);
+    case KeyType::kBool: return "true or false";
+    case KeyType::kChoice: {
+      std::string c;
+      for (const auto& x : s.choices) c += (c.empty() ? "" : "|") + x;
+      return "one of " + c;
+    }
+  }
+  return "";
+}
+
+Config::Value parse(const KeySpec& s, const std::string& text, const std::string& origin) {
+  auto fail = [&] {
+    return ConfigError(fmt::format("config ({}): key '{}': value '{}' is not allowed; expected {}", origin, s.name,
+                                   text, allowed(s)));
+  };
+  switch (s.type) {
+    case KeyType::kInt: {
+      std::int64_t v = 0;
+      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+      if (ec != std::errc() || end != text.data() + text.size() || v < s.lo || v > s.hi) throw fail();
+      return v;
+    }
+    case KeyType::kReal: {
+      double v = 0.0;
+      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+      if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v) || v < s.lo || v > s.hi ||
+          (s.lo_open && v == s.lo))
+        throw fail();
+      return v;
+    }
+    case KeyType::kBool:
+      if (text == "true") return true;
+      if (text == "false") return false;
+      throw fail();
+    case KeyType::kChoice:
+      for (const auto& c : s.choices)
+        if (c == text) return text;
+      throw fail();
+  }
+  throw fail();
+}
+
+std::string format_value(const Config::Value& v) {
+  return std::visit(
+      [](const auto& x) -> std::string {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, bool>) return x ? "true" : "false";
+        else if constexpr (std::is_same_v<T, std::string>) return x;
+        else if constexpr (std::is_same_v<T, double>) return fmt::format("{}", x);
+        else return std::to_string(x);
+      },
+      v);
+}
+
+void load_node(Config& config, const YAML::Node& node, const std::string& prefix, const std::string& origin) {
+  if (!node.IsMap())
+    throw ConfigError(fmt::format("config ({}): '{}' must be a map of keys", origin, prefix.empty() ? "top level" : prefix));
+  for (const auto& item : node) {
+    const std::string key = prefix.empty() ? item.first.as<std::string>() : prefix + "." + item.first.as<std::string>();
+    if (item.second.IsMap()) {
+      load_node(config, item.second, key, origin);
+    } else if (item.second.IsScalar()) {
+      config.set(key, item.second.Scalar(), origin);
+    } else {
+      spec_of(key);  // unknown keys are named as such first
+      throw ConfigError(fmt::format("config ({}): key '{}' must be a single value", origin, key));
+    }
+  }
+}
+
+}  // namespace
+
+const std::vector<KeySpec>& config_schema() {
+  static const std::vector<KeySpec> schema = {
+      integer_key("seed", 1, 0, 9.0e18, "run seed: every generator is derived from it"),
+      // The hallway (SPEC section 2).
+      real_key("hallway.length", 15, 1, 1000, "hallway length, m (paper)", true),
+      real_key("hallway.dt", 0.01, 0, 1, "integration step, s (paper)", true),
+      real_key("hallway.horizon", 30, 0, 1e6, "episode horizon, s (paper)", true),
+      real_key("hallway.force_max", 2, 0, 1000, "actions are clipped to [-force_max, force_max] N", true),
+      real_key("hallway.start_max", 5, 0, 1000, "starts x ~ U[0, start_max] m"),
+      real_key("hallway.tolerance", 0.25, 0, 1000, "success: every agent within this of the end, m"),
+      real_key("hallway.w", 0.98, 0, 1, "weight of progress against togetherness in reward (10) (paper)"),
+      real_key("hallway.reward_success", 15, -kBig, kBig, "terminal reward to both on success (paper)"),
+      real_key("hallway.reward_alone", 3, -kBig, kBig, "terminal reward to an agent at the end alone (paper)"),
+      real_key("hallway.mass", 1, 0.1, 3, "default mass m, kg (paper)"),
+      real_key("hallway.friction", 0.1, 0.01, 0.5, "default friction b (paper)"),
+      integer_key("hallway.mfs", 7, 2, 51, "membership functions per LLP input (paper: 7, 2401 rules)"),
+      real_key("hallway.velocity_min", -1, -1000, 0, "LLP velocity inputs range from velocity_min ..."),
+      real_key("hallway.velocity_max", 3, 0, 1000, "... to velocity_max, m/s", true),
+      real_key("hallway.partner_range", 5, 0, 1000, "partner distance input range [-r, r], m", true),
+      // The LLP (SPEC section 2, paper).
+      real_key("llp.alpha", 0.5, 0, 10, "LLP critic rate (paper)"),
+      real_key("llp.beta", 0.3, 0, 10, "LLP actor rate (paper)"),
+      real_key("llp.sigma", 0.9, 0, 100, "LLP exploration noise (paper)"),
+      real_key("llp.gamma", 0.995, 0, 1, "LLP discount (paper)"),
+      // Environment schedule (SPEC section 5).
+      choice_key("env.schedule", "default", {"default", "fixed", "fig6", "hard", "random"},
+                 "default: fixed for pretrain, random for switch-train, hard for deploy"),
+      integer_key("env.change_every", 1000, 1, 1e9, "random schedule: episodes between changes"),
+      real_key("env.mass_min", 0.1, 0.1, 3, "random schedule: mass range, kg ..."),
+      real_key("env.mass_max", 3, 0.1, 3, "... (paper: up to 3)"),
+      real_key("env.friction_min", 0.01, 0.01, 0.5, "random schedule: friction range ..."),
+      real_key("env.friction_max", 0.5, 0.01, 0.5, "..."),
+      integer_key("env.seed", 0, 0, 9.0e18, "random schedule seed; 0 = derived from the run seed"),
+      // The learning switch (SPEC section 4).
+      choice_key("switch.mode", "learned", {"learned", "off", "on"},
+                 "learned: the HLP decides; off: LLP learning never; on: always"),
+      choice_key("switch.rule", "paper", {"paper", "bernoulli"},
+                 "paper: on iff u + N(0, sigma) > 0; bernoulli: on with p = 1/(1 + e^-u)"),
+      integer_key("switch.mfs", 7, 2, 51, "membership functions per HLP input (paper: 7)"),
+      real_key("switch.mu_range", 0.02, 0, 1e6, "HLP TD-mean input range [-r, r]", true),
+      real_key("switch.sigma_max", 0.3, 0, 1e6, "HLP TD-std input range [0, max]", true),
+      real_key("switch.a", 0.01, 0, 1e6, "reward (18) scale of the TD mean", true),
+      real_key("switch.d", 0.05, 0, 1e6, "reward (18) scale of the TD std", true),
+      real_key("switch.cost_on", 0, 0, 1e6, "cost subtracted from the reward of a learning episode"),
+      real_key("switch.filter", 0, 0, 0.999, "exponential TD filter factor lambda; 0 = off"),
+      real_key("switch.gamma", 1, 0, 1, "HLP discount (paper: 1)"),
+      real_key("switch.alpha", 0.1, 0, 10, "HLP critic rate"),
+      real_key("switch.beta", 0.05, 0, 10, "HLP actor rate"),
+      real_key("switch.sigma", 0.5, 0, 100, "HLP exploration noise of the paper rule (paper)"),
+      real_key("switch.weight_clip", 0, 0, 1e6, "HLP actor weights clipped to [-c, c]; 0 = no clip"),
+      bool_key("switch.calibrate", false, "set the HLP input ranges and a, d from greedy episodes of the LLP"),
+      integer_key("switch.calibration_episodes", 300, 2, 1e7, "greedy episodes played to calibrate"),
+      real_key("switch.calibration_sigma_range", 10, 0, 1e6, "calibrated sigma_max = this x median TD std", true),
+      real_key("switch.calibration_mu_range", 2, 0, 1e6, "calibrated mu_range = this x median TD std", true),
+      real_key("switch.calibration_a", 1, 0, 1e6, "calibrated a = this x median TD std", true),
+      real_key("switch.calibration_d", 3, 0, 1e6, "calibrated d = this x median TD std", true),
+      // Experiments (SPEC section 5).
+      integer_key("pretrain.episodes", 50000, 1, 1e9, "hallway-pretrain episodes (paper)"),
+      integer_key("pretrain.eval_episodes", 200, 0, 1e9, "greedy evaluation episodes after pretraining"),
+      integer_key("switch_train.episodes", 80000, 1, 1e9, "hallway-switch-train episodes (paper)"),
+      bool_key("switch_train.reset_llp", false, "reset the LLP to its pretrained weights at each change"),
+      integer_key("deploy.episodes", 2000, 1, 1e9, "hallway-deploy episodes (paper)"),
+      integer_key("auto.pretrain_episodes", 50000, 1, 1e9,
+                  "budget for pretraining an LLP a run needs when no --llp is given"),
+      integer_key("auto.switch_train_episodes", 80000, 1, 1e9,
+                  "budget for training an HLP a deploy run needs when no --hlp is given"),
+  };
+  return schema;
+}
+
+Config::Config() {
+  for (const auto& s : config_schema()) values_[s.name] = parse(s, s.default_value, "default");
+}
+
+void Config::set(const std::string& key, const std::string& text, const std::string& origin) {
+  const KeySpec& s = spec_of(key);
+  values_[key] = parse(s, text, origin);
+}
+
+void Config::set_assignment(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError(fmt::format("config (--set): '{}' is not of the form key=value", assignment));
+  set(assignment.substr(0, eq), assignment.substr(eq + 1), "--set");
+}
+
+void Config::load_yaml_file(const std::filesystem::path& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path.string());
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(fmt::format("config: cannot read file '{}'", path.string()));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("config ({}): not valid YAML: {}", path.string(), e.what()));
+  }
+  if (root.IsNull()) return;  // an empty file changes nothing
+  load_node(*this, root, "", path.string());
+}
+
+const Config::Value& Config::get(const std::string& key) const {
+  const auto it = values_.find(key);
+  if (it == values_.end()) throw ConfigError("config: unknown key '" + key + "'");
+  return it->second;
+}
+
+std::int64_t Config::integer(const std::string& key) const { return std::get<std::int64_t>(get(key)); }
+
+double Config::real(const std::string& key) const {
+  const Value& v = get(key);
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
+  return std::get<double>(v);
+}
+
+bool Config::flag(const std::string& key) const { return std::get<bool>(get(key)); }
+const std::string& Config::choice(const std::string& key) const { return std::get<std::string>(get(key)); }
+
+std::string Config::to_yaml(bool with_docs) const {
+  // Keys are emitted in schema order, grouped by their first component.
+  std::string out;
+  std::string group;
+  for (const auto& s : config_schema()) {
+    const auto dot = s.name.find('.');
+    const std::string head = dot == std::string::npos ? "" : s.name.substr(0, dot);
+    const std::string leaf = dot == std::string::npos ? s.name : s.name.substr(dot + 1);
+    if (head != group) {
+      group = head;
+      if (!head.empty()) out += head + ":\n";
+    }
+    const std::string indent = head.empty() ? "" : "  ";
+    std::string value = format_value(values_.at(s.name));
+    if (with_docs)
+      out += fmt::format("{}{}: {}  # {} ({})\n", indent, leaf, value, s.doc, allowed(s));
+    else
+      out += fmt::format("{}{}: {}\n", indent, leaf, value);
+  }
+  return out;
+}
+
+}  // namespace tdswitch::app

@@ -1,0 +1,504 @@
+#include "app/experiments.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "app/in_process_ports.hpp"
+#include "app/progress.hpp"
+#include "app/run_output.hpp"
+#include "controllers/llp_agent.hpp"
+#include "facl/policy_file.hpp"
+#include "facl/random.hpp"
+#include "plant/episode_driver.hpp"
+#include "plant/hallway.hpp"
+#include "switch/learning_switch.hpp"
+
+extern char** environ;
+
+namespace tdswitch::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using learning_switch::LearningSwitch;
+using learning_switch::SwitchParams;
+
+constexpr const char* kLlpKind = "llp/hallway";
+constexpr const char* kHlpKind = "hlp/hallway";
+constexpr double kRecovered = 0.95;
+
+// ---- Building the components from the configuration -------------------------------------------
+
+struct Hallway {
+  plant::HallwayParams game;
+  std::vector<facl::FuzzyPartition> llp_inputs;
+  controllers::LlpParams llp;
+  plant::Environment nominal;
+};
+
+Hallway hallway_from(const Config& c) {
+  Hallway h;
+  h.game.length = c.real("hallway.length");
+  h.game.dt = c.real("hallway.dt");
+  h.game.max_steps = static_cast<int>(std::lround(c.real("hallway.horizon") / h.game.dt));
+  h.game.force_max = c.real("hallway.force_max");
+  h.game.start_max = c.real("hallway.start_max");
+  h.game.tolerance = c.real("hallway.tolerance");
+  h.game.w = c.real("hallway.w");
+  h.game.reward_success = c.real("hallway.reward_success");
+  h.game.reward_alone = c.real("hallway.reward_alone");
+  if (h.game.start_max >= h.game.length)
+    throw ConfigError(fmt::format("config: key 'hallway.start_max': value {} must be below hallway.length ({})",
+                                  h.game.start_max, h.game.length));
+  if (h.game.max_steps < 1)
+    throw ConfigError("config: key 'hallway.horizon': shorter than one step of hallway.dt");
+  const int k = static_cast<int>(c.integer("hallway.mfs"));
+  const double vmin = c.real("hallway.velocity_min"), vmax = c.real("hallway.velocity_max");
+  const double partner = c.real("hallway.partner_range");
+  h.llp_inputs = {facl::FuzzyPartition(0.0, h.game.length, k), facl::FuzzyPartition(vmin, vmax, k),
+                  facl::FuzzyPartition(-partner, partner, k), facl::FuzzyPartition(vmin, vmax, k)};
+  h.llp.learning = {c.real("llp.alpha"), c.real("llp.beta"), c.real("llp.gamma")};
+  h.llp.sigma = c.real("llp.sigma");
+  h.llp.action_min = -h.game.force_max;
+  h.llp.action_max = h.game.force_max;
+  h.nominal = plant::Environment({{"mass", c.real("hallway.mass")}, {"friction", c.real("hallway.friction")}});
+  return h;
+}
+
+SwitchParams switch_params_from(const Config& c) {
+  SwitchParams p;
+  const double clip = c.real("switch.weight_clip");
+  p.learning = {c.real("switch.alpha"), c.real("switch.beta"), c.real("switch.gamma")};
+  if (clip > 0) {
+    p.learning.weight_min = -clip;
+    p.learning.weight_max = clip;
+  }
+  p.rule = c.choice("switch.rule") == "paper" ? learning_switch::DecisionRule::kPaper
+                                               : learning_switch::DecisionRule::kBernoulli;
+  p.sigma = c.real("switch.sigma");
+  p.a = c.real("switch.a");
+  p.d = c.real("switch.d");
+  p.cost_on = c.real("switch.cost_on");
+  p.filter = c.real("switch.filter");
+  return p;
+}
+
+std::vector<facl::FuzzyPartition> switch_inputs_from(const Config& c, double mu_range, double sigma_max) {
+  const int k = static_cast<int>(c.integer("switch.mfs"));
+  return {facl::FuzzyPartition(-mu_range, mu_range, k), facl::FuzzyPartition(0.0, sigma_max, k)};
+}
+
+std::vector<controllers::LlpAgent> make_agents(const Hallway& h, const std::vector<std::string>& names,
+                                               std::uint64_t seed) {
+  std::vector<controllers::LlpAgent> agents;
+  for (const auto& n : names) agents.emplace_back(facl::RuleBase(h.llp_inputs), h.llp, facl::make_rng(seed, "llp/" + n));
+  return agents;
+}
+
+void load_llp(std::vector<controllers::LlpAgent>& agents, const std::vector<std::string>& names, const fs::path& path) {
+  const facl::PolicyFile file = facl::read_policy_file(path);
+  const std::string source = path.string();
+  if (file.kind != kLlpKind)
+    throw facl::PolicyFileError(fmt::format("policy file {}: holds '{}', expected an LLP ('{}')", source, file.kind, kLlpKind));
+  for (size_t a = 0; a < agents.size(); ++a) {
+    for (const char* part : {"actor", "critic"}) {
+      const auto& e = file.entry(names[a] + "/" + part, source);
+      facl::check_entry_shape(e, agents[a].policy().rules().inputs(), source);
+      (std::string(part) == "actor" ? agents[a].policy().actor() : agents[a].policy().critic()) = e.params;
+    }
+  }
+}
+
+facl::PolicyFile policy_file_of(const char* kind, const std::vector<std::string>& names,
+                                const std::vector<const facl::ActorCritic*>& policies,
+                                std::vector<std::pair<std::string, double>> meta = {}) {
+  facl::PolicyFile file{kind, std::move(meta), {}};
+  for (size_t a = 0; a < names.size(); ++a) {
+    file.entries.push_back({names[a] + "/actor", policies[a]->rules().inputs(), policies[a]->actor()});
+    file.entries.push_back({names[a] + "/critic", policies[a]->rules().inputs(), policies[a]->critic()});
+  }
+  return file;
+}
+
+facl::PolicyFile llp_file(const std::vector<controllers::LlpAgent>& agents, const std::vector<std::string>& names) {
+  std::vector<const facl::ActorCritic*> p;
+  for (const auto& a : agents) p.push_back(&a.policy());
+  return policy_file_of(kLlpKind, names, p);
+}
+
+std::vector<std::pair<std::string, double>> hlp_meta(const SwitchParams& p) {
+  return {{"a", p.a}, {"d", p.d}};
+}
+
+facl::PolicyFile hlp_file(const std::vector<LearningSwitch>& switches, const std::vector<std::string>& names,
+                          const SwitchParams& params) {
+  std::vector<const facl::ActorCritic*> p;
+  for (const auto& s : switches) p.push_back(&s.policy());
+  return policy_file_of(kHlpKind, names, p, hlp_meta(params));
+}
+
+// A trained HLP carries its own input ranges and reward scales (they may have been calibrated).
+std::vector<LearningSwitch> load_hlp(const fs::path& path, const std::vector<std::string>& names, SwitchParams& params,
+                                     std::uint64_t seed, bool training) {
+  const facl::PolicyFile file = facl::read_policy_file(path);
+  const std::string source = path.string();
+  if (file.kind != kHlpKind)
+    throw facl::PolicyFileError(fmt::format("policy file {}: holds '{}', expected an HLP ('{}')", source, file.kind, kHlpKind));
+  params.a = file.meta_value("a", source);
+  params.d = file.meta_value("d", source);
+  std::vector<LearningSwitch> switches;
+  for (const auto& n : names) {
+    const auto& actor = file.entry(n + "/actor", source);
+    const auto& critic = file.entry(n + "/critic", source);
+    if (actor.inputs.size() != 2)
+      throw facl::PolicyFileError(fmt::format("policy file {}: entry '{}' has {} inputs, an HLP has 2", source,
+                                              actor.name, actor.inputs.size()));
+    facl::check_entry_shape(critic, actor.inputs, source);
+    switches.emplace_back(facl::RuleBase(actor.inputs), params, facl::make_rng(seed, "hlp/" + n), training);
+    switches.back().policy().actor() = actor.params;
+    switches.back().policy().critic() = critic.params;
+  }
+  return switches;
+}
+
+plant::EnvironmentSchedule schedule_from(const Config& c, const std::string& experiment_default,
+                                         const plant::Environment& nominal, int episodes) {
+  std::string name = c.choice("env.schedule");
+  if (name == "default") name = experiment_default;
+  using plant::EnvChange;
+  if (name == "fixed") return plant::EnvironmentSchedule::fixed(nominal, {});
+  if (name == "fig6")
+    return plant::EnvironmentSchedule::fixed(
+        nominal, {EnvChange{501, {{"friction", 0.01}}}, EnvChange{1001, {{"mass", 0.5}, {"friction", 0.05}}},
+                  EnvChange{1501, {{"mass", 1.4}}}});
+  if (name == "hard")
+    return plant::EnvironmentSchedule::fixed(
+        nominal, {EnvChange{501, {{"mass", 3.0}, {"friction", 0.5}}}, EnvChange{1001, {{"mass", 0.3}, {"friction", 0.4}}},
+                  EnvChange{1501, {{"mass", 0.1}, {"friction", 0.01}}}});
+  const double mlo = c.real("env.mass_min"), mhi = c.real("env.mass_max");
+  const double flo = c.real("env.friction_min"), fhi = c.real("env.friction_max");
+  if (mlo > mhi) throw ConfigError(fmt::format("config: env.mass_min ({}) exceeds env.mass_max ({})", mlo, mhi));
+  if (flo > fhi) throw ConfigError(fmt::format("config: env.friction_min ({}) exceeds env.friction_max ({})", flo, fhi));
+  const auto env_seed = static_cast<std::uint64_t>(c.integer("env.seed"));
+  const std::uint64_t seed = env_seed != 0 ? env_seed : facl::stream_seed(static_cast<std::uint64_t>(c.integer("seed")), "schedule");
+  return plant::EnvironmentSchedule::random(nominal, static_cast<int>(c.integer("env.change_every")),
+                                            {{"mass", mlo, mhi}, {"friction", flo, fhi}}, seed, episodes);
+}
+
+// ---- Playing episodes and summarising them ------------------------------------------------------
+
+// What is kept of every episode, per agent, for the summary.
+struct History {
+  std::vector<std::vector<std::uint8_t>> learning, success;
+  std::vector<std::vector<float>> success_ratio;
+  explicit History(size_t agents) : learning(agents), success(agents), success_ratio(agents) {}
+  void add(std::span<const plant::EpisodeRecord> records) {
+    for (const auto& r : records) {
+      learning[r.agent].push_back(r.learning_on);
+      success[r.agent].push_back(r.success);
+      success_ratio[r.agent].push_back(static_cast<float>(r.success_ratio));
+    }
+  }
+};
+
+struct Played {
+  double wall_seconds = 0.0;
+  std::int64_t agent_steps = 0;
+};
+
+Played play(plant::EpisodeDriver& driver, int episodes, EpisodeCsv* csv, History* history, Progress* progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::int64_t steps_before = driver.agent_steps();
+  std::span<const plant::EpisodeRecord> last;
+  for (int e = 0; e < episodes; ++e) {
+    last = driver.play_episode();
+    if (csv) csv->write(last);
+    if (history) history->add(last);
+    if (progress) progress->update(e + 1, last);
+  }
+  if (progress) progress->finish(episodes, last);
+  return {std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+          driver.agent_steps() - steps_before};
+}
+
+json change_summary(const plant::EnvironmentSchedule& schedule, const History& h, const std::vector<std::string>& names,
+                    int episodes) {
+  json changes = json::array();
+  const auto& list = schedule.changes();
+  for (size_t c = 0; c < list.size(); ++c) {
+    const int begin = list[c].episode;  // 1-based
+    if (begin > episodes) break;
+    const int end = c + 1 < list.size() ? std::min(list[c + 1].episode - 1, episodes) : episodes;
+    json entry{{"episode", begin}, {"segment_end", end}};
+    for (const auto& [k, v] : schedule.at(begin).values()) entry["environment"][k] = v;
+    for (size_t a = 0; a < names.size(); ++a) {
+      json agent;
+      std::optional<int> first_failure, first_learning, dipped, recovered;
+      int learning_episodes = 0, successes = 0;
+      for (int e = begin; e <= end; ++e) {
+        const size_t i = static_cast<size_t>(e - 1);
+        if (!h.success[a][i] && !first_failure) first_failure = e;
+        if (h.learning[a][i]) {
+          ++learning_episodes;
+          if (!first_learning) first_learning = e;
+        }
+        successes += h.success[a][i];
+        if (h.success_ratio[a][i] < kRecovered && !dipped) dipped = e;
+        if (dipped && !recovered && h.success_ratio[a][i] >= kRecovered) recovered = e;
+      }
+      auto opt = [](std::optional<int> v) { return v ? json(*v) : json(nullptr); };
+      agent["first_failure"] = opt(first_failure);
+      agent["first_learning"] = opt(first_learning);
+      agent["episodes_until_learning_on"] = first_learning ? json(*first_learning - begin) : json(nullptr);
+      agent["learning_episodes"] = learning_episodes;
+      agent["segment_success"] = static_cast<double>(successes) / (end - begin + 1);
+      // Back at 0.95: the ratio over the last 100 episodes, after it first fell below 0.95 in this
+      // segment; the change episode itself when it never fell.
+      const std::optional<int> back = dipped ? recovered : std::optional<int>(begin);
+      agent["recovered_episode"] = opt(back);
+      agent["episodes_until_recovered"] = back ? json(*back - begin) : json(nullptr);
+      entry["agents"][names[a]] = agent;
+    }
+    changes.push_back(entry);
+  }
+  return changes;
+}
+
+json agents_summary(const History& h, const std::vector<std::string>& names) {
+  json agents;
+  for (size_t a = 0; a < names.size(); ++a) {
+    const auto& l = h.learning[a];
+    const auto& s = h.success[a];
+    const double n = static_cast<double>(s.size());
+    agents[names[a]] = {{"episodes", s.size()},
+                        {"learning_episodes", std::count(l.begin(), l.end(), 1)},
+                        {"success_overall", n > 0 ? std::count(s.begin(), s.end(), 1) / n : 0.0},
+                        {"final_success_ratio", h.success_ratio[a].empty() ? 0.0 : h.success_ratio[a].back()}};
+  }
+  return agents;
+}
+
+void run_plot(const fs::path& out) {
+  const fs::path self = fs::read_symlink("/proc/self/exe");
+  const std::string tool = (self.parent_path() / "tdswitch-plot").string();
+  const std::string dir = out.string();
+  std::vector<char*> argv{const_cast<char*>(tool.c_str()), const_cast<char*>(dir.c_str()), nullptr};
+  pid_t pid = 0;
+  if (::posix_spawn(&pid, tool.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
+    throw RunError(fmt::format("--plot: cannot start '{}'", tool));
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw RunError(fmt::format("--plot: '{}' failed (exit status {})", tool, WEXITSTATUS(status)));
+}
+
+// ---- The experiments ------------------------------------------------------------------------------
+
+class HallwayRun {
+ public:
+  explicit HallwayRun(const RunRequest& r)
+      : request_(r),
+        config_(r.config),
+        seed_(static_cast<std::uint64_t>(config_.integer("seed"))),
+        hallway_(hallway_from(config_)),
+        game_(hallway_.game),
+        names_(game_.agent_names()) {
+    for (const auto& p : game_.environment_ranges()) env_names_.push_back(p.name);
+  }
+
+  void run() {
+    const std::string& name = request_.experiment;
+    prepare_output_folder(request_.out);
+    prepare_output_folder(request_.out / "policies");
+    write_file_atomically(request_.out / "config.yaml", config_.to_yaml());
+    json summary{{"experiment", name}, {"seed", seed_}};
+    if (name == "hallway-pretrain") pretrain(summary);
+    else if (name == "hallway-switch-train") switch_train(summary);
+    else deploy(summary);
+    write_file_atomically(request_.out / "summary.json", summary.dump(2) + "\n");
+    if (request_.plot) run_plot(request_.out);
+  }
+
+ private:
+  int episodes() const { return static_cast<int>(config_.integer(episodes_key(request_.experiment))); }
+
+  // The LLP given with --llp, or one pretrained now into OUT/pretrain with the auto budget.
+  fs::path pretrained_llp(json& summary) {
+    if (request_.llp) return *request_.llp;
+    RunRequest sub = request_;
+    sub.experiment = "hallway-pretrain";
+    sub.out = request_.out / "pretrain";
+    sub.plot = false;
+    sub.config.set("pretrain.episodes", std::to_string(config_.integer("auto.pretrain_episodes")), "auto");
+    if (!request_.quiet) fmt::print(stderr, "no --llp given: pretraining one ({} episodes) in {}\n",
+                                    config_.integer("auto.pretrain_episodes"), sub.out.string());
+    HallwayRun(sub).run();
+    summary["prerequisites"]["pretrain"] = sub.out.string();
+    return sub.out / "policies" / "llp.tdp";
+  }
+
+  fs::path trained_hlp(json& summary, const fs::path& llp) {
+    if (request_.hlp) return *request_.hlp;
+    RunRequest sub = request_;
+    sub.experiment = "hallway-switch-train";
+    sub.out = request_.out / "switch-train";
+    sub.llp = llp;
+    sub.plot = false;
+    sub.config.set("switch_train.episodes", std::to_string(config_.integer("auto.switch_train_episodes")), "auto");
+    sub.config.set("env.schedule", "default", "auto");
+    if (!request_.quiet) fmt::print(stderr, "no --hlp given: training one ({} episodes) in {}\n",
+                                    config_.integer("auto.switch_train_episodes"), sub.out.string());
+    HallwayRun(sub).run();
+    summary["prerequisites"]["switch_train"] = sub.out.string();
+    return sub.out / "policies" / "hlp.tdp";
+  }
+
+  // Plays `episodes` in `schedule` with the given switch port; writes CSV and summary.
+  void play_main(std::vector<controllers::LlpAgent>& agents, InProcessAgents& agent_port, plant::SwitchPort& switches,
+                 const plant::EnvironmentSchedule& schedule, json& summary) {
+    plant::EpisodeDriver driver(game_, schedule, agent_port, switches, facl::stream_seed(seed_, "plant"));
+    EpisodeCsv csv(request_.out / "episodes.csv", names_, env_names_);
+    History history(names_.size());
+    Progress progress(request_.experiment, episodes(), names_, request_.quiet);
+    const Played played = play(driver, episodes(), &csv, &history, &progress);
+    summary["episodes"] = episodes();
+    summary["wall_time_s"] = played.wall_seconds;
+    summary["agent_steps"] = played.agent_steps;
+    summary["agent_steps_per_s"] = played.wall_seconds > 0 ? played.agent_steps / played.wall_seconds : 0.0;
+    summary["agents"] = agents_summary(history, names_);
+    summary["changes"] = change_summary(schedule, history, names_, episodes());
+    facl::write_policy_file(request_.out / "policies" / "llp.tdp", llp_file(agents, names_));
+  }
+
+  void pretrain(json& summary) {
+    auto agents = make_agents(hallway_, names_, seed_);
+    if (request_.llp) load_llp(agents, names_, *request_.llp);
+    InProcessAgents agent_port(agents, game_.observation_size());
+    const SwitchParams reward = switch_params_from(config_);
+    InProcessSwitches always_on(static_cast<int>(names_.size()), true, reward);
+    const auto schedule = schedule_from(config_, "fixed", hallway_.nominal, episodes());
+    play_main(agents, agent_port, always_on, schedule, summary);
+
+    // Greedy evaluation in the training environment: learning off, its own start positions.
+    const int eval = static_cast<int>(config_.integer("pretrain.eval_episodes"));
+    if (eval > 0) {
+      InProcessSwitches off(static_cast<int>(names_.size()), false, reward);
+      const auto fixed = plant::EnvironmentSchedule::fixed(schedule.at(episodes()), {});
+      plant::EpisodeDriver driver(game_, fixed, agent_port, off, facl::stream_seed(seed_, "plant/evaluation"));
+      History history(names_.size());
+      play(driver, eval, nullptr, &history, nullptr);
+      const auto& s = history.success[0];
+      summary["greedy_evaluation"] = {{"episodes", eval},
+                                      {"success_ratio", static_cast<double>(std::count(s.begin(), s.end(), 1)) / eval}};
+    }
+  }
+
+  // Greedy episodes of the LLP in the nominal environment; sets the HLP ranges and a, d from the
+  // median TD std seen (SPEC section 4).
+  std::vector<facl::FuzzyPartition> calibrate(std::vector<controllers::LlpAgent>& agents, SwitchParams& params,
+                                              json& summary) {
+    const int n = static_cast<int>(config_.integer("switch.calibration_episodes"));
+    InProcessAgents port(agents, game_.observation_size());
+    InProcessSwitches off(static_cast<int>(names_.size()), false, params);
+    const auto fixed = plant::EnvironmentSchedule::fixed(hallway_.nominal, {});
+    plant::EpisodeDriver driver(game_, fixed, port, off, facl::stream_seed(seed_, "plant/calibration"));
+    std::vector<double> stds;
+    for (int e = 0; e < n; ++e)
+      for (const auto& r : driver.play_episode()) stds.push_back(r.td.std);
+    std::nth_element(stds.begin(), stds.begin() + static_cast<long>(stds.size() / 2), stds.end());
+    const double median = stds[stds.size() / 2];
+    if (!(median > 0)) throw RunError("switch calibration: the median TD std is 0; cannot scale the switch");
+    params.a = config_.real("switch.calibration_a") * median;
+    params.d = config_.real("switch.calibration_d") * median;
+    const double mu_range = config_.real("switch.calibration_mu_range") * median;
+    const double sigma_max = config_.real("switch.calibration_sigma_range") * median;
+    summary["calibration"] = {{"episodes", n}, {"median_td_std", median}, {"a", params.a}, {"d", params.d},
+                              {"mu_range", mu_range}, {"sigma_max", sigma_max}};
+    return switch_inputs_from(config_, mu_range, sigma_max);
+  }
+
+  void switch_train(json& summary) {
+    const fs::path llp = pretrained_llp(summary);
+    auto agents = make_agents(hallway_, names_, seed_);
+    load_llp(agents, names_, llp);
+    SwitchParams params = switch_params_from(config_);
+    std::vector<facl::FuzzyPartition> inputs =
+        config_.flag("switch.calibrate")
+            ? calibrate(agents, params, summary)
+            : switch_inputs_from(config_, config_.real("switch.mu_range"), config_.real("switch.sigma_max"));
+    std::vector<LearningSwitch> switches;
+    for (const auto& n : names_)
+      switches.emplace_back(facl::RuleBase(inputs), params, facl::make_rng(seed_, "hlp/" + n), true);
+
+    InProcessAgents agent_port(agents, game_.observation_size());
+    if (config_.flag("switch_train.reset_llp")) {
+      std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> weights;
+      for (auto& a : agents) weights.emplace_back(a.policy().actor(), a.policy().critic());
+      agent_port.reset_at_changes(std::move(weights));
+    }
+    const std::string& mode = config_.choice("switch.mode");
+    InProcessSwitches learned(switches);
+    InProcessSwitches fixed(static_cast<int>(names_.size()), mode == "on", params);
+    const auto schedule = schedule_from(config_, "random", hallway_.nominal, episodes());
+    play_main(agents, agent_port, mode == "learned" ? static_cast<plant::SwitchPort&>(learned) : fixed, schedule,
+              summary);
+    facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(switches, names_, params));
+  }
+
+  void deploy(json& summary) {
+    const fs::path llp = pretrained_llp(summary);
+    auto agents = make_agents(hallway_, names_, seed_);
+    load_llp(agents, names_, llp);
+    InProcessAgents agent_port(agents, game_.observation_size());
+    SwitchParams params = switch_params_from(config_);
+    const std::string& mode = config_.choice("switch.mode");
+    std::vector<LearningSwitch> switches;
+    if (mode == "learned" || request_.hlp) {
+      const fs::path hlp = trained_hlp(summary, llp);
+      switches = load_hlp(hlp, names_, params, seed_, false);
+      facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(switches, names_, params));
+    }
+    InProcessSwitches learned(switches);
+    InProcessSwitches fixed(static_cast<int>(names_.size()), mode == "on", params);
+    const auto schedule = schedule_from(config_, "hard", hallway_.nominal, episodes());
+    play_main(agents, agent_port, mode == "learned" ? static_cast<plant::SwitchPort&>(learned) : fixed, schedule,
+              summary);
+  }
+
+  const RunRequest& request_;
+  Config config_;
+  std::uint64_t seed_;
+  Hallway hallway_;
+  plant::HallwayGame game_;
+  std::vector<std::string> names_;
+  std::vector<std::string> env_names_;
+};
+
+}  // namespace
+
+const std::vector<std::string>& experiment_names() {
+  static const std::vector<std::string> names{"hallway-pretrain", "hallway-switch-train", "hallway-deploy"};
+  return names;
+}
+
+std::string episodes_key(const std::string& experiment) {
+  if (experiment == "hallway-pretrain") return "pretrain.episodes";
+  if (experiment == "hallway-switch-train") return "switch_train.episodes";
+  if (experiment == "hallway-deploy") return "deploy.episodes";
+  throw std::invalid_argument("unknown experiment '" + experiment + "'");
+}
+
+void run_experiment(const RunRequest& request) {
+  episodes_key(request.experiment);  // refuses an unknown experiment before anything is written
+  HallwayRun(request).run();
+}
+
+}  // namespace tdswitch::app

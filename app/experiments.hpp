@@ -1,0 +1,29 @@
+#pragma once
+// The in-process experiments of SPEC section 5: hallway-pretrain, hallway-switch-train,
+// hallway-deploy. Each writes OUT/episodes.csv, OUT/summary.json, OUT/config.yaml, OUT/policies/.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/config.hpp"
+
+namespace tdswitch::app {
+
+struct RunRequest {
+  std::string experiment;
+  std::filesystem::path out;
+  Config config;
+  std::optional<std::filesystem::path> llp;  // pretrained LLP file
+  std::optional<std::filesystem::path> hlp;  // trained HLP file
+  bool plot = false;
+  bool quiet = false;  // no progress lines
+};
+
+const std::vector<std::string>& experiment_names();
+// The config key that --episodes sets for `experiment`.
+std::string episodes_key(const std::string& experiment);
+// Throws ConfigError (bad values), RunError (output, policy files) or std::invalid_argument.
+void run_experiment(const RunRequest& request);
+
+}  // namespace tdswitch::app

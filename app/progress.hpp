@@ -1,0 +1,31 @@
+#pragma once
+// Progress of a long run on stderr: episodes, rate, ETA and success ratios; a live line on a
+// terminal, a plain line every few seconds otherwise.
+#include <chrono>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "plant/episode_driver.hpp"
+
+namespace tdswitch::app {
+
+class Progress final {
+ public:
+  Progress(std::string label, int total, std::vector<std::string> agent_names, bool quiet = false);
+  void update(int done, std::span<const plant::EpisodeRecord> last);
+  void finish(int done, std::span<const plant::EpisodeRecord> last);
+
+ private:
+  void print(int done, std::span<const plant::EpisodeRecord> last, bool final);
+  using Clock = std::chrono::steady_clock;
+  std::string label_;
+  int total_;
+  std::vector<std::string> agent_names_;
+  bool quiet_;
+  bool live_;
+  Clock::time_point start_;
+  Clock::time_point last_print_;
+};
+
+}  // namespace tdswitch::app

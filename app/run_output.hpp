@@ -1,0 +1,45 @@
+#pragma once
+// The files of a run: OUT/episodes.csv (one row per episode and agent, flushed after every episode
+// so that an interrupted run keeps what it finished), OUT/config.yaml, OUT/summary.json and
+// OUT/policies/. JSON and YAML are written atomically (temporary file, then rename).
+#include <cstdio>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "plant/episode_driver.hpp"
+
+namespace tdswitch::app {
+
+class RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Creates `dir` (and parents) and checks that a file can be written in it; throws RunError otherwise.
+void prepare_output_folder(const std::filesystem::path& dir);
+// Write `text` to `path` atomically; throws RunError.
+void write_file_atomically(const std::filesystem::path& path, const std::string& text);
+
+class EpisodeCsv final {
+ public:
+  EpisodeCsv(const std::filesystem::path& path, std::vector<std::string> agent_names,
+             std::vector<std::string> environment_names);
+  ~EpisodeCsv();
+  EpisodeCsv(const EpisodeCsv&) = delete;
+  EpisodeCsv& operator=(const EpisodeCsv&) = delete;
+
+  void write(std::span<const plant::EpisodeRecord> records);
+
+ private:
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  std::vector<std::string> agent_names_;
+  std::vector<std::string> environment_names_;
+  std::string line_;
+};
+
+}  // namespace tdswitch::app
