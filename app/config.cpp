@@ -1,5 +1,6 @@
 #include "app/config.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fmt/format.h>
@@ -25,12 +26,31 @@ KeySpec choice_key(std::string name, std::string def, std::vector<std::string> c
 
 constexpr double kBig = 1e9;
 
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
 const KeySpec& spec_of(const std::string& key) {
-  for (const auto& s : config_schema())
+  const KeySpec* nearest = nullptr;
+  size_t best = 4;  // suggest only close spellings
+  for (const auto& s : config_schema()) {
     if (s.name == key) return s;
-  std::string known;
-  for (const auto& s : config_schema()) known += (known.empty() ? "" : ", ") + s.name;
-  throw ConfigError(fmt::format("config: unknown key '{}' (known keys: {})", key, known));
+    const size_t d = edit_distance(s.name, key);
+    if (d < best) best = d, nearest = &s;
+  }
+  throw ConfigError(fmt::format("config: unknown key '{}'{}; 'tdswitch config' lists every key", key,
+                                nearest ? " (did you mean '" + nearest->name + "'?)" : ""));
 }
 
 std::string allowed(const KeySpec& s) {
@@ -168,6 +188,9 @@ const std::vector<KeySpec>& config_schema() {
       // Experiments (SPEC section 5).
       integer_key("pretrain.episodes", 50000, 1, 1e9, "hallway-pretrain episodes (paper)"),
       integer_key("pretrain.eval_episodes", 200, 0, 1e9, "greedy evaluation episodes after pretraining"),
+      integer_key("pretrain.checkpoint_every", 2500, 0, 1e9,
+                  "validate the greedy policy every N episodes and keep the best; 0 = keep the last"),
+      integer_key("pretrain.checkpoint_episodes", 100, 1, 1e9, "greedy validation episodes per checkpoint"),
       integer_key("switch_train.episodes", 80000, 1, 1e9, "hallway-switch-train episodes (paper)"),
       bool_key("switch_train.reset_llp", false, "reset the LLP to its pretrained weights at each change"),
       integer_key("deploy.episodes", 2000, 1, 1e9, "hallway-deploy episodes (paper)"),

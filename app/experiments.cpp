@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -214,7 +215,8 @@ struct Played {
   std::int64_t agent_steps = 0;
 };
 
-Played play(plant::EpisodeDriver& driver, int episodes, EpisodeCsv* csv, History* history, Progress* progress) {
+Played play(plant::EpisodeDriver& driver, int episodes, EpisodeCsv* csv, History* history, Progress* progress,
+            const std::function<void(int)>& after_episode = {}) {
   const auto start = std::chrono::steady_clock::now();
   const std::int64_t steps_before = driver.agent_steps();
   std::span<const plant::EpisodeRecord> last;
@@ -223,6 +225,7 @@ Played play(plant::EpisodeDriver& driver, int episodes, EpisodeCsv* csv, History
     if (csv) csv->write(last);
     if (history) history->add(last);
     if (progress) progress->update(e + 1, last);
+    if (after_episode) after_episode(e + 1);
   }
   if (progress) progress->finish(episodes, last);
   return {std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
@@ -316,6 +319,7 @@ class HallwayRun {
 
   void run() {
     const std::string& name = request_.experiment;
+    check_given_policies();  // a bad --llp or --hlp is refused before anything is written
     prepare_output_folder(request_.out);
     prepare_output_folder(request_.out / "policies");
     write_file_atomically(request_.out / "config.yaml", config_.to_yaml());
@@ -328,6 +332,17 @@ class HallwayRun {
   }
 
  private:
+  void check_given_policies() {
+    if (request_.llp) {
+      auto agents = make_agents(hallway_, names_, seed_);
+      load_llp(agents, names_, *request_.llp);
+    }
+    if (request_.hlp) {
+      SwitchParams params = switch_params_from(config_);
+      load_hlp(*request_.hlp, names_, params, seed_, false);
+    }
+  }
+
   int episodes() const { return static_cast<int>(config_.integer(episodes_key(request_.experiment))); }
 
   // The LLP given with --llp, or one pretrained now into OUT/pretrain with the auto budget.
@@ -363,12 +378,14 @@ class HallwayRun {
 
   // Plays `episodes` in `schedule` with the given switch port; writes CSV and summary.
   void play_main(std::vector<controllers::LlpAgent>& agents, InProcessAgents& agent_port, plant::SwitchPort& switches,
-                 const plant::EnvironmentSchedule& schedule, json& summary) {
+                 const plant::EnvironmentSchedule& schedule, json& summary,
+                 const std::function<void(int)>& after_episode = {}) {
     plant::EpisodeDriver driver(game_, schedule, agent_port, switches, facl::stream_seed(seed_, "plant"));
     EpisodeCsv csv(request_.out / "episodes.csv", names_, env_names_);
     History history(names_.size());
     Progress progress(request_.experiment, episodes(), names_, request_.quiet);
-    const Played played = play(driver, episodes(), &csv, &history, &progress);
+    const Played played = play(driver, episodes(), &csv, &history, &progress, after_episode);
+    if (after_episode_done_) after_episode_done_();
     summary["episodes"] = episodes();
     summary["wall_time_s"] = played.wall_seconds;
     summary["agent_steps"] = played.agent_steps;
@@ -378,27 +395,65 @@ class HallwayRun {
     facl::write_policy_file(request_.out / "policies" / "llp.tdp", llp_file(agents, names_));
   }
 
+  // Greedy success ratio of the agents' current weights: learning off, `episodes` episodes in `env`,
+  // start positions from their own stream, so that training is not disturbed.
+  double greedy_success(std::vector<controllers::LlpAgent>& agents, const plant::Environment& env, int episodes,
+                        const std::string& stream) {
+    InProcessAgents port(agents, game_.observation_size());
+    InProcessSwitches off(static_cast<int>(names_.size()), false, switch_params_from(config_));
+    const auto fixed = plant::EnvironmentSchedule::fixed(env, {});
+    plant::EpisodeDriver driver(game_, fixed, port, off, facl::stream_seed(seed_, stream));
+    History history(names_.size());
+    play(driver, episodes, nullptr, &history, nullptr);
+    const auto& s = history.success[0];
+    return static_cast<double>(std::count(s.begin(), s.end(), 1)) / episodes;
+  }
+
+  // LLP learning always on in a fixed environment. With constant rates the policy keeps moving
+  // (success can fall from 1.0 to 0.7 within a few thousand episodes), so every
+  // pretrain.checkpoint_every episodes the greedy policy is validated and the best one is kept;
+  // the final evaluation plays fresh episodes with the kept policy.
   void pretrain(json& summary) {
     auto agents = make_agents(hallway_, names_, seed_);
     if (request_.llp) load_llp(agents, names_, *request_.llp);
     InProcessAgents agent_port(agents, game_.observation_size());
-    const SwitchParams reward = switch_params_from(config_);
-    InProcessSwitches always_on(static_cast<int>(names_.size()), true, reward);
+    InProcessSwitches always_on(static_cast<int>(names_.size()), true, switch_params_from(config_));
     const auto schedule = schedule_from(config_, "fixed", hallway_.nominal, episodes());
-    play_main(agents, agent_port, always_on, schedule, summary);
 
-    // Greedy evaluation in the training environment: learning off, its own start positions.
+    const int every = static_cast<int>(config_.integer("pretrain.checkpoint_every"));
+    const int validation = static_cast<int>(config_.integer("pretrain.checkpoint_episodes"));
+    std::vector<controllers::LlpAgent> best;
+    double best_success = -1.0;
+    int best_episode = 0;
+    json checkpoints = json::array();
+    auto checkpoint = [&](int e) {
+      if (every == 0 || (e % every != 0 && e != episodes())) return;
+      const double success = greedy_success(agents, schedule.at(e), validation, "plant/checkpoint");
+      checkpoints.push_back({{"episode", e}, {"greedy_success", success}});
+      if (success >= best_success) {
+        best_success = success;
+        best_episode = e;
+        best = agents;
+      }
+    };
+    after_episode_done_ = [&] {
+      if (best.empty()) return;
+      for (size_t a = 0; a < agents.size(); ++a) {
+        agents[a].policy().actor() = best[a].policy().actor();
+        agents[a].policy().critic() = best[a].policy().critic();
+      }
+    };
+    play_main(agents, agent_port, always_on, schedule, summary, checkpoint);
+    after_episode_done_ = {};
+    if (every > 0)
+      summary["checkpoints"] = {{"every", every}, {"validation_episodes", validation}, {"kept_episode", best_episode},
+                                {"kept_greedy_success", best_success}, {"list", checkpoints}};
+
     const int eval = static_cast<int>(config_.integer("pretrain.eval_episodes"));
-    if (eval > 0) {
-      InProcessSwitches off(static_cast<int>(names_.size()), false, reward);
-      const auto fixed = plant::EnvironmentSchedule::fixed(schedule.at(episodes()), {});
-      plant::EpisodeDriver driver(game_, fixed, agent_port, off, facl::stream_seed(seed_, "plant/evaluation"));
-      History history(names_.size());
-      play(driver, eval, nullptr, &history, nullptr);
-      const auto& s = history.success[0];
-      summary["greedy_evaluation"] = {{"episodes", eval},
-                                      {"success_ratio", static_cast<double>(std::count(s.begin(), s.end(), 1)) / eval}};
-    }
+    if (eval > 0)
+      summary["greedy_evaluation"] = {
+          {"episodes", eval},
+          {"success_ratio", greedy_success(agents, schedule.at(episodes()), eval, "plant/evaluation")}};
   }
 
   // Greedy episodes of the LLP in the nominal environment; sets the HLP ranges and a, d from the
@@ -480,6 +535,7 @@ class HallwayRun {
   plant::HallwayGame game_;
   std::vector<std::string> names_;
   std::vector<std::string> env_names_;
+  std::function<void()> after_episode_done_;  // runs after the last episode, before the policies are saved
 };
 
 }  // namespace

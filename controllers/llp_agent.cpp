@@ -43,7 +43,7 @@ double LlpAgent::observe(std::span<const double> observation, double reward, pla
   now_ = next;
   greedy_ = policy_.action(firing_[now_]);
   double u = greedy_;
-  if (learning_ && sigma_ > 0.0) u += sigma_ * noise_(rng_);
+  if (learning_ && sigma_ > 0.0) u += sigma_ * (*noise_)(rng_);
   executed_ = std::clamp(u, action_min_, action_max_);
   return executed_;
 }

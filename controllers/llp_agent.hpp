@@ -10,6 +10,7 @@
 #include <span>
 
 #include "facl/actor_critic.hpp"
+#include "facl/normal.hpp"
 #include "facl/random.hpp"
 #include "facl/td_stats.hpp"
 #include "plant/ports.hpp"
@@ -45,7 +46,7 @@ class LlpAgent final {
   double action_min_;
   double action_max_;
   facl::Rng rng_;
-  std::normal_distribution<double> noise_{0.0, 1.0};
+  const facl::ZigguratNormal* noise_ = &facl::standard_normal();
   bool learning_ = false;
   std::array<facl::Firing, 2> firing_;
   int now_ = 0;  // firing_[now_] is the state the last action was taken in

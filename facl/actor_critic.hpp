@@ -46,12 +46,16 @@ class ActorCritic final {
 
   // (8) and (4) for one transition out of `now`.
   void update(const Firing& now, double delta, double direction) {
-    add_scaled(critic_, now, params_.alpha * delta);
-    const double scale = params_.beta * delta * direction;
-    for (int j = 0; j < now.count; ++j) {
-      double& w = actor_[now.rule[j]];
-      w += scale * now.strength[j];
-      w = w < params_.weight_min ? params_.weight_min : (w > params_.weight_max ? params_.weight_max : w);
+    const double critic_scale = params_.alpha * delta;
+    const double actor_scale = params_.beta * delta * direction;
+    double* z = critic_.data();
+    double* w = actor_.data();
+    for (int j = 0; j < now.count; ++j) {  // one pass: both systems share the firing rules
+      const int l = now.rule[j];
+      const double phi = now.strength[j];
+      z[l] += critic_scale * phi;
+      const double v = w[l] + actor_scale * phi;
+      w[l] = v < params_.weight_min ? params_.weight_min : (v > params_.weight_max ? params_.weight_max : v);
     }
   }
 

@@ -47,11 +47,23 @@ class RuleBase final {
   int rule_count_ = 0;
 };
 
-// u = sum_l phi_l w_l over the firing rules: (1) for the actor, (5)/(6) for the critic.
+// u = sum_l phi_l w_l over the firing rules: (1) for the actor, (5)/(6) for the critic. Four
+// partial sums break the add-latency chain (the firing count is a power of two).
 inline double evaluate(const Eigen::VectorXd& w, const Firing& f) {
-  double sum = 0.0;
-  for (int j = 0; j < f.count; ++j) sum += f.strength[j] * w[f.rule[j]];
-  return sum;
+  const double* wp = w.data();
+  if (f.count < 4) {
+    double sum = 0.0;
+    for (int j = 0; j < f.count; ++j) sum += f.strength[j] * wp[f.rule[j]];
+    return sum;
+  }
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  for (int j = 0; j < f.count; j += 4) {
+    s0 += f.strength[j] * wp[f.rule[j]];
+    s1 += f.strength[j + 1] * wp[f.rule[j + 1]];
+    s2 += f.strength[j + 2] * wp[f.rule[j + 2]];
+    s3 += f.strength[j + 3] * wp[f.rule[j + 3]];
+  }
+  return (s0 + s1) + (s2 + s3);
 }
 
 // w_l += scale * phi_l over the firing rules: the common shape of updates (4) and (8).

@@ -50,7 +50,7 @@ Decision LearningSwitch::decide() {
     learning_on_ = u > 0.0;
     direction_ = 0.0;
   } else if (params_.rule == DecisionRule::kPaper) {
-    const double explored = u + params_.sigma * noise_(rng_);
+    const double explored = u + params_.sigma * (*noise_)(rng_);
     learning_on_ = explored > 0.0;
     direction_ = explored - u;
   } else {

@@ -14,6 +14,7 @@
 #include <random>
 
 #include "facl/actor_critic.hpp"
+#include "facl/normal.hpp"
 #include "facl/random.hpp"
 #include "facl/td_stats.hpp"
 
@@ -66,7 +67,7 @@ class LearningSwitch final {
   SwitchParams params_;
   facl::Rng rng_;
   bool training_;
-  std::normal_distribution<double> noise_{0.0, 1.0};
+  const facl::ZigguratNormal* noise_ = &facl::standard_normal();
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   std::array<double, 2> state_{0.0, 0.0};
   bool filter_started_ = false;

@@ -1,0 +1,101 @@
+// Google Benchmark of the FACL hot path with the hallway's shape: 4 inputs x 7 membership functions
+// (2401 rules, 16 firing). The dense evaluation over all 2401 rules is the baseline the sparse
+// inference is measured against in the same run (SPEC section 1: evaluating every rule is a defect).
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <vector>
+
+#include "controllers/llp_agent.hpp"
+#include "facl/random.hpp"
+#include "facl/rule_base.hpp"
+
+namespace {
+
+using namespace tdswitch;
+
+facl::RuleBase hallway_rules() {
+  return facl::RuleBase({facl::FuzzyPartition(0, 15, 7), facl::FuzzyPartition(-1, 3, 7),
+                         facl::FuzzyPartition(-5, 5, 7), facl::FuzzyPartition(-1, 3, 7)});
+}
+
+// A fixed pool of random observations, so that the branch predictor sees realistic variety.
+std::vector<std::array<double, 4>> observations() {
+  facl::Rng rng(7);
+  std::uniform_real_distribution<double> d(0, 15), v(-1, 3), p(-5, 5);
+  std::vector<std::array<double, 4>> obs(1024);
+  for (auto& o : obs) o = {d(rng), v(rng), p(rng), v(rng)};
+  return obs;
+}
+
+void BM_SparseInference(benchmark::State& state) {
+  const auto rules = hallway_rules();
+  const auto obs = observations();
+  Eigen::VectorXd w = Eigen::VectorXd::LinSpaced(rules.rule_count(), -1, 1);
+  facl::Firing f;
+  size_t i = 0;
+  for (auto _ : state) {
+    rules.fire(obs[i++ & 1023], f);
+    benchmark::DoNotOptimize(facl::evaluate(w, f));
+  }
+}
+BENCHMARK(BM_SparseInference);
+
+// Every rule's firing strength from the memberships, normalised, then the weighted sum: eq. (3)
+// evaluated literally over all L rules.
+void BM_DenseInference(benchmark::State& state) {
+  const auto rules = hallway_rules();
+  const auto obs = observations();
+  Eigen::VectorXd w = Eigen::VectorXd::LinSpaced(rules.rule_count(), -1, 1);
+  const auto& in = rules.inputs();
+  std::array<std::array<double, 7>, 4> mu{};
+  size_t i = 0;
+  for (auto _ : state) {
+    const auto& x = obs[i++ & 1023];
+    for (int k = 0; k < 4; ++k)
+      for (int m = 0; m < 7; ++m) mu[k][m] = in[k].membership(m, x[k]);
+    double num = 0, den = 0;
+    int l = 0;
+    for (int d = 0; d < 7; ++d)
+      for (int c = 0; c < 7; ++c)
+        for (int b = 0; b < 7; ++b)
+          for (int a = 0; a < 7; ++a, ++l) {
+            const double s = mu[0][a] * mu[1][b] * mu[2][c] * mu[3][d];
+            num += s * w[l];
+            den += s;
+          }
+    benchmark::DoNotOptimize(num / den);
+  }
+}
+BENCHMARK(BM_DenseInference);
+
+// One full FACL step of a learning LLP agent: fuzzify the next state, V_t and V_t+1, the TD (7),
+// critic (8) and actor (4) updates, then the next action with exploration noise.
+void BM_FaclStepLearning(benchmark::State& state) {
+  const auto obs = observations();
+  controllers::LlpParams params{{0.5, 0.3, 0.995}, 0.9, -2, 2};
+  controllers::LlpAgent agent(hallway_rules(), params, facl::Rng(1));
+  agent.start_episode(true);
+  agent.observe(obs[0], 0.0, plant::StepStatus::kFirst);
+  size_t i = 1;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(agent.observe(obs[i++ & 1023], 0.01, plant::StepStatus::kRunning));
+}
+BENCHMARK(BM_FaclStepLearning);
+
+// The same step with learning off: inference and TD only (what a deployed LLP does).
+void BM_FaclStepGreedy(benchmark::State& state) {
+  const auto obs = observations();
+  controllers::LlpParams params{{0.5, 0.3, 0.995}, 0.9, -2, 2};
+  controllers::LlpAgent agent(hallway_rules(), params, facl::Rng(1));
+  agent.start_episode(false);
+  agent.observe(obs[0], 0.0, plant::StepStatus::kFirst);
+  size_t i = 1;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(agent.observe(obs[i++ & 1023], 0.01, plant::StepStatus::kRunning));
+}
+BENCHMARK(BM_FaclStepGreedy);
+
+}  // namespace
+
+BENCHMARK_MAIN();

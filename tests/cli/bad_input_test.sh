@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Bad input: each case must exit non-zero with exactly one line on stderr that names the problem.
+source "$(dirname "$0")/common.sh"
+
+expect_error() {  # expect_error "what" "fragment" cmd...
+  local what=$1 fragment=$2; shift 2
+  local err="$WORK/err" rc=0
+  run_t 60 "$@" >"$WORK/out" 2>"$err" || rc=$?
+  [ "$rc" -ne 0 ] || fail "$what: exit code 0"
+  [ "$rc" -ne 124 ] || fail "$what: timed out"
+  [ "$(wc -l <"$err")" -eq 1 ] || { cat "$err" >&2; fail "$what: stderr is not one line"; }
+  grep -qF -- "$fragment" "$err" || { cat "$err" >&2; fail "$what: stderr lacks '$fragment'"; }
+  echo "ok: $what -> $(cat "$err")"
+}
+
+OUT="$WORK/out-dir"
+expect_error "unknown experiment" "unknown experiment 'hallway-nope'" "$TDSWITCH" run hallway-nope --out "$OUT"
+expect_error "unknown config key" "unknown key 'llp.alpah'" "$TDSWITCH" run hallway-pretrain --out "$OUT" --set llp.alpah=0.1
+expect_error "out-of-range value" "key 'llp.gamma': value '1.5'" "$TDSWITCH" run hallway-pretrain --out "$OUT" --set llp.gamma=1.5
+expect_error "non-numeric value" "key 'llp.alpha': value 'fast'" "$TDSWITCH" run hallway-pretrain --out "$OUT" --set llp.alpha=fast
+expect_error "bad choice" "one of learned|off|on" "$TDSWITCH" run hallway-deploy --out "$OUT" --set switch.mode=sometimes
+expect_error "not key=value" "not of the form key=value" "$TDSWITCH" run hallway-pretrain --out "$OUT" --set llp.alpha
+expect_error "negative episodes" "key 'pretrain.episodes': value '-3'" "$TDSWITCH" run hallway-pretrain --out "$OUT" --episodes -3
+
+printf 'llp:\n  alpha: 0.2\n  betta: 0.1\n' >"$WORK/bad-key.yaml"
+expect_error "unknown key in YAML" "unknown key 'llp.betta'" "$TDSWITCH" run hallway-pretrain --out "$OUT" --config "$WORK/bad-key.yaml"
+printf 'llp:\n  gamma: [1, 2\n' >"$WORK/bad.yaml"
+expect_error "invalid YAML" "not valid YAML" "$TDSWITCH" run hallway-pretrain --out "$OUT" --config "$WORK/bad.yaml"
+expect_error "missing config file" "cannot read file" "$TDSWITCH" run hallway-pretrain --out "$OUT" --config "$WORK/none.yaml"
+
+expect_error "missing policy file" "cannot open policy file" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp "$WORK/none.tdp" --quiet
+[ ! -e "$OUT" ] || fail "a refused run created its output folder"
+head -c 300 /dev/urandom >"$WORK/junk.tdp"
+expect_error "corrupt policy file" "not a tdswitch policy file" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp "$WORK/junk.tdp" --quiet
+
+# A real policy file, then damaged copies of it.
+run_t 120 "$TDSWITCH" run hallway-pretrain --out "$WORK/good" --episodes 20 --set pretrain.eval_episodes=0 --quiet
+GOOD="$WORK/good/policies/llp.tdp"
+cp "$GOOD" "$WORK/flipped.tdp"
+printf '\xff' | dd of="$WORK/flipped.tdp" bs=1 seek=200 conv=notrunc status=none
+expect_error "flipped byte" "checksum mismatch" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp "$WORK/flipped.tdp" --quiet
+head -c 1000 "$GOOD" >"$WORK/truncated.tdp"
+expect_error "truncated policy file" "truncated" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp "$WORK/truncated.tdp" --quiet
+expect_error "mismatched policy file" "the configuration expects" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp "$GOOD" --set hallway.mfs=5 --quiet
+expect_error "LLP given as HLP" "expected an HLP" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp "$GOOD" --hlp "$GOOD" --quiet
+
+# Unwritable output folder: a path below a regular file (root can write anywhere else).
+touch "$WORK/a-file"
+expect_error "unwritable output folder" "cannot create output folder" "$TDSWITCH" run hallway-pretrain --out "$WORK/a-file/sub" --episodes 1
+
+# Nothing already written is lost: the good policy file is untouched by all of the above.
+cmp -s "$GOOD" "$WORK/good/policies/llp.tdp" || fail "the good policy file changed"
+echo "all bad-input cases refused"
