@@ -163,8 +163,14 @@ const std::vector<KeySpec>& config_schema() {
       real_key("env.friction_max", 0.5, 0.01, 0.5, "..."),
       integer_key("env.seed", 0, 0, 9.0e18, "random schedule seed; 0 = derived from the run seed"),
       // The learning switch (SPEC section 4).
-      choice_key("switch.mode", "learned", {"learned", "off", "on"},
-                 "learned: the HLP decides; off: LLP learning never; on: always"),
+      choice_key("switch.mode", "learned", {"learned", "off", "on", "threshold"},
+                 "learned: the HLP decides; off: LLP learning never; on: always; threshold: on while the "
+                 "filtered TD std exceeds switch.threshold"),
+      choice_key("switch.scope", "agent", {"agent", "team"},
+                 "agent: one switch per agent (paper); team: one switch for all agents"),
+      choice_key("switch.team_combine", "mean", {"mean", "worst"},
+                 "team switch input: the agents' TD statistics averaged, or those of the agent with the largest std"),
+      real_key("switch.threshold", 0.12, 0, 1e6, "threshold baseline: learning on while the filtered TD std exceeds it"),
       choice_key("switch.rule", "paper", {"paper", "bernoulli"},
                  "paper: on iff u + N(0, sigma) > 0; bernoulli: on with p = 1/(1 + e^-u)"),
       integer_key("switch.mfs", 7, 2, 51, "membership functions per HLP input (paper: 7)"),
@@ -185,6 +191,7 @@ const std::vector<KeySpec>& config_schema() {
       real_key("switch.calibration_mu_range", 2, 0, 1e6, "calibrated mu_range = this x median TD std", true),
       real_key("switch.calibration_a", 1, 0, 1e6, "calibrated a = this x median TD std", true),
       real_key("switch.calibration_d", 3, 0, 1e6, "calibrated d = this x median TD std", true),
+      real_key("switch.calibration_threshold", 10, 0, 1e6, "calibrated threshold = this x median TD std", true),
       // Experiments (SPEC section 5).
       integer_key("pretrain.episodes", 50000, 1, 1e9, "hallway-pretrain episodes (paper)"),
       integer_key("pretrain.eval_episodes", 200, 0, 1e9, "greedy evaluation episodes after pretraining"),

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <cmath>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -139,33 +140,48 @@ std::vector<std::pair<std::string, double>> hlp_meta(const SwitchParams& p) {
   return {{"a", p.a}, {"d", p.d}};
 }
 
-facl::PolicyFile hlp_file(const std::vector<LearningSwitch>& switches, const std::vector<std::string>& names,
+// The switches of a run: one per agent, or one "team" switch (switch.scope).
+std::vector<std::string> switch_units(const Config& c, const std::vector<std::string>& agents) {
+  return c.choice("switch.scope") == "team" ? std::vector<std::string>{"team"} : agents;
+}
+
+learning_switch::TeamCombine team_combine_from(const Config& c) {
+  return c.choice("switch.team_combine") == "worst" ? learning_switch::TeamCombine::kWorst
+                                                    : learning_switch::TeamCombine::kMean;
+}
+
+facl::PolicyFile hlp_file(const std::vector<LearningSwitch*>& switches, const std::vector<std::string>& units,
                           const SwitchParams& params) {
   std::vector<const facl::ActorCritic*> p;
-  for (const auto& s : switches) p.push_back(&s.policy());
-  return policy_file_of(kHlpKind, names, p, hlp_meta(params));
+  for (const auto* s : switches) p.push_back(&s->policy());
+  return policy_file_of(kHlpKind, units, p, hlp_meta(params));
 }
 
 // A trained HLP carries its own input ranges and reward scales (they may have been calibrated).
-std::vector<LearningSwitch> load_hlp(const fs::path& path, const std::vector<std::string>& names, SwitchParams& params,
-                                     std::uint64_t seed, bool training) {
+std::vector<std::unique_ptr<LearningSwitch>> load_hlp(const fs::path& path, const std::vector<std::string>& units,
+                                                      SwitchParams& params, std::uint64_t seed, bool training) {
   const facl::PolicyFile file = facl::read_policy_file(path);
   const std::string source = path.string();
   if (file.kind != kHlpKind)
     throw facl::PolicyFileError(fmt::format("policy file {}: holds '{}', expected an HLP ('{}')", source, file.kind, kHlpKind));
   params.a = file.meta_value("a", source);
   params.d = file.meta_value("d", source);
-  std::vector<LearningSwitch> switches;
-  for (const auto& n : names) {
+  std::vector<std::unique_ptr<LearningSwitch>> switches;
+  for (const auto& n : units) {
+    if (!std::any_of(file.entries.begin(), file.entries.end(), [&](const auto& e) { return e.name == n + "/actor"; }))
+      throw facl::PolicyFileError(fmt::format("policy file {}: no switch for '{}'{}", source, n,
+                                              n == "team" ? " (was it trained with switch.scope=agent?)"
+                                                          : " (was it trained with switch.scope=team?)"));
     const auto& actor = file.entry(n + "/actor", source);
     const auto& critic = file.entry(n + "/critic", source);
     if (actor.inputs.size() != 2)
       throw facl::PolicyFileError(fmt::format("policy file {}: entry '{}' has {} inputs, an HLP has 2", source,
                                               actor.name, actor.inputs.size()));
     facl::check_entry_shape(critic, actor.inputs, source);
-    switches.emplace_back(facl::RuleBase(actor.inputs), params, facl::make_rng(seed, "hlp/" + n), training);
-    switches.back().policy().actor() = actor.params;
-    switches.back().policy().critic() = critic.params;
+    switches.push_back(std::make_unique<LearningSwitch>(facl::RuleBase(actor.inputs), params,
+                                                        facl::make_rng(seed, "hlp/" + n), training));
+    switches.back()->policy().actor() = actor.params;
+    switches.back()->policy().critic() = critic.params;
   }
   return switches;
 }
@@ -289,6 +305,23 @@ json agents_summary(const History& h, const std::vector<std::string>& names) {
   return agents;
 }
 
+// The team's view: a success when every agent succeeded, a learning episode when any agent learned.
+json team_summary(const History& h) {
+  const size_t episodes = h.success.empty() ? 0 : h.success[0].size();
+  int learning = 0, success = 0;
+  for (size_t e = 0; e < episodes; ++e) {
+    bool any = false, all = true;
+    for (size_t a = 0; a < h.success.size(); ++a) {
+      any = any || h.learning[a][e];
+      all = all && h.success[a][e];
+    }
+    learning += any;
+    success += all;
+  }
+  return {{"episodes", episodes}, {"learning_episodes", learning},
+          {"success_overall", episodes ? static_cast<double>(success) / episodes : 0.0}};
+}
+
 void run_plot(const fs::path& out) {
   const fs::path self = fs::read_symlink("/proc/self/exe");
   const std::string tool = (self.parent_path() / "tdswitch-plot").string();
@@ -339,7 +372,7 @@ class HallwayRun {
     }
     if (request_.hlp) {
       SwitchParams params = switch_params_from(config_);
-      load_hlp(*request_.hlp, names_, params, seed_, false);
+      load_hlp(*request_.hlp, switch_units(config_, names_), params, seed_, false);
     }
   }
 
@@ -391,16 +424,19 @@ class HallwayRun {
     summary["agent_steps"] = played.agent_steps;
     summary["agent_steps_per_s"] = played.wall_seconds > 0 ? played.agent_steps / played.wall_seconds : 0.0;
     summary["agents"] = agents_summary(history, names_);
+    summary["team"] = team_summary(history);
     summary["changes"] = change_summary(schedule, history, names_, episodes());
     facl::write_policy_file(request_.out / "policies" / "llp.tdp", llp_file(agents, names_));
   }
+
+  int agent_count() const { return static_cast<int>(names_.size()); }
 
   // Greedy success ratio of the agents' current weights: learning off, `episodes` episodes in `env`,
   // start positions from their own stream, so that training is not disturbed.
   double greedy_success(std::vector<controllers::LlpAgent>& agents, const plant::Environment& env, int episodes,
                         const std::string& stream) {
     InProcessAgents port(agents, game_.observation_size());
-    InProcessSwitches off(static_cast<int>(names_.size()), false, switch_params_from(config_));
+    InProcessSwitches off = fixed_switches(agent_count(), false, switch_params_from(config_));
     const auto fixed = plant::EnvironmentSchedule::fixed(env, {});
     plant::EpisodeDriver driver(game_, fixed, port, off, facl::stream_seed(seed_, stream));
     History history(names_.size());
@@ -410,14 +446,14 @@ class HallwayRun {
   }
 
   // LLP learning always on in a fixed environment. With constant rates the policy keeps moving
-  // (success can fall from 1.0 to 0.7 within a few thousand episodes), so every
+  // (success can fall from 1.0 to 0.1 within a few thousand episodes), so every
   // pretrain.checkpoint_every episodes the greedy policy is validated and the best one is kept;
   // the final evaluation plays fresh episodes with the kept policy.
   void pretrain(json& summary) {
     auto agents = make_agents(hallway_, names_, seed_);
     if (request_.llp) load_llp(agents, names_, *request_.llp);
     InProcessAgents agent_port(agents, game_.observation_size());
-    InProcessSwitches always_on(static_cast<int>(names_.size()), true, switch_params_from(config_));
+    InProcessSwitches always_on = fixed_switches(agent_count(), true, switch_params_from(config_));
     const auto schedule = schedule_from(config_, "fixed", hallway_.nominal, episodes());
 
     const int every = static_cast<int>(config_.integer("pretrain.checkpoint_every"));
@@ -456,13 +492,19 @@ class HallwayRun {
           {"success_ratio", greedy_success(agents, schedule.at(episodes()), eval, "plant/evaluation")}};
   }
 
-  // Greedy episodes of the LLP in the nominal environment; sets the HLP ranges and a, d from the
-  // median TD std seen (SPEC section 4).
-  std::vector<facl::FuzzyPartition> calibrate(std::vector<controllers::LlpAgent>& agents, SwitchParams& params,
-                                              json& summary) {
+  // The switch's scales from greedy episodes of the LLP in the nominal environment (SPEC section 4):
+  // the HLP's input ranges, the reward scales a and d, and the threshold baseline's level, each a
+  // configured multiple of the median TD std seen.
+  struct SwitchScales {
+    double mu_range, sigma_max, threshold;
+  };
+  SwitchScales switch_scales(std::vector<controllers::LlpAgent>& agents, SwitchParams& params, json& summary) {
+    SwitchScales scales{config_.real("switch.mu_range"), config_.real("switch.sigma_max"),
+                        config_.real("switch.threshold")};
+    if (!config_.flag("switch.calibrate")) return scales;
     const int n = static_cast<int>(config_.integer("switch.calibration_episodes"));
     InProcessAgents port(agents, game_.observation_size());
-    InProcessSwitches off(static_cast<int>(names_.size()), false, params);
+    InProcessSwitches off = fixed_switches(agent_count(), false, params);
     const auto fixed = plant::EnvironmentSchedule::fixed(hallway_.nominal, {});
     plant::EpisodeDriver driver(game_, fixed, port, off, facl::stream_seed(seed_, "plant/calibration"));
     std::vector<double> stds;
@@ -473,11 +515,32 @@ class HallwayRun {
     if (!(median > 0)) throw RunError("switch calibration: the median TD std is 0; cannot scale the switch");
     params.a = config_.real("switch.calibration_a") * median;
     params.d = config_.real("switch.calibration_d") * median;
-    const double mu_range = config_.real("switch.calibration_mu_range") * median;
-    const double sigma_max = config_.real("switch.calibration_sigma_range") * median;
-    summary["calibration"] = {{"episodes", n}, {"median_td_std", median}, {"a", params.a}, {"d", params.d},
-                              {"mu_range", mu_range}, {"sigma_max", sigma_max}};
-    return switch_inputs_from(config_, mu_range, sigma_max);
+    scales.mu_range = config_.real("switch.calibration_mu_range") * median;
+    scales.sigma_max = config_.real("switch.calibration_sigma_range") * median;
+    scales.threshold = config_.real("switch.calibration_threshold") * median;
+    summary["calibration"] = {{"episodes", n},           {"median_td_std", median},       {"a", params.a},
+                              {"d", params.d},           {"mu_range", scales.mu_range}, {"sigma_max", scales.sigma_max},
+                              {"threshold", scales.threshold}};
+    return scales;
+  }
+
+  // The switch port for switch.mode; `learned` receives the learned switches (to be saved).
+  InProcessSwitches make_switches(const std::string& mode, std::vector<std::unique_ptr<LearningSwitch>> hlps,
+                                  const SwitchParams& params, const SwitchScales& scales,
+                                  std::vector<LearningSwitch*>& learned) {
+    const auto units = switch_units(config_, names_);
+    std::vector<std::unique_ptr<learning_switch::SwitchPolicy>> policies;
+    for (size_t u = 0; u < units.size(); ++u) {
+      if (mode == "learned") {
+        learned.push_back(hlps[u].get());
+        policies.push_back(std::move(hlps[u]));
+      } else if (mode == "threshold") {
+        policies.push_back(std::make_unique<learning_switch::ThresholdSwitch>(scales.threshold, params));
+      } else {
+        policies.push_back(std::make_unique<learning_switch::FixedSwitch>(mode == "on", params));
+      }
+    }
+    return InProcessSwitches(std::move(policies), agent_count(), team_combine_from(config_));
   }
 
   void switch_train(json& summary) {
@@ -485,13 +548,11 @@ class HallwayRun {
     auto agents = make_agents(hallway_, names_, seed_);
     load_llp(agents, names_, llp);
     SwitchParams params = switch_params_from(config_);
-    std::vector<facl::FuzzyPartition> inputs =
-        config_.flag("switch.calibrate")
-            ? calibrate(agents, params, summary)
-            : switch_inputs_from(config_, config_.real("switch.mu_range"), config_.real("switch.sigma_max"));
-    std::vector<LearningSwitch> switches;
-    for (const auto& n : names_)
-      switches.emplace_back(facl::RuleBase(inputs), params, facl::make_rng(seed_, "hlp/" + n), true);
+    const SwitchScales scales = switch_scales(agents, params, summary);
+    const auto inputs = switch_inputs_from(config_, scales.mu_range, scales.sigma_max);
+    std::vector<std::unique_ptr<LearningSwitch>> hlps;
+    for (const auto& u : switch_units(config_, names_))
+      hlps.push_back(std::make_unique<LearningSwitch>(facl::RuleBase(inputs), params, facl::make_rng(seed_, "hlp/" + u), true));
 
     InProcessAgents agent_port(agents, game_.observation_size());
     if (config_.flag("switch_train.reset_llp")) {
@@ -499,13 +560,13 @@ class HallwayRun {
       for (auto& a : agents) weights.emplace_back(a.policy().actor(), a.policy().critic());
       agent_port.reset_at_changes(std::move(weights));
     }
+    std::vector<LearningSwitch*> learned;
     const std::string& mode = config_.choice("switch.mode");
-    InProcessSwitches learned(switches);
-    InProcessSwitches fixed(static_cast<int>(names_.size()), mode == "on", params);
+    InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
     const auto schedule = schedule_from(config_, "random", hallway_.nominal, episodes());
-    play_main(agents, agent_port, mode == "learned" ? static_cast<plant::SwitchPort&>(learned) : fixed, schedule,
-              summary);
-    facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(switches, names_, params));
+    play_main(agents, agent_port, switches, schedule, summary);
+    if (!learned.empty())
+      facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(learned, switch_units(config_, names_), params));
   }
 
   void deploy(json& summary) {
@@ -515,17 +576,17 @@ class HallwayRun {
     InProcessAgents agent_port(agents, game_.observation_size());
     SwitchParams params = switch_params_from(config_);
     const std::string& mode = config_.choice("switch.mode");
-    std::vector<LearningSwitch> switches;
-    if (mode == "learned" || request_.hlp) {
-      const fs::path hlp = trained_hlp(summary, llp);
-      switches = load_hlp(hlp, names_, params, seed_, false);
-      facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(switches, names_, params));
-    }
-    InProcessSwitches learned(switches);
-    InProcessSwitches fixed(static_cast<int>(names_.size()), mode == "on", params);
+    std::vector<std::unique_ptr<LearningSwitch>> hlps;
+    if (mode == "learned") hlps = load_hlp(trained_hlp(summary, llp), switch_units(config_, names_), params, seed_, false);
+    // The threshold baseline calibrates its level from the same greedy episodes as switch training.
+    const SwitchScales scales = mode == "threshold" ? switch_scales(agents, params, summary)
+                                                    : SwitchScales{0, 0, config_.real("switch.threshold")};
+    std::vector<LearningSwitch*> learned;
+    InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
     const auto schedule = schedule_from(config_, "hard", hallway_.nominal, episodes());
-    play_main(agents, agent_port, mode == "learned" ? static_cast<plant::SwitchPort&>(learned) : fixed, schedule,
-              summary);
+    play_main(agents, agent_port, switches, schedule, summary);
+    if (!learned.empty())
+      facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(learned, switch_units(config_, names_), params));
   }
 
   const RunRequest& request_;

@@ -1,13 +1,16 @@
 #pragma once
 // The episode driver's ports in one process: they call the LLP agents and learning switches
 // directly. This is the fast path that trains for tens of thousands of episodes.
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
 
 #include "controllers/llp_agent.hpp"
 #include "plant/ports.hpp"
+#include "switch/baseline_switches.hpp"
 #include "switch/learning_switch.hpp"
+#include "switch/team.hpp"
 
 namespace tdswitch::app {
 
@@ -47,46 +50,46 @@ class InProcessAgents final : public plant::AgentPort {
   std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> reset_weights_;
 };
 
-// switch.mode: learned (one HLP per agent decides), off (never learn), on (always learn).
+// The switches: one per agent (scope agent) or one for all (scope team, fed the agents' combined
+// TD statistics). Each is a SwitchPolicy: the learned HLP or a baseline.
 class InProcessSwitches final : public plant::SwitchPort {
  public:
-  // Fixed mode: every agent's learning is `learning_on` in every episode; the rewards (18) an HLP
-  // would have received are still reported, for comparison.
-  InProcessSwitches(int agents, bool learning_on, const learning_switch::SwitchParams& reward)
-      : fixed_(learning_on), reward_(reward), agents_(agents) {}
-  // Learned mode: switches[a] decides for agent a.
-  explicit InProcessSwitches(std::vector<learning_switch::LearningSwitch>& switches)
-      : switches_(&switches), agents_(static_cast<int>(switches.size())) {}
+  // Scope agent: switches.size() == agents, switch a decides for agent a. Scope team: one switch.
+  InProcessSwitches(std::vector<std::unique_ptr<learning_switch::SwitchPolicy>> switches, int agents,
+                    learning_switch::TeamCombine combine = learning_switch::TeamCombine::kMean)
+      : switches_(std::move(switches)), agents_(agents), combine_(combine) {}
 
   void first_decisions(std::span<plant::SwitchDecision> next) override {
-    for (int a = 0; a < agents_; ++a) {
-      if (switches_) {
-        const auto d = (*switches_)[a].first_decision();
-        next[a] = {d.learning_on, d.output};
-      } else {
-        next[a] = {*fixed_, 0.0};
-      }
-    }
+    for (size_t s = 0; s < switches_.size(); ++s) broadcast(s, switches_[s]->first_decision(), next);
   }
 
   void decide(const plant::SwitchInput& in, std::span<double> rewards, std::span<plant::SwitchDecision> next) override {
-    for (int a = 0; a < agents_; ++a) {
-      if (switches_) {
-        const auto step = (*switches_)[a].after_episode(in.td[a], in.period_ends);
-        rewards[a] = step.reward;
-        next[a] = {step.next.learning_on, step.next.output};
-      } else {
-        rewards[a] = learning_switch::switch_reward(in.td[a], in.learning[a] != 0, reward_);
-        next[a] = {*fixed_, 0.0};
-      }
+    for (size_t s = 0; s < switches_.size(); ++s) {
+      const facl::TdSummary td = team() ? learning_switch::combine_td(in.td, combine_) : in.td[s];
+      const auto step = switches_[s]->after_episode(td, in.period_ends);
+      for (int a = 0; a < agents_; ++a)
+        if (team() || static_cast<size_t>(a) == s) rewards[a] = step.reward;
+      broadcast(s, step.next, next);
     }
   }
 
  private:
-  std::vector<learning_switch::LearningSwitch>* switches_ = nullptr;
-  std::optional<bool> fixed_;
-  learning_switch::SwitchParams reward_;
+  bool team() const { return switches_.size() == 1 && agents_ > 1; }
+  void broadcast(size_t s, const learning_switch::Decision& d, std::span<plant::SwitchDecision> next) const {
+    for (int a = 0; a < agents_; ++a)
+      if (team() || static_cast<size_t>(a) == s) next[a] = {d.learning_on, d.output};
+  }
+
+  std::vector<std::unique_ptr<learning_switch::SwitchPolicy>> switches_;
   int agents_;
+  learning_switch::TeamCombine combine_;
 };
+
+// Fixed switches (every agent learns or none does), reporting reward (18) for comparison.
+inline InProcessSwitches fixed_switches(int agents, bool learning_on, const learning_switch::SwitchParams& reward) {
+  std::vector<std::unique_ptr<learning_switch::SwitchPolicy>> s;
+  for (int a = 0; a < agents; ++a) s.push_back(std::make_unique<learning_switch::FixedSwitch>(learning_on, reward));
+  return InProcessSwitches(std::move(s), agents);
+}
 
 }  // namespace tdswitch::app

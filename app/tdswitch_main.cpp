@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "app/config.hpp"
+#include "app/evaluation.hpp"
 #include "app/experiments.hpp"
 #include "facl/policy_file.hpp"
 
@@ -42,6 +43,22 @@ int main(int argc, char** argv) {
   run->add_flag("--plot", plot, "also draw OUT/plot.png (TD std, TD mean, success and switch state)");
   run->add_flag("--quiet", quiet, "no progress lines");
 
+  EvaluationRequest eval;
+  std::string eval_out, eval_llp, eval_config;
+  std::vector<std::string> eval_sets, eval_hlps;
+  std::optional<std::int64_t> eval_episodes;
+  auto* evaluate = cli.add_subcommand("evaluate", "hallway-deploy for several seeds and switch modes, one table");
+  evaluate->add_option("--out", eval_out, "output folder: evaluation.md, evaluation.json, runs/")->required();
+  evaluate->add_option("--llp", eval_llp, "pretrained LLP policy file")->required();
+  evaluate->add_option("--hlp", eval_hlps, "trained HLP file; repeat for several switch-training seeds");
+  evaluate->add_option("--seeds", eval.seeds, "deployment seeds, e.g. 1,2,3")->delimiter(',')->default_str("1,2,3");
+  evaluate->add_option("--modes", eval.modes, "switch modes, e.g. learned,off,on,threshold")->delimiter(',');
+  evaluate->add_option("--config", eval_config, "YAML file overriding the embedded defaults");
+  evaluate->add_option("--set", eval_sets, "override one key for every run (repeatable)");
+  evaluate->add_option("--episodes", eval_episodes, "deploy episodes per run");
+  evaluate->add_option("--jobs", eval.jobs, "runs in parallel")->default_val(2);
+  evaluate->add_flag("--quiet", eval.quiet, "no progress bar or table on stderr");
+
   auto* config_cmd = cli.add_subcommand("config", "print every configuration key, its default and what it allows");
 
   try {
@@ -57,6 +74,18 @@ int main(int argc, char** argv) {
   try {
     if (config_cmd->parsed()) {
       std::fputs(Config().to_yaml(true).c_str(), stdout);
+      return 0;
+    }
+    if (evaluate->parsed()) {
+      eval.out = eval_out;
+      eval.llp = eval_llp;
+      for (const auto& h : eval_hlps) eval.hlps.emplace_back(h);
+      if (eval.seeds.empty()) eval.seeds = {1, 2, 3};
+      if (eval.modes.empty()) eval.modes = {"learned", "off", "on", "threshold"};
+      if (!eval_config.empty()) eval.config.load_yaml_file(eval_config);
+      for (const auto& s : eval_sets) eval.config.set_assignment(s);
+      if (eval_episodes) eval.config.set("deploy.episodes", std::to_string(*eval_episodes), "--episodes");
+      run_evaluation(eval);
       return 0;
     }
     RunRequest request;

@@ -27,7 +27,7 @@ Decision LearningSwitch::first_decision() {
   return decide();
 }
 
-LearningSwitch::Step LearningSwitch::after_episode(const facl::TdSummary& td, bool period_ends) {
+SwitchStep LearningSwitch::after_episode(const facl::TdSummary& td, bool period_ends) {
   const double reward = switch_reward(td, learning_on_, params_);
   const double lambda = filter_started_ ? params_.filter : 0.0;
   filter_started_ = true;

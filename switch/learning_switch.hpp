@@ -17,6 +17,7 @@
 #include "facl/normal.hpp"
 #include "facl/random.hpp"
 #include "facl/td_stats.hpp"
+#include "switch/switch_policy.hpp"
 
 namespace tdswitch::learning_switch {
 
@@ -32,27 +33,19 @@ struct SwitchParams {
   double filter = 0.0;  // lambda of the exponential TD filter; 0 = off
 };
 
-struct Decision {
-  bool learning_on = false;
-  double output = 0.0;  // u, the actor's output at the state the decision was made in
-};
-
 // Reward (18) minus the learning cost.
 double switch_reward(const facl::TdSummary& td, bool learning_was_on, const SwitchParams& p);
 
-class LearningSwitch final {
+class LearningSwitch final : public SwitchPolicy {
  public:
   // `rules` has two inputs: TD mean, TD std.
   LearningSwitch(facl::RuleBase rules, const SwitchParams& params, facl::Rng rng, bool training);
 
-  // The decision for the first episode, from the state (0, 0).
-  Decision first_decision();
-  struct Step {
-    double reward;  // R_e
-    Decision next;  // k_e+1
-  };
+  using Step = SwitchStep;
+  // The decision for the first episode, from the state (0, 0); `output` is the actor's u.
+  Decision first_decision() override;
   // Episode e ended with `td`; `period_ends` when episode e+1 starts a scheduled change.
-  Step after_episode(const facl::TdSummary& td, bool period_ends);
+  SwitchStep after_episode(const facl::TdSummary& td, bool period_ends) override;
 
   bool training() const { return training_; }
   void set_training(bool on) { training_ = on; }

@@ -1,0 +1,201 @@
+#include "app/evaluation.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "app/experiments.hpp"
+#include "app/run_output.hpp"
+
+namespace tdswitch::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct Job {
+  std::string mode;
+  std::string label;  // the mode, or learned:<hlp index> for several HLPs
+  std::optional<fs::path> hlp;
+  std::int64_t seed;
+  fs::path out;
+};
+
+struct Spread {
+  double mean = 0, std = 0, min = 0, max = 0;
+  int n = 0;
+};
+
+Spread spread(const std::vector<double>& v) {
+  Spread s;
+  s.n = static_cast<int>(v.size());
+  if (v.empty()) return s;
+  s.min = *std::min_element(v.begin(), v.end());
+  s.max = *std::max_element(v.begin(), v.end());
+  for (double x : v) s.mean += x;
+  s.mean /= s.n;
+  for (double x : v) s.std += (x - s.mean) * (x - s.mean);
+  s.std = s.n > 1 ? std::sqrt(s.std / (s.n - 1)) : 0.0;
+  return s;
+}
+
+json to_json(const Spread& s) { return {{"mean", s.mean}, {"std", s.std}, {"min", s.min}, {"max", s.max}, {"n", s.n}}; }
+
+std::string cell(const json& v) { return v.is_null() ? "-" : v.dump(); }
+
+void progress_bar(int done, int total, std::chrono::steady_clock::time_point start, bool quiet) {
+  if (quiet) return;
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const int width = 30;
+  const int filled = total ? done * width / total : width;
+  const double eta = done ? elapsed / done * (total - done) : 0.0;
+  const bool live = ::isatty(STDERR_FILENO);
+  fmt::print(stderr, "{}evaluate [{}{}] {}/{} runs, {:.0f} s, ETA {:.0f} s{}", live ? "\r\033[K" : "",
+             std::string(filled, '#'), std::string(width - filled, '.'), done, total, elapsed, eta,
+             live && done < total ? "" : "\n");
+}
+
+}  // namespace
+
+void run_evaluation(const EvaluationRequest& r) {
+  if (r.seeds.empty()) throw ConfigError("evaluate: no --seeds given");
+  if (r.modes.empty()) throw ConfigError("evaluate: no --modes given");
+  for (const auto& m : r.modes)
+    if (m != "learned" && m != "off" && m != "on" && m != "threshold")
+      throw ConfigError(fmt::format("evaluate: mode '{}' is not one of learned|off|on|threshold", m));
+  const bool wants_learned = std::find(r.modes.begin(), r.modes.end(), "learned") != r.modes.end();
+  if (wants_learned && r.hlps.empty()) throw ConfigError("evaluate: mode 'learned' needs at least one --hlp");
+  prepare_output_folder(r.out);
+
+  std::vector<Job> jobs;
+  for (const auto& mode : r.modes) {
+    const size_t variants = mode == "learned" ? r.hlps.size() : 1;
+    for (size_t h = 0; h < variants; ++h) {
+      const std::string label = mode == "learned" && r.hlps.size() > 1 ? fmt::format("learned:{}", h + 1) : mode;
+      for (const auto seed : r.seeds) {
+        const std::string folder = mode == "learned" && r.hlps.size() > 1 ? fmt::format("learned{}", h + 1) : mode;
+        Job j{mode, label, {}, seed, r.out / "runs" / fmt::format("{}-seed{}", folder, seed)};
+        if (mode == "learned") j.hlp = r.hlps[h];
+        jobs.push_back(std::move(j));
+      }
+    }
+  }
+
+  // Runs are independent and deterministic: their results do not depend on the order or the thread.
+  std::atomic<size_t> next{0};
+  std::atomic<int> done{0};
+  std::mutex error_lock;
+  std::string first_error;
+  const auto start = std::chrono::steady_clock::now();
+  progress_bar(0, static_cast<int>(jobs.size()), start, r.quiet);
+  auto worker = [&] {
+    for (size_t i = next++; i < jobs.size(); i = next++) {
+      try {
+        RunRequest run;
+        run.experiment = "hallway-deploy";
+        run.out = jobs[i].out;
+        run.config = r.config;
+        run.config.set("switch.mode", jobs[i].mode, "evaluate");
+        run.config.set("seed", std::to_string(jobs[i].seed), "evaluate");
+        run.llp = r.llp;
+        run.hlp = jobs[i].hlp;
+        run.quiet = true;
+        run_experiment(run);
+      } catch (const std::exception& e) {
+        std::lock_guard lock(error_lock);
+        if (first_error.empty()) first_error = fmt::format("{} (seed {}): {}", jobs[i].label, jobs[i].seed, e.what());
+        next = jobs.size();
+      }
+      const int d = ++done;
+      std::lock_guard lock(error_lock);
+      progress_bar(d, static_cast<int>(jobs.size()), start, r.quiet);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, r.jobs); ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (!first_error.empty()) throw RunError("evaluate: " + first_error);
+
+  // The table. Success and learning are the team's (summary.json "team"): the hallway's agents
+  // succeed together; a learning episode is one in which any agent learned.
+  json table{{"llp", r.llp.string()}, {"seeds", r.seeds}, {"runs", json::array()}, {"modes", json::object()}};
+  std::vector<std::string> labels;
+  for (const auto& j : jobs)
+    if (std::find(labels.begin(), labels.end(), j.label) == labels.end()) labels.push_back(j.label);
+  std::string md = "# Evaluation: hallway-deploy\n\n";
+  md += fmt::format("LLP `{}`, deployment seeds {}.\n\n", r.llp.string(), json(r.seeds).dump());
+  md += "| mode | seed | success | learning episodes | per change: first failure / first learning / learning episodes / back at 0.95 |\n";
+  md += "|---|---|---|---|---|\n";
+  for (const auto& label : labels) {
+    std::vector<double> success, learning;
+    std::vector<std::vector<double>> change_learning, change_recovered_after;
+    for (const auto& j : jobs) {
+      if (j.label != label) continue;
+      std::ifstream in(j.out / "summary.json");
+      const json s = json::parse(in);
+      const double team_success = s["team"]["success_overall"].get<double>();
+      const int team_learning = s["team"]["learning_episodes"].get<int>();
+      success.push_back(team_success);
+      learning.push_back(team_learning);
+      json run{{"mode", label}, {"seed", j.seed}, {"success", team_success}, {"learning_episodes", team_learning},
+               {"changes", json::array()}, {"out", j.out.string()}};
+      std::string changes_md;
+      size_t ci = 0;
+      for (const auto& c : s["changes"]) {
+        // Per change, the earliest first learning and the latest recovery over the agents.
+        json first_failure = nullptr, first_learning = nullptr, recovered = nullptr;
+        int learning_episodes = 0;
+        bool never_recovered = false;
+        for (const auto& [name, a] : c["agents"].items()) {
+          if (!a["first_failure"].is_null() && (first_failure.is_null() || a["first_failure"] < first_failure))
+            first_failure = a["first_failure"];
+          if (!a["first_learning"].is_null() && (first_learning.is_null() || a["first_learning"] < first_learning))
+            first_learning = a["first_learning"];
+          learning_episodes = std::max(learning_episodes, a["learning_episodes"].get<int>());
+          if (a["recovered_episode"].is_null()) never_recovered = true;
+          else if (recovered.is_null() || a["recovered_episode"] > recovered) recovered = a["recovered_episode"];
+        }
+        if (never_recovered) recovered = nullptr;
+        run["changes"].push_back({{"episode", c["episode"]}, {"environment", c["environment"]},
+                                  {"first_failure", first_failure}, {"first_learning", first_learning},
+                                  {"learning_episodes", learning_episodes}, {"recovered_episode", recovered},
+                                  {"segment_success", c["agents"].begin().value()["segment_success"]}});
+        if (change_learning.size() <= ci) change_learning.resize(ci + 1), change_recovered_after.resize(ci + 1);
+        change_learning[ci].push_back(learning_episodes);
+        if (!recovered.is_null()) change_recovered_after[ci].push_back(recovered.get<int>() - c["episode"].get<int>());
+        changes_md += fmt::format("{}{}: {} / {} / {} / {}", changes_md.empty() ? "" : "; ", c["episode"].get<int>(),
+                                  cell(first_failure), cell(first_learning), learning_episodes, cell(recovered));
+        ++ci;
+      }
+      md += fmt::format("| {} | {} | {:.3f} | {} | {} |\n", label, j.seed, team_success, team_learning, changes_md);
+      table["runs"].push_back(run);
+    }
+    json m{{"success", to_json(spread(success))}, {"learning_episodes", to_json(spread(learning))}, {"changes", json::array()}};
+    for (size_t c = 0; c < change_learning.size(); ++c)
+      m["changes"].push_back({{"learning_episodes", to_json(spread(change_learning[c]))},
+                              {"episodes_until_recovered", to_json(spread(change_recovered_after[c]))},
+                              {"recovered_runs", change_recovered_after[c].size()}});
+    table["modes"][label] = m;
+  }
+  md += "\n| mode | runs | success mean (std, min-max) | learning episodes mean (std, min-max) |\n|---|---|---|---|\n";
+  for (const auto& label : labels) {
+    const auto& m = table["modes"][label];
+    md += fmt::format("| {} | {} | {:.3f} ({:.3f}, {:.3f}-{:.3f}) | {:.1f} ({:.1f}, {:.0f}-{:.0f}) |\n", label,
+                      m["success"]["n"].get<int>(), m["success"]["mean"].get<double>(), m["success"]["std"].get<double>(),
+                      m["success"]["min"].get<double>(), m["success"]["max"].get<double>(),
+                      m["learning_episodes"]["mean"].get<double>(), m["learning_episodes"]["std"].get<double>(),
+                      m["learning_episodes"]["min"].get<double>(), m["learning_episodes"]["max"].get<double>());
+  }
+  write_file_atomically(r.out / "evaluation.json", table.dump(2) + "\n");
+  write_file_atomically(r.out / "evaluation.md", md);
+  if (!r.quiet) fmt::print(stderr, "{}", md);
+}
+
+}  // namespace tdswitch::app

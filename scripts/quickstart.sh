@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# One command for a fresh Debian machine: install what is missing, build, then either run the main
+# job with the embedded defaults (`main`) or run every test (`test`).
+#   bash scripts/quickstart.sh main     # -> out/hallway-deploy/
+#   bash scripts/quickstart.sh test
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+what=${1:-main}
+case "$what" in main|test) ;; *) echo "usage: $0 main|test" >&2; exit 2 ;; esac
+
+packages=(cmake make g++ libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
+          libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  sudo=""; [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get install -y --no-install-recommends "${missing[@]}" \
+    || { $sudo apt-get update && $sudo apt-get install -y --no-install-recommends "${missing[@]}"; }
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j "$jobs"
+
+if [ "$what" = main ]; then
+  build/bin/tdswitch run hallway-deploy --out out/hallway-deploy --plot
+  echo "results: out/hallway-deploy/ (summary.json, episodes.csv, plot.png)"
+else
+  ctest --test-dir build --output-on-failure -j "$jobs" --timeout 900
+fi
