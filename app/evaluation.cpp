@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -19,6 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+constexpr int kReactionEpisodes = 20;
 
 struct Job {
   std::string mode;
@@ -166,7 +169,8 @@ void run_evaluation(const EvaluationRequest& r) {
         run["changes"].push_back({{"episode", c["episode"]}, {"environment", c["environment"]},
                                   {"first_failure", first_failure}, {"first_learning", first_learning},
                                   {"learning_episodes", learning_episodes}, {"recovered_episode", recovered},
-                                  {"segment_success", c["agents"].begin().value()["segment_success"]}});
+                                  {"segment_success", c["agents"].begin().value()["segment_success"]},
+                                  {"last100_success", c["agents"].begin().value()["last100_success"]}});
         if (change_learning.size() <= ci) change_learning.resize(ci + 1), change_recovered_after.resize(ci + 1);
         change_learning[ci].push_back(learning_episodes);
         if (!recovered.is_null()) change_recovered_after[ci].push_back(recovered.get<int>() - c["episode"].get<int>());
@@ -184,14 +188,48 @@ void run_evaluation(const EvaluationRequest& r) {
                               {"recovered_runs", change_recovered_after[c].size()}});
     table["modes"][label] = m;
   }
-  md += "\n| mode | runs | success mean (std, min-max) | learning episodes mean (std, min-max) |\n|---|---|---|---|\n";
+  // A change breaks the policy when, with learning off on the same seed, its segment succeeds less
+  // than 95 % of the time (without an `off` run: when the segment has any failure). After a breaking
+  // change a good switch turns learning on soon after the first failure.
+  std::map<std::pair<std::int64_t, size_t>, bool> breaking;
+  for (const auto& run : table["runs"])
+    if (run["mode"] == "off")
+      for (size_t c = 0; c < run["changes"].size(); ++c)
+        breaking[{run["seed"].get<std::int64_t>(), c}] = run["changes"][c]["segment_success"].get<double>() < 0.95;
+  for (const auto& label : labels) {
+    int broken = 0, reacted = 0, segments = 0;
+    double last100 = 0;
+    for (const auto& run : table["runs"]) {
+      if (run["mode"] != label) continue;
+      for (size_t c = 0; c < run["changes"].size(); ++c) {
+        const auto& ch = run["changes"][c];
+        last100 += ch["last100_success"].get<double>();
+        ++segments;
+        const auto key = std::make_pair(run["seed"].get<std::int64_t>(), c);
+        const bool is_broken = breaking.count(key) ? breaking[key] : !ch["first_failure"].is_null();
+        if (!is_broken || ch["first_failure"].is_null()) continue;
+        ++broken;
+        if (!ch["first_learning"].is_null() &&
+            ch["first_learning"].get<int>() - ch["first_failure"].get<int>() <= kReactionEpisodes)
+          ++reacted;
+      }
+    }
+    auto& m = table["modes"][label];
+    m["breaking_changes"] = broken;
+    m["reacted_within_20"] = reacted;
+    m["last100_success_mean"] = segments ? last100 / segments : 0.0;
+  }
+  md += "\n| mode | runs | success mean (std, min-max) | learning episodes mean (std, min-max) | "
+        "learning on <= 20 episodes after the first failure | last 100 of each segment |\n|---|---|---|---|---|---|\n";
   for (const auto& label : labels) {
     const auto& m = table["modes"][label];
-    md += fmt::format("| {} | {} | {:.3f} ({:.3f}, {:.3f}-{:.3f}) | {:.1f} ({:.1f}, {:.0f}-{:.0f}) |\n", label,
+    md += fmt::format("| {} | {} | {:.3f} ({:.3f}, {:.3f}-{:.3f}) | {:.1f} ({:.1f}, {:.0f}-{:.0f}) | {}/{} | {:.3f} |\n", label,
                       m["success"]["n"].get<int>(), m["success"]["mean"].get<double>(), m["success"]["std"].get<double>(),
                       m["success"]["min"].get<double>(), m["success"]["max"].get<double>(),
                       m["learning_episodes"]["mean"].get<double>(), m["learning_episodes"]["std"].get<double>(),
-                      m["learning_episodes"]["min"].get<double>(), m["learning_episodes"]["max"].get<double>());
+                      m["learning_episodes"]["min"].get<double>(), m["learning_episodes"]["max"].get<double>(),
+                      m["reacted_within_20"].get<int>(), m["breaking_changes"].get<int>(),
+                      m["last100_success_mean"].get<double>());
   }
   write_file_atomically(r.out / "evaluation.json", table.dump(2) + "\n");
   write_file_atomically(r.out / "evaluation.md", md);

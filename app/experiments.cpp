@@ -186,8 +186,16 @@ std::vector<std::unique_ptr<LearningSwitch>> load_hlp(const fs::path& path, cons
   return switches;
 }
 
+std::vector<plant::ParameterRange> random_ranges(const Config& c) {
+  const double mlo = c.real("env.mass_min"), mhi = c.real("env.mass_max");
+  const double flo = c.real("env.friction_min"), fhi = c.real("env.friction_max");
+  if (mlo > mhi) throw ConfigError(fmt::format("config: env.mass_min ({}) exceeds env.mass_max ({})", mlo, mhi));
+  if (flo > fhi) throw ConfigError(fmt::format("config: env.friction_min ({}) exceeds env.friction_max ({})", flo, fhi));
+  return {{"mass", mlo, mhi}, {"friction", flo, fhi}};
+}
+
 plant::EnvironmentSchedule schedule_from(const Config& c, const std::string& experiment_default,
-                                         const plant::Environment& nominal, int episodes) {
+                                         const plant::Environment& nominal, int episodes, int change_every) {
   std::string name = c.choice("env.schedule");
   if (name == "default") name = experiment_default;
   using plant::EnvChange;
@@ -200,14 +208,11 @@ plant::EnvironmentSchedule schedule_from(const Config& c, const std::string& exp
     return plant::EnvironmentSchedule::fixed(
         nominal, {EnvChange{501, {{"mass", 3.0}, {"friction", 0.5}}}, EnvChange{1001, {{"mass", 0.3}, {"friction", 0.4}}},
                   EnvChange{1501, {{"mass", 0.1}, {"friction", 0.01}}}});
-  const double mlo = c.real("env.mass_min"), mhi = c.real("env.mass_max");
-  const double flo = c.real("env.friction_min"), fhi = c.real("env.friction_max");
-  if (mlo > mhi) throw ConfigError(fmt::format("config: env.mass_min ({}) exceeds env.mass_max ({})", mlo, mhi));
-  if (flo > fhi) throw ConfigError(fmt::format("config: env.friction_min ({}) exceeds env.friction_max ({})", flo, fhi));
+  const auto ranges = random_ranges(c);
   const auto env_seed = static_cast<std::uint64_t>(c.integer("env.seed"));
   const std::uint64_t seed = env_seed != 0 ? env_seed : facl::stream_seed(static_cast<std::uint64_t>(c.integer("seed")), "schedule");
-  return plant::EnvironmentSchedule::random(nominal, static_cast<int>(c.integer("env.change_every")),
-                                            {{"mass", mlo, mhi}, {"friction", flo, fhi}}, seed, episodes);
+  return plant::EnvironmentSchedule::random(nominal, change_every,
+                                            ranges, seed, episodes);
 }
 
 // ---- Playing episodes and summarising them ------------------------------------------------------
@@ -279,6 +284,10 @@ json change_summary(const plant::EnvironmentSchedule& schedule, const History& h
       agent["episodes_until_learning_on"] = first_learning ? json(*first_learning - begin) : json(nullptr);
       agent["learning_episodes"] = learning_episodes;
       agent["segment_success"] = static_cast<double>(successes) / (end - begin + 1);
+      int tail = 0;
+      const int tail_begin = std::max(begin, end - plant::kSuccessWindow + 1);
+      for (int e = tail_begin; e <= end; ++e) tail += h.success[a][static_cast<size_t>(e - 1)];
+      agent["last100_success"] = static_cast<double>(tail) / (end - tail_begin + 1);
       // Back at 0.95: the ratio over the last 100 episodes, after it first fell below 0.95 in this
       // segment; the change episode itself when it never fell.
       const std::optional<int> back = dipped ? recovered : std::optional<int>(begin);
@@ -429,6 +438,7 @@ class HallwayRun {
     facl::write_policy_file(request_.out / "policies" / "llp.tdp", llp_file(agents, names_));
   }
 
+  int env_change_every() const { return static_cast<int>(config_.integer("env.change_every")); }
   int agent_count() const { return static_cast<int>(names_.size()); }
 
   // Greedy success ratio of the agents' current weights: learning off, `episodes` episodes in `env`,
@@ -454,7 +464,7 @@ class HallwayRun {
     if (request_.llp) load_llp(agents, names_, *request_.llp);
     InProcessAgents agent_port(agents, game_.observation_size());
     InProcessSwitches always_on = fixed_switches(agent_count(), true, switch_params_from(config_));
-    const auto schedule = schedule_from(config_, "fixed", hallway_.nominal, episodes());
+    const auto schedule = schedule_from(config_, "fixed", hallway_.nominal, episodes(), env_change_every());
 
     const int every = static_cast<int>(config_.integer("pretrain.checkpoint_every"));
     const int validation = static_cast<int>(config_.integer("pretrain.checkpoint_episodes"));
@@ -563,10 +573,66 @@ class HallwayRun {
     std::vector<LearningSwitch*> learned;
     const std::string& mode = config_.choice("switch.mode");
     InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
-    const auto schedule = schedule_from(config_, "random", hallway_.nominal, episodes());
-    play_main(agents, agent_port, switches, schedule, summary);
+    const auto schedule = schedule_from(config_, "random", hallway_.nominal, episodes(),
+                                        static_cast<int>(config_.integer("switch_train.change_every")));
+
+    // Validation: every switch_train.validate_every episodes the frozen switch is deployed with the
+    // pretrained LLP on a random validation schedule of its own; the best one is kept.
+    const int every = static_cast<int>(config_.integer("switch_train.validate_every"));
+    const auto pretrained = agents;
+    std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> best;
+    double best_score = -1e300;
+    int best_episode = 0;
+    json validations = json::array();
+    auto validate = [&](int e) {
+      if (every == 0 || learned.empty() || (e % every != 0 && e != episodes())) return;
+      const auto [success, learning] = validation_run(pretrained, learned, params);
+      const double score = success - config_.real("switch_train.validation_learning_cost") * learning;
+      validations.push_back({{"episode", e}, {"success", success}, {"learning_fraction", learning}, {"score", score}});
+      if (score >= best_score) {
+        best_score = score;
+        best_episode = e;
+        best.clear();
+        for (const auto* s : learned) best.emplace_back(s->policy().actor(), s->policy().critic());
+      }
+    };
+    play_main(agents, agent_port, switches, schedule, summary, validate);
+    if (!best.empty()) {
+      for (size_t u = 0; u < learned.size(); ++u) {
+        learned[u]->policy().actor() = best[u].first;
+        learned[u]->policy().critic() = best[u].second;
+      }
+      summary["validation"] = {{"every", every}, {"kept_episode", best_episode}, {"kept_score", best_score},
+                               {"list", validations}};
+    }
     if (!learned.empty())
       facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(learned, switch_units(config_, names_), params));
+  }
+
+  // Deploys frozen copies of `learned` with fresh copies of the pretrained agents on the validation
+  // schedule; returns the team's success and the fraction of episodes with learning on.
+  std::pair<double, double> validation_run(const std::vector<controllers::LlpAgent>& pretrained,
+                                           const std::vector<LearningSwitch*>& learned, const SwitchParams& params) {
+    auto agents = pretrained;
+    InProcessAgents port(agents, game_.observation_size());
+    std::vector<std::unique_ptr<learning_switch::SwitchPolicy>> frozen;
+    for (const auto* s : learned) {
+      auto copy = std::make_unique<LearningSwitch>(*s);
+      copy->set_training(false);
+      frozen.push_back(std::move(copy));
+    }
+    (void)params;
+    InProcessSwitches switches(std::move(frozen), agent_count(), team_combine_from(config_));
+    const int episodes = static_cast<int>(config_.integer("switch_train.validation_episodes"));
+    const auto schedule = plant::EnvironmentSchedule::random(
+        hallway_.nominal, static_cast<int>(config_.integer("switch_train.validation_change_every")),
+        random_ranges(config_), facl::stream_seed(seed_, "validation/schedule"), episodes);
+    plant::EpisodeDriver driver(game_, schedule, port, switches, facl::stream_seed(seed_, "validation/plant"));
+    History history(names_.size());
+    play(driver, episodes, nullptr, &history, nullptr);
+    const json team = team_summary(history);
+    return {team["success_overall"].get<double>(),
+            static_cast<double>(team["learning_episodes"].get<int>()) / episodes};
   }
 
   void deploy(json& summary) {
@@ -583,7 +649,7 @@ class HallwayRun {
                                                     : SwitchScales{0, 0, config_.real("switch.threshold")};
     std::vector<LearningSwitch*> learned;
     InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
-    const auto schedule = schedule_from(config_, "hard", hallway_.nominal, episodes());
+    const auto schedule = schedule_from(config_, "hard", hallway_.nominal, episodes(), env_change_every());
     play_main(agents, agent_port, switches, schedule, summary);
     if (!learned.empty())
       facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(learned, switch_units(config_, names_), params));

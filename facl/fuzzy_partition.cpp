@@ -21,8 +21,10 @@ FuzzyPartition::FuzzyPartition(double lo, double hi, int count)
 
 double FuzzyPartition::membership(int k, double x) const {
   if (std::isnan(x)) throw_nan();
-  const double clamped = std::fmin(std::fmax(x, lo_), hi_);
-  const double distance = std::fabs(clamped - centre(k)) / spacing_;
+  // Measured on the same scaled coordinate as fuzzify(), so that both agree to the last bit and an
+  // input on a centre never gives its neighbours a rounding-error membership.
+  const double s = (std::fmin(std::fmax(x, lo_), hi_) - lo_) * inv_spacing_;
+  const double distance = std::fabs(s - k);
   return distance >= 1.0 ? 0.0 : 1.0 - distance;
 }
 

@@ -211,6 +211,11 @@ void check_entry_shape(const PolicyEntry& entry, const std::vector<FuzzyPartitio
     throw PolicyFileError("policy file " + source + ": entry '" + entry.name + "' has " +
                           describe(entry.inputs) + ", the configuration expects " +
                           describe(inputs));
+  std::int64_t rules = 1;
+  for (const auto& p : inputs) rules *= p.count();
+  if (entry.params.size() != rules)
+    throw PolicyFileError("policy file " + source + ": entry '" + entry.name + "' has " +
+                          std::to_string(entry.params.size()) + " parameters for " + std::to_string(rules) + " rules");
 }
 
 }  // namespace tdswitch::facl

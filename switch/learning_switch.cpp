@@ -23,6 +23,7 @@ LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params,
 
 Decision LearningSwitch::first_decision() {
   state_ = {0.0, 0.0};
+  filter_started_ = false;
   policy_.rules().fire(state_, firing_);
   return decide();
 }

@@ -13,7 +13,7 @@ cmp -s "$WORK/p1/policies/llp.tdp" "$WORK/p2/policies/llp.tdp" || fail "pretrain
 
 LLP="$WORK/p1/policies/llp.tdp"
 for seed in 7 7 8; do
-  run hallway-switch-train --out "$WORK/s$seed-$RANDOM" --llp "$LLP" --seed $seed --episodes 300 --set env.change_every=100
+  run hallway-switch-train --out "$WORK/s$seed-$RANDOM" --llp "$LLP" --seed $seed --episodes 300 --set switch_train.change_every=100
 done
 set -- "$WORK"/s7-*
 cmp "$1/episodes.csv" "$2/episodes.csv" || fail "switch-train: same seed, different episodes.csv"

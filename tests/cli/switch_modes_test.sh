@@ -18,7 +18,7 @@ run hallway-deploy --out "$WORK/on" --llp "$LLP" --set switch.mode=on --episodes
 [ "$(column "$WORK/on/episodes.csv" learning_on)" = "1" ] || fail "mode on: some episode did not learn"
 ! cmp -s "$LLP" "$WORK/on/policies/llp.tdp" || fail "mode on: the LLP weights did not change"
 
-run hallway-switch-train --out "$WORK/st" --llp "$LLP" --episodes 200 --set env.change_every=50
+run hallway-switch-train --out "$WORK/st" --llp "$LLP" --episodes 200 --set switch_train.change_every=50
 [ "$(column "$WORK/st/episodes.csv" learning_on)" = "0 1" ] || fail "learned switch in training: expected both on and off episodes"
 python3 - "$WORK/st/summary.json" <<'PY' || fail "switch-train summary lacks its changes"
 import json, sys
