@@ -503,8 +503,8 @@ class HallwayRun {
   }
 
   // The switch's scales from greedy episodes of the LLP in the nominal environment (SPEC section 4):
-  // the HLP's input ranges, the reward scales a and d, and the threshold baseline's level, each a
-  // configured multiple of the median TD std seen.
+  // the HLP's input ranges and the reward scales a and d, each a configured multiple of the median
+  // TD std seen. (The threshold baseline keeps its absolute switch.threshold.)
   struct SwitchScales {
     double mu_range, sigma_max, threshold;
   };
@@ -527,10 +527,8 @@ class HallwayRun {
     params.d = config_.real("switch.calibration_d") * median;
     scales.mu_range = config_.real("switch.calibration_mu_range") * median;
     scales.sigma_max = config_.real("switch.calibration_sigma_range") * median;
-    scales.threshold = config_.real("switch.calibration_threshold") * median;
     summary["calibration"] = {{"episodes", n},           {"median_td_std", median},       {"a", params.a},
-                              {"d", params.d},           {"mu_range", scales.mu_range}, {"sigma_max", scales.sigma_max},
-                              {"threshold", scales.threshold}};
+                              {"d", params.d},           {"mu_range", scales.mu_range}, {"sigma_max", scales.sigma_max}};
     return scales;
   }
 
@@ -644,9 +642,7 @@ class HallwayRun {
     const std::string& mode = config_.choice("switch.mode");
     std::vector<std::unique_ptr<LearningSwitch>> hlps;
     if (mode == "learned") hlps = load_hlp(trained_hlp(summary, llp), switch_units(config_, names_), params, seed_, false);
-    // The threshold baseline calibrates its level from the same greedy episodes as switch training.
-    const SwitchScales scales = mode == "threshold" ? switch_scales(agents, params, summary)
-                                                    : SwitchScales{0, 0, config_.real("switch.threshold")};
+    const SwitchScales scales{0, 0, config_.real("switch.threshold")};  // the threshold baseline's level
     std::vector<LearningSwitch*> learned;
     InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
     const auto schedule = schedule_from(config_, "hard", hallway_.nominal, episodes(), env_change_every());
