@@ -9,22 +9,40 @@
 namespace tdswitch::app {
 namespace {
 
+KeySpec key(std::string name, KeyType type, std::string def, double lo, double hi, std::string doc) {
+  KeySpec k;
+  k.name = std::move(name);
+  k.type = type;
+  k.default_value = std::move(def);
+  k.lo = lo;
+  k.hi = hi;
+  k.doc = std::move(doc);
+  return k;
+}
 KeySpec integer_key(std::string name, std::int64_t def, double lo, double hi, std::string doc) {
-  return {std::move(name), KeyType::kInt, std::to_string(def), lo, hi, {}, std::move(doc)};
+  return key(std::move(name), KeyType::kInt, std::to_string(def), lo, hi, std::move(doc));
 }
 KeySpec real_key(std::string name, double def, double lo, double hi, std::string doc, bool lo_open = false) {
-  KeySpec k{std::move(name), KeyType::kReal, fmt::format("{}", def), lo, hi, {}, std::move(doc)};
+  KeySpec k = key(std::move(name), KeyType::kReal, fmt::format("{}", def), lo, hi, std::move(doc));
   k.lo_open = lo_open;
   return k;
 }
 KeySpec bool_key(std::string name, bool def, std::string doc) {
-  return {std::move(name), KeyType::kBool, def ? "true" : "false", 0, 0, {}, std::move(doc)};
+  return key(std::move(name), KeyType::kBool, def ? "true" : "false", 0, 0, std::move(doc));
 }
 KeySpec choice_key(std::string name, std::string def, std::vector<std::string> choices, std::string doc) {
-  return {std::move(name), KeyType::kChoice, std::move(def), 0, 0, std::move(choices), std::move(doc)};
+  KeySpec k = key(std::move(name), KeyType::kChoice, std::move(def), 0, 0, std::move(doc));
+  k.choices = std::move(choices);
+  return k;
 }
 
 constexpr double kBig = 1e9;
+
+// The same key with another default in the territory game.
+KeySpec territory(KeySpec k, std::string territory_default) {
+  k.territory_default = std::move(territory_default);
+  return k;
+}
 
 size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<size_t> row(b.size() + 1);
@@ -149,40 +167,59 @@ const std::vector<KeySpec>& config_schema() {
       real_key("hallway.velocity_max", 3, 0, 1000, "... to velocity_max, m/s", true),
       real_key("hallway.partner_range", 5, 0, 1000, "partner distance input range [-r, r], m", true),
       // The LLP (SPEC section 2, paper).
-      real_key("llp.alpha", 0.5, 0, 10, "LLP critic rate (paper)"),
-      real_key("llp.beta", 0.3, 0, 10, "LLP actor rate (paper)"),
-      real_key("llp.sigma", 0.9, 0, 100, "LLP exploration noise (paper)"),
-      real_key("llp.gamma", 0.995, 0, 1, "LLP discount (paper)"),
+      territory(real_key("llp.alpha", 0.5, 0, 10, "LLP critic rate (paper; territory 0.1)"), "0.1"),
+      territory(real_key("llp.beta", 0.3, 0, 10, "LLP actor rate (paper; territory 0.05)"), "0.05"),
+      territory(real_key("llp.sigma", 0.9, 0, 100, "LLP exploration noise (paper; territory 0.5)"), "0.5"),
+      territory(real_key("llp.gamma", 0.995, 0, 1, "LLP discount (paper; territory 0.7)"), "0.7"),
+      // The territory (SPEC section 3).
+      real_key("territory.field", 10, 0, 1000, "the field is [0, field]^2", true),
+      real_key("territory.dt", 0.1, 0, 1, "integration step, s (paper)", true),
+      real_key("territory.horizon", 100, 0, 1e6, "episode horizon, s (paper)", true),
+      real_key("territory.steer_max", 0.7853981633974483, 0, 1.5, "steering angle clipped to [-max, max], rad", true),
+      real_key("territory.capture_radius", 0.5, 0, 100, "the defender wins within this distance of the invader", true),
+      real_key("territory.goal_radius", 0.5, 0, 100, "the invader wins within this distance of the target", true),
+      real_key("territory.min_separation", 2, 0, 100, "start: invader, defender and target pairwise this far apart"),
+      real_key("territory.w_invader", 0.5, 0, 1, "W_I of reward (12)"),
+      real_key("territory.w_defender", 0.5, 0, 1, "W_D of reward (13)"),
+      real_key("territory.v_invader", 1, 0.6, 1.4, "default invader speed (paper range 0.6-1.4)"),
+      real_key("territory.v_defender", 1, 0.6, 1.4, "default defender speed"),
+      real_key("territory.l_invader", 1, 0.25, 1.5, "default invader L of (11) (paper range 0.25-1.5)"),
+      real_key("territory.l_defender", 1, 0.25, 1.5, "default defender L"),
+      integer_key("territory.mfs", 11, 2, 51, "membership functions per LLP input (paper: 11, 14641 rules)"),
       // Environment schedule (SPEC section 5).
-      choice_key("env.schedule", "default", {"default", "fixed", "fig6", "hard", "random"},
-                 "default: fixed for pretrain, random for switch-train, hard for deploy"),
+      choice_key("env.schedule", "default", {"default", "fixed", "fig6", "hard", "shifts", "random"},
+                 "default: fixed for pretrain, random for switch-train, hard (hallway) or shifts (territory) for deploy"),
       integer_key("env.change_every", 1000, 1, 1e9, "random schedule: episodes between changes (deploy; see switch_train.change_every)"),
       real_key("env.mass_min", 0.1, 0.1, 3, "random schedule: mass range, kg ..."),
       real_key("env.mass_max", 3, 0.1, 3, "... (paper: up to 3)"),
       real_key("env.friction_min", 0.01, 0.01, 0.5, "random schedule: friction range ..."),
       real_key("env.friction_max", 0.5, 0.01, 0.5, "..."),
+      real_key("env.speed_min", 0.6, 0.6, 1.4, "random territory schedule: speed range ... (paper)"),
+      real_key("env.speed_max", 1.4, 0.6, 1.4, "..."),
+      real_key("env.l_min", 0.25, 0.25, 1.5, "random territory schedule: L range ... (paper)"),
+      real_key("env.l_max", 1.5, 0.25, 1.5, "..."),
       integer_key("env.seed", 0, 0, 9.0e18, "random schedule seed; 0 = derived from the run seed"),
       // The learning switch (SPEC section 4).
       choice_key("switch.mode", "learned", {"learned", "off", "on", "threshold"},
                  "learned: the HLP decides; off: LLP learning never; on: always; threshold: on while the "
                  "filtered TD std exceeds switch.threshold"),
-      choice_key("switch.scope", "team", {"agent", "team"},
-                 "agent: one switch per agent (paper); team: one switch for all agents"),
+      territory(choice_key("switch.scope", "team", {"agent", "team"},
+                 "agent: one switch per agent (paper); team: one switch for all agents (hallway)"), "agent"),
       choice_key("switch.team_combine", "mean", {"mean", "worst"},
                  "team switch input: the agents' TD statistics averaged, or those of the agent with the largest std"),
       real_key("switch.threshold", 0.12, 0, 1e6, "threshold baseline: learning on while the filtered TD std exceeds it"),
       choice_key("switch.rule", "bernoulli", {"paper", "bernoulli"},
                  "paper: on iff u + N(0, sigma) > 0; bernoulli: on with p = 1/(1 + e^-u)"),
-      integer_key("switch.mfs", 7, 2, 51, "membership functions per HLP input (paper: 7)"),
+      territory(integer_key("switch.mfs", 7, 2, 51, "membership functions per HLP input (paper: 7; territory 11)"), "11"),
       real_key("switch.mu_range", 0.02, 0, 1e6, "HLP TD-mean input range [-r, r]", true),
       real_key("switch.sigma_max", 0.3, 0, 1e6, "HLP TD-std input range [0, max]", true),
       real_key("switch.a", 0.01, 0, 1e6, "reward (18) scale of the TD mean", true),
       real_key("switch.d", 0.05, 0, 1e6, "reward (18) scale of the TD std", true),
       real_key("switch.cost_on", 0, 0, 1e6, "cost subtracted from the reward of a learning episode"),
       real_key("switch.filter", 0.5, 0, 0.999, "exponential TD filter factor lambda; 0 = off"),
-      real_key("switch.gamma", 0.9, 0, 1, "HLP discount (paper: 1)"),
-      real_key("switch.alpha", 0.1, 0, 10, "HLP critic rate"),
-      real_key("switch.beta", 0.3, 0, 10, "HLP actor rate (SPEC: 0.05)"),
+      territory(real_key("switch.gamma", 0.9, 0, 1, "HLP discount (paper: 1; territory 0.995)"), "0.995"),
+      territory(real_key("switch.alpha", 0.1, 0, 10, "HLP critic rate (territory, paper: 1.0)"), "1"),
+      territory(real_key("switch.beta", 0.3, 0, 10, "HLP actor rate (SPEC: 0.05; territory, paper: 0.5)"), "0.5"),
       real_key("switch.sigma", 0.5, 0, 100, "HLP exploration noise of the paper rule (paper)"),
       real_key("switch.weight_clip", 5, 0, 1e6, "HLP actor weights clipped to [-c, c]; 0 = no clip"),
       bool_key("switch.calibrate", true, "set the HLP input ranges and a, d from greedy episodes of the LLP"),
@@ -192,32 +229,46 @@ const std::vector<KeySpec>& config_schema() {
       real_key("switch.calibration_a", 1, 0, 1e6, "calibrated a = this x median TD std", true),
       real_key("switch.calibration_d", 3, 0, 1e6, "calibrated d = this x median TD std", true),
       // Experiments (SPEC section 5).
-      integer_key("pretrain.episodes", 50000, 1, 1e9, "hallway-pretrain episodes (paper)"),
+      integer_key("pretrain.episodes", 50000, 1, 1e9, "pretrain episodes (paper)"),
       integer_key("pretrain.eval_episodes", 200, 0, 1e9, "greedy evaluation episodes after pretraining"),
-      integer_key("pretrain.checkpoint_every", 2500, 0, 1e9,
-                  "validate the greedy policy every N episodes and keep the best; 0 = keep the last"),
+      territory(integer_key("pretrain.checkpoint_every", 2500, 0, 1e9,
+                  "validate the greedy policy every N episodes and keep the best; 0 = keep the last "
+                  "(territory: 0, self-play has no success to validate)"), "0"),
       integer_key("pretrain.checkpoint_episodes", 100, 1, 1e9, "greedy validation episodes per checkpoint"),
-      integer_key("switch_train.episodes", 80000, 1, 1e9, "hallway-switch-train episodes (paper)"),
-      integer_key("switch_train.change_every", 200, 1, 1e9,
-                  "switch training's random schedule: episodes between changes (paper: 1000)"),
-      bool_key("switch_train.reset_llp", true, "reset the LLP to its pretrained weights at each change"),
+      territory(integer_key("switch_train.episodes", 80000, 1, 1e9, "switch-train episodes (paper; territory 50000)"), "50000"),
+      territory(integer_key("switch_train.change_every", 200, 1, 1e9,
+                  "switch training's random schedule: episodes between changes (paper: 1000)"), "1000"),
+      territory(bool_key("switch_train.reset_llp", true,
+                         "reset the LLP to its pretrained weights at each change (territory: off, Fig. 7 "
+                         "compares the modes on one continuing run)"), "false"),
       integer_key("switch_train.validate_every", 0, 0, 1e9,
                   "deploy the frozen switch on a validation schedule every N episodes and keep the best; 0 = keep the last"),
       integer_key("switch_train.validation_episodes", 2000, 1, 1e9, "episodes of each validation run"),
       integer_key("switch_train.validation_change_every", 250, 1, 1e9, "validation schedule: random changes every N episodes"),
       real_key("switch_train.validation_learning_cost", 0.1, 0, 1e6,
                "validation score = success - this x fraction of episodes with learning on"),
-      integer_key("deploy.episodes", 2000, 1, 1e9, "hallway-deploy episodes (paper)"),
+      territory(integer_key("deploy.episodes", 2000, 1, 1e9, "deploy episodes (hallway: paper; territory: the shifts schedule)"), "2500"),
       integer_key("auto.pretrain_episodes", 50000, 1, 1e9,
                   "budget for pretraining an LLP a run needs when no --llp is given"),
-      integer_key("auto.switch_train_episodes", 80000, 1, 1e9,
-                  "budget for training an HLP a deploy run needs when no --hlp is given"),
+      territory(integer_key("auto.switch_train_episodes", 80000, 1, 1e9,
+                  "budget for training an HLP a deploy run needs when no --hlp is given"), "50000"),
   };
   return schema;
 }
 
-Config::Config() {
-  for (const auto& s : config_schema()) values_[s.name] = parse(s, s.default_value, "default");
+Config::Config(const std::string& game) : game_(game) {
+  if (game != "hallway" && game != "territory") throw ConfigError("config: unknown game '" + game + "'");
+  for (const auto& s : config_schema()) {
+    const std::string& def = game == "territory" && !s.territory_default.empty() ? s.territory_default : s.default_value;
+    values_[s.name] = parse(s, def, "default");
+  }
+}
+
+std::string game_of_experiment(const std::string& experiment) {
+  for (const char* game : {"hallway", "territory"})
+    for (const char* what : {"-pretrain", "-switch-train", "-deploy"})
+      if (experiment == std::string(game) + what) return game;
+  throw std::invalid_argument("unknown experiment '" + experiment + "'");
 }
 
 void Config::set(const std::string& key, const std::string& text, const std::string& origin) {

@@ -22,13 +22,14 @@ enum class KeyType { kInt, kReal, kBool, kChoice };
 
 struct KeySpec {
   std::string name;
-  KeyType type;
+  KeyType type = KeyType::kReal;
   std::string default_value;
   double lo = 0.0;  // inclusive range for kInt and kReal
   double hi = 0.0;
   std::vector<std::string> choices;  // for kChoice
   std::string doc;
   bool lo_open = false;  // the range excludes lo
+  std::string territory_default;  // the default for the territory game, when it differs
 };
 
 const std::vector<KeySpec>& config_schema();
@@ -37,8 +38,9 @@ class Config final {
  public:
   using Value = std::variant<std::int64_t, double, bool, std::string>;
 
-  // The embedded defaults.
-  Config();
+  // The embedded defaults of `game` ("hallway" or "territory"): SPEC's values for that game.
+  explicit Config(const std::string& game = "hallway");
+  const std::string& game() const { return game_; }
 
   // `origin` says where the value came from, for the error message ("--set", a file name).
   void set(const std::string& key, const std::string& text, const std::string& origin = "--set");
@@ -57,7 +59,11 @@ class Config final {
 
  private:
   const Value& get(const std::string& key) const;
+  std::string game_;
   std::map<std::string, Value> values_;
 };
+
+// The game an experiment plays: "hallway-deploy" -> "hallway"; throws std::invalid_argument.
+std::string game_of_experiment(const std::string& experiment);
 
 }  // namespace tdswitch::app

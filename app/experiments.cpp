@@ -20,7 +20,9 @@
 #include "facl/policy_file.hpp"
 #include "facl/random.hpp"
 #include "plant/episode_driver.hpp"
-#include "plant/hallway.hpp"
+#include "app/game_setup.hpp"
+#include "plant/scripted_opponents.hpp"
+#include "plant/territory.hpp"
 #include "switch/learning_switch.hpp"
 
 extern char** environ;
@@ -33,47 +35,9 @@ using nlohmann::json;
 using learning_switch::LearningSwitch;
 using learning_switch::SwitchParams;
 
-constexpr const char* kLlpKind = "llp/hallway";
-constexpr const char* kHlpKind = "hlp/hallway";
 constexpr double kRecovered = 0.95;
 
 // ---- Building the components from the configuration -------------------------------------------
-
-struct Hallway {
-  plant::HallwayParams game;
-  std::vector<facl::FuzzyPartition> llp_inputs;
-  controllers::LlpParams llp;
-  plant::Environment nominal;
-};
-
-Hallway hallway_from(const Config& c) {
-  Hallway h;
-  h.game.length = c.real("hallway.length");
-  h.game.dt = c.real("hallway.dt");
-  h.game.max_steps = static_cast<int>(std::lround(c.real("hallway.horizon") / h.game.dt));
-  h.game.force_max = c.real("hallway.force_max");
-  h.game.start_max = c.real("hallway.start_max");
-  h.game.tolerance = c.real("hallway.tolerance");
-  h.game.w = c.real("hallway.w");
-  h.game.reward_success = c.real("hallway.reward_success");
-  h.game.reward_alone = c.real("hallway.reward_alone");
-  if (h.game.start_max >= h.game.length)
-    throw ConfigError(fmt::format("config: key 'hallway.start_max': value {} must be below hallway.length ({})",
-                                  h.game.start_max, h.game.length));
-  if (h.game.max_steps < 1)
-    throw ConfigError("config: key 'hallway.horizon': shorter than one step of hallway.dt");
-  const int k = static_cast<int>(c.integer("hallway.mfs"));
-  const double vmin = c.real("hallway.velocity_min"), vmax = c.real("hallway.velocity_max");
-  const double partner = c.real("hallway.partner_range");
-  h.llp_inputs = {facl::FuzzyPartition(0.0, h.game.length, k), facl::FuzzyPartition(vmin, vmax, k),
-                  facl::FuzzyPartition(-partner, partner, k), facl::FuzzyPartition(vmin, vmax, k)};
-  h.llp.learning = {c.real("llp.alpha"), c.real("llp.beta"), c.real("llp.gamma")};
-  h.llp.sigma = c.real("llp.sigma");
-  h.llp.action_min = -h.game.force_max;
-  h.llp.action_max = h.game.force_max;
-  h.nominal = plant::Environment({{"mass", c.real("hallway.mass")}, {"friction", c.real("hallway.friction")}});
-  return h;
-}
 
 SwitchParams switch_params_from(const Config& c) {
   SwitchParams p;
@@ -98,18 +62,19 @@ std::vector<facl::FuzzyPartition> switch_inputs_from(const Config& c, double mu_
   return {facl::FuzzyPartition(-mu_range, mu_range, k), facl::FuzzyPartition(0.0, sigma_max, k)};
 }
 
-std::vector<controllers::LlpAgent> make_agents(const Hallway& h, const std::vector<std::string>& names,
+std::vector<controllers::LlpAgent> make_agents(const GameSetup& h, const std::vector<std::string>& names,
                                                std::uint64_t seed) {
   std::vector<controllers::LlpAgent> agents;
   for (const auto& n : names) agents.emplace_back(facl::RuleBase(h.llp_inputs), h.llp, facl::make_rng(seed, "llp/" + n));
   return agents;
 }
 
-void load_llp(std::vector<controllers::LlpAgent>& agents, const std::vector<std::string>& names, const fs::path& path) {
+void load_llp(std::vector<controllers::LlpAgent>& agents, const std::vector<std::string>& names, const fs::path& path,
+              const std::string& kind) {
   const facl::PolicyFile file = facl::read_policy_file(path);
   const std::string source = path.string();
-  if (file.kind != kLlpKind)
-    throw facl::PolicyFileError(fmt::format("policy file {}: holds '{}', expected an LLP ('{}')", source, file.kind, kLlpKind));
+  if (file.kind != kind)
+    throw facl::PolicyFileError(fmt::format("policy file {}: holds '{}', expected '{}'", source, file.kind, kind));
   for (size_t a = 0; a < agents.size(); ++a) {
     for (const char* part : {"actor", "critic"}) {
       const auto& e = file.entry(names[a] + "/" + part, source);
@@ -119,7 +84,7 @@ void load_llp(std::vector<controllers::LlpAgent>& agents, const std::vector<std:
   }
 }
 
-facl::PolicyFile policy_file_of(const char* kind, const std::vector<std::string>& names,
+facl::PolicyFile policy_file_of(const std::string& kind, const std::vector<std::string>& names,
                                 const std::vector<const facl::ActorCritic*>& policies,
                                 std::vector<std::pair<std::string, double>> meta = {}) {
   facl::PolicyFile file{kind, std::move(meta), {}};
@@ -130,10 +95,11 @@ facl::PolicyFile policy_file_of(const char* kind, const std::vector<std::string>
   return file;
 }
 
-facl::PolicyFile llp_file(const std::vector<controllers::LlpAgent>& agents, const std::vector<std::string>& names) {
+facl::PolicyFile llp_file(const std::vector<controllers::LlpAgent>& agents, const std::vector<std::string>& names,
+                          const std::string& kind) {
   std::vector<const facl::ActorCritic*> p;
   for (const auto& a : agents) p.push_back(&a.policy());
-  return policy_file_of(kLlpKind, names, p);
+  return policy_file_of(kind, names, p);
 }
 
 std::vector<std::pair<std::string, double>> hlp_meta(const SwitchParams& p) {
@@ -151,19 +117,20 @@ learning_switch::TeamCombine team_combine_from(const Config& c) {
 }
 
 facl::PolicyFile hlp_file(const std::vector<LearningSwitch*>& switches, const std::vector<std::string>& units,
-                          const SwitchParams& params) {
+                          const SwitchParams& params, const std::string& kind) {
   std::vector<const facl::ActorCritic*> p;
   for (const auto* s : switches) p.push_back(&s->policy());
-  return policy_file_of(kHlpKind, units, p, hlp_meta(params));
+  return policy_file_of(kind, units, p, hlp_meta(params));
 }
 
 // A trained HLP carries its own input ranges and reward scales (they may have been calibrated).
 std::vector<std::unique_ptr<LearningSwitch>> load_hlp(const fs::path& path, const std::vector<std::string>& units,
-                                                      SwitchParams& params, std::uint64_t seed, bool training) {
+                                                      SwitchParams& params, std::uint64_t seed, bool training,
+                                                      const std::string& kind) {
   const facl::PolicyFile file = facl::read_policy_file(path);
   const std::string source = path.string();
-  if (file.kind != kHlpKind)
-    throw facl::PolicyFileError(fmt::format("policy file {}: holds '{}', expected an HLP ('{}')", source, file.kind, kHlpKind));
+  if (file.kind != kind)
+    throw facl::PolicyFileError(fmt::format("policy file {}: holds '{}', expected '{}'", source, file.kind, kind));
   params.a = file.meta_value("a", source);
   params.d = file.meta_value("d", source);
   std::vector<std::unique_ptr<LearningSwitch>> switches;
@@ -184,35 +151,6 @@ std::vector<std::unique_ptr<LearningSwitch>> load_hlp(const fs::path& path, cons
     switches.back()->policy().critic() = critic.params;
   }
   return switches;
-}
-
-std::vector<plant::ParameterRange> random_ranges(const Config& c) {
-  const double mlo = c.real("env.mass_min"), mhi = c.real("env.mass_max");
-  const double flo = c.real("env.friction_min"), fhi = c.real("env.friction_max");
-  if (mlo > mhi) throw ConfigError(fmt::format("config: env.mass_min ({}) exceeds env.mass_max ({})", mlo, mhi));
-  if (flo > fhi) throw ConfigError(fmt::format("config: env.friction_min ({}) exceeds env.friction_max ({})", flo, fhi));
-  return {{"mass", mlo, mhi}, {"friction", flo, fhi}};
-}
-
-plant::EnvironmentSchedule schedule_from(const Config& c, const std::string& experiment_default,
-                                         const plant::Environment& nominal, int episodes, int change_every) {
-  std::string name = c.choice("env.schedule");
-  if (name == "default") name = experiment_default;
-  using plant::EnvChange;
-  if (name == "fixed") return plant::EnvironmentSchedule::fixed(nominal, {});
-  if (name == "fig6")
-    return plant::EnvironmentSchedule::fixed(
-        nominal, {EnvChange{501, {{"friction", 0.01}}}, EnvChange{1001, {{"mass", 0.5}, {"friction", 0.05}}},
-                  EnvChange{1501, {{"mass", 1.4}}}});
-  if (name == "hard")
-    return plant::EnvironmentSchedule::fixed(
-        nominal, {EnvChange{501, {{"mass", 3.0}, {"friction", 0.5}}}, EnvChange{1001, {{"mass", 0.3}, {"friction", 0.4}}},
-                  EnvChange{1501, {{"mass", 0.1}, {"friction", 0.01}}}});
-  const auto ranges = random_ranges(c);
-  const auto env_seed = static_cast<std::uint64_t>(c.integer("env.seed"));
-  const std::uint64_t seed = env_seed != 0 ? env_seed : facl::stream_seed(static_cast<std::uint64_t>(c.integer("seed")), "schedule");
-  return plant::EnvironmentSchedule::random(nominal, change_every,
-                                            ranges, seed, episodes);
 }
 
 // ---- Playing episodes and summarising them ------------------------------------------------------
@@ -347,17 +285,16 @@ void run_plot(const fs::path& out) {
 
 // ---- The experiments ------------------------------------------------------------------------------
 
-class HallwayRun {
+class ExperimentRun {
  public:
-  explicit HallwayRun(const RunRequest& r)
+  explicit ExperimentRun(const RunRequest& r)
       : request_(r),
         config_(r.config),
         seed_(static_cast<std::uint64_t>(config_.integer("seed"))),
-        hallway_(hallway_from(config_)),
-        game_(hallway_.game),
-        names_(game_.agent_names()) {
-    for (const auto& p : game_.environment_ranges()) env_names_.push_back(p.name);
-  }
+        setup_(make_game_setup(game_of_experiment(r.experiment), config_)),
+        game_(*setup_.game),
+        names_(game_.agent_names()),
+        env_names_(setup_.env_names()) {}
 
   void run() {
     const std::string& name = request_.experiment;
@@ -366,8 +303,8 @@ class HallwayRun {
     prepare_output_folder(request_.out / "policies");
     write_file_atomically(request_.out / "config.yaml", config_.to_yaml());
     json summary{{"experiment", name}, {"seed", seed_}};
-    if (name == "hallway-pretrain") pretrain(summary);
-    else if (name == "hallway-switch-train") switch_train(summary);
+    if (name.ends_with("-pretrain")) pretrain(summary);
+    else if (name.ends_with("-switch-train")) switch_train(summary);
     else deploy(summary);
     write_file_atomically(request_.out / "summary.json", summary.dump(2) + "\n");
     if (request_.plot) run_plot(request_.out);
@@ -376,12 +313,12 @@ class HallwayRun {
  private:
   void check_given_policies() {
     if (request_.llp) {
-      auto agents = make_agents(hallway_, names_, seed_);
-      load_llp(agents, names_, *request_.llp);
+      auto agents = make_agents(setup_, names_, seed_);
+      load_llp(agents, names_, *request_.llp, setup_.llp_kind());
     }
     if (request_.hlp) {
       SwitchParams params = switch_params_from(config_);
-      load_hlp(*request_.hlp, switch_units(config_, names_), params, seed_, false);
+      load_hlp(*request_.hlp, switch_units(config_, names_), params, seed_, false, setup_.hlp_kind());
     }
   }
 
@@ -391,13 +328,13 @@ class HallwayRun {
   fs::path pretrained_llp(json& summary) {
     if (request_.llp) return *request_.llp;
     RunRequest sub = request_;
-    sub.experiment = "hallway-pretrain";
+    sub.experiment = setup_.name + "-pretrain";
     sub.out = request_.out / "pretrain";
     sub.plot = false;
     sub.config.set("pretrain.episodes", std::to_string(config_.integer("auto.pretrain_episodes")), "auto");
     if (!request_.quiet) fmt::print(stderr, "no --llp given: pretraining one ({} episodes) in {}\n",
                                     config_.integer("auto.pretrain_episodes"), sub.out.string());
-    HallwayRun(sub).run();
+    ExperimentRun(sub).run();
     summary["prerequisites"]["pretrain"] = sub.out.string();
     return sub.out / "policies" / "llp.tdp";
   }
@@ -405,7 +342,7 @@ class HallwayRun {
   fs::path trained_hlp(json& summary, const fs::path& llp) {
     if (request_.hlp) return *request_.hlp;
     RunRequest sub = request_;
-    sub.experiment = "hallway-switch-train";
+    sub.experiment = setup_.name + "-switch-train";
     sub.out = request_.out / "switch-train";
     sub.llp = llp;
     sub.plot = false;
@@ -413,7 +350,7 @@ class HallwayRun {
     sub.config.set("env.schedule", "default", "auto");
     if (!request_.quiet) fmt::print(stderr, "no --hlp given: training one ({} episodes) in {}\n",
                                     config_.integer("auto.switch_train_episodes"), sub.out.string());
-    HallwayRun(sub).run();
+    ExperimentRun(sub).run();
     summary["prerequisites"]["switch_train"] = sub.out.string();
     return sub.out / "policies" / "hlp.tdp";
   }
@@ -435,7 +372,7 @@ class HallwayRun {
     summary["agents"] = agents_summary(history, names_);
     summary["team"] = team_summary(history);
     summary["changes"] = change_summary(schedule, history, names_, episodes());
-    facl::write_policy_file(request_.out / "policies" / "llp.tdp", llp_file(agents, names_));
+    facl::write_policy_file(request_.out / "policies" / "llp.tdp", llp_file(agents, names_, setup_.llp_kind()));
   }
 
   int env_change_every() const { return static_cast<int>(config_.integer("env.change_every")); }
@@ -460,11 +397,11 @@ class HallwayRun {
   // pretrain.checkpoint_every episodes the greedy policy is validated and the best one is kept;
   // the final evaluation plays fresh episodes with the kept policy.
   void pretrain(json& summary) {
-    auto agents = make_agents(hallway_, names_, seed_);
-    if (request_.llp) load_llp(agents, names_, *request_.llp);
+    auto agents = make_agents(setup_, names_, seed_);
+    if (request_.llp) load_llp(agents, names_, *request_.llp, setup_.llp_kind());
     InProcessAgents agent_port(agents, game_.observation_size());
     InProcessSwitches always_on = fixed_switches(agent_count(), true, switch_params_from(config_));
-    const auto schedule = schedule_from(config_, "fixed", hallway_.nominal, episodes(), env_change_every());
+    const auto schedule = make_schedule(setup_, config_, "fixed", episodes(), env_change_every());
 
     const int every = static_cast<int>(config_.integer("pretrain.checkpoint_every"));
     const int validation = static_cast<int>(config_.integer("pretrain.checkpoint_episodes"));
@@ -496,10 +433,46 @@ class HallwayRun {
                                 {"kept_greedy_success", best_success}, {"list", checkpoints}};
 
     const int eval = static_cast<int>(config_.integer("pretrain.eval_episodes"));
+    if (eval > 0 && !setup_.cooperative) {
+      summary["scripted_evaluation"] = scripted_evaluation(agents, eval);
+      return;
+    }
     if (eval > 0)
       summary["greedy_evaluation"] = {
           {"episodes", eval},
           {"success_ratio", greedy_success(agents, schedule.at(episodes()), eval, "plant/evaluation")}};
+  }
+
+  // The territory's sides, each greedy against a scripted opponent in the nominal environment, as
+  // trained and untrained: the invader against a pure-pursuit defender, the defender against an
+  // invader that drives straight to the target. Win ratios (a timeout counts for the defender).
+  json scripted_evaluation(std::vector<controllers::LlpAgent>& trained, int episodes) {
+    const auto untrained = make_agents(setup_, names_, seed_);
+    const double steer_max = config_.real("territory.steer_max");
+    struct Match {
+      const char* name;
+      int learner;
+      AgentAgainstScript::Script script;
+    };
+    const Match matches[] = {{"invader_vs_pure_pursuit_defender", plant::TerritoryGame::kInvader, &plant::pure_pursuit_defender},
+                             {"defender_vs_straight_to_goal_invader", plant::TerritoryGame::kDefender,
+                              &plant::straight_to_goal_invader}};
+    json out{{"episodes", episodes}};
+    for (const auto& m : matches) {
+      for (const bool is_trained : {true, false}) {
+        controllers::LlpAgent agent = is_trained ? trained[m.learner] : untrained[m.learner];
+        AgentAgainstScript port(agent, m.learner, m.script, steer_max, game_.observation_size());
+        InProcessSwitches off = fixed_switches(agent_count(), false, switch_params_from(config_));
+        const auto fixed = plant::EnvironmentSchedule::fixed(setup_.nominal, {});
+        plant::EpisodeDriver driver(game_, fixed, port, off, facl::stream_seed(seed_, "plant/scripted"));
+        History history(names_.size());
+        play(driver, episodes, nullptr, &history, nullptr);
+        const auto& wins = history.success[m.learner];
+        out[m.name][is_trained ? "trained" : "untrained"] =
+            static_cast<double>(std::count(wins.begin(), wins.end(), 1)) / episodes;
+      }
+    }
+    return out;
   }
 
   // The switch's scales from greedy episodes of the LLP in the nominal environment (SPEC section 4):
@@ -515,7 +488,7 @@ class HallwayRun {
     const int n = static_cast<int>(config_.integer("switch.calibration_episodes"));
     InProcessAgents port(agents, game_.observation_size());
     InProcessSwitches off = fixed_switches(agent_count(), false, params);
-    const auto fixed = plant::EnvironmentSchedule::fixed(hallway_.nominal, {});
+    const auto fixed = plant::EnvironmentSchedule::fixed(setup_.nominal, {});
     plant::EpisodeDriver driver(game_, fixed, port, off, facl::stream_seed(seed_, "plant/calibration"));
     std::vector<double> stds;
     for (int e = 0; e < n; ++e)
@@ -553,8 +526,8 @@ class HallwayRun {
 
   void switch_train(json& summary) {
     const fs::path llp = pretrained_llp(summary);
-    auto agents = make_agents(hallway_, names_, seed_);
-    load_llp(agents, names_, llp);
+    auto agents = make_agents(setup_, names_, seed_);
+    load_llp(agents, names_, llp, setup_.llp_kind());
     SwitchParams params = switch_params_from(config_);
     const SwitchScales scales = switch_scales(agents, params, summary);
     const auto inputs = switch_inputs_from(config_, scales.mu_range, scales.sigma_max);
@@ -571,7 +544,7 @@ class HallwayRun {
     std::vector<LearningSwitch*> learned;
     const std::string& mode = config_.choice("switch.mode");
     InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
-    const auto schedule = schedule_from(config_, "random", hallway_.nominal, episodes(),
+    const auto schedule = make_schedule(setup_, config_, "random", episodes(),
                                         static_cast<int>(config_.integer("switch_train.change_every")));
 
     // Validation: every switch_train.validate_every episodes the frozen switch is deployed with the
@@ -604,7 +577,7 @@ class HallwayRun {
                                {"list", validations}};
     }
     if (!learned.empty())
-      facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(learned, switch_units(config_, names_), params));
+      facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(learned, switch_units(config_, names_), params, setup_.hlp_kind()));
   }
 
   // Deploys frozen copies of `learned` with fresh copies of the pretrained agents on the validation
@@ -623,8 +596,8 @@ class HallwayRun {
     InProcessSwitches switches(std::move(frozen), agent_count(), team_combine_from(config_));
     const int episodes = static_cast<int>(config_.integer("switch_train.validation_episodes"));
     const auto schedule = plant::EnvironmentSchedule::random(
-        hallway_.nominal, static_cast<int>(config_.integer("switch_train.validation_change_every")),
-        random_ranges(config_), facl::stream_seed(seed_, "validation/schedule"), episodes);
+        setup_.nominal, static_cast<int>(config_.integer("switch_train.validation_change_every")),
+        setup_.random_ranges, facl::stream_seed(seed_, "validation/schedule"), episodes);
     plant::EpisodeDriver driver(game_, schedule, port, switches, facl::stream_seed(seed_, "validation/plant"));
     History history(names_.size());
     play(driver, episodes, nullptr, &history, nullptr);
@@ -635,27 +608,27 @@ class HallwayRun {
 
   void deploy(json& summary) {
     const fs::path llp = pretrained_llp(summary);
-    auto agents = make_agents(hallway_, names_, seed_);
-    load_llp(agents, names_, llp);
+    auto agents = make_agents(setup_, names_, seed_);
+    load_llp(agents, names_, llp, setup_.llp_kind());
     InProcessAgents agent_port(agents, game_.observation_size());
     SwitchParams params = switch_params_from(config_);
     const std::string& mode = config_.choice("switch.mode");
     std::vector<std::unique_ptr<LearningSwitch>> hlps;
-    if (mode == "learned") hlps = load_hlp(trained_hlp(summary, llp), switch_units(config_, names_), params, seed_, false);
+    if (mode == "learned") hlps = load_hlp(trained_hlp(summary, llp), switch_units(config_, names_), params, seed_, false, setup_.hlp_kind());
     const SwitchScales scales{0, 0, config_.real("switch.threshold")};  // the threshold baseline's level
     std::vector<LearningSwitch*> learned;
     InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
-    const auto schedule = schedule_from(config_, "hard", hallway_.nominal, episodes(), env_change_every());
+    const auto schedule = make_schedule(setup_, config_, setup_.deploy_schedule, episodes(), env_change_every());
     play_main(agents, agent_port, switches, schedule, summary);
     if (!learned.empty())
-      facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(learned, switch_units(config_, names_), params));
+      facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(learned, switch_units(config_, names_), params, setup_.hlp_kind()));
   }
 
   const RunRequest& request_;
   Config config_;
   std::uint64_t seed_;
-  Hallway hallway_;
-  plant::HallwayGame game_;
+  GameSetup setup_;
+  plant::Game& game_;
   std::vector<std::string> names_;
   std::vector<std::string> env_names_;
   std::function<void()> after_episode_done_;  // runs after the last episode, before the policies are saved
@@ -664,20 +637,24 @@ class HallwayRun {
 }  // namespace
 
 const std::vector<std::string>& experiment_names() {
-  static const std::vector<std::string> names{"hallway-pretrain", "hallway-switch-train", "hallway-deploy"};
+  static const std::vector<std::string> names{"hallway-pretrain",   "hallway-switch-train",   "hallway-deploy",
+                                              "territory-pretrain", "territory-switch-train", "territory-deploy"};
   return names;
 }
 
 std::string episodes_key(const std::string& experiment) {
-  if (experiment == "hallway-pretrain") return "pretrain.episodes";
-  if (experiment == "hallway-switch-train") return "switch_train.episodes";
-  if (experiment == "hallway-deploy") return "deploy.episodes";
-  throw std::invalid_argument("unknown experiment '" + experiment + "'");
+  game_of_experiment(experiment);  // refuses an unknown experiment
+  if (experiment.ends_with("-pretrain")) return "pretrain.episodes";
+  if (experiment.ends_with("-switch-train")) return "switch_train.episodes";
+  return "deploy.episodes";
 }
 
 void run_experiment(const RunRequest& request) {
   episodes_key(request.experiment);  // refuses an unknown experiment before anything is written
-  HallwayRun(request).run();
+  if (request.config.game() != game_of_experiment(request.experiment))
+    throw std::invalid_argument("the configuration is for the " + request.config.game() + ", the experiment '" +
+                                request.experiment + "' for the " + game_of_experiment(request.experiment));
+  ExperimentRun(request).run();
 }
 
 }  // namespace tdswitch::app

@@ -50,6 +50,35 @@ class InProcessAgents final : public plant::AgentPort {
   std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> reset_weights_;
 };
 
+// One learning agent against a scripted opponent (evaluation in the territory): agent `learner`
+// plays its LLP (greedy unless told otherwise), the other agent the scripted policy.
+class AgentAgainstScript final : public plant::AgentPort {
+ public:
+  using Script = double (*)(std::span<const double> observation, double gain, double steer_max);
+  AgentAgainstScript(controllers::LlpAgent& agent, int learner, Script script, double steer_max, int observation_size)
+      : agent_(agent), learner_(learner), script_(script), steer_max_(steer_max),
+        observation_size_(static_cast<size_t>(observation_size)) {}
+
+  void start_episode(const plant::EpisodeStart& start) override { agent_.start_episode(start.learning[learner_] != 0); }
+  void exchange(const plant::StepMessage& m, std::span<double> actions) override {
+    for (size_t a = 0; a < actions.size(); ++a) {
+      const auto obs = m.observations.subspan(a * observation_size_, observation_size_);
+      actions[a] = static_cast<int>(a) == learner_ ? agent_.observe(obs, m.rewards[a], m.status)
+                                                   : script_(obs, 1.0, steer_max_);
+    }
+  }
+  void finish_episode(int, std::span<facl::TdSummary> td) override {
+    for (size_t a = 0; a < td.size(); ++a) td[a] = static_cast<int>(a) == learner_ ? agent_.td_summary() : facl::TdSummary{};
+  }
+
+ private:
+  controllers::LlpAgent& agent_;
+  int learner_;
+  Script script_;
+  double steer_max_;
+  size_t observation_size_;
+};
+
 // The switches: one per agent (scope agent) or one for all (scope team, fed the agents' combined
 // TD statistics). Each is a SwitchPolicy: the learned HLP or a baseline.
 class InProcessSwitches final : public plant::SwitchPort {

@@ -59,7 +59,10 @@ int main(int argc, char** argv) {
   evaluate->add_option("--jobs", eval.jobs, "runs in parallel")->default_val(2);
   evaluate->add_flag("--quiet", eval.quiet, "no progress bar or table on stderr");
 
+  std::string config_game = "hallway";
   auto* config_cmd = cli.add_subcommand("config", "print every configuration key, its default and what it allows");
+  config_cmd->add_option("--game", config_game, "defaults of this game: hallway or territory")
+      ->check(CLI::IsMember({"hallway", "territory"}));
 
   try {
     cli.parse(argc, argv);
@@ -73,7 +76,7 @@ int main(int argc, char** argv) {
 
   try {
     if (config_cmd->parsed()) {
-      std::fputs(Config().to_yaml(true).c_str(), stdout);
+      std::fputs(Config(config_game).to_yaml(true).c_str(), stdout);
       return 0;
     }
     if (evaluate->parsed()) {
@@ -94,6 +97,7 @@ int main(int argc, char** argv) {
     request.plot = plot;
     request.quiet = quiet;
     const std::string episodes_key_name = episodes_key(experiment);  // unknown experiment: refused here
+    request.config = Config(game_of_experiment(experiment));
     if (!config_file.empty()) request.config.load_yaml_file(config_file);
     for (const auto& s : sets) request.config.set_assignment(s);
     if (seed) request.config.set("seed", std::to_string(*seed), "--seed");

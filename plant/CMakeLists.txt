@@ -1,3 +1,3 @@
 # Games, environment schedule, episode driver (Algorithm 1) and its ports. No DDS.
-add_library(tdswitch_plant game.cpp hallway.cpp environment.cpp episode_driver.cpp)
+add_library(tdswitch_plant game.cpp hallway.cpp territory.cpp scripted_opponents.cpp environment.cpp episode_driver.cpp)
 target_link_libraries(tdswitch_plant PUBLIC tdswitch_facl)

@@ -42,7 +42,7 @@ expect_error "flipped byte" "checksum mismatch" "$TDSWITCH" run hallway-deploy -
 head -c 1000 "$GOOD" >"$WORK/truncated.tdp"
 expect_error "truncated policy file" "truncated" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp "$WORK/truncated.tdp" --quiet
 expect_error "mismatched policy file" "the configuration expects" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp "$GOOD" --set hallway.mfs=5 --quiet
-expect_error "LLP given as HLP" "expected an HLP" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp "$GOOD" --hlp "$GOOD" --quiet
+expect_error "LLP given as HLP" "expected 'hlp/hallway'" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp "$GOOD" --hlp "$GOOD" --quiet
 
 # Unwritable output folder: a path below a regular file (root can write anywhere else).
 touch "$WORK/a-file"
