@@ -44,3 +44,40 @@ tdswitch_cli_test(switch_modes 300)
 tdswitch_cli_test(switch_reaction 300)
 tdswitch_unit_test(plant/territory_test.cpp)
 tdswitch_unit_test(plant/scripted_opponents_test.cpp)
+
+# DDS runtime tests (runtime/): labelled "dds", the loop-timing ones also "timing" (run serially, so
+# that no other test competes for the 2 cores). Each test uses its own run id, hence partition, and
+# every wait has a timeout. runtime_peer is a helper process some of them start, not a test.
+if(TARGET tdswitch_runtime)
+  add_executable(runtime_peer runtime/runtime_peer.cpp)
+  set_target_properties(runtime_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(runtime_peer PRIVATE tdswitch_runtime)
+
+  function(tdswitch_runtime_test source)
+    cmake_parse_arguments(ARG "TIMING" "" "" ${ARGN})
+    get_filename_component(unit ${source} NAME_WE)
+    set(name runtime_${unit})  # e.g. runtime_config_test: app/ may have a config_test of its own
+    add_executable(${name} ${source})
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/runtime)
+    target_link_libraries(${name} PRIVATE GTest::gtest_main tdswitch_runtime)
+    target_compile_definitions(${name} PRIVATE TDSWITCH_RUNTIME_PEER="$<TARGET_FILE:runtime_peer>")
+    add_dependencies(${name} runtime_peer)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds TIMEOUT 60)
+    if(ARG_TIMING)
+      # A list does not survive gtest_discover_tests' PROPERTIES: label the discovered tests (listed
+      # in ${name}_TESTS) from a script ctest runs after the discovery's own.
+      set(script ${CMAKE_CURRENT_BINARY_DIR}/${name}_timing.cmake)
+      file(WRITE ${script} "if(DEFINED ${name}_TESTS)\n"
+                           "  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"dds;timing\" RUN_SERIAL TRUE)\n"
+                           "endif()\n")
+      set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${script})
+    endif()
+  endfunction()
+
+  tdswitch_runtime_test(runtime/dds_test.cpp)
+  tdswitch_runtime_test(runtime/qos_test.cpp)
+  tdswitch_runtime_test(runtime/config_test.cpp)
+  tdswitch_runtime_test(runtime/discovery_test.cpp)
+  tdswitch_runtime_test(runtime/fixed_rate_loop_test.cpp TIMING)
+endif()

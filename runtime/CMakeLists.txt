@@ -1,0 +1,9 @@
+# DDS runtime: RAII over the Cyclone C API, QoS profiles, the loopback config, the discovery barrier
+# and the fixed-rate loop. The only library that compiles the generated topic code (tdswitch_idl).
+find_package(Threads REQUIRED)
+
+add_library(tdswitch_runtime dds.cpp qos.cpp config.cpp discovery.cpp fixed_rate_loop.cpp)
+target_include_directories(tdswitch_runtime PUBLIC ${PROJECT_SOURCE_DIR}
+  # The generated tdswitch.h, without linking tdswitch_idl (which would compile tdswitch.c again).
+  $<TARGET_PROPERTY:tdswitch_idl,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(tdswitch_runtime PRIVATE tdswitch_idl PUBLIC CycloneDDS::ddsc Threads::Threads)

@@ -1,0 +1,329 @@
+#include "runtime/dds.hpp"
+
+#include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <stdexcept>
+
+namespace tdswitch::runtime {
+
+void throw_dds_error(dds_return_t rc, std::string_view what) {
+  throw std::runtime_error("dds: " + std::string(what) + ": " + retcode_name(rc));
+}
+
+std::string retcode_name(dds_return_t rc) { return dds_strretcode(-rc); }
+
+dds_duration_t to_dds_duration(std::chrono::nanoseconds d) {
+  if (d == std::chrono::nanoseconds::max()) return DDS_INFINITY;
+  return d.count() < 0 ? 0 : static_cast<dds_duration_t>(d.count());
+}
+
+// ---- Qos ----------------------------------------------------------------------------------------
+
+namespace {
+dds_qos_t* new_qos() {
+  dds_qos_t* q = dds_create_qos();
+  if (q == nullptr) throw std::bad_alloc();
+  return q;
+}
+}  // namespace
+
+Qos::Qos() : qos_(new_qos()) {}
+Qos::~Qos() {
+  if (qos_ != nullptr) dds_delete_qos(qos_);
+}
+Qos::Qos(const Qos& other) : qos_(new_qos()) {
+  try {
+    check(dds_copy_qos(qos_, other.qos_), "copying a QoS");
+  } catch (...) {
+    dds_delete_qos(qos_);
+    throw;
+  }
+}
+Qos& Qos::operator=(const Qos& other) {
+  if (this != &other) *this = Qos(other);
+  return *this;
+}
+Qos::Qos(Qos&& other) noexcept : qos_(std::exchange(other.qos_, nullptr)) {}
+Qos& Qos::operator=(Qos&& other) noexcept {
+  if (this != &other) {
+    if (qos_ != nullptr) dds_delete_qos(qos_);
+    qos_ = std::exchange(other.qos_, nullptr);
+  }
+  return *this;
+}
+
+Qos Qos::of(dds_entity_t entity) {
+  Qos q;
+  check(dds_get_qos(entity, q.get()), "reading the QoS of entity " + std::to_string(entity));
+  return q;
+}
+
+// ---- entities -----------------------------------------------------------------------------------
+
+Entity& Entity::operator=(Entity&& other) noexcept {
+  if (this != &other) {
+    reset();
+    handle_ = std::exchange(other.handle_, 0);
+  }
+  return *this;
+}
+
+void Entity::reset() noexcept {
+  if (handle_ > 0) {
+    // BAD_PARAMETER / ALREADY_DELETED: it went with its parent; nothing else can fail here.
+    (void)dds_delete(handle_);
+  }
+  handle_ = 0;
+}
+
+Participant::Participant(const ParticipantOptions& options)
+    : domain_(acquire_domain(options.domain, options.config ? *options.config : default_domain_config())),
+      identity_(options.identity) {
+  Qos qos;
+  if (!identity_.empty()) {
+    dds_qset_userdata(qos.get(), identity_.data(), identity_.size());
+    dds_qset_entity_name(qos.get(), identity_.c_str());
+  }
+  entity_ = Entity(check(dds_create_participant(options.domain, qos.get(), nullptr),
+                         "creating a participant in domain " + std::to_string(options.domain) +
+                             (identity_.empty() ? std::string() : " as '" + identity_ + "'")));
+}
+
+Publisher::Publisher(const Participant& participant, const Qos& qos)
+    : entity_(check(dds_create_publisher(participant.handle(), qos.get(), nullptr), "creating a publisher")) {}
+
+Subscriber::Subscriber(const Participant& participant, const Qos& qos)
+    : entity_(check(dds_create_subscriber(participant.handle(), qos.get(), nullptr), "creating a subscriber")) {}
+
+dds_entity_t create_topic(dds_entity_t participant, const dds_topic_descriptor_t& descriptor,
+                          const std::string& name, const dds_qos_t* qos) {
+  return check(dds_create_topic(participant, &descriptor, name.c_str(), qos, nullptr), "creating topic " + name);
+}
+
+dds_entity_t create_writer(dds_entity_t publisher, dds_entity_t topic, const dds_qos_t* qos, const std::string& what) {
+  return check(dds_create_writer(publisher, topic, qos, nullptr), "creating a writer of " + what);
+}
+
+dds_entity_t create_reader(dds_entity_t subscriber, dds_entity_t topic, const dds_qos_t* qos, const std::string& what) {
+  return check(dds_create_reader(subscriber, topic, qos, nullptr), "creating a reader of " + what);
+}
+
+dds_entity_t create_read_condition(dds_entity_t reader, const std::string& what) {
+  return check(dds_create_readcondition(reader, DDS_ANY_STATE), "creating a read condition on " + what);
+}
+
+// ---- matched-endpoint waits ---------------------------------------------------------------------
+
+std::uint32_t matched_readers(dds_entity_t writer) {
+  dds_publication_matched_status_t s;
+  check(dds_get_publication_matched_status(writer, &s), "reading the publication-matched status");
+  return s.current_count;
+}
+
+std::uint32_t matched_writers(dds_entity_t reader) {
+  dds_subscription_matched_status_t s;
+  check(dds_get_subscription_matched_status(reader, &s), "reading the subscription-matched status");
+  return s.current_count;
+}
+
+namespace {
+
+// Waits on the entity's status condition; reading the status resets it, so a change between the
+// read and the wait leaves it triggered and the wait returns at once.
+bool wait_for_matched(dds_entity_t entity, std::uint32_t status_bit, std::uint32_t count,
+                      std::chrono::nanoseconds timeout, std::uint32_t (*current)(dds_entity_t)) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const dds_entity_t participant = check(dds_get_participant(entity), "finding the participant of an endpoint");
+  Entity waitset(check(dds_create_waitset(participant), "creating a waitset for a matched-status wait"));
+  std::uint32_t old_mask = 0;
+  check(dds_get_status_mask(entity, &old_mask), "reading a status mask");
+  check(dds_set_status_mask(entity, old_mask | status_bit), "setting a status mask");
+  struct RestoreMask {
+    dds_entity_t entity;
+    std::uint32_t mask;
+    ~RestoreMask() { (void)dds_set_status_mask(entity, mask); }
+  } restore{entity, old_mask};
+  check(dds_waitset_attach(waitset.handle(), entity, 0), "attaching an endpoint to a waitset");
+  for (;;) {
+    if (current(entity) >= count) return true;
+    const auto elapsed = Clock::now() - start;
+    if (elapsed >= timeout) return false;
+    // Capped: a status condition is an optimisation here, the count is the truth.
+    const auto slice = std::min<std::chrono::nanoseconds>(timeout - elapsed, std::chrono::milliseconds(100));
+    check(dds_waitset_wait(waitset.handle(), nullptr, 0, to_dds_duration(slice)), "waiting for matching endpoints");
+  }
+}
+
+}  // namespace
+
+bool wait_for_matched_readers(dds_entity_t writer, std::uint32_t count, std::chrono::nanoseconds timeout) {
+  return wait_for_matched(writer, DDS_PUBLICATION_MATCHED_STATUS, count, timeout, &matched_readers);
+}
+
+bool wait_for_matched_writers(dds_entity_t reader, std::uint32_t count, std::chrono::nanoseconds timeout) {
+  return wait_for_matched(reader, DDS_SUBSCRIPTION_MATCHED_STATUS, count, timeout, &matched_writers);
+}
+
+// ---- conditions and waitsets ----------------------------------------------------------------------
+
+GuardCondition::GuardCondition(const Participant& participant)
+    : entity_(check(dds_create_guardcondition(participant.handle()), "creating a guard condition")) {}
+
+void GuardCondition::set(bool triggered) {
+  check(dds_set_guardcondition(entity_.handle(), triggered), "setting a guard condition");
+}
+
+bool GuardCondition::triggered() const {
+  bool t = false;
+  check(dds_read_guardcondition(entity_.handle(), &t), "reading a guard condition");
+  return t;
+}
+
+bool GuardCondition::take() {
+  bool t = false;
+  check(dds_take_guardcondition(entity_.handle(), &t), "taking a guard condition");
+  return t;
+}
+
+WaitSet::WaitSet(const Participant& participant)
+    : entity_(check(dds_create_waitset(participant.handle()), "creating a waitset")),
+      shutdown_(check(dds_create_guardcondition(participant.handle()), "creating a shutdown guard")) {
+  attach(shutdown_.handle(), kShutdownToken);
+}
+
+void WaitSet::attach(dds_entity_t entity, dds_attach_t token) {
+  check(dds_waitset_attach(entity_.handle(), entity, token), "attaching to a waitset");
+}
+
+void WaitSet::detach(dds_entity_t entity) {
+  check(dds_waitset_detach(entity_.handle(), entity), "detaching from a waitset");
+}
+
+WaitResult WaitSet::wait(std::chrono::nanoseconds timeout) {
+  const dds_return_t n = check(
+      dds_waitset_wait(entity_.handle(), triggered_.data(), triggered_.size(), to_dds_duration(timeout)),
+      "waiting on a waitset");
+  const std::size_t returned = std::min(static_cast<std::size_t>(n), triggered_.size());
+  WaitResult result;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < returned; ++i) {
+    if (triggered_[i] == kShutdownToken)
+      result.shutdown = true;
+    else
+      triggered_[kept++] = triggered_[i];
+  }
+  // More triggered than the array holds: the guard may be among those not returned.
+  if (static_cast<std::size_t>(n) > triggered_.size() && !result.shutdown) result.shutdown = shutdown_requested();
+  result.triggered = std::span<const dds_attach_t>(triggered_.data(), kept);
+  return result;
+}
+
+void WaitSet::request_shutdown() {
+  check(dds_set_guardcondition(shutdown_.handle(), true), "requesting shutdown");
+}
+
+bool WaitSet::shutdown_requested() const {
+  bool t = false;
+  check(dds_read_guardcondition(shutdown_.handle(), &t), "reading the shutdown guard");
+  return t;
+}
+
+// ---- signals ------------------------------------------------------------------------------------
+
+namespace {
+
+std::atomic<bool> g_installed{false};
+std::atomic<int> g_signal{0};
+std::atomic<int> g_pipe_write{-1};
+struct sigaction g_old_int;
+struct sigaction g_old_term;
+
+constexpr char kSignalled = 'S';
+constexpr char kQuit = 'Q';
+
+extern "C" void on_shutdown_signal(int sig) {
+  // Async-signal-safe only: atomics (lock-free) and write(2).
+  const int saved_errno = errno;
+  g_signal.store(sig);
+  const int fd = g_pipe_write.load();
+  if (fd >= 0) {
+    const ssize_t w = ::write(fd, &kSignalled, 1);
+    (void)w;  // a full pipe already holds a wake-up
+  }
+  errno = saved_errno;
+}
+
+}  // namespace
+
+ShutdownOnSignal::ShutdownOnSignal() {
+  if (g_installed.exchange(true)) throw std::logic_error("ShutdownOnSignal: one is installed already");
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) {
+    g_installed = false;
+    throw std::runtime_error("ShutdownOnSignal: pipe2 failed");
+  }
+  pipe_read_ = fds[0];
+  pipe_write_ = fds[1];
+  (void)::fcntl(pipe_write_, F_SETFL, O_NONBLOCK);  // the handler must never block
+  g_signal = 0;
+  g_pipe_write = pipe_write_;
+  watcher_ = std::thread([this] { watch(); });
+
+  struct sigaction sa {};
+  sa.sa_handler = on_shutdown_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND | SA_RESTART;
+  if (::sigaction(SIGINT, &sa, &g_old_int) != 0 || ::sigaction(SIGTERM, &sa, &g_old_term) != 0) {
+    teardown();
+    throw std::runtime_error("ShutdownOnSignal: sigaction failed");
+  }
+}
+
+ShutdownOnSignal::~ShutdownOnSignal() { teardown(); }
+
+void ShutdownOnSignal::teardown() noexcept {
+  if (pipe_write_ < 0) return;
+  (void)::sigaction(SIGINT, &g_old_int, nullptr);
+  (void)::sigaction(SIGTERM, &g_old_term, nullptr);
+  g_pipe_write = -1;
+  const ssize_t w = ::write(pipe_write_, &kQuit, 1);
+  (void)w;
+  if (watcher_.joinable()) watcher_.join();
+  ::close(pipe_read_);
+  ::close(pipe_write_);
+  pipe_read_ = pipe_write_ = -1;
+  g_installed = false;
+}
+
+void ShutdownOnSignal::notify(const WaitSet& waitset) {
+  const std::lock_guard lock(mutex_);
+  guards_.push_back(waitset.shutdown_guard());
+  if (g_signal.load() != 0) (void)dds_set_guardcondition(waitset.shutdown_guard(), true);
+}
+
+int ShutdownOnSignal::signal_number() const noexcept { return g_signal.load(); }
+
+void ShutdownOnSignal::watch() {
+  // The handler runs in some other thread; this one only turns the pipe's bytes into DDS calls.
+  sigset_t block;
+  sigemptyset(&block);
+  sigaddset(&block, SIGINT);
+  sigaddset(&block, SIGTERM);
+  (void)pthread_sigmask(SIG_BLOCK, &block, nullptr);
+  for (;;) {
+    char byte = 0;
+    const ssize_t n = ::read(pipe_read_, &byte, 1);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0 || byte == kQuit) return;
+    const std::lock_guard lock(mutex_);
+    for (const dds_entity_t guard : guards_) (void)dds_set_guardcondition(guard, true);  // gone: skipped
+  }
+}
+
+}  // namespace tdswitch::runtime
