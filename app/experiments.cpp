@@ -20,6 +20,7 @@
 #include "facl/policy_file.hpp"
 #include "facl/random.hpp"
 #include "plant/episode_driver.hpp"
+#include "app/components.hpp"
 #include "app/game_setup.hpp"
 #include "plant/scripted_opponents.hpp"
 #include "plant/territory.hpp"
@@ -38,120 +39,6 @@ using learning_switch::SwitchParams;
 constexpr double kRecovered = 0.95;
 
 // ---- Building the components from the configuration -------------------------------------------
-
-SwitchParams switch_params_from(const Config& c) {
-  SwitchParams p;
-  const double clip = c.real("switch.weight_clip");
-  p.learning = {c.real("switch.alpha"), c.real("switch.beta"), c.real("switch.gamma")};
-  if (clip > 0) {
-    p.learning.weight_min = -clip;
-    p.learning.weight_max = clip;
-  }
-  p.rule = c.choice("switch.rule") == "paper" ? learning_switch::DecisionRule::kPaper
-                                               : learning_switch::DecisionRule::kBernoulli;
-  p.sigma = c.real("switch.sigma");
-  p.a = c.real("switch.a");
-  p.d = c.real("switch.d");
-  p.cost_on = c.real("switch.cost_on");
-  p.filter = c.real("switch.filter");
-  return p;
-}
-
-std::vector<facl::FuzzyPartition> switch_inputs_from(const Config& c, double mu_range, double sigma_max) {
-  const int k = static_cast<int>(c.integer("switch.mfs"));
-  return {facl::FuzzyPartition(-mu_range, mu_range, k), facl::FuzzyPartition(0.0, sigma_max, k)};
-}
-
-std::vector<controllers::LlpAgent> make_agents(const GameSetup& h, const std::vector<std::string>& names,
-                                               std::uint64_t seed) {
-  std::vector<controllers::LlpAgent> agents;
-  for (const auto& n : names) agents.emplace_back(facl::RuleBase(h.llp_inputs), h.llp, facl::make_rng(seed, "llp/" + n));
-  return agents;
-}
-
-void load_llp(std::vector<controllers::LlpAgent>& agents, const std::vector<std::string>& names, const fs::path& path,
-              const std::string& kind) {
-  const facl::PolicyFile file = facl::read_policy_file(path);
-  const std::string source = path.string();
-  if (file.kind != kind)
-    throw facl::PolicyFileError(fmt::format("policy file {}: holds '{}', expected '{}'", source, file.kind, kind));
-  for (size_t a = 0; a < agents.size(); ++a) {
-    for (const char* part : {"actor", "critic"}) {
-      const auto& e = file.entry(names[a] + "/" + part, source);
-      facl::check_entry_shape(e, agents[a].policy().rules().inputs(), source);
-      (std::string(part) == "actor" ? agents[a].policy().actor() : agents[a].policy().critic()) = e.params;
-    }
-  }
-}
-
-facl::PolicyFile policy_file_of(const std::string& kind, const std::vector<std::string>& names,
-                                const std::vector<const facl::ActorCritic*>& policies,
-                                std::vector<std::pair<std::string, double>> meta = {}) {
-  facl::PolicyFile file{kind, std::move(meta), {}};
-  for (size_t a = 0; a < names.size(); ++a) {
-    file.entries.push_back({names[a] + "/actor", policies[a]->rules().inputs(), policies[a]->actor()});
-    file.entries.push_back({names[a] + "/critic", policies[a]->rules().inputs(), policies[a]->critic()});
-  }
-  return file;
-}
-
-facl::PolicyFile llp_file(const std::vector<controllers::LlpAgent>& agents, const std::vector<std::string>& names,
-                          const std::string& kind) {
-  std::vector<const facl::ActorCritic*> p;
-  for (const auto& a : agents) p.push_back(&a.policy());
-  return policy_file_of(kind, names, p);
-}
-
-std::vector<std::pair<std::string, double>> hlp_meta(const SwitchParams& p) {
-  return {{"a", p.a}, {"d", p.d}};
-}
-
-// The switches of a run: one per agent, or one "team" switch (switch.scope).
-std::vector<std::string> switch_units(const Config& c, const std::vector<std::string>& agents) {
-  return c.choice("switch.scope") == "team" ? std::vector<std::string>{"team"} : agents;
-}
-
-learning_switch::TeamCombine team_combine_from(const Config& c) {
-  return c.choice("switch.team_combine") == "worst" ? learning_switch::TeamCombine::kWorst
-                                                    : learning_switch::TeamCombine::kMean;
-}
-
-facl::PolicyFile hlp_file(const std::vector<LearningSwitch*>& switches, const std::vector<std::string>& units,
-                          const SwitchParams& params, const std::string& kind) {
-  std::vector<const facl::ActorCritic*> p;
-  for (const auto* s : switches) p.push_back(&s->policy());
-  return policy_file_of(kind, units, p, hlp_meta(params));
-}
-
-// A trained HLP carries its own input ranges and reward scales (they may have been calibrated).
-std::vector<std::unique_ptr<LearningSwitch>> load_hlp(const fs::path& path, const std::vector<std::string>& units,
-                                                      SwitchParams& params, std::uint64_t seed, bool training,
-                                                      const std::string& kind) {
-  const facl::PolicyFile file = facl::read_policy_file(path);
-  const std::string source = path.string();
-  if (file.kind != kind)
-    throw facl::PolicyFileError(fmt::format("policy file {}: holds '{}', expected '{}'", source, file.kind, kind));
-  params.a = file.meta_value("a", source);
-  params.d = file.meta_value("d", source);
-  std::vector<std::unique_ptr<LearningSwitch>> switches;
-  for (const auto& n : units) {
-    if (!std::any_of(file.entries.begin(), file.entries.end(), [&](const auto& e) { return e.name == n + "/actor"; }))
-      throw facl::PolicyFileError(fmt::format("policy file {}: no switch for '{}'{}", source, n,
-                                              n == "team" ? " (was it trained with switch.scope=agent?)"
-                                                          : " (was it trained with switch.scope=team?)"));
-    const auto& actor = file.entry(n + "/actor", source);
-    const auto& critic = file.entry(n + "/critic", source);
-    if (actor.inputs.size() != 2)
-      throw facl::PolicyFileError(fmt::format("policy file {}: entry '{}' has {} inputs, an HLP has 2", source,
-                                              actor.name, actor.inputs.size()));
-    facl::check_entry_shape(critic, actor.inputs, source);
-    switches.push_back(std::make_unique<LearningSwitch>(facl::RuleBase(actor.inputs), params,
-                                                        facl::make_rng(seed, "hlp/" + n), training));
-    switches.back()->policy().actor() = actor.params;
-    switches.back()->policy().critic() = critic.params;
-  }
-  return switches;
-}
 
 // ---- Playing episodes and summarising them ------------------------------------------------------
 
@@ -356,7 +243,7 @@ class ExperimentRun {
   }
 
   // Plays `episodes` in `schedule` with the given switch port; writes CSV and summary.
-  void play_main(std::vector<controllers::LlpAgent>& agents, InProcessAgents& agent_port, plant::SwitchPort& switches,
+  void play_main(std::vector<controllers::LlpAgent>* agents, plant::AgentPort& agent_port, plant::SwitchPort& switches,
                  const plant::EnvironmentSchedule& schedule, json& summary,
                  const std::function<void(int)>& after_episode = {}) {
     plant::EpisodeDriver driver(game_, schedule, agent_port, switches, facl::stream_seed(seed_, "plant"));
@@ -372,7 +259,7 @@ class ExperimentRun {
     summary["agents"] = agents_summary(history, names_);
     summary["team"] = team_summary(history);
     summary["changes"] = change_summary(schedule, history, names_, episodes());
-    facl::write_policy_file(request_.out / "policies" / "llp.tdp", llp_file(agents, names_, setup_.llp_kind()));
+    if (agents) facl::write_policy_file(request_.out / "policies" / "llp.tdp", llp_file(*agents, names_, setup_.llp_kind()));
   }
 
   int env_change_every() const { return static_cast<int>(config_.integer("env.change_every")); }
@@ -426,7 +313,7 @@ class ExperimentRun {
         agents[a].policy().critic() = best[a].policy().critic();
       }
     };
-    play_main(agents, agent_port, always_on, schedule, summary, checkpoint);
+    play_main(&agents, agent_port, always_on, schedule, summary, checkpoint);
     after_episode_done_ = {};
     if (every > 0)
       summary["checkpoints"] = {{"every", every}, {"validation_episodes", validation}, {"kept_episode", best_episode},
@@ -567,7 +454,7 @@ class ExperimentRun {
         for (const auto* s : learned) best.emplace_back(s->policy().actor(), s->policy().critic());
       }
     };
-    play_main(agents, agent_port, switches, schedule, summary, validate);
+    play_main(&agents, agent_port, switches, schedule, summary, validate);
     if (!best.empty()) {
       for (size_t u = 0; u < learned.size(); ++u) {
         learned[u]->policy().actor() = best[u].first;
@@ -607,6 +494,11 @@ class ExperimentRun {
   }
 
   void deploy(json& summary) {
+    if (request_.remote_agents && request_.remote_switches) {
+      const auto schedule = make_schedule(setup_, config_, setup_.deploy_schedule, episodes(), env_change_every());
+      play_main(nullptr, *request_.remote_agents, *request_.remote_switches, schedule, summary);
+      return;
+    }
     const fs::path llp = pretrained_llp(summary);
     auto agents = make_agents(setup_, names_, seed_);
     load_llp(agents, names_, llp, setup_.llp_kind());
@@ -619,7 +511,7 @@ class ExperimentRun {
     std::vector<LearningSwitch*> learned;
     InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
     const auto schedule = make_schedule(setup_, config_, setup_.deploy_schedule, episodes(), env_change_every());
-    play_main(agents, agent_port, switches, schedule, summary);
+    play_main(&agents, agent_port, switches, schedule, summary);
     if (!learned.empty())
       facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(learned, switch_units(config_, names_), params, setup_.hlp_kind()));
   }
@@ -651,6 +543,8 @@ std::string episodes_key(const std::string& experiment) {
 
 void run_experiment(const RunRequest& request) {
   episodes_key(request.experiment);  // refuses an unknown experiment before anything is written
+  if ((request.remote_agents || request.remote_switches) && !request.experiment.ends_with("-deploy"))
+    throw std::invalid_argument("only a *-deploy experiment runs with remote agents and switches");
   if (request.config.game() != game_of_experiment(request.experiment))
     throw std::invalid_argument("the configuration is for the " + request.config.game() + ", the experiment '" +
                                 request.experiment + "' for the " + game_of_experiment(request.experiment));

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "app/config.hpp"
+#include "plant/ports.hpp"
 
 namespace tdswitch::app {
 
@@ -18,6 +19,11 @@ struct RunRequest {
   std::optional<std::filesystem::path> hlp;  // trained HLP file
   bool plot = false;
   bool quiet = false;  // no progress lines
+  // Deployed: the agents and switches live in other processes behind these ports (a DDS transport).
+  // Only for *-deploy; the run then builds no components of its own and saves no policies (each node
+  // saves its own), but writes the same episodes.csv and summary.json.
+  plant::AgentPort* remote_agents = nullptr;
+  plant::SwitchPort* remote_switches = nullptr;
 };
 
 const std::vector<std::string>& experiment_names();

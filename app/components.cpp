@@ -1,0 +1,130 @@
+#include "app/components.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
+
+#include "facl/random.hpp"
+
+namespace tdswitch::app {
+
+namespace fs = std::filesystem;
+using learning_switch::LearningSwitch;
+using learning_switch::SwitchParams;
+
+namespace {
+
+facl::PolicyFile policy_file_of(const std::string& kind, const std::vector<std::string>& names,
+                                const std::vector<const facl::ActorCritic*>& policies,
+                                std::vector<std::pair<std::string, double>> meta = {}) {
+  facl::PolicyFile file{kind, std::move(meta), {}};
+  for (size_t a = 0; a < names.size(); ++a) {
+    file.entries.push_back({names[a] + "/actor", policies[a]->rules().inputs(), policies[a]->actor()});
+    file.entries.push_back({names[a] + "/critic", policies[a]->rules().inputs(), policies[a]->critic()});
+  }
+  return file;
+}
+
+std::vector<std::pair<std::string, double>> hlp_meta(const SwitchParams& p) { return {{"a", p.a}, {"d", p.d}}; }
+
+}  // namespace
+
+SwitchParams switch_params_from(const Config& c) {
+  SwitchParams p;
+  const double clip = c.real("switch.weight_clip");
+  p.learning = {c.real("switch.alpha"), c.real("switch.beta"), c.real("switch.gamma")};
+  if (clip > 0) {
+    p.learning.weight_min = -clip;
+    p.learning.weight_max = clip;
+  }
+  p.rule = c.choice("switch.rule") == "paper" ? learning_switch::DecisionRule::kPaper
+                                               : learning_switch::DecisionRule::kBernoulli;
+  p.sigma = c.real("switch.sigma");
+  p.a = c.real("switch.a");
+  p.d = c.real("switch.d");
+  p.cost_on = c.real("switch.cost_on");
+  p.filter = c.real("switch.filter");
+  return p;
+}
+
+std::vector<facl::FuzzyPartition> switch_inputs_from(const Config& c, double mu_range, double sigma_max) {
+  const int k = static_cast<int>(c.integer("switch.mfs"));
+  return {facl::FuzzyPartition(-mu_range, mu_range, k), facl::FuzzyPartition(0.0, sigma_max, k)};
+}
+
+std::vector<controllers::LlpAgent> make_agents(const GameSetup& h, const std::vector<std::string>& names,
+                                               std::uint64_t seed) {
+  std::vector<controllers::LlpAgent> agents;
+  for (const auto& n : names) agents.emplace_back(facl::RuleBase(h.llp_inputs), h.llp, facl::make_rng(seed, "llp/" + n));
+  return agents;
+}
+
+void load_llp(std::vector<controllers::LlpAgent>& agents, const std::vector<std::string>& names, const fs::path& path,
+              const std::string& kind) {
+  const facl::PolicyFile file = facl::read_policy_file(path);
+  const std::string source = path.string();
+  if (file.kind != kind)
+    throw facl::PolicyFileError(fmt::format("policy file {}: holds '{}', expected '{}'", source, file.kind, kind));
+  for (size_t a = 0; a < agents.size(); ++a) {
+    for (const char* part : {"actor", "critic"}) {
+      const auto& e = file.entry(names[a] + "/" + part, source);
+      facl::check_entry_shape(e, agents[a].policy().rules().inputs(), source);
+      (std::string(part) == "actor" ? agents[a].policy().actor() : agents[a].policy().critic()) = e.params;
+    }
+  }
+}
+
+facl::PolicyFile llp_file(const std::vector<controllers::LlpAgent>& agents, const std::vector<std::string>& names,
+                          const std::string& kind) {
+  std::vector<const facl::ActorCritic*> p;
+  for (const auto& a : agents) p.push_back(&a.policy());
+  return policy_file_of(kind, names, p);
+}
+
+// The switches of a run: one per agent, or one "team" switch (switch.scope).
+std::vector<std::string> switch_units(const Config& c, const std::vector<std::string>& agents) {
+  return c.choice("switch.scope") == "team" ? std::vector<std::string>{"team"} : agents;
+}
+
+learning_switch::TeamCombine team_combine_from(const Config& c) {
+  return c.choice("switch.team_combine") == "worst" ? learning_switch::TeamCombine::kWorst
+                                                    : learning_switch::TeamCombine::kMean;
+}
+
+facl::PolicyFile hlp_file(const std::vector<LearningSwitch*>& switches, const std::vector<std::string>& units,
+                          const SwitchParams& params, const std::string& kind) {
+  std::vector<const facl::ActorCritic*> p;
+  for (const auto* s : switches) p.push_back(&s->policy());
+  return policy_file_of(kind, units, p, hlp_meta(params));
+}
+
+// A trained HLP carries its own input ranges and reward scales (they may have been calibrated).
+std::vector<std::unique_ptr<LearningSwitch>> load_hlp(const fs::path& path, const std::vector<std::string>& units,
+                                                      SwitchParams& params, std::uint64_t seed, bool training,
+                                                      const std::string& kind) {
+  const facl::PolicyFile file = facl::read_policy_file(path);
+  const std::string source = path.string();
+  if (file.kind != kind)
+    throw facl::PolicyFileError(fmt::format("policy file {}: holds '{}', expected '{}'", source, file.kind, kind));
+  params.a = file.meta_value("a", source);
+  params.d = file.meta_value("d", source);
+  std::vector<std::unique_ptr<LearningSwitch>> switches;
+  for (const auto& n : units) {
+    if (!std::any_of(file.entries.begin(), file.entries.end(), [&](const auto& e) { return e.name == n + "/actor"; }))
+      throw facl::PolicyFileError(fmt::format("policy file {}: no switch for '{}'{}", source, n,
+                                              n == "team" ? " (was it trained with switch.scope=agent?)"
+                                                          : " (was it trained with switch.scope=team?)"));
+    const auto& actor = file.entry(n + "/actor", source);
+    const auto& critic = file.entry(n + "/critic", source);
+    if (actor.inputs.size() != 2)
+      throw facl::PolicyFileError(fmt::format("policy file {}: entry '{}' has {} inputs, an HLP has 2", source,
+                                              actor.name, actor.inputs.size()));
+    facl::check_entry_shape(critic, actor.inputs, source);
+    switches.push_back(std::make_unique<LearningSwitch>(facl::RuleBase(actor.inputs), params,
+                                                        facl::make_rng(seed, "hlp/" + n), training));
+    switches.back()->policy().actor() = actor.params;
+    switches.back()->policy().critic() = critic.params;
+  }
+  return switches;
+}
+
+}  // namespace tdswitch::app
