@@ -186,6 +186,7 @@ class ExperimentRun {
   void run() {
     const std::string& name = request_.experiment;
     check_given_policies();  // a bad --llp or --hlp is refused before anything is written
+    main_schedule();         // so is a schedule that does not fit the game
     prepare_output_folder(request_.out);
     prepare_output_folder(request_.out / "policies");
     write_file_atomically(request_.out / "config.yaml", config_.to_yaml());
@@ -262,6 +263,16 @@ class ExperimentRun {
     if (agents) facl::write_policy_file(request_.out / "policies" / "llp.tdp", llp_file(*agents, names_, setup_.llp_kind()));
   }
 
+  // The schedule of this run's own episodes.
+  plant::EnvironmentSchedule main_schedule() const {
+    const std::string& name = request_.experiment;
+    if (name.ends_with("-pretrain")) return make_schedule(setup_, config_, "fixed", episodes(), env_change_every());
+    if (name.ends_with("-switch-train"))
+      return make_schedule(setup_, config_, "random", episodes(),
+                           static_cast<int>(config_.integer("switch_train.change_every")));
+    return make_schedule(setup_, config_, setup_.deploy_schedule, episodes(), env_change_every());
+  }
+
   int env_change_every() const { return static_cast<int>(config_.integer("env.change_every")); }
   int agent_count() const { return static_cast<int>(names_.size()); }
 
@@ -288,7 +299,7 @@ class ExperimentRun {
     if (request_.llp) load_llp(agents, names_, *request_.llp, setup_.llp_kind());
     InProcessAgents agent_port(agents, game_.observation_size());
     InProcessSwitches always_on = fixed_switches(agent_count(), true, switch_params_from(config_));
-    const auto schedule = make_schedule(setup_, config_, "fixed", episodes(), env_change_every());
+    const auto schedule = main_schedule();
 
     const int every = static_cast<int>(config_.integer("pretrain.checkpoint_every"));
     const int validation = static_cast<int>(config_.integer("pretrain.checkpoint_episodes"));
@@ -431,8 +442,7 @@ class ExperimentRun {
     std::vector<LearningSwitch*> learned;
     const std::string& mode = config_.choice("switch.mode");
     InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
-    const auto schedule = make_schedule(setup_, config_, "random", episodes(),
-                                        static_cast<int>(config_.integer("switch_train.change_every")));
+    const auto schedule = main_schedule();
 
     // Validation: every switch_train.validate_every episodes the frozen switch is deployed with the
     // pretrained LLP on a random validation schedule of its own; the best one is kept.
@@ -495,7 +505,7 @@ class ExperimentRun {
 
   void deploy(json& summary) {
     if (request_.remote_agents && request_.remote_switches) {
-      const auto schedule = make_schedule(setup_, config_, setup_.deploy_schedule, episodes(), env_change_every());
+      const auto schedule = main_schedule();
       play_main(nullptr, *request_.remote_agents, *request_.remote_switches, schedule, summary);
       return;
     }
@@ -510,7 +520,7 @@ class ExperimentRun {
     const SwitchScales scales{0, 0, config_.real("switch.threshold")};  // the threshold baseline's level
     std::vector<LearningSwitch*> learned;
     InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
-    const auto schedule = make_schedule(setup_, config_, setup_.deploy_schedule, episodes(), env_change_every());
+    const auto schedule = main_schedule();
     play_main(&agents, agent_port, switches, schedule, summary);
     if (!learned.empty())
       facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(learned, switch_units(config_, names_), params, setup_.hlp_kind()));

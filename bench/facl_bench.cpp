@@ -96,6 +96,26 @@ void BM_FaclStepGreedy(benchmark::State& state) {
 }
 BENCHMARK(BM_FaclStepGreedy);
 
+// The territory's shape: 4 inputs x 11 membership functions (14,641 rules, 16 firing); its larger
+// parameter vectors no longer fit in L1.
+void BM_FaclStepLearningTerritory(benchmark::State& state) {
+  const double pi = 3.141592653589793;
+  facl::RuleBase rules({facl::FuzzyPartition(-pi, pi, 11), facl::FuzzyPartition(0, 14.142, 11),
+                        facl::FuzzyPartition(-pi, pi, 11), facl::FuzzyPartition(0, 14.142, 11)});
+  facl::Rng rng(7);
+  std::uniform_real_distribution<double> angle(-pi, pi), distance(0, 14.142);
+  std::vector<std::array<double, 4>> obs(1024);
+  for (auto& o : obs) o = {angle(rng), distance(rng), angle(rng), distance(rng)};
+  controllers::LlpParams params{{0.1, 0.05, 0.7}, 0.5, -pi / 4, pi / 4};
+  controllers::LlpAgent agent(std::move(rules), params, facl::Rng(1));
+  agent.start_episode(true);
+  agent.observe(obs[0], 0.0, plant::StepStatus::kFirst);
+  size_t i = 1;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(agent.observe(obs[i++ & 1023], 0.01, plant::StepStatus::kRunning));
+}
+BENCHMARK(BM_FaclStepLearningTerritory);
+
 }  // namespace
 
 BENCHMARK_MAIN();

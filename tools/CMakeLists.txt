@@ -5,6 +5,11 @@ configure_file(plot_run.py ${TDSWITCH_PLOT} COPYONLY
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
                    GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 
+# tools/plot_fig7.py: the territory's Fig. 7 (learned switch against learning off), as tdswitch-plot-fig7.
+configure_file(plot_fig7.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-plot-fig7 COPYONLY
+  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
+                   GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+
 if(TDSWITCH_BUILD_TESTS)
   # The top-level file calls enable_testing() only after this directory; enabling it here too
   # makes CMake write this directory's CTestTestfile (harmless if already enabled).

@@ -44,6 +44,14 @@ expect_error "truncated policy file" "truncated" "$TDSWITCH" run hallway-deploy 
 expect_error "mismatched policy file" "the configuration expects" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp "$GOOD" --set hallway.mfs=5 --quiet
 expect_error "LLP given as HLP" "expected 'hlp/hallway'" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp "$GOOD" --hlp "$GOOD" --quiet
 
+# The territory's environment and geometry are range-checked too.
+expect_error "territory speed out of range" "key 'territory.v_invader': value '2'" "$TDSWITCH" run territory-pretrain --out "$OUT" --set territory.v_invader=2
+expect_error "territory L out of range" "key 'territory.l_defender': value '0.1'" "$TDSWITCH" run territory-pretrain --out "$OUT" --set territory.l_defender=0.1
+expect_error "territory radius non-positive" "key 'territory.capture_radius': value '0'" "$TDSWITCH" run territory-pretrain --out "$OUT" --set territory.capture_radius=0
+expect_error "territory speed range inverted" "env.speed_min (1.2) exceeds env.speed_max (0.8)" "$TDSWITCH" run territory-switch-train --out "$OUT" --set env.speed_min=1.2 --set env.speed_max=0.8
+expect_error "hallway schedule on the territory" "'hard' is a schedule of the hallway" "$TDSWITCH" run territory-deploy --out "$OUT" --set env.schedule=hard --episodes 1
+expect_error "hallway LLP for the territory" "expected 'llp/territory'" "$TDSWITCH" run territory-deploy --out "$OUT" --llp "$GOOD"
+
 # Unwritable output folder: a path below a regular file (root can write anywhere else).
 touch "$WORK/a-file"
 expect_error "unwritable output folder" "cannot create output folder" "$TDSWITCH" run hallway-pretrain --out "$WORK/a-file/sub" --episodes 1
