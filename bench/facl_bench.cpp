@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include "controllers/llp_agent.hpp"
@@ -82,6 +83,25 @@ void BM_FaclStepLearning(benchmark::State& state) {
     benchmark::DoNotOptimize(agent.observe(obs[i++ & 1023], 0.01, plant::StepStatus::kRunning));
 }
 BENCHMARK(BM_FaclStepLearning);
+
+// The same learning step along a trajectory: consecutive states are neighbours, as in a control
+// loop at dt = 0.01 s, so that successive steps share rules and cache lines (the random pool above is
+// the worst case).
+void BM_FaclStepLearningTrajectory(benchmark::State& state) {
+  std::vector<std::array<double, 4>> obs(4096);
+  for (size_t i = 0; i < obs.size(); ++i) {
+    const double t = static_cast<double>(i) / obs.size();  // one pass down the hallway
+    obs[i] = {15.0 * (1.0 - t), 1.0 + std::sin(6.0 * t), 0.5 * std::cos(4.0 * t), 1.0 + std::cos(5.0 * t)};
+  }
+  controllers::LlpParams params{{0.5, 0.3, 0.995}, 0.9, -2, 2};
+  controllers::LlpAgent agent(hallway_rules(), params, facl::Rng(1));
+  agent.start_episode(true);
+  agent.observe(obs[0], 0.0, plant::StepStatus::kFirst);
+  size_t i = 1;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(agent.observe(obs[i++ & 4095], 0.01, plant::StepStatus::kRunning));
+}
+BENCHMARK(BM_FaclStepLearningTrajectory);
 
 // The same step with learning off: inference and TD only (what a deployed LLP does).
 void BM_FaclStepGreedy(benchmark::State& state) {
