@@ -454,7 +454,7 @@ class ExperimentRun {
     json validations = json::array();
     auto validate = [&](int e) {
       if (every == 0 || learned.empty() || (e % every != 0 && e != episodes())) return;
-      const auto [success, learning] = validation_run(pretrained, learned, params);
+      const auto [success, learning] = validation_run(pretrained, learned);
       const double score = success - config_.real("switch_train.validation_learning_cost") * learning;
       validations.push_back({{"episode", e}, {"success", success}, {"learning_fraction", learning}, {"score", score}});
       if (score >= best_score) {
@@ -480,7 +480,7 @@ class ExperimentRun {
   // Deploys frozen copies of `learned` with fresh copies of the pretrained agents on the validation
   // schedule; returns the team's success and the fraction of episodes with learning on.
   std::pair<double, double> validation_run(const std::vector<controllers::LlpAgent>& pretrained,
-                                           const std::vector<LearningSwitch*>& learned, const SwitchParams& params) {
+                                           const std::vector<LearningSwitch*>& learned) {
     auto agents = pretrained;
     InProcessAgents port(agents, game_.observation_size());
     std::vector<std::unique_ptr<learning_switch::SwitchPolicy>> frozen;
@@ -489,7 +489,6 @@ class ExperimentRun {
       copy->set_training(false);
       frozen.push_back(std::move(copy));
     }
-    (void)params;
     InProcessSwitches switches(std::move(frozen), agent_count(), team_combine_from(config_));
     const int episodes = static_cast<int>(config_.integer("switch_train.validation_episodes"));
     const auto schedule = plant::EnvironmentSchedule::random(

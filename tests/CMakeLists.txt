@@ -43,6 +43,8 @@ tdswitch_cli_test(learning 300)
 tdswitch_cli_test(switch_modes 300)
 tdswitch_cli_test(switch_reaction 300)
 tdswitch_unit_test(plant/territory_test.cpp)
+tdswitch_unit_test(app/config_test.cpp)
+target_link_libraries(config_test PRIVATE tdswitch_app)
 tdswitch_unit_test(plant/scripted_opponents_test.cpp)
 
 # DDS runtime tests (runtime/): labelled "dds", the loop-timing ones also "timing" (run serially, so

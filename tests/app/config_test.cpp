@@ -1,0 +1,89 @@
+// The configuration: embedded defaults per game, validation of every value with an error naming the
+// key, the value and what is allowed, YAML files, and the effective YAML round trip.
+#include "app/config.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+namespace tdswitch::app {
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, DefaultsAreSpecsPerGame) {
+  const Config hallway("hallway");
+  EXPECT_DOUBLE_EQ(hallway.real("llp.alpha"), 0.5);
+  EXPECT_DOUBLE_EQ(hallway.real("llp.gamma"), 0.995);
+  EXPECT_EQ(hallway.integer("switch.mfs"), 7);
+  const Config territory("territory");
+  EXPECT_DOUBLE_EQ(territory.real("llp.alpha"), 0.1);
+  EXPECT_DOUBLE_EQ(territory.real("llp.gamma"), 0.7);
+  EXPECT_DOUBLE_EQ(territory.real("switch.gamma"), 0.995);
+  EXPECT_EQ(territory.integer("switch.mfs"), 11);
+  EXPECT_EQ(territory.choice("switch.scope"), "agent");
+  EXPECT_THROW(Config("chess"), ConfigError);
+}
+
+TEST(Config, SetValidatesTypeAndRange) {
+  Config c;
+  c.set("llp.alpha", "0.25");
+  EXPECT_DOUBLE_EQ(c.real("llp.alpha"), 0.25);
+  c.set_assignment("seed=42");
+  EXPECT_EQ(c.integer("seed"), 42);
+  EXPECT_EQ(error_of([&] { c.set("llp.gamma", "1.5"); }),
+            "config (--set): key 'llp.gamma': value '1.5' is not allowed; expected a number in [0, 1]");
+  EXPECT_NE(error_of([&] { c.set("seed", "1.5"); }).find("expected an integer"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.set("switch.calibrate", "yes"); }).find("true or false"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.set("hallway.dt", "0"); }).find("(0, 1]"), std::string::npos);  // open bound
+  EXPECT_NE(error_of([&] { c.set("llp.alpha", "nan"); }).find("value 'nan'"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.set("llp.alpha", "0.1x"); }).find("value '0.1x'"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.set("llp.alpah", "0.1"); }).find("did you mean 'llp.alpha'"), std::string::npos);
+  EXPECT_DOUBLE_EQ(c.real("llp.gamma"), 0.995);  // a refused value changes nothing
+}
+
+TEST(Config, YamlFileAndEffectiveYamlRoundTrip) {
+  const auto dir = std::filesystem::temp_directory_path() / ("tdswitch-config-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir / "in.yaml");
+    f << "seed: 7\nllp:\n  alpha: 0.2\nswitch:\n  mode: threshold\n  threshold: 0.15\n";
+  }
+  Config c;
+  c.load_yaml_file(dir / "in.yaml");
+  EXPECT_EQ(c.integer("seed"), 7);
+  EXPECT_DOUBLE_EQ(c.real("llp.alpha"), 0.2);
+  EXPECT_EQ(c.choice("switch.mode"), "threshold");
+  {
+    std::ofstream f(dir / "effective.yaml");
+    f << c.to_yaml(true);  // with the comments
+  }
+  Config back;
+  back.load_yaml_file(dir / "effective.yaml");
+  EXPECT_EQ(back.to_yaml(), c.to_yaml());
+  {
+    std::ofstream f(dir / "bad.yaml");
+    f << "llp:\n  alpha: [1, 2]\n";
+  }
+  EXPECT_NE(error_of([&] { Config().load_yaml_file(dir / "bad.yaml"); }).find("must be a single value"),
+            std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Config, GameOfExperiment) {
+  EXPECT_EQ(game_of_experiment("hallway-deploy"), "hallway");
+  EXPECT_EQ(game_of_experiment("territory-switch-train"), "territory");
+  EXPECT_THROW(game_of_experiment("territory-play"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tdswitch::app
