@@ -23,7 +23,9 @@ constexpr std::string_view kLoopbackXml =
     R"(</General>)"
     R"(<Discovery><ParticipantIndex>auto</ParticipantIndex>)"
     R"(<MaxAutoParticipantIndex>32</MaxAutoParticipantIndex>)"
-    R"(<Peers><Peer address="127.0.0.1"/></Peers></Discovery>)"
+    R"(<Peers><Peer address="127.0.0.1"/></Peers>)"
+    // A killed peer is noticed when its lease expires: 2 s rather than the default 10 s (DESIGN.md).
+    R"(<LeaseDuration>2s</LeaseDuration></Discovery>)"
     R"(</Domain></CycloneDDS>)";
 
 // Recursive: a DomainHandle's destructor takes it too, and may run while it is held (the last

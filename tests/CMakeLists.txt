@@ -82,5 +82,27 @@ if(TARGET tdswitch_runtime)
   tdswitch_runtime_test(runtime/config_test.cpp)
   tdswitch_runtime_test(runtime/discovery_test.cpp)
   tdswitch_runtime_test(runtime/fixed_rate_loop_test.cpp TIMING)
+
+  # Deployed runs (tdswitch-launch, the nodes, a rogue publisher): bash scripts, label "dds", each
+  # with its own run ids and temporary folder, killing what it started by pid.
+  add_executable(rogue_publisher deploy/rogue_publisher.cpp)
+  set_target_properties(rogue_publisher PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(rogue_publisher PRIVATE tdswitch_runtime)
+  function(tdswitch_deploy_test name script timeout)
+    add_test(NAME deploy.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/${script}_test.sh ${ARGN})
+    set_tests_properties(deploy.${name} PROPERTIES LABELS dds TIMEOUT ${timeout}
+      ENVIRONMENT "TDSWITCH_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY};ROGUE=$<TARGET_FILE:rogue_publisher>")
+  endfunction()
+  tdswitch_deploy_test(equivalence_hallway equivalence 90 hallway 30)
+  tdswitch_deploy_test(equivalence_territory equivalence 90 territory 10)
+  tdswitch_deploy_test(equivalence_agent_switches equivalence 90 hallway 10 switch.scope=agent switch.mode=threshold)
+  tdswitch_deploy_test(isolation isolation 90)
+  tdswitch_deploy_test(auto_prerequisites auto_prerequisites 90)
+  tdswitch_deploy_test(controller_killed controller_killed 90)
+  tdswitch_deploy_test(missing_participant missing_participant 60)
+  tdswitch_deploy_test(rogue rogue 90)
+  # Timing: alone on the machine.
+  tdswitch_deploy_test(realtime realtime 90)
+  set_tests_properties(deploy.realtime PROPERTIES LABELS "dds;timing" RUN_SERIAL TRUE)
 endif()
 tdswitch_cli_test(territory_learning 300)

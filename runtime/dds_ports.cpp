@@ -1,0 +1,342 @@
+#include "runtime/dds_ports.hpp"
+
+#include <sys/prctl.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+
+#include "runtime/fixed_rate_loop.hpp"
+
+namespace tdswitch::runtime {
+
+namespace {
+
+using std::chrono::nanoseconds;
+constexpr nanoseconds kResendAfter = std::chrono::milliseconds(100);
+constexpr nanoseconds kSlice = std::chrono::milliseconds(100);
+
+double seconds(nanoseconds d) { return std::chrono::duration<double>(d).count(); }
+
+int index_of(const std::vector<std::string>& names, const char* name) {
+  if (name == nullptr) return -1;
+  for (size_t i = 0; i < names.size(); ++i)
+    if (std::strcmp(names[i].c_str(), name) == 0) return static_cast<int>(i);
+  return -1;
+}
+
+bool same_run(const char* run, const std::string& expected) { return run != nullptr && expected == run; }
+
+void sleep_until_ns(std::int64_t t) {
+  timespec ts{static_cast<time_t>(t / 1000000000), static_cast<long>(t % 1000000000)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+// A reader profile deeper than the documented keep-last 1 (history is not request-offered, so it
+// still matches): a burst of bad samples on an agent's instance must not push out its valid one.
+Qos deep(TopicKind kind, Pacing pacing, nanoseconds period, std::int32_t depth) {
+  QosProfile p = topic_profile(kind, pacing, period);
+  p.depth = std::max(p.depth, depth);
+  return make_qos(p);
+}
+
+}  // namespace
+
+Percentile3 percentiles(std::vector<std::int64_t>& v) {
+  if (v.empty()) return {};
+  std::sort(v.begin(), v.end());
+  const auto rank = [&](double q) {
+    size_t r = static_cast<size_t>(std::ceil(q * static_cast<double>(v.size())));
+    return v[std::min(v.size() - 1, r == 0 ? 0 : r - 1)];
+  };
+  return {rank(0.5), rank(0.99), v.back()};
+}
+
+PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, PlantLinkOptions options)
+    : options_(std::move(options)),
+      barrier_(barrier),
+      publisher_(participant, partition_qos(options_.run)),
+      subscriber_(participant, partition_qos(options_.run)),
+      start_topic_(make_topic<tdswitch_msg_EpisodeStart>(participant)),
+      observation_topic_(make_topic<tdswitch_msg_AgentObservation>(participant, options_.pacing, options_.period)),
+      command_topic_(make_topic<tdswitch_msg_AgentCommand>(participant, options_.pacing, options_.period)),
+      report_topic_(make_topic<tdswitch_msg_EpisodeReport>(participant)),
+      decision_topic_(make_topic<tdswitch_msg_SwitchDecision>(participant)),
+      start_writer_(make_writer(publisher_, start_topic_)),
+      observation_writer_(make_writer(publisher_, observation_topic_, options_.pacing, options_.period)),
+      command_reader_(subscriber_, command_topic_,
+                      deep(TopicKind::kAgentCommand, options_.pacing, options_.period, 32)),
+      report_reader_(make_reader(subscriber_, report_topic_)),
+      decision_reader_(subscriber_, decision_topic_, deep(TopicKind::kSwitchDecision, Pacing::kLockstep, {}, 8)),
+      commands_(participant),
+      reports_(participant),
+      decisions_(participant) {
+  commands_.attach(command_reader_, 1);
+  reports_.attach(report_reader_, 1);
+  decisions_.attach(decision_reader_, 1);
+  if (options_.pacing == Pacing::kRealtime) {
+    counters_.lateness_ns.reserve(1 << 20);  // 2.9 h at 100 Hz without a reallocation in the loop
+    // Tight timer wake-ups (CYCLONE.md). mlockall was tried and made p99 lateness worse here.
+    ::prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  }
+}
+
+bool PlantLink::wait_matched(nanoseconds timeout) {
+  const auto n = static_cast<std::uint32_t>(options_.agents.size());
+  const auto u = static_cast<std::uint32_t>(options_.units.size());
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  auto left = [&] { return std::max(nanoseconds(0), end - std::chrono::steady_clock::now()); };
+  return start_writer_.wait_for_readers(n, left()) && observation_writer_.wait_for_readers(n, left()) &&
+         command_reader_.wait_for_writers(n, left()) && report_reader_.wait_for_writers(n, left()) &&
+         decision_reader_.wait_for_writers(u, left());
+}
+
+std::string PlantLink::lost_roles(const std::vector<std::string>& roles) {
+  barrier_.update();
+  std::string out;
+  for (const auto& r : barrier_.missing(roles)) out += (out.empty() ? "" : ", ") + r;
+  return out;
+}
+
+// ---- agents -------------------------------------------------------------------------------------
+
+DdsAgentPort::DdsAgentPort(PlantLink& link)
+    : link_(link), pending_(link.options_.agents.size()), held_(link.options_.agents.size(), 0.0) {
+  for (const auto& a : link.options_.agents) roles_.push_back("controller/" + a);
+}
+
+void DdsAgentPort::start_episode(const plant::EpisodeStart& start) {
+  const auto& o = link_.options_;
+  std::vector<tdswitch_msg_NamedValue> env;
+  for (const auto& [name, value] : start.environment->values())
+    env.push_back({const_cast<char*>(name.c_str()), value});
+  std::vector<tdswitch_msg_AgentLearning> learning;
+  for (size_t a = 0; a < o.agents.size(); ++a)
+    learning.push_back({const_cast<char*>(o.agents[a].c_str()), start.learning[a] != 0});
+  tdswitch_msg_EpisodeStart s{};
+  s.run = const_cast<char*>(o.run.c_str());
+  s.episode = start.episode;
+  s.environment = {static_cast<std::uint32_t>(env.size()), static_cast<std::uint32_t>(env.size()), env.data(), false};
+  s.environment_changed = start.environment_changed;
+  s.learning = {static_cast<std::uint32_t>(learning.size()), static_cast<std::uint32_t>(learning.size()),
+                learning.data(), false};
+  link_.start_writer_.write(s);
+}
+
+void DdsAgentPort::publish_observations(const plant::StepMessage& m, bool only_pending) {
+  const auto& o = link_.options_;
+  const size_t k = static_cast<size_t>(o.observation_size);
+  tdswitch_msg_AgentObservation s{};
+  s.run = const_cast<char*>(o.run.c_str());
+  s.episode = m.episode;
+  s.step = m.step;
+  s.status = static_cast<tdswitch_msg_StepStatus>(m.status);
+  for (size_t a = 0; a < o.agents.size(); ++a) {
+    if (only_pending && !pending_[a]) continue;
+    s.agent = const_cast<char*>(o.agents[a].c_str());
+    s.observation = {static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(k),
+                     const_cast<double*>(m.observations.data() + a * k), false};
+    s.reward = m.rewards[a];
+    link_.observation_writer_.write(s);
+  }
+}
+
+void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actions) {
+  const auto& o = link_.options_;
+  auto& c = link_.counters_;
+  // The clock starts once every controller answered the run's first observation (a lockstep
+  // handshake: the first sample after matching may take a while, and it is not a deadline miss).
+  const bool realtime = o.pacing == Pacing::kRealtime && c.steps > 0;
+  ++c.steps;
+  std::int64_t deadline = 0;
+  if (realtime) {
+    // Absolute deadlines; an overrun skips the periods it covered instead of catching up.
+    const std::int64_t period = o.period.count();
+    const std::int64_t now = monotonic_now_ns();
+    if (next_deadline_ns_ == 0) next_deadline_ns_ = now;
+    if (now > next_deadline_ns_ + period) {
+      const std::int64_t skipped = (now - next_deadline_ns_) / period;
+      c.missed_periods += static_cast<std::uint64_t>(skipped);
+      next_deadline_ns_ += skipped * period;
+    }
+    sleep_until_ns(next_deadline_ns_);
+    const std::int64_t wakeup = monotonic_now_ns();
+    c.lateness_ns.push_back(wakeup - next_deadline_ns_);
+    // The command is due one period after its observation went out: a controller always has a
+    // whole period. A late wake-up of the plant itself shows as lateness (and, beyond a period, as
+    // missed periods), not as the controller's miss.
+    deadline = wakeup + period;
+    next_deadline_ns_ += period;
+  }
+  std::fill(pending_.begin(), pending_.end(), 1);
+  size_t left = pending_.size();
+  publish_observations(m, false);
+
+  const auto start = std::chrono::steady_clock::now();
+  auto last_send = start;
+  while (left > 0) {
+    link_.command_reader_.take_each([&](const tdswitch_msg_AgentCommand& cmd, const dds_sample_info_t&) {
+      const int a = index_of(o.agents, cmd.agent);
+      if (a < 0 || !same_run(cmd.run, o.run) || cmd.episode != m.episode || cmd.step != m.step || !pending_[a]) {
+        ++c.stale_dropped;
+        return;
+      }
+      if (!std::isfinite(cmd.action) || cmd.action < o.action_min || cmd.action > o.action_max) {
+        ++c.invalid_dropped;
+        return;
+      }
+      actions[a] = cmd.action;
+      held_[a] = cmd.action;
+      pending_[a] = 0;
+      --left;
+    });
+    if (left == 0) break;
+    const auto now = std::chrono::steady_clock::now();
+    if (realtime) {
+      const std::int64_t t = monotonic_now_ns();
+      if (t >= deadline) {
+        for (size_t a = 0; a < pending_.size(); ++a)
+          if (pending_[a]) {
+            actions[a] = held_[a];
+            if (++c.deadline_misses <= 10 && std::getenv("TDSWITCH_DEBUG_MISSES"))
+              std::fprintf(stderr, "deadline miss: %s episode %d step %d\n", o.agents[a].c_str(), m.episode, m.step);
+          }
+        break;
+      }
+      link_.commands_.wait(nanoseconds(deadline - t));
+      continue;
+    }
+    const nanoseconds waited = now - start;
+    if (waited >= o.step_timeout) {
+      std::string who;
+      for (size_t a = 0; a < pending_.size(); ++a)
+        if (pending_[a]) who += (who.empty() ? "" : ", ") + roles_[a];
+      const std::string lost = link_.lost_roles(roles_);
+      throw std::runtime_error(
+          (lost.empty() ? "no valid command from " + who : "lost participant " + lost) + " within " +
+          std::to_string(seconds(o.step_timeout)).substr(0, 4) + " s" +
+          (lost.empty() ? ": participant lost or stalled" : "") + " (run " + o.run + ", episode " +
+          std::to_string(m.episode) + ", step " + std::to_string(m.step) + ")");
+    }
+    if (now - last_send >= kResendAfter) {
+      const std::string lost = link_.lost_roles(roles_);
+      if (!lost.empty())
+        throw std::runtime_error("lost participant " + lost + " (run " + o.run + ", episode " +
+                                 std::to_string(m.episode) + ", step " + std::to_string(m.step) + ")");
+      publish_observations(m, true);
+      ++c.resent;
+      last_send = now;
+    }
+    const auto w = link_.commands_.wait(std::min(kResendAfter, o.step_timeout - waited));
+    if (w.shutdown) throw std::runtime_error("interrupted");
+  }
+}
+
+void DdsAgentPort::finish_episode(int episode, std::span<facl::TdSummary> td) {
+  const auto& o = link_.options_;
+  auto& c = link_.counters_;
+  std::fill(pending_.begin(), pending_.end(), 1);
+  size_t left = pending_.size();
+  const auto start = std::chrono::steady_clock::now();
+  while (left > 0) {
+    link_.report_reader_.take_each([&](const tdswitch_msg_EpisodeReport& r, const dds_sample_info_t&) {
+      const int a = index_of(o.agents, r.agent);
+      if (a < 0 || !same_run(r.run, o.run) || r.episode != episode || !pending_[a]) {
+        if (a < 0 || r.episode > episode) ++c.stale_dropped;  // older ones are the transient-local history
+        return;
+      }
+      if (!std::isfinite(r.td_mean) || !std::isfinite(r.td_std) || r.td_count < 0) {
+        ++c.invalid_dropped;
+        return;
+      }
+      td[a] = {r.td_mean, r.td_std, r.td_count};
+      pending_[a] = 0;
+      --left;
+    });
+    if (left == 0) break;
+    const nanoseconds waited = std::chrono::steady_clock::now() - start;
+    if (waited >= o.episode_timeout) {
+      std::string who;
+      for (size_t a = 0; a < pending_.size(); ++a)
+        if (pending_[a]) who += (who.empty() ? "" : ", ") + roles_[a];
+      const std::string lost = link_.lost_roles(roles_);
+      throw std::runtime_error((lost.empty() ? "no episode report from " + who : "lost participant " + lost) +
+                               " (run " + o.run + ", episode " + std::to_string(episode) + ")");
+    }
+    const auto w = link_.reports_.wait(std::min(kSlice, o.episode_timeout - waited));
+    if (w.shutdown) throw std::runtime_error("interrupted");
+    if (w.timed_out()) {
+      const std::string lost = link_.lost_roles(roles_);
+      if (!lost.empty())
+        throw std::runtime_error("lost participant " + lost + " (run " + o.run + ", episode " +
+                                 std::to_string(episode) + ")");
+    }
+  }
+}
+
+// ---- switches -----------------------------------------------------------------------------------
+
+DdsSwitchPort::DdsSwitchPort(PlantLink& link) : link_(link) {}
+
+void DdsSwitchPort::first_decisions(std::span<plant::SwitchDecision> next) {
+  std::vector<double> rewards(next.size());
+  wait_decisions(1, rewards, next);
+}
+
+void DdsSwitchPort::decide(const plant::SwitchInput& input, std::span<double> rewards,
+                           std::span<plant::SwitchDecision> next) {
+  wait_decisions(input.episode + 1, rewards, next);
+}
+
+void DdsSwitchPort::wait_decisions(int episode, std::span<double> rewards, std::span<plant::SwitchDecision> next) {
+  const auto& o = link_.options_;
+  auto& c = link_.counters_;
+  std::vector<std::uint8_t> pending(o.agents.size(), 1);
+  size_t left = pending.size();
+  std::vector<std::string> roles;
+  for (const auto& u : o.units) roles.push_back("switch/" + u);
+  const auto start = std::chrono::steady_clock::now();
+  const nanoseconds timeout = episode == 1 ? o.episode_timeout * 2 : o.episode_timeout;
+  while (left > 0) {
+    link_.decision_reader_.take_each([&](const tdswitch_msg_SwitchDecision& d, const dds_sample_info_t&) {
+      const int a = index_of(o.agents, d.agent);
+      if (a < 0 || !same_run(d.run, o.run) || d.episode != episode || !pending[a]) {
+        if (a < 0 || d.episode > episode) ++c.stale_dropped;
+        return;
+      }
+      if (!std::isfinite(d.hlp_output) || !std::isfinite(d.hlp_reward)) {
+        ++c.invalid_dropped;
+        return;
+      }
+      next[a] = {d.learning_on, d.hlp_output};
+      rewards[a] = d.hlp_reward;
+      pending[a] = 0;
+      --left;
+    });
+    if (left == 0) break;
+    const nanoseconds waited = std::chrono::steady_clock::now() - start;
+    if (waited >= timeout) {
+      std::string who;
+      for (size_t a = 0; a < pending.size(); ++a)
+        if (pending[a]) who += (who.empty() ? "" : ", ") + o.agents[a];
+      const std::string lost = link_.lost_roles(roles);
+      throw std::runtime_error((lost.empty() ? "no switch decision for " + who : "lost participant " + lost) +
+                               " (run " + o.run + ", episode " + std::to_string(episode) + ")");
+    }
+    const auto w = link_.decisions_.wait(std::min(kSlice, timeout - waited));
+    if (w.shutdown) throw std::runtime_error("interrupted");
+    if (w.timed_out()) {
+      const std::string lost = link_.lost_roles(roles);
+      if (!lost.empty())
+        throw std::runtime_error("lost participant " + lost + " (run " + o.run + ", episode " +
+                                 std::to_string(episode) + ")");
+    }
+  }
+}
+
+}  // namespace tdswitch::runtime

@@ -1,0 +1,133 @@
+#pragma once
+// The episode driver's ports over DDS (DESIGN.md, "One episode driver, two transports"): the plant
+// runs the same EpisodeDriver as `tdswitch run`, and these ports publish its messages and wait for
+// the controllers' and switches' answers.
+//
+//   DdsAgentPort::start_episode   -> EpisodeStart (transient-local: a late joiner gets it at once)
+//   DdsAgentPort::exchange        -> AgentObservation per agent, then waits for each agent's
+//                                    AgentCommand with the same run, episode and step
+//   DdsAgentPort::finish_episode  <- EpisodeReport per agent (TD mean, std, count)
+//   DdsSwitchPort::first_decisions / decide <- SwitchDecision per agent for the next episode
+//
+// Bad samples are dropped and counted, never applied: a command of another run, episode or step
+// ("stale"), a NaN, infinite or out-of-range action ("invalid"). In lockstep the port keeps waiting
+// for a valid command until the step timeout, then throws naming the agent (and, when discovery
+// already lost it, "lost participant"); an unanswered observation is re-sent every 100 ms (the
+// controller answers a repeated one with its last command), so a sample lost in the match handshake
+// costs a delay, not the run. In real time the port ticks at the game's period on absolute
+// deadlines: a command that is not in one period after its observation was published is a counted
+// deadline miss and the agent's last command is held (a late wake-up of the plant counts as
+// lateness and missed periods instead).
+#include <chrono>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "plant/ports.hpp"
+#include "runtime/discovery.hpp"
+#include "runtime/topics.hpp"
+
+namespace tdswitch::runtime {
+
+struct PlantLinkOptions {
+  std::string run;
+  Pacing pacing = Pacing::kLockstep;
+  std::chrono::nanoseconds period{0};  // the game's dt; the tick in real time
+  std::chrono::nanoseconds step_timeout = std::chrono::seconds(2);  // lockstep: for one step's commands
+  std::chrono::nanoseconds episode_timeout = std::chrono::seconds(5);  // reports and decisions
+  std::vector<std::string> agents;  // in the game's order
+  std::vector<std::string> units;   // switch units: the agents, or {"team"}
+  int observation_size = 0;
+  double action_min = -1.0;
+  double action_max = 1.0;
+};
+
+struct PortCounters {
+  std::uint64_t stale_dropped = 0;    // wrong run, episode or step (or a duplicate)
+  std::uint64_t invalid_dropped = 0;  // NaN, infinite or out of range
+  std::uint64_t deadline_misses = 0;  // real time: a command later than its period (held the last)
+  std::uint64_t resent = 0;           // lockstep: observations re-sent after 100 ms without answer
+  std::uint64_t steps = 0;            // exchanges
+  std::vector<std::int64_t> lateness_ns;  // real time: tick wake-up minus deadline, per tick
+  std::uint64_t missed_periods = 0;   // real time: ticks skipped because an exchange overran
+};
+
+// The DDS entities of the plant; both ports use them. Must not outlive the participant.
+class PlantLink final {
+ public:
+  PlantLink(const Participant& participant, DiscoveryBarrier& barrier, PlantLinkOptions options);
+
+  // Until every controller and switch has matched our endpoints; false after `timeout`.
+  bool wait_matched(std::chrono::nanoseconds timeout);
+
+  const PlantLinkOptions& options() const { return options_; }
+  PortCounters& counters() { return counters_; }
+  const PortCounters& counters() const { return counters_; }
+  // For ShutdownOnSignal::notify: a signal ends a wait of the ports.
+  WaitSet& commands_waitset() { return commands_; }
+  WaitSet& reports_waitset() { return reports_; }
+  WaitSet& decisions_waitset() { return decisions_; }
+
+ private:
+  friend class DdsAgentPort;
+  friend class DdsSwitchPort;
+  // The roles (of `pending`) that discovery no longer sees.
+  std::string lost_roles(const std::vector<std::string>& roles);
+
+  PlantLinkOptions options_;
+  DiscoveryBarrier& barrier_;
+  Publisher publisher_;
+  Subscriber subscriber_;
+  Topic<tdswitch_msg_EpisodeStart> start_topic_;
+  Topic<tdswitch_msg_AgentObservation> observation_topic_;
+  Topic<tdswitch_msg_AgentCommand> command_topic_;
+  Topic<tdswitch_msg_EpisodeReport> report_topic_;
+  Topic<tdswitch_msg_SwitchDecision> decision_topic_;
+  Writer<tdswitch_msg_EpisodeStart> start_writer_;
+  Writer<tdswitch_msg_AgentObservation> observation_writer_;
+  Reader<tdswitch_msg_AgentCommand> command_reader_;
+  Reader<tdswitch_msg_EpisodeReport> report_reader_;
+  Reader<tdswitch_msg_SwitchDecision> decision_reader_;
+  WaitSet commands_;
+  WaitSet reports_;
+  WaitSet decisions_;
+  PortCounters counters_;
+};
+
+class DdsAgentPort final : public plant::AgentPort {
+ public:
+  explicit DdsAgentPort(PlantLink& link);
+  void start_episode(const plant::EpisodeStart& start) override;
+  void exchange(const plant::StepMessage& message, std::span<double> actions) override;
+  void finish_episode(int episode, std::span<facl::TdSummary> td) override;
+
+ private:
+  void publish_observations(const plant::StepMessage& m, bool only_pending);
+  PlantLink& link_;
+  std::vector<std::string> roles_;  // "controller/<agent>"
+  std::vector<std::uint8_t> pending_;
+  std::vector<double> held_;  // real time: the last valid action per agent
+  std::int64_t next_deadline_ns_ = 0;
+};
+
+class DdsSwitchPort final : public plant::SwitchPort {
+ public:
+  explicit DdsSwitchPort(PlantLink& link);
+  void first_decisions(std::span<plant::SwitchDecision> next) override;
+  void decide(const plant::SwitchInput& input, std::span<double> rewards, std::span<plant::SwitchDecision> next) override;
+
+ private:
+  void wait_decisions(int episode, std::span<double> rewards, std::span<plant::SwitchDecision> next);
+  PlantLink& link_;
+};
+
+// Median, p99 (nearest rank) and max of `v` (sorted in place); zeros when empty.
+struct Percentile3 {
+  std::int64_t median_ns = 0;
+  std::int64_t p99_ns = 0;
+  std::int64_t max_ns = 0;
+};
+Percentile3 percentiles(std::vector<std::int64_t>& v);
+
+}  // namespace tdswitch::runtime

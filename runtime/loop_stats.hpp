@@ -1,0 +1,79 @@
+#pragma once
+// LoopStats, about 1 Hz, best effort (DESIGN.md's table): a background thread of each node
+// publishes its iteration count, deadline misses and (real time) lateness so far. The counters are
+// read without locks (relaxed, the monitor only wants an idea); the hot path pays nothing.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "runtime/dds_ports.hpp"
+#include "runtime/topics.hpp"
+
+namespace tdswitch::runtime {
+
+class LoopStatsPublisher final {
+ public:
+  LoopStatsPublisher(const Participant& participant, std::string run, std::string role, std::string process,
+                     Pacing pacing, std::chrono::nanoseconds period)
+      : run_(std::move(run)), role_(std::move(role)), process_(std::move(process)),
+        period_(pacing == Pacing::kRealtime ? period.count() : 0),
+        publisher_(participant, partition_qos(run_)),
+        topic_(make_topic<tdswitch_msg_LoopStats>(participant)),
+        writer_(make_writer(publisher_, topic_)),
+        thread_([this] { loop(); }) {}
+  ~LoopStatsPublisher() { stop(); }
+  LoopStatsPublisher(const LoopStatsPublisher&) = delete;
+  LoopStatsPublisher& operator=(const LoopStatsPublisher&) = delete;
+
+  void track(const PortCounters* counters) { counters_.store(counters); }
+  void count_iteration() { iterations_.fetch_add(1, std::memory_order_relaxed); }
+
+  void stop() {
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  void loop() {
+    std::unique_lock lock(mutex_);
+    while (!wake_.wait_for(lock, std::chrono::seconds(1), [this] { return stopping_; })) publish();
+  }
+  void publish() {
+    tdswitch_msg_LoopStats s{};
+    s.participant = const_cast<char*>(role_.c_str());
+    s.run = const_cast<char*>(run_.c_str());
+    s.process = const_cast<char*>(process_.c_str());
+    s.pid = static_cast<std::int32_t>(::getpid());
+    s.nominal_period_ns = period_;
+    s.iterations = iterations_.load(std::memory_order_relaxed);
+    if (const PortCounters* c = counters_.load()) {
+      s.iterations = __atomic_load_n(&c->steps, __ATOMIC_RELAXED);
+      s.deadline_misses = __atomic_load_n(&c->deadline_misses, __ATOMIC_RELAXED);
+      s.missed_periods = __atomic_load_n(&c->missed_periods, __ATOMIC_RELAXED);
+    }
+    writer_.try_write(s);  // best effort: a lost sample is replaced a second later
+  }
+
+  std::string run_, role_, process_;
+  std::int64_t period_;
+  Publisher publisher_;
+  Topic<tdswitch_msg_LoopStats> topic_;
+  Writer<tdswitch_msg_LoopStats> writer_;
+  std::atomic<const PortCounters*> counters_{nullptr};
+  std::atomic<std::uint64_t> iterations_{0};
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  std::thread thread_;  // last: starts once everything above exists
+};
+
+}  // namespace tdswitch::runtime

@@ -1,0 +1,18 @@
+# Equivalence: `tdswitch-launch X --pace lockstep` and `tdswitch run X` with the same seed, config,
+# --llp and --hlp write byte-identical episodes.csv. $1: hallway or territory; $2: episodes; more:
+# --set assignments for a baseline switch mode (then without --hlp).
+source "$(dirname "$0")/common.sh"
+game=$1
+episodes=$2
+shift 2
+make_policies "$game"
+args=(--episodes "$episodes" --seed 7 --llp "$LLP" --quiet)
+if [ $# -eq 0 ]; then args+=(--hlp "$HLP"); fi
+for s in "$@"; do args+=(--set "$s"); done
+timeout 120 "$TDSWITCH_BIN/tdswitch" run "$game-deploy" --out "$T/inproc" "${args[@]}"
+timeout 120 "$TDSWITCH_BIN/tdswitch-launch" "$game-deploy" --out "$T/dds" --pace lockstep --run "$RUN_PREFIX-eq" "${args[@]}" \
+  || { tail -n 5 "$T"/dds/logs/*.log >&2; fail "tdswitch-launch failed"; }
+cmp "$T/inproc/episodes.csv" "$T/dds/episodes.csv" || fail "episodes.csv differ"
+[ "$(rows "$T/dds/episodes.csv")" -gt "$episodes" ] || fail "too few rows"
+grep -q '"dropped_invalid": 0' "$T/dds/summary.json" || fail "invalid samples in a clean run"
+echo "OK: $game-deploy $*, $episodes episodes, lockstep DDS == in-process ($(rows "$T/dds/episodes.csv") rows)"
