@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One command for a fresh Debian machine: install what is missing, build, then either run the main
 # job with the embedded defaults (`main`) or run every test (`test`).
-#   bash scripts/quickstart.sh main     # -> out/hallway-deploy/
+#   bash scripts/quickstart.sh main     # tdswitch-launch hallway-deploy -> out/hallway-deploy/
 #   bash scripts/quickstart.sh test
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,8 +29,10 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$jobs"
 
 if [ "$what" = main ]; then
-  build/bin/tdswitch run hallway-deploy --out out/hallway-deploy --plot
-  echo "results: out/hallway-deploy/ (summary.json, episodes.csv, plot.png)"
+  # The deployed stack: plant, two controllers and the team switch as processes over DDS, lockstep.
+  build/bin/tdswitch-launch hallway-deploy --out out/hallway-deploy --pace lockstep
+  build/bin/tdswitch-plot out/hallway-deploy
+  echo "results: out/hallway-deploy/ (summary.json, episodes.csv, plot.png, logs/)"
 else
   ctest --test-dir build --output-on-failure -j "$jobs" --timeout 900
 fi
