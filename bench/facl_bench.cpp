@@ -70,17 +70,25 @@ void BM_DenseInference(benchmark::State& state) {
 }
 BENCHMARK(BM_DenseInference);
 
+// One LLP step per iteration over a pool of observations (its size a power of two): the agent
+// computes the TD of the transition, learns if on, and returns the next action.
+void run_steps(benchmark::State& state, facl::RuleBase rules, const controllers::LlpParams& params, bool learning,
+               const std::vector<std::array<double, 4>>& obs) {
+  controllers::LlpAgent agent(std::move(rules), params, facl::Rng(1));
+  agent.start_episode(learning);
+  agent.observe(obs[0], 0.0, plant::StepStatus::kFirst);
+  const size_t mask = obs.size() - 1;
+  size_t i = 1;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(agent.observe(obs[i++ & mask], 0.01, plant::StepStatus::kRunning));
+}
+
+const controllers::LlpParams kHallwayLlp{{0.5, 0.3, 0.995}, 0.9, -2, 2};
+
 // One full FACL step of a learning LLP agent: fuzzify the next state, V_t and V_t+1, the TD (7),
 // critic (8) and actor (4) updates, then the next action with exploration noise.
 void BM_FaclStepLearning(benchmark::State& state) {
-  const auto obs = observations();
-  controllers::LlpParams params{{0.5, 0.3, 0.995}, 0.9, -2, 2};
-  controllers::LlpAgent agent(hallway_rules(), params, facl::Rng(1));
-  agent.start_episode(true);
-  agent.observe(obs[0], 0.0, plant::StepStatus::kFirst);
-  size_t i = 1;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(agent.observe(obs[i++ & 1023], 0.01, plant::StepStatus::kRunning));
+  run_steps(state, hallway_rules(), kHallwayLlp, true, observations());
 }
 BENCHMARK(BM_FaclStepLearning);
 
@@ -93,26 +101,13 @@ void BM_FaclStepLearningTrajectory(benchmark::State& state) {
     const double t = static_cast<double>(i) / obs.size();  // one pass down the hallway
     obs[i] = {15.0 * (1.0 - t), 1.0 + std::sin(6.0 * t), 0.5 * std::cos(4.0 * t), 1.0 + std::cos(5.0 * t)};
   }
-  controllers::LlpParams params{{0.5, 0.3, 0.995}, 0.9, -2, 2};
-  controllers::LlpAgent agent(hallway_rules(), params, facl::Rng(1));
-  agent.start_episode(true);
-  agent.observe(obs[0], 0.0, plant::StepStatus::kFirst);
-  size_t i = 1;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(agent.observe(obs[i++ & 4095], 0.01, plant::StepStatus::kRunning));
+  run_steps(state, hallway_rules(), kHallwayLlp, true, obs);
 }
 BENCHMARK(BM_FaclStepLearningTrajectory);
 
 // The same step with learning off: inference and TD only (what a deployed LLP does).
 void BM_FaclStepGreedy(benchmark::State& state) {
-  const auto obs = observations();
-  controllers::LlpParams params{{0.5, 0.3, 0.995}, 0.9, -2, 2};
-  controllers::LlpAgent agent(hallway_rules(), params, facl::Rng(1));
-  agent.start_episode(false);
-  agent.observe(obs[0], 0.0, plant::StepStatus::kFirst);
-  size_t i = 1;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(agent.observe(obs[i++ & 1023], 0.01, plant::StepStatus::kRunning));
+  run_steps(state, hallway_rules(), kHallwayLlp, false, observations());
 }
 BENCHMARK(BM_FaclStepGreedy);
 
@@ -126,13 +121,7 @@ void BM_FaclStepLearningTerritory(benchmark::State& state) {
   std::uniform_real_distribution<double> angle(-pi, pi), distance(0, 14.142);
   std::vector<std::array<double, 4>> obs(1024);
   for (auto& o : obs) o = {angle(rng), distance(rng), angle(rng), distance(rng)};
-  controllers::LlpParams params{{0.1, 0.05, 0.7}, 0.5, -pi / 4, pi / 4};
-  controllers::LlpAgent agent(std::move(rules), params, facl::Rng(1));
-  agent.start_episode(true);
-  agent.observe(obs[0], 0.0, plant::StepStatus::kFirst);
-  size_t i = 1;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(agent.observe(obs[i++ & 1023], 0.01, plant::StepStatus::kRunning));
+  run_steps(state, std::move(rules), {{0.1, 0.05, 0.7}, 0.5, -pi / 4, pi / 4}, true, obs);
 }
 BENCHMARK(BM_FaclStepLearningTerritory);
 
