@@ -1,5 +1,6 @@
 // tdswitch: the in-process experiments. `tdswitch run NAME --out DIR [options]`,
-// `tdswitch config` prints every configuration key with its default and what it allows.
+// `tdswitch config` prints every configuration key with its default and what it allows,
+// `tdswitch export --fll FILE [--entry NAME]` writes one actor or critic in fuzzylite's FLL.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 #include "app/config.hpp"
 #include "app/evaluation.hpp"
 #include "app/experiments.hpp"
+#include "app/fll_export.hpp"
 #include "facl/policy_file.hpp"
 
 namespace {
@@ -64,6 +66,11 @@ int main(int argc, char** argv) {
   config_cmd->add_option("--game", config_game, "defaults of this game: hallway or territory")
       ->check(CLI::IsMember({"hallway", "territory"}));
 
+  std::string export_file, export_entry;
+  auto* export_cmd = cli.add_subcommand("export", "write one fuzzy system of a policy file to stdout in fuzzylite's FLL");
+  export_cmd->add_option("--fll", export_file, "policy file (.tdp)")->required();
+  export_cmd->add_option("--entry", export_entry, "entry to write, e.g. diana/actor (needed when the file has several)");
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -77,6 +84,14 @@ int main(int argc, char** argv) {
   try {
     if (config_cmd->parsed()) {
       std::fputs(Config(config_game).to_yaml(true).c_str(), stdout);
+      return 0;
+    }
+    if (export_cmd->parsed()) {
+      const auto file = tdswitch::facl::read_policy_file(export_file);
+      const auto& entry = select_entry(file, export_entry, export_file);
+      const std::string fll = to_fll(entry, "tdswitch policy " + file.kind + ", entry " + entry.name);
+      if (std::fwrite(fll.data(), 1, fll.size(), stdout) != fll.size() || std::fflush(stdout) != 0)
+        return fail("cannot write the FLL to stdout");
       return 0;
     }
     if (evaluate->parsed()) {

@@ -1,12 +1,21 @@
 // Google Benchmark of the FACL hot path with the hallway's shape: 4 inputs x 7 membership functions
 // (2401 rules, 16 firing). The dense evaluation over all 2401 rules is the baseline the sparse
 // inference is measured against in the same run (SPEC section 1: evaluating every rule is a defect).
+// With fuzzylite (TDSWITCH_WITH_FUZZYLITE), BM_FuzzyliteInference evaluates the same system, exported
+// by `tdswitch export --fll`'s writer, on the same inputs: the general-purpose engine for comparison.
 #include <benchmark/benchmark.h>
 
 #include <array>
 #include <cmath>
 #include <vector>
 
+#if TDSWITCH_BENCH_FUZZYLITE
+#include <fl/Headers.h>
+
+#include <memory>
+
+#include "app/fll_export.hpp"
+#endif
 #include "controllers/llp_agent.hpp"
 #include "facl/random.hpp"
 #include "facl/rule_base.hpp"
@@ -69,6 +78,28 @@ void BM_DenseInference(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DenseInference);
+
+#if TDSWITCH_BENCH_FUZZYLITE
+// The same 2401-rule system and weights in fuzzylite 6: it evaluates every rule's antecedent, then
+// WeightedAverage over the triggered ones. Default settings (macheps 1e-6), as a user would run it.
+void BM_FuzzyliteInference(benchmark::State& state) {
+  const auto rules = hallway_rules();
+  const auto obs = observations();
+  const facl::PolicyEntry entry{"bench/actor", rules.inputs(), Eigen::VectorXd::LinSpaced(rules.rule_count(), -1, 1)};
+  const std::unique_ptr<fl::Engine> engine(fl::FllImporter().fromString(app::to_fll(entry, "")));
+  std::array<fl::InputVariable*, 4> in{};
+  for (int k = 0; k < 4; ++k) in[k] = engine->getInputVariable(k);
+  fl::OutputVariable* out = engine->getOutputVariable(0);
+  size_t i = 0;
+  for (auto _ : state) {
+    const auto& x = obs[i++ & 1023];
+    for (int k = 0; k < 4; ++k) in[k]->setValue(x[k]);
+    engine->process();
+    benchmark::DoNotOptimize(out->getValue());
+  }
+}
+BENCHMARK(BM_FuzzyliteInference);
+#endif
 
 // One LLP step per iteration over a pool of observations (its size a power of two): the agent
 // computes the TD of the transition, learns if on, and returns the next action.

@@ -106,3 +106,17 @@ if(TARGET tdswitch_runtime)
   set_tests_properties(deploy.realtime PROPERTIES LABELS "dds;timing" RUN_SERIAL TRUE)
 endif()
 tdswitch_cli_test(territory_learning 300)
+
+# The FLL export (`tdswitch export --fll`), checked against fuzzylite itself (libfuzzylite-dev):
+# the unit test on written policy files, fll_check (a helper, not a test) on a trained one.
+if(TARGET fuzzylite::fuzzylite)
+  tdswitch_unit_test(app/fll_export_test.cpp)
+  target_link_libraries(fll_export_test PRIVATE tdswitch_fll_export fuzzylite::fuzzylite)
+  add_executable(fll_check app/fll_check.cpp)
+  set_target_properties(fll_check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(fll_check PRIVATE tdswitch_fll_export fuzzylite::fuzzylite)
+endif()
+tdswitch_cli_test(fll_export 120)
+if(TARGET fll_check)
+  set_property(TEST cli.fll_export APPEND PROPERTY ENVIRONMENT "FLL_CHECK=$<TARGET_FILE:fll_check>")
+endif()
