@@ -33,6 +33,9 @@ add_subdirectory(plant)
 add_subdirectory(controllers)
 add_subdirectory(switch)
 add_subdirectory(app)
+if(TARGET tdswitch_runtime)
+  add_subdirectory(monitor)
+endif()
 add_subdirectory(tools)
 
 # fuzzylite is the reference for the FLL export in tests and bench only; tdswitch never links it.

@@ -62,7 +62,8 @@ struct Played {
 };
 
 Played play(plant::EpisodeDriver& driver, int episodes, EpisodeCsv* csv, History* history, Progress* progress,
-            const std::function<void(int)>& after_episode = {}) {
+            const std::function<void(int)>& after_episode = {},
+            const std::function<void(std::span<const plant::EpisodeRecord>)>& on_records = {}) {
   const auto start = std::chrono::steady_clock::now();
   const std::int64_t steps_before = driver.agent_steps();
   std::span<const plant::EpisodeRecord> last;
@@ -72,6 +73,7 @@ Played play(plant::EpisodeDriver& driver, int episodes, EpisodeCsv* csv, History
     if (history) history->add(last);
     if (progress) progress->update(e + 1, last);
     if (after_episode) after_episode(e + 1);
+    if (on_records) on_records(last);
   }
   if (progress) progress->finish(episodes, last);
   return {std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
@@ -251,7 +253,7 @@ class ExperimentRun {
     EpisodeCsv csv(request_.out / "episodes.csv", names_, env_names_);
     History history(names_.size());
     Progress progress(request_.experiment, episodes(), names_, request_.quiet);
-    const Played played = play(driver, episodes(), &csv, &history, &progress, after_episode);
+    const Played played = play(driver, episodes(), &csv, &history, &progress, after_episode, request_.on_episode);
     if (after_episode_done_) after_episode_done_();
     summary["episodes"] = episodes();
     summary["wall_time_s"] = played.wall_seconds;

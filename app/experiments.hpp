@@ -2,11 +2,14 @@
 // The in-process experiments of SPEC section 5: hallway-pretrain, hallway-switch-train,
 // hallway-deploy. Each writes OUT/episodes.csv, OUT/summary.json, OUT/config.yaml, OUT/policies/.
 #include <filesystem>
+#include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "app/config.hpp"
+#include "plant/episode_driver.hpp"
 #include "plant/ports.hpp"
 
 namespace tdswitch::app {
@@ -24,6 +27,9 @@ struct RunRequest {
   // saves its own), but writes the same episodes.csv and summary.json.
   plant::AgentPort* remote_agents = nullptr;
   plant::SwitchPort* remote_switches = nullptr;
+  // Called after each episode of the main run with its records (the deployed plant publishes them
+  // for tdswitch-monitor); empty: nothing.
+  std::function<void(std::span<const plant::EpisodeRecord>)> on_episode;
 };
 
 const std::vector<std::string>& experiment_names();

@@ -18,6 +18,8 @@ std::string_view topic_name(TopicKind kind) {
       return "tdswitch_SwitchDecision";
     case TopicKind::kLoopStats:
       return "tdswitch_LoopStats";
+    case TopicKind::kEpisodeResult:
+      return "tdswitch_EpisodeResult";
   }
   throw std::invalid_argument("topic_name: unknown topic kind");
 }
@@ -30,6 +32,7 @@ QosProfile topic_profile(TopicKind kind, Pacing pacing, std::chrono::nanoseconds
       p = {.reliable = true, .transient_local = true, .depth = 1};
       break;
     case TopicKind::kEpisodeReport:
+    case TopicKind::kEpisodeResult:
       p = {.reliable = true, .transient_local = true, .depth = 64};
       break;
     case TopicKind::kAgentObservation:

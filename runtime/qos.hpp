@@ -8,6 +8,7 @@
 //   EpisodeReport     reliable     transient-local  keep-last 64  -
 //   SwitchDecision    reliable     transient-local  keep-last 1   -
 //   LoopStats         best-effort  volatile         keep-last 1   -
+//   EpisodeResult     reliable     transient-local  keep-last 64  -   (plant -> monitor)
 //
 // The same profile serves the topic, its writers and its readers, so offered and requested QoS
 // always match. Transient-local profiles also set durability_service.history to the same keep-last
@@ -28,10 +29,12 @@
 
 namespace tdswitch::runtime {
 
-enum class TopicKind { kEpisodeStart, kAgentObservation, kAgentCommand, kEpisodeReport, kSwitchDecision, kLoopStats };
-inline constexpr std::array<TopicKind, 6> kAllTopicKinds{TopicKind::kEpisodeStart,  TopicKind::kAgentObservation,
+enum class TopicKind { kEpisodeStart, kAgentObservation, kAgentCommand, kEpisodeReport, kSwitchDecision, kLoopStats,
+                       kEpisodeResult };
+inline constexpr std::array<TopicKind, 7> kAllTopicKinds{TopicKind::kEpisodeStart,  TopicKind::kAgentObservation,
                                                          TopicKind::kAgentCommand,  TopicKind::kEpisodeReport,
-                                                         TopicKind::kSwitchDecision, TopicKind::kLoopStats};
+                                                         TopicKind::kSwitchDecision, TopicKind::kLoopStats,
+                                                         TopicKind::kEpisodeResult};
 
 enum class Pacing { kLockstep, kRealtime };
 

@@ -43,6 +43,11 @@ struct TopicTraits<tdswitch_msg_LoopStats> {
   static constexpr TopicKind kind = TopicKind::kLoopStats;
   static const dds_topic_descriptor_t& descriptor() { return tdswitch_msg_LoopStats_desc; }
 };
+template <>
+struct TopicTraits<tdswitch_msg_EpisodeResult> {
+  static constexpr TopicKind kind = TopicKind::kEpisodeResult;
+  static const dds_topic_descriptor_t& descriptor() { return tdswitch_msg_EpisodeResult_desc; }
+};
 
 // Pacing and period matter only for AgentObservation and AgentCommand (the real-time deadline); use
 // the same on both sides, or the deadlines offered and requested do not match.
