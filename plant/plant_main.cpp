@@ -73,29 +73,7 @@ int main(int argc, char** argv) {
     DdsSwitchPort switches(link);
     request.remote_agents = &agents;
     request.remote_switches = &switches;
-    stats.track(&link.counters());
-    // EpisodeResult: the outcome and success ratio, which only the plant knows, for tdswitch-monitor.
-    Publisher result_publisher(participant, partition_qos(node.run));
-    auto result_topic = make_topic<tdswitch_msg_EpisodeResult>(participant);
-    auto result_writer = make_writer(result_publisher, result_topic);
-    request.on_episode = [&](std::span<const plant::EpisodeRecord> records) {
-      for (const auto& r : records) {
-        const std::string outcome(plant::outcome_name(r.outcome));
-        tdswitch_msg_EpisodeResult m{};
-        m.agent = const_cast<char*>(names[static_cast<std::size_t>(r.agent)].c_str());
-        m.run = const_cast<char*>(node.run.c_str());
-        m.episode = r.episode;
-        m.outcome = const_cast<char*>(outcome.c_str());
-        m.success = r.success;
-        m.success_ratio = r.success_ratio;
-        m.episode_return = r.episode_return;
-        m.steps = r.steps;
-        m.learning_on = r.learning_on;
-        m.td_mean = r.td.mean;
-        m.td_std = r.td.std;
-        (void)result_writer.try_write(m);  // for watchers only: a failed write must not end the run
-      }
-    };
+    stats.track(&link.counters(), &link.ticks());
 
     std::string failure;
     try {
@@ -119,15 +97,27 @@ int main(int argc, char** argv) {
                       {"dropped_invalid", c.invalid_dropped},
                       {"resent_observations", c.resent}};
     if (link_options.pacing == Pacing::kRealtime) {
-      auto lateness = c.lateness_ns;
-      const auto p = percentiles(lateness);
+      const TickStatistics t = link.ticks().snapshot();
+      const auto us = [](const LoopPercentiles& p) {
+        return nlohmann::json{{"min", p.min_ns / 1e3}, {"median", p.median_ns / 1e3}, {"p99", p.p99_ns / 1e3},
+                              {"max", p.max_ns / 1e3}, {"mean", p.mean_ns / 1e3}};
+      };
       summary["realtime"] = {{"period_s", request.config.real(setup.name + ".dt")},
-                             {"ticks", c.lateness_ns.size()},
+                             {"ticks", t.ticks},
                              {"deadline_misses", c.deadline_misses},
                              {"missed_periods", c.missed_periods},
-                             {"lateness_median_us", p.median_ns / 1e3},
-                             {"lateness_p99_us", p.p99_ns / 1e3},
-                             {"lateness_max_us", p.max_ns / 1e3}};
+                             {"lateness_median_us", t.lateness.median_ns / 1e3},
+                             {"lateness_p99_us", t.lateness.p99_ns / 1e3},
+                             {"lateness_max_us", t.lateness.max_ns / 1e3},
+                             {"round_trip_median_us", t.round_trip.median_ns / 1e3},
+                             {"round_trip_p99_us", t.round_trip.p99_ns / 1e3},
+                             {"round_trip_max_us", t.round_trip.max_ns / 1e3},
+                             {"period_us", us(t.period)},
+                             {"lateness_us", us(t.lateness)},
+                             {"exec_us", us(t.exec)},
+                             {"round_trip_us", us(t.round_trip)},
+                             {"percentiles_over_last_ticks", LoopRecorder::kDefaultWindow},
+                             {"cpus", node.cpus.empty() ? "not pinned" : node.cpus}};
     }
     if (!failure.empty()) summary["error"] = failure;
     app::write_file_atomically(failure.empty() ? summary_path : std::filesystem::path(out) / "summary.failed.json",

@@ -2,7 +2,7 @@
 # and the fixed-rate loop. The only library that compiles the generated topic code (tdswitch_idl).
 find_package(Threads REQUIRED)
 
-add_library(tdswitch_runtime dds.cpp qos.cpp config.cpp discovery.cpp fixed_rate_loop.cpp)
+add_library(tdswitch_runtime dds.cpp qos.cpp config.cpp discovery.cpp fixed_rate_loop.cpp timing_series.cpp cpu_affinity.cpp)
 target_include_directories(tdswitch_runtime PUBLIC ${PROJECT_SOURCE_DIR}
   # The generated tdswitch.h, without linking tdswitch_idl (which would compile tdswitch.c again).
   $<TARGET_PROPERTY:tdswitch_idl,INTERFACE_INCLUDE_DIRECTORIES>)

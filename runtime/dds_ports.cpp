@@ -47,16 +47,6 @@ Qos deep(TopicKind kind, Pacing pacing, nanoseconds period, std::int32_t depth) 
 
 }  // namespace
 
-Percentile3 percentiles(std::vector<std::int64_t>& v) {
-  if (v.empty()) return {};
-  std::sort(v.begin(), v.end());
-  const auto rank = [&](double q) {
-    size_t r = static_cast<size_t>(std::ceil(q * static_cast<double>(v.size())));
-    return v[std::min(v.size() - 1, r == 0 ? 0 : r - 1)];
-  };
-  return {rank(0.5), rank(0.99), v.back()};
-}
-
 PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, PlantLinkOptions options)
     : options_(std::move(options)),
       barrier_(barrier),
@@ -80,7 +70,6 @@ PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, 
   reports_.attach(report_reader_, 1);
   decisions_.attach(decision_reader_, 1);
   if (options_.pacing == Pacing::kRealtime) {
-    counters_.lateness_ns.reserve(1 << 20);  // 2.9 h at 100 Hz without a reallocation in the loop
     // Tight timer wake-ups (CYCLONE.md). mlockall was tried and made p99 lateness worse here.
     ::prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   }
@@ -152,21 +141,22 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
   // The clock starts once every controller answered the run's first observation (a lockstep
   // handshake: the first sample after matching may take a while, and it is not a deadline miss).
   const bool realtime = o.pacing == Pacing::kRealtime && c.steps > 0;
-  ++c.steps;
+  __atomic_add_fetch(&c.steps, 1, __ATOMIC_RELAXED);  // LoopStats reads it from its thread
   std::int64_t deadline = 0;
   if (realtime) {
     // Absolute deadlines; an overrun skips the periods it covered instead of catching up.
     const std::int64_t period = o.period.count();
     const std::int64_t now = monotonic_now_ns();
+    link_.ticks_.ready(now);
     if (next_deadline_ns_ == 0) next_deadline_ns_ = now;
     if (now > next_deadline_ns_ + period) {
       const std::int64_t skipped = (now - next_deadline_ns_) / period;
-      c.missed_periods += static_cast<std::uint64_t>(skipped);
+      __atomic_add_fetch(&c.missed_periods, static_cast<std::uint64_t>(skipped), __ATOMIC_RELAXED);
       next_deadline_ns_ += skipped * period;
     }
     sleep_until_ns(next_deadline_ns_);
     const std::int64_t wakeup = monotonic_now_ns();
-    c.lateness_ns.push_back(wakeup - next_deadline_ns_);
+    link_.ticks_.tick(wakeup, next_deadline_ns_);
     // The command is due one period after its observation went out: a controller always has a
     // whole period. A late wake-up of the plant itself shows as lateness (and, beyond a period, as
     // missed periods), not as the controller's miss.
@@ -175,6 +165,8 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
   }
   std::fill(pending_.begin(), pending_.end(), 1);
   size_t left = pending_.size();
+  // Before the write: on one CPU a controller may answer before the write returns.
+  const std::int64_t sent = realtime ? monotonic_now_ns() : 0;
   publish_observations(m, false);
 
   const auto start = std::chrono::steady_clock::now();
@@ -203,7 +195,7 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
         for (size_t a = 0; a < pending_.size(); ++a)
           if (pending_[a]) {
             actions[a] = held_[a];
-            if (++c.deadline_misses <= 10 && std::getenv("TDSWITCH_DEBUG_MISSES"))
+            if (__atomic_add_fetch(&c.deadline_misses, 1, __ATOMIC_RELAXED) <= 10 && std::getenv("TDSWITCH_DEBUG_MISSES"))
               std::fprintf(stderr, "deadline miss: %s episode %d step %d\n", o.agents[a].c_str(), m.episode, m.step);
           }
         break;
@@ -235,6 +227,7 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
     const auto w = link_.commands_.wait(std::min(kResendAfter, o.step_timeout - waited));
     if (w.shutdown) throw std::runtime_error("interrupted");
   }
+  if (realtime) link_.ticks_.round_trip(sent, monotonic_now_ns());
 }
 
 void DdsAgentPort::finish_episode(int episode, std::span<facl::TdSummary> td) {

@@ -26,6 +26,7 @@
 
 #include "plant/ports.hpp"
 #include "runtime/discovery.hpp"
+#include "runtime/timing_series.hpp"
 #include "runtime/topics.hpp"
 
 namespace tdswitch::runtime {
@@ -49,7 +50,6 @@ struct PortCounters {
   std::uint64_t deadline_misses = 0;  // real time: a command later than its period (held the last)
   std::uint64_t resent = 0;           // lockstep: observations re-sent after 100 ms without answer
   std::uint64_t steps = 0;            // exchanges
-  std::vector<std::int64_t> lateness_ns;  // real time: tick wake-up minus deadline, per tick
   std::uint64_t missed_periods = 0;   // real time: ticks skipped because an exchange overran
 };
 
@@ -64,6 +64,8 @@ class PlantLink final {
   const PlantLinkOptions& options() const { return options_; }
   PortCounters& counters() { return counters_; }
   const PortCounters& counters() const { return counters_; }
+  // Real time: the ticks' period, lateness, execution and command round trip.
+  const LoopRecorder& ticks() const { return ticks_; }
   // For ShutdownOnSignal::notify: a signal ends a wait of the ports.
   WaitSet& commands_waitset() { return commands_; }
   WaitSet& reports_waitset() { return reports_; }
@@ -93,6 +95,7 @@ class PlantLink final {
   WaitSet reports_;
   WaitSet decisions_;
   PortCounters counters_;
+  LoopRecorder ticks_;
 };
 
 class DdsAgentPort final : public plant::AgentPort {
@@ -121,13 +124,5 @@ class DdsSwitchPort final : public plant::SwitchPort {
   void wait_decisions(int episode, std::span<double> rewards, std::span<plant::SwitchDecision> next);
   PlantLink& link_;
 };
-
-// Median, p99 (nearest rank) and max of `v` (sorted in place); zeros when empty.
-struct Percentile3 {
-  std::int64_t median_ns = 0;
-  std::int64_t p99_ns = 0;
-  std::int64_t max_ns = 0;
-};
-Percentile3 percentiles(std::vector<std::int64_t>& v);
 
 }  // namespace tdswitch::runtime

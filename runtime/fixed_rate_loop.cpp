@@ -45,42 +45,6 @@ std::int64_t monotonic_now_ns() noexcept {
   return static_cast<std::int64_t>(t.tv_sec) * kNsPerSecond + t.tv_nsec;
 }
 
-void FixedRateLoop::Series::clear() noexcept {
-  next_ = 0;
-  count_ = 0;
-  min_ = max_ = 0;
-  sum_ = 0.0L;
-}
-
-void FixedRateLoop::Series::add(std::int64_t v) noexcept {
-  ring_[next_] = v;
-  next_ = next_ + 1 == ring_.size() ? 0 : next_ + 1;
-  min_ = count_ == 0 ? v : std::min(min_, v);
-  max_ = count_ == 0 ? v : std::max(max_, v);
-  sum_ += static_cast<long double>(v);
-  ++count_;
-}
-
-LoopPercentiles FixedRateLoop::Series::summarise(std::vector<std::int64_t>& scratch) const noexcept {
-  LoopPercentiles p;
-  if (count_ == 0) return p;
-  const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(count_, ring_.size()));
-  // The newest n values are a contiguous or wrapped range of the ring; order does not matter here.
-  std::copy_n(ring_.begin(), n, scratch.begin());
-  const auto first = scratch.begin();
-  const auto last = first + static_cast<std::ptrdiff_t>(n);
-  const std::size_t median = (n - 1) / 2;                                  // lower median
-  const std::size_t p99 = std::max<std::size_t>((99 * n + 99) / 100, 1) - 1;  // nearest rank: ceil(0.99 n)
-  std::nth_element(first, first + static_cast<std::ptrdiff_t>(median), last);
-  p.median_ns = scratch[median];
-  std::nth_element(first + static_cast<std::ptrdiff_t>(median), first + static_cast<std::ptrdiff_t>(p99), last);
-  p.p99_ns = scratch[p99];
-  p.min_ns = min_;
-  p.max_ns = max_;
-  p.mean_ns = static_cast<double>(sum_ / static_cast<long double>(count_));
-  return p;
-}
-
 FixedRateLoop::FixedRateLoop(std::size_t window)
     : period_(std::max<std::size_t>(window, 1)),
       lateness_(std::max<std::size_t>(window, 1)),

@@ -23,6 +23,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "runtime/timing_series.hpp"
+
 namespace tdswitch::runtime {
 
 enum class LoopControl { kContinue, kStop };
@@ -33,14 +35,6 @@ struct Tick {
   std::int64_t wakeup_ns = 0;       // CLOCK_MONOTONIC, >= deadline_ns
   std::uint64_t missed_before = 0;  // periods skipped right before this tick (the previous one overran)
   std::uint64_t missed_total = 0;   // periods skipped so far
-};
-
-struct LoopPercentiles {
-  std::int64_t min_ns = 0;
-  std::int64_t median_ns = 0;
-  std::int64_t p99_ns = 0;
-  std::int64_t max_ns = 0;
-  double mean_ns = 0.0;
 };
 
 struct LoopStatistics {
@@ -77,25 +71,9 @@ class FixedRateLoop final {
   using Trampoline = LoopControl (*)(void*, const Tick&);
   LoopStatistics run_impl(std::chrono::nanoseconds period, Trampoline trampoline, void* callback);
 
-  class Series final {
-   public:
-    explicit Series(std::size_t window) : ring_(window) {}
-    void clear() noexcept;
-    void add(std::int64_t v) noexcept;
-    LoopPercentiles summarise(std::vector<std::int64_t>& scratch) const noexcept;
-
-   private:
-    std::vector<std::int64_t> ring_;
-    std::size_t next_ = 0;
-    std::uint64_t count_ = 0;
-    std::int64_t min_ = 0;
-    std::int64_t max_ = 0;
-    long double sum_ = 0.0L;
-  };
-
-  Series period_;
-  Series lateness_;
-  Series exec_;
+  TimingSeries period_;
+  TimingSeries lateness_;
+  TimingSeries exec_;
   mutable std::vector<std::int64_t> scratch_;
   std::chrono::nanoseconds nominal_period_{0};
   std::uint64_t iterations_ = 0;

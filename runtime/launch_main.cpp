@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -31,6 +32,7 @@
 #include "app/game_setup.hpp"
 #include "app/run_output.hpp"
 #include "runtime/config.hpp"
+#include "runtime/cpu_affinity.hpp"
 #include "runtime/qos.hpp"
 
 namespace fs = std::filesystem;
@@ -135,6 +137,7 @@ int main(int argc, char** argv) {
   std::optional<std::int64_t> seed, episodes;
   int domain = 0;
   double startup_timeout = 10.0;
+  std::string cpus = "auto";
   bool quiet = false;
   cli.add_option("name", experiment, "experiment: hallway-deploy or territory-deploy")->required();
   cli.add_option("--out", out, "output folder (created if missing)")->required();
@@ -149,6 +152,9 @@ int main(int argc, char** argv) {
   cli.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 230));
   cli.add_option("--dds-config", dds_config, "Cyclone DDS XML config file for every node");
   cli.add_option("--startup-timeout", startup_timeout, "seconds each node waits for its peers")->check(CLI::Range(0.1, 3600.0));
+  cli.add_option("--cpus", cpus,
+                 "CPUs for every node: a list such as 1 or 0,2-3, 'none', or 'auto' (default): in realtime "
+                 "pacing all nodes on the last CPU this process may use, in lockstep not pinned");
   cli.add_flag("--quiet", quiet, "no progress lines");
   try {
     cli.parse(argc, argv);
@@ -173,6 +179,17 @@ int main(int argc, char** argv) {
       run = "r" + std::to_string(::getpid()) + "-" + std::to_string(t.tv_sec % 100000000);
     }
     runtime::validate_run_id(run);
+    if (cpus == "auto")
+      cpus = pace == "realtime" ? std::to_string(runtime::allowed_cpus().back()) : "none";
+    if (cpus != "none") {
+      const auto list = runtime::parse_cpu_list(cpus);
+      const auto allowed = runtime::allowed_cpus();
+      for (const int c : list)
+        if (std::find(allowed.begin(), allowed.end(), c) == allowed.end())
+          throw std::invalid_argument("--cpus " + cpus + ": CPU " + std::to_string(c) + " is not available (this process may use " +
+                                      runtime::format_cpu_list(allowed) + ")");
+      cpus = runtime::format_cpu_list(list);
+    }
     if (!dds_config.empty()) {
       runtime::resolve_domain_config(dds_config, nullptr);  // refuses an unreadable file now
       dds_config = fs::absolute(dds_config).string();
@@ -229,6 +246,7 @@ int main(int argc, char** argv) {
                                     "--domain",          std::to_string(domain), "--pace", pace,
                                     "--startup-timeout", std::to_string(startup_timeout)};
     if (!dds_config.empty()) common.insert(common.end(), {"--dds-config", dds_config});
+    if (cpus != "none") common.insert(common.end(), {"--cpus", cpus});
 
     struct sigaction sa {};
     sa.sa_handler = on_signal;
@@ -254,8 +272,9 @@ int main(int argc, char** argv) {
       std::ofstream pids(out_dir / "logs" / "pids.txt");
       for (const auto& c : children) pids << c.role << ' ' << c.pid << '\n';
     }
-    if (!quiet) std::fprintf(stderr, "tdswitch-launch: run %s: %zu processes, logs in %s\n", run.c_str(), children.size(),
-                             (out_dir / "logs").c_str());
+    if (!quiet)
+      std::fprintf(stderr, "tdswitch-launch: run %s: %zu processes%s, logs in %s\n", run.c_str(), children.size(),
+                   cpus == "none" ? "" : (" on CPU " + cpus).c_str(), (out_dir / "logs").c_str());
 
     std::string failure;
     const size_t plant = children.size() - 1;

@@ -1,7 +1,8 @@
 #pragma once
 // LoopStats, about 1 Hz, best effort (DESIGN.md's table): a background thread of each node
-// publishes its iteration count, deadline misses and (real time) lateness so far. The counters are
-// read without locks (relaxed, the monitor only wants an idea); the hot path pays nothing.
+// publishes its iteration count, deadline misses and, for the real-time plant, the period, lateness
+// and execution-time percentiles of its ticks (LoopRecorder::snapshot). The counters are read
+// without locks (relaxed atomics); the hot path pays only the recorder's uncontended mutex.
 #include <unistd.h>
 
 #include <atomic>
@@ -30,7 +31,10 @@ class LoopStatsPublisher final {
   LoopStatsPublisher(const LoopStatsPublisher&) = delete;
   LoopStatsPublisher& operator=(const LoopStatsPublisher&) = delete;
 
-  void track(const PortCounters* counters) { counters_.store(counters); }
+  void track(const PortCounters* counters, const LoopRecorder* ticks = nullptr) {
+    ticks_.store(ticks);
+    counters_.store(counters);
+  }
   void count_iteration() { iterations_.fetch_add(1, std::memory_order_relaxed); }
 
   void stop() {
@@ -60,6 +64,15 @@ class LoopStatsPublisher final {
       s.deadline_misses = __atomic_load_n(&c->deadline_misses, __ATOMIC_RELAXED);
       s.missed_periods = __atomic_load_n(&c->missed_periods, __ATOMIC_RELAXED);
     }
+    if (const LoopRecorder* r = ticks_.load(); r != nullptr && period_ > 0) {
+      const TickStatistics t = r->snapshot();
+      const auto copy = [](const LoopPercentiles& p, tdswitch_msg_Percentiles& out) {
+        out = {p.min_ns, p.median_ns, p.p99_ns, p.max_ns};
+      };
+      copy(t.period, s.period);
+      copy(t.lateness, s.lateness);
+      copy(t.exec, s.exec);
+    }
     writer_.try_write(s);  // best effort: a lost sample is replaced a second later
   }
 
@@ -69,6 +82,7 @@ class LoopStatsPublisher final {
   Topic<tdswitch_msg_LoopStats> topic_;
   Writer<tdswitch_msg_LoopStats> writer_;
   std::atomic<const PortCounters*> counters_{nullptr};
+  std::atomic<const LoopRecorder*> ticks_{nullptr};
   std::atomic<std::uint64_t> iterations_{0};
   std::mutex mutex_;
   std::condition_variable wake_;

@@ -2,7 +2,7 @@
 // The flags every deployed node (tdswitch-plant, -controller, -switch, -launch) shares, so that a
 // node started by hand takes exactly what the launcher passes down:
 //   NAME (a *-deploy experiment) --run ID --domain N --dds-config FILE --config FILE --set k=v
-//   --seed N --episodes N --pace lockstep|realtime --startup-timeout S
+//   --seed N --episodes N --pace lockstep|realtime --startup-timeout S --cpus LIST
 // Header-only: only the *_main.cpp files include it (it needs CLI11 and app/config).
 #include <CLI/CLI.hpp>
 
@@ -16,6 +16,7 @@
 #include "app/config.hpp"
 #include "app/experiments.hpp"
 #include "runtime/config.hpp"
+#include "runtime/cpu_affinity.hpp"
 #include "runtime/qos.hpp"
 
 namespace tdswitch::runtime {
@@ -31,6 +32,7 @@ struct NodeOptions {
   std::optional<std::int64_t> episodes;
   std::string pace = "lockstep";
   double startup_timeout_s = 10.0;
+  std::string cpus;  // empty: not pinned
 
   void add_to(CLI::App& cli) {
     cli.add_option("name", experiment, "experiment: hallway-deploy or territory-deploy")->required();
@@ -44,6 +46,7 @@ struct NodeOptions {
     cli.add_option("--pace", pace, "lockstep or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
     cli.add_option("--startup-timeout", startup_timeout_s, "seconds to wait for the peers at start-up")
         ->check(CLI::Range(0.1, 3600.0));
+    cli.add_option("--cpus", cpus, "pin this node to these CPUs, e.g. 1 or 0,2-3 (default: not pinned)");
   }
 
   // Validates the experiment, run id and config; applies --dds-config. Throws with a clear message.
@@ -57,6 +60,8 @@ struct NodeOptions {
     if (seed) c.set("seed", std::to_string(*seed), "--seed");
     if (episodes) c.set(key, std::to_string(*episodes), "--episodes");
     validate_run_id(run);
+    // Before the first participant: Cyclone's threads inherit the affinity.
+    if (!cpus.empty()) pin_process_to(parse_cpu_list(cpus));
     set_default_domain_config(resolve_domain_config(dds_config));
     return c;
   }

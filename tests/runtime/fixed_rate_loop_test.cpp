@@ -64,6 +64,24 @@ TEST(FixedRateLoop, AveragePeriodOfA10msLoopOver2sIsWithin100us) {
   expect_ordered(s.exec, "exec");
 }
 
+TEST(FixedRateLoop, AveragePeriodOfA100msLoopOver2sIsWithin1ms) {
+  constexpr int kIterations = 21;  // 20 periods = 2 s
+  std::vector<std::int64_t> wakeups;
+  wakeups.reserve(kIterations);
+  FixedRateLoop loop;
+  const LoopStatistics s = loop.run(100ms, [&](const Tick& t) {
+    wakeups.push_back(t.wakeup_ns);
+    return wakeups.size() == kIterations ? LoopControl::kStop : LoopControl::kContinue;
+  });
+  std::printf("100 ms loop, 2 s:\n");
+  print(s);
+  const double average_ms = (wakeups.back() - wakeups.front()) / 1e6 / (kIterations - 1);
+  std::printf("  average period %.4f ms\n", average_ms);
+  EXPECT_NEAR(average_ms, 100.0, 1.0);
+  EXPECT_NEAR(s.period.mean_ns / 1e6, 100.0, 1.0);
+  EXPECT_EQ(s.missed_periods, 0u);
+}
+
 TEST(FixedRateLoop, A25msOverrunOfA10msLoopSkipsTwoPeriodsWithoutABurst) {
   constexpr std::uint64_t kOverrunAt = 10;
   constexpr std::int64_t kPeriod = 10'000'000;

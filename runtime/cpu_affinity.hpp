@@ -1,0 +1,23 @@
+#pragma once
+// CPU affinity of a deployed node (`--cpus`). On this project's 2-vCPU VMs a vCPU can stall for
+// 10-20 ms while the other runs: a controller frozen on one vCPU then misses the plant's 10 ms
+// deadline. With the whole deployment on one CPU a stall freezes the plant too, so it shows as the
+// plant's own lateness, and two 60 s hallway runs had zero misses (README, "Real time").
+#include <string>
+#include <vector>
+
+namespace tdswitch::runtime {
+
+// "0", "0,2", "1-3", "0,2-3": the CPUs named, ascending, without repeats. Throws
+// std::invalid_argument naming the bad part.
+std::vector<int> parse_cpu_list(const std::string& text);
+std::string format_cpu_list(const std::vector<int>& cpus);
+
+// The CPUs this process may run on (sched_getaffinity).
+std::vector<int> allowed_cpus();
+
+// Pins the calling process (every thread created after this) to `cpus`. Throws
+// std::runtime_error naming the CPUs when the kernel refuses (e.g. a CPU that is not online).
+void pin_process_to(const std::vector<int>& cpus);
+
+}  // namespace tdswitch::runtime

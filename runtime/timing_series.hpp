@@ -1,0 +1,75 @@
+#pragma once
+// Order statistics of loop timings without allocating while recording.
+//
+// TimingSeries keeps the newest `window` values in a preallocated ring: median and p99 (nearest
+// rank) cover that window; min, max and mean the whole series.
+// LoopRecorder is the plant's record of its real-time ticks (period, lateness, execution, command
+// round trip): one thread records, any thread may take a snapshot (for LoopStats, about 1 Hz). A
+// mutex guards the rings: uncontended on the hot path except while a snapshot copies them (about
+// 50 us for full rings); the percentiles are computed after the lock is released.
+#include <cstddef>
+#include <cstdint>
+#include <mutex>
+#include <vector>
+
+namespace tdswitch::runtime {
+
+struct LoopPercentiles {
+  std::int64_t min_ns = 0;
+  std::int64_t median_ns = 0;
+  std::int64_t p99_ns = 0;
+  std::int64_t max_ns = 0;
+  double mean_ns = 0.0;
+};
+
+class TimingSeries final {
+ public:
+  explicit TimingSeries(std::size_t window);  // window >= 1
+  void clear() noexcept;
+  void add(std::int64_t v) noexcept;
+  std::uint64_t count() const noexcept { return count_; }
+  // `scratch` must hold window() values; it is overwritten.
+  LoopPercentiles summarise(std::vector<std::int64_t>& scratch) const noexcept;
+  std::size_t window() const noexcept { return ring_.size(); }
+
+ private:
+  std::vector<std::int64_t> ring_;
+  std::size_t next_ = 0;
+  std::uint64_t count_ = 0;
+  std::int64_t min_ = 0;
+  std::int64_t max_ = 0;
+  long double sum_ = 0.0L;
+};
+
+struct TickStatistics {
+  std::uint64_t ticks = 0;
+  LoopPercentiles period;      // wake-up minus the previous wake-up
+  LoopPercentiles lateness;    // wake-up minus its deadline
+  LoopPercentiles exec;        // wake-up until the plant was ready to sleep again
+  LoopPercentiles round_trip;  // observations out until every command is in (or the deadline passed)
+};
+
+class LoopRecorder final {
+ public:
+  static constexpr std::size_t kDefaultWindow = 1 << 14;  // 164 s at 100 Hz, 27 min at 10 Hz
+
+  explicit LoopRecorder(std::size_t window = kDefaultWindow);
+
+  // The tick's wake-up and deadline (also ends the previous tick's execution time).
+  void tick(std::int64_t wakeup_ns, std::int64_t deadline_ns) noexcept;
+  // Observations published at `sent_ns`, the commands complete (or given up) at `done_ns`.
+  void round_trip(std::int64_t sent_ns, std::int64_t done_ns) noexcept;
+  // The plant is about to sleep until its next tick.
+  void ready(std::int64_t now_ns) noexcept;
+
+  TickStatistics snapshot() const;  // any thread; allocates
+
+ private:
+  mutable std::mutex mutex_;
+  TimingSeries period_, lateness_, exec_, round_trip_;
+  std::uint64_t ticks_ = 0;
+  std::int64_t last_wakeup_ns_ = 0;
+  bool awake_ = false;  // between tick() and ready()
+};
+
+}  // namespace tdswitch::runtime

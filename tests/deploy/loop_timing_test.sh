@@ -1,0 +1,63 @@
+# Loop timing over DDS (issue 7; label "timing", run serially): a real-time run of game $1 for at
+# least 20 s, every node pinned to one CPU (tdswitch-launch's realtime default), with a watcher
+# (loop_observer) subscribed to the observations and the plant's LoopStats. Checks:
+#   - plant -> controller -> plant round trip p99 below 2 ms, zero deadline misses and zero missed
+#     periods (summary.json);
+#   - LoopStats agrees with what the watcher measured: the median period between observations it
+#     received within 0.5 ms of the published median period, both within 0.5 ms of the nominal one,
+#     and the iterations LoopStats counted between its first and last sample within 3 of the
+#     observations the watcher received in between.
+# A VM stall longer than a period can still cause a miss: a failed attempt is printed and the run
+# tried once more; the test fails unless an attempt passes every check.
+source "$(dirname "$0")/common.sh"
+game=$1 episodes=$2 horizon=$3 min_ticks=$4
+agent=$([ "$game" = hallway ] && echo diana || echo defender)
+make_policies "$game"
+for attempt in 1 2; do
+  run="$RUN_PREFIX-lt$attempt"
+  out="$T/rt$attempt"
+  timeout 120 "$TDSWITCH_BIN/tdswitch-launch" "$game-deploy" --out "$out" --pace realtime --run "$run" \
+    --episodes "$episodes" --set "$game.horizon=$horizon" --llp "$LLP" --hlp "$HLP" --quiet &
+  STARTED+=($!)
+  launch=$!
+  "$OBSERVER" "$run" "$agent" 120 > "$T/observer$attempt.json" &  # ends on SIGTERM or after 120 s
+  STARTED+=($!)
+  observer=$!
+  wait "$launch" || { tail -n 5 "$out"/logs/*.log >&2; fail "tdswitch-launch failed"; }
+  kill -TERM "$observer" 2>/dev/null || true
+  wait "$observer" || fail "loop_observer failed"
+  if python3 - "$out/summary.json" "$T/observer$attempt.json" "$attempt" "$min_ticks" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1])); r = s["realtime"]
+o = json.load(open(sys.argv[2])); attempt, min_ticks = sys.argv[3], int(sys.argv[4])
+nominal_ms = r["period_s"] * 1e3
+print("attempt %s: %d ticks in %.1f s, deadline misses %d, missed periods %d" % (attempt, r["ticks"], s["wall_time_s"], r["deadline_misses"], r["missed_periods"]))
+print("  round trip median %.0f us, p99 %.0f us, max %.0f us; lateness median %.0f us, p99 %.0f us, max %.0f us"
+      % (r["round_trip_median_us"], r["round_trip_p99_us"], r["round_trip_max_us"], r["lateness_median_us"], r["lateness_p99_us"], r["lateness_max_us"]))
+first, last, seen = o["loop_stats_first"], o["loop_stats_last"], o["observed"]
+assert first and last, "no LoopStats from the plant"
+counted = last["iterations"] - first["iterations"]
+published_ms = last["period"]["median_ns"] / 1e6
+observed_ms = seen["period"]["median_ns"] / 1e6
+print("  LoopStats: period median %.3f ms, p99 %.3f ms, lateness p99 %.0f us; %d iterations between its first and last sample"
+      % (published_ms, last["period"]["p99_ns"] / 1e6, last["lateness"]["p99_ns"] / 1e3, counted))
+print("  watcher:   period median %.3f ms, mean %.3f ms over %d observations; %d between those samples"
+      % (observed_ms, seen["period"]["mean_ns"] / 1e6, seen["count"], seen["between_loop_stats"]))
+# Agreement first: a mismatch is a bug, not a stall, and fails at once (exit 1).
+assert r["ticks"] >= min_ticks, "only %d ticks (want %d)" % (r["ticks"], min_ticks)
+assert abs(published_ms - nominal_ms) < 0.5, "LoopStats period median %.3f ms, nominal %.3f" % (published_ms, nominal_ms)
+assert abs(observed_ms - published_ms) < 0.5, "watcher saw %.3f ms, LoopStats says %.3f" % (observed_ms, published_ms)
+assert abs(counted - seen["between_loop_stats"]) <= 3 + 0.005 * counted, "LoopStats counted %d iterations, the watcher saw %d" % (counted, seen["between_loop_stats"])
+ok = r["deadline_misses"] == 0 and r["missed_periods"] == 0 and r["round_trip_p99_us"] < 2000
+sys.exit(0 if ok else 3)
+PY
+  then
+    echo "OK: $game real time, attempt $attempt: p99 round trip below 2 ms, no misses, LoopStats agrees"
+    exit 0
+  else
+    rc=$?
+    [ "$rc" -eq 3 ] || fail "a check failed (see above)"
+    grep -h "deadline miss" "$out/logs/plant.log" || true
+  fi
+done
+fail "deadline misses, missed periods or a p99 round trip of 2 ms or more in both attempts"
