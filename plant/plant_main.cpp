@@ -74,6 +74,28 @@ int main(int argc, char** argv) {
     request.remote_agents = &agents;
     request.remote_switches = &switches;
     stats.track(&link.counters(), &link.ticks());
+    // EpisodeResult: the outcome and success ratio, which only the plant knows, for tdswitch-monitor.
+    Publisher result_publisher(participant, partition_qos(node.run));
+    auto result_topic = make_topic<tdswitch_msg_EpisodeResult>(participant);
+    auto result_writer = make_writer(result_publisher, result_topic);
+    request.on_episode = [&](std::span<const plant::EpisodeRecord> records) {
+      for (const auto& r : records) {
+        const std::string outcome(plant::outcome_name(r.outcome));
+        tdswitch_msg_EpisodeResult m{};
+        m.agent = const_cast<char*>(names[static_cast<std::size_t>(r.agent)].c_str());
+        m.run = const_cast<char*>(node.run.c_str());
+        m.episode = r.episode;
+        m.outcome = const_cast<char*>(outcome.c_str());
+        m.success = r.success;
+        m.success_ratio = r.success_ratio;
+        m.episode_return = r.episode_return;
+        m.steps = r.steps;
+        m.learning_on = r.learning_on;
+        m.td_mean = r.td.mean;
+        m.td_std = r.td.std;
+        (void)result_writer.try_write(m);  // for watchers only: a failed write must not end the run
+      }
+    };
 
     std::string failure;
     try {

@@ -111,6 +111,13 @@ if(TARGET tdswitch_runtime)
   tdswitch_deploy_test(loop_timing_hallway loop_timing 200 hallway 11 2 2000)
   tdswitch_deploy_test(loop_timing_territory loop_timing 200 territory 2 11 200)
   set_tests_properties(deploy.loop_timing_hallway deploy.loop_timing_territory PROPERTIES LABELS "dds;timing" RUN_SERIAL TRUE)
+  # tdswitch-monitor against real-time launches (hz checks a rate: alone on the machine too).
+  if(TARGET tdswitch-monitor)
+    tdswitch_deploy_test(monitor_hallway monitor_hallway 60)
+    tdswitch_deploy_test(monitor_territory monitor_territory 60)
+    tdswitch_deploy_test(monitor_dash monitor_dash 60)
+    set_tests_properties(deploy.monitor_hallway deploy.monitor_territory deploy.monitor_dash PROPERTIES RUN_SERIAL TRUE)
+  endif()
 endif()
 tdswitch_cli_test(territory_learning 300)
 
