@@ -43,11 +43,19 @@ SwitchParams switch_params_from(const Config& c) {
   p.d = c.real("switch.d");
   p.cost_on = c.real("switch.cost_on");
   p.filter = c.real("switch.filter");
+  p.min_on = static_cast<int>(c.integer("switch.min_on"));
+  p.input = c.choice("switch.input") == "change" ? learning_switch::SwitchInputKind::kChange
+                                                 : learning_switch::SwitchInputKind::kLevel;
+  p.baseline = c.real("switch.baseline");
   return p;
 }
 
 std::vector<facl::FuzzyPartition> switch_inputs_from(const Config& c, double mu_range, double sigma_max) {
   const int k = static_cast<int>(c.integer("switch.mfs"));
+  if (c.choice("switch.input") == "change") {
+    const double r = c.real("switch.change_range");
+    return {facl::FuzzyPartition(-r, r, k), facl::FuzzyPartition(-r, r, k)};
+  }
   return {facl::FuzzyPartition(-mu_range, mu_range, k), facl::FuzzyPartition(0.0, sigma_max, k)};
 }
 

@@ -200,9 +200,10 @@ const std::vector<KeySpec>& config_schema() {
       real_key("env.l_max", 1.5, 0.25, 1.5, "..."),
       integer_key("env.seed", 0, 0, 9.0e18, "random schedule seed; 0 = derived from the run seed"),
       // The learning switch (SPEC section 4).
-      choice_key("switch.mode", "learned", {"learned", "off", "on", "threshold"},
+      choice_key("switch.mode", "learned", {"learned", "off", "on", "threshold", "oracle"},
                  "learned: the HLP decides; off: LLP learning never; on: always; threshold: on while the "
-                 "filtered TD std exceeds switch.threshold"),
+                 "filtered TD std exceeds switch.threshold; oracle: on for the first switch.min_on episodes "
+                 "after each scheduled change (a reference that knows the schedule)"),
       territory(choice_key("switch.scope", "team", {"agent", "team"},
                  "agent: one switch per agent (paper); team: one switch for all agents (hallway)"), "agent"),
       choice_key("switch.team_combine", "mean", {"mean", "worst"},
@@ -215,8 +216,20 @@ const std::vector<KeySpec>& config_schema() {
       real_key("switch.sigma_max", 0.3, 0, 1e6, "HLP TD-std input range [0, max]", true),
       real_key("switch.a", 0.01, 0, 1e6, "reward (18) scale of the TD mean", true),
       real_key("switch.d", 0.05, 0, 1e6, "reward (18) scale of the TD std", true),
-      real_key("switch.cost_on", 0, 0, 1e6, "cost subtracted from the reward of a learning episode"),
-      real_key("switch.filter", 0.5, 0, 0.999, "exponential TD filter factor lambda; 0 = off"),
+      territory(real_key("switch.cost_on", 0, 0, 1e6, "cost subtracted from the reward of a learning episode "
+                         "(territory: 1.5)"), "1.5"),
+      territory(real_key("switch.filter", 0.5, 0, 0.999, "exponential TD filter factor lambda; 0 = off (territory: 0.95)"),
+                "0.95"),
+      territory(integer_key("switch.min_on", 1, 1, 1e9,
+                  "learned and threshold switches: once learning is switched on it stays on for at least this "
+                  "many episodes (a learning span; 1 = decide every episode; territory: 100); oracle: the span "
+                  "after each change"), "100"),
+      territory(choice_key("switch.input", "level", {"level", "change"},
+                 "what the HLP (and threshold) sees: level: the filtered TD mean and std; change: their z-scores "
+                 "(switch.filter-filtered minus a switch.baseline-filtered baseline, over its spread; territory)"),
+                "change"),
+      real_key("switch.baseline", 0.995, 0, 0.999999, "switch.input=change: lambda of the slow baseline filter", true),
+      real_key("switch.change_range", 1, 0, 1e6, "switch.input=change: HLP inputs range over [-r, r]", true),
       territory(real_key("switch.gamma", 0.9, 0, 1, "HLP discount (paper: 1; territory 0.995)"), "0.995"),
       territory(real_key("switch.alpha", 0.1, 0, 10, "HLP critic rate (territory, paper: 1.0)"), "1"),
       territory(real_key("switch.beta", 0.3, 0, 10, "HLP actor rate (SPEC: 0.05; territory, paper: 0.5)"), "0.5"),

@@ -417,6 +417,8 @@ class ExperimentRun {
         policies.push_back(std::move(hlps[u]));
       } else if (mode == "threshold") {
         policies.push_back(std::make_unique<learning_switch::ThresholdSwitch>(scales.threshold, params));
+      } else if (mode == "oracle") {
+        policies.push_back(std::make_unique<learning_switch::OracleSwitch>(params));
       } else {
         policies.push_back(std::make_unique<learning_switch::FixedSwitch>(mode == "on", params));
       }

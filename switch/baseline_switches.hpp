@@ -1,7 +1,13 @@
 #pragma once
 // The switches a learned one is measured against: learning always off or always on
-// (switch.mode=off|on), and switch.mode=threshold: learning on while the filtered TD std of the last
-// episode exceeds a level. All report reward (18) for the episodes they decided, for comparison.
+// (switch.mode=off|on), switch.mode=threshold: learning on while the filtered TD std of the last
+// episode exceeds a level (and, with min_on = K, for at least K episodes once on), and
+// switch.mode=oracle: learning on for the first min_on episodes after each scheduled change, a
+// reference that knows the schedule (no TD-based switch can). All report reward (18) for the
+// episodes they decided, for comparison.
+#include <algorithm>
+#include <cmath>
+
 #include "switch/learning_switch.hpp"
 
 namespace tdswitch::learning_switch {
@@ -21,15 +27,28 @@ class FixedSwitch final : public SwitchPolicy {
 
 class ThresholdSwitch final : public SwitchPolicy {
  public:
-  // On iff f_e > level, f_e the TD std through the exponential filter of `reward.filter`.
-  ThresholdSwitch(double level, const SwitchParams& reward) : level_(level), reward_(reward) {}
+  // On iff f_e > level, f_e the TD std through the exponential filter of `reward.filter`; with
+  // input kChange, f_e the larger |z| of a ChangeDetector.
+  ThresholdSwitch(double level, const SwitchParams& reward)
+      : level_(level), reward_(reward), detector_(reward.filter, reward.baseline) {}
   Decision first_decision() override { return {false, 0.0}; }
   SwitchStep after_episode(const facl::TdSummary& td, bool) override {
     const double lambda = started_ ? reward_.filter : 0.0;
     started_ = true;
-    filtered_ = lambda * filtered_ + (1.0 - lambda) * td.std;
+    if (reward_.input == SwitchInputKind::kChange) {
+      const auto z = detector_.update(td);
+      filtered_ = std::max(std::abs(z[0]), std::abs(z[1]));
+    } else {
+      filtered_ = lambda * filtered_ + (1.0 - lambda) * td.std;
+    }
     const double reward = switch_reward(td, on_, reward_);
-    on_ = filtered_ > level_;
+    if (held_ > 0) {
+      --held_;
+      on_ = true;
+    } else {
+      on_ = filtered_ > level_;
+      if (on_) held_ = reward_.min_on - 1;
+    }
     return {reward, {on_, filtered_}};
   }
 
@@ -38,7 +57,28 @@ class ThresholdSwitch final : public SwitchPolicy {
   SwitchParams reward_;
   bool started_ = false;
   bool on_ = false;
+  int held_ = 0;
   double filtered_ = 0.0;
+  ChangeDetector detector_;
+};
+
+class OracleSwitch final : public SwitchPolicy {
+ public:
+  // On for the first reward.min_on episodes of every period after a scheduled change.
+  explicit OracleSwitch(const SwitchParams& reward) : reward_(reward) {}
+  Decision first_decision() override { return {false, 0.0}; }
+  SwitchStep after_episode(const facl::TdSummary& td, bool period_ends) override {
+    const double reward = switch_reward(td, on_, reward_);
+    if (period_ends) left_ = reward_.min_on;
+    on_ = left_ > 0;
+    if (left_ > 0) --left_;
+    return {reward, {on_, 0.0}};
+  }
+
+ private:
+  SwitchParams reward_;
+  bool on_ = false;
+  int left_ = 0;
 };
 
 }  // namespace tdswitch::learning_switch

@@ -11,19 +11,50 @@ double switch_reward(const facl::TdSummary& td, bool learning_was_on, const Swit
   return std::exp(-m * m) + std::exp(-s * s) - (learning_was_on ? p.cost_on : 0.0);
 }
 
+std::array<double, 2> ChangeDetector::update(const facl::TdSummary& td) {
+  const std::array<double, 2> x{td.mean, td.std};
+  std::array<double, 2> z{0.0, 0.0};
+  if (n_++ == 0) {
+    f_ = x;
+    b_ = x;
+    v_ = {0.0, 0.0};
+    weight_ = 0.0;
+    return z;
+  }
+  weight_ = slow_ * weight_ + (1.0 - slow_);
+  for (int j = 0; j < 2; ++j) {
+    const double d = x[j] - b_[j];
+    v_[j] = slow_ * v_[j] + (1.0 - slow_) * d * d;
+    f_[j] = fast_ * f_[j] + (1.0 - fast_) * x[j];
+    b_[j] = slow_ * b_[j] + (1.0 - slow_) * x[j];
+    const double var = v_[j] / weight_;
+    z[j] = var > 0.0 ? (f_[j] - b_[j]) / std::sqrt(var) : 0.0;
+  }
+  return z;
+}
+
 LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params, facl::Rng rng, bool training)
-    : policy_(std::move(rules), params.learning), params_(params), rng_(rng), training_(training) {
+    : policy_(std::move(rules), params.learning),
+      params_(params),
+      rng_(rng),
+      training_(training),
+      detector_(params.filter, params.baseline) {
   if (policy_.rules().input_count() != 2)
     throw std::invalid_argument("learning switch: the rule base must have 2 inputs (TD mean, TD std)");
   if (!(params.a > 0.0) || !(params.d > 0.0))
     throw std::invalid_argument("learning switch: reward scales a and d must be > 0");
   if (!(params.filter >= 0.0 && params.filter < 1.0))
     throw std::invalid_argument("learning switch: filter must be in [0, 1)");
+  if (params.min_on < 1) throw std::invalid_argument("learning switch: min_on must be >= 1");
+  if (!(params.baseline > 0.0 && params.baseline < 1.0))
+    throw std::invalid_argument("learning switch: baseline must be in (0, 1)");
 }
 
 Decision LearningSwitch::first_decision() {
   state_ = {0.0, 0.0};
   filter_started_ = false;
+  held_ = 0;
+  detector_.reset();
   policy_.rules().fire(state_, firing_);
   return decide();
 }
@@ -32,8 +63,11 @@ SwitchStep LearningSwitch::after_episode(const facl::TdSummary& td, bool period_
   const double reward = switch_reward(td, learning_on_, params_);
   const double lambda = filter_started_ ? params_.filter : 0.0;
   filter_started_ = true;
-  const std::array<double, 2> next_state{lambda * state_[0] + (1.0 - lambda) * td.mean,
-                                         lambda * state_[1] + (1.0 - lambda) * td.std};
+  const std::array<double, 2> next_state =
+      params_.input == SwitchInputKind::kChange
+          ? detector_.update(td)
+          : std::array<double, 2>{lambda * state_[0] + (1.0 - lambda) * td.mean,
+                                  lambda * state_[1] + (1.0 - lambda) * td.std};
   facl::Firing next;
   policy_.rules().fire(next_state, next);
   if (training_) {
@@ -47,6 +81,12 @@ SwitchStep LearningSwitch::after_episode(const facl::TdSummary& td, bool period_
 
 Decision LearningSwitch::decide() {
   const double u = policy_.action(firing_);
+  if (held_ > 0) {  // inside a learning span of min_on episodes
+    --held_;
+    learning_on_ = true;
+    direction_ = 0.0;
+    return {true, u};
+  }
   if (!training_) {
     learning_on_ = u > 0.0;
     direction_ = 0.0;
@@ -59,6 +99,7 @@ Decision LearningSwitch::decide() {
     learning_on_ = uniform_(rng_) < p_on;
     direction_ = (learning_on_ ? 1.0 : 0.0) - p_on;
   }
+  if (learning_on_) held_ = params_.min_on - 1;
   return {learning_on_, u};
 }
 

@@ -9,6 +9,9 @@
 //           e+1 starts a scheduled change (the HLP's episode is one environment period).
 //   rule    paper:     k = [u + N(0, sigma) > 0],            actor direction u' - u
 //           bernoulli: k ~ Bernoulli(p_on = 1/(1 + e^-u)),   actor direction k - p_on
+//   input   kLevel: s_e as above; kChange: the z-scores of a ChangeDetector instead.
+//   span    with min_on = K > 1, a decision "on" holds for K episodes: the K - 1 episodes after it are
+//           on whatever the actor says, and carry no actor update (the critic still learns from them).
 // Deployed (not training) it acts greedily: k = [u > 0] under both rules, and nothing is updated.
 #include <array>
 #include <random>
@@ -23,6 +26,9 @@ namespace tdswitch::learning_switch {
 
 enum class DecisionRule { kPaper, kBernoulli };
 
+// What the HLP sees of the TD statistics: their (filtered) level, or how far they moved lately.
+enum class SwitchInputKind { kLevel, kChange };
+
 struct SwitchParams {
   facl::ActorCriticParams learning;  // alpha, beta, gamma, actor weight clip
   DecisionRule rule = DecisionRule::kPaper;
@@ -31,6 +37,27 @@ struct SwitchParams {
   double d = 0.05;  // reward (18) scale of the TD std
   double cost_on = 0.0;  // subtracted from the reward of an episode played with learning on
   double filter = 0.0;  // lambda of the exponential TD filter; 0 = off
+  int min_on = 1;  // once learning is switched on it stays on for at least this many episodes
+  SwitchInputKind input = SwitchInputKind::kLevel;
+  double baseline = 0.995;  // input kChange: lambda of the slow baseline filter
+};
+
+// Input kChange: for the TD mean and std each, z = (f - b) / s, with f the statistic through the
+// fast filter (lambda = SwitchParams::filter), b through the slow one (lambda = baseline), and s the
+// slowly filtered standard deviation of the statistic about b (bias-corrected). |z| rises for some
+// tens of episodes after the statistics move (an environment change, or the LLP adapting), and is
+// near 0 while they are steady; it is scale-free, so it needs no calibration.
+class ChangeDetector {
+ public:
+  ChangeDetector(double fast, double slow) : fast_(fast), slow_(slow) {}
+  void reset() { n_ = 0; }
+  std::array<double, 2> update(const facl::TdSummary& td);
+
+ private:
+  double fast_, slow_;
+  int n_ = 0;
+  double weight_ = 0.0;  // 1 - slow^n, the variance's bias correction
+  std::array<double, 2> f_{}, b_{}, v_{};
 };
 
 // Reward (18) minus the learning cost.
@@ -67,6 +94,8 @@ class LearningSwitch final : public SwitchPolicy {
   facl::Firing firing_;  // of state_
   bool learning_on_ = false;  // k of the episode being played
   double direction_ = 0.0;  // its actor direction
+  int held_ = 0;  // episodes still to be played on because of min_on
+  ChangeDetector detector_;
 };
 
 }  // namespace tdswitch::learning_switch

@@ -31,6 +31,14 @@ TEST(Config, DefaultsAreSpecsPerGame) {
   EXPECT_DOUBLE_EQ(territory.real("switch.gamma"), 0.995);
   EXPECT_EQ(territory.integer("switch.mfs"), 11);
   EXPECT_EQ(territory.choice("switch.scope"), "agent");
+  EXPECT_EQ(territory.choice("switch.input"), "change");
+  EXPECT_EQ(territory.integer("switch.min_on"), 100);
+  EXPECT_DOUBLE_EQ(territory.real("switch.cost_on"), 1.5);
+  EXPECT_DOUBLE_EQ(territory.real("switch.filter"), 0.95);
+  EXPECT_EQ(hallway.choice("switch.input"), "level");
+  EXPECT_EQ(hallway.integer("switch.min_on"), 1);
+  EXPECT_DOUBLE_EQ(hallway.real("switch.cost_on"), 0.0);
+  EXPECT_DOUBLE_EQ(hallway.real("switch.filter"), 0.5);
   EXPECT_THROW(Config("chess"), ConfigError);
 }
 

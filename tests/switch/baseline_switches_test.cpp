@@ -69,5 +69,42 @@ TEST(ThresholdSwitch, FilteredStd) {
   EXPECT_TRUE(s3.next.learning_on);
 }
 
+TEST(ThresholdSwitch, MinOnHoldsLearningForASpan) {
+  SwitchParams p = reward_params();
+  p.min_on = 3;
+  ThresholdSwitch sw(0.12, p);
+  sw.first_decision();
+  EXPECT_TRUE(sw.after_episode({0.0, 0.2, 20}, false).next.learning_on);   // above: on, span of 3
+  EXPECT_TRUE(sw.after_episode({0.0, 0.05, 20}, false).next.learning_on);  // held
+  EXPECT_TRUE(sw.after_episode({0.0, 0.05, 20}, false).next.learning_on);  // held
+  EXPECT_FALSE(sw.after_episode({0.0, 0.05, 20}, false).next.learning_on);
+}
+
+TEST(ThresholdSwitch, ChangeInputComparesTheLargerZ) {
+  SwitchParams p = reward_params();
+  p.input = SwitchInputKind::kChange;
+  p.filter = 0.5;
+  p.baseline = 0.9;
+  ThresholdSwitch sw(0.3, p);
+  sw.first_decision();
+  EXPECT_FALSE(sw.after_episode({1.0, 0.1, 20}, false).next.learning_on);
+  const SwitchStep s = sw.after_episode({3.0, 0.1, 20}, false);  // z of the mean 0.4 (ChangeDetector test)
+  EXPECT_NEAR(s.next.output, 0.4, 1e-15);
+  EXPECT_TRUE(s.next.learning_on);
+}
+
+TEST(OracleSwitch, OnForTheFirstMinOnEpisodesAfterEachChange) {
+  SwitchParams p = reward_params();
+  p.min_on = 2;
+  OracleSwitch sw(p);
+  EXPECT_FALSE(sw.first_decision().learning_on);
+  EXPECT_FALSE(sw.after_episode(kTd, false).next.learning_on);
+  EXPECT_TRUE(sw.after_episode(kTd, true).next.learning_on);  // the next episode starts a change
+  EXPECT_TRUE(sw.after_episode(kTd, false).next.learning_on);
+  const SwitchStep last = sw.after_episode(kTd, false);
+  EXPECT_FALSE(last.next.learning_on);
+  EXPECT_NEAR(last.reward, kTwoOverE - 0.1, 1e-15);  // played on
+}
+
 }  // namespace
 }  // namespace tdswitch::learning_switch

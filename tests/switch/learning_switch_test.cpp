@@ -259,6 +259,75 @@ TEST(LearningSwitch, SameSeedSameDecisions) {
   }
 }
 
+// min_on = K: a decision "on" holds for K episodes; the held ones are on whatever the actor says and
+// carry no actor update (the critic still learns).
+TEST(LearningSwitch, MinOnHoldsLearningForASpan) {
+  SwitchParams p = params(DecisionRule::kBernoulli);
+  p.min_on = 3;
+  LearningSwitch sw(switch_rules(), p, facl::Rng(1), false);  // greedy: on iff u > 0
+  sw.policy().actor().setConstant(1.0);
+  EXPECT_TRUE(sw.first_decision().learning_on);
+  sw.policy().actor().setConstant(-1.0);  // the actor now says off everywhere
+  EXPECT_TRUE(sw.after_episode(kTd1, false).next.learning_on);   // held, 2nd of 3
+  EXPECT_TRUE(sw.after_episode(kTd1, false).next.learning_on);   // held, 3rd of 3
+  EXPECT_FALSE(sw.after_episode(kTd1, false).next.learning_on);  // the actor decides again
+
+  LearningSwitch trained(switch_rules(), p, facl::Rng(1), true);
+  trained.policy().actor().setConstant(5.0);  // p_on = 0.993
+  int first_on = -1;
+  if (trained.first_decision().learning_on) first_on = 0;
+  for (int e = 1; first_on < 0 && e < 50; ++e)
+    if (trained.after_episode(kTd1, false).next.learning_on) first_on = e;
+  ASSERT_GE(first_on, 0);
+  trained.policy().actor().setConstant(-5.0);
+  // This update is the deciding episode's (direction 1 - p_on); the next one is held.
+  EXPECT_TRUE(trained.after_episode(kTd1, false).next.learning_on);
+  const Eigen::VectorXd actor = trained.policy().actor();
+  const Eigen::VectorXd critic = trained.policy().critic();
+  EXPECT_TRUE(trained.after_episode(kTd2, false).next.learning_on);  // held, the 3rd of 3
+  EXPECT_EQ(trained.policy().actor(), actor);    // the held episode carried no actor update
+  EXPECT_NE(trained.policy().critic(), critic);  // the critic learned from it
+}
+
+// switch.input=change: the state is the z-score (fast - slow filter) / spread of the TD mean and std.
+TEST(ChangeDetector, ZeroWhileSteadyLargeAfterAStep) {
+  ChangeDetector d(0.5, 0.9);
+  EXPECT_EQ(d.update({0.1, 0.2, 10})[0], 0.0);  // the first episode initialises
+  for (int e = 0; e < 50; ++e) {
+    const auto z = d.update({0.1, 0.2, 10});
+    EXPECT_EQ(z[0], 0.0);
+    EXPECT_EQ(z[1], 0.0);
+  }
+  // Alternating noise, then a step of the mean: |z| of the mean rises, the std's stays small.
+  ChangeDetector n(0.5, 0.99);
+  for (int e = 0; e < 400; ++e) n.update({e % 2 ? 0.1 : -0.1, 0.2, 10});
+  const double before = std::abs(n.update({0.1, 0.2, 10})[0]);
+  std::array<double, 2> z{};
+  for (int e = 0; e < 5; ++e) z = n.update({0.5, 0.2, 10});
+  EXPECT_LT(before, 1.0);
+  EXPECT_GT(z[0], 2.0);
+  EXPECT_EQ(z[1], 0.0);
+  // Hand values: x1 = 1 initialises f = b = 1; x2 = 3: v = 0.1 * 4, weight 0.1, b = 1.2, f = 2,
+  // z = (2 - 1.2) / sqrt(0.4 / 0.1) = 0.4.
+  ChangeDetector h(0.5, 0.9);
+  h.update({1.0, 1.0, 10});
+  EXPECT_NEAR(h.update({3.0, 1.0, 10})[0], 0.4, 1e-15);
+}
+
+TEST(LearningSwitch, ChangeInputFeedsTheDetectorsZ) {
+  SwitchParams p = params(DecisionRule::kBernoulli);
+  p.input = SwitchInputKind::kChange;
+  p.filter = 0.5;
+  p.baseline = 0.9;
+  LearningSwitch sw(switch_rules(), p, facl::Rng(1), true);
+  sw.first_decision();
+  sw.after_episode({1.0, 1.0, 10}, false);
+  EXPECT_EQ(sw.state()[0], 0.0);
+  sw.after_episode({3.0, 1.0, 10}, false);
+  EXPECT_NEAR(sw.state()[0], 0.4, 1e-15);
+  EXPECT_EQ(sw.state()[1], 0.0);
+}
+
 TEST(LearningSwitch, InvalidConfigurationThrows) {
   const SwitchParams p = params(DecisionRule::kPaper);
   EXPECT_THROW(LearningSwitch(facl::RuleBase({{-1.0, 1.0, 3}}), p, facl::Rng(1), true), std::invalid_argument);
@@ -272,6 +341,12 @@ TEST(LearningSwitch, InvalidConfigurationThrows) {
   bad.filter = 1.0;
   EXPECT_THROW(LearningSwitch(switch_rules(), bad, facl::Rng(1), true), std::invalid_argument);
   bad.filter = -0.1;
+  EXPECT_THROW(LearningSwitch(switch_rules(), bad, facl::Rng(1), true), std::invalid_argument);
+  bad = p;
+  bad.min_on = 0;
+  EXPECT_THROW(LearningSwitch(switch_rules(), bad, facl::Rng(1), true), std::invalid_argument);
+  bad = p;
+  bad.baseline = 1.0;
   EXPECT_THROW(LearningSwitch(switch_rules(), bad, facl::Rng(1), true), std::invalid_argument);
 }
 
