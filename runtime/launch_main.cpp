@@ -33,6 +33,7 @@
 #include "app/run_output.hpp"
 #include "runtime/config.hpp"
 #include "runtime/cpu_affinity.hpp"
+#include "runtime/discovery.hpp"
 #include "runtime/qos.hpp"
 
 namespace fs = std::filesystem;
@@ -268,8 +269,13 @@ int main(int argc, char** argv) {
       start("switch/" + u, "tdswitch-switch", args);
     }
     start("plant", "tdswitch-plant", {"--out", out_dir.string(), "--quiet"});
+    // The launcher joins the run too, after the last fork (a child must not inherit DDS threads), so
+    // that tdswitch-monitor shows every process of the launch, the supervisor included.
+    runtime::set_default_domain_config(runtime::resolve_domain_config(dds_config));
+    const runtime::Participant presence(runtime::participant_options(run, "launcher", domain));
     {
       std::ofstream pids(out_dir / "logs" / "pids.txt");
+      pids << "launcher " << ::getpid() << '\n';
       for (const auto& c : children) pids << c.role << ' ' << c.pid << '\n';
     }
     if (!quiet)

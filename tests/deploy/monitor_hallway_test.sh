@@ -1,5 +1,5 @@
 # tdswitch-monitor against a real-time hallway launch (switch.scope=agent: 2 controllers, 2
-# switches, the plant): list shows every participant with its real pid and the matches; echo
+# switches, the plant, the launcher): list shows every participant with its real pid and the matches; echo
 # --json prints valid JSON lines; a late joiner gets the transient-local history at once; hz on
 # the observation topic reports 100 +- 5 Hz (per tick, and per agent); an unknown topic and no
 # visible run are errors; a watch that outlives the run says so and exits 0.
@@ -20,11 +20,11 @@ set -e
 [ "$rc" -eq 2 ] && grep -q "unknown topic 'NoSuchTopic' (known: EpisodeStart, AgentObservation, AgentCommand" "$T/unknown.out" \
   || { cat "$T/unknown.out"; fail "unknown topic: rc $rc"; }
 
-# list: all five participants, with the pids the launcher started.
-for i in $(seq 50); do [ -f "$OUT/logs/pids.txt" ] && [ "$(wc -l < "$OUT/logs/pids.txt")" -eq 5 ] && break; sleep 0.2; done
+# list: all 2N+2 = 6 participants (the launcher, the plant, 2 controllers, 2 switches) with their real pids.
+for i in $(seq 50); do [ -f "$OUT/logs/pids.txt" ] && [ "$(wc -l < "$OUT/logs/pids.txt")" -eq 6 ] && break; sleep 0.2; done
 timeout 20 "$MON" --run "$RUN" --timeout 10 list > "$T/list.out" || { cat "$T/list.out"; fail "list failed"; }
 cat "$T/list.out"
-grep -q "participants (5):" "$T/list.out" || fail "list: not 5 participants"
+grep -q "participants (6):" "$T/list.out" || fail "list: not 6 participants (2N+2)"
 while read -r role pid; do
   grep -Eq "^ +$role +tdswitch-[a-z]+ +pid $pid +host " "$T/list.out" || fail "list: no $role with pid $pid"
 done < "$OUT/logs/pids.txt"

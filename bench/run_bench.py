@@ -1,0 +1,226 @@
+#!/usr/bin/env python3
+"""The benchmark suite (issue 7): one command, a table on stdout and bench/results.json.
+
+  python3 bench/run_bench.py [--build build] [--out bench/results.json] [--quick]
+
+Measured in one run on this machine, each against its baseline:
+  1. one FACL inference of the 4-input, 7-MF, 2401-rule Takagi-Sugeno system: our sparse inference,
+     our dense reference and fuzzylite on the same system (facl_bench, medians of repetitions), and
+     our full learning step (inference, TD, both updates);
+  2. in-process agent-steps per second of hallway-pretrain and territory-pretrain (summary.json);
+  3. lockstep DDS: plant exchanges per second of hallway-deploy against ddsperf ping/pong round trips
+     per second with the same loopback config;
+  4. real time: the plant's lateness and command round trip at 100 Hz (hallway) and 10 Hz
+     (territory), against cyclictest's wake-up latency at the same period on the same CPU.
+Nothing here is a test: the numbers go to the README's performance section.
+"""
+import argparse
+import json
+import os
+import platform
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+# The nodes' embedded loopback config, for ddsperf (CYCLONE.md).
+LOOPBACK = ('<CycloneDDS><Domain Id="any"><General><Interfaces><NetworkInterface name="lo" priority="default" '
+            'multicast="false"/></Interfaces><AllowMulticast>false</AllowMulticast><DontRoute>true</DontRoute>'
+            '</General><Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>32'
+            '</MaxAutoParticipantIndex><Peers><Peer address="127.0.0.1"/></Peers></Discovery></Domain></CycloneDDS>')
+
+
+def run(cmd, timeout, env=None, **kw):
+    try:
+        return subprocess.run(cmd, check=True, timeout=timeout, env=env, capture_output=True, text=True, **kw)
+    except subprocess.CalledProcessError as e:
+        sys.exit("bench: %s failed (exit %d): %s" % (cmd[0], e.returncode, (e.stderr or "").strip()[-500:]))
+    except subprocess.TimeoutExpired:
+        sys.exit("bench: %s took longer than %d s" % (cmd[0], timeout))
+
+
+def machine():
+    model = ""
+    for line in Path("/proc/cpuinfo").read_text().splitlines():
+        if line.startswith("model name"):
+            model = line.split(":", 1)[1].strip()
+            break
+    load = os.getloadavg()[0]
+    return {"cpu": model, "cpus": os.cpu_count(), "kernel": platform.release(), "load_1min_at_start": round(load, 2),
+            "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
+
+
+def facl(bin_dir, tmp, repetitions):
+    out = tmp / "facl.json"
+    run([str(bin_dir / "facl_bench"), "--benchmark_filter=Inference|FaclStep", "--benchmark_repetitions=%d" % repetitions,
+         "--benchmark_report_aggregates_only=true", "--benchmark_format=json", "--benchmark_out=" + str(out)], 900)
+    medians = {}
+    for b in json.loads(out.read_text())["benchmarks"]:
+        if b.get("aggregate_name") == "median":
+            scale = {"ns": 1, "us": 1e3, "ms": 1e6}[b["time_unit"]]
+            medians[b["run_name"]] = b["cpu_time"] * scale
+    r = {"sparse_ns": medians.get("BM_SparseInference"), "dense_ns": medians.get("BM_DenseInference"),
+         "fuzzylite_ns": medians.get("BM_FuzzyliteInference"), "step_learning_ns": medians.get("BM_FaclStepLearning"),
+         "step_greedy_ns": medians.get("BM_FaclStepGreedy"),
+         "step_learning_territory_ns": medians.get("BM_FaclStepLearningTerritory"), "repetitions": repetitions}
+    if r["sparse_ns"]:
+        r["dense_over_sparse"] = r["dense_ns"] / r["sparse_ns"] if r["dense_ns"] else None
+        r["fuzzylite_over_sparse"] = r["fuzzylite_ns"] / r["sparse_ns"] if r["fuzzylite_ns"] else None
+    return r
+
+
+def in_process(bin_dir, tmp, quick):
+    r = {}
+    for game, episodes in (("hallway", 5000 if quick else 20000), ("territory", 2000 if quick else 5000)):
+        out = tmp / ("pre-" + game)
+        run([str(bin_dir / "tdswitch"), "run", game + "-pretrain", "--out", str(out), "--episodes", str(episodes),
+             "--quiet", "--set", "pretrain.checkpoint_every=0"], 900)
+        s = json.loads((out / "summary.json").read_text())
+        r[game] = {"episodes": episodes, "agent_steps_per_s": s["agent_steps_per_s"], "wall_time_s": s["wall_time_s"]}
+    return r
+
+
+def policies(bin_dir, tmp, game):
+    pre, st = tmp / ("pre-" + game), tmp / ("st-" + game)
+    if not (pre / "policies" / "llp.tdp").exists():
+        run([str(bin_dir / "tdswitch"), "run", game + "-pretrain", "--out", str(pre), "--episodes", "300", "--quiet"], 600)
+    run([str(bin_dir / "tdswitch"), "run", game + "-switch-train", "--out", str(st), "--episodes", "100", "--llp",
+         str(pre / "policies" / "llp.tdp"), "--set", "switch_train.validate_every=0", "--quiet"], 600)
+    return str(pre / "policies" / "llp.tdp"), str(st / "policies" / "hlp.tdp")
+
+
+def ddsperf_round_trips(seconds):
+    env = dict(os.environ, CYCLONEDDS_URI=LOOPBACK)
+    pong = subprocess.Popen(["ddsperf", "-D", str(seconds + 4), "pong", "waitset"], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        time.sleep(0.5)
+        ping = run(["ddsperf", "-D", str(seconds), "ping", "waitset"], seconds + 20, env=env)
+    finally:
+        pong.kill()
+        pong.wait()
+    counts = [int(c) for c in re.findall(r"cnt (\d+)", ping.stdout)]
+    last = counts[-4:]  # the steady seconds
+    return sum(last) / len(last) if last else 0.0
+
+
+def lockstep(bin_dir, tmp, llp, hlp, episodes):
+    perf = ddsperf_round_trips(7)
+    out = tmp / "lockstep"
+    env = {k: v for k, v in os.environ.items() if k != "CYCLONEDDS_URI"}
+    run([str(bin_dir / "tdswitch-launch"), "hallway-deploy", "--out", str(out), "--episodes", str(episodes), "--pace",
+         "lockstep", "--llp", llp, "--hlp", hlp, "--run", "bench%d" % os.getpid(), "--quiet"], 600, env=env)
+    s = json.loads((out / "summary.json").read_text())
+    exchanges = s["dds"]["steps"] / s["wall_time_s"]
+    return {"ddsperf_round_trips_per_s": perf, "exchanges_per_s": exchanges, "agent_steps_per_s": s["agent_steps_per_s"],
+            "ratio": exchanges / perf if perf else None, "episodes": episodes}
+
+
+def cyclictest(period_us, seconds, cpu):
+    loops = int(seconds * 1e6 / period_us)
+    r = run(["cyclictest", "-q", "-t", "1", "-a", str(cpu), "-i", str(period_us), "-l", str(loops)], seconds + 30)
+    m = re.search(r"Min:\s*(\d+)\s+Act:\s*\d+\s+Avg:\s*(\d+)\s+Max:\s*(\d+)", r.stdout)
+    return {"min_us": int(m.group(1)), "avg_us": int(m.group(2)), "max_us": int(m.group(3))} if m else None
+
+
+def realtime(bin_dir, tmp, game, llp, hlp, episodes, horizon):
+    out = tmp / ("rt-" + game)
+    env = {k: v for k, v in os.environ.items() if k != "CYCLONEDDS_URI"}
+    run([str(bin_dir / "tdswitch-launch"), game + "-deploy", "--out", str(out), "--pace", "realtime", "--episodes",
+         str(episodes), "--set", "%s.horizon=%s" % (game, horizon), "--llp", llp, "--hlp", hlp,
+         "--run", "rt%d%s" % (os.getpid(), game[0]), "--quiet"], 600, env=env)
+    r = json.loads((out / "summary.json").read_text())["realtime"]
+    keep = ("period_s", "ticks", "deadline_misses", "missed_periods", "lateness_median_us", "lateness_p99_us",
+            "lateness_max_us", "round_trip_median_us", "round_trip_p99_us", "round_trip_max_us", "cpus")
+    result = {k: r[k] for k in keep}
+    seconds = r["ticks"] * r["period_s"]
+    result["cyclictest"] = cyclictest(int(r["period_s"] * 1e6), min(seconds, 20), r["cpus"].split(",")[0]) \
+        if shutil.which("cyclictest") and r["cpus"] != "not pinned" else None
+    return result
+
+
+def fmt(v, unit=""):
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        v = ("%.0f" % v) if abs(v) >= 100 else ("%.1f" % v if abs(v) >= 10 else "%.2f" % v)
+    return "%s%s" % (v, unit)
+
+
+def table(res):
+    f, ip, ls = res["facl"], res["in_process"], res["lockstep"]
+    rows = [("FACL inference, 4 x 7 MFs, 2401 rules: sparse (ours)", fmt(f["sparse_ns"], " ns"), "baseline"),
+            ("  dense reference (every rule)", fmt(f["dense_ns"], " ns"), fmt(f.get("dense_over_sparse"), "x slower")),
+            ("  fuzzylite 6, same system", fmt(f["fuzzylite_ns"] and f["fuzzylite_ns"] / 1e3, " us"),
+             fmt(f.get("fuzzylite_over_sparse"), "x slower (target >= 1000x)")),
+            ("FACL full learning step (inference, TD, both updates)", fmt(f["step_learning_ns"], " ns"), ""),
+            ("  greedy step", fmt(f["step_greedy_ns"], " ns"), ""),
+            ("  learning step, territory (4 x 11, 14641 rules)", fmt(f["step_learning_territory_ns"], " ns"), ""),
+            ("in-process hallway-pretrain", fmt(ip["hallway"]["agent_steps_per_s"] / 1e6, " M agent-steps/s"), ""),
+            ("in-process territory-pretrain", fmt(ip["territory"]["agent_steps_per_s"] / 1e6, " M agent-steps/s"),
+             "target >= 3 M"),
+            ("ddsperf ping/pong, loopback", fmt(ls["ddsperf_round_trips_per_s"], " round trips/s"), "baseline"),
+            ("lockstep hallway-deploy over DDS", fmt(ls["exchanges_per_s"], " exchanges/s"),
+             fmt(ls["ratio"], " of ddsperf (target >= 0.7)"))]
+    for game in ("hallway", "territory"):
+        r = res["realtime"][game]
+        hz = round(1 / r["period_s"])
+        rows.append(("real time %s, %d Hz, %d ticks: lateness median / p99 / max" % (game, hz, r["ticks"]),
+                     "%s / %s / %s us" % (fmt(r["lateness_median_us"]), fmt(r["lateness_p99_us"]), fmt(r["lateness_max_us"])),
+                     "%d deadline misses, %d missed periods" % (r["deadline_misses"], r["missed_periods"])))
+        rows.append(("  command round trip median / p99 / max", "%s / %s / %s us" % (
+            fmt(r["round_trip_median_us"]), fmt(r["round_trip_p99_us"]), fmt(r["round_trip_max_us"])), "p99 target < 2 ms"))
+        c = r.get("cyclictest")
+        if c:
+            rows.append(("  cyclictest on the same CPU, same period: avg / max", "%d / %d us" % (c["avg_us"], c["max_us"]),
+                         "the machine's own wake-up latency"))
+    w0 = max(len(r[0]) for r in rows)
+    w1 = max(len(r[1]) for r in rows)
+    lines = ["| %-*s | %-*s | %s |" % (w0, "what", w1, "measured", "against"),
+             "|%s|%s|---|" % ("-" * (w0 + 2), "-" * (w1 + 2))]
+    lines += ["| %-*s | %-*s | %s |" % (w0, a, w1, b, c) for a, b, c in rows]
+    m = res["machine"]
+    lines.append("")
+    lines.append("Machine: %s, %d CPUs, Linux %s, load %.2f at start, %s." % (m["cpu"], m["cpus"], m["kernel"],
+                                                                          m["load_1min_at_start"], m["date"]))
+    return "\n".join(lines)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--build", default=str(ROOT / "build"))
+    ap.add_argument("--out", default=str(ROOT / "bench" / "results.json"))
+    ap.add_argument("--quick", action="store_true", help="fewer repetitions and episodes (a smoke run)")
+    a = ap.parse_args()
+    bin_dir = Path(a.build).resolve() / "bin"
+    for exe in ("tdswitch", "tdswitch-launch", "facl_bench"):
+        if not (bin_dir / exe).exists():
+            sys.exit("bench: %s not found in %s (build first: cmake --build %s)" % (exe, bin_dir, a.build))
+    if not shutil.which("ddsperf"):
+        sys.exit("bench: ddsperf not found (apt-get install cyclonedds-tools)")
+    res = {"machine": machine()}
+    with tempfile.TemporaryDirectory(prefix="tdswitch-bench.") as d:
+        tmp = Path(d)
+        print("bench: FACL inference and step ...", file=sys.stderr)
+        res["facl"] = facl(bin_dir, tmp, 2 if a.quick else 5)
+        print("bench: in-process pretraining ...", file=sys.stderr)
+        res["in_process"] = in_process(bin_dir, tmp, a.quick)
+        hallway = policies(bin_dir, tmp, "hallway")
+        territory = policies(bin_dir, tmp, "territory")
+        print("bench: lockstep over DDS against ddsperf ...", file=sys.stderr)
+        res["lockstep"] = lockstep(bin_dir, tmp, *hallway, 10 if a.quick else 30)
+        print("bench: real time ...", file=sys.stderr)
+        res["realtime"] = {"hallway": realtime(bin_dir, tmp, "hallway", *hallway, 5 if a.quick else 10, 2),
+                           "territory": realtime(bin_dir, tmp, "territory", *territory, 1 if a.quick else 2, 10)}
+    res["table"] = table(res)
+    Path(a.out).write_text(json.dumps(res, indent=2) + "\n")
+    print(res["table"])
+    print("\nwritten: %s" % a.out)
+
+
+if __name__ == "__main__":
+    main()
