@@ -227,7 +227,12 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
     const auto w = link_.commands_.wait(std::min(kResendAfter, o.step_timeout - waited));
     if (w.shutdown) throw std::runtime_error("interrupted");
   }
-  if (realtime) link_.ticks_.round_trip(sent, monotonic_now_ns());
+  if (realtime) {
+    const std::int64_t done = monotonic_now_ns();
+    link_.ticks_.round_trip(sent, done);
+    if (done - sent > 2'000'000 && std::getenv("TDSWITCH_DEBUG_MISSES"))
+      std::fprintf(stderr, "slow round trip: %.2f ms, episode %d step %d\n", (done - sent) / 1e6, m.episode, m.step);
+  }
 }
 
 void DdsAgentPort::finish_episode(int episode, std::span<facl::TdSummary> td) {

@@ -50,7 +50,12 @@ int main(int argc, char** argv) {
     Subscriber subscriber(participant, partition_qos(run));
     auto obs_topic = make_topic<tdswitch_msg_AgentObservation>(participant);
     auto stats_topic = make_topic<tdswitch_msg_LoopStats>(participant);
-    auto obs_reader = make_reader(subscriber, obs_topic);
+    // Best effort, as tdswitch-monitor reads it: a reliable watcher would add acknowledgements to
+    // the plant's work on its CPU.
+    QosProfile watch = topic_profile(TopicKind::kAgentObservation, Pacing::kLockstep, {});
+    watch.reliable = false;
+    watch.depth = 32;
+    Reader<tdswitch_msg_AgentObservation> obs_reader(subscriber, obs_topic, make_qos(watch));
     auto stats_reader = make_reader(subscriber, stats_topic);
     WaitSet waitset(participant);
     signals.notify(waitset);
