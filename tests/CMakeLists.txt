@@ -107,10 +107,13 @@ if(TARGET tdswitch_runtime)
   tdswitch_deploy_test(missing_participant missing_participant 60)
   tdswitch_deploy_test(rogue rogue 90)
   # Timing: alone on the machine.
-  # GAME EPISODES HORIZON MIN_TICKS: at least 20 s of ticks (an episode may end before its horizon).
-  tdswitch_deploy_test(loop_timing_hallway loop_timing 200 hallway 11 2 2000)
-  tdswitch_deploy_test(loop_timing_territory loop_timing 200 territory 2 11 200)
-  set_tests_properties(deploy.loop_timing_hallway deploy.loop_timing_territory PROPERTIES LABELS "dds;timing" RUN_SERIAL TRUE)
+  # CHECK GAME EPISODES HORIZON MIN_TICKS: at least 20 s of ticks for the latency (an episode may
+  # end before its horizon), 10 s for LoopStats.
+  tdswitch_deploy_test(loop_timing_hallway loop_timing 200 latency hallway 11 2 2000)
+  tdswitch_deploy_test(loop_timing_territory loop_timing 200 latency territory 2 11 200)
+  tdswitch_deploy_test(loop_stats_hallway loop_timing 120 loopstats hallway 5 2 1000)
+  set_tests_properties(deploy.loop_timing_hallway deploy.loop_timing_territory deploy.loop_stats_hallway
+                       PROPERTIES LABELS "dds;timing" RUN_SERIAL TRUE)
   # tdswitch-monitor against real-time launches (hz checks a rate: alone on the machine too).
   if(TARGET tdswitch-monitor)
     tdswitch_deploy_test(monitor_hallway monitor_hallway 60)

@@ -1,17 +1,20 @@
-# Loop timing over DDS (issue 7; label "timing", run serially): a real-time run of game $1 for at
-# least 20 s, every node pinned to one CPU (tdswitch-launch's realtime default), with a watcher
-# (loop_observer) subscribed to the observations and the plant's LoopStats. Checks:
-#   - plant -> controller -> plant round trip p99 below 2 ms, zero deadline misses and zero missed
-#     periods (summary.json);
-#   - LoopStats agrees with what the watcher measured: the median period between observations it
-#     received within 0.5 ms of the published median period, both within 0.5 ms of the nominal one,
-#     and the iterations LoopStats counted between its first and last sample within 3 (+0.5 %) of the
-#     observations the watcher received in between.
-# A VM stall longer than a period can still cause a miss: a failed attempt is printed and the run
-# tried again, up to five times (a 10 Hz run of 221 ticks fails p99 with 3 slow round trips, and this
-# VM has 30-40 ms stalls now and then); the test fails unless an attempt passes every check.
+# Loop timing over DDS (issue 7; label "timing", run serially). $1 is what to check:
+#   latency GAME EPISODES HORIZON MIN_TICKS: a real-time run of at least 20 s, every node pinned to
+#     one CPU (tdswitch-launch's realtime default), nothing else watching: the plant -> controller ->
+#     plant round trip p99 below 2 ms, zero deadline misses and zero missed periods (summary.json).
+#   loopstats GAME EPISODES HORIZON MIN_TICKS: the same kind of run with a watcher (loop_observer)
+#     subscribed to the observations and the plant's LoopStats: the median period between the
+#     observations it received within 0.5 ms of the published median, both within 0.5 ms of the
+#     nominal period, and the iterations LoopStats counted between its first and last sample within
+#     3 (+0.5 %) of the observations the watcher received in between. A separate run because the
+#     watcher perturbs the latency: even on the other CPU, reading best effort, it raised the
+#     round trip's median from about 0.35 to 0.7 ms.
+# A VM stall can still spoil a latency run: a failed attempt is printed and the run tried again, up
+# to five times; the test fails unless an attempt passes every check. A LoopStats disagreement fails
+# at once.
 source "$(dirname "$0")/common.sh"
-game=$1 episodes=$2 horizon=$3 min_ticks=$4
+check=$1 game=$2 episodes=$3 horizon=$4 min_ticks=$5
+case "$check" in latency|loopstats) ;; *) fail "usage: loop_timing_test.sh latency|loopstats GAME EPISODES HORIZON MIN_TICKS" ;; esac
 agent=$([ "$game" = hallway ] && echo diana || echo defender)
 make_policies "$game"
 watcher_cpu=$(python3 -c "import os; print(sorted(os.sched_getaffinity(0))[0])")
@@ -22,22 +25,30 @@ for attempt in 1 2 3 4 5; do
     --episodes "$episodes" --set "$game.horizon=$horizon" --llp "$LLP" --hlp "$HLP" --quiet &
   STARTED+=($!)
   launch=$!
-  # The watcher on another CPU than the deployment (pinned to the last one): on the same CPU its
-  # reader doubled the territory's p99 round trip (measured: 4.2 ms against 1.5 ms).
-  taskset -c "$watcher_cpu" "$OBSERVER" "$run" "$agent" 120 > "$T/observer$attempt.json" &  # ends on SIGTERM or after 120 s
-  STARTED+=($!)
-  observer=$!
+  echo '{}' > "$T/observer$attempt.json"
+  if [ "$check" = loopstats ]; then
+    # On another CPU than the deployment (pinned to the last one): on the same CPU it doubled the
+    # territory's p99 round trip (4.2 ms against 1.5 ms).
+    taskset -c "$watcher_cpu" "$OBSERVER" "$run" "$agent" 120 > "$T/observer$attempt.json" &  # ends on SIGTERM or after 120 s
+    STARTED+=($!)
+    observer=$!
+  fi
   wait "$launch" || { tail -n 5 "$out"/logs/*.log >&2; fail "tdswitch-launch failed"; }
-  kill -TERM "$observer" 2>/dev/null || true
-  wait "$observer" || fail "loop_observer failed"
-  if python3 - "$out/summary.json" "$T/observer$attempt.json" "$attempt" "$min_ticks" <<'PY'
+  if [ "$check" = loopstats ]; then
+    kill -TERM "$observer" 2>/dev/null || true
+    wait "$observer" || fail "loop_observer failed"
+  fi
+  if python3 - "$out/summary.json" "$T/observer$attempt.json" "$attempt" "$min_ticks" "$check" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1])); r = s["realtime"]
-o = json.load(open(sys.argv[2])); attempt, min_ticks = sys.argv[3], int(sys.argv[4])
+o = json.load(open(sys.argv[2])); attempt, min_ticks, check = sys.argv[3], int(sys.argv[4]), sys.argv[5]
 nominal_ms = r["period_s"] * 1e3
 print("attempt %s: %d ticks in %.1f s, deadline misses %d, missed periods %d" % (attempt, r["ticks"], s["wall_time_s"], r["deadline_misses"], r["missed_periods"]))
 print("  round trip median %.0f us, p99 %.0f us, max %.0f us; lateness median %.0f us, p99 %.0f us, max %.0f us"
       % (r["round_trip_median_us"], r["round_trip_p99_us"], r["round_trip_max_us"], r["lateness_median_us"], r["lateness_p99_us"], r["lateness_max_us"]))
+assert r["ticks"] >= min_ticks, "only %d ticks (want %d)" % (r["ticks"], min_ticks)
+if check == "latency":
+    sys.exit(0 if r["deadline_misses"] == 0 and r["missed_periods"] == 0 and r["round_trip_p99_us"] < 2000 else 3)
 first, last, seen = o["loop_stats_first"], o["loop_stats_last"], o["observed"]
 assert first and last, "no LoopStats from the plant"
 counted = last["iterations"] - first["iterations"]
@@ -47,16 +58,13 @@ print("  LoopStats: period median %.3f ms, p99 %.3f ms, lateness p99 %.0f us; %d
       % (published_ms, last["period"]["p99_ns"] / 1e6, last["lateness"]["p99_ns"] / 1e3, counted))
 print("  watcher:   period median %.3f ms, mean %.3f ms over %d observations; %d between those samples"
       % (observed_ms, seen["period"]["mean_ns"] / 1e6, seen["count"], seen["between_loop_stats"]))
-# Agreement first: a mismatch is a bug, not a stall, and fails at once (exit 1).
-assert r["ticks"] >= min_ticks, "only %d ticks (want %d)" % (r["ticks"], min_ticks)
+# A mismatch is a bug, not a stall: it fails at once (exit 1).
 assert abs(published_ms - nominal_ms) < 0.5, "LoopStats period median %.3f ms, nominal %.3f" % (published_ms, nominal_ms)
 assert abs(observed_ms - published_ms) < 0.5, "watcher saw %.3f ms, LoopStats says %.3f" % (observed_ms, published_ms)
 assert abs(counted - seen["between_loop_stats"]) <= 3 + 0.005 * counted, "LoopStats counted %d iterations, the watcher saw %d" % (counted, seen["between_loop_stats"])
-ok = r["deadline_misses"] == 0 and r["missed_periods"] == 0 and r["round_trip_p99_us"] < 2000
-sys.exit(0 if ok else 3)
 PY
   then
-    echo "OK: $game real time, attempt $attempt: p99 round trip below 2 ms, no misses, LoopStats agrees"
+    echo "OK: $game real time, attempt $attempt: $([ "$check" = latency ] && echo "p99 round trip below 2 ms, no misses" || echo "LoopStats agrees with the watcher")"
     exit 0
   else
     rc=$?
