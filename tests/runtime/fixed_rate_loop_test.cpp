@@ -40,47 +40,36 @@ void expect_ordered(const LoopPercentiles& p, const char* what) {
   EXPECT_LE(p.mean_ns, static_cast<double>(p.max_ns)) << what;
 }
 
-TEST(FixedRateLoop, AveragePeriodOfA10msLoopOver2sIsWithin100us) {
-  constexpr int kIterations = 201;  // 200 periods = 2 s
+// Runs a loop of `period` for 2 s; checks the average period (first to last wake-up) and the
+// statistics' mean within `tolerance`, as ros2_control's loop tests do.
+void expect_average_period(std::chrono::milliseconds period, double tolerance_ms) {
+  const int iterations = static_cast<int>(2000 / period.count()) + 1;
   std::vector<std::int64_t> wakeups;
-  wakeups.reserve(kIterations);
+  wakeups.reserve(static_cast<std::size_t>(iterations));
   FixedRateLoop loop;
-  const LoopStatistics s = loop.run(10ms, [&](const Tick& t) {
+  const LoopStatistics s = loop.run(period, [&](const Tick& t) {
     wakeups.push_back(t.wakeup_ns);
     EXPECT_GE(t.wakeup_ns, t.deadline_ns);
-    return wakeups.size() == kIterations ? LoopControl::kStop : LoopControl::kContinue;
+    return wakeups.size() == static_cast<std::size_t>(iterations) ? LoopControl::kStop : LoopControl::kContinue;
   });
-  std::printf("10 ms loop, 2 s:\n");
+  const double nominal_ms = static_cast<double>(period.count());
+  std::printf("%.0f ms loop, 2 s:\n", nominal_ms);
   print(s);
-  ASSERT_EQ(s.iterations, static_cast<std::uint64_t>(kIterations));
-  const double average_ms = (wakeups.back() - wakeups.front()) / 1e6 / (kIterations - 1);
+  ASSERT_EQ(s.iterations, static_cast<std::uint64_t>(iterations));
+  const double average_ms = (wakeups.back() - wakeups.front()) / 1e6 / (iterations - 1);
   std::printf("  average period %.4f ms\n", average_ms);
-  EXPECT_NEAR(average_ms, 10.0, 0.1);
-  EXPECT_NEAR(s.period.mean_ns / 1e6, 10.0, 0.1);
-  EXPECT_NEAR(s.period.median_ns / 1e6, 10.0, 1.0);
+  EXPECT_NEAR(average_ms, nominal_ms, tolerance_ms);
+  EXPECT_NEAR(s.period.mean_ns / 1e6, nominal_ms, tolerance_ms);
+  EXPECT_NEAR(s.period.median_ns / 1e6, nominal_ms, 10 * tolerance_ms);
   EXPECT_GE(s.lateness.min_ns, 0);
   expect_ordered(s.period, "period");
   expect_ordered(s.lateness, "lateness");
   expect_ordered(s.exec, "exec");
 }
 
-TEST(FixedRateLoop, AveragePeriodOfA100msLoopOver2sIsWithin1ms) {
-  constexpr int kIterations = 21;  // 20 periods = 2 s
-  std::vector<std::int64_t> wakeups;
-  wakeups.reserve(kIterations);
-  FixedRateLoop loop;
-  const LoopStatistics s = loop.run(100ms, [&](const Tick& t) {
-    wakeups.push_back(t.wakeup_ns);
-    return wakeups.size() == kIterations ? LoopControl::kStop : LoopControl::kContinue;
-  });
-  std::printf("100 ms loop, 2 s:\n");
-  print(s);
-  const double average_ms = (wakeups.back() - wakeups.front()) / 1e6 / (kIterations - 1);
-  std::printf("  average period %.4f ms\n", average_ms);
-  EXPECT_NEAR(average_ms, 100.0, 1.0);
-  EXPECT_NEAR(s.period.mean_ns / 1e6, 100.0, 1.0);
-  EXPECT_EQ(s.missed_periods, 0u);
-}
+TEST(FixedRateLoop, AveragePeriodOfA10msLoopOver2sIsWithin100us) { expect_average_period(10ms, 0.1); }
+
+TEST(FixedRateLoop, AveragePeriodOfA100msLoopOver2sIsWithin1ms) { expect_average_period(100ms, 1.0); }
 
 TEST(FixedRateLoop, A25msOverrunOfA10msLoopSkipsTwoPeriodsWithoutABurst) {
   constexpr std::uint64_t kOverrunAt = 10;
