@@ -24,7 +24,19 @@ facl::PolicyFile policy_file_of(const std::string& kind, const std::vector<std::
   return file;
 }
 
-std::vector<std::pair<std::string, double>> hlp_meta(const SwitchParams& p) { return {{"a", p.a}, {"d", p.d}}; }
+// The reward scales, and the calibrated TD scales of both modes (used by input or reward "scaled").
+std::vector<std::pair<std::string, double>> hlp_meta(const SwitchParams& p) {
+  std::vector<std::pair<std::string, double>> meta{{"a", p.a}, {"d", p.d}};
+  for (const auto& [mode, t] : {std::pair{"off", &p.scale_off}, std::pair{"on", &p.scale_on}})
+    for (const auto& [what, v] : {std::pair{"mean_center", t->mean_center}, std::pair{"mean_spread", t->mean_spread},
+                                  std::pair{"std_center", t->std_center}, std::pair{"std_spread", t->std_spread}})
+      meta.emplace_back(fmt::format("{}_{}", mode, what), v);
+  return meta;
+}
+
+bool has_meta(const facl::PolicyFile& f, const std::string& key) {
+  return std::any_of(f.meta.begin(), f.meta.end(), [&](const auto& m) { return m.first == key; });
+}
 
 }  // namespace
 
@@ -47,11 +59,22 @@ SwitchParams switch_params_from(const Config& c) {
   p.input = c.choice("switch.input") == "change" ? learning_switch::SwitchInputKind::kChange
                                                  : learning_switch::SwitchInputKind::kLevel;
   p.baseline = c.real("switch.baseline");
+  const std::string& reward = c.choice("switch.reward");
+  p.reward = reward == "scaled"    ? learning_switch::SwitchRewardKind::kScaled
+             : reward == "anomaly" ? learning_switch::SwitchRewardKind::kAnomaly
+                                   : learning_switch::SwitchRewardKind::kTd;
+  p.explore_floor = c.real("switch.explore_floor");
+  p.scaled_a = c.real("switch.scaled_a");
+  p.scaled_d = c.real("switch.scaled_d");
   return p;
 }
 
 std::vector<facl::FuzzyPartition> switch_inputs_from(const Config& c, double mu_range, double sigma_max) {
   const int k = static_cast<int>(c.integer("switch.mfs"));
+  if (c.choice("switch.input") == "scaled") {
+    const double r = c.real("switch.scaled_range");
+    return {facl::FuzzyPartition(-r, r, k), facl::FuzzyPartition(-r, r, k)};
+  }
   if (c.choice("switch.input") == "change") {
     const double r = c.real("switch.change_range");
     return {facl::FuzzyPartition(-r, r, k), facl::FuzzyPartition(-r, r, k)};
@@ -115,6 +138,19 @@ std::vector<std::unique_ptr<LearningSwitch>> load_hlp(const fs::path& path, cons
     throw facl::PolicyFileError(fmt::format("policy file {}: holds '{}', expected '{}'", source, file.kind, kind));
   params.a = file.meta_value("a", source);
   params.d = file.meta_value("d", source);
+  const bool scaled = params.input == learning_switch::SwitchInputKind::kScaled ||
+                      params.reward != learning_switch::SwitchRewardKind::kTd;
+  if (scaled && !has_meta(file, "off_std_spread"))
+    throw facl::PolicyFileError(fmt::format("policy file {}: switch.input or switch.reward is 'scaled', but the file "
+                                            "has no calibrated TD scales (was it trained with them?)", source));
+  if (has_meta(file, "off_std_spread")) {  // files written before the TD scales were recorded have none
+    for (auto& [mode, t] : {std::pair{"off", &params.scale_off}, std::pair{"on", &params.scale_on}}) {
+      t->mean_center = file.meta_value(fmt::format("{}_mean_center", mode), source);
+      t->mean_spread = file.meta_value(fmt::format("{}_mean_spread", mode), source);
+      t->std_center = file.meta_value(fmt::format("{}_std_center", mode), source);
+      t->std_spread = file.meta_value(fmt::format("{}_std_spread", mode), source);
+    }
+  }
   std::vector<std::unique_ptr<LearningSwitch>> switches;
   for (const auto& n : units) {
     if (!std::any_of(file.entries.begin(), file.entries.end(), [&](const auto& e) { return e.name == n + "/actor"; }))

@@ -224,10 +224,20 @@ const std::vector<KeySpec>& config_schema() {
                   "learned and threshold switches: once learning is switched on it stays on for at least this "
                   "many episodes (a learning span; 1 = decide every episode; territory: 100); oracle: the span "
                   "after each change"), "100"),
-      territory(choice_key("switch.input", "level", {"level", "change"},
+      territory(choice_key("switch.input", "level", {"level", "change", "scaled"},
                  "what the HLP (and threshold) sees: level: the filtered TD mean and std; change: their z-scores "
-                 "(switch.filter-filtered minus a switch.baseline-filtered baseline, over its spread; territory)"),
+                 "(switch.filter-filtered minus a switch.baseline-filtered baseline, over its spread; territory); scaled: the "
+                 "filtered TD mean and std in units of the LLP's calibrated spread, per mode (learning on or off)"),
                 "change"),
+      choice_key("switch.reward", "td", {"td", "scaled", "anomaly"},
+                 "td: reward (18) on the raw TD statistics (scales switch.a, switch.d); scaled: on the standardised "
+                 "ones (scales switch.scaled_a, switch.scaled_d; needs switch.calibrate); anomaly: scaled, but a "
+                 "learning episode is not charged for its TD std (learning pays while the std is anomalous)"),
+      real_key("switch.explore_floor", 0, 0, 0.49,
+               "bernoulli rule in switch training: the probability of either decision is at least this"),
+      real_key("switch.scaled_a", 3, 0, 1e6, "switch.reward=scaled: scale of the standardised TD mean", true),
+      real_key("switch.scaled_d", 3, 0, 1e6, "switch.reward=scaled: scale of the standardised TD std", true),
+      real_key("switch.scaled_range", 10, 0, 1e6, "switch.input=scaled: HLP inputs range over [-r, r] spreads", true),
       real_key("switch.baseline", 0.995, 0, 0.999999, "switch.input=change: lambda of the slow baseline filter", true),
       real_key("switch.change_range", 1, 0, 1e6, "switch.input=change: HLP inputs range over [-r, r]", true),
       territory(real_key("switch.gamma", 0.9, 0, 1, "HLP discount (paper: 1; territory 0.995)"), "0.995"),

@@ -14,6 +14,7 @@
 
 #include "app/experiments.hpp"
 #include "app/run_output.hpp"
+#include "app/spread.hpp"
 
 namespace tdswitch::app {
 namespace {
@@ -30,26 +31,6 @@ struct Job {
   std::int64_t seed;
   fs::path out;
 };
-
-struct Spread {
-  double mean = 0, std = 0, min = 0, max = 0;
-  int n = 0;
-};
-
-Spread spread(const std::vector<double>& v) {
-  Spread s;
-  s.n = static_cast<int>(v.size());
-  if (v.empty()) return s;
-  s.min = *std::min_element(v.begin(), v.end());
-  s.max = *std::max_element(v.begin(), v.end());
-  for (double x : v) s.mean += x;
-  s.mean /= s.n;
-  for (double x : v) s.std += (x - s.mean) * (x - s.mean);
-  s.std = s.n > 1 ? std::sqrt(s.std / (s.n - 1)) : 0.0;
-  return s;
-}
-
-json to_json(const Spread& s) { return {{"mean", s.mean}, {"std", s.std}, {"min", s.min}, {"max", s.max}, {"n", s.n}}; }
 
 std::string cell(const json& v) { return v.is_null() ? "-" : v.dump(); }
 

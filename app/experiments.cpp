@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "app/calibration.hpp"
 #include "app/in_process_ports.hpp"
 #include "app/progress.hpp"
 #include "app/run_output.hpp"
@@ -25,6 +26,7 @@
 #include "plant/scripted_opponents.hpp"
 #include "plant/territory.hpp"
 #include "switch/learning_switch.hpp"
+#include "switch/team.hpp"
 
 extern char** environ;
 
@@ -384,25 +386,35 @@ class ExperimentRun {
   SwitchScales switch_scales(std::vector<controllers::LlpAgent>& agents, SwitchParams& params, json& summary) {
     SwitchScales scales{config_.real("switch.mu_range"), config_.real("switch.sigma_max"),
                         config_.real("switch.threshold")};
-    if (!config_.flag("switch.calibrate")) return scales;
-    const int n = static_cast<int>(config_.integer("switch.calibration_episodes"));
-    InProcessAgents port(agents, game_.observation_size());
-    InProcessSwitches off = fixed_switches(agent_count(), false, params);
-    const auto fixed = plant::EnvironmentSchedule::fixed(setup_.nominal, {});
-    plant::EpisodeDriver driver(game_, fixed, port, off, facl::stream_seed(seed_, "plant/calibration"));
-    std::vector<double> stds;
-    for (int e = 0; e < n; ++e)
-      for (const auto& r : driver.play_episode()) stds.push_back(r.td.std);
-    std::nth_element(stds.begin(), stds.begin() + static_cast<long>(stds.size() / 2), stds.end());
-    const double median = stds[stds.size() / 2];
-    if (!(median > 0)) throw RunError("switch calibration: the median TD std is 0; cannot scale the switch");
+    if (!config_.flag("switch.calibrate")) {
+      if (needs_td_scales())
+        throw ConfigError("config: switch.input or switch.reward 'scaled' needs switch.calibrate=true");
+      return scales;
+    }
+    const LlpCalibration cal = calibrate_llp(setup_, agents, config_);
+    const double median = cal.median_td_std;
     params.a = config_.real("switch.calibration_a") * median;
     params.d = config_.real("switch.calibration_d") * median;
+    params.scale_off = cal.off;
+    params.scale_on = cal.on;
     scales.mu_range = config_.real("switch.calibration_mu_range") * median;
     scales.sigma_max = config_.real("switch.calibration_sigma_range") * median;
-    summary["calibration"] = {{"episodes", n},           {"median_td_std", median},       {"a", params.a},
-                              {"d", params.d},           {"mu_range", scales.mu_range}, {"sigma_max", scales.sigma_max}};
+    summary["calibration"] = calibration_json(cal);
+    summary["calibration"].update({{"a", params.a}, {"d", params.d}, {"mu_range", scales.mu_range},
+                                   {"sigma_max", scales.sigma_max}});
     return scales;
+  }
+
+  static json calibration_json(const LlpCalibration& cal) {
+    json j{{"episodes", cal.episodes}, {"median_td_std", cal.median_td_std}};
+    for (const auto& [mode, t] : {std::pair{"off", &cal.off}, std::pair{"on", &cal.on}})
+      j["td_scale_" + std::string(mode)] = {{"mean_center", t->mean_center}, {"mean_spread", t->mean_spread},
+                                            {"std_center", t->std_center}, {"std_spread", t->std_spread}};
+    return j;
+  }
+
+  bool needs_td_scales() const {
+    return config_.choice("switch.input") == "scaled" || config_.choice("switch.reward") != "td";
   }
 
   // The switch port for switch.mode; `learned` receives the learned switches (to be saved).
@@ -438,14 +450,40 @@ class ExperimentRun {
       hlps.push_back(std::make_unique<LearningSwitch>(facl::RuleBase(inputs), params, facl::make_rng(seed_, "hlp/" + u), true));
 
     InProcessAgents agent_port(agents, game_.observation_size());
-    if (config_.flag("switch_train.reset_llp")) {
-      std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> weights;
-      for (auto& a : agents) weights.emplace_back(a.policy().actor(), a.policy().critic());
-      agent_port.reset_at_changes(std::move(weights));
+    // Switch training over several LLPs: at each change the next LLP plays, and every switch takes
+    // that LLP's calibration (so the scaled input and reward stay in the units of the LLP in play).
+    std::vector<InProcessAgents::Weights> sets(1);
+    for (auto& a : agents) sets[0].emplace_back(a.policy().actor(), a.policy().critic());
+    struct Calibrated {
+      double a, d;
+      learning_switch::TdScale off, on;
+    };
+    std::vector<Calibrated> calibrations{{params.a, params.d, params.scale_off, params.scale_on}};
+    if (!request_.more_llps.empty()) {
+      if (!config_.flag("switch_train.reset_llp") || !config_.flag("switch.calibrate"))
+        throw ConfigError("config: switch training over several --llp needs switch_train.reset_llp=true and "
+                          "switch.calibrate=true");
+      json list = json::array({llp.string()});
+      for (const auto& path : request_.more_llps) {
+        auto other = make_agents(setup_, names_, seed_);
+        load_llp(other, names_, path, setup_.llp_kind());
+        sets.emplace_back();
+        for (auto& a : other) sets.back().emplace_back(a.policy().actor(), a.policy().critic());
+        const LlpCalibration cal = calibrate_llp(setup_, other, config_);
+        calibrations.push_back({config_.real("switch.calibration_a") * cal.median_td_std,
+                                config_.real("switch.calibration_d") * cal.median_td_std, cal.off, cal.on});
+        list.push_back(path.string());
+      }
+      summary["llps"] = list;
     }
     std::vector<LearningSwitch*> learned;
     const std::string& mode = config_.choice("switch.mode");
     InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
+    if (config_.flag("switch_train.reset_llp"))
+      agent_port.reset_at_changes(sets, [&](size_t set) {
+        for (auto* s : learned) s->set_calibration(calibrations[set].a, calibrations[set].d, calibrations[set].off,
+                                                    calibrations[set].on);
+      });
     const auto schedule = main_schedule();
 
     // Validation: every switch_train.validate_every episodes the frozen switch is deployed with the
@@ -519,7 +557,18 @@ class ExperimentRun {
     SwitchParams params = switch_params_from(config_);
     const std::string& mode = config_.choice("switch.mode");
     std::vector<std::unique_ptr<LearningSwitch>> hlps;
-    if (mode == "learned") hlps = load_hlp(trained_hlp(summary, llp), switch_units(config_, names_), params, seed_, false, setup_.hlp_kind());
+    if (mode == "learned") {
+      hlps = load_hlp(trained_hlp(summary, llp), switch_units(config_, names_), params, seed_, false, setup_.hlp_kind());
+      // A scaled switch reads the statistics in units of the LLP it runs with, which need not be the
+      // one it was trained with.
+      if (needs_td_scales() && config_.flag("switch.calibrate")) {
+        const LlpCalibration cal = calibrate_llp(setup_, agents, config_);
+        for (auto& h : hlps) h->set_calibration(params.a, params.d, cal.off, cal.on);
+        params.scale_off = cal.off;
+        params.scale_on = cal.on;
+        summary["calibration"] = calibration_json(cal);
+      }
+    }
     const SwitchScales scales{0, 0, config_.real("switch.threshold")};  // the threshold baseline's level
     std::vector<LearningSwitch*> learned;
     InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);

@@ -20,6 +20,9 @@ struct RunRequest {
   Config config;
   std::optional<std::filesystem::path> llp;  // pretrained LLP file
   std::optional<std::filesystem::path> hlp;  // trained HLP file
+  // *-switch-train only: further pretrained LLPs; the switch is trained over all of them, the
+  // agents taking the next one's weights (and the switch its calibration) at every change.
+  std::vector<std::filesystem::path> more_llps;
   bool plot = false;
   bool quiet = false;  // no progress lines
   // Deployed: the agents and switches live in other processes behind these ports (a DDS transport).

@@ -1,6 +1,7 @@
 #pragma once
 // The episode driver's ports in one process: they call the LLP agents and learning switches
 // directly. This is the fast path that trains for tens of thousands of episodes.
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -19,19 +20,25 @@ class InProcessAgents final : public plant::AgentPort {
   InProcessAgents(std::vector<controllers::LlpAgent>& agents, int observation_size)
       : agents_(agents), observation_size_(static_cast<size_t>(observation_size)) {}
 
-  // At every scheduled environment change, restore each agent's actor and critic to these weights.
-  void reset_at_changes(std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> weights) {
-    reset_weights_ = std::move(weights);
+  using Weights = std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>>;  // per agent: actor, critic
+  // At every scheduled environment change, restore each agent's actor and critic to a pretrained
+  // set: with several sets (switch training over several LLPs), set c mod n at the c-th change, the
+  // agents starting with set 0; `on_reset(set)` is told which.
+  void reset_at_changes(std::vector<Weights> sets, std::function<void(size_t)> on_reset = {}) {
+    reset_sets_ = std::move(sets);
+    on_reset_ = std::move(on_reset);
   }
 
   void start_episode(const plant::EpisodeStart& start) override {
-    for (size_t a = 0; a < agents_.size(); ++a) {
-      if (start.environment_changed && !reset_weights_.empty()) {
-        agents_[a].policy().actor() = reset_weights_[a].first;
-        agents_[a].policy().critic() = reset_weights_[a].second;
+    if (start.environment_changed && !reset_sets_.empty()) {
+      const size_t set = ++changes_ % reset_sets_.size();
+      for (size_t a = 0; a < agents_.size(); ++a) {
+        agents_[a].policy().actor() = reset_sets_[set][a].first;
+        agents_[a].policy().critic() = reset_sets_[set][a].second;
       }
-      agents_[a].start_episode(start.learning[a] != 0);
+      if (on_reset_) on_reset_(set);
     }
+    for (size_t a = 0; a < agents_.size(); ++a) agents_[a].start_episode(start.learning[a] != 0);
   }
 
   void exchange(const plant::StepMessage& m, std::span<double> actions) override {
@@ -47,7 +54,9 @@ class InProcessAgents final : public plant::AgentPort {
  private:
   std::vector<controllers::LlpAgent>& agents_;
   size_t observation_size_;
-  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> reset_weights_;
+  std::vector<Weights> reset_sets_;
+  std::function<void(size_t)> on_reset_;
+  size_t changes_ = 0;
 };
 
 // One learning agent against a scripted opponent (evaluation in the territory): agent `learner`

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "app/config.hpp"
+#include "app/cross_evaluation.hpp"
 #include "app/evaluation.hpp"
 #include "app/experiments.hpp"
 #include "app/fll_export.hpp"
@@ -26,7 +27,8 @@ int main(int argc, char** argv) {
   CLI::App cli{"tdswitch: hierarchical reinforcement learning with a learning switch (in-process experiments)"};
   cli.require_subcommand(1);
 
-  std::string experiment, out, config_file, llp, hlp;
+  std::string experiment, out, config_file, hlp;
+  std::vector<std::string> llps;
   std::vector<std::string> sets;
   std::optional<std::int64_t> seed, episodes;
   bool plot = false, quiet = false;
@@ -40,7 +42,7 @@ int main(int argc, char** argv) {
   run->add_option("--set", sets, "override one key: --set key=value (repeatable; after --config)");
   run->add_option("--seed", seed, "run seed (same as --set seed=N)");
   run->add_option("--episodes", episodes, "episodes of this experiment (e.g. pretrain.episodes)");
-  run->add_option("--llp", llp, "pretrained LLP policy file");
+  run->add_option("--llp", llps, "pretrained LLP policy file (*-switch-train: repeat to train one switch over several)");
   run->add_option("--hlp", hlp, "trained HLP (learning switch) policy file");
   run->add_flag("--plot", plot, "also draw OUT/plot.png (TD std, TD mean, success and switch state)");
   run->add_flag("--quiet", quiet, "no progress lines");
@@ -51,7 +53,18 @@ int main(int argc, char** argv) {
   std::optional<std::int64_t> eval_episodes;
   auto* evaluate = cli.add_subcommand("evaluate", "hallway-deploy for several seeds and switch modes, one table");
   evaluate->add_option("--out", eval_out, "output folder: evaluation.md, evaluation.json, runs/")->required();
-  evaluate->add_option("--llp", eval_llp, "pretrained LLP policy file")->required();
+  evaluate->add_option("--llp", eval_llp, "pretrained LLP policy file (one LLP; or give --pretrain-seeds)");
+  CrossEvaluationRequest cross;
+  evaluate->add_option("--pretrain-seeds", cross.pretrain_seeds,
+                       "cross-LLP protocol: pretrain an LLP per seed, train switches, deploy every mode")
+      ->delimiter(',');
+  evaluate->add_option("--switch-seeds", cross.switch_seeds, "cross-LLP: switch-training seeds")->delimiter(',')
+      ->default_str("1,2,3");
+  evaluate->add_option("--schedules", cross.schedules, "cross-LLP: deployment schedules (hard, fig6, random500, "
+                       "every300, random1000; territory: shifts, random500)")->delimiter(',');
+  evaluate->add_option("--train-llps", cross.train_llps,
+                       "cross-LLP: also train one switch over the LLPs of these pretraining seeds")->delimiter(',');
+  evaluate->add_option("--game", cross.game, "cross-LLP: hallway or territory")->check(CLI::IsMember({"hallway", "territory"}));
   evaluate->add_option("--hlp", eval_hlps, "trained HLP file; repeat for several switch-training seeds");
   evaluate->add_option("--seeds", eval.seeds, "deployment seeds, e.g. 1,2,3")->delimiter(',')->default_str("1,2,3");
   evaluate->add_option("--modes", eval.modes, "switch modes, e.g. learned,off,on,threshold")->delimiter(',');
@@ -94,7 +107,26 @@ int main(int argc, char** argv) {
         return fail("cannot write the FLL to stdout");
       return 0;
     }
+    if (evaluate->parsed() && !cross.pretrain_seeds.empty()) {
+      if (!eval_llp.empty() || !eval_hlps.empty())
+        return fail("evaluate: --pretrain-seeds trains its own LLPs and switches; drop --llp and --hlp");
+      cross.out = eval_out;
+      cross.config = Config(cross.game);
+      if (!eval_config.empty()) cross.config.load_yaml_file(eval_config);
+      for (const auto& s : eval_sets) cross.config.set_assignment(s);
+      if (eval_episodes) return fail("evaluate: --episodes: each --schedules entry has its own length");
+      if (!eval.seeds.empty()) cross.seeds = eval.seeds;
+      cross.modes = eval.modes.empty() ? std::vector<std::string>{"learned", "off", "on", "threshold"} : eval.modes;
+      if (cross.schedules.empty())
+        cross.schedules = cross.game == "hallway" ? std::vector<std::string>{"hard", "random500", "every300"}
+                                                  : std::vector<std::string>{"shifts"};
+      cross.jobs = eval.jobs;
+      cross.quiet = eval.quiet;
+      run_cross_evaluation(cross);
+      return 0;
+    }
     if (evaluate->parsed()) {
+      if (eval_llp.empty()) return fail("evaluate: --llp is required (or --pretrain-seeds for the cross-LLP protocol)");
       eval.out = eval_out;
       eval.llp = eval_llp;
       for (const auto& h : eval_hlps) eval.hlps.emplace_back(h);
@@ -117,7 +149,12 @@ int main(int argc, char** argv) {
     for (const auto& s : sets) request.config.set_assignment(s);
     if (seed) request.config.set("seed", std::to_string(*seed), "--seed");
     if (episodes) request.config.set(episodes_key_name, std::to_string(*episodes), "--episodes");
-    if (!llp.empty()) request.llp = llp;
+    if (llps.size() > 1 && !experiment.ends_with("-switch-train"))
+      return fail("--llp: several are accepted by *-switch-train only");
+    for (const auto& l : llps)
+      if (l.empty()) return fail("--llp: an empty path");
+    if (!llps.empty()) request.llp = llps[0];
+    for (size_t i = 1; i < llps.size(); ++i) request.more_llps.emplace_back(llps[i]);
     if (!hlp.empty()) request.hlp = hlp;
     run_experiment(request);
   } catch (const std::exception& e) {

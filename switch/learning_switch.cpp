@@ -1,11 +1,19 @@
 #include "switch/learning_switch.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace tdswitch::learning_switch {
 
 double switch_reward(const facl::TdSummary& td, bool learning_was_on, const SwitchParams& p) {
+  if (p.reward != SwitchRewardKind::kTd) {
+    const facl::TdSummary z = (learning_was_on ? p.scale_on : p.scale_off).standardise(td);
+    const double m = z.mean / p.scaled_a;
+    const double s = std::max(0.0, z.std) / p.scaled_d;  // a std below its usual level is no penalty
+    const double std_term = p.reward == SwitchRewardKind::kAnomaly && learning_was_on ? 1.0 : std::exp(-s * s);
+    return std::exp(-m * m) + std_term - (learning_was_on ? p.cost_on : 0.0);
+  }
   const double m = td.mean / p.a;
   const double s = td.std / p.d;
   return std::exp(-m * m) + std::exp(-s * s) - (learning_was_on ? p.cost_on : 0.0);
@@ -46,6 +54,13 @@ LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params,
   if (!(params.filter >= 0.0 && params.filter < 1.0))
     throw std::invalid_argument("learning switch: filter must be in [0, 1)");
   if (params.min_on < 1) throw std::invalid_argument("learning switch: min_on must be >= 1");
+  for (const TdScale* t : {&params.scale_off, &params.scale_on})
+    if (!(t->mean_spread > 0.0) || !(t->std_spread > 0.0))
+      throw std::invalid_argument("learning switch: calibrated TD spreads must be > 0");
+  if (!(params.explore_floor >= 0.0 && params.explore_floor < 0.5))
+    throw std::invalid_argument("learning switch: explore_floor must be in [0, 0.5)");
+  if (!(params.scaled_a > 0.0) || !(params.scaled_d > 0.0))
+    throw std::invalid_argument("learning switch: scaled reward scales must be > 0");
   if (!(params.baseline > 0.0 && params.baseline < 1.0))
     throw std::invalid_argument("learning switch: baseline must be in (0, 1)");
 }
@@ -63,11 +78,14 @@ SwitchStep LearningSwitch::after_episode(const facl::TdSummary& td, bool period_
   const double reward = switch_reward(td, learning_on_, params_);
   const double lambda = filter_started_ ? params_.filter : 0.0;
   filter_started_ = true;
-  const std::array<double, 2> next_state =
-      params_.input == SwitchInputKind::kChange
-          ? detector_.update(td)
-          : std::array<double, 2>{lambda * state_[0] + (1.0 - lambda) * td.mean,
-                                  lambda * state_[1] + (1.0 - lambda) * td.std};
+  std::array<double, 2> next_state;
+  if (params_.input == SwitchInputKind::kChange) {
+    next_state = detector_.update(td);
+  } else {
+    const facl::TdSummary x =
+        params_.input == SwitchInputKind::kScaled ? (learning_on_ ? params_.scale_on : params_.scale_off).standardise(td) : td;
+    next_state = {lambda * state_[0] + (1.0 - lambda) * x.mean, lambda * state_[1] + (1.0 - lambda) * x.std};
+  }
   facl::Firing next;
   policy_.rules().fire(next_state, next);
   if (training_) {
@@ -95,7 +113,7 @@ Decision LearningSwitch::decide() {
     learning_on_ = explored > 0.0;
     direction_ = explored - u;
   } else {
-    const double p_on = 1.0 / (1.0 + std::exp(-u));
+    const double p_on = std::clamp(1.0 / (1.0 + std::exp(-u)), params_.explore_floor, 1.0 - params_.explore_floor);
     learning_on_ = uniform_(rng_) < p_on;
     direction_ = (learning_on_ ? 1.0 : 0.0) - p_on;
   }

@@ -26,8 +26,28 @@ namespace tdswitch::learning_switch {
 
 enum class DecisionRule { kPaper, kBernoulli };
 
-// What the HLP sees of the TD statistics: their (filtered) level, or how far they moved lately.
-enum class SwitchInputKind { kLevel, kChange };
+// What the HLP sees of the TD statistics: their (filtered) level, how far they moved lately, or
+// their level in units of the LLP's own calibrated spread (scale-free across LLPs).
+enum class SwitchInputKind { kLevel, kChange, kScaled };
+
+// What reward (18) is computed on: the raw TD statistics (scales a, d), or the standardised ones of
+// TdScale (scales scaled_a, scaled_d, in units of the calibrated spread). kAnomaly is kScaled, except
+// that an episode played with learning on is not charged for its TD std: the std term's shortfall
+// 1 - exp(-z^2/d^2) is what learning is there to remove, so learning pays (net of cost_on) while the
+// statistics are anomalous and costs cost_on while they are normal.
+enum class SwitchRewardKind { kTd, kScaled, kAnomaly };
+
+// The TD statistics of one LLP in the environment it was trained for, with learning off or on:
+// robust centre (median) and spread (1.4826 x MAD) of the per-episode TD mean and std, from
+// calibration episodes. Standardising by the scale of the episode's own mode removes both the
+// LLP's TD scale (it differs 8x between pretraining seeds) and the exploration noise of learning
+// episodes (which would otherwise make every learning episode look like a broken environment).
+struct TdScale {
+  double mean_center = 0.0, mean_spread = 1.0, std_center = 0.0, std_spread = 1.0;
+  facl::TdSummary standardise(const facl::TdSummary& td) const {
+    return {(td.mean - mean_center) / mean_spread, (td.std - std_center) / std_spread, td.count};
+  }
+};
 
 struct SwitchParams {
   facl::ActorCriticParams learning;  // alpha, beta, gamma, actor weight clip
@@ -40,6 +60,12 @@ struct SwitchParams {
   int min_on = 1;  // once learning is switched on it stays on for at least this many episodes
   SwitchInputKind input = SwitchInputKind::kLevel;
   double baseline = 0.995;  // input kChange: lambda of the slow baseline filter
+  SwitchRewardKind reward = SwitchRewardKind::kTd;
+  double explore_floor = 0.0;  // bernoulli rule in training: p_on kept within [f, 1 - f], so that
+                               // both decisions keep being tried in every state
+  double scaled_a = 3.0;  // reward kScaled: scale of the standardised TD mean
+  double scaled_d = 3.0;  // reward kScaled: scale of the standardised TD std (above its centre)
+  TdScale scale_off, scale_on;  // input or reward kScaled: the LLP's calibration per mode
 };
 
 // Input kChange: for the TD mean and std each, z = (f - b) / s, with f the statistic through the
@@ -73,6 +99,15 @@ class LearningSwitch final : public SwitchPolicy {
   Decision first_decision() override;
   // Episode e ended with `td`; `period_ends` when episode e+1 starts a scheduled change.
   SwitchStep after_episode(const facl::TdSummary& td, bool period_ends) override;
+
+  // The LLP it watches changed (deployed with another LLP than it was trained with, or switch
+  // training over several LLPs): its calibration, and the reward scales a, d.
+  void set_calibration(double a, double d, const TdScale& off, const TdScale& on) {
+    params_.a = a;
+    params_.d = d;
+    params_.scale_off = off;
+    params_.scale_on = on;
+  }
 
   bool training() const { return training_; }
   void set_training(bool on) { training_ = on; }

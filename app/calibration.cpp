@@ -1,0 +1,80 @@
+#include "app/calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "app/components.hpp"
+#include "app/in_process_ports.hpp"
+#include "app/run_output.hpp"
+#include "facl/random.hpp"
+#include "plant/episode_driver.hpp"
+#include "switch/team.hpp"
+
+namespace tdswitch::app {
+namespace {
+
+// The calibration's own seed: it must not depend on the run seed (see the header).
+constexpr std::uint64_t kCalibrationSeed = 0x7d5c;
+
+double median_of(std::vector<double> x) {
+  std::nth_element(x.begin(), x.begin() + static_cast<long>(x.size() / 2), x.end());
+  return x[x.size() / 2];
+}
+
+// Appends every agent's TD std to `stds` and each switch unit's view of the statistics to `seen`.
+void play(const GameSetup& setup, std::vector<controllers::LlpAgent> agents, bool learning, int episodes,
+          const Config& config, std::vector<double>& stds, std::vector<facl::TdSummary>& seen) {
+  const auto names = setup.game->agent_names();
+  const int n = static_cast<int>(names.size());
+  InProcessAgents port(agents, setup.game->observation_size());
+  InProcessSwitches fixed = fixed_switches(n, learning, switch_params_from(config));
+  const auto schedule = plant::EnvironmentSchedule::fixed(setup.nominal, {});
+  plant::EpisodeDriver driver(*setup.game, schedule, port, fixed,
+                              facl::stream_seed(kCalibrationSeed, learning ? "calibration/on" : "calibration/off"));
+  const bool team = switch_units(config, names).size() == 1 && n > 1;
+  const auto combine = team_combine_from(config);
+  std::vector<facl::TdSummary> td;
+  for (int e = 0; e < episodes; ++e) {
+    td.clear();
+    for (const auto& r : driver.play_episode()) {
+      stds.push_back(r.td.std);
+      td.push_back(r.td);
+    }
+    if (team) seen.push_back(learning_switch::combine_td(td, combine));
+    else seen.insert(seen.end(), td.begin(), td.end());
+  }
+}
+
+}  // namespace
+
+learning_switch::TdScale td_scale_of(const std::vector<facl::TdSummary>& seen) {
+  auto robust = [&](auto get) {
+    std::vector<double> v;
+    v.reserve(seen.size());
+    for (const auto& t : seen) v.push_back(get(t));
+    const double m = median_of(v);
+    for (auto& x : v) x = std::abs(x - m);
+    return std::pair{m, std::max({1.4826 * median_of(v), 0.01 * std::abs(m), 1e-12})};
+  };
+  const auto [mc, ms] = robust([](const facl::TdSummary& t) { return t.mean; });
+  const auto [sc, ss] = robust([](const facl::TdSummary& t) { return t.std; });
+  return {mc, ms, sc, ss};
+}
+
+LlpCalibration calibrate_llp(const GameSetup& setup, const std::vector<controllers::LlpAgent>& agents,
+                             const Config& config) {
+  LlpCalibration c;
+  c.episodes = static_cast<int>(config.integer("switch.calibration_episodes"));
+  std::vector<double> stds, ignored;
+  std::vector<facl::TdSummary> seen;
+  play(setup, agents, false, c.episodes, config, stds, seen);
+  c.median_td_std = median_of(stds);
+  if (!(c.median_td_std > 0)) throw RunError("switch calibration: the median TD std is 0; cannot scale the switch");
+  c.off = td_scale_of(seen);
+  seen.clear();
+  play(setup, agents, true, c.episodes, config, ignored, seen);
+  c.on = td_scale_of(seen);
+  return c;
+}
+
+}  // namespace tdswitch::app

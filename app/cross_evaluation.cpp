@@ -1,0 +1,416 @@
+#include "app/cross_evaluation.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "app/experiments.hpp"
+#include "app/run_output.hpp"
+#include "app/spread.hpp"
+
+namespace tdswitch::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr int kReactionEpisodes = 20;
+constexpr double kBreaking = 0.95;
+
+struct Job {
+  RunRequest run;
+  double weight = 1;  // episodes, for the progress bar's ETA
+  std::int64_t llp = 0;  // pretraining seed (deployment runs)
+  std::string schedule, label;  // deployment runs
+  std::int64_t seed = 0;
+};
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A finished run with the configuration this job would write is reused.
+bool already_done(const Job& j) {
+  return fs::exists(j.run.out / "summary.json") && fs::exists(j.run.out / "config.yaml") &&
+         read_text(j.run.out / "config.yaml") == j.run.config.to_yaml();
+}
+
+class Bar {
+ public:
+  Bar(double total, bool quiet) : total_(total), quiet_(quiet), live_(::isatty(STDERR_FILENO)) {}
+  void add(double weight, int done, int jobs) {
+    std::lock_guard lock(mutex_);
+    done_ += weight;
+    if (quiet_) return;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const bool last = done == jobs;
+    if (!live_ && !last && elapsed - printed_ < 10) return;
+    printed_ = elapsed;
+    const int width = 30;
+    const double f = total_ > 0 ? done_ / total_ : 1.0;
+    const int filled = static_cast<int>(f * width);
+    const double eta = f > 0 ? elapsed / f * (1 - f) : 0.0;
+    fmt::print(stderr, "{}evaluate [{}{}] {}/{} runs, {:.0f} s, ETA {:.0f} s{}", live_ ? "\r\033[K" : "",
+               std::string(filled, '#'), std::string(width - filled, '.'), done, jobs, elapsed, eta,
+               live_ && !last ? "" : "\n");
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::mutex mutex_;
+  double total_, done_ = 0, printed_ = -1e9;
+  bool quiet_, live_;
+  Clock::time_point start_ = Clock::now();
+};
+
+// Runs the jobs on `threads` threads; the first failure stops the rest and is rethrown.
+void run_all(std::vector<Job>& jobs, int threads, Bar& bar, std::atomic<int>& done, int total) {
+  std::atomic<size_t> next{0};
+  std::mutex lock;
+  std::string first_error;
+  auto worker = [&] {
+    for (size_t i = next++; i < jobs.size(); i = next++) {
+      try {
+        if (!already_done(jobs[i])) run_experiment(jobs[i].run);
+      } catch (const std::exception& e) {
+        std::lock_guard g(lock);
+        if (first_error.empty()) first_error = fmt::format("{}: {}", jobs[i].run.out.string(), e.what());
+        next = jobs.size();
+      }
+      bar.add(jobs[i].weight, ++done, total);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (!first_error.empty()) throw RunError("evaluate: " + first_error);
+}
+
+const DeploymentSchedule& schedule_named(const std::string& name, const std::string& game) {
+  for (const auto& s : deployment_schedules())
+    if (s.name == name && s.game == game) return s;
+  std::string known;
+  for (const auto& s : deployment_schedules())
+    if (s.game == game) known += (known.empty() ? "" : ", ") + s.name;
+  throw ConfigError(fmt::format("evaluate: --schedules: '{}' is not a {} schedule ({})", name, game, known));
+}
+
+// Per change of one run: the segment's success, first failure and first learning (over the agents).
+struct Segment {
+  double success = 1;
+  std::optional<int> first_failure, first_learning;
+};
+
+std::vector<Segment> segments_of(const json& summary) {
+  std::vector<Segment> out;
+  for (const auto& c : summary["changes"]) {
+    Segment s;
+    bool first = true;
+    for (const auto& [name, a] : c["agents"].items()) {
+      if (first) s.success = a["segment_success"].get<double>();
+      first = false;
+      if (!a["first_failure"].is_null()) {
+        const int f = a["first_failure"].get<int>();
+        if (!s.first_failure || f < *s.first_failure) s.first_failure = f;
+      }
+      if (!a["first_learning"].is_null()) {
+        const int l = a["first_learning"].get<int>();
+        if (!s.first_learning || l < *s.first_learning) s.first_learning = l;
+      }
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return json::parse(in);
+}
+
+// What one group of runs (an LLP, a schedule, a label) scores.
+struct Tally {
+  std::vector<double> success, learning;  // per run; learning as a fraction of episodes
+  int breaking = 0, reacted = 0, zero_with_breaking = 0, runs_with_breaking = 0;
+  std::vector<double> learning_without_breaking;
+  void add(const Tally& o) {
+    success.insert(success.end(), o.success.begin(), o.success.end());
+    learning.insert(learning.end(), o.learning.begin(), o.learning.end());
+    learning_without_breaking.insert(learning_without_breaking.end(), o.learning_without_breaking.begin(),
+                                     o.learning_without_breaking.end());
+    breaking += o.breaking;
+    reacted += o.reacted;
+    zero_with_breaking += o.zero_with_breaking;
+    runs_with_breaking += o.runs_with_breaking;
+  }
+  json to_json() const {
+    return {{"runs", success.size()},
+            {"success", app::to_json(spread(success))},
+            {"learning_fraction", app::to_json(spread(learning))},
+            {"breaking_changes", breaking},
+            {"reacted_within_20", reacted},
+            {"runs_with_breaking_change", runs_with_breaking},
+            {"never_on_with_breaking_change", zero_with_breaking},
+            {"learning_fraction_without_breaking_change", app::to_json(spread(learning_without_breaking))}};
+  }
+};
+
+std::string pct(int a, int b) { return b ? fmt::format("{}/{} ({:.0f} %)", a, b, 100.0 * a / b) : "-"; }
+
+std::string row(const std::string& head, const Tally& t) {
+  const Spread s = spread(t.success), l = spread(t.learning), n = spread(t.learning_without_breaking);
+  return fmt::format("| {} | {} | {:.3f} ({:.3f}-{:.3f}) | {:.2f} % | {} | {} | {} |\n", head, t.success.size(), s.mean,
+                     s.min, s.max, 100 * l.mean, pct(t.reacted, t.breaking),
+                     t.runs_with_breaking ? fmt::format("{}/{}", t.zero_with_breaking, t.runs_with_breaking) : "-",
+                     n.n ? fmt::format("{:.2f} % ({} runs)", 100 * n.mean, n.n) : "-");
+}
+
+const char* kHeader =
+    "| {} | runs | success mean (min-max) | learning fraction | reacted within 20 episodes / breaking changes | "
+    "never on / runs with a breaking change | learning fraction without a breaking change |\n|---|---|---|---|---|---|---|\n";
+
+std::string join(const std::vector<std::int64_t>& v) {
+  std::string s;
+  for (auto x : v) s += (s.empty() ? "" : ",") + std::to_string(x);
+  return s;
+}
+
+}  // namespace
+
+const std::vector<DeploymentSchedule>& deployment_schedules() {
+  static const std::vector<DeploymentSchedule> list{
+      {"hard", "hallway", "hard", 0, 0, 2000},
+      {"fig6", "hallway", "fig6", 0, 0, 2000},
+      {"random500", "hallway", "random", 500, 777, 5000},
+      {"every300", "hallway", "random", 300, 778, 3000},
+      {"random1000", "hallway", "random", 1000, 777, 4000},
+      {"shifts", "territory", "shifts", 0, 0, 2500},
+      {"random500", "territory", "random", 500, 777, 5000},
+  };
+  return list;
+}
+
+void run_cross_evaluation(const CrossEvaluationRequest& r) {
+  if (r.pretrain_seeds.empty()) throw ConfigError("evaluate: --pretrain-seeds is empty");
+  if (r.seeds.empty()) throw ConfigError("evaluate: --seeds is empty");
+  if (r.schedules.empty()) throw ConfigError("evaluate: --schedules is empty");
+  if (r.modes.empty()) throw ConfigError("evaluate: --modes is empty");
+  const bool learned = std::find(r.modes.begin(), r.modes.end(), "learned") != r.modes.end();
+  if (learned && r.switch_seeds.empty()) throw ConfigError("evaluate: mode 'learned' needs --switch-seeds");
+  if (!r.train_llps.empty() && !learned) throw ConfigError("evaluate: --train-llps needs mode 'learned'");
+  for (const auto& m : r.modes) Config(r.config).set("switch.mode", m, "evaluate --modes");  // refuses a bad one
+  for (const auto& s : r.schedules) schedule_named(s, r.game);
+  prepare_output_folder(r.out);
+  const std::string game = r.game;
+  auto base = [&](const std::string& experiment, std::int64_t seed, const fs::path& out) {
+    Job j;
+    j.run.experiment = game + "-" + experiment;
+    j.run.out = out;
+    j.run.config = r.config;
+    j.run.config.set("seed", std::to_string(seed), "evaluate");
+    j.run.quiet = true;
+    j.seed = seed;
+    return j;
+  };
+  auto llp_of = [&](std::int64_t p) { return r.out / "pretrain" / fmt::format("seed{}", p) / "policies" / "llp.tdp"; };
+
+  // Phase 1: the LLPs; phase 2: the switches; phase 3: every deployment.
+  std::vector<std::int64_t> llps = r.pretrain_seeds;
+  for (auto p : r.train_llps)
+    if (std::find(llps.begin(), llps.end(), p) == llps.end()) llps.push_back(p);
+  std::vector<Job> pretrain, train, deploy;
+  for (auto p : llps) {
+    Job j = base("pretrain", p, r.out / "pretrain" / fmt::format("seed{}", p));
+    j.weight = static_cast<double>(j.run.config.integer("pretrain.episodes"));
+    pretrain.push_back(std::move(j));
+  }
+  auto hlp_of = [&](const std::string& who, std::int64_t s) {
+    return r.out / "switch-train" / fmt::format("{}-seed{}", who, s) / "policies" / "hlp.tdp";
+  };
+  std::string multi = "llps" + join(r.train_llps);
+  std::replace(multi.begin(), multi.end(), ',', '-');
+  if (learned) {
+    for (auto s : r.switch_seeds) {
+      for (auto p : r.pretrain_seeds) {
+        Job j = base("switch-train", s, r.out / "switch-train" / fmt::format("llp{}-seed{}", p, s));
+        j.run.llp = llp_of(p);
+        j.weight = static_cast<double>(j.run.config.integer("switch_train.episodes"));
+        train.push_back(std::move(j));
+      }
+      if (!r.train_llps.empty()) {
+        Job j = base("switch-train", s, r.out / "switch-train" / fmt::format("{}-seed{}", multi, s));
+        j.run.llp = llp_of(r.train_llps[0]);
+        for (size_t i = 1; i < r.train_llps.size(); ++i) j.run.more_llps.push_back(llp_of(r.train_llps[i]));
+        j.weight = static_cast<double>(j.run.config.integer("switch_train.episodes"));
+        train.push_back(std::move(j));
+      }
+    }
+  }
+  for (auto p : r.pretrain_seeds) {
+    for (const auto& name : r.schedules) {
+      const DeploymentSchedule& sc = schedule_named(name, game);
+      for (auto d : r.seeds) {
+        auto add = [&](const std::string& mode, const std::string& label, std::optional<fs::path> hlp) {
+          Job j = base("deploy", d, r.out / "runs" / fmt::format("llp{}", p) / name / fmt::format("{}-seed{}", label, d));
+          j.run.llp = llp_of(p);
+          j.run.hlp = std::move(hlp);
+          j.run.config.set("switch.mode", mode, "evaluate");
+          j.run.config.set("env.schedule", sc.schedule, "evaluate");
+          if (sc.change_every > 0) j.run.config.set("env.change_every", std::to_string(sc.change_every), "evaluate");
+          j.run.config.set("env.seed", std::to_string(sc.env_seed), "evaluate");
+          j.run.config.set("deploy.episodes", std::to_string(sc.episodes), "evaluate");
+          j.weight = sc.episodes;
+          j.llp = p;
+          j.schedule = name;
+          j.label = label;
+          deploy.push_back(std::move(j));
+        };
+        for (const auto& m : r.modes) {
+          if (m != "learned") {
+            add(m, m, std::nullopt);
+            continue;
+          }
+          for (auto s : r.switch_seeds) add("learned", fmt::format("learned-st{}", s), hlp_of(fmt::format("llp{}", p), s));
+          if (!r.train_llps.empty())
+            for (auto s : r.switch_seeds) add("learned", fmt::format("multi-st{}", s), hlp_of(multi, s));
+        }
+        if (std::find(r.modes.begin(), r.modes.end(), "off") == r.modes.end()) add("off", "off", std::nullopt);
+      }
+    }
+  }
+  double total = 0;
+  for (const auto* list : {&pretrain, &train, &deploy})
+    for (const auto& j : *list) total += j.weight;
+  const int count = static_cast<int>(pretrain.size() + train.size() + deploy.size());
+  Bar bar(total, r.quiet);
+  std::atomic<int> done{0};
+  const auto start = std::chrono::steady_clock::now();
+  run_all(pretrain, r.jobs, bar, done, count);
+  run_all(train, r.jobs, bar, done, count);
+  run_all(deploy, r.jobs, bar, done, count);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // Score every run against the `off` run of the same LLP, schedule and seed.
+  std::map<std::tuple<std::int64_t, std::string, std::int64_t>, std::vector<Segment>> off;
+  for (const auto& j : deploy)
+    if (j.label == "off") off[{j.llp, j.schedule, j.seed}] = segments_of(read_json(j.run.out / "summary.json"));
+  auto group_of = [](const std::string& label) {
+    if (label.rfind("learned-st", 0) == 0) return std::string("learned");
+    if (label.rfind("multi-st", 0) == 0) return std::string("learned, multi-LLP");
+    return label;
+  };
+  std::vector<std::string> groups;
+  std::map<std::tuple<std::int64_t, std::string, std::string>, Tally> tallies;  // llp, schedule, group
+  std::map<std::pair<std::int64_t, std::string>, Tally> per_switch;  // llp, label (learned switches)
+  json runs = json::array();
+  for (const auto& j : deploy) {
+    const std::string g = group_of(j.label);
+    if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
+    const json s = read_json(j.run.out / "summary.json");
+    const auto segs = segments_of(s);
+    const auto& ref = off.at({j.llp, j.schedule, j.seed});
+    Tally t;
+    const double episodes = s["team"]["episodes"].get<double>();
+    const int learning = s["team"]["learning_episodes"].get<int>();
+    t.success.push_back(s["team"]["success_overall"].get<double>());
+    t.learning.push_back(learning / episodes);
+    bool any_breaking = false;
+    for (size_t c = 0; c < segs.size() && c < ref.size(); ++c) {
+      if (!(ref[c].success < kBreaking)) continue;
+      any_breaking = true;
+      if (!segs[c].first_failure) continue;
+      ++t.breaking;
+      if (segs[c].first_learning && *segs[c].first_learning - *segs[c].first_failure <= kReactionEpisodes &&
+          *segs[c].first_learning >= *segs[c].first_failure)
+        ++t.reacted;
+    }
+    if (any_breaking) {
+      ++t.runs_with_breaking;
+      t.zero_with_breaking += learning == 0;
+    } else {
+      t.learning_without_breaking.push_back(learning / episodes);
+    }
+    tallies[{j.llp, j.schedule, g}].add(t);
+    if (g != j.label) per_switch[{j.llp, j.label}].add(t);
+    runs.push_back({{"llp", j.llp}, {"schedule", j.schedule}, {"label", j.label}, {"seed", j.seed},
+                    {"success", t.success[0]}, {"learning_episodes", learning}, {"breaking_changes", t.breaking},
+                    {"reacted", t.reacted}, {"out", j.run.out.string()}});
+  }
+
+  json out{{"game", game},
+           {"pretrain_seeds", r.pretrain_seeds},
+           {"switch_seeds", r.switch_seeds},
+           {"seeds", r.seeds},
+           {"schedules", r.schedules},
+           {"modes", r.modes},
+           {"train_llps", r.train_llps},
+           {"wall_time_s", wall},
+           {"runs", runs}};
+  std::string md = fmt::format("# Cross-LLP evaluation: {}\n\n", game);
+  md += fmt::format(
+      "Pretraining seeds {}; switch-training seeds {}; deployment seeds {}; schedules {}.{} A change is *breaking* "
+      "when the `off` run of the same LLP and seed succeeds less than 95 % of its segment; it is *reacted to* when "
+      "learning goes on at most {} episodes after the segment's first failure.\n\n",
+      join(r.pretrain_seeds), join(r.switch_seeds), join(r.seeds), fmt::join(r.schedules, ", "),
+      r.train_llps.empty() ? "" : fmt::format(" The multi-LLP switch was trained over LLPs {}.", join(r.train_llps)),
+      kReactionEpisodes);
+  md += "## Over every LLP, per schedule\n\n";
+  for (const auto& sc : r.schedules) {
+    md += fmt::format("### {}\n\n", sc) + fmt::format(fmt::runtime(kHeader), "mode");
+    for (const auto& g : groups) {
+      Tally all;
+      for (auto p : r.pretrain_seeds) all.add(tallies[{p, sc, g}]);
+      md += row(g, all);
+      out["schedules_summary"][sc][g] = all.to_json();
+    }
+    md += "\n";
+  }
+  md += "## Over everything\n\n" + fmt::format(fmt::runtime(kHeader), "mode");
+  for (const auto& g : groups) {
+    Tally all;
+    for (auto p : r.pretrain_seeds)
+      for (const auto& sc : r.schedules) all.add(tallies[{p, sc, g}]);
+    md += row(g, all);
+    out["overall"][g] = all.to_json();
+  }
+  md += "\n## Per LLP (pooled over schedules)\n\n" + fmt::format(fmt::runtime(kHeader), "LLP / mode");
+  for (auto p : r.pretrain_seeds)
+    for (const auto& g : groups) {
+      Tally all;
+      for (const auto& sc : r.schedules) all.add(tallies[{p, sc, g}]);
+      md += row(fmt::format("{} / {}", p, g), all);
+      out["per_llp"][std::to_string(p)][g] = all.to_json();
+    }
+  md += "\n## Per LLP and schedule\n\n" + fmt::format(fmt::runtime(kHeader), "LLP / schedule / mode");
+  for (auto p : r.pretrain_seeds)
+    for (const auto& sc : r.schedules)
+      for (const auto& g : groups) {
+        md += row(fmt::format("{} / {} / {}", p, sc, g), tallies[{p, sc, g}]);
+        out["per_llp_schedule"][std::to_string(p)][sc][g] = tallies[{p, sc, g}].to_json();
+      }
+  if (!per_switch.empty()) {
+    md += "\n## Per trained switch (pooled over schedules)\n\n" + fmt::format(fmt::runtime(kHeader), "LLP / switch");
+    for (const auto& [key, t] : per_switch) {
+      md += row(fmt::format("{} / {}", key.first, key.second), t);
+      out["per_switch"][std::to_string(key.first)][key.second] = t.to_json();
+    }
+  }
+  md += fmt::format("\nWall time {:.0f} s ({} runs, {} threads).\n", wall, count, r.jobs);
+  write_file_atomically(r.out / "cross_evaluation.json", out.dump(2) + "\n");
+  write_file_atomically(r.out / "cross_evaluation.md", md);
+  if (!r.quiet) fmt::print(stderr, "{}", md.substr(0, md.find("\n## Per LLP and schedule")) + "\n");
+}
+
+}  // namespace tdswitch::app

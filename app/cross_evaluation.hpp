@@ -1,0 +1,49 @@
+#pragma once
+// `tdswitch evaluate --pretrain-seeds ...`: the cross-LLP protocol. For every pretraining seed it
+// pretrains an LLP, trains a learning switch for it per switch-training seed, and deploys every
+// switch mode on every schedule and deployment seed; optionally one switch trained over several
+// LLPs (--train-llps) is deployed with every LLP as well. Everything runs in one process on
+// --jobs threads, and a run whose folder already holds its summary and the same configuration is
+// reused, so an interrupted evaluation resumes.
+//
+// Definitions (for each LLP and deployment seed, against the `off` run of the same pair):
+//   breaking change   a change whose segment succeeds less than 95 % of the time with learning off
+//   reacted           the run's first learning episode in that segment comes at most 20 episodes
+//                     after its first failure there (segments where it never fails do not count)
+//   learning fraction the team's learning episodes over all episodes
+// Results: OUT/cross_evaluation.md and .json; the runs in OUT/pretrain, OUT/switch-train, OUT/runs.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "app/config.hpp"
+
+namespace tdswitch::app {
+
+struct CrossEvaluationRequest {
+  std::filesystem::path out;
+  std::string game = "hallway";
+  Config config{"hallway"};  // applies to every run; seeds, episodes and switch.mode are set per run
+  std::vector<std::int64_t> pretrain_seeds;
+  std::vector<std::int64_t> switch_seeds{1, 2, 3};
+  std::vector<std::int64_t> seeds{11, 12, 13};  // deployment
+  std::vector<std::string> schedules;  // names of deployment_schedules()
+  std::vector<std::string> modes;  // switch.mode values; "learned" deploys each trained switch
+  std::vector<std::int64_t> train_llps;  // pretraining seeds of one switch trained over all of them
+  int jobs = 2;
+  bool quiet = false;
+};
+
+// A named deployment protocol: schedule, change period, environment seed, episodes.
+struct DeploymentSchedule {
+  std::string name, game, schedule;
+  int change_every = 0;
+  std::int64_t env_seed = 0;
+  int episodes = 0;
+};
+const std::vector<DeploymentSchedule>& deployment_schedules();
+
+void run_cross_evaluation(const CrossEvaluationRequest& request);
+
+}  // namespace tdswitch::app
