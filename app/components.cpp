@@ -50,6 +50,19 @@ SwitchParams switch_params_from(const Config& c) {
   return p;
 }
 
+learning_switch::DetectorParams detector_params_from(const Config& c) {
+  learning_switch::DetectorParams p;
+  p.span = static_cast<int>(c.integer("switch.detector_span"));
+  p.scaled_threshold = c.real("switch.scaled_threshold");
+  p.filter = c.real("switch.filter");
+  p.cusum_k = c.real("switch.cusum_k");
+  p.cusum_h = c.real("switch.cusum_h");
+  p.ph_delta = c.real("switch.ph_delta");
+  p.ph_lambda = c.real("switch.ph_lambda");
+  p.adwin_delta = c.real("switch.adwin_delta");
+  return p;
+}
+
 std::vector<facl::FuzzyPartition> switch_inputs_from(const Config& c, double mu_range, double sigma_max) {
   const int k = static_cast<int>(c.integer("switch.mfs"));
   if (c.choice("switch.input") == "change") {

@@ -13,12 +13,15 @@
 #include "app/game_setup.hpp"
 #include "controllers/llp_agent.hpp"
 #include "facl/policy_file.hpp"
+#include "switch/change_detectors.hpp"
 #include "switch/learning_switch.hpp"
 #include "switch/team.hpp"
 
 namespace tdswitch::app {
 
 learning_switch::SwitchParams switch_params_from(const Config& c);
+// The change detectors' keys (switch.detector_span, switch.scaled_threshold, switch.cusum_*, ...).
+learning_switch::DetectorParams detector_params_from(const Config& c);
 std::vector<facl::FuzzyPartition> switch_inputs_from(const Config& c, double mu_range, double sigma_max);
 
 // One LLP per agent, seeded from the run seed and the agent's name ("llp/<name>").

@@ -200,15 +200,33 @@ const std::vector<KeySpec>& config_schema() {
       real_key("env.l_max", 1.5, 0.25, 1.5, "..."),
       integer_key("env.seed", 0, 0, 9.0e18, "random schedule seed; 0 = derived from the run seed"),
       // The learning switch (SPEC section 4).
-      choice_key("switch.mode", "learned", {"learned", "off", "on", "threshold", "oracle"},
+      choice_key("switch.mode", "learned",
+                 {"learned", "off", "on", "threshold", "oracle", "scaled-threshold", "cusum", "page-hinkley", "adwin"},
                  "learned: the HLP decides; off: LLP learning never; on: always; threshold: on while the "
                  "filtered TD std exceeds switch.threshold; oracle: on for the first switch.min_on episodes "
-                 "after each scheduled change (a reference that knows the schedule)"),
+                 "after each scheduled change (a reference that knows the schedule); change detectors, "
+                 "calibrated on the LLP, each on for switch.detector_span episodes when it fires: "
+                 "scaled-threshold (filtered TD std > switch.scaled_threshold x calibrated median), cusum, "
+                 "page-hinkley (on the TD std standardised by the calibrated median and spread), adwin "
+                 "(on the raw TD std)"),
       territory(choice_key("switch.scope", "team", {"agent", "team"},
                  "agent: one switch per agent (paper); team: one switch for all agents (hallway)"), "agent"),
       choice_key("switch.team_combine", "mean", {"mean", "worst"},
                  "team switch input: the agents' TD statistics averaged, or those of the agent with the largest std"),
       real_key("switch.threshold", 0.12, 0, 1e6, "threshold baseline: learning on while the filtered TD std exceeds it"),
+      // Change-detector baselines (SPEC section 4; laws in switch/change_detectors.hpp).
+      integer_key("switch.detector_span", 20, 1, 1e9,
+                  "change detectors: learning episodes after an alarm; the detector is frozen during them "
+                  "and restarts from scratch after"),
+      real_key("switch.scaled_threshold", 4, 0, 1e6,
+               "scaled-threshold: on when the switch.filter-filtered TD std exceeds this x the calibrated "
+               "median TD std", true),
+      real_key("switch.cusum_k", 0.5, 0, 1e6,
+               "cusum: drift k of S = max(0, S + z - k), z = (TD std - median) / spread (calibrated)"),
+      real_key("switch.cusum_h", 5, 0, 1e6, "cusum: alarm when S > h", true),
+      real_key("switch.ph_delta", 0.5, 0, 1e6, "page-hinkley: tolerated deviation delta of z from its running mean"),
+      real_key("switch.ph_lambda", 10, 0, 1e6, "page-hinkley: alarm when either cumulative deviation exceeds lambda", true),
+      real_key("switch.adwin_delta", 0.002, 0, 0.5, "adwin: confidence delta of the cut bound (Bifet & Gavalda 2007)", true),
       choice_key("switch.rule", "bernoulli", {"paper", "bernoulli"},
                  "paper: on iff u + N(0, sigma) > 0; bernoulli: on with p = 1/(1 + e^-u)"),
       territory(integer_key("switch.mfs", 7, 2, 51, "membership functions per HLP input (paper: 7; territory 11)"), "11"),

@@ -377,22 +377,50 @@ class ExperimentRun {
 
   // The switch's scales from greedy episodes of the LLP in the nominal environment (SPEC section 4):
   // the HLP's input ranges and the reward scales a and d, each a configured multiple of the median
-  // TD std seen. (The threshold baseline keeps its absolute switch.threshold.)
+  // TD std seen. (The threshold baseline keeps its absolute switch.threshold.) The same episodes give
+  // the change detectors' TdCalibration, from the statistic each switch unit sees (with scope team,
+  // the team-combined one); with switch.calibrate=false they are played for the detectors only.
   struct SwitchScales {
     double mu_range, sigma_max, threshold;
+    learning_switch::TdCalibration td{};
   };
   SwitchScales switch_scales(std::vector<controllers::LlpAgent>& agents, SwitchParams& params, json& summary) {
     SwitchScales scales{config_.real("switch.mu_range"), config_.real("switch.sigma_max"),
                         config_.real("switch.threshold")};
-    if (!config_.flag("switch.calibrate")) return scales;
+    const bool detector = learning_switch::is_detector_mode(config_.choice("switch.mode"));
+    if (!config_.flag("switch.calibrate") && !detector) return scales;
     const int n = static_cast<int>(config_.integer("switch.calibration_episodes"));
     InProcessAgents port(agents, game_.observation_size());
     InProcessSwitches off = fixed_switches(agent_count(), false, params);
     const auto fixed = plant::EnvironmentSchedule::fixed(setup_.nominal, {});
     plant::EpisodeDriver driver(game_, fixed, port, off, facl::stream_seed(seed_, "plant/calibration"));
+    const bool team = switch_units(config_, names_).size() == 1 && agent_count() > 1;
     std::vector<double> stds;
-    for (int e = 0; e < n; ++e)
-      for (const auto& r : driver.play_episode()) stds.push_back(r.td.std);
+    std::vector<facl::TdSummary> seen;  // per episode and switch unit
+    for (int e = 0; e < n; ++e) {
+      const auto records = driver.play_episode();
+      std::vector<facl::TdSummary> td;
+      for (const auto& r : records) {
+        stds.push_back(r.td.std);
+        td.push_back(r.td);
+      }
+      if (team) seen.push_back(learning_switch::combine_td(td, team_combine_from(config_)));
+      else seen.insert(seen.end(), td.begin(), td.end());
+    }
+    try {
+      scales.td = learning_switch::calibrate_td(seen);
+    } catch (const std::invalid_argument& e) {
+      if (detector) throw RunError(fmt::format("switch calibration: {}", e.what()));
+    }
+    const json td_calibration{{"episodes", n},
+                              {"std_median", scales.td.std_median},
+                              {"std_spread", scales.td.std_spread},
+                              {"mean_median", scales.td.mean_median},
+                              {"mean_spread", scales.td.mean_spread}};
+    if (!config_.flag("switch.calibrate")) {
+      summary["calibration"] = td_calibration;
+      return scales;
+    }
     std::nth_element(stds.begin(), stds.begin() + static_cast<long>(stds.size() / 2), stds.end());
     const double median = stds[stds.size() / 2];
     if (!(median > 0)) throw RunError("switch calibration: the median TD std is 0; cannot scale the switch");
@@ -402,6 +430,7 @@ class ExperimentRun {
     scales.sigma_max = config_.real("switch.calibration_sigma_range") * median;
     summary["calibration"] = {{"episodes", n},           {"median_td_std", median},       {"a", params.a},
                               {"d", params.d},           {"mu_range", scales.mu_range}, {"sigma_max", scales.sigma_max}};
+    summary["calibration"].update(td_calibration);
     return scales;
   }
 
@@ -419,6 +448,8 @@ class ExperimentRun {
         policies.push_back(std::make_unique<learning_switch::ThresholdSwitch>(scales.threshold, params));
       } else if (mode == "oracle") {
         policies.push_back(std::make_unique<learning_switch::OracleSwitch>(params));
+      } else if (learning_switch::is_detector_mode(mode)) {
+        policies.push_back(learning_switch::make_detector_switch(mode, scales.td, detector_params_from(config_), params));
       } else {
         policies.push_back(std::make_unique<learning_switch::FixedSwitch>(mode == "on", params));
       }
@@ -520,7 +551,10 @@ class ExperimentRun {
     const std::string& mode = config_.choice("switch.mode");
     std::vector<std::unique_ptr<LearningSwitch>> hlps;
     if (mode == "learned") hlps = load_hlp(trained_hlp(summary, llp), switch_units(config_, names_), params, seed_, false, setup_.hlp_kind());
-    const SwitchScales scales{0, 0, config_.real("switch.threshold")};  // the threshold baseline's level
+    // The threshold baseline's absolute level; the detectors calibrate on the LLP.
+    const SwitchScales scales = learning_switch::is_detector_mode(mode)
+                                    ? switch_scales(agents, params, summary)
+                                    : SwitchScales{0, 0, config_.real("switch.threshold")};
     std::vector<LearningSwitch*> learned;
     InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
     const auto schedule = main_schedule();

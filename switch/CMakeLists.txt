@@ -1,5 +1,5 @@
 # The learning switch (HLP). No DDS.
-add_library(tdswitch_switch learning_switch.cpp)
+add_library(tdswitch_switch learning_switch.cpp change_detectors.cpp)
 target_link_libraries(tdswitch_switch PUBLIC tdswitch_facl)
 
 # The deployed switch node (DDS).

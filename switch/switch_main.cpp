@@ -56,8 +56,10 @@ int main(int argc, char** argv) {
       policy = std::move(hlps[0]);
     } else if (mode == "threshold") {
       policy = std::make_unique<learning_switch::ThresholdSwitch>(config.real("switch.threshold"), params);
-    } else {
+    } else if (mode == "on" || mode == "off") {
       policy = std::make_unique<learning_switch::FixedSwitch>(mode == "on", params);
+    } else {
+      throw std::invalid_argument("switch.mode=" + mode + ": not supported deployed yet (in-process runs only)");
     }
     const auto combine = app::team_combine_from(config);
     const int episodes = static_cast<int>(config.integer("deploy.episodes"));

@@ -28,6 +28,7 @@ tdswitch_unit_test(controllers/llp_agent_test.cpp)
 tdswitch_unit_test(switch/learning_switch_test.cpp)
 tdswitch_unit_test(switch/baseline_switches_test.cpp)
 tdswitch_unit_test(switch/team_test.cpp)
+tdswitch_unit_test(switch/change_detectors_test.cpp)
 
 # CLI tests: whole runs of the tdswitch command (bash scripts, each with its own temporary folder and
 # a timeout on every command).
