@@ -60,6 +60,7 @@ learning_switch::DetectorParams detector_params_from(const Config& c) {
   p.ph_delta = c.real("switch.ph_delta");
   p.ph_lambda = c.real("switch.ph_lambda");
   p.adwin_delta = c.real("switch.adwin_delta");
+  p.adwin_scaled = c.flag("switch.adwin_scaled");
   return p;
 }
 

@@ -221,12 +221,19 @@ const std::vector<KeySpec>& config_schema() {
       real_key("switch.scaled_threshold", 4, 0, 1e6,
                "scaled-threshold: on when the switch.filter-filtered TD std exceeds this x the calibrated "
                "median TD std", true),
-      real_key("switch.cusum_k", 0.5, 0, 1e6,
+      // z is skewed: greedy nominal episodes gave mean z 1.4-1.8 and single-episode spikes up to z ~30
+      // (two LLPs), so k sits above the in-control mean and h, lambda above one spike; a broken
+      // environment gives z ~8-20 per episode, an alarm within a few episodes.
+      real_key("switch.cusum_k", 2, 0, 1e6,
                "cusum: drift k of S = max(0, S + z - k), z = (TD std - median) / spread (calibrated)"),
-      real_key("switch.cusum_h", 5, 0, 1e6, "cusum: alarm when S > h", true),
+      real_key("switch.cusum_h", 50, 0, 1e6, "cusum: alarm when S > h", true),
       real_key("switch.ph_delta", 0.5, 0, 1e6, "page-hinkley: tolerated deviation delta of z from its running mean"),
-      real_key("switch.ph_lambda", 10, 0, 1e6, "page-hinkley: alarm when either cumulative deviation exceeds lambda", true),
+      real_key("switch.ph_lambda", 50, 0, 1e6,
+               "page-hinkley: alarm when either cumulative deviation exceeds lambda (river's default)", true),
       real_key("switch.adwin_delta", 0.002, 0, 0.5, "adwin: confidence delta of the cut bound (Bifet & Gavalda 2007)", true),
+      bool_key("switch.adwin_scaled", false,
+               "adwin: watch the TD std in units of its calibrated median instead of the raw std (the cut "
+               "bound's 2/3 term assumes values in [0, 1]; raw TD stds of ~0.03 make ADWIN slow)"),
       choice_key("switch.rule", "bernoulli", {"paper", "bernoulli"},
                  "paper: on iff u + N(0, sigma) > 0; bernoulli: on with p = 1/(1 + e^-u)"),
       territory(integer_key("switch.mfs", 7, 2, 51, "membership functions per HLP input (paper: 7; territory 11)"), "11"),

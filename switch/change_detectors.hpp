@@ -23,7 +23,8 @@
 //                            Statistic: the larger of the two. Its reference is the running mean, so
 //                            it reacts to a change of level, not to a level: a stream that stays high
 //                            after a reset raises no alarm again (unlike CUSUM and the threshold).
-//   AdwinDetector            x = sigma_e (raw: ADWIN needs no scale). ADWIN (Bifet & Gavalda 2007,
+//   AdwinDetector            x = sigma_e (raw: ADWIN needs no scale; or, with adwin_scaled,
+//                            sigma_e / std_median). ADWIN (Bifet & Gavalda 2007,
 //                            "Learning from time-changing data with adaptive windowing"), the
 //                            variance-based (Bernstein) cut bound as in MOA's and river's ADWIN:
 //                            window W of the last n values; for every split W = W0 . W1 (W0 older,
@@ -32,8 +33,8 @@
 //                              delta' = delta / (2 ln n),  v = variance of W (divided by n),
 //                              eps = sqrt(2 v ln(1/delta') / m') + 2/3 ln(1/delta') / m',
 //                            cut iff |mean(W0) - mean(W1)| > eps: drop W0, check again; alarm iff a
-//                            cut happened. The 2/3 term assumes values in [0, 1], which TD stds are
-//                            in practice. Exact: every split is checked at every update, O(n), with n
+//                            cut happened. The 2/3 term assumes values in [0, 1], which raw TD stds
+//                            are in practice; it is also why ADWIN on raw stds of ~0.03 is slow. Exact: every split is checked at every update, O(n), with n
 //                            at most max_window (the oldest value leaves a full window, which an
 //                            exponential histogram would instead compress). Statistic: n.
 #include <cstdint>
@@ -171,9 +172,10 @@ struct DetectorParams {
   int span = 20;
   double scaled_threshold = 4.0;  // k of the scaled threshold, in units of std_median
   double filter = 0.0;            // the scaled threshold's exponential filter lambda
-  double cusum_k = 0.5, cusum_h = 5.0;
-  double ph_delta = 0.5, ph_lambda = 10.0;
+  double cusum_k = 2.0, cusum_h = 50.0;  // the config defaults (app/config.cpp says why)
+  double ph_delta = 0.5, ph_lambda = 50.0;
   double adwin_delta = 0.002;
+  bool adwin_scaled = false;  // ADWIN on sigma_e / std_median instead of the raw sigma_e
 };
 
 // The DetectorSwitch of a detector mode ("scaled-threshold", "cusum", "page-hinkley", "adwin");
