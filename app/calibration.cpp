@@ -8,6 +8,7 @@
 #include "app/run_output.hpp"
 #include "facl/random.hpp"
 #include "plant/episode_driver.hpp"
+#include "switch/change_detectors.hpp"
 #include "switch/team.hpp"
 
 namespace tdswitch::app {
@@ -16,10 +17,6 @@ namespace {
 // The calibration's own seed: it must not depend on the run seed (see the header).
 constexpr std::uint64_t kCalibrationSeed = 0x7d5c;
 
-double median_of(std::vector<double> x) {
-  std::nth_element(x.begin(), x.begin() + static_cast<long>(x.size() / 2), x.end());
-  return x[x.size() / 2];
-}
 
 // Appends every agent's TD std to `stds` and each switch unit's view of the statistics to `seen`.
 void play(const GameSetup& setup, std::vector<controllers::LlpAgent> agents, bool learning, int episodes,
@@ -47,20 +44,6 @@ void play(const GameSetup& setup, std::vector<controllers::LlpAgent> agents, boo
 
 }  // namespace
 
-learning_switch::TdScale td_scale_of(const std::vector<facl::TdSummary>& seen) {
-  auto robust = [&](auto get) {
-    std::vector<double> v;
-    v.reserve(seen.size());
-    for (const auto& t : seen) v.push_back(get(t));
-    const double m = median_of(v);
-    for (auto& x : v) x = std::abs(x - m);
-    return std::pair{m, std::max({1.4826 * median_of(v), 0.01 * std::abs(m), 1e-12})};
-  };
-  const auto [mc, ms] = robust([](const facl::TdSummary& t) { return t.mean; });
-  const auto [sc, ss] = robust([](const facl::TdSummary& t) { return t.std; });
-  return {mc, ms, sc, ss};
-}
-
 LlpCalibration calibrate_llp(const GameSetup& setup, const std::vector<controllers::LlpAgent>& agents,
                              const Config& config) {
   LlpCalibration c;
@@ -68,12 +51,12 @@ LlpCalibration calibrate_llp(const GameSetup& setup, const std::vector<controlle
   std::vector<double> stds, ignored;
   std::vector<facl::TdSummary> seen;
   play(setup, agents, false, c.episodes, config, stds, seen);
-  c.median_td_std = median_of(stds);
+  c.median_td_std = learning_switch::median_of(stds);
   if (!(c.median_td_std > 0)) throw RunError("switch calibration: the median TD std is 0; cannot scale the switch");
-  c.off = td_scale_of(seen);
+  c.off = learning_switch::calibrate_td(seen);
   seen.clear();
   play(setup, agents, true, c.episodes, config, ignored, seen);
-  c.on = td_scale_of(seen);
+  c.on = learning_switch::calibrate_td(seen);
   return c;
 }
 

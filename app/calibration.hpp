@@ -21,16 +21,12 @@ namespace tdswitch::app {
 struct LlpCalibration {
   int episodes = 0;
   double median_td_std = 0.0;  // over every agent's episodes, learning off
-  learning_switch::TdScale off, on;  // of what each switch unit sees (switch.scope, switch.team_combine)
+  learning_switch::TdCalibration off, on;  // of what each switch unit sees (switch.scope, switch.team_combine)
 };
 
 // Plays switch.calibration_episodes episodes greedily and as many learning, in setup.nominal.
 // Throws RunError when the median TD std is 0 (nothing to scale by).
 LlpCalibration calibrate_llp(const GameSetup& setup, const std::vector<controllers::LlpAgent>& agents,
                              const Config& config);
-
-// Median and 1.4826 x MAD of the per-episode TD mean and std; a spread is never below 1 % of the
-// median |value| (nor 1e-12), so that a near-constant statistic does not divide by zero.
-learning_switch::TdScale td_scale_of(const std::vector<facl::TdSummary>& seen);
 
 }  // namespace tdswitch::app

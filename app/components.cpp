@@ -28,8 +28,8 @@ facl::PolicyFile policy_file_of(const std::string& kind, const std::vector<std::
 std::vector<std::pair<std::string, double>> hlp_meta(const SwitchParams& p) {
   std::vector<std::pair<std::string, double>> meta{{"a", p.a}, {"d", p.d}};
   for (const auto& [mode, t] : {std::pair{"off", &p.scale_off}, std::pair{"on", &p.scale_on}})
-    for (const auto& [what, v] : {std::pair{"mean_center", t->mean_center}, std::pair{"mean_spread", t->mean_spread},
-                                  std::pair{"std_center", t->std_center}, std::pair{"std_spread", t->std_spread}})
+    for (const auto& [what, v] : {std::pair{"mean_median", t->mean_median}, std::pair{"mean_spread", t->mean_spread},
+                                  std::pair{"std_median", t->std_median}, std::pair{"std_spread", t->std_spread}})
       meta.emplace_back(fmt::format("{}_{}", mode, what), v);
   return meta;
 }
@@ -66,6 +66,20 @@ SwitchParams switch_params_from(const Config& c) {
   p.explore_floor = c.real("switch.explore_floor");
   p.scaled_a = c.real("switch.scaled_a");
   p.scaled_d = c.real("switch.scaled_d");
+  return p;
+}
+
+learning_switch::DetectorParams detector_params_from(const Config& c) {
+  learning_switch::DetectorParams p;
+  p.span = static_cast<int>(c.integer("switch.detector_span"));
+  p.scaled_threshold = c.real("switch.scaled_threshold");
+  p.filter = c.real("switch.filter");
+  p.cusum_k = c.real("switch.cusum_k");
+  p.cusum_h = c.real("switch.cusum_h");
+  p.ph_delta = c.real("switch.ph_delta");
+  p.ph_lambda = c.real("switch.ph_lambda");
+  p.adwin_delta = c.real("switch.adwin_delta");
+  p.adwin_scaled = c.flag("switch.adwin_scaled");
   return p;
 }
 
@@ -145,9 +159,9 @@ std::vector<std::unique_ptr<LearningSwitch>> load_hlp(const fs::path& path, cons
                                             "has no calibrated TD scales (was it trained with them?)", source));
   if (has_meta(file, "off_std_spread")) {  // files written before the TD scales were recorded have none
     for (auto& [mode, t] : {std::pair{"off", &params.scale_off}, std::pair{"on", &params.scale_on}}) {
-      t->mean_center = file.meta_value(fmt::format("{}_mean_center", mode), source);
+      t->mean_median = file.meta_value(fmt::format("{}_mean_median", mode), source);
       t->mean_spread = file.meta_value(fmt::format("{}_mean_spread", mode), source);
-      t->std_center = file.meta_value(fmt::format("{}_std_center", mode), source);
+      t->std_median = file.meta_value(fmt::format("{}_std_median", mode), source);
       t->std_spread = file.meta_value(fmt::format("{}_std_spread", mode), source);
     }
   }

@@ -39,6 +39,8 @@ using learning_switch::LearningSwitch;
 using learning_switch::SwitchParams;
 
 constexpr double kRecovered = 0.95;
+// A change breaks the policy when it succeeds less often than this with learning off.
+constexpr double kBreakingSuccess = 0.95;
 
 // ---- Building the components from the configuration -------------------------------------------
 
@@ -379,19 +381,24 @@ class ExperimentRun {
 
   // The switch's scales from greedy episodes of the LLP in the nominal environment (SPEC section 4):
   // the HLP's input ranges and the reward scales a and d, each a configured multiple of the median
-  // TD std seen. (The threshold baseline keeps its absolute switch.threshold.)
+  // TD std seen. (The threshold baseline keeps its absolute switch.threshold.) The same episodes give
+  // the change detectors' TdCalibration, from the statistic each switch unit sees (with scope team,
+  // the team-combined one); with switch.calibrate=false they are played for the detectors only.
   struct SwitchScales {
     double mu_range, sigma_max, threshold;
+    learning_switch::TdCalibration td{};
   };
   SwitchScales switch_scales(std::vector<controllers::LlpAgent>& agents, SwitchParams& params, json& summary) {
     SwitchScales scales{config_.real("switch.mu_range"), config_.real("switch.sigma_max"),
                         config_.real("switch.threshold")};
-    if (!config_.flag("switch.calibrate")) {
-      if (needs_td_scales())
-        throw ConfigError("config: switch.input or switch.reward 'scaled' needs switch.calibrate=true");
-      return scales;
-    }
+    if (!config_.flag("switch.calibrate") && needs_td_scales())
+      throw ConfigError("config: switch.input or switch.reward 'scaled' needs switch.calibrate=true");
+    const bool detector = learning_switch::is_detector_mode(config_.choice("switch.mode"));
+    if (!config_.flag("switch.calibrate") && !detector) return scales;
     const LlpCalibration cal = calibrate_llp(setup_, agents, config_);
+    scales.td = cal.off;
+    summary["calibration"] = calibration_json(cal);
+    if (!config_.flag("switch.calibrate")) return scales;  // the detectors' calibration only
     const double median = cal.median_td_std;
     params.a = config_.real("switch.calibration_a") * median;
     params.d = config_.real("switch.calibration_d") * median;
@@ -399,7 +406,6 @@ class ExperimentRun {
     params.scale_on = cal.on;
     scales.mu_range = config_.real("switch.calibration_mu_range") * median;
     scales.sigma_max = config_.real("switch.calibration_sigma_range") * median;
-    summary["calibration"] = calibration_json(cal);
     summary["calibration"].update({{"a", params.a}, {"d", params.d}, {"mu_range", scales.mu_range},
                                    {"sigma_max", scales.sigma_max}});
     return scales;
@@ -408,8 +414,8 @@ class ExperimentRun {
   static json calibration_json(const LlpCalibration& cal) {
     json j{{"episodes", cal.episodes}, {"median_td_std", cal.median_td_std}};
     for (const auto& [mode, t] : {std::pair{"off", &cal.off}, std::pair{"on", &cal.on}})
-      j["td_scale_" + std::string(mode)] = {{"mean_center", t->mean_center}, {"mean_spread", t->mean_spread},
-                                            {"std_center", t->std_center}, {"std_spread", t->std_spread}};
+      j["td_scale_" + std::string(mode)] = {{"mean_median", t->mean_median}, {"mean_spread", t->mean_spread},
+                                            {"std_median", t->std_median}, {"std_spread", t->std_spread}};
     return j;
   }
 
@@ -431,6 +437,8 @@ class ExperimentRun {
         policies.push_back(std::make_unique<learning_switch::ThresholdSwitch>(scales.threshold, params));
       } else if (mode == "oracle") {
         policies.push_back(std::make_unique<learning_switch::OracleSwitch>(params));
+      } else if (learning_switch::is_detector_mode(mode)) {
+        policies.push_back(learning_switch::make_detector_switch(mode, scales.td, detector_params_from(config_), params));
       } else {
         policies.push_back(std::make_unique<learning_switch::FixedSwitch>(mode == "on", params));
       }
@@ -456,7 +464,7 @@ class ExperimentRun {
     for (auto& a : agents) sets[0].emplace_back(a.policy().actor(), a.policy().critic());
     struct Calibrated {
       double a, d;
-      learning_switch::TdScale off, on;
+      learning_switch::TdCalibration off, on;
     };
     std::vector<Calibrated> calibrations{{params.a, params.d, params.scale_off, params.scale_on}};
     if (!request_.more_llps.empty()) {
@@ -490,13 +498,20 @@ class ExperimentRun {
     // pretrained LLP on a random validation schedule of its own; the best one is kept.
     const int every = static_cast<int>(config_.integer("switch_train.validate_every"));
     const auto pretrained = agents;
+    const plant::EnvironmentSchedule validation_schedule =
+        every > 0 ? make_validation_schedule(pretrained, summary)
+                  : plant::EnvironmentSchedule::fixed(setup_.nominal, {});
     std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> best;
     double best_score = -1e300;
     int best_episode = 0;
     json validations = json::array();
     auto validate = [&](int e) {
       if (every == 0 || learned.empty() || (e % every != 0 && e != episodes())) return;
-      const auto [success, learning] = validation_run(pretrained, learned);
+      const auto [success, learning] = validation_run(pretrained, learned, validation_schedule,
+                                                      [&](LearningSwitch& copy) {
+                                                        const auto& c = calibrations[0];  // the LLP validated with
+                                                        copy.set_calibration(c.a, c.d, c.off, c.on);
+                                                      });
       const double score = success - config_.real("switch_train.validation_learning_cost") * learning;
       validations.push_back({{"episode", e}, {"success", success}, {"learning_fraction", learning}, {"score", score}});
       if (score >= best_score) {
@@ -519,23 +534,64 @@ class ExperimentRun {
       facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(learned, switch_units(config_, names_), params, setup_.hlp_kind()));
   }
 
+  // The validation schedule: random changes every switch_train.validation_change_every episodes,
+  // or with switch_train.validation_screen, changes screened against the pretrained LLP. Random
+  // changes rarely break a policy, so scores on them tie near 1 and cannot rank switches; a screened
+  // schedule alternates environments that break the LLP (greedy success below 0.95 over
+  // switch_train.screen_episodes) with ones that do not, starting from the nominal one, so that a
+  // switch scores by reacting to breaking changes and by staying off through the others.
+  plant::EnvironmentSchedule make_validation_schedule(const std::vector<controllers::LlpAgent>& pretrained,
+                                                      json& summary) {
+    const int episodes = static_cast<int>(config_.integer("switch_train.validation_episodes"));
+    const int every = static_cast<int>(config_.integer("switch_train.validation_change_every"));
+    if (!config_.flag("switch_train.validation_screen"))
+      return plant::EnvironmentSchedule::random(setup_.nominal, every, setup_.random_ranges,
+                                                facl::stream_seed(seed_, "validation/schedule"), episodes);
+    const int changes = (episodes - 1) / every;
+    const int wanted_breaking = (changes + 1) / 2, wanted_fine = changes / 2;
+    const int screen = static_cast<int>(config_.integer("switch_train.screen_episodes"));
+    const int candidates = 20 * std::max(1, changes);
+    const auto drawn = plant::EnvironmentSchedule::random(setup_.nominal, 1, setup_.random_ranges,
+                                                          facl::stream_seed(seed_, "validation/screen"), candidates + 1);
+    std::vector<plant::EnvChange> breaking, fine;
+    int screened = 0;
+    for (const auto& c : drawn.changes()) {
+      if (static_cast<int>(breaking.size()) >= wanted_breaking && static_cast<int>(fine.size()) >= wanted_fine) break;
+      auto agents = pretrained;
+      const double success = greedy_success(agents, drawn.at(c.episode), screen, "validation/screen_plant");
+      ++screened;
+      auto& list = success < kBreakingSuccess ? breaking : fine;
+      if (static_cast<int>(list.size()) < (&list == &breaking ? wanted_breaking : wanted_fine)) list.push_back(c);
+    }
+    std::vector<plant::EnvChange> schedule;
+    size_t b = 0, f = 0;
+    for (int k = 1; k <= changes; ++k) {  // odd changes break the LLP, even ones do not (while they last)
+      auto* from = (k % 2 == 1 && b < breaking.size()) || f >= fine.size() ? &breaking : &fine;
+      size_t& i = from == &breaking ? b : f;
+      if (i >= from->size()) break;
+      schedule.push_back({1 + k * every, (*from)[i++].set});
+    }
+    summary["validation_screen"] = {{"screened", screened}, {"breaking", b}, {"not_breaking", f}};
+    return plant::EnvironmentSchedule::fixed(setup_.nominal, std::move(schedule));
+  }
+
   // Deploys frozen copies of `learned` with fresh copies of the pretrained agents on the validation
   // schedule; returns the team's success and the fraction of episodes with learning on.
   std::pair<double, double> validation_run(const std::vector<controllers::LlpAgent>& pretrained,
-                                           const std::vector<LearningSwitch*>& learned) {
+                                           const std::vector<LearningSwitch*>& learned,
+                                           const plant::EnvironmentSchedule& schedule,
+                                           const std::function<void(LearningSwitch&)>& prepare) {
     auto agents = pretrained;
     InProcessAgents port(agents, game_.observation_size());
     std::vector<std::unique_ptr<learning_switch::SwitchPolicy>> frozen;
     for (const auto* s : learned) {
       auto copy = std::make_unique<LearningSwitch>(*s);
       copy->set_training(false);
+      prepare(*copy);
       frozen.push_back(std::move(copy));
     }
     InProcessSwitches switches(std::move(frozen), agent_count(), team_combine_from(config_));
     const int episodes = static_cast<int>(config_.integer("switch_train.validation_episodes"));
-    const auto schedule = plant::EnvironmentSchedule::random(
-        setup_.nominal, static_cast<int>(config_.integer("switch_train.validation_change_every")),
-        setup_.random_ranges, facl::stream_seed(seed_, "validation/schedule"), episodes);
     plant::EpisodeDriver driver(game_, schedule, port, switches, facl::stream_seed(seed_, "validation/plant"));
     History history(names_.size());
     play(driver, episodes, nullptr, &history, nullptr);
@@ -569,7 +625,10 @@ class ExperimentRun {
         summary["calibration"] = calibration_json(cal);
       }
     }
-    const SwitchScales scales{0, 0, config_.real("switch.threshold")};  // the threshold baseline's level
+    // The threshold baseline's absolute level; the detectors calibrate on the LLP.
+    const SwitchScales scales = learning_switch::is_detector_mode(mode)
+                                    ? switch_scales(agents, params, summary)
+                                    : SwitchScales{0, 0, config_.real("switch.threshold")};
     std::vector<LearningSwitch*> learned;
     InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
     const auto schedule = main_schedule();

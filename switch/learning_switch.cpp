@@ -54,7 +54,7 @@ LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params,
   if (!(params.filter >= 0.0 && params.filter < 1.0))
     throw std::invalid_argument("learning switch: filter must be in [0, 1)");
   if (params.min_on < 1) throw std::invalid_argument("learning switch: min_on must be >= 1");
-  for (const TdScale* t : {&params.scale_off, &params.scale_on})
+  for (const TdCalibration* t : {&params.scale_off, &params.scale_on})
     if (!(t->mean_spread > 0.0) || !(t->std_spread > 0.0))
       throw std::invalid_argument("learning switch: calibrated TD spreads must be > 0");
   if (!(params.explore_floor >= 0.0 && params.explore_floor < 0.5))

@@ -31,7 +31,7 @@ enum class DecisionRule { kPaper, kBernoulli };
 enum class SwitchInputKind { kLevel, kChange, kScaled };
 
 // What reward (18) is computed on: the raw TD statistics (scales a, d), or the standardised ones of
-// TdScale (scales scaled_a, scaled_d, in units of the calibrated spread). kAnomaly is kScaled, except
+// TdCalibration (scales scaled_a, scaled_d, in units of the calibrated spread). kAnomaly is kScaled, except
 // that an episode played with learning on is not charged for its TD std: the std term's shortfall
 // 1 - exp(-z^2/d^2) is what learning is there to remove, so learning pays (net of cost_on) while the
 // statistics are anomalous and costs cost_on while they are normal.
@@ -39,13 +39,13 @@ enum class SwitchRewardKind { kTd, kScaled, kAnomaly };
 
 // The TD statistics of one LLP in the environment it was trained for, with learning off or on:
 // robust centre (median) and spread (1.4826 x MAD) of the per-episode TD mean and std, from
-// calibration episodes. Standardising by the scale of the episode's own mode removes both the
+// calibration episodes (calibrate_td in change_detectors.hpp). Standardising by the scale of the episode's own mode removes both the
 // LLP's TD scale (it differs 8x between pretraining seeds) and the exploration noise of learning
 // episodes (which would otherwise make every learning episode look like a broken environment).
-struct TdScale {
-  double mean_center = 0.0, mean_spread = 1.0, std_center = 0.0, std_spread = 1.0;
+struct TdCalibration {
+  double std_median = 0.0, std_spread = 1.0, mean_median = 0.0, mean_spread = 1.0;
   facl::TdSummary standardise(const facl::TdSummary& td) const {
-    return {(td.mean - mean_center) / mean_spread, (td.std - std_center) / std_spread, td.count};
+    return {(td.mean - mean_median) / mean_spread, (td.std - std_median) / std_spread, td.count};
   }
 };
 
@@ -65,7 +65,7 @@ struct SwitchParams {
                                // both decisions keep being tried in every state
   double scaled_a = 3.0;  // reward kScaled: scale of the standardised TD mean
   double scaled_d = 3.0;  // reward kScaled: scale of the standardised TD std (above its centre)
-  TdScale scale_off, scale_on;  // input or reward kScaled: the LLP's calibration per mode
+  TdCalibration scale_off, scale_on;  // input or reward kScaled: the LLP's calibration per mode
 };
 
 // Input kChange: for the TD mean and std each, z = (f - b) / s, with f the statistic through the
@@ -102,7 +102,7 @@ class LearningSwitch final : public SwitchPolicy {
 
   // The LLP it watches changed (deployed with another LLP than it was trained with, or switch
   // training over several LLPs): its calibration, and the reward scales a, d.
-  void set_calibration(double a, double d, const TdScale& off, const TdScale& on) {
+  void set_calibration(double a, double d, const TdCalibration& off, const TdCalibration& on) {
     params_.a = a;
     params_.d = d;
     params_.scale_off = off;
