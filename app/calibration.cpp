@@ -48,14 +48,20 @@ LlpCalibration calibrate_llp(const GameSetup& setup, const std::vector<controlle
                              const Config& config) {
   LlpCalibration c;
   c.episodes = static_cast<int>(config.integer("switch.calibration_episodes"));
+  // Fresh agents with the LLP's weights and random streams of the calibration's own seed.
+  auto copies = make_agents(setup, setup.game->agent_names(), kCalibrationSeed);
+  for (size_t a = 0; a < copies.size(); ++a) {
+    copies[a].policy().actor() = agents[a].policy().actor();
+    copies[a].policy().critic() = agents[a].policy().critic();
+  }
   std::vector<double> stds, ignored;
   std::vector<facl::TdSummary> seen;
-  play(setup, agents, false, c.episodes, config, stds, seen);
+  play(setup, copies, false, c.episodes, config, stds, seen);
   c.median_td_std = learning_switch::median_of(stds);
   if (!(c.median_td_std > 0)) throw RunError("switch calibration: the median TD std is 0; cannot scale the switch");
   c.off = learning_switch::calibrate_td(seen);
   seen.clear();
-  play(setup, agents, true, c.episodes, config, ignored, seen);
+  play(setup, copies, true, c.episodes, config, ignored, seen);
   c.on = learning_switch::calibrate_td(seen);
   return c;
 }

@@ -293,6 +293,8 @@ const std::vector<KeySpec>& config_schema() {
                   "deploy the frozen switch on a validation schedule every N episodes and keep the best; 0 = keep the last"),
       integer_key("switch_train.validation_episodes", 2000, 1, 1e9, "episodes of each validation run"),
       integer_key("switch_train.validation_change_every", 250, 1, 1e9, "validation schedule: a change every N episodes"),
+      integer_key("switch_train.candidates", 1, 1, 100,
+                  "switches trained from independent streams; the best validated checkpoint of all is kept"),
       bool_key("switch_train.validation_screen", false,
                "validation changes screened against the LLP: alternately ones that break it and ones that do not"),
       integer_key("switch_train.screen_episodes", 20, 1, 1e6, "greedy episodes that screen one validation change"),

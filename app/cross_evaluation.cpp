@@ -181,11 +181,7 @@ const char* kHeader =
     "| {} | runs | success mean (min-max) | learning fraction | reacted within 20 episodes / breaking changes | "
     "never on / runs with a breaking change | learning fraction without a breaking change |\n|---|---|---|---|---|---|---|\n";
 
-std::string join(const std::vector<std::int64_t>& v) {
-  std::string s;
-  for (auto x : v) s += (s.empty() ? "" : ",") + std::to_string(x);
-  return s;
-}
+std::string join(const std::vector<std::int64_t>& v) { return fmt::format("{}", fmt::join(v, ",")); }
 
 }  // namespace
 
@@ -332,9 +328,7 @@ void run_cross_evaluation(const CrossEvaluationRequest& r) {
       any_breaking = true;
       if (!segs[c].first_failure) continue;
       ++t.breaking;
-      if (segs[c].first_learning && *segs[c].first_learning - *segs[c].first_failure <= kReactionEpisodes &&
-          *segs[c].first_learning >= *segs[c].first_failure)
-        ++t.reacted;
+      if (segs[c].first_learning && *segs[c].first_learning - *segs[c].first_failure <= kReactionEpisodes) ++t.reacted;
     }
     if (any_breaking) {
       ++t.runs_with_breaking;

@@ -453,11 +453,6 @@ class ExperimentRun {
     SwitchParams params = switch_params_from(config_);
     const SwitchScales scales = switch_scales(agents, params, summary);
     const auto inputs = switch_inputs_from(config_, scales.mu_range, scales.sigma_max);
-    std::vector<std::unique_ptr<LearningSwitch>> hlps;
-    for (const auto& u : switch_units(config_, names_))
-      hlps.push_back(std::make_unique<LearningSwitch>(facl::RuleBase(inputs), params, facl::make_rng(seed_, "hlp/" + u), true));
-
-    InProcessAgents agent_port(agents, game_.observation_size());
     // Switch training over several LLPs: at each change the next LLP plays, and every switch takes
     // that LLP's calibration (so the scaled input and reward stay in the units of the LLP in play).
     std::vector<InProcessAgents::Weights> sets(1);
@@ -484,51 +479,95 @@ class ExperimentRun {
       }
       summary["llps"] = list;
     }
-    std::vector<LearningSwitch*> learned;
     const std::string& mode = config_.choice("switch.mode");
-    InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
-    if (config_.flag("switch_train.reset_llp"))
-      agent_port.reset_at_changes(sets, [&](size_t set) {
-        for (auto* s : learned) s->set_calibration(calibrations[set].a, calibrations[set].d, calibrations[set].off,
-                                                    calibrations[set].on);
-      });
-    const auto schedule = main_schedule();
+    const auto units = switch_units(config_, names_);
 
     // Validation: every switch_train.validate_every episodes the frozen switch is deployed with the
-    // pretrained LLP on a random validation schedule of its own; the best one is kept.
+    // (first) pretrained LLP on a validation schedule of its own; the best one is kept. With
+    // switch_train.candidates = K > 1, K switches are trained from independent streams (the first one
+    // is the run's own, which writes episodes.csv) and the best checkpoint of all of them is kept:
+    // switch training is noisy, and some seeds settle on "never learn".
     const int every = static_cast<int>(config_.integer("switch_train.validate_every"));
+    const int candidates = static_cast<int>(config_.integer("switch_train.candidates"));
+    if (candidates > 1 && every == 0)
+      throw ConfigError("config: switch_train.candidates > 1 needs switch_train.validate_every > 0 to choose");
     const auto pretrained = agents;
     const plant::EnvironmentSchedule validation_schedule =
         every > 0 ? make_validation_schedule(pretrained, summary)
                   : plant::EnvironmentSchedule::fixed(setup_.nominal, {});
     std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> best;
     double best_score = -1e300;
-    int best_episode = 0;
+    int best_episode = 0, best_candidate = 0;
     json validations = json::array();
-    auto validate = [&](int e) {
-      if (every == 0 || learned.empty() || (e % every != 0 && e != episodes())) return;
-      const auto [success, learning] = validation_run(pretrained, learned, validation_schedule,
-                                                      [&](LearningSwitch& copy) {
-                                                        const auto& c = calibrations[0];  // the LLP validated with
-                                                        copy.set_calibration(c.a, c.d, c.off, c.on);
-                                                      });
-      const double score = success - config_.real("switch_train.validation_learning_cost") * learning;
-      validations.push_back({{"episode", e}, {"success", success}, {"learning_fraction", learning}, {"score", score}});
-      if (score >= best_score) {
-        best_score = score;
-        best_episode = e;
-        best.clear();
-        for (const auto* s : learned) best.emplace_back(s->policy().actor(), s->policy().critic());
+    std::vector<std::unique_ptr<LearningSwitch>> kept;  // the last candidate's switches, to be saved
+    for (int k = 0; k < candidates; ++k) {
+      const std::uint64_t seed = k == 0 ? seed_ : facl::stream_seed(seed_, fmt::format("candidate/{}", k));
+      auto trained = pretrained;
+      if (k > 0) {  // the pretrained weights, with this candidate's own exploration streams
+        trained = make_agents(setup_, names_, seed);
+        for (size_t a = 0; a < trained.size(); ++a) {
+          trained[a].policy().actor() = pretrained[a].policy().actor();
+          trained[a].policy().critic() = pretrained[a].policy().critic();
+        }
       }
-    };
-    play_main(&agents, agent_port, switches, schedule, summary, validate);
+      std::vector<std::unique_ptr<LearningSwitch>> hlps;
+      for (const auto& u : units)
+        hlps.push_back(std::make_unique<LearningSwitch>(facl::RuleBase(inputs), params, facl::make_rng(seed, "hlp/" + u), true));
+      std::vector<LearningSwitch*> learned;
+      InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
+      InProcessAgents agent_port(trained, game_.observation_size());
+      if (config_.flag("switch_train.reset_llp"))
+        agent_port.reset_at_changes(sets, [&](size_t set) {
+          for (auto* s : learned) s->set_calibration(calibrations[set].a, calibrations[set].d, calibrations[set].off,
+                                                      calibrations[set].on);
+        });
+      auto validate = [&](int e) {
+        if (every == 0 || learned.empty() || (e % every != 0 && e != episodes())) return;
+        const auto [success, learning] = validation_run(pretrained, learned, validation_schedule,
+                                                        [&](LearningSwitch& copy) {
+                                                          const auto& c = calibrations[0];  // the LLP validated with
+                                                          copy.set_calibration(c.a, c.d, c.off, c.on);
+                                                        });
+        const double score = success - config_.real("switch_train.validation_learning_cost") * learning;
+        validations.push_back({{"candidate", k}, {"episode", e}, {"success", success}, {"learning_fraction", learning},
+                               {"score", score}});
+        if (score >= best_score) {
+          best_score = score;
+          best_episode = e;
+          best_candidate = k;
+          best.clear();
+          for (const auto* s : learned) best.emplace_back(s->policy().actor(), s->policy().critic());
+        }
+      };
+      if (k == 0) {
+        play_main(&trained, agent_port, switches, main_schedule(), summary, validate);
+      } else {
+        Config other = config_;
+        other.set("seed", std::to_string(seed % 9000000000000000000ULL), "switch_train.candidates");
+        const auto schedule = make_schedule(setup_, other, "random", episodes(),
+                                            static_cast<int>(config_.integer("switch_train.change_every")));
+        plant::EpisodeDriver driver(game_, schedule, agent_port, switches, facl::stream_seed(seed, "plant"));
+        Progress progress(fmt::format("{} (candidate {})", request_.experiment, k + 1), episodes(), names_,
+                          request_.quiet);
+        play(driver, episodes(), nullptr, nullptr, &progress, validate);
+      }
+      // Keep the switches of the last candidate to hold the best weights (their other state is
+      // the same for every candidate).
+      kept.clear();
+      for (auto* s : learned) kept.push_back(std::make_unique<LearningSwitch>(*s));
+    }
+    std::vector<LearningSwitch*> learned;
+    for (auto& s : kept) learned.push_back(s.get());
     if (!best.empty()) {
       for (size_t u = 0; u < learned.size(); ++u) {
         learned[u]->policy().actor() = best[u].first;
         learned[u]->policy().critic() = best[u].second;
+        const auto& c = calibrations[0];
+        learned[u]->set_calibration(c.a, c.d, c.off, c.on);
       }
-      summary["validation"] = {{"every", every}, {"kept_episode", best_episode}, {"kept_score", best_score},
-                               {"list", validations}};
+      summary["validation"] = {{"every", every},           {"candidates", candidates},
+                               {"kept_candidate", best_candidate}, {"kept_episode", best_episode},
+                               {"kept_score", best_score}, {"list", validations}};
     }
     if (!learned.empty())
       facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(learned, switch_units(config_, names_), params, setup_.hlp_kind()));

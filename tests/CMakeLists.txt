@@ -29,6 +29,7 @@ tdswitch_unit_test(switch/learning_switch_test.cpp)
 tdswitch_unit_test(switch/baseline_switches_test.cpp)
 tdswitch_unit_test(switch/team_test.cpp)
 tdswitch_unit_test(switch/change_detectors_test.cpp)
+tdswitch_unit_test(switch/scaled_switch_test.cpp)
 
 # CLI tests: whole runs of the tdswitch command (bash scripts, each with its own temporary folder and
 # a timeout on every command).
@@ -46,6 +47,8 @@ tdswitch_cli_test(switch_reaction 300)
 tdswitch_unit_test(plant/territory_test.cpp)
 tdswitch_unit_test(app/config_test.cpp)
 target_link_libraries(config_test PRIVATE tdswitch_app)
+tdswitch_unit_test(app/calibration_test.cpp)
+target_link_libraries(calibration_test PRIVATE tdswitch_app)
 tdswitch_unit_test(plant/scripted_opponents_test.cpp)
 
 # DDS runtime tests (runtime/): labelled "dds", the loop-timing ones also "timing" (run serially, so
