@@ -289,14 +289,17 @@ const std::vector<KeySpec>& config_schema() {
       territory(bool_key("switch_train.reset_llp", true,
                          "reset the LLP to its pretrained weights at each change (territory: off, Fig. 7 "
                          "compares the modes on one continuing run)"), "false"),
-      integer_key("switch_train.validate_every", 0, 0, 1e9,
-                  "deploy the frozen switch on a validation schedule every N episodes and keep the best; 0 = keep the last"),
-      integer_key("switch_train.validation_episodes", 2000, 1, 1e9, "episodes of each validation run"),
+      territory(integer_key("switch_train.validate_every", 5000, 0, 1e9,
+                  "deploy the frozen switch on a validation schedule every N episodes and keep the best; 0 = keep "
+                  "the last (territory: 0, its sides have no success to validate)"), "0"),
+      integer_key("switch_train.validation_episodes", 3000, 1, 1e9, "episodes of each validation run"),
       integer_key("switch_train.validation_change_every", 250, 1, 1e9, "validation schedule: a change every N episodes"),
-      integer_key("switch_train.candidates", 1, 1, 100,
-                  "switches trained from independent streams; the best validated checkpoint of all is kept"),
-      bool_key("switch_train.validation_screen", false,
-               "validation changes screened against the LLP: alternately ones that break it and ones that do not"),
+      territory(integer_key("switch_train.candidates", 3, 1, 100,
+                  "switches trained from independent streams; the best validated checkpoint of all is kept "
+                  "(territory: 1)"), "1"),
+      territory(bool_key("switch_train.validation_screen", true,
+               "validation changes screened against the LLP: alternately ones that break it (greedy success "
+               "< 0.95) and ones that do not (territory: off)"), "false"),
       integer_key("switch_train.screen_episodes", 20, 1, 1e6, "greedy episodes that screen one validation change"),
       real_key("switch_train.validation_learning_cost", 0.1, 0, 1e6,
                "validation score = success - this x fraction of episodes with learning on"),

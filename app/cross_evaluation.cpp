@@ -41,10 +41,19 @@ std::string read_text(const fs::path& p) {
   return s.str();
 }
 
-// A finished run with the configuration this job would write is reused.
+// A finished run is reused when it has the configuration this job would write and is newer than
+// the policy files it read (as make does: a retrained LLP or switch invalidates what used it).
 bool already_done(const Job& j) {
-  return fs::exists(j.run.out / "summary.json") && fs::exists(j.run.out / "config.yaml") &&
-         read_text(j.run.out / "config.yaml") == j.run.config.to_yaml();
+  const fs::path summary = j.run.out / "summary.json";
+  if (!fs::exists(summary) || !fs::exists(j.run.out / "config.yaml") ||
+      read_text(j.run.out / "config.yaml") != j.run.config.to_yaml())
+    return false;
+  std::vector<fs::path> inputs = j.run.more_llps;
+  if (j.run.llp) inputs.push_back(*j.run.llp);
+  if (j.run.hlp) inputs.push_back(*j.run.hlp);
+  const auto done = fs::last_write_time(summary);
+  return std::all_of(inputs.begin(), inputs.end(),
+                     [&](const fs::path& p) { return fs::exists(p) && fs::last_write_time(p) <= done; });
 }
 
 class Bar {
