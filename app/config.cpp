@@ -218,7 +218,7 @@ const std::vector<KeySpec>& config_schema() {
       integer_key("switch.detector_span", 20, 1, 1e9,
                   "change detectors: learning episodes after an alarm; the detector is frozen during them "
                   "and restarts from scratch after"),
-      real_key("switch.scaled_threshold", 4, 0, 1e6,
+      real_key("switch.scaled_threshold", 6, 0, 1e6,
                "scaled-threshold: on when the switch.filter-filtered TD std exceeds this x the calibrated "
                "median TD std", true),
       // z is skewed: greedy nominal episodes gave mean z 1.4-1.8 and single-episode spikes up to z ~30
@@ -226,8 +226,8 @@ const std::vector<KeySpec>& config_schema() {
       // environment gives z ~8-20 per episode, an alarm within a few episodes.
       real_key("switch.cusum_k", 2, 0, 1e6,
                "cusum: drift k of S = max(0, S + z - k), z = (TD std - median) / spread (calibrated)"),
-      real_key("switch.cusum_h", 50, 0, 1e6, "cusum: alarm when S > h", true),
-      real_key("switch.ph_delta", 0.5, 0, 1e6, "page-hinkley: tolerated deviation delta of z from its running mean"),
+      real_key("switch.cusum_h", 100, 0, 1e6, "cusum: alarm when S > h", true),
+      real_key("switch.ph_delta", 1, 0, 1e6, "page-hinkley: tolerated deviation delta of z from its running mean"),
       real_key("switch.ph_lambda", 50, 0, 1e6,
                "page-hinkley: alarm when either cumulative deviation exceeds lambda (river's default)", true),
       real_key("switch.adwin_delta", 0.002, 0, 0.5, "adwin: confidence delta of the cut bound (Bifet & Gavalda 2007)", true),

@@ -7,7 +7,7 @@
 # arguments are refused.
 source "$(dirname "$0")/common.sh"
 args=(evaluate --out "$WORK/ev" --pretrain-seeds 2 --switch-seeds 1 --seeds 1 --schedules hard --modes learned,off
-      --set pretrain.episodes=20000 --set pretrain.eval_episodes=0 --set switch_train.episodes=20000 --quiet)
+      --set pretrain.eval_episodes=0 --set switch_train.episodes=20000 --quiet)
 run_t 600 "$TDSWITCH" "${args[@]}"
 for f in cross_evaluation.md cross_evaluation.json pretrain/seed2/policies/llp.tdp switch-train/llp2-seed1/policies/hlp.tdp \
          runs/llp2/hard/learned-st1-seed1/summary.json runs/llp2/hard/off-seed1/episodes.csv; do
