@@ -241,6 +241,13 @@ void run_cross_evaluation(const CrossEvaluationRequest& r) {
     j.weight = static_cast<double>(j.run.config.integer("pretrain.episodes"));
     pretrain.push_back(std::move(j));
   }
+  // Switch training plays its candidates and their validations too.
+  auto switch_train_weight = [&](const Config& c) {
+    const double every = static_cast<double>(c.integer("switch_train.validate_every"));
+    const double validation = every > 0 ? c.integer("switch_train.validation_episodes") / every : 0.0;
+    return static_cast<double>(c.integer("switch_train.episodes")) * c.integer("switch_train.candidates") *
+           (1.0 + validation);
+  };
   auto hlp_of = [&](const std::string& who, std::int64_t s) {
     return r.out / "switch-train" / fmt::format("{}-seed{}", who, s) / "policies" / "hlp.tdp";
   };
@@ -251,14 +258,14 @@ void run_cross_evaluation(const CrossEvaluationRequest& r) {
       for (auto p : r.pretrain_seeds) {
         Job j = base("switch-train", s, r.out / "switch-train" / fmt::format("llp{}-seed{}", p, s));
         j.run.llp = llp_of(p);
-        j.weight = static_cast<double>(j.run.config.integer("switch_train.episodes"));
+        j.weight = switch_train_weight(j.run.config);
         train.push_back(std::move(j));
       }
       if (!r.train_llps.empty()) {
         Job j = base("switch-train", s, r.out / "switch-train" / fmt::format("{}-seed{}", multi, s));
         j.run.llp = llp_of(r.train_llps[0]);
         for (size_t i = 1; i < r.train_llps.size(); ++i) j.run.more_llps.push_back(llp_of(r.train_llps[i]));
-        j.weight = static_cast<double>(j.run.config.integer("switch_train.episodes"));
+        j.weight = switch_train_weight(j.run.config);
         train.push_back(std::move(j));
       }
     }

@@ -51,9 +51,7 @@ void progress_bar(int done, int total, std::chrono::steady_clock::time_point sta
 void run_evaluation(const EvaluationRequest& r) {
   if (r.seeds.empty()) throw ConfigError("evaluate: no --seeds given");
   if (r.modes.empty()) throw ConfigError("evaluate: no --modes given");
-  for (const auto& m : r.modes)
-    if (m != "learned" && m != "off" && m != "on" && m != "threshold")
-      throw ConfigError(fmt::format("evaluate: mode '{}' is not one of learned|off|on|threshold", m));
+  for (const auto& m : r.modes) Config(r.config).set("switch.mode", m, "evaluate --modes");  // refuses a bad one
   const bool wants_learned = std::find(r.modes.begin(), r.modes.end(), "learned") != r.modes.end();
   if (wants_learned && r.hlps.empty()) throw ConfigError("evaluate: mode 'learned' needs at least one --hlp");
   prepare_output_folder(r.out);

@@ -41,6 +41,8 @@ using learning_switch::SwitchParams;
 constexpr double kRecovered = 0.95;
 // A change breaks the policy when it succeeds less often than this with learning off.
 constexpr double kBreakingSuccess = 0.95;
+// A switch reacts to a breaking change when learning goes on within this many episodes of the first failure.
+constexpr int kReactionEpisodes = 20;
 
 // ---- Building the components from the configuration -------------------------------------------
 
@@ -523,14 +525,14 @@ class ExperimentRun {
         });
       auto validate = [&](int e) {
         if (every == 0 || learned.empty() || (e % every != 0 && e != episodes())) return;
-        const auto [success, learning] = validation_run(pretrained, learned, validation_schedule,
-                                                        [&](LearningSwitch& copy) {
-                                                          const auto& c = calibrations[0];  // the LLP validated with
-                                                          copy.set_calibration(c.a, c.d, c.off, c.on);
-                                                        });
-        const double score = success - config_.real("switch_train.validation_learning_cost") * learning;
-        validations.push_back({{"candidate", k}, {"episode", e}, {"success", success}, {"learning_fraction", learning},
-                               {"score", score}});
+        const Validation v = validation_run(pretrained, learned, validation_schedule, [&](LearningSwitch& copy) {
+          const auto& c = calibrations[0];  // the LLP validated with
+          copy.set_calibration(c.a, c.d, c.off, c.on);
+        });
+        const double score = v.success - config_.real("switch_train.validation_learning_cost") * v.learning +
+                             config_.real("switch_train.validation_reaction_weight") * v.reaction;
+        validations.push_back({{"candidate", k}, {"episode", e}, {"success", v.success},
+                               {"learning_fraction", v.learning}, {"reaction", v.reaction}, {"score", score}});
         if (score >= best_score) {
           best_score = score;
           best_episode = e;
@@ -583,6 +585,7 @@ class ExperimentRun {
                                                       json& summary) {
     const int episodes = static_cast<int>(config_.integer("switch_train.validation_episodes"));
     const int every = static_cast<int>(config_.integer("switch_train.validation_change_every"));
+    validation_breaking_.clear();
     if (!config_.flag("switch_train.validation_screen"))
       return plant::EnvironmentSchedule::random(setup_.nominal, every, setup_.random_ranges,
                                                 facl::stream_seed(seed_, "validation/schedule"), episodes);
@@ -609,6 +612,7 @@ class ExperimentRun {
       size_t& i = from == &breaking ? b : f;
       if (i >= from->size()) break;
       schedule.push_back({1 + k * every, (*from)[i++].set});
+      validation_breaking_.push_back(from == &breaking);
     }
     summary["validation_screen"] = {{"screened", screened}, {"breaking", b}, {"not_breaking", f}};
     return plant::EnvironmentSchedule::fixed(setup_.nominal, std::move(schedule));
@@ -616,7 +620,11 @@ class ExperimentRun {
 
   // Deploys frozen copies of `learned` with fresh copies of the pretrained agents on the validation
   // schedule; returns the team's success and the fraction of episodes with learning on.
-  std::pair<double, double> validation_run(const std::vector<controllers::LlpAgent>& pretrained,
+  struct Validation {
+    double success, learning;  // the team's success and learning fraction
+    double reaction;  // breaking changes (screened) reacted to within kReactionEpisodes; 1 with none
+  };
+  Validation validation_run(const std::vector<controllers::LlpAgent>& pretrained,
                                            const std::vector<LearningSwitch*>& learned,
                                            const plant::EnvironmentSchedule& schedule,
                                            const std::function<void(LearningSwitch&)>& prepare) {
@@ -635,8 +643,32 @@ class ExperimentRun {
     History history(names_.size());
     play(driver, episodes, nullptr, &history, nullptr);
     const json team = team_summary(history);
+    // Reaction: in each breaking segment where the team fails, learning on at most
+    // kReactionEpisodes episodes after the first failure.
+    int broken = 0, reacted = 0;
+    const auto& changes = schedule.changes();
+    for (size_t c = 0; c < changes.size() && c < validation_breaking_.size(); ++c) {
+      if (!validation_breaking_[c]) continue;
+      const int begin = changes[c].episode;
+      const int end = c + 1 < changes.size() ? changes[c + 1].episode - 1 : episodes;
+      std::optional<int> failure, learning;
+      for (int e = begin; e <= std::min(end, episodes); ++e) {
+        const size_t i = static_cast<size_t>(e - 1);
+        bool all = true, any = false;
+        for (size_t a = 0; a < names_.size(); ++a) {
+          all = all && history.success[a][i];
+          any = any || history.learning[a][i];
+        }
+        if (!all && !failure) failure = e;
+        if (any && !learning) learning = e;
+      }
+      if (!failure) continue;
+      ++broken;
+      reacted += learning && *learning - *failure <= kReactionEpisodes;
+    }
     return {team["success_overall"].get<double>(),
-            static_cast<double>(team["learning_episodes"].get<int>()) / episodes};
+            static_cast<double>(team["learning_episodes"].get<int>()) / episodes,
+            broken ? static_cast<double>(reacted) / broken : 1.0};
   }
 
   void deploy(json& summary) {
@@ -683,7 +715,8 @@ class ExperimentRun {
   plant::Game& game_;
   std::vector<std::string> names_;
   std::vector<std::string> env_names_;
-  std::function<void()> after_episode_done_;  // runs after the last episode, before the policies are saved
+  std::function<void()> after_episode_done_;
+  std::vector<bool> validation_breaking_;  // per change of the screened validation schedule  // runs after the last episode, before the policies are saved
 };
 
 }  // namespace
