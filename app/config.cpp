@@ -303,7 +303,7 @@ const std::vector<KeySpec>& config_schema() {
       integer_key("switch_train.screen_episodes", 20, 1, 1e6, "greedy episodes that screen one validation change"),
       real_key("switch_train.validation_learning_cost", 0.1, 0, 1e6,
                "validation score = success - this x fraction of episodes with learning on (+ the reaction term)"),
-      real_key("switch_train.validation_reaction_weight", 0, 0, 1e6,
+      real_key("switch_train.validation_reaction_weight", 0.1, 0, 1e6,
                "validation score + this x the share of screened breaking changes reacted to within 20 episodes"),
       territory(integer_key("deploy.episodes", 2000, 1, 1e9, "deploy episodes (hallway: paper; territory: the shifts schedule)"), "2500"),
       integer_key("auto.pretrain_episodes", 50000, 1, 1e9,
