@@ -22,20 +22,34 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 
-# The DDS runtime first: the folders below add their deployed nodes if(TARGET tdswitch_runtime).
+# Each folder's target exports an include directory that holds only that folder (a link to it,
+# under build/include/<folder>/), never the source root: `#include "plant/game.hpp"` compiles only
+# in a target that links tdswitch_plant, so a dependency DESIGN's floors forbid fails to build.
+function(tdswitch_folder_includes target folder scope)
+  set(root ${CMAKE_BINARY_DIR}/include/${folder})
+  file(MAKE_DIRECTORY ${root})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${root}/${folder} SYMBOLIC)
+  target_include_directories(${target} ${scope} ${root})
+endfunction()
+
+# Floors, bottom up (DESIGN.md, Layout; docs/architecture.md): facl and runtime; the domain
+# (messages, plant, controllers, switch); deploy and monitor; app; the executables in bin/.
+add_subdirectory(facl)
 if(TDSWITCH_WITH_DDS)
   find_package(CycloneDDS REQUIRED)
   add_subdirectory(idl)
   add_subdirectory(runtime)
 endif()
-add_subdirectory(facl)
+add_subdirectory(messages)
 add_subdirectory(plant)
 add_subdirectory(controllers)
 add_subdirectory(switch)
-add_subdirectory(app)
 if(TARGET tdswitch_runtime)
+  add_subdirectory(deploy)
   add_subdirectory(monitor)
 endif()
+add_subdirectory(app)
+add_subdirectory(bin)
 add_subdirectory(tools)
 
 # fuzzylite is the reference for the FLL export in tests and bench only; tdswitch never links it.

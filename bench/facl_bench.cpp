@@ -107,11 +107,11 @@ void run_steps(benchmark::State& state, facl::RuleBase rules, const controllers:
                const std::vector<std::array<double, 4>>& obs) {
   controllers::LlpAgent agent(std::move(rules), params, facl::Rng(1));
   agent.start_episode(learning);
-  agent.observe(obs[0], 0.0, plant::StepStatus::kFirst);
+  agent.observe(obs[0], 0.0, msg::StepStatus::kFirst);
   const size_t mask = obs.size() - 1;
   size_t i = 1;
   for (auto _ : state)
-    benchmark::DoNotOptimize(agent.observe(obs[i++ & mask], 0.01, plant::StepStatus::kRunning));
+    benchmark::DoNotOptimize(agent.observe(obs[i++ & mask], 0.01, msg::StepStatus::kRunning));
 }
 
 const controllers::LlpParams kHallwayLlp{{0.5, 0.3, 0.995}, 0.9, -2, 2};

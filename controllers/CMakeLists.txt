@@ -1,9 +1,4 @@
-# The lower-level policy (LLP) agent. No DDS.
+# The lower-level policy (LLP) agent. No DDS; it speaks the driver's messages, not the plant.
 add_library(tdswitch_controllers llp_agent.cpp)
-target_link_libraries(tdswitch_controllers PUBLIC tdswitch_facl tdswitch_plant)
-
-# The deployed controller node (DDS).
-if(TARGET tdswitch_runtime)
-  add_executable(tdswitch-controller controller_main.cpp)
-  target_link_libraries(tdswitch-controller PRIVATE tdswitch_dds_ports tdswitch_app CLI11::CLI11)
-endif()
+tdswitch_folder_includes(tdswitch_controllers controllers PUBLIC)
+target_link_libraries(tdswitch_controllers PUBLIC tdswitch_messages tdswitch_facl)

@@ -28,17 +28,17 @@ void LlpAgent::start_episode(bool learning) {
   td_.clear();
 }
 
-double LlpAgent::observe(std::span<const double> observation, double reward, plant::StepStatus status) {
+double LlpAgent::observe(std::span<const double> observation, double reward, msg::StepStatus status) {
   const int next = 1 - now_;
   policy_.rules().fire(observation, firing_[next]);
-  if (status != plant::StepStatus::kFirst) {
+  if (status != msg::StepStatus::kFirst) {
     const facl::Firing& now = firing_[now_];
-    const bool terminal = status == plant::StepStatus::kTerminal;
+    const bool terminal = status == msg::StepStatus::kTerminal;
     const double delta = policy_.temporal_difference(reward, now, terminal ? nullptr : &firing_[next]);
     last_td_ = delta;
     td_.add(delta);
     if (learning_) policy_.update(now, delta, executed_ - greedy_);
-    if (plant::episode_over(status)) return 0.0;
+    if (msg::episode_over(status)) return 0.0;
   }
   now_ = next;
   greedy_ = policy_.action(firing_[now_]);

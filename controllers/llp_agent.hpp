@@ -13,7 +13,7 @@
 #include "facl/normal.hpp"
 #include "facl/random.hpp"
 #include "facl/td_stats.hpp"
-#include "plant/ports.hpp"
+#include "messages/driver_messages.hpp"
 
 namespace tdswitch::controllers {
 
@@ -32,7 +32,7 @@ class LlpAgent final {
   // One step of the control loop: `observation` was reached with `reward` (ignored when `status`
   // is kFirst). Computes the TD of that transition, learns if on, and returns the next action
   // (0 once the episode is over). Hot path: no allocation.
-  double observe(std::span<const double> observation, double reward, plant::StepStatus status);
+  double observe(std::span<const double> observation, double reward, msg::StepStatus status);
   facl::TdSummary td_summary() const { return td_.summary(); }
   double last_td() const { return last_td_; }
   bool learning() const { return learning_; }

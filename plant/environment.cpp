@@ -7,21 +7,6 @@
 
 namespace tdswitch::plant {
 
-double Environment::get(const std::string& name) const {
-  for (const auto& [k, v] : values_)
-    if (k == name) return v;
-  throw std::out_of_range("environment has no parameter '" + name + "'");
-}
-
-void Environment::set(const std::string& name, double value) {
-  for (auto& [k, v] : values_)
-    if (k == name) {
-      v = value;
-      return;
-    }
-  throw std::out_of_range("environment has no parameter '" + name + "'");
-}
-
 EnvironmentSchedule::EnvironmentSchedule(Environment initial, std::vector<EnvChange> changes)
     : changes_(std::move(changes)) {
   segments_.push_back(std::move(initial));

@@ -1,27 +1,16 @@
 #pragma once
-// The environment of a game (hallway: mass, friction) and the schedule of its changes: a fixed list
+// The schedule of a game's environment changes: a fixed list
 // of changes at given episodes, or random changes every N episodes drawn from ranges (seeded).
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "messages/environment.hpp"
+
 namespace tdswitch::plant {
 
-// Named parameters in the game's order. Small (2-4 entries): looked up once per episode.
-class Environment final {
- public:
-  Environment() = default;
-  explicit Environment(std::vector<std::pair<std::string, double>> values) : values_(std::move(values)) {}
-
-  double get(const std::string& name) const;  // throws std::out_of_range naming it
-  void set(const std::string& name, double value);  // throws std::out_of_range naming it
-  const std::vector<std::pair<std::string, double>>& values() const { return values_; }
-  bool operator==(const Environment&) const = default;
-
- private:
-  std::vector<std::pair<std::string, double>> values_;
-};
+using msg::Environment;  // the vocabulary's (messages/environment.hpp): EpisodeStart carries it
 
 struct EnvChange {
   int episode = 0;  // first episode (1-based) played in the changed environment

@@ -7,15 +7,24 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <condition_variable>
 #include <mutex>
 #include <string>
 #include <thread>
 
-#include "runtime/dds_ports.hpp"
+#include "runtime/timing_series.hpp"
 #include "runtime/topics.hpp"
 
 namespace tdswitch::runtime {
+
+// The counts LoopStats reports, kept by the loop that does the work (the plant's ports extend
+// them with their drops): written by that loop's thread, read here with relaxed atomic loads.
+struct LoopCounters {
+  std::uint64_t steps = 0;            // iterations (exchanges)
+  std::uint64_t deadline_misses = 0;  // real time: an answer later than its period
+  std::uint64_t missed_periods = 0;   // real time: ticks skipped because an iteration overran
+};
 
 class LoopStatsPublisher final {
  public:
@@ -31,7 +40,7 @@ class LoopStatsPublisher final {
   LoopStatsPublisher(const LoopStatsPublisher&) = delete;
   LoopStatsPublisher& operator=(const LoopStatsPublisher&) = delete;
 
-  void track(const PortCounters* counters, const LoopRecorder* ticks = nullptr) {
+  void track(const LoopCounters* counters, const LoopRecorder* ticks = nullptr) {
     ticks_.store(ticks);
     counters_.store(counters);
   }
@@ -59,7 +68,7 @@ class LoopStatsPublisher final {
     s.pid = static_cast<std::int32_t>(::getpid());
     s.nominal_period_ns = period_;
     s.iterations = iterations_.load(std::memory_order_relaxed);
-    if (const PortCounters* c = counters_.load()) {
+    if (const LoopCounters* c = counters_.load()) {
       s.iterations = __atomic_load_n(&c->steps, __ATOMIC_RELAXED);
       s.deadline_misses = __atomic_load_n(&c->deadline_misses, __ATOMIC_RELAXED);
       s.missed_periods = __atomic_load_n(&c->missed_periods, __ATOMIC_RELAXED);
@@ -81,7 +90,7 @@ class LoopStatsPublisher final {
   Publisher publisher_;
   Topic<tdswitch_msg_LoopStats> topic_;
   Writer<tdswitch_msg_LoopStats> writer_;
-  std::atomic<const PortCounters*> counters_{nullptr};
+  std::atomic<const LoopCounters*> counters_{nullptr};
   std::atomic<const LoopRecorder*> ticks_{nullptr};
   std::atomic<std::uint64_t> iterations_{0};
   std::mutex mutex_;

@@ -1,15 +1,22 @@
 # Unit tests: one executable per unit, named after it (tests/<folder>/<unit>_test.cpp). Every test
 # is labelled "unit" and must finish well within its 60 s timeout (the whole suite takes seconds).
+# A test links only the library of its folder (tests/plant/x_test.cpp: tdswitch_plant).
 include(GoogleTest)
+
+# The floors as include edges between folders (DESIGN.md, Layout): fails on a forbidden include.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layout.include_edges
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/include_edges.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layout.include_edges PROPERTIES LABELS unit TIMEOUT 60)
 
 function(tdswitch_unit_test source)
   get_filename_component(name ${source} NAME_WE)
+  get_filename_component(folder ${source} DIRECTORY)
   add_executable(${name} ${source})
   # Test binaries stay out of build/bin, which holds what users run.
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock tdswitch_facl tdswitch_plant
-                                        tdswitch_controllers tdswitch_switch)
+  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock tdswitch_${folder})
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 30
     PROPERTIES LABELS unit TIMEOUT 60)

@@ -14,7 +14,7 @@
 namespace tdswitch::controllers {
 namespace {
 
-using plant::StepStatus;
+using msg::StepStatus;
 
 // 1 input, 3 MFs on [0, 2] (centres 0, 1, 2):
 //   x = 0.25: (0.75, 0.25, 0)   x = 0.9: (0.1, 0.9, 0)   x = 1.5: (0, 0.5, 0.5)   x = 2: (0, 0, 1)

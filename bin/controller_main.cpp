@@ -12,7 +12,7 @@
 #include "app/game_setup.hpp"
 #include "runtime/discovery.hpp"
 #include "runtime/loop_stats.hpp"
-#include "runtime/node_options.hpp"
+#include "app/node_options.hpp"
 #include "runtime/topics.hpp"
 
 using namespace tdswitch;
@@ -21,7 +21,7 @@ using namespace tdswitch::runtime;
 int main(int argc, char** argv) {
   const char* tool = "tdswitch-controller";
   CLI::App cli{"tdswitch-controller: one agent's LLP in a deployed run"};
-  NodeOptions node;
+  app::NodeOptions node;
   node.add_to(cli);
   std::string agent_name, llp, out, policy_out;
   double idle_timeout = 30.0;
@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   cli.add_option("--policy-out", policy_out, "where to save the policy (instead of OUT/policies/...)");
   cli.add_option("--idle-timeout", idle_timeout, "seconds without an observation before giving up")
       ->check(CLI::Range(0.1, 86400.0));
-  if (int rc = node_parse(cli, tool, argc, argv); rc >= 0) return rc;
+  if (int rc = app::node_parse(cli, tool, argc, argv); rc >= 0) return rc;
 
   try {
     const app::Config config = node.make_config();
@@ -240,13 +240,13 @@ int main(int argc, char** argv) {
     facl::write_policy_file(policy_path, app::llp_file(agents, {agent_name}, setup.llp_kind()));
     if (dropped > 0) std::fprintf(stderr, "%s: dropped %llu stale observations\n", tool, static_cast<unsigned long long>(dropped));
   } catch (const std::invalid_argument& e) {  // bad flags or values: refused before running
-    return node_fail(tool, e.what());
+    return app::node_fail(tool, e.what());
   } catch (const app::ConfigError& e) {
-    return node_fail(tool, e.what());
+    return app::node_fail(tool, e.what());
   } catch (const facl::PolicyFileError& e) {
-    return node_fail(tool, e.what());
+    return app::node_fail(tool, e.what());
   } catch (const std::exception& e) {
-    return node_fail(tool, e.what(), 1);
+    return app::node_fail(tool, e.what(), 1);
   }
   return 0;
 }

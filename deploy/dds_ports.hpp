@@ -26,14 +26,15 @@
 
 #include "plant/ports.hpp"
 #include "runtime/discovery.hpp"
+#include "runtime/loop_stats.hpp"
 #include "runtime/timing_series.hpp"
 #include "runtime/topics.hpp"
 
-namespace tdswitch::runtime {
+namespace tdswitch::deploy {
 
 struct PlantLinkOptions {
   std::string run;
-  Pacing pacing = Pacing::kLockstep;
+  runtime::Pacing pacing = runtime::Pacing::kLockstep;
   std::chrono::nanoseconds period{0};  // the game's dt; the tick in real time
   std::chrono::nanoseconds step_timeout = std::chrono::seconds(2);  // lockstep: for one step's commands
   std::chrono::nanoseconds episode_timeout = std::chrono::seconds(5);  // reports and decisions
@@ -44,19 +45,17 @@ struct PlantLinkOptions {
   double action_max = 1.0;
 };
 
-struct PortCounters {
+// LoopStats publishes the loop's share (steps, deadline misses, missed periods); summary.json all.
+struct PortCounters : runtime::LoopCounters {
   std::uint64_t stale_dropped = 0;    // wrong run, episode or step (or a duplicate)
   std::uint64_t invalid_dropped = 0;  // NaN, infinite or out of range
-  std::uint64_t deadline_misses = 0;  // real time: a command later than its period (held the last)
   std::uint64_t resent = 0;           // lockstep: observations re-sent after 100 ms without answer
-  std::uint64_t steps = 0;            // exchanges
-  std::uint64_t missed_periods = 0;   // real time: ticks skipped because an exchange overran
 };
 
 // The DDS entities of the plant; both ports use them. Must not outlive the participant.
 class PlantLink final {
  public:
-  PlantLink(const Participant& participant, DiscoveryBarrier& barrier, PlantLinkOptions options);
+  PlantLink(const runtime::Participant& participant, runtime::DiscoveryBarrier& barrier, PlantLinkOptions options);
 
   // Until every controller and switch has matched our endpoints; false after `timeout`.
   bool wait_matched(std::chrono::nanoseconds timeout);
@@ -65,11 +64,11 @@ class PlantLink final {
   PortCounters& counters() { return counters_; }
   const PortCounters& counters() const { return counters_; }
   // Real time: the ticks' period, lateness, execution and command round trip.
-  const LoopRecorder& ticks() const { return ticks_; }
+  const runtime::LoopRecorder& ticks() const { return ticks_; }
   // For ShutdownOnSignal::notify: a signal ends a wait of the ports.
-  WaitSet& commands_waitset() { return commands_; }
-  WaitSet& reports_waitset() { return reports_; }
-  WaitSet& decisions_waitset() { return decisions_; }
+  runtime::WaitSet& commands_waitset() { return commands_; }
+  runtime::WaitSet& reports_waitset() { return reports_; }
+  runtime::WaitSet& decisions_waitset() { return decisions_; }
 
  private:
   friend class DdsAgentPort;
@@ -78,24 +77,24 @@ class PlantLink final {
   std::string lost_roles(const std::vector<std::string>& roles);
 
   PlantLinkOptions options_;
-  DiscoveryBarrier& barrier_;
-  Publisher publisher_;
-  Subscriber subscriber_;
-  Topic<tdswitch_msg_EpisodeStart> start_topic_;
-  Topic<tdswitch_msg_AgentObservation> observation_topic_;
-  Topic<tdswitch_msg_AgentCommand> command_topic_;
-  Topic<tdswitch_msg_EpisodeReport> report_topic_;
-  Topic<tdswitch_msg_SwitchDecision> decision_topic_;
-  Writer<tdswitch_msg_EpisodeStart> start_writer_;
-  Writer<tdswitch_msg_AgentObservation> observation_writer_;
-  Reader<tdswitch_msg_AgentCommand> command_reader_;
-  Reader<tdswitch_msg_EpisodeReport> report_reader_;
-  Reader<tdswitch_msg_SwitchDecision> decision_reader_;
-  WaitSet commands_;
-  WaitSet reports_;
-  WaitSet decisions_;
+  runtime::DiscoveryBarrier& barrier_;
+  runtime::Publisher publisher_;
+  runtime::Subscriber subscriber_;
+  runtime::Topic<tdswitch_msg_EpisodeStart> start_topic_;
+  runtime::Topic<tdswitch_msg_AgentObservation> observation_topic_;
+  runtime::Topic<tdswitch_msg_AgentCommand> command_topic_;
+  runtime::Topic<tdswitch_msg_EpisodeReport> report_topic_;
+  runtime::Topic<tdswitch_msg_SwitchDecision> decision_topic_;
+  runtime::Writer<tdswitch_msg_EpisodeStart> start_writer_;
+  runtime::Writer<tdswitch_msg_AgentObservation> observation_writer_;
+  runtime::Reader<tdswitch_msg_AgentCommand> command_reader_;
+  runtime::Reader<tdswitch_msg_EpisodeReport> report_reader_;
+  runtime::Reader<tdswitch_msg_SwitchDecision> decision_reader_;
+  runtime::WaitSet commands_;
+  runtime::WaitSet reports_;
+  runtime::WaitSet decisions_;
   PortCounters counters_;
-  LoopRecorder ticks_;
+  runtime::LoopRecorder ticks_;
 };
 
 class DdsAgentPort final : public plant::AgentPort {
@@ -125,4 +124,4 @@ class DdsSwitchPort final : public plant::SwitchPort {
   PlantLink& link_;
 };
 
-}  // namespace tdswitch::runtime
+}  // namespace tdswitch::deploy

@@ -1,4 +1,4 @@
-#include "runtime/dds_ports.hpp"
+#include "deploy/dds_ports.hpp"
 
 #include <sys/prctl.h>
 #include <time.h>
@@ -12,7 +12,10 @@
 
 #include "runtime/fixed_rate_loop.hpp"
 
-namespace tdswitch::runtime {
+namespace tdswitch::deploy {
+
+// The ports are the DDS side of the driver: they use the middleware throughout.
+using namespace tdswitch::runtime;
 
 namespace {
 
@@ -337,4 +340,4 @@ void DdsSwitchPort::wait_decisions(int episode, std::span<double> rewards, std::
   }
 }
 
-}  // namespace tdswitch::runtime
+}  // namespace tdswitch::deploy

@@ -19,7 +19,7 @@
 #include "runtime/cpu_affinity.hpp"
 #include "runtime/qos.hpp"
 
-namespace tdswitch::runtime {
+namespace tdswitch::app {
 
 struct NodeOptions {
   std::string experiment;
@@ -50,23 +50,23 @@ struct NodeOptions {
   }
 
   // Validates the experiment, run id and config; applies --dds-config. Throws with a clear message.
-  app::Config make_config() const {
+  Config make_config() const {
     if (!experiment.ends_with("-deploy"))
       throw std::invalid_argument("experiment '" + experiment + "': a deployed node runs a *-deploy experiment");
-    const std::string key = app::episodes_key(experiment);
-    app::Config c(app::game_of_experiment(experiment));
+    const std::string key = episodes_key(experiment);
+    Config c(game_of_experiment(experiment));
     if (!config_file.empty()) c.load_yaml_file(config_file);
     for (const auto& s : sets) c.set_assignment(s);
     if (seed) c.set("seed", std::to_string(*seed), "--seed");
     if (episodes) c.set(key, std::to_string(*episodes), "--episodes");
-    validate_run_id(run);
+    runtime::validate_run_id(run);
     // Before the first participant: Cyclone's threads inherit the affinity.
-    if (!cpus.empty()) pin_process_to(parse_cpu_list(cpus));
-    set_default_domain_config(resolve_domain_config(dds_config));
+    if (!cpus.empty()) runtime::pin_process_to(runtime::parse_cpu_list(cpus));
+    runtime::set_default_domain_config(runtime::resolve_domain_config(dds_config));
     return c;
   }
 
-  Pacing pacing() const { return pace == "realtime" ? Pacing::kRealtime : Pacing::kLockstep; }
+  runtime::Pacing pacing() const { return pace == "realtime" ? runtime::Pacing::kRealtime : runtime::Pacing::kLockstep; }
   std::chrono::nanoseconds startup_timeout() const {
     return std::chrono::nanoseconds(static_cast<std::int64_t>(startup_timeout_s * 1e9));
   }
@@ -89,4 +89,4 @@ inline int node_parse(CLI::App& cli, const char* tool, int argc, char** argv) {
   return -1;
 }
 
-}  // namespace tdswitch::runtime
+}  // namespace tdswitch::app

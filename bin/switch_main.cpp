@@ -11,7 +11,7 @@
 #include "app/game_setup.hpp"
 #include "runtime/discovery.hpp"
 #include "runtime/loop_stats.hpp"
-#include "runtime/node_options.hpp"
+#include "app/node_options.hpp"
 #include "runtime/topics.hpp"
 #include "switch/baseline_switches.hpp"
 
@@ -21,7 +21,7 @@ using namespace tdswitch::runtime;
 int main(int argc, char** argv) {
   const char* tool = "tdswitch-switch";
   CLI::App cli{"tdswitch-switch: the learning switch (HLP) of one agent, or of the team, in a deployed run"};
-  NodeOptions node;
+  app::NodeOptions node;
   node.add_to(cli);
   std::string unit, hlp, out;
   double idle_timeout = 60.0;
@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   cli.add_option("--out", out, "output folder: a learned switch saves OUT/policies/hlp_<unit>.tdp");
   cli.add_option("--idle-timeout", idle_timeout, "seconds without a report before giving up")
       ->check(CLI::Range(0.1, 86400.0));
-  if (int rc = node_parse(cli, tool, argc, argv); rc >= 0) return rc;
+  if (int rc = app::node_parse(cli, tool, argc, argv); rc >= 0) return rc;
 
   try {
     const app::Config config = node.make_config();
@@ -139,13 +139,13 @@ int main(int argc, char** argv) {
                               app::hlp_file({learned}, {unit}, params, setup.hlp_kind()));
     }
   } catch (const std::invalid_argument& e) {  // bad flags or values: refused before running
-    return node_fail(tool, e.what());
+    return app::node_fail(tool, e.what());
   } catch (const app::ConfigError& e) {
-    return node_fail(tool, e.what());
+    return app::node_fail(tool, e.what());
   } catch (const facl::PolicyFileError& e) {
-    return node_fail(tool, e.what());
+    return app::node_fail(tool, e.what());
   } catch (const std::exception& e) {
-    return node_fail(tool, e.what(), 1);
+    return app::node_fail(tool, e.what(), 1);
   }
   return 0;
 }

@@ -8,17 +8,18 @@
 #include "app/components.hpp"
 #include "app/game_setup.hpp"
 #include "app/run_output.hpp"
-#include "runtime/dds_ports.hpp"
-#include "runtime/node_options.hpp"
+#include "deploy/dds_ports.hpp"
+#include "app/node_options.hpp"
 #include "runtime/loop_stats.hpp"
 
 using namespace tdswitch;
 using namespace tdswitch::runtime;
+using namespace tdswitch::deploy;
 
 int main(int argc, char** argv) {
   const char* tool = "tdswitch-plant";
   CLI::App cli{"tdswitch-plant: the plant of a deployed run (game, schedule, episode driver over DDS)"};
-  NodeOptions node;
+  app::NodeOptions node;
   node.add_to(cli);
   std::string out;
   double step_timeout = 2.0, episode_timeout = 5.0;
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
   cli.add_option("--episode-timeout", episode_timeout, "seconds to wait for reports and decisions")
       ->check(CLI::Range(0.01, 3600.0));
   cli.add_flag("--quiet", quiet, "no progress lines");
-  if (int rc = node_parse(cli, tool, argc, argv); rc >= 0) return rc;
+  if (int rc = app::node_parse(cli, tool, argc, argv); rc >= 0) return rc;
 
   try {
     app::RunRequest request;
@@ -60,7 +61,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> roles;
     for (const auto& a : names) roles.push_back("controller/" + a);
     for (const auto& u : link_options.units) roles.push_back("switch/" + u);
-    if (!barrier.wait_for(roles, node.startup_timeout())) return node_fail(tool, "interrupted", 130);
+    if (!barrier.wait_for(roles, node.startup_timeout())) return app::node_fail(tool, "interrupted", 130);
     PlantLink link(participant, barrier, link_options);
     signals.notify(link.commands_waitset());
     signals.notify(link.reports_waitset());
@@ -144,15 +145,15 @@ int main(int argc, char** argv) {
     if (!failure.empty()) summary["error"] = failure;
     app::write_file_atomically(failure.empty() ? summary_path : std::filesystem::path(out) / "summary.failed.json",
                                summary.dump(2) + "\n");
-    if (!failure.empty()) return node_fail(tool, failure, 1);
+    if (!failure.empty()) return app::node_fail(tool, failure, 1);
   } catch (const std::invalid_argument& e) {  // bad flags or values: refused before running
-    return node_fail(tool, e.what());
+    return app::node_fail(tool, e.what());
   } catch (const app::ConfigError& e) {
-    return node_fail(tool, e.what());
+    return app::node_fail(tool, e.what());
   } catch (const facl::PolicyFileError& e) {
-    return node_fail(tool, e.what());
+    return app::node_fail(tool, e.what());
   } catch (const std::exception& e) {
-    return node_fail(tool, e.what());
+    return app::node_fail(tool, e.what());
   }
   return 0;
 }

@@ -1,0 +1,104 @@
+#!/usr/bin/env python3
+"""The floors of DESIGN.md (Layout) as include edges between folders, checked over the sources.
+
+A folder includes only from its own floor or below (docs/architecture.md has the picture). The build
+already refuses most forbidden includes (each target exports only its own folder), but a target
+that links more than its floor allows would hide one: this test reads the edges off the sources.
+
+Usage: include_edges.py SOURCE_ROOT. Prints every forbidden edge and exits 1, or exits 0.
+"""
+import pathlib
+import re
+import sys
+
+# Which folders each folder may include from (its own is always allowed). Bottom up:
+#   floor 1  facl, runtime                        (independent of each other)
+#   floor 2  messages, plant, controllers, switch (the domain; messages is their shared vocabulary)
+#   floor 3  deploy, monitor                      (the DDS side; monitor reads only)
+#   floor 4  app                                  (settings, experiments, CLI layer, launcher)
+#   floor 5  bin                                  (every executable's main)
+FLOOR_1 = {"facl", "runtime"}
+DOMAIN = {"messages", "plant", "controllers", "switch"}
+ALLOWED = {
+    "facl": set(),
+    "runtime": set(),
+    "messages": {"facl"},
+    "plant": {"messages", "facl"},
+    "controllers": {"messages", "facl"},
+    "switch": {"messages", "facl"},
+    "deploy": FLOOR_1 | DOMAIN,
+    "monitor": {"runtime", "messages", "facl"},
+    "app": FLOOR_1 | DOMAIN | {"deploy", "monitor"},
+    "bin": FLOOR_1 | DOMAIN | {"deploy", "monitor", "app"},
+    "bench": FLOOR_1 | DOMAIN | {"deploy", "monitor", "app"},
+}
+# Floors 1 and 2 without the middleware: no DDS header, no generated topic type.
+NO_DDS = {"facl", "messages", "plant", "controllers", "switch"}
+GENERATED = {"tdswitch.h"}  # idlc's output (idl/), reached through tdswitch_runtime only
+DDS_USERS = {"runtime", "deploy", "monitor", "app", "bin", "bench"}
+
+INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
+SOURCES = (".cpp", ".hpp", ".h", ".cc")
+
+
+def owner(root, path):
+    """The folder whose rules apply: tests/<folder>/x is held to <folder>'s rules."""
+    parts = path.relative_to(root).parts
+    if parts[0] == "tests" and len(parts) > 2 and parts[1] in ALLOWED:
+        return parts[1]
+    return parts[0]
+
+
+def check(root):
+    errors = []
+    for top in sorted(p for p in root.iterdir() if p.is_dir() and not p.name.startswith(".")):
+        if top.name in ("build", "tests", "docs", "cmake", "tools", "scripts", "idl"):
+            continue
+        if any(f.suffix in SOURCES for f in top.rglob("*")) and top.name not in ALLOWED:
+            errors.append(f"{top.name}/: a folder with sources but no floor (add it to ALLOWED)")
+    files = [f for d in ALLOWED for f in (root / d).rglob("*") if f.suffix in SOURCES]
+    files += [f for f in (root / "tests").rglob("*") if f.suffix in SOURCES]
+    for f in sorted(files):
+        folder = owner(root, f)
+        if folder not in ALLOWED:
+            continue  # tests/ helpers outside any folder's subtree
+        for number, line in enumerate(f.read_text(errors="replace").splitlines(), 1):
+            m = INCLUDE.match(line)
+            if not m:
+                continue
+            kind, target = m.groups()
+            where = f"{f.relative_to(root)}:{number}"
+            if kind == "<":
+                if folder in NO_DDS and (target.startswith("dds/") or target.startswith("ddsc/")):
+                    errors.append(f'{where}: {folder}/ includes <{target}>: no DDS on the floors below deploy/')
+                continue
+            if (f.parent / target).exists() or (f.parts[len(root.parts)] == "tests" and (root / "tests" / target).exists()):
+                continue  # beside the file, or a test helper under tests/
+            if target in GENERATED:
+                if folder not in DDS_USERS:
+                    errors.append(f'{where}: {folder}/ includes "{target}" (generated DDS types): no DDS here')
+                continue
+            dep = target.split("/")[0]
+            if "/" not in target:
+                errors.append(f'{where}: "{target}" names no folder; write "<folder>/{target}"')
+            elif dep != folder and dep not in ALLOWED[folder]:
+                allowed = ", ".join(sorted(ALLOWED[folder] | {folder}))
+                errors.append(f'{where}: {folder}/ includes "{target}": forbidden edge {folder} -> {dep} '
+                              f'({folder}/ may include only {allowed})')
+    return errors
+
+
+def main():
+    root = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else ".").resolve()
+    errors = check(root)
+    for e in errors:
+        print("include_edges: " + e)
+    if errors:
+        print(f"include_edges: {len(errors)} forbidden include(s); the floors are in tests/layout/include_edges.py")
+        return 1
+    print("include_edges: every include follows the floors")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
