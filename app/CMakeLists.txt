@@ -9,3 +9,8 @@ target_link_libraries(tdswitch_app
 add_library(tdswitch_fll_export fll_export.cpp)
 tdswitch_folder_includes(tdswitch_fll_export app PUBLIC)
 target_link_libraries(tdswitch_fll_export PUBLIC tdswitch_facl)
+
+# The command-line layer of every executable: shared options, config assembly, run_tool (exit codes).
+add_library(tdswitch_cli cli.cpp)
+tdswitch_folder_includes(tdswitch_cli app PUBLIC)
+target_link_libraries(tdswitch_cli PUBLIC tdswitch_app CLI11::CLI11)

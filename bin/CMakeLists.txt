@@ -1,21 +1,21 @@
 # Every executable's main: parse, wire, run (the logic lives in the libraries below).
 add_executable(tdswitch tdswitch_main.cpp)
-target_link_libraries(tdswitch PRIVATE tdswitch_app tdswitch_fll_export CLI11::CLI11 fmt::fmt)
+target_link_libraries(tdswitch PRIVATE tdswitch_cli tdswitch_fll_export fmt::fmt)
 
 if(TARGET tdswitch_deploy)
   add_executable(tdswitch-plant plant_main.cpp)
-  target_link_libraries(tdswitch-plant PRIVATE tdswitch_deploy tdswitch_app CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(tdswitch-plant PRIVATE tdswitch_deploy tdswitch_cli nlohmann_json::nlohmann_json)
   add_executable(tdswitch-controller controller_main.cpp)
-  target_link_libraries(tdswitch-controller PRIVATE tdswitch_deploy tdswitch_app CLI11::CLI11)
+  target_link_libraries(tdswitch-controller PRIVATE tdswitch_deploy tdswitch_cli)
   add_executable(tdswitch-switch switch_main.cpp)
-  target_link_libraries(tdswitch-switch PRIVATE tdswitch_deploy tdswitch_app CLI11::CLI11)
+  target_link_libraries(tdswitch-switch PRIVATE tdswitch_deploy tdswitch_cli)
   # tdswitch-launch: starts a deployed run's nodes as child processes (also trains the prerequisites
   # in-process, hence tdswitch_app).
   add_executable(tdswitch-launch launch_main.cpp)
-  target_link_libraries(tdswitch-launch PRIVATE tdswitch_runtime tdswitch_app CLI11::CLI11)
+  target_link_libraries(tdswitch-launch PRIVATE tdswitch_runtime tdswitch_cli)
   add_dependencies(tdswitch-launch tdswitch-plant tdswitch-controller tdswitch-switch)
 endif()
 if(TARGET tdswitch_monitor)
   add_executable(tdswitch-monitor monitor_main.cpp)
-  target_link_libraries(tdswitch-monitor PRIVATE tdswitch_monitor CLI11::CLI11)
+  target_link_libraries(tdswitch-monitor PRIVATE tdswitch_monitor tdswitch_cli)
 endif()

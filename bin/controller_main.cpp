@@ -12,6 +12,7 @@
 #include "app/game_setup.hpp"
 #include "runtime/discovery.hpp"
 #include "runtime/loop_stats.hpp"
+#include "app/cli.hpp"
 #include "app/node_options.hpp"
 #include "runtime/topics.hpp"
 
@@ -31,9 +32,7 @@ int main(int argc, char** argv) {
   cli.add_option("--policy-out", policy_out, "where to save the policy (instead of OUT/policies/...)");
   cli.add_option("--idle-timeout", idle_timeout, "seconds without an observation before giving up")
       ->check(CLI::Range(0.1, 86400.0));
-  if (int rc = app::node_parse(cli, tool, argc, argv); rc >= 0) return rc;
-
-  try {
+  return app::run_tool(tool, cli, argc, argv, [&] {
     const app::Config config = node.make_config();
     const app::GameSetup setup = app::make_game_setup(config.game(), config);
     const auto& names = setup.game->agent_names();
@@ -61,7 +60,7 @@ int main(int argc, char** argv) {
     DiscoveryBarrier barrier(participant, node.run);
     signals.notify(barrier.waitset());
     const std::vector<std::string> peers{"plant"};
-    if (!barrier.wait_for(peers, node.startup_timeout())) return 130;
+    if (!barrier.wait_for(peers, node.startup_timeout())) return app::kExitSignal;
 
     Publisher publisher(participant, partition_qos(node.run));
     Subscriber subscriber(participant, partition_qos(node.run));
@@ -109,14 +108,14 @@ int main(int argc, char** argv) {
         return;
       }
       last_step = step;
-      const auto st = static_cast<plant::StepStatus>(status);
+      const auto st = static_cast<msg::StepStatus>(status);
       command.episode = episode;
       command.step = step;
       command.action = agent.observe(std::span<const double>(obs, k), reward, st);
       command.td = agent.last_td();
       command_writer.write(command);
       stats.count_iteration();
-      if (plant::episode_over(st) && reported < episode) {
+      if (msg::episode_over(st) && reported < episode) {
         const facl::TdSummary td = agent.td_summary();
         tdswitch_msg_EpisodeReport r{};
         r.agent = command.agent;
@@ -215,7 +214,7 @@ int main(int argc, char** argv) {
         lock.unlock();
         unset();
         std::fprintf(stderr, "%s: stopped by signal after episode %d\n", tool, reported);
-        return 130;
+        return app::kExitSignal;
       }
       if (w.timed_out()) {
         const auto seen = last_seen;
@@ -239,14 +238,6 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(policy_path.parent_path().empty() ? "." : policy_path.parent_path());
     facl::write_policy_file(policy_path, app::llp_file(agents, {agent_name}, setup.llp_kind()));
     if (dropped > 0) std::fprintf(stderr, "%s: dropped %llu stale observations\n", tool, static_cast<unsigned long long>(dropped));
-  } catch (const std::invalid_argument& e) {  // bad flags or values: refused before running
-    return app::node_fail(tool, e.what());
-  } catch (const app::ConfigError& e) {
-    return app::node_fail(tool, e.what());
-  } catch (const facl::PolicyFileError& e) {
-    return app::node_fail(tool, e.what());
-  } catch (const std::exception& e) {
-    return app::node_fail(tool, e.what(), 1);
-  }
-  return 0;
+    return app::kExitOk;
+  });
 }

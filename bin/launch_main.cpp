@@ -26,10 +26,12 @@
 #include <thread>
 #include <vector>
 
+#include "app/cli.hpp"
 #include "app/components.hpp"
 #include "app/config.hpp"
 #include "app/experiments.hpp"
 #include "app/game_setup.hpp"
+#include "app/node_options.hpp"
 #include "app/run_output.hpp"
 #include "runtime/config.hpp"
 #include "runtime/cpu_affinity.hpp"
@@ -43,11 +45,6 @@ namespace {
 
 volatile sig_atomic_t g_signal = 0;
 void on_signal(int s) { g_signal = s; }
-
-int fail(const std::string& message, int code = 2) {
-  std::fprintf(stderr, "tdswitch-launch: error: %s\n", message.c_str());
-  return code;
-}
 
 struct Child {
   std::string role;
@@ -129,51 +126,45 @@ void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
   }
 }
 
+// The children of a launch: whatever is still running when the launcher leaves (an error, a
+// signal) gets SIGTERM, then SIGKILL.
+struct Children final {
+  std::vector<Child> list;
+  Children() = default;
+  Children(const Children&) = delete;
+  Children& operator=(const Children&) = delete;
+  ~Children() {
+    signal_all(list, SIGTERM);
+    stop_all(list, std::chrono::milliseconds(0));
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  const char* tool = "tdswitch-launch";
   CLI::App cli{"tdswitch-launch: a deployed run: one plant, one controller per agent and the switches, over DDS"};
-  std::string experiment, out, config_file, llp, hlp, pace = "lockstep", run, dds_config;
-  std::vector<std::string> sets;
-  std::optional<std::int64_t> seed, episodes;
-  int domain = 0;
-  double startup_timeout = 10.0;
-  std::string cpus = "auto";
+  app::DeployOptions deploy;
+  std::string out, llp, hlp, run, cpus = "auto";
   bool quiet = false;
-  cli.add_option("name", experiment, "experiment: hallway-deploy or territory-deploy")->required();
+  deploy.add_to(cli);
   cli.add_option("--out", out, "output folder (created if missing)")->required();
-  cli.add_option("--config", config_file, "YAML file overriding the embedded defaults");
-  cli.add_option("--set", sets, "override one key: --set key=value (repeatable; after --config)");
-  cli.add_option("--seed", seed, "run seed (same as --set seed=N)");
-  cli.add_option("--episodes", episodes, "deploy episodes");
   cli.add_option("--llp", llp, "pretrained LLP policy file (default: pretrain one first)");
   cli.add_option("--hlp", hlp, "trained HLP policy file (default: train one first)");
-  cli.add_option("--pace", pace, "lockstep or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
   cli.add_option("--run", run, "run id (default: made from the pid and the clock)");
-  cli.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 230));
-  cli.add_option("--dds-config", dds_config, "Cyclone DDS XML config file for every node");
-  cli.add_option("--startup-timeout", startup_timeout, "seconds each node waits for its peers")->check(CLI::Range(0.1, 3600.0));
   cli.add_option("--cpus", cpus,
                  "CPUs for every node: a list such as 1 or 0,2-3, 'none', or 'auto' (default): in realtime "
                  "pacing all nodes on the last CPU this process may use, in lockstep not pinned");
   cli.add_flag("--quiet", quiet, "no progress lines");
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return cli.exit(e);
-  } catch (const CLI::ParseError& e) {
-    return fail(std::string(e.what()) + " (see 'tdswitch-launch --help')");
-  }
 
-  std::vector<Child> children;
-  try {
-    if (!experiment.ends_with("-deploy")) throw std::invalid_argument("experiment '" + experiment + "': tdswitch-launch runs a *-deploy experiment");
-    const std::string key = app::episodes_key(experiment);
-    app::Config config(app::game_of_experiment(experiment));
-    if (!config_file.empty()) config.load_yaml_file(config_file);
-    for (const auto& s : sets) config.set_assignment(s);
-    if (seed) config.set("seed", std::to_string(*seed), "--seed");
-    if (episodes) config.set(key, std::to_string(*episodes), "--episodes");
+  Children kids;
+  std::vector<Child>& children = kids.list;
+  return app::run_tool(tool, cli, argc, argv, [&] {
+    const app::Config config = deploy.assemble("tdswitch-launch");
+    const std::string& experiment = deploy.experiment;
+    const std::string& pace = deploy.pace;
+    const int domain = deploy.domain;
+    std::string dds_config = deploy.dds_config;
     if (run.empty()) {
       timespec t{};
       clock_gettime(CLOCK_REALTIME, &t);
@@ -245,7 +236,7 @@ int main(int argc, char** argv) {
     app::write_file_atomically(config_path, config.to_yaml());
     std::vector<std::string> common{experiment,          "--config", config_path.string(), "--run", run,
                                     "--domain",          std::to_string(domain), "--pace", pace,
-                                    "--startup-timeout", std::to_string(startup_timeout)};
+                                    "--startup-timeout", std::to_string(deploy.startup_timeout_s)};
     if (!dds_config.empty()) common.insert(common.end(), {"--dds-config", dds_config});
     if (cpus != "none") common.insert(common.end(), {"--cpus", cpus});
 
@@ -307,18 +298,15 @@ int main(int argc, char** argv) {
           if (failure.empty() && !(WIFEXITED(other.status) && WEXITSTATUS(other.status) == 0)) failure = describe(other);
       }
     }
-    if (g_signal != 0) return fail("stopped by signal " + std::to_string(g_signal), 130);
+    if (g_signal != 0) throw app::Interrupted("stopped by signal " + std::to_string(g_signal));
     if (!failure.empty()) {
       std::string plant_says;
       std::ifstream log(out_dir / "logs" / "plant.log");
       for (std::string line; std::getline(log, line);)
         if (line.find("error") != std::string::npos) plant_says = line;
-      return fail(failure + (plant_says.empty() ? "" : "; " + plant_says) + " (logs in " + (out_dir / "logs").string() + ")", 1);
+      throw std::runtime_error(failure + (plant_says.empty() ? "" : "; " + plant_says) + " (logs in " +
+                               (out_dir / "logs").string() + ")");
     }
-  } catch (const std::exception& e) {
-    signal_all(children, SIGTERM);
-    stop_all(children, std::chrono::milliseconds(0));
-    return fail(e.what());
-  }
-  return 0;
+    return app::kExitOk;
+  });
 }

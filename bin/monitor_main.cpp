@@ -2,9 +2,7 @@
 // as `ros2 topic` does for ROS 2 (monitor/commands.hpp; docs/monitor.md).
 #include <CLI/CLI.hpp>
 
-#include <cstdio>
-#include <exception>
-
+#include "app/cli.hpp"
 #include "monitor/commands.hpp"
 
 using namespace tdswitch::monitor;
@@ -48,27 +46,11 @@ int main(int argc, char** argv) {
   record_cmd->add_option("--out", record.out, "CSV file")->required();
   record_cmd->add_option("--count", record.count, "stop after N samples in all");
 
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return cli.exit(e);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return cli.exit(e);
-    std::fprintf(stderr, "tdswitch-monitor: error: %s (see 'tdswitch-monitor --help')\n", e.what());
-    return 2;
-  }
-  try {
+  return tdswitch::app::run_tool("tdswitch-monitor", cli, argc, argv, [&] {
     if (*list) return list_command(common);
     if (*echo_cmd) return echo_command(common, echo);
     if (*hz_cmd) return hz_command(common, hz);
     if (*dash) return dash_command(common);
-    if (*record_cmd) return record_command(common, record);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "tdswitch-monitor: error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "tdswitch-monitor: error: %s\n", e.what());
-    return 1;
-  }
-  return 2;
+    return record_command(common, record);  // require_subcommand(1): the one left
+  });
 }

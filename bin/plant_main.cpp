@@ -6,9 +6,11 @@
 #include <nlohmann/json.hpp>
 
 #include "app/components.hpp"
+#include "app/experiments.hpp"
 #include "app/game_setup.hpp"
 #include "app/run_output.hpp"
 #include "deploy/dds_ports.hpp"
+#include "app/cli.hpp"
 #include "app/node_options.hpp"
 #include "runtime/loop_stats.hpp"
 
@@ -30,9 +32,7 @@ int main(int argc, char** argv) {
   cli.add_option("--episode-timeout", episode_timeout, "seconds to wait for reports and decisions")
       ->check(CLI::Range(0.01, 3600.0));
   cli.add_flag("--quiet", quiet, "no progress lines");
-  if (int rc = app::node_parse(cli, tool, argc, argv); rc >= 0) return rc;
-
-  try {
+  return app::run_tool(tool, cli, argc, argv, [&] {
     app::RunRequest request;
     request.experiment = node.experiment;
     request.out = out;
@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> roles;
     for (const auto& a : names) roles.push_back("controller/" + a);
     for (const auto& u : link_options.units) roles.push_back("switch/" + u);
-    if (!barrier.wait_for(roles, node.startup_timeout())) return app::node_fail(tool, "interrupted", 130);
+    if (!barrier.wait_for(roles, node.startup_timeout())) throw app::Interrupted("interrupted");
     PlantLink link(participant, barrier, link_options);
     signals.notify(link.commands_waitset());
     signals.notify(link.reports_waitset());
@@ -145,15 +145,8 @@ int main(int argc, char** argv) {
     if (!failure.empty()) summary["error"] = failure;
     app::write_file_atomically(failure.empty() ? summary_path : std::filesystem::path(out) / "summary.failed.json",
                                summary.dump(2) + "\n");
-    if (!failure.empty()) return app::node_fail(tool, failure, 1);
-  } catch (const std::invalid_argument& e) {  // bad flags or values: refused before running
-    return app::node_fail(tool, e.what());
-  } catch (const app::ConfigError& e) {
-    return app::node_fail(tool, e.what());
-  } catch (const facl::PolicyFileError& e) {
-    return app::node_fail(tool, e.what());
-  } catch (const std::exception& e) {
-    return app::node_fail(tool, e.what());
-  }
-  return 0;
+    if (!failure.empty() && signals.signal_number() != 0) throw app::Interrupted(failure);
+    if (!failure.empty()) throw std::runtime_error(failure);
+    return app::kExitOk;
+  });
 }

@@ -11,6 +11,7 @@
 #include "app/game_setup.hpp"
 #include "runtime/discovery.hpp"
 #include "runtime/loop_stats.hpp"
+#include "app/cli.hpp"
 #include "app/node_options.hpp"
 #include "runtime/topics.hpp"
 #include "switch/baseline_switches.hpp"
@@ -30,9 +31,7 @@ int main(int argc, char** argv) {
   cli.add_option("--out", out, "output folder: a learned switch saves OUT/policies/hlp_<unit>.tdp");
   cli.add_option("--idle-timeout", idle_timeout, "seconds without a report before giving up")
       ->check(CLI::Range(0.1, 86400.0));
-  if (int rc = app::node_parse(cli, tool, argc, argv); rc >= 0) return rc;
-
-  try {
+  return app::run_tool(tool, cli, argc, argv, [&] {
     const app::Config config = node.make_config();
     const app::GameSetup setup = app::make_game_setup(config.game(), config);
     const auto& names = setup.game->agent_names();
@@ -70,7 +69,7 @@ int main(int argc, char** argv) {
     DiscoveryBarrier barrier(participant, node.run);
     signals.notify(barrier.waitset());
     const std::vector<std::string> peers{"plant"};
-    if (!barrier.wait_for(peers, node.startup_timeout())) return 130;
+    if (!barrier.wait_for(peers, node.startup_timeout())) return app::kExitSignal;
     Publisher publisher(participant, partition_qos(node.run));
     Subscriber subscriber(participant, partition_qos(node.run));
     auto report_topic = make_topic<tdswitch_msg_EpisodeReport>(participant);
@@ -102,7 +101,7 @@ int main(int argc, char** argv) {
     const auto idle = std::chrono::nanoseconds(static_cast<std::int64_t>(idle_timeout * 1e9));
     while (next <= episodes) {
       const auto w = waitset.wait(std::chrono::milliseconds(500));
-      if (w.shutdown) return 130;
+      if (w.shutdown) return app::kExitSignal;
       report_reader.take_each([&](const tdswitch_msg_EpisodeReport& r, const dds_sample_info_t&) {
         if (r.run == nullptr || node.run != r.run || r.episode < next || r.agent == nullptr) return;
         const auto it = std::find(served.begin(), served.end(), std::string(r.agent));
@@ -138,14 +137,6 @@ int main(int argc, char** argv) {
       facl::write_policy_file(std::filesystem::path(out) / "policies" / ("hlp_" + unit + ".tdp"),
                               app::hlp_file({learned}, {unit}, params, setup.hlp_kind()));
     }
-  } catch (const std::invalid_argument& e) {  // bad flags or values: refused before running
-    return app::node_fail(tool, e.what());
-  } catch (const app::ConfigError& e) {
-    return app::node_fail(tool, e.what());
-  } catch (const facl::PolicyFileError& e) {
-    return app::node_fail(tool, e.what());
-  } catch (const std::exception& e) {
-    return app::node_fail(tool, e.what(), 1);
-  }
-  return 0;
+    return app::kExitOk;
+  });
 }

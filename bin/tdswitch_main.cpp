@@ -6,29 +6,20 @@
 #include <fmt/format.h>
 #include <iostream>
 
+#include "app/cli.hpp"
 #include "app/config.hpp"
 #include "app/evaluation.hpp"
 #include "app/experiments.hpp"
 #include "app/fll_export.hpp"
 #include "facl/policy_file.hpp"
 
-namespace {
-
-int fail(const std::string& message) {
-  std::fprintf(stderr, "tdswitch: error: %s\n", message.c_str());
-  return 2;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace tdswitch::app;
   CLI::App cli{"tdswitch: hierarchical reinforcement learning with a learning switch (in-process experiments)"};
   cli.require_subcommand(1);
 
-  std::string experiment, out, config_file, llp, hlp;
-  std::vector<std::string> sets;
-  std::optional<std::int64_t> seed, episodes;
+  std::string experiment, out, llp, hlp;
+  ConfigOptions run_config;
   bool plot = false, quiet = false;
   std::string names;
   for (const auto& n : experiment_names()) names += (names.empty() ? "" : ", ") + n;
@@ -36,10 +27,7 @@ int main(int argc, char** argv) {
   auto* run = cli.add_subcommand("run", "run an experiment: " + names);
   run->add_option("name", experiment, "experiment: " + names)->required();
   run->add_option("--out", out, "output folder (created if missing)")->required();
-  run->add_option("--config", config_file, "YAML file overriding the embedded defaults");
-  run->add_option("--set", sets, "override one key: --set key=value (repeatable; after --config)");
-  run->add_option("--seed", seed, "run seed (same as --set seed=N)");
-  run->add_option("--episodes", episodes, "episodes of this experiment (e.g. pretrain.episodes)");
+  run_config.add_to(*run, "episodes of this experiment (e.g. pretrain.episodes)");
   run->add_option("--llp", llp, "pretrained LLP policy file");
   run->add_option("--hlp", hlp, "trained HLP (learning switch) policy file");
   run->add_flag("--plot", plot, "also draw OUT/plot.png (TD std, TD mean, success and switch state)");
@@ -71,17 +59,7 @@ int main(int argc, char** argv) {
   export_cmd->add_option("--fll", export_file, "policy file (.tdp)")->required();
   export_cmd->add_option("--entry", export_entry, "entry to write, e.g. diana/actor (needed when the file has several)");
 
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return cli.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return cli.exit(e);
-  } catch (const CLI::ParseError& e) {
-    return fail(std::string(e.what()) + " (see 'tdswitch --help')");
-  }
-
-  try {
+  return run_tool("tdswitch", cli, argc, argv, [&] {
     if (config_cmd->parsed()) {
       std::fputs(Config(config_game).to_yaml(true).c_str(), stdout);
       return 0;
@@ -91,7 +69,7 @@ int main(int argc, char** argv) {
       const auto& entry = select_entry(file, export_entry, export_file);
       const std::string fll = to_fll(entry, "tdswitch policy " + file.kind + ", entry " + entry.name);
       if (std::fwrite(fll.data(), 1, fll.size(), stdout) != fll.size() || std::fflush(stdout) != 0)
-        return fail("cannot write the FLL to stdout");
+        throw std::runtime_error("cannot write the FLL to stdout");
       return 0;
     }
     if (evaluate->parsed()) {
@@ -111,17 +89,10 @@ int main(int argc, char** argv) {
     request.out = out;
     request.plot = plot;
     request.quiet = quiet;
-    const std::string episodes_key_name = episodes_key(experiment);  // unknown experiment: refused here
-    request.config = Config(game_of_experiment(experiment));
-    if (!config_file.empty()) request.config.load_yaml_file(config_file);
-    for (const auto& s : sets) request.config.set_assignment(s);
-    if (seed) request.config.set("seed", std::to_string(*seed), "--seed");
-    if (episodes) request.config.set(episodes_key_name, std::to_string(*episodes), "--episodes");
+    request.config = run_config.assemble(experiment);
     if (!llp.empty()) request.llp = llp;
     if (!hlp.empty()) request.hlp = hlp;
     run_experiment(request);
-  } catch (const std::exception& e) {
-    return fail(e.what());
-  }
-  return 0;
+    return kExitOk;
+  });
 }
