@@ -1,4 +1,11 @@
-# The DDS side of a deployed run: the episode driver's ports over DDS (the plant's side).
-add_library(tdswitch_deploy dds_ports.cpp)
+# The DDS side of a deployed run: the episode driver's ports over DDS (the plant's side) and the
+# node classes of tdswitch-plant, -controller and -switch (configure / run / shutdown).
+add_library(tdswitch_deploy dds_ports.cpp controller_node.cpp switch_node.cpp)
 tdswitch_folder_includes(tdswitch_deploy deploy PUBLIC)
-target_link_libraries(tdswitch_deploy PUBLIC tdswitch_runtime tdswitch_plant)
+target_link_libraries(tdswitch_deploy PUBLIC tdswitch_deploy_protocol tdswitch_runtime tdswitch_plant tdswitch_switch)
+
+# The protocols of the nodes as plain classes, without DDS (unit-tested so): what a controller
+# answers, what a switch waits for.
+add_library(tdswitch_deploy_protocol controller_protocol.cpp report_aggregator.cpp)
+tdswitch_folder_includes(tdswitch_deploy_protocol deploy PUBLIC)
+target_link_libraries(tdswitch_deploy_protocol PUBLIC tdswitch_controllers tdswitch_messages tdswitch_facl)

@@ -326,4 +326,49 @@ void ShutdownOnSignal::watch() {
   }
 }
 
+// ---- Listener ------------------------------------------------------------------------------------
+
+Listener::Listener(std::function<void()> on_data) : on_data_(std::move(on_data)) {
+  listener_ = dds_create_listener(this);
+  if (listener_ == nullptr) throw std::runtime_error("dds: creating a listener: out of resources");
+  dds_lset_data_available(listener_, &Listener::on_data_available);
+}
+
+Listener::~Listener() {
+  for (const dds_entity_t r : readers_) (void)dds_set_listener(r, nullptr);  // cannot report here
+  dds_delete_listener(listener_);
+}
+
+void Listener::attach(dds_entity_t reader) {
+  check(dds_set_listener(reader, listener_), "setting a data-available listener on reader " + std::to_string(reader));
+  readers_.push_back(reader);
+}
+
+void Listener::detach_all() {
+  while (!readers_.empty()) {
+    const dds_entity_t r = readers_.back();
+    readers_.pop_back();
+    check(dds_set_listener(r, nullptr), "unsetting the listener of reader " + std::to_string(r));
+  }
+}
+
+std::optional<std::string> Listener::error() const {
+  std::lock_guard lock(mutex_);
+  if (error_.empty()) return std::nullopt;
+  return error_;
+}
+
+void Listener::on_data_available(dds_entity_t, void* self) {
+  auto* l = static_cast<Listener*>(self);
+  try {
+    l->on_data_();
+  } catch (const std::exception& e) {
+    std::lock_guard lock(l->mutex_);
+    if (l->error_.empty()) l->error_ = e.what();
+  } catch (...) {
+    std::lock_guard lock(l->mutex_);
+    if (l->error_.empty()) l->error_ = "unknown exception in a listener";
+  }
+}
+
 }  // namespace tdswitch::runtime

@@ -1,7 +1,7 @@
 #pragma once
 // Move-only RAII owners of Cyclone DDS C entities: Participant, Publisher, Subscriber, Topic<T>,
 // Writer<T>, Reader<T>, GuardCondition, WaitSet; plus Qos (copyable owner of a dds_qos_t) and
-// ShutdownOnSignal (SIGINT/SIGTERM -> the waitsets' shutdown guards, as Cyclone's pong example does).
+// Listener (data-available callbacks, RAII), ShutdownOnSignal (SIGINT/SIGTERM -> the waitsets' shutdown guards, as Cyclone's pong example does).
 //
 // Error policy: every dds_* result is checked and a failure throws std::runtime_error
 //   "dds: <what was being done>: <dds_strretcode(-rc)>".
@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -278,6 +279,33 @@ class WaitSet final {
   Entity entity_;
   Entity shutdown_;  // guard condition, attached with kShutdownToken
   std::array<dds_attach_t, kMaxTriggered> triggered_{};
+};
+
+// A data-available listener on readers: `on_data` runs on Cyclone's receive thread, one thread
+// hand-off less per sample than a waitset (CYCLONE.md: 19k against 12k lockstep steps/s). An
+// exception from `on_data` must not unwind into Cyclone: the first one is kept for the owner's
+// thread (error()). Not movable, since Cyclone holds its address. detach_all(), and the destructor,
+// unset it from every reader; dds_set_listener waits for a callback in progress to return.
+class Listener final {
+ public:
+  explicit Listener(std::function<void()> on_data);
+  ~Listener();
+  Listener(const Listener&) = delete;
+  Listener& operator=(const Listener&) = delete;
+
+  template <class T>
+  void attach(const Reader<T>& reader) { attach(reader.handle()); }
+  void attach(dds_entity_t reader);
+  void detach_all();
+  std::optional<std::string> error() const;
+
+ private:
+  static void on_data_available(dds_entity_t reader, void* self);
+  std::function<void()> on_data_;
+  dds_listener_t* listener_ = nullptr;
+  std::vector<dds_entity_t> readers_;
+  mutable std::mutex mutex_;
+  std::string error_;
 };
 
 // Routes SIGINT and SIGTERM to the shutdown guards of waitsets. The handler is async-signal-safe: it

@@ -9,14 +9,19 @@ add_test(NAME layout.include_edges
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/include_edges.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(layout.include_edges PROPERTIES LABELS unit TIMEOUT 60)
 
+# LINKS names the libraries when the folder's default (tdswitch_<folder>) is more than the unit needs.
 function(tdswitch_unit_test source)
+  cmake_parse_arguments(ARG "" "" "LINKS" ${ARGN})
   get_filename_component(name ${source} NAME_WE)
   get_filename_component(folder ${source} DIRECTORY)
+  if(NOT ARG_LINKS)
+    set(ARG_LINKS tdswitch_${folder})
+  endif()
   add_executable(${name} ${source})
   # Test binaries stay out of build/bin, which holds what users run.
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock tdswitch_${folder})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock ${ARG_LINKS})
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 30
     PROPERTIES LABELS unit TIMEOUT 60)
@@ -53,6 +58,11 @@ tdswitch_unit_test(plant/territory_test.cpp)
 tdswitch_unit_test(app/config_test.cpp)
 target_link_libraries(config_test PRIVATE tdswitch_app)
 tdswitch_unit_test(plant/scripted_opponents_test.cpp)
+# The deployed nodes' protocols, without DDS (deploy/ is built only with TDSWITCH_WITH_DDS).
+if(TARGET tdswitch_deploy_protocol)
+  tdswitch_unit_test(deploy/controller_protocol_test.cpp LINKS tdswitch_deploy_protocol)
+  tdswitch_unit_test(deploy/report_aggregator_test.cpp LINKS tdswitch_deploy_protocol)
+endif()
 
 # DDS runtime tests (runtime/): labelled "dds", the loop-timing ones also "timing" (run serially, so
 # that no other test competes for the 2 cores). Each test uses its own run id, hence partition, and

@@ -1,0 +1,159 @@
+#include "deploy/controller_node.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "runtime/loop_stats.hpp"
+#include "runtime/topics.hpp"
+
+namespace tdswitch::deploy {
+
+using namespace tdswitch::runtime;
+
+struct ControllerNode::Endpoints {
+  Endpoints(const Participant& participant, const ControllerNodeOptions& o)
+      : publisher(participant, partition_qos(o.run)),
+        subscriber(participant, partition_qos(o.run)),
+        start_topic(make_topic<tdswitch_msg_EpisodeStart>(participant)),
+        observation_topic(make_topic<tdswitch_msg_AgentObservation>(participant, o.pacing, o.period)),
+        command_topic(make_topic<tdswitch_msg_AgentCommand>(participant, o.pacing, o.period)),
+        report_topic(make_topic<tdswitch_msg_EpisodeReport>(participant)),
+        start_reader(make_reader(subscriber, start_topic)),
+        observation_reader(make_reader(subscriber, observation_topic, o.pacing, o.period)),
+        command_writer(make_writer(publisher, command_topic, o.pacing, o.period)),
+        report_writer(make_writer(publisher, report_topic)),
+        waitset(participant),
+        done(participant) {
+    waitset.attach(done, 3);
+  }
+  Publisher publisher;
+  Subscriber subscriber;
+  Topic<tdswitch_msg_EpisodeStart> start_topic;
+  Topic<tdswitch_msg_AgentObservation> observation_topic;
+  Topic<tdswitch_msg_AgentCommand> command_topic;
+  Topic<tdswitch_msg_EpisodeReport> report_topic;
+  Reader<tdswitch_msg_EpisodeStart> start_reader;
+  Reader<tdswitch_msg_AgentObservation> observation_reader;
+  Writer<tdswitch_msg_AgentCommand> command_writer;
+  Writer<tdswitch_msg_EpisodeReport> report_writer;
+  WaitSet waitset;
+  GuardCondition done;  // set by the listener after the last report
+  std::unique_ptr<LoopStatsPublisher> stats;
+};
+
+ControllerNode::ControllerNode(ControllerNodeOptions options, controllers::LlpAgent& agent)
+    : options_(std::move(options)), protocol_(agent, options_.observation_size) {}
+
+ControllerNode::~ControllerNode() = default;
+
+NodeResult ControllerNode::configure() {
+  const std::string role = "controller/" + options_.agent;
+  participant_ = std::make_unique<Participant>(participant_options(options_.run, role, options_.domain));
+  barrier_ = std::make_unique<DiscoveryBarrier>(*participant_, options_.run);
+  signals_.notify(barrier_->waitset());
+  const std::vector<std::string> peers{"plant"};
+  if (!barrier_->wait_for(peers, options_.startup_timeout)) return NodeResult::kInterrupted;
+  endpoints_ = std::make_unique<Endpoints>(*participant_, options_);
+  signals_.notify(endpoints_->waitset);
+  if (!endpoints_->command_writer.wait_for_readers(1, options_.startup_timeout))
+    throw std::runtime_error("the plant of run " + options_.run + " did not subscribe to commands");
+  endpoints_->stats = std::make_unique<LoopStatsPublisher>(*participant_, options_.run, role, options_.process,
+                                                           options_.pacing, options_.period);
+  return NodeResult::kDone;
+}
+
+void ControllerNode::act(Reply reply) {
+  if (reply == Reply::kDrop || reply == Reply::kDeferred) return;
+  const Command& c = protocol_.command();
+  tdswitch_msg_AgentCommand command{};
+  command.agent = const_cast<char*>(options_.agent.c_str());
+  command.run = const_cast<char*>(options_.run.c_str());
+  command.episode = c.episode;
+  command.step = c.step;
+  command.action = c.action;
+  command.td = c.td;
+  endpoints_->command_writer.write(command);
+  if (reply == Reply::kResend) return;  // the plant re-sent: our answer was late or lost
+  endpoints_->stats->count_iteration();
+  if (reply != Reply::kCommandAndReport) return;
+  const Report& r = protocol_.report();
+  tdswitch_msg_EpisodeReport report{};
+  report.agent = command.agent;
+  report.run = command.run;
+  report.episode = r.episode;
+  report.td_mean = r.td.mean;
+  report.td_std = r.td.std;
+  report.td_count = r.td.count;
+  report.steps = r.steps;
+  report.outcome = const_cast<char*>("");
+  report.learning_on = r.learning_on;
+  endpoints_->report_writer.write(report);
+}
+
+void ControllerNode::process() {
+  std::lock_guard lock(mutex_);
+  Endpoints& e = *endpoints_;
+  e.start_reader.take_each([&](const tdswitch_msg_EpisodeStart& s, const dds_sample_info_t&) {
+    if (s.run == nullptr || options_.run != s.run) return;
+    bool learning = false;
+    for (std::uint32_t i = 0; i < s.learning._length; ++i)
+      if (options_.agent == s.learning._buffer[i].agent) learning = s.learning._buffer[i].learning_on;
+    if (protocol_.start(s.episode, learning)) last_seen_ = std::chrono::steady_clock::now();
+  });
+  if (const auto reply = protocol_.replay_deferred()) act(*reply);
+  e.observation_reader.take_each([&](const tdswitch_msg_AgentObservation& o, const dds_sample_info_t&) {
+    if (o.agent == nullptr || options_.agent != o.agent || o.run == nullptr || options_.run != o.run) return;
+    last_seen_ = std::chrono::steady_clock::now();
+    act(protocol_.observe({o.episode, o.step, static_cast<msg::StepStatus>(o.status),
+                           std::span<const double>(o.observation._buffer, o.observation._length), o.reward}));
+  });
+  if (const auto reply = protocol_.replay_deferred()) act(*reply);
+  if (protocol_.reported() >= options_.episodes) e.done.set(true);
+}
+
+NodeResult ControllerNode::run() {
+  Endpoints& e = *endpoints_;
+  // The answer is computed inside the listener (Cyclone's receive thread); this thread supervises.
+  listener_ = std::make_unique<Listener>([this] { process(); });
+  listener_->attach(e.start_reader);
+  listener_->attach(e.observation_reader);
+  process();  // what arrived before the listener was set
+  while (true) {
+    const auto w = e.waitset.wait(std::chrono::milliseconds(500));
+    std::unique_lock lock(mutex_);
+    if (const auto error = listener_->error()) {
+      lock.unlock();
+      listener_->detach_all();
+      throw std::runtime_error(*error);
+    }
+    if (protocol_.reported() >= options_.episodes) return NodeResult::kDone;
+    if (w.shutdown) {
+      const int reported = protocol_.reported();
+      lock.unlock();
+      listener_->detach_all();
+      std::fprintf(stderr, "%s: stopped by signal after episode %d\n", options_.process.c_str(), reported);
+      return NodeResult::kInterrupted;
+    }
+    if (w.timed_out()) {
+      const auto seen = last_seen_;
+      const int at = protocol_.started();
+      lock.unlock();
+      barrier_->update();
+      if (!barrier_->present("plant"))
+        throw std::runtime_error("lost participant plant (run " + options_.run + ", episode " + std::to_string(at) + ")");
+      if (std::chrono::steady_clock::now() - seen > std::chrono::duration<double>(options_.idle_timeout_s))
+        throw std::runtime_error("no observation for " + std::to_string(options_.idle_timeout_s) + " s (run " +
+                                 options_.run + ")");
+    }
+  }
+}
+
+void ControllerNode::shutdown() {
+  if (listener_) listener_->detach_all();
+  if (!endpoints_) return;
+  endpoints_->command_writer.wait_for_acks(std::chrono::seconds(2));
+  endpoints_->report_writer.wait_for_acks(std::chrono::seconds(2));
+  if (endpoints_->stats) endpoints_->stats->stop();
+}
+
+}  // namespace tdswitch::deploy

@@ -1,0 +1,32 @@
+#include "deploy/report_aggregator.hpp"
+
+#include <algorithm>
+
+namespace tdswitch::deploy {
+
+ReportAggregator::ReportAggregator(std::vector<std::string> served) : served_(std::move(served)) {}
+
+bool ReportAggregator::add(const std::string& agent, int episode, const facl::TdSummary& td) {
+  if (episode < next_) return false;
+  const auto it = std::find(served_.begin(), served_.end(), agent);
+  if (it == served_.end()) return false;
+  auto& slot = reports_[episode];
+  slot.resize(served_.size());
+  slot[static_cast<std::size_t>(it - served_.begin())] = td;
+  return true;
+}
+
+std::optional<std::vector<facl::TdSummary>> ReportAggregator::take_complete() {
+  const auto it = reports_.find(next_);
+  if (it == reports_.end() ||
+      !std::all_of(it->second.begin(), it->second.end(), [](const auto& t) { return t.has_value(); }))
+    return std::nullopt;
+  std::vector<facl::TdSummary> td;
+  td.reserve(served_.size());
+  for (const auto& t : it->second) td.push_back(*t);
+  reports_.erase(it);
+  ++next_;
+  return td;
+}
+
+}  // namespace tdswitch::deploy

@@ -1,0 +1,106 @@
+#include "deploy/switch_node.hpp"
+
+#include <stdexcept>
+
+#include "runtime/loop_stats.hpp"
+#include "runtime/topics.hpp"
+
+namespace tdswitch::deploy {
+
+using namespace tdswitch::runtime;
+
+struct SwitchNode::Endpoints {
+  Endpoints(const Participant& participant, const SwitchNodeOptions& o, const std::string& role)
+      : publisher(participant, partition_qos(o.run)),
+        subscriber(participant, partition_qos(o.run)),
+        report_topic(make_topic<tdswitch_msg_EpisodeReport>(participant)),
+        decision_topic(make_topic<tdswitch_msg_SwitchDecision>(participant)),
+        report_reader(make_reader(subscriber, report_topic)),
+        decision_writer(make_writer(publisher, decision_topic)),
+        waitset(participant),
+        stats(participant, o.run, role, o.process, Pacing::kLockstep, {}) {
+    waitset.attach(report_reader, 1);
+  }
+  Publisher publisher;
+  Subscriber subscriber;
+  Topic<tdswitch_msg_EpisodeReport> report_topic;
+  Topic<tdswitch_msg_SwitchDecision> decision_topic;
+  Reader<tdswitch_msg_EpisodeReport> report_reader;
+  Writer<tdswitch_msg_SwitchDecision> decision_writer;
+  WaitSet waitset;
+  LoopStatsPublisher stats;
+};
+
+SwitchNode::SwitchNode(SwitchNodeOptions options, learning_switch::SwitchPolicy& policy,
+                       const plant::EnvironmentSchedule& schedule)
+    : options_(std::move(options)), policy_(policy), schedule_(schedule), reports_(options_.served) {}
+
+SwitchNode::~SwitchNode() = default;
+
+NodeResult SwitchNode::configure() {
+  const std::string role = "switch/" + options_.unit;
+  participant_ = std::make_unique<Participant>(participant_options(options_.run, role, options_.domain));
+  barrier_ = std::make_unique<DiscoveryBarrier>(*participant_, options_.run);
+  signals_.notify(barrier_->waitset());
+  const std::vector<std::string> peers{"plant"};
+  if (!barrier_->wait_for(peers, options_.startup_timeout)) return NodeResult::kInterrupted;
+  endpoints_ = std::make_unique<Endpoints>(*participant_, options_, role);
+  signals_.notify(endpoints_->waitset);
+  return NodeResult::kDone;
+}
+
+void SwitchNode::publish(int episode, const learning_switch::Decision& d, double reward) {
+  for (const auto& a : options_.served) {
+    tdswitch_msg_SwitchDecision s{};
+    s.agent = const_cast<char*>(a.c_str());
+    s.run = const_cast<char*>(options_.run.c_str());
+    s.episode = episode;
+    s.learning_on = d.learning_on;
+    s.hlp_output = d.output;
+    s.hlp_reward = reward;
+    endpoints_->decision_writer.write(s);
+  }
+}
+
+NodeResult SwitchNode::run() {
+  Endpoints& e = *endpoints_;
+  publish(1, policy_.first_decision(), 0.0);
+  const bool team = options_.unit == "team";
+  auto last_seen = std::chrono::steady_clock::now();
+  while (reports_.next() <= options_.episodes) {
+    const auto w = e.waitset.wait(std::chrono::milliseconds(500));
+    if (w.shutdown) return NodeResult::kInterrupted;
+    e.report_reader.take_each([&](const tdswitch_msg_EpisodeReport& r, const dds_sample_info_t&) {
+      if (r.run == nullptr || options_.run != r.run || r.agent == nullptr) return;
+      if (reports_.add(r.agent, r.episode, facl::TdSummary{r.td_mean, r.td_std, r.td_count}))
+        last_seen = std::chrono::steady_clock::now();
+    });
+    while (reports_.next() <= options_.episodes) {
+      const int episode = reports_.next();
+      const auto td = reports_.take_complete();
+      if (!td) break;
+      const facl::TdSummary in = team ? learning_switch::combine_td(*td, options_.combine) : (*td)[0];
+      const auto step = policy_.after_episode(in, schedule_.changes_at(episode + 1));
+      publish(episode + 1, step.next, step.reward);
+      e.stats.count_iteration();
+    }
+    if (w.timed_out() && reports_.next() <= options_.episodes) {
+      barrier_->update();
+      if (!barrier_->present("plant"))
+        throw std::runtime_error("lost participant plant (run " + options_.run + ", episode " +
+                                 std::to_string(reports_.next()) + ")");
+      if (std::chrono::steady_clock::now() - last_seen > std::chrono::duration<double>(options_.idle_timeout_s))
+        throw std::runtime_error("no episode report for " + std::to_string(options_.idle_timeout_s) + " s (run " +
+                                 options_.run + ")");
+    }
+  }
+  return NodeResult::kDone;
+}
+
+void SwitchNode::shutdown() {
+  if (!endpoints_) return;
+  endpoints_->decision_writer.wait_for_acks(std::chrono::seconds(2));
+  endpoints_->stats.stop();
+}
+
+}  // namespace tdswitch::deploy

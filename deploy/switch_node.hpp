@@ -1,0 +1,66 @@
+#pragma once
+// tdswitch-switch's node: the switch of one agent, or of the team, behind DDS.
+//
+//   configure()  joins the run's partition, waits for the plant, makes the endpoints
+//   run()        publishes the decision for episode 1, then, each time every served agent's
+//                EpisodeReport of the next episode is in (ReportAggregator), the decision for the
+//                one after it with reward (18), until the last episode
+//   shutdown()   lets the last decisions be acknowledged, stops LoopStats
+//
+// run() throws when the plant is lost or no report came for idle_timeout_s; a signal ends
+// configure() or run() with NodeResult::kInterrupted.
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "deploy/node_result.hpp"
+#include "deploy/report_aggregator.hpp"
+#include "plant/environment.hpp"
+#include "runtime/dds.hpp"
+#include "runtime/discovery.hpp"
+#include "switch/switch_policy.hpp"
+#include "switch/team.hpp"
+
+namespace tdswitch::deploy {
+
+struct SwitchNodeOptions {
+  std::string run;
+  int domain = 0;
+  std::string unit;                 // the agent, or "team"
+  std::vector<std::string> served;  // the agents it decides for
+  std::string process = "tdswitch-switch";
+  std::chrono::nanoseconds startup_timeout = std::chrono::seconds(10);
+  double idle_timeout_s = 60.0;  // without a report
+  int episodes = 0;
+  learning_switch::TeamCombine combine{};  // a team's TD summaries into one
+};
+
+class SwitchNode final {
+ public:
+  // `schedule` says whether the next episode starts a scheduled change, as the plant's does.
+  SwitchNode(SwitchNodeOptions options, learning_switch::SwitchPolicy& policy,
+             const plant::EnvironmentSchedule& schedule);
+  ~SwitchNode();
+  SwitchNode(const SwitchNode&) = delete;
+  SwitchNode& operator=(const SwitchNode&) = delete;
+
+  NodeResult configure();
+  NodeResult run();
+  void shutdown();
+
+ private:
+  struct Endpoints;
+  void publish(int episode, const learning_switch::Decision& d, double reward);
+
+  SwitchNodeOptions options_;
+  learning_switch::SwitchPolicy& policy_;
+  const plant::EnvironmentSchedule& schedule_;
+  ReportAggregator reports_;
+  runtime::ShutdownOnSignal signals_;
+  std::unique_ptr<runtime::Participant> participant_;
+  std::unique_ptr<runtime::DiscoveryBarrier> barrier_;
+  std::unique_ptr<Endpoints> endpoints_;
+};
+
+}  // namespace tdswitch::deploy

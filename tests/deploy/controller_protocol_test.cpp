@@ -1,0 +1,90 @@
+// ControllerProtocol without DDS: the answers of a deployed controller to the plant's messages.
+#include "deploy/controller_protocol.hpp"
+
+#include <gtest/gtest.h>
+
+namespace tdswitch::deploy {
+namespace {
+
+using msg::StepStatus;
+
+// The LLP of tests/controllers/llp_agent_test.cpp, learning off: greedy actions u(0.25) = clip(2.2)
+// = 1, u(0.9) = 0.12.
+controllers::LlpAgent tiny_agent() {
+  controllers::LlpParams p;
+  p.learning.alpha = 0.5;
+  p.learning.beta = 0.25;
+  p.learning.gamma = 0.9;
+  p.sigma = 0.9;
+  controllers::LlpAgent agent(facl::RuleBase({facl::FuzzyPartition(0.0, 2.0, 3)}), p, facl::Rng(1));
+  agent.policy().actor() << 3.0, -0.2, -4.0;
+  agent.policy().critic() << 1.0, 2.0, 4.0;
+  return agent;
+}
+
+class ControllerProtocolTest : public ::testing::Test {
+ protected:
+  Reply observe(int episode, int step, StepStatus status, double x, double reward = 0.0) {
+    values_[0] = x;
+    return protocol_.observe({episode, step, status, values_, reward});
+  }
+  controllers::LlpAgent agent_ = tiny_agent();
+  ControllerProtocol protocol_{agent_, 1};
+  std::vector<double> values_ = {0.0};
+};
+
+TEST_F(ControllerProtocolTest, AnswersEachStepAndReportsOnceWhenTheEpisodeIsOver) {
+  ASSERT_TRUE(protocol_.start(1, false));
+  EXPECT_EQ(observe(1, 0, StepStatus::kFirst, 0.25), Reply::kCommand);
+  EXPECT_EQ(protocol_.command().step, 0);
+  EXPECT_EQ(protocol_.command().action, 1.0);
+  EXPECT_EQ(observe(1, 1, StepStatus::kRunning, 0.9, 0.5), Reply::kCommand);
+  EXPECT_NEAR(protocol_.command().action, 0.12, 1e-15);
+  EXPECT_NEAR(protocol_.command().td, 0.96, 1e-12);  // 0.5 + 0.9 V(0.9) - V(0.25)
+  EXPECT_EQ(observe(1, 2, StepStatus::kTerminal, 1.5, -0.2), Reply::kCommandAndReport);
+  EXPECT_EQ(protocol_.report().episode, 1);
+  EXPECT_EQ(protocol_.report().steps, 2);
+  EXPECT_EQ(protocol_.report().td.count, 2);
+  EXPECT_FALSE(protocol_.report().learning_on);
+  EXPECT_EQ(protocol_.reported(), 1);
+  EXPECT_EQ(protocol_.dropped(), 0u);
+}
+
+TEST_F(ControllerProtocolTest, ARepeatedObservationIsAnsweredAgainAnOlderOneDropped) {
+  protocol_.start(1, true);
+  observe(1, 0, StepStatus::kFirst, 0.25);
+  observe(1, 1, StepStatus::kRunning, 0.9);
+  const Command before = protocol_.command();
+  EXPECT_EQ(observe(1, 1, StepStatus::kRunning, 0.9), Reply::kResend);  // the plant re-sent step 1
+  EXPECT_EQ(protocol_.command().step, before.step);
+  EXPECT_EQ(protocol_.command().action, before.action);
+  EXPECT_EQ(observe(1, 0, StepStatus::kFirst, 0.25), Reply::kDrop);  // older than the last answered
+  EXPECT_EQ(protocol_.dropped(), 1u);
+}
+
+TEST_F(ControllerProtocolTest, DropsOtherEpisodesAndWrongSizesAndIgnoresOldStarts) {
+  protocol_.start(2, false);
+  EXPECT_FALSE(protocol_.start(2, true));  // repeated
+  EXPECT_FALSE(protocol_.start(1, true));  // older
+  EXPECT_EQ(observe(1, 0, StepStatus::kFirst, 0.25), Reply::kDrop);
+  const std::vector<double> two = {0.1, 0.2};
+  EXPECT_EQ(protocol_.observe({2, 0, StepStatus::kFirst, two, 0.0}), Reply::kDrop);
+  EXPECT_EQ(protocol_.dropped(), 2u);
+}
+
+TEST_F(ControllerProtocolTest, AnObservationAheadOfItsEpisodeStartIsAnsweredOnceItStarts) {
+  protocol_.start(1, false);
+  EXPECT_EQ(observe(2, 0, StepStatus::kFirst, 0.25), Reply::kDeferred);
+  EXPECT_FALSE(protocol_.replay_deferred());  // episode 2 has not started
+  values_[0] = 1.9;  // the caller's buffer may change: the protocol kept a copy
+  ASSERT_TRUE(protocol_.start(2, true));
+  const auto reply = protocol_.replay_deferred();
+  ASSERT_TRUE(reply);
+  EXPECT_EQ(*reply, Reply::kCommand);
+  EXPECT_EQ(protocol_.command().episode, 2);
+  EXPECT_EQ(protocol_.command().step, 0);
+  EXPECT_FALSE(protocol_.replay_deferred());  // once
+}
+
+}  // namespace
+}  // namespace tdswitch::deploy

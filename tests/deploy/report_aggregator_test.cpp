@@ -1,0 +1,42 @@
+// ReportAggregator without DDS: a switch decides for an episode once every served agent reported.
+#include "deploy/report_aggregator.hpp"
+
+#include <gtest/gtest.h>
+
+namespace tdswitch::deploy {
+namespace {
+
+TEST(ReportAggregator, WaitsForEveryServedAgentInTheirOrderWhateverTheArrival) {
+  ReportAggregator a({"diana", "sharon"});
+  EXPECT_TRUE(a.add("sharon", 1, {2.0, 0.5, 10}));
+  EXPECT_FALSE(a.take_complete());
+  EXPECT_TRUE(a.add("diana", 1, {1.0, 0.25, 12}));
+  const auto td = a.take_complete();
+  ASSERT_TRUE(td);
+  ASSERT_EQ(td->size(), 2u);
+  EXPECT_EQ((*td)[0].mean, 1.0);  // diana first, as served
+  EXPECT_EQ((*td)[1].count, 10);
+  EXPECT_EQ(a.next(), 2);
+  EXPECT_FALSE(a.take_complete());
+}
+
+TEST(ReportAggregator, IgnoresOtherAgentsAndDecidedEpisodesAndKeepsLaterOnes) {
+  ReportAggregator a({"diana"});
+  EXPECT_FALSE(a.add("sharon", 1, {}));
+  EXPECT_TRUE(a.add("diana", 2, {2.0, 0.0, 1}));  // early: kept for later
+  EXPECT_TRUE(a.add("diana", 1, {1.0, 0.0, 1}));
+  EXPECT_EQ(a.take_complete()->front().mean, 1.0);
+  EXPECT_FALSE(a.add("diana", 1, {9.0, 0.0, 1}));  // episode 1 is decided
+  EXPECT_EQ(a.take_complete()->front().mean, 2.0);
+  EXPECT_EQ(a.next(), 3);
+}
+
+TEST(ReportAggregator, ARepeatedReportReplacesTheEarlierOne) {
+  ReportAggregator a({"diana"});
+  a.add("diana", 1, {1.0, 0.0, 1});
+  a.add("diana", 1, {3.0, 0.0, 1});
+  EXPECT_EQ(a.take_complete()->front().mean, 3.0);
+}
+
+}  // namespace
+}  // namespace tdswitch::deploy
