@@ -4,7 +4,7 @@ target_link_libraries(tdswitch PRIVATE tdswitch_cli tdswitch_fll_export fmt::fmt
 
 if(TARGET tdswitch_deploy)
   add_executable(tdswitch-plant plant_main.cpp)
-  target_link_libraries(tdswitch-plant PRIVATE tdswitch_deploy tdswitch_cli nlohmann_json::nlohmann_json)
+  target_link_libraries(tdswitch-plant PRIVATE tdswitch_deploy tdswitch_cli)
   add_executable(tdswitch-controller controller_main.cpp)
   target_link_libraries(tdswitch-controller PRIVATE tdswitch_deploy tdswitch_cli)
   add_executable(tdswitch-switch switch_main.cpp)

@@ -62,6 +62,7 @@ tdswitch_unit_test(plant/scripted_opponents_test.cpp)
 if(TARGET tdswitch_deploy_protocol)
   tdswitch_unit_test(deploy/controller_protocol_test.cpp LINKS tdswitch_deploy_protocol)
   tdswitch_unit_test(deploy/report_aggregator_test.cpp LINKS tdswitch_deploy_protocol)
+  tdswitch_unit_test(deploy/plant_summary_test.cpp)
 endif()
 
 # DDS runtime tests (runtime/): labelled "dds", the loop-timing ones also "timing" (run serially, so
