@@ -1,5 +1,5 @@
 #pragma once
-// The commands of tdswitch-monitor (monitor_main.cpp parses the flags into these and calls them).
+// The commands of tdswitch-monitor (bin/monitor_main.cpp parses the flags into these and calls them).
 // Each returns the process exit code: 0 done (also: the run ended while watching, Ctrl-C), 1 no run
 // visible / DDS failure, 2 bad arguments. Diagnostics go to stderr, samples to stdout.
 #include <cstddef>
