@@ -15,3 +15,10 @@ target_link_libraries(tdswitch_fll_export PUBLIC tdswitch_facl)
 add_library(tdswitch_cli cli.cpp)
 tdswitch_folder_includes(tdswitch_cli app PUBLIC)
 target_link_libraries(tdswitch_cli PUBLIC tdswitch_app CLI11::CLI11)
+
+# tdswitch-launch's supervision of the nodes (it joins the run as a participant: DDS).
+if(TARGET tdswitch_runtime)
+  add_library(tdswitch_launcher launcher.cpp)
+  tdswitch_folder_includes(tdswitch_launcher app PUBLIC)
+  target_link_libraries(tdswitch_launcher PUBLIC tdswitch_cli tdswitch_runtime)
+endif()

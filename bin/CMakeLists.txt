@@ -12,7 +12,7 @@ if(TARGET tdswitch_deploy)
   # tdswitch-launch: starts a deployed run's nodes as child processes (also trains the prerequisites
   # in-process, hence tdswitch_app).
   add_executable(tdswitch-launch launch_main.cpp)
-  target_link_libraries(tdswitch-launch PRIVATE tdswitch_runtime tdswitch_cli)
+  target_link_libraries(tdswitch-launch PRIVATE tdswitch_launcher)
   add_dependencies(tdswitch-launch tdswitch-plant tdswitch-controller tdswitch-switch)
 endif()
 if(TARGET tdswitch_monitor)

@@ -1,0 +1,319 @@
+// tdswitch-launch NAME [the options of tdswitch run] --pace lockstep|realtime [--run ID]
+//   [--domain N] [--dds-config FILE]
+// Starts one tdswitch-plant, one tdswitch-controller per agent and one tdswitch-switch per unit
+// (per agent, or one for switch.scope=team) as child processes (fork/exec, the binaries next to
+// this one), every child with the same run id, domain, DDS config and the effective configuration
+// (written to OUT/config.yaml; the seed is in it). Each child's stdout and stderr go to
+// OUT/logs/<role>.log ("controller/diana" -> controller-diana.log); OUT/logs/pids.txt lists
+// "<role> <pid>". SIGINT and SIGTERM are forwarded. When a child fails, the others get a few
+// seconds to notice (the plant names the lost peer itself), then SIGTERM, then SIGKILL; the
+// launcher exits non-zero naming the child. Without --llp (and --hlp, for switch.mode=learned) it
+// first trains them in-process into OUT/pretrain and OUT/switch-train, as `tdswitch run X-deploy`.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/launcher.hpp"
+
+#include "app/cli.hpp"
+#include "app/components.hpp"
+#include "app/config.hpp"
+#include "app/experiments.hpp"
+#include "app/game_setup.hpp"
+#include "app/node_options.hpp"
+#include "app/run_output.hpp"
+#include "runtime/config.hpp"
+#include "runtime/cpu_affinity.hpp"
+#include "runtime/discovery.hpp"
+#include "runtime/qos.hpp"
+
+namespace fs = std::filesystem;
+
+namespace tdswitch::app {
+
+namespace {
+
+volatile sig_atomic_t g_signal = 0;
+void on_signal(int s) { g_signal = s; }
+
+struct Child {
+  std::string role;
+  pid_t pid = -1;
+  bool running = false;
+  int status = 0;
+};
+
+std::string describe(const Child& c) {
+  if (WIFSIGNALED(c.status)) return c.role + " (pid " + std::to_string(c.pid) + ") was killed by signal " +
+                                    std::to_string(WTERMSIG(c.status));
+  return c.role + " (pid " + std::to_string(c.pid) + ") exited with status " + std::to_string(WEXITSTATUS(c.status));
+}
+
+std::string log_name(std::string role) {
+  for (char& ch : role)
+    if (ch == '/') ch = '-';
+  return role + ".log";
+}
+
+pid_t spawn(const fs::path& exe, const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<std::string> all{exe.string()};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+    }
+    ::signal(SIGINT, SIG_DFL);
+    ::signal(SIGTERM, SIG_DFL);
+    ::execv(exe.c_str(), argv.data());
+    std::fprintf(stderr, "tdswitch-launch: cannot start %s\n", exe.c_str());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// Reaps what exited; returns the index of the first child that exited, or -1.
+int reap(std::vector<Child>& children, bool block) {
+  int status = 0;
+  const pid_t pid = ::waitpid(-1, &status, block ? 0 : WNOHANG);
+  if (pid <= 0) return -1;
+  for (size_t i = 0; i < children.size(); ++i)
+    if (children[i].pid == pid) {
+      children[i].running = false;
+      children[i].status = status;
+      return static_cast<int>(i);
+    }
+  return -1;
+}
+
+bool any_running(const std::vector<Child>& children) {
+  for (const auto& c : children)
+    if (c.running) return true;
+  return false;
+}
+
+void signal_all(std::vector<Child>& children, int sig) {
+  for (auto& c : children)
+    if (c.running) ::kill(c.pid, sig);
+}
+
+// Waits up to `grace` for every child to end on its own (reaping), then SIGTERM, then SIGKILL.
+void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
+  auto until = std::chrono::steady_clock::now() + grace;
+  for (int phase = 0; phase < 3 && any_running(children); ++phase) {
+    if (phase == 1) signal_all(children, SIGTERM);
+    if (phase == 2) signal_all(children, SIGKILL);
+    if (phase > 0) until = std::chrono::steady_clock::now() + std::chrono::seconds(phase == 1 ? 5 : 5);
+    while (any_running(children) && std::chrono::steady_clock::now() < until) {
+      if (reap(children, false) < 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+}
+
+// The children of a launch: whatever is still running when the launcher leaves (an error, a
+// signal) gets SIGTERM, then SIGKILL.
+struct Children final {
+  std::vector<Child> list;
+  Children() = default;
+  Children(const Children&) = delete;
+  Children& operator=(const Children&) = delete;
+  ~Children() {
+    signal_all(list, SIGTERM);
+    stop_all(list, std::chrono::milliseconds(0));
+  }
+};
+
+}  // namespace
+
+void LaunchOptions::add_to(CLI::App& cli) {
+  deploy.add_to(cli);
+  cli.add_option("--out", out, "output folder (created if missing)")->required();
+  cli.add_option("--llp", llp, "pretrained LLP policy file (default: pretrain one first)");
+  cli.add_option("--hlp", hlp, "trained HLP policy file (default: train one first)");
+  cli.add_option("--run", run, "run id (default: made from the pid and the clock)");
+  cli.add_option("--cpus", cpus,
+                 "CPUs for every node: a list such as 1 or 0,2-3, 'none', or 'auto' (default): in realtime "
+                 "pacing all nodes on the last CPU this process may use, in lockstep not pinned");
+  cli.add_flag("--quiet", quiet, "no progress lines");
+}
+
+void launch(LaunchOptions options) {
+  // The names the supervision below was written with.
+  const DeployOptions& deploy = options.deploy;
+  std::string& llp = options.llp;
+  std::string& hlp = options.hlp;
+  std::string& run = options.run;
+  std::string& cpus = options.cpus;
+  const std::string& out = options.out;
+  const bool quiet = options.quiet;
+  Children kids;
+  std::vector<Child>& children = kids.list;
+  const app::Config config = deploy.assemble("tdswitch-launch");
+  const std::string& experiment = deploy.experiment;
+  const std::string& pace = deploy.pace;
+  const int domain = deploy.domain;
+  std::string dds_config = deploy.dds_config;
+  if (run.empty()) {
+    timespec t{};
+    clock_gettime(CLOCK_REALTIME, &t);
+    run = "r" + std::to_string(::getpid()) + "-" + std::to_string(t.tv_sec % 100000000);
+  }
+  runtime::validate_run_id(run);
+  if (cpus == "auto")
+    cpus = pace == "realtime" ? std::to_string(runtime::allowed_cpus().back()) : "none";
+  if (cpus != "none") {
+    const auto list = runtime::parse_cpu_list(cpus);
+    const auto allowed = runtime::allowed_cpus();
+    for (const int c : list)
+      if (std::find(allowed.begin(), allowed.end(), c) == allowed.end())
+        throw std::invalid_argument("--cpus " + cpus + ": CPU " + std::to_string(c) + " is not available (this process may use " +
+                                    runtime::format_cpu_list(allowed) + ")");
+    cpus = runtime::format_cpu_list(list);
+  }
+  if (!dds_config.empty()) {
+    runtime::resolve_domain_config(dds_config, nullptr);  // refuses an unreadable file now
+    dds_config = fs::absolute(dds_config).string();
+  }
+  const app::GameSetup setup = app::make_game_setup(config.game(), config);
+  const auto names = setup.game->agent_names();
+  const auto units = app::switch_units(config, names);
+  const std::string& mode = config.choice("switch.mode");
+
+  const fs::path out_dir = fs::absolute(out);
+  app::prepare_output_folder(out_dir);
+  app::prepare_output_folder(out_dir / "logs");
+
+  // Given policy files are checked before anything is trained or started.
+  if (!llp.empty()) {
+    auto agents = app::make_agents(setup, names, static_cast<std::uint64_t>(config.integer("seed")));
+    app::load_llp(agents, names, llp, setup.llp_kind());
+  }
+  if (!hlp.empty() && mode == "learned") {
+    learning_switch::SwitchParams params = app::switch_params_from(config);
+    app::load_hlp(hlp, units, params, static_cast<std::uint64_t>(config.integer("seed")), false, setup.hlp_kind());
+  }
+  // Prerequisites, in-process, as `tdswitch run X-deploy` makes them.
+  if (llp.empty()) {
+    app::RunRequest sub;
+    sub.experiment = setup.name + "-pretrain";
+    sub.out = out_dir / "pretrain";
+    sub.config = config;
+    sub.quiet = quiet;
+    sub.config.set("pretrain.episodes", std::to_string(config.integer("auto.pretrain_episodes")), "auto");
+    if (!quiet) std::fprintf(stderr, "no --llp given: pretraining one in %s\n", sub.out.c_str());
+    app::run_experiment(sub);
+    llp = (sub.out / "policies" / "llp.tdp").string();
+  }
+  if (mode == "learned" && hlp.empty()) {
+    app::RunRequest sub;
+    sub.experiment = setup.name + "-switch-train";
+    sub.out = out_dir / "switch-train";
+    sub.config = config;
+    sub.quiet = quiet;
+    sub.llp = llp;
+    sub.config.set("switch_train.episodes", std::to_string(config.integer("auto.switch_train_episodes")), "auto");
+    sub.config.set("env.schedule", "default", "auto");
+    if (!quiet) std::fprintf(stderr, "no --hlp given: training one in %s\n", sub.out.c_str());
+    app::run_experiment(sub);
+    hlp = (sub.out / "policies" / "hlp.tdp").string();
+  }
+  llp = fs::absolute(llp).string();
+  if (!hlp.empty()) hlp = fs::absolute(hlp).string();
+
+  const fs::path config_path = out_dir / "config.yaml";
+  app::write_file_atomically(config_path, config.to_yaml());
+  std::vector<std::string> common{experiment,          "--config", config_path.string(), "--run", run,
+                                  "--domain",          std::to_string(domain), "--pace", pace,
+                                  "--startup-timeout", std::to_string(deploy.startup_timeout_s)};
+  if (!dds_config.empty()) common.insert(common.end(), {"--dds-config", dds_config});
+  if (cpus != "none") common.insert(common.end(), {"--cpus", cpus});
+
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGINT, &sa, nullptr);
+  ::sigaction(SIGTERM, &sa, nullptr);
+
+  const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
+  auto start = [&](const std::string& role, const std::string& exe, std::vector<std::string> args) {
+    args.insert(args.begin(), common.begin(), common.end());
+    Child c{role, spawn(bin / exe, args, out_dir / "logs" / log_name(role)), true, 0};
+    children.push_back(c);
+  };
+  // Controllers and switches first: the plant starts the clock once they are there.
+  for (const auto& a : names) start("controller/" + a, "tdswitch-controller", {"--agent", a, "--llp", llp, "--out", out_dir.string()});
+  for (const auto& u : units) {
+    std::vector<std::string> args{"--agent", u, "--out", out_dir.string()};
+    if (mode == "learned") args.insert(args.end(), {"--hlp", hlp});
+    start("switch/" + u, "tdswitch-switch", args);
+  }
+  start("plant", "tdswitch-plant", {"--out", out_dir.string(), "--quiet"});
+  // The launcher joins the run too, after the last fork (a child must not inherit DDS threads), so
+  // that tdswitch-monitor shows every process of the launch, the supervisor included.
+  runtime::set_default_domain_config(runtime::resolve_domain_config(dds_config));
+  const runtime::Participant presence(runtime::participant_options(run, "launcher", domain));
+  {
+    std::ofstream pids(out_dir / "logs" / "pids.txt");
+    pids << "launcher " << ::getpid() << '\n';
+    for (const auto& c : children) pids << c.role << ' ' << c.pid << '\n';
+  }
+  if (!quiet)
+    std::fprintf(stderr, "tdswitch-launch: run %s: %zu processes%s, logs in %s\n", run.c_str(), children.size(),
+                 cpus == "none" ? "" : (" on CPU " + cpus).c_str(), (out_dir / "logs").c_str());
+
+  std::string failure;
+  const size_t plant = children.size() - 1;
+  bool forwarded = false;
+  while (any_running(children)) {
+    if (g_signal != 0 && !forwarded) {
+      signal_all(children, SIGTERM);
+      forwarded = true;
+    }
+    const int i = reap(children, false);
+    if (i < 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      continue;
+    }
+    const Child& c = children[static_cast<size_t>(i)];
+    const bool ok = WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0;
+    if (!ok && failure.empty()) {
+      failure = describe(c);
+      // The plant names the lost peer itself within its timeouts: give it time, then stop all.
+      stop_all(children, std::chrono::milliseconds(static_cast<size_t>(i) == plant ? 1000 : 4000));
+    } else if (ok && static_cast<size_t>(i) == plant) {
+      stop_all(children, std::chrono::milliseconds(10000));  // the nodes end after the last episode
+      for (const auto& other : children)
+        if (failure.empty() && !(WIFEXITED(other.status) && WEXITSTATUS(other.status) == 0)) failure = describe(other);
+    }
+  }
+  if (g_signal != 0) throw app::Interrupted("stopped by signal " + std::to_string(g_signal));
+  if (!failure.empty()) {
+    std::string plant_says;
+    std::ifstream log(out_dir / "logs" / "plant.log");
+    for (std::string line; std::getline(log, line);)
+      if (line.find("error") != std::string::npos) plant_says = line;
+    throw std::runtime_error(failure + (plant_says.empty() ? "" : "; " + plant_says) + " (logs in " +
+                             (out_dir / "logs").string() + ")");
+  }
+}
+
+}  // namespace tdswitch::app

@@ -1,0 +1,28 @@
+#pragma once
+// tdswitch-launch's work: a deployed run's nodes as child processes, supervised (app/launcher.cpp
+// says how). Needs the DDS runtime: built as tdswitch_launcher, with TDSWITCH_WITH_DDS only.
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+#include "app/node_options.hpp"
+
+namespace tdswitch::app {
+
+struct LaunchOptions {
+  DeployOptions deploy;
+  std::string out;
+  std::string llp;   // empty: pretrain one first
+  std::string hlp;   // empty: train one first (switch.mode=learned)
+  std::string run;   // empty: made from the pid and the clock
+  std::string cpus = "auto";
+  bool quiet = false;
+
+  void add_to(CLI::App& cli);
+};
+
+// Trains what is missing in-process, starts the nodes, waits for them. Throws Interrupted on a
+// signal, std::runtime_error naming the child that failed, std::invalid_argument for bad options.
+void launch(LaunchOptions options);
+
+}  // namespace tdswitch::app
