@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -72,6 +73,33 @@ struct NodeOptions final : DeployOptions {
     runtime::set_default_domain_config(runtime::resolve_domain_config(dds_config));
     return c;
   }
+};
+
+// The flags of a node that serves one agent, or the team: tdswitch-controller and -switch.
+struct AgentNodeOptions {
+  std::string agent;  // --agent: the agent, or "team"
+  std::string out;
+  double idle_timeout_s = 30.0;
+
+  // `idle_what`: what the node waits for ("an observation", "a report").
+  void add_to(CLI::App& cli, const std::string& agent_help, const std::string& out_help, const std::string& idle_what) {
+    cli.add_option("--agent", agent, agent_help)->required();
+    cli.add_option("--out", out, out_help);
+    cli.add_option("--idle-timeout", idle_timeout_s, "seconds without " + idle_what + " before giving up")
+        ->check(CLI::Range(0.1, 86400.0));
+  }
+};
+
+// A deployed node's command line: NodeOptions in a CLI11 app, then run_tool.
+struct NodeCommand {
+  const char* tool;
+  CLI::App cli;
+  NodeOptions node;
+
+  NodeCommand(const char* tool_name, const std::string& description) : tool(tool_name), cli(description) {
+    node.add_to(cli);
+  }
+  int run(int argc, char** argv, const std::function<int()>& body) { return run_tool(tool, cli, argc, argv, body); }
 };
 
 }  // namespace tdswitch::app

@@ -16,21 +16,20 @@
 using namespace tdswitch;
 
 int main(int argc, char** argv) {
-  const char* tool = "tdswitch-plant";
-  CLI::App cli{"tdswitch-plant: the plant of a deployed run (game, schedule, episode driver over DDS)"};
-  app::NodeOptions node;
-  node.add_to(cli);
+  app::NodeCommand command("tdswitch-plant",
+                           "tdswitch-plant: the plant of a deployed run (game, schedule, episode driver over DDS)");
+  const app::NodeOptions& node = command.node;
   std::string out;
   double step_timeout = 2.0, episode_timeout = 5.0;
   bool quiet = false;
-  cli.add_option("--out", out, "output folder")->required();
-  cli.add_option("--step-timeout", step_timeout, "lockstep: seconds to wait for a step's commands")
+  command.cli.add_option("--out", out, "output folder")->required();
+  command.cli.add_option("--step-timeout", step_timeout, "lockstep: seconds to wait for a step's commands")
       ->check(CLI::Range(0.01, 3600.0));
-  cli.add_option("--episode-timeout", episode_timeout, "seconds to wait for reports and decisions")
+  command.cli.add_option("--episode-timeout", episode_timeout, "seconds to wait for reports and decisions")
       ->check(CLI::Range(0.01, 3600.0));
-  cli.add_flag("--quiet", quiet, "no progress lines");
+  command.cli.add_flag("--quiet", quiet, "no progress lines");
 
-  return app::run_tool(tool, cli, argc, argv, [&] {
+  return command.run(argc, argv, [&] {
     app::RunRequest request;
     request.experiment = node.experiment;
     request.out = out;
@@ -42,7 +41,7 @@ int main(int argc, char** argv) {
     deploy::PlantNode plant({{node.run, node.pacing(), app::game_period(setup, request.config), seconds(step_timeout),
                               seconds(episode_timeout), names, app::switch_units(request.config, names),
                               setup.game->observation_size(), setup.llp.action_min, setup.llp.action_max},
-                             node.domain, tool, node.startup_timeout_s});
+                             node.domain, command.tool, node.startup_timeout_s});
     if (plant.configure() == deploy::NodeResult::kInterrupted) throw app::Interrupted("interrupted");
     request.remote_agents = &plant.agents();
     request.remote_switches = &plant.switches();

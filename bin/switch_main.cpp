@@ -15,39 +15,36 @@
 using namespace tdswitch;
 
 int main(int argc, char** argv) {
-  const char* tool = "tdswitch-switch";
-  CLI::App cli{"tdswitch-switch: the learning switch (HLP) of one agent, or of the team, in a deployed run"};
-  app::NodeOptions node;
-  node.add_to(cli);
-  std::string unit, hlp, out;
-  double idle_timeout = 60.0;
-  cli.add_option("--agent", unit, "the agent, or 'team' with switch.scope=team")->required();
-  cli.add_option("--hlp", hlp, "trained HLP policy file (switch.mode=learned)");
-  cli.add_option("--out", out, "output folder: a learned switch saves OUT/policies/hlp_<unit>.tdp");
-  cli.add_option("--idle-timeout", idle_timeout, "seconds without a report before giving up")
-      ->check(CLI::Range(0.1, 86400.0));
+  app::NodeCommand command("tdswitch-switch",
+                           "tdswitch-switch: the learning switch (HLP) of one agent, or of the team, in a deployed run");
+  const app::NodeOptions& node = command.node;
+  app::AgentNodeOptions served{.agent = {}, .out = {}, .idle_timeout_s = 60.0};
+  served.add_to(command.cli, "the agent, or 'team' with switch.scope=team",
+                "output folder: a learned switch saves OUT/policies/hlp_<unit>.tdp", "a report");
+  std::string hlp;
+  command.cli.add_option("--hlp", hlp, "trained HLP policy file (switch.mode=learned)");
 
-  return app::run_tool(tool, cli, argc, argv, [&] {
+  return command.run(argc, argv, [&] {
     const app::Config config = node.make_config();
     const app::GameSetup setup = app::make_game_setup(config.game(), config);
     const auto& names = setup.game->agent_names();
-    app::require_switch_unit(config, names, unit);
+    app::require_switch_unit(config, names, served.agent);
     const int episodes = static_cast<int>(config.integer("deploy.episodes"));
-    app::SwitchPolicyFor policy = app::make_switch_policy(config, setup, unit, hlp);
+    app::SwitchPolicyFor policy = app::make_switch_policy(config, setup, served.agent, hlp);
     const auto schedule = app::make_schedule(setup, config, setup.deploy_schedule, episodes,
                                              static_cast<int>(config.integer("env.change_every")));
 
-    deploy::SwitchNode node_switch({node.run, node.domain, unit,
-                                    unit == "team" ? names : std::vector<std::string>{unit}, tool,
-                                    node.startup_timeout(), idle_timeout, episodes, app::team_combine_from(config)},
+    deploy::SwitchNode node_switch({node.run, node.domain, served.agent,
+                                    served.agent == "team" ? names : std::vector<std::string>{served.agent}, command.tool,
+                                    node.startup_timeout(), served.idle_timeout_s, episodes, app::team_combine_from(config)},
                                    *policy.policy, schedule);
     if (node_switch.configure() == deploy::NodeResult::kInterrupted) return app::kExitSignal;
     if (node_switch.run() == deploy::NodeResult::kInterrupted) return app::kExitSignal;
     node_switch.shutdown();
-    if (policy.learned != nullptr && !out.empty()) {
-      std::filesystem::create_directories(std::filesystem::path(out) / "policies");
-      facl::write_policy_file(std::filesystem::path(out) / "policies" / ("hlp_" + unit + ".tdp"),
-                              app::hlp_file({policy.learned}, {unit}, policy.params, setup.hlp_kind()));
+    if (policy.learned != nullptr && !served.out.empty()) {
+      std::filesystem::create_directories(std::filesystem::path(served.out) / "policies");
+      facl::write_policy_file(std::filesystem::path(served.out) / "policies" / ("hlp_" + served.agent + ".tdp"),
+                              app::hlp_file({policy.learned}, {served.agent}, policy.params, setup.hlp_kind()));
     }
     return app::kExitOk;
   });

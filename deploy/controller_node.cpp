@@ -48,16 +48,14 @@ ControllerNode::~ControllerNode() = default;
 
 NodeResult ControllerNode::configure() {
   const std::string role = "controller/" + options_.agent;
-  participant_ = std::make_unique<Participant>(participant_options(options_.run, role, options_.domain));
-  barrier_ = std::make_unique<DiscoveryBarrier>(*participant_, options_.run);
-  signals_.notify(barrier_->waitset());
+  member_ = std::make_unique<RunMembership>(options_.run, role, options_.domain);
   const std::vector<std::string> peers{"plant"};
-  if (!barrier_->wait_for(peers, options_.startup_timeout)) return NodeResult::kInterrupted;
-  endpoints_ = std::make_unique<Endpoints>(*participant_, options_);
+  if (!member_->wait_for(signals_, peers, options_.startup_timeout)) return NodeResult::kInterrupted;
+  endpoints_ = std::make_unique<Endpoints>(member_->participant, options_);
   signals_.notify(endpoints_->waitset);
   if (!endpoints_->command_writer.wait_for_readers(1, options_.startup_timeout))
     throw std::runtime_error("the plant of run " + options_.run + " did not subscribe to commands");
-  endpoints_->stats = std::make_unique<LoopStatsPublisher>(*participant_, options_.run, role, options_.process,
+  endpoints_->stats = std::make_unique<LoopStatsPublisher>(member_->participant, options_.run, role, options_.process,
                                                            options_.pacing, options_.period);
   return NodeResult::kDone;
 }
@@ -138,8 +136,8 @@ NodeResult ControllerNode::run() {
       const auto seen = last_seen_;
       const int at = protocol_.started();
       lock.unlock();
-      barrier_->update();
-      if (!barrier_->present("plant"))
+      member_->barrier.update();
+      if (!member_->barrier.present("plant"))
         throw std::runtime_error("lost participant plant (run " + options_.run + ", episode " + std::to_string(at) + ")");
       if (std::chrono::steady_clock::now() - seen > std::chrono::duration<double>(options_.idle_timeout_s))
         throw std::runtime_error("no observation for " + std::to_string(options_.idle_timeout_s) + " s (run " +

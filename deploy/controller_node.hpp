@@ -17,6 +17,7 @@
 #include "controllers/llp_agent.hpp"
 #include "deploy/controller_protocol.hpp"
 #include "deploy/node_result.hpp"
+#include "deploy/run_membership.hpp"
 #include "runtime/dds.hpp"
 #include "runtime/discovery.hpp"
 #include "runtime/qos.hpp"
@@ -58,8 +59,7 @@ class ControllerNode final {
   std::mutex mutex_;  // protocol_ and last_seen_: the listener's thread and run()'s
   std::chrono::steady_clock::time_point last_seen_ = std::chrono::steady_clock::now();
   runtime::ShutdownOnSignal signals_;
-  std::unique_ptr<runtime::Participant> participant_;
-  std::unique_ptr<runtime::DiscoveryBarrier> barrier_;
+  std::unique_ptr<RunMembership> member_;
   std::unique_ptr<Endpoints> endpoints_;
   std::unique_ptr<runtime::Listener> listener_;  // last: unset before the readers go
 };

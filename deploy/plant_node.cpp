@@ -34,14 +34,12 @@ NodeResult PlantNode::configure() {
   const PlantLinkOptions& o = options_.link;
   const auto startup_timeout =
       std::chrono::nanoseconds(static_cast<std::int64_t>(options_.startup_timeout_s * 1e9));
-  participant_ = std::make_unique<Participant>(participant_options(o.run, "plant", options_.domain));
-  barrier_ = std::make_unique<DiscoveryBarrier>(*participant_, o.run);
-  signals_.notify(barrier_->waitset());
+  member_ = std::make_unique<RunMembership>(o.run, "plant", options_.domain);
   std::vector<std::string> roles;
   for (const auto& a : o.agents) roles.push_back("controller/" + a);
   for (const auto& u : o.units) roles.push_back("switch/" + u);
-  if (!barrier_->wait_for(roles, startup_timeout)) return NodeResult::kInterrupted;
-  entities_ = std::make_unique<Entities>(*participant_, *barrier_, options_);
+  if (!member_->wait_for(signals_, roles, startup_timeout)) return NodeResult::kInterrupted;
+  entities_ = std::make_unique<Entities>(member_->participant, member_->barrier, options_);
   PlantLink& link = entities_->link;
   signals_.notify(link.commands_waitset());
   signals_.notify(link.reports_waitset());
@@ -49,7 +47,7 @@ NodeResult PlantNode::configure() {
   if (!link.wait_matched(startup_timeout))
     throw std::runtime_error("the peers of run " + o.run + " were discovered but their endpoints did not match within " +
                              std::to_string(options_.startup_timeout_s) + " s");
-  entities_->stats = std::make_unique<LoopStatsPublisher>(*participant_, o.run, "plant", options_.process, o.pacing,
+  entities_->stats = std::make_unique<LoopStatsPublisher>(member_->participant, o.run, "plant", options_.process, o.pacing,
                                                           o.period);
   entities_->agents = std::make_unique<DdsAgentPort>(link);
   entities_->switches = std::make_unique<DdsSwitchPort>(link);

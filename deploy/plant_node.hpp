@@ -17,6 +17,7 @@
 
 #include "deploy/dds_ports.hpp"
 #include "deploy/node_result.hpp"
+#include "deploy/run_membership.hpp"
 #include "plant/episode_driver.hpp"
 #include "runtime/dds.hpp"
 
@@ -50,8 +51,7 @@ class PlantNode final {
   struct Entities;
   PlantNodeOptions options_;
   runtime::ShutdownOnSignal signals_;
-  std::unique_ptr<runtime::Participant> participant_;
-  std::unique_ptr<runtime::DiscoveryBarrier> barrier_;
+  std::unique_ptr<RunMembership> member_;
   std::unique_ptr<Entities> entities_;
 };
 

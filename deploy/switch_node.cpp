@@ -39,12 +39,10 @@ SwitchNode::~SwitchNode() = default;
 
 NodeResult SwitchNode::configure() {
   const std::string role = "switch/" + options_.unit;
-  participant_ = std::make_unique<Participant>(participant_options(options_.run, role, options_.domain));
-  barrier_ = std::make_unique<DiscoveryBarrier>(*participant_, options_.run);
-  signals_.notify(barrier_->waitset());
+  member_ = std::make_unique<RunMembership>(options_.run, role, options_.domain);
   const std::vector<std::string> peers{"plant"};
-  if (!barrier_->wait_for(peers, options_.startup_timeout)) return NodeResult::kInterrupted;
-  endpoints_ = std::make_unique<Endpoints>(*participant_, options_, role);
+  if (!member_->wait_for(signals_, peers, options_.startup_timeout)) return NodeResult::kInterrupted;
+  endpoints_ = std::make_unique<Endpoints>(member_->participant, options_, role);
   signals_.notify(endpoints_->waitset);
   return NodeResult::kDone;
 }
@@ -85,8 +83,8 @@ NodeResult SwitchNode::run() {
       e.stats.count_iteration();
     }
     if (w.timed_out() && reports_.next() <= options_.episodes) {
-      barrier_->update();
-      if (!barrier_->present("plant"))
+      member_->barrier.update();
+      if (!member_->barrier.present("plant"))
         throw std::runtime_error("lost participant plant (run " + options_.run + ", episode " +
                                  std::to_string(reports_.next()) + ")");
       if (std::chrono::steady_clock::now() - last_seen > std::chrono::duration<double>(options_.idle_timeout_s))

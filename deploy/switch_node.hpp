@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "deploy/node_result.hpp"
+#include "deploy/run_membership.hpp"
 #include "deploy/report_aggregator.hpp"
 #include "plant/environment.hpp"
 #include "runtime/dds.hpp"
@@ -58,8 +59,7 @@ class SwitchNode final {
   const plant::EnvironmentSchedule& schedule_;
   ReportAggregator reports_;
   runtime::ShutdownOnSignal signals_;
-  std::unique_ptr<runtime::Participant> participant_;
-  std::unique_ptr<runtime::DiscoveryBarrier> barrier_;
+  std::unique_ptr<RunMembership> member_;
   std::unique_ptr<Endpoints> endpoints_;
 };
 
