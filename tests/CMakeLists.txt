@@ -107,6 +107,12 @@ if(TARGET tdswitch_runtime)
   tdswitch_runtime_test(runtime/timing_series_test.cpp)
   tdswitch_runtime_test(runtime/fixed_rate_loop_test.cpp TIMING)
 
+  # The driver's DDS ports against a fake peer in the same process (label dds).
+  add_executable(dds_ports_test deploy/dds_ports_test.cpp)
+  set_target_properties(dds_ports_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(dds_ports_test PRIVATE GTest::gtest_main tdswitch_deploy)
+  gtest_discover_tests(dds_ports_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds TIMEOUT 60)
+
   # Deployed runs (tdswitch-launch, the nodes, a rogue publisher): bash scripts, label "dds", each
   # with its own run ids and temporary folder, killing what it started by pid.
   add_executable(rogue_publisher deploy/rogue_publisher.cpp)

@@ -1,0 +1,174 @@
+// The driver's DDS ports against a fake controller and switch in this process, on a partition of
+// their own: drops are counted and never applied, an unanswered observation is re-sent, and in real
+// time a late command is a deadline miss that holds the last action.
+#include "deploy/dds_ports.hpp"
+
+#include <gtest/gtest.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace tdswitch::deploy {
+namespace {
+
+using namespace std::chrono_literals;
+using namespace tdswitch::runtime;
+
+std::string unique_run() {
+  static std::atomic<int> counter{0};
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return "ports-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
+         std::to_string(t.tv_nsec % 1000000);
+}
+
+// One agent "a" with its own switch: the controller's and switch's endpoints, answered by hand.
+class FakePeer final {
+ public:
+  FakePeer(const std::string& run, Pacing pacing, std::chrono::nanoseconds period)
+      : run_(run),
+        controller_(participant_options(run, "controller/a")),
+        switch_(participant_options(run, "switch/a")),
+        publisher_(controller_, partition_qos(run)),
+        subscriber_(controller_, partition_qos(run)),
+        switch_publisher_(switch_, partition_qos(run)),
+        start_topic_(make_topic<tdswitch_msg_EpisodeStart>(controller_)),
+        observation_topic_(make_topic<tdswitch_msg_AgentObservation>(controller_, pacing, period)),
+        command_topic_(make_topic<tdswitch_msg_AgentCommand>(controller_, pacing, period)),
+        report_topic_(make_topic<tdswitch_msg_EpisodeReport>(controller_)),
+        decision_topic_(make_topic<tdswitch_msg_SwitchDecision>(switch_)),
+        start_reader_(make_reader(subscriber_, start_topic_)),
+        observation_reader_(make_reader(subscriber_, observation_topic_, pacing, period)),
+        command_writer_(make_writer(publisher_, command_topic_, pacing, period)),
+        report_writer_(make_writer(publisher_, report_topic_)),
+        decision_writer_(make_writer(switch_publisher_, decision_topic_)),
+        waitset_(controller_) {
+    waitset_.attach(observation_reader_, 1);
+  }
+
+  // The observations received within `timeout`, as (episode, step), at most `count`.
+  std::vector<std::pair<int, int>> receive(std::size_t count, std::chrono::nanoseconds timeout) {
+    std::vector<std::pair<int, int>> got;
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (got.size() < count && std::chrono::steady_clock::now() < end) {
+      waitset_.wait(20ms);
+      observation_reader_.take_each(
+          [&](const tdswitch_msg_AgentObservation& o, const dds_sample_info_t&) { got.emplace_back(o.episode, o.step); });
+    }
+    return got;
+  }
+
+  void command(int episode, int step, double action) {
+    tdswitch_msg_AgentCommand c{};
+    c.agent = const_cast<char*>("a");
+    c.run = const_cast<char*>(run_.c_str());
+    c.episode = episode;
+    c.step = step;
+    c.action = action;
+    command_writer_.write(c);
+  }
+
+ private:
+  std::string run_;
+  Participant controller_;
+  Participant switch_;
+  Publisher publisher_;
+  Subscriber subscriber_;
+  Publisher switch_publisher_;
+  Topic<tdswitch_msg_EpisodeStart> start_topic_;
+  Topic<tdswitch_msg_AgentObservation> observation_topic_;
+  Topic<tdswitch_msg_AgentCommand> command_topic_;
+  Topic<tdswitch_msg_EpisodeReport> report_topic_;
+  Topic<tdswitch_msg_SwitchDecision> decision_topic_;
+  Reader<tdswitch_msg_EpisodeStart> start_reader_;
+  Reader<tdswitch_msg_AgentObservation> observation_reader_;
+  Writer<tdswitch_msg_AgentCommand> command_writer_;
+  Writer<tdswitch_msg_EpisodeReport> report_writer_;
+  Writer<tdswitch_msg_SwitchDecision> decision_writer_;
+  WaitSet waitset_;
+};
+
+PlantLinkOptions options(const std::string& run, Pacing pacing, std::chrono::nanoseconds period) {
+  PlantLinkOptions o;
+  o.run = run;
+  o.pacing = pacing;
+  o.period = period;
+  o.step_timeout = 5s;
+  o.agents = {"a"};
+  o.units = {"a"};
+  o.observation_size = 1;
+  return o;
+}
+
+plant::StepMessage message(int step, const std::vector<double>& observation, const std::vector<double>& reward) {
+  return {1, step, step == 0 ? msg::StepStatus::kFirst : msg::StepStatus::kRunning, observation, reward};
+}
+
+TEST(DdsAgentPort, DropsStaleAndInvalidCommandsAndResendsAnUnansweredObservation) {
+  const std::string run = unique_run();
+  Participant plant(participant_options(run, "plant"));
+  DiscoveryBarrier barrier(plant, run);
+  PlantLink link(plant, barrier, options(run, Pacing::kLockstep, {}));
+  FakePeer peer(run, Pacing::kLockstep, {});
+  ASSERT_TRUE(link.wait_matched(10s));
+  DdsAgentPort port(link);
+
+  std::thread controller([&] {
+    // Ignore the first observation: the port re-sends it after 100 ms.
+    const auto got = peer.receive(2, 5s);
+    ASSERT_EQ(got.size(), 2u);
+    EXPECT_EQ(got[1], got[0]);  // the same observation again
+    peer.command(1, 7, 0.1);         // another step: stale
+    peer.command(1, 0, std::nan(""));  // invalid
+    peer.command(1, 0, 2.0);         // out of [-1, 1]: invalid
+    peer.command(1, 0, 0.25);        // the answer
+  });
+  const std::vector<double> observation{0.5}, reward{0.0};
+  std::vector<double> actions{0.0};
+  port.exchange(message(0, observation, reward), actions);
+  controller.join();
+
+  EXPECT_EQ(actions[0], 0.25);
+  const PortCounters& c = link.counters();
+  EXPECT_EQ(c.steps, 1u);
+  EXPECT_GE(c.resent, 1u);
+  EXPECT_EQ(c.stale_dropped, 1u);
+  EXPECT_EQ(c.invalid_dropped, 2u);
+  EXPECT_EQ(c.deadline_misses, 0u);
+}
+
+TEST(DdsAgentPort, RealTimeHoldsTheLastActionWhenACommandMissesItsPeriod) {
+  const std::string run = unique_run();
+  const auto period = 20ms;
+  Participant plant(participant_options(run, "plant"));
+  DiscoveryBarrier barrier(plant, run);
+  PlantLink link(plant, barrier, options(run, Pacing::kRealtime, period));
+  FakePeer peer(run, Pacing::kRealtime, period);
+  ASSERT_TRUE(link.wait_matched(10s));
+  DdsAgentPort port(link);
+
+  std::thread controller([&] {
+    ASSERT_EQ(peer.receive(1, 5s).size(), 1u);
+    peer.command(1, 0, 0.75);  // step 0 answered; step 1 never is
+    peer.receive(1, 1s);
+  });
+  const std::vector<double> observation{0.5}, reward{0.0};
+  std::vector<double> actions{0.0};
+  port.exchange(message(0, observation, reward), actions);  // the handshake: no deadline yet
+  EXPECT_EQ(actions[0], 0.75);
+  actions[0] = 0.0;
+  port.exchange(message(1, observation, reward), actions);  // unanswered: returns after one period
+  controller.join();
+
+  EXPECT_EQ(actions[0], 0.75);  // held
+  EXPECT_EQ(link.counters().deadline_misses, 1u);
+  EXPECT_EQ(link.counters().steps, 2u);
+}
+
+}  // namespace
+}  // namespace tdswitch::deploy
