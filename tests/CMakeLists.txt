@@ -58,6 +58,7 @@ tdswitch_cli_test(switch_reaction 300)
 tdswitch_unit_test(plant/territory_test.cpp)
 tdswitch_unit_test(app/config_test.cpp)
 target_link_libraries(config_test PRIVATE tdswitch_app)
+tdswitch_unit_test(app/cli_test.cpp LINKS tdswitch_cli)
 tdswitch_unit_test(plant/scripted_opponents_test.cpp)
 # The deployed nodes' protocols, without DDS (deploy/ is built only with TDSWITCH_WITH_DDS).
 if(TARGET tdswitch_deploy_protocol)

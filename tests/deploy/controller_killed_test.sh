@@ -30,7 +30,7 @@ set +e
 wait "$launch"
 rc=$?
 set -e
-[ "$rc" -ne 0 ] || fail "tdswitch-launch exited 0 after a child was killed"
+[ "$rc" -eq 1 ] || fail "tdswitch-launch exited $rc after a child was killed (a lost peer is a runtime failure: 1)"
 grep -q "controller/diana" "$T/launch.out" || fail "the launcher did not name the killed child"
 n=$(rows "$T/dds/episodes.csv")
 [ $(( (n - 1) % 2 )) -eq 0 ] || fail "a partial episode in episodes.csv ($n lines)"

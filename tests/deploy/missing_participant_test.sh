@@ -15,7 +15,7 @@ rc=$?
 set -e
 ms=$(( ($(date +%s%N) - start) / 1000000 ))
 cat "$T/plant.err"
-[ "$rc" -ne 0 ] || fail "the plant exited 0 without its switch"
+[ "$rc" -eq 1 ] || fail "the plant exited $rc without its switch (a missing peer is a runtime failure: 1)"
 grep -q "switch/team" "$T/plant.err" || fail "the error does not name switch/team"
 grep -o "no participant for [^(]*" "$T/plant.err" | grep -q "controller/" && fail "names a present controller as missing"
 [ "$ms" -lt 4500 ] || fail "took ${ms} ms with a 2 s start-up timeout"
