@@ -1,15 +1,27 @@
 # Unit tests: one executable per unit, named after it (tests/<folder>/<unit>_test.cpp). Every test
 # is labelled "unit" and must finish well within its 60 s timeout (the whole suite takes seconds).
+# A test links only the library of its folder (tests/plant/x_test.cpp: tdswitch_plant).
 include(GoogleTest)
 
+# The floors as include edges between folders (DESIGN.md, Layout): fails on a forbidden include.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layout.include_edges
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/include_edges.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layout.include_edges PROPERTIES LABELS unit TIMEOUT 60)
+
+# LINKS names the libraries when the folder's default (tdswitch_<folder>) is more than the unit needs.
 function(tdswitch_unit_test source)
+  cmake_parse_arguments(ARG "" "" "LINKS" ${ARGN})
   get_filename_component(name ${source} NAME_WE)
+  get_filename_component(folder ${source} DIRECTORY)
+  if(NOT ARG_LINKS)
+    set(ARG_LINKS tdswitch_${folder})
+  endif()
   add_executable(${name} ${source})
   # Test binaries stay out of build/bin, which holds what users run.
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock tdswitch_facl tdswitch_plant
-                                        tdswitch_controllers tdswitch_switch)
+  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock ${ARG_LINKS})
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 30
     PROPERTIES LABELS unit TIMEOUT 60)
@@ -24,6 +36,7 @@ tdswitch_unit_test(facl/random_test.cpp)
 tdswitch_unit_test(facl/normal_test.cpp)
 tdswitch_unit_test(plant/hallway_test.cpp)
 tdswitch_unit_test(plant/environment_test.cpp)
+tdswitch_unit_test(plant/episode_driver_test.cpp)
 tdswitch_unit_test(controllers/llp_agent_test.cpp)
 tdswitch_unit_test(switch/learning_switch_test.cpp)
 tdswitch_unit_test(switch/baseline_switches_test.cpp)
@@ -47,10 +60,18 @@ tdswitch_cli_test(switch_reaction 300)
 tdswitch_cli_test(cross_llp 600)
 tdswitch_unit_test(plant/territory_test.cpp)
 tdswitch_unit_test(app/config_test.cpp)
-target_link_libraries(config_test PRIVATE tdswitch_app)
-tdswitch_unit_test(app/calibration_test.cpp)
-target_link_libraries(calibration_test PRIVATE tdswitch_app)
+tdswitch_unit_test(app/calibration_test.cpp LINKS tdswitch_app)
+tdswitch_unit_test(app/cli_test.cpp LINKS tdswitch_cli)
 tdswitch_unit_test(plant/scripted_opponents_test.cpp)
+# The deployed nodes' protocols, without DDS (deploy/ is built only with TDSWITCH_WITH_DDS).
+if(TARGET tdswitch_deploy_protocol)
+  tdswitch_unit_test(deploy/controller_protocol_test.cpp LINKS tdswitch_deploy_protocol)
+  tdswitch_unit_test(deploy/report_aggregator_test.cpp LINKS tdswitch_deploy_protocol)
+  tdswitch_unit_test(deploy/plant_summary_test.cpp)
+endif()
+if(TARGET tdswitch_monitor_rate)
+  tdswitch_unit_test(monitor/rate_test.cpp LINKS tdswitch_monitor_rate)
+endif()
 
 # DDS runtime tests (runtime/): labelled "dds", the loop-timing ones also "timing" (run serially, so
 # that no other test competes for the 2 cores). Each test uses its own run id, hence partition, and
@@ -89,6 +110,17 @@ if(TARGET tdswitch_runtime)
   tdswitch_runtime_test(runtime/cpu_affinity_test.cpp)
   tdswitch_runtime_test(runtime/timing_series_test.cpp)
   tdswitch_runtime_test(runtime/fixed_rate_loop_test.cpp TIMING)
+
+  # The driver's DDS ports against a fake peer in the same process (label dds).
+  add_executable(dds_ports_test deploy/dds_ports_test.cpp)
+  set_target_properties(dds_ports_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(dds_ports_test PRIVATE GTest::gtest_main tdswitch_deploy)
+  gtest_discover_tests(dds_ports_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds TIMEOUT 60)
+  # The monitor's run graph from the built-in topics, against participants of the same process.
+  add_executable(run_graph_test monitor/run_graph_test.cpp)
+  set_target_properties(run_graph_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(run_graph_test PRIVATE GTest::gtest_main tdswitch_monitor)
+  gtest_discover_tests(run_graph_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds TIMEOUT 60)
 
   # Deployed runs (tdswitch-launch, the nodes, a rogue publisher): bash scripts, label "dds", each
   # with its own run ids and temporary folder, killing what it started by pid.

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <iostream>
 
+#include "app/cli.hpp"
 #include "app/config.hpp"
 #include "app/cross_evaluation.hpp"
 #include "app/evaluation.hpp"
@@ -13,24 +14,14 @@
 #include "app/fll_export.hpp"
 #include "facl/policy_file.hpp"
 
-namespace {
-
-int fail(const std::string& message) {
-  std::fprintf(stderr, "tdswitch: error: %s\n", message.c_str());
-  return 2;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace tdswitch::app;
   CLI::App cli{"tdswitch: hierarchical reinforcement learning with a learning switch (in-process experiments)"};
   cli.require_subcommand(1);
 
-  std::string experiment, out, config_file, hlp;
+  std::string experiment, out, hlp;
   std::vector<std::string> llps;
-  std::vector<std::string> sets;
-  std::optional<std::int64_t> seed, episodes;
+  ConfigOptions run_config;
   bool plot = false, quiet = false;
   std::string names;
   for (const auto& n : experiment_names()) names += (names.empty() ? "" : ", ") + n;
@@ -38,10 +29,7 @@ int main(int argc, char** argv) {
   auto* run = cli.add_subcommand("run", "run an experiment: " + names);
   run->add_option("name", experiment, "experiment: " + names)->required();
   run->add_option("--out", out, "output folder (created if missing)")->required();
-  run->add_option("--config", config_file, "YAML file overriding the embedded defaults");
-  run->add_option("--set", sets, "override one key: --set key=value (repeatable; after --config)");
-  run->add_option("--seed", seed, "run seed (same as --set seed=N)");
-  run->add_option("--episodes", episodes, "episodes of this experiment (e.g. pretrain.episodes)");
+  run_config.add_to(*run, "episodes of this experiment (e.g. pretrain.episodes)");
   run->add_option("--llp", llps, "pretrained LLP policy file (*-switch-train: repeat to train one switch over several)");
   run->add_option("--hlp", hlp, "trained HLP (learning switch) policy file");
   run->add_flag("--plot", plot, "also draw OUT/plot.png (TD std, TD mean, success and switch state)");
@@ -67,7 +55,7 @@ int main(int argc, char** argv) {
   evaluate->add_option("--game", cross.game, "cross-LLP: hallway or territory")->check(CLI::IsMember({"hallway", "territory"}));
   evaluate->add_option("--hlp", eval_hlps, "trained HLP file; repeat for several switch-training seeds");
   evaluate->add_option("--seeds", eval.seeds, "deployment seeds, e.g. 1,2,3")->delimiter(',')->default_str("1,2,3");
-  evaluate->add_option("--modes", eval.modes, "switch modes, e.g. learned,off,on,threshold")->delimiter(',');
+  evaluate->add_option("--modes", eval.modes, "switch modes, e.g. learned,off,on,threshold,cusum")->delimiter(',');
   evaluate->add_option("--config", eval_config, "YAML file overriding the embedded defaults");
   evaluate->add_option("--set", eval_sets, "override one key for every run (repeatable)");
   evaluate->add_option("--episodes", eval_episodes, "deploy episodes per run");
@@ -84,17 +72,7 @@ int main(int argc, char** argv) {
   export_cmd->add_option("--fll", export_file, "policy file (.tdp)")->required();
   export_cmd->add_option("--entry", export_entry, "entry to write, e.g. diana/actor (needed when the file has several)");
 
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return cli.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return cli.exit(e);
-  } catch (const CLI::ParseError& e) {
-    return fail(std::string(e.what()) + " (see 'tdswitch --help')");
-  }
-
-  try {
+  return run_tool("tdswitch", cli, argc, argv, [&] {
     if (config_cmd->parsed()) {
       std::fputs(Config(config_game).to_yaml(true).c_str(), stdout);
       return 0;
@@ -104,17 +82,17 @@ int main(int argc, char** argv) {
       const auto& entry = select_entry(file, export_entry, export_file);
       const std::string fll = to_fll(entry, "tdswitch policy " + file.kind + ", entry " + entry.name);
       if (std::fwrite(fll.data(), 1, fll.size(), stdout) != fll.size() || std::fflush(stdout) != 0)
-        return fail("cannot write the FLL to stdout");
+        throw std::runtime_error("cannot write the FLL to stdout");
       return 0;
     }
     if (evaluate->parsed() && !cross.pretrain_seeds.empty()) {
       if (!eval_llp.empty() || !eval_hlps.empty())
-        return fail("evaluate: --pretrain-seeds trains its own LLPs and switches; drop --llp and --hlp");
+        throw ConfigError("evaluate: --pretrain-seeds trains its own LLPs and switches; drop --llp and --hlp");
+      if (eval_episodes) throw ConfigError("evaluate: --episodes: each --schedules entry has its own length");
       cross.out = eval_out;
       cross.config = Config(cross.game);
       if (!eval_config.empty()) cross.config.load_yaml_file(eval_config);
       for (const auto& s : eval_sets) cross.config.set_assignment(s);
-      if (eval_episodes) return fail("evaluate: --episodes: each --schedules entry has its own length");
       if (!eval.seeds.empty()) cross.seeds = eval.seeds;
       cross.modes = eval.modes.empty() ? std::vector<std::string>{"learned", "off", "on", "threshold"} : eval.modes;
       if (cross.schedules.empty())
@@ -126,7 +104,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (evaluate->parsed()) {
-      if (eval_llp.empty()) return fail("evaluate: --llp is required (or --pretrain-seeds for the cross-LLP protocol)");
+      if (eval_llp.empty()) throw ConfigError("evaluate: --llp is required (or --pretrain-seeds for the cross-LLP protocol)");
       eval.out = eval_out;
       eval.llp = eval_llp;
       for (const auto& h : eval_hlps) eval.hlps.emplace_back(h);
@@ -143,22 +121,15 @@ int main(int argc, char** argv) {
     request.out = out;
     request.plot = plot;
     request.quiet = quiet;
-    const std::string episodes_key_name = episodes_key(experiment);  // unknown experiment: refused here
-    request.config = Config(game_of_experiment(experiment));
-    if (!config_file.empty()) request.config.load_yaml_file(config_file);
-    for (const auto& s : sets) request.config.set_assignment(s);
-    if (seed) request.config.set("seed", std::to_string(*seed), "--seed");
-    if (episodes) request.config.set(episodes_key_name, std::to_string(*episodes), "--episodes");
+    request.config = run_config.assemble(experiment);
     if (llps.size() > 1 && !experiment.ends_with("-switch-train"))
-      return fail("--llp: several are accepted by *-switch-train only");
+      throw ConfigError("--llp: several are accepted by *-switch-train only");
     for (const auto& l : llps)
-      if (l.empty()) return fail("--llp: an empty path");
+      if (l.empty()) throw ConfigError("--llp: an empty path");
     if (!llps.empty()) request.llp = llps[0];
     for (size_t i = 1; i < llps.size(); ++i) request.more_llps.emplace_back(llps[i]);
     if (!hlp.empty()) request.hlp = hlp;
     run_experiment(request);
-  } catch (const std::exception& e) {
-    return fail(e.what());
-  }
-  return 0;
+    return kExitOk;
+  });
 }

@@ -1,0 +1,51 @@
+// tdswitch-controller --agent NAME: one agent's LLP (controllers/llp_agent) behind DDS
+// (deploy/controller_node). Built with app::make_agents / load_llp (rng stream "llp/<name>"), so it
+// acts exactly as the in-process agent. After the last episode it saves its policy
+// (OUT/policies/llp_<agent>.tdp or --policy-out), atomically.
+#include <filesystem>
+
+#include "app/cli.hpp"
+#include "app/components.hpp"
+#include "app/game_setup.hpp"
+#include "app/node_options.hpp"
+#include "app/node_setup.hpp"
+#include "deploy/controller_node.hpp"
+
+using namespace tdswitch;
+
+int main(int argc, char** argv) {
+  app::NodeCommand command("tdswitch-controller", "tdswitch-controller: one agent's LLP in a deployed run");
+  const app::NodeOptions& node = command.node;
+  app::AgentNodeOptions served;
+  served.add_to(command.cli, "the agent (as the game names it)",
+                "output folder: the policy goes to OUT/policies/llp_<agent>.tdp", "an observation");
+  std::string llp, policy_out;
+  command.cli.add_option("--llp", llp, "pretrained LLP policy file")->required();
+  command.cli.add_option("--policy-out", policy_out, "where to save the policy (instead of OUT/policies/...)");
+
+  return command.run(argc, argv, [&] {
+    const app::Config config = node.make_config();
+    const app::GameSetup setup = app::make_game_setup(config.game(), config);
+    app::require_agent(setup, served.agent);
+    if (served.out.empty() && policy_out.empty()) throw std::invalid_argument("give --out or --policy-out");
+    const std::filesystem::path policy_path =
+        !policy_out.empty() ? std::filesystem::path(policy_out)
+                            : std::filesystem::path(served.out) / "policies" / ("llp_" + served.agent + ".tdp");
+    auto agents = app::make_agents(setup, {served.agent}, static_cast<std::uint64_t>(config.integer("seed")));
+    app::load_llp(agents, {served.agent}, llp, setup.llp_kind());
+
+    deploy::ControllerNode controller(
+        {node.run, node.domain, served.agent, command.tool, node.pacing(), app::game_period(setup, config),
+         node.startup_timeout(), served.idle_timeout_s, static_cast<int>(config.integer("deploy.episodes")),
+         setup.game->observation_size()},
+        agents[0]);
+    if (controller.configure() == deploy::NodeResult::kInterrupted) return app::kExitSignal;
+    if (controller.run() == deploy::NodeResult::kInterrupted) return app::kExitSignal;
+    controller.shutdown();
+    std::filesystem::create_directories(policy_path.parent_path().empty() ? "." : policy_path.parent_path());
+    facl::write_policy_file(policy_path, app::llp_file(agents, {served.agent}, setup.llp_kind()));
+    if (const auto dropped = controller.protocol().dropped(); dropped > 0)
+      std::fprintf(stderr, "%s: dropped %llu stale observations\n", command.tool, static_cast<unsigned long long>(dropped));
+    return app::kExitOk;
+  });
+}

@@ -1,0 +1,14 @@
+// tdswitch-launch NAME [the options of tdswitch run] --pace lockstep|realtime [--run ID]
+//   [--domain N] [--dds-config FILE]: a deployed run's nodes as child processes (app/launcher).
+#include "app/cli.hpp"
+#include "app/launcher.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App cli{"tdswitch-launch: a deployed run: one plant, one controller per agent and the switches, over DDS"};
+  tdswitch::app::LaunchOptions options;
+  options.add_to(cli);
+  return tdswitch::app::run_tool("tdswitch-launch", cli, argc, argv, [&] {
+    tdswitch::app::launch(options);
+    return tdswitch::app::kExitOk;
+  });
+}

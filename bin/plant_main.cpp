@@ -1,0 +1,70 @@
+// tdswitch-plant: the game, the environment schedule and the episode driver of a *-deploy
+// experiment, with DDS ports (deploy/plant_node). Writes what `tdswitch run` writes (OUT/episodes.csv,
+// OUT/summary.json, OUT/config.yaml), plus "dds" counters and, in real time, "realtime" statistics
+// in summary.json (deploy/plant_summary). Waits for controller/<agent> and switch/<unit> of its run.
+#include <fstream>
+
+#include "app/cli.hpp"
+#include "app/components.hpp"
+#include "app/experiments.hpp"
+#include "app/node_options.hpp"
+#include "app/node_setup.hpp"
+#include "app/run_output.hpp"
+#include "deploy/plant_node.hpp"
+#include "deploy/plant_summary.hpp"
+
+using namespace tdswitch;
+
+int main(int argc, char** argv) {
+  app::NodeCommand command("tdswitch-plant",
+                           "tdswitch-plant: the plant of a deployed run (game, schedule, episode driver over DDS)");
+  const app::NodeOptions& node = command.node;
+  std::string out;
+  double step_timeout = 2.0, episode_timeout = 5.0;
+  bool quiet = false;
+  command.cli.add_option("--out", out, "output folder")->required();
+  command.cli.add_option("--step-timeout", step_timeout, "lockstep: seconds to wait for a step's commands")
+      ->check(CLI::Range(0.01, 3600.0));
+  command.cli.add_option("--episode-timeout", episode_timeout, "seconds to wait for reports and decisions")
+      ->check(CLI::Range(0.01, 3600.0));
+  command.cli.add_flag("--quiet", quiet, "no progress lines");
+
+  return command.run(argc, argv, [&] {
+    app::RunRequest request;
+    request.experiment = node.experiment;
+    request.out = out;
+    request.quiet = quiet;
+    request.config = node.make_config();
+    const app::GameSetup setup = app::make_game_setup(request.config.game(), request.config);
+    const auto& names = setup.game->agent_names();
+    const auto seconds = [](double s) { return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9)); };
+    deploy::PlantNode plant({{node.run, node.pacing(), app::game_period(setup, request.config), seconds(step_timeout),
+                              seconds(episode_timeout), names, app::switch_units(request.config, names),
+                              setup.game->observation_size(), setup.llp.action_min, setup.llp.action_max},
+                             node.domain, command.tool, node.startup_timeout_s});
+    if (plant.configure() == deploy::NodeResult::kInterrupted) throw app::Interrupted("interrupted");
+    request.remote_agents = &plant.agents();
+    request.remote_switches = &plant.switches();
+    request.on_episode = [&](std::span<const plant::EpisodeRecord> records) { plant.publish_results(records); };
+
+    std::string failure;
+    try {
+      app::run_experiment(request);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+    plant.shutdown();
+    const std::filesystem::path summary_path = std::filesystem::path(out) / "summary.json";
+    nlohmann::json summary;
+    if (std::ifstream in(summary_path); in && failure.empty()) summary = nlohmann::json::parse(in);
+    summary = deploy::merge_plant_summary(std::move(summary),
+                                          {node.run, node.domain, node.pace, plant.counters(),
+                                           request.config.real(setup.name + ".dt"), plant.ticks().snapshot(),
+                                           node.cpus, failure});
+    app::write_file_atomically(failure.empty() ? summary_path : std::filesystem::path(out) / "summary.failed.json",
+                               summary.dump(2) + "\n");
+    if (!failure.empty() && plant.interrupted()) throw app::Interrupted(failure);
+    if (!failure.empty()) throw std::runtime_error(failure);
+    return app::kExitOk;
+  });
+}

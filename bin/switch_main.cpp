@@ -1,0 +1,51 @@
+// tdswitch-switch --agent NAME|team: the switch of one agent (or, with switch.scope=team, of the
+// team) behind DDS (deploy/switch_node). The policy is switch.mode's SwitchPolicy, built as
+// in-process (app::make_switch_policy): "learned" loads --hlp (rng stream "hlp/<unit>"),
+// "threshold" a ThresholdSwitch, "on"/"off" a FixedSwitch. Whether the next episode starts a
+// scheduled change it computes from the same schedule as the plant (a function of the config).
+#include <filesystem>
+
+#include "app/cli.hpp"
+#include "app/components.hpp"
+#include "app/game_setup.hpp"
+#include "app/node_options.hpp"
+#include "app/node_setup.hpp"
+#include "deploy/switch_node.hpp"
+
+using namespace tdswitch;
+
+int main(int argc, char** argv) {
+  app::NodeCommand command("tdswitch-switch",
+                           "tdswitch-switch: the learning switch (HLP) of one agent, or of the team, in a deployed run");
+  const app::NodeOptions& node = command.node;
+  app::AgentNodeOptions served{.agent = {}, .out = {}, .idle_timeout_s = 60.0};
+  served.add_to(command.cli, "the agent, or 'team' with switch.scope=team",
+                "output folder: a learned switch saves OUT/policies/hlp_<unit>.tdp", "a report");
+  std::string hlp;
+  command.cli.add_option("--hlp", hlp, "trained HLP policy file (switch.mode=learned)");
+
+  return command.run(argc, argv, [&] {
+    const app::Config config = node.make_config();
+    const app::GameSetup setup = app::make_game_setup(config.game(), config);
+    const auto& names = setup.game->agent_names();
+    app::require_switch_unit(config, names, served.agent);
+    const int episodes = static_cast<int>(config.integer("deploy.episodes"));
+    app::SwitchPolicyFor policy = app::make_switch_policy(config, setup, served.agent, hlp);
+    const auto schedule = app::make_schedule(setup, config, setup.deploy_schedule, episodes,
+                                             static_cast<int>(config.integer("env.change_every")));
+
+    deploy::SwitchNode node_switch({node.run, node.domain, served.agent,
+                                    served.agent == "team" ? names : std::vector<std::string>{served.agent}, command.tool,
+                                    node.startup_timeout(), served.idle_timeout_s, episodes, app::team_combine_from(config)},
+                                   *policy.policy, schedule);
+    if (node_switch.configure() == deploy::NodeResult::kInterrupted) return app::kExitSignal;
+    if (node_switch.run() == deploy::NodeResult::kInterrupted) return app::kExitSignal;
+    node_switch.shutdown();
+    if (policy.learned != nullptr && !served.out.empty()) {
+      std::filesystem::create_directories(std::filesystem::path(served.out) / "policies");
+      facl::write_policy_file(std::filesystem::path(served.out) / "policies" / ("hlp_" + served.agent + ".tdp"),
+                              app::hlp_file({policy.learned}, {served.agent}, policy.params, setup.hlp_kind()));
+    }
+    return app::kExitOk;
+  });
+}
