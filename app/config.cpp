@@ -291,7 +291,7 @@ const std::vector<KeySpec>& config_schema() {
                          "compares the modes on one continuing run)"), "false"),
       territory(integer_key("switch_train.validate_every", 5000, 0, 1e9,
                   "deploy the frozen switch on a validation schedule every N episodes and keep the best; 0 = keep "
-                  "the last (territory: 0, its sides have no success to validate)"), "0"),
+                  "the last (of the best candidate) (territory: 0, its sides have no success to validate)"), "0"),
       integer_key("switch_train.validation_episodes", 3000, 1, 1e9, "episodes of each validation run"),
       integer_key("switch_train.validation_change_every", 250, 1, 1e9, "validation schedule: a change every N episodes"),
       territory(integer_key("switch_train.candidates", 3, 1, 100,

@@ -491,11 +491,11 @@ class ExperimentRun {
     // switch training is noisy, and some seeds settle on "never learn".
     const int every = static_cast<int>(config_.integer("switch_train.validate_every"));
     const int candidates = static_cast<int>(config_.integer("switch_train.candidates"));
-    if (candidates > 1 && every == 0)
-      throw ConfigError("config: switch_train.candidates > 1 needs switch_train.validate_every > 0 to choose");
+    // With validate_every = 0 each candidate is validated once, at its end, to choose among them.
+    const bool validating = every > 0 || candidates > 1;
     const auto pretrained = agents;
     const plant::EnvironmentSchedule validation_schedule =
-        every > 0 ? make_validation_schedule(pretrained, summary)
+        validating ? make_validation_schedule(pretrained, summary)
                   : plant::EnvironmentSchedule::fixed(setup_.nominal, {});
     std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> best;
     double best_score = -1e300;
@@ -524,7 +524,7 @@ class ExperimentRun {
                                                       calibrations[set].on);
         });
       auto validate = [&](int e) {
-        if (every == 0 || learned.empty() || (e % every != 0 && e != episodes())) return;
+        if (!validating || learned.empty() || !((every > 0 && e % every == 0) || e == episodes())) return;
         const Validation v = validation_run(pretrained, learned, validation_schedule, [&](LearningSwitch& copy) {
           const auto& c = calibrations[0];  // the LLP validated with
           copy.set_calibration(c.a, c.d, c.off, c.on);
