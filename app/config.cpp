@@ -322,12 +322,22 @@ Config::Config(const std::string& game) : game_(game) {
   }
 }
 
-std::string game_of_experiment(const std::string& experiment) {
-  for (const char* game : {"hallway", "territory"})
-    for (const char* what : {"-pretrain", "-switch-train", "-deploy"})
-      if (experiment == std::string(game) + what) return game;
-  throw std::invalid_argument("unknown experiment '" + experiment + "'");
+const char* game_name(Game game) { return game == Game::kHallway ? "hallway" : "territory"; }
+
+Experiment parse_experiment(const std::string& name) {
+  constexpr std::pair<Stage, const char*> kStages[] = {
+      {Stage::kPretrain, "-pretrain"}, {Stage::kSwitchTrain, "-switch-train"}, {Stage::kDeploy, "-deploy"}};
+  std::string known;
+  for (const Game game : {Game::kHallway, Game::kTerritory})
+    for (const auto& [stage, suffix] : kStages) {
+      const std::string candidate = std::string(game_name(game)) + suffix;
+      if (name == candidate) return {game, stage};
+      known += (known.empty() ? "" : ", ") + candidate;
+    }
+  throw std::invalid_argument("unknown experiment '" + name + "' (known: " + known + ")");
 }
+
+std::string game_of_experiment(const std::string& experiment) { return game_name(parse_experiment(experiment).game); }
 
 void Config::set(const std::string& key, const std::string& text, const std::string& origin) {
   const KeySpec& s = spec_of(key);

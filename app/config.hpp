@@ -63,6 +63,18 @@ class Config final {
   std::map<std::string, Value> values_;
 };
 
+enum class Game { kHallway, kTerritory };
+enum class Stage { kPretrain, kSwitchTrain, kDeploy };  // SPEC section 5
+
+// An experiment's name, "<game>-<stage>": "hallway-pretrain", "territory-switch-train", ...
+struct Experiment {
+  Game game;
+  Stage stage;
+};
+// Throws std::invalid_argument naming the experiments that exist.
+Experiment parse_experiment(const std::string& name);
+const char* game_name(Game game);  // "hallway", "territory"
+
 // The game an experiment plays: "hallway-deploy" -> "hallway"; throws std::invalid_argument.
 std::string game_of_experiment(const std::string& experiment);
 

@@ -184,9 +184,10 @@ class ExperimentRun {
  public:
   explicit ExperimentRun(const RunRequest& r)
       : request_(r),
+        kind_(parse_experiment(r.experiment)),
         config_(r.config),
         seed_(static_cast<std::uint64_t>(config_.integer("seed"))),
-        setup_(make_game_setup(game_of_experiment(r.experiment), config_)),
+        setup_(make_game_setup(game_name(kind_.game), config_)),
         game_(*setup_.game),
         names_(game_.agent_names()),
         env_names_(setup_.env_names()) {}
@@ -199,9 +200,11 @@ class ExperimentRun {
     prepare_output_folder(request_.out / "policies");
     write_file_atomically(request_.out / "config.yaml", config_.to_yaml());
     json summary{{"experiment", name}, {"seed", seed_}};
-    if (name.ends_with("-pretrain")) pretrain(summary);
-    else if (name.ends_with("-switch-train")) switch_train(summary);
-    else deploy(summary);
+    switch (kind_.stage) {
+      case Stage::kPretrain: pretrain(summary); break;
+      case Stage::kSwitchTrain: switch_train(summary); break;
+      case Stage::kDeploy: deploy(summary); break;
+    }
     write_file_atomically(request_.out / "summary.json", summary.dump(2) + "\n");
     if (request_.plot) run_plot(request_.out);
   }
@@ -273,9 +276,8 @@ class ExperimentRun {
 
   // The schedule of this run's own episodes.
   plant::EnvironmentSchedule main_schedule() const {
-    const std::string& name = request_.experiment;
-    if (name.ends_with("-pretrain")) return make_schedule(setup_, config_, "fixed", episodes(), env_change_every());
-    if (name.ends_with("-switch-train"))
+    if (kind_.stage == Stage::kPretrain) return make_schedule(setup_, config_, "fixed", episodes(), env_change_every());
+    if (kind_.stage == Stage::kSwitchTrain)
       return make_schedule(setup_, config_, "random", episodes(),
                            static_cast<int>(config_.integer("switch_train.change_every")));
     return make_schedule(setup_, config_, setup_.deploy_schedule, episodes(), env_change_every());
@@ -709,6 +711,7 @@ class ExperimentRun {
   }
 
   const RunRequest& request_;
+  Experiment kind_;
   Config config_;
   std::uint64_t seed_;
   GameSetup setup_;
@@ -728,15 +731,17 @@ const std::vector<std::string>& experiment_names() {
 }
 
 std::string episodes_key(const std::string& experiment) {
-  game_of_experiment(experiment);  // refuses an unknown experiment
-  if (experiment.ends_with("-pretrain")) return "pretrain.episodes";
-  if (experiment.ends_with("-switch-train")) return "switch_train.episodes";
+  switch (parse_experiment(experiment).stage) {  // refuses an unknown experiment
+    case Stage::kPretrain: return "pretrain.episodes";
+    case Stage::kSwitchTrain: return "switch_train.episodes";
+    case Stage::kDeploy: break;
+  }
   return "deploy.episodes";
 }
 
 void run_experiment(const RunRequest& request) {
   episodes_key(request.experiment);  // refuses an unknown experiment before anything is written
-  if ((request.remote_agents || request.remote_switches) && !request.experiment.ends_with("-deploy"))
+  if ((request.remote_agents || request.remote_switches) && parse_experiment(request.experiment).stage != Stage::kDeploy)
     throw std::invalid_argument("only a *-deploy experiment runs with remote agents and switches");
   if (request.config.game() != game_of_experiment(request.experiment))
     throw std::invalid_argument("the configuration is for the " + request.config.game() + ", the experiment '" +

@@ -42,7 +42,7 @@ struct DeployOptions {
 
   // The experiment's config; `who` says in the error what refuses another experiment.
   Config assemble(const std::string& who) const {
-    if (!experiment.ends_with("-deploy"))
+    if (parse_experiment(experiment).stage != Stage::kDeploy)
       throw std::invalid_argument("experiment '" + experiment + "': " + who + " runs a *-deploy experiment");
     return config.assemble(experiment);
   }

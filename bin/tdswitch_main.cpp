@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
     request.plot = plot;
     request.quiet = quiet;
     request.config = run_config.assemble(experiment);
-    if (llps.size() > 1 && !experiment.ends_with("-switch-train"))
+    if (llps.size() > 1 && parse_experiment(experiment).stage != Stage::kSwitchTrain)
       throw ConfigError("--llp: several are accepted by *-switch-train only");
     for (const auto& l : llps)
       if (l.empty()) throw ConfigError("--llp: an empty path");

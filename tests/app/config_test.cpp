@@ -93,5 +93,21 @@ TEST(Config, GameOfExperiment) {
   EXPECT_THROW(game_of_experiment("territory-play"), std::invalid_argument);
 }
 
+TEST(Config, ParseExperiment) {
+  const Experiment e = parse_experiment("territory-switch-train");
+  EXPECT_EQ(e.game, Game::kTerritory);
+  EXPECT_EQ(e.stage, Stage::kSwitchTrain);
+  EXPECT_EQ(parse_experiment("hallway-pretrain").stage, Stage::kPretrain);
+  EXPECT_EQ(parse_experiment("hallway-deploy").game, Game::kHallway);
+  // An unknown name is refused with the list of the known ones.
+  try {
+    parse_experiment("hallway-play");
+    ADD_FAILURE() << "an unknown experiment was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("known: hallway-pretrain, hallway-switch-train"), std::string::npos);
+  }
+  EXPECT_THROW(parse_experiment("hallway-deploy "), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace tdswitch::app
