@@ -17,6 +17,7 @@
 #include "app/in_process_ports.hpp"
 #include "app/progress.hpp"
 #include "app/run_output.hpp"
+#include "app/settings.hpp"
 #include "controllers/llp_agent.hpp"
 #include "facl/policy_file.hpp"
 #include "facl/random.hpp"
@@ -186,7 +187,8 @@ class ExperimentRun {
       : request_(r),
         kind_(parse_experiment(r.experiment)),
         config_(r.config),
-        seed_(static_cast<std::uint64_t>(config_.integer("seed"))),
+        settings_(experiment_settings(config_, kind_)),
+        seed_(settings_.seed),
         setup_(make_game_setup(game_name(kind_.game), config_)),
         game_(*setup_.game),
         names_(game_.agent_names()),
@@ -221,7 +223,7 @@ class ExperimentRun {
     }
   }
 
-  int episodes() const { return static_cast<int>(config_.integer(episodes_key(request_.experiment))); }
+  int episodes() const { return settings_.episodes; }
 
   // The LLP given with --llp, or one pretrained now into OUT/pretrain with the auto budget.
   fs::path pretrained_llp(json& summary) {
@@ -230,9 +232,9 @@ class ExperimentRun {
     sub.experiment = setup_.name + "-pretrain";
     sub.out = request_.out / "pretrain";
     sub.plot = false;
-    sub.config.set("pretrain.episodes", std::to_string(config_.integer("auto.pretrain_episodes")), "auto");
+    sub.config.set("pretrain.episodes", std::to_string(settings_.auto_pretrain_episodes), "auto");
     if (!request_.quiet) fmt::print(stderr, "no --llp given: pretraining one ({} episodes) in {}\n",
-                                    config_.integer("auto.pretrain_episodes"), sub.out.string());
+                                    settings_.auto_pretrain_episodes, sub.out.string());
     ExperimentRun(sub).run();
     summary["prerequisites"]["pretrain"] = sub.out.string();
     return sub.out / "policies" / "llp.tdp";
@@ -245,10 +247,10 @@ class ExperimentRun {
     sub.out = request_.out / "switch-train";
     sub.llp = llp;
     sub.plot = false;
-    sub.config.set("switch_train.episodes", std::to_string(config_.integer("auto.switch_train_episodes")), "auto");
+    sub.config.set("switch_train.episodes", std::to_string(settings_.auto_switch_train_episodes), "auto");
     sub.config.set("env.schedule", "default", "auto");
     if (!request_.quiet) fmt::print(stderr, "no --hlp given: training one ({} episodes) in {}\n",
-                                    config_.integer("auto.switch_train_episodes"), sub.out.string());
+                                    settings_.auto_switch_train_episodes, sub.out.string());
     ExperimentRun(sub).run();
     summary["prerequisites"]["switch_train"] = sub.out.string();
     return sub.out / "policies" / "hlp.tdp";
@@ -278,12 +280,11 @@ class ExperimentRun {
   plant::EnvironmentSchedule main_schedule() const {
     if (kind_.stage == Stage::kPretrain) return make_schedule(setup_, config_, "fixed", episodes(), env_change_every());
     if (kind_.stage == Stage::kSwitchTrain)
-      return make_schedule(setup_, config_, "random", episodes(),
-                           static_cast<int>(config_.integer("switch_train.change_every")));
+      return make_schedule(setup_, config_, "random", episodes(), settings_.switch_train.change_every);
     return make_schedule(setup_, config_, setup_.deploy_schedule, episodes(), env_change_every());
   }
 
-  int env_change_every() const { return static_cast<int>(config_.integer("env.change_every")); }
+  int env_change_every() const { return settings_.env_change_every; }
   int agent_count() const { return static_cast<int>(names_.size()); }
 
   // Greedy success ratio of the agents' current weights: learning off, `episodes` episodes in `env`,
@@ -311,8 +312,8 @@ class ExperimentRun {
     InProcessSwitches always_on = fixed_switches(agent_count(), true, switch_params_from(config_));
     const auto schedule = main_schedule();
 
-    const int every = static_cast<int>(config_.integer("pretrain.checkpoint_every"));
-    const int validation = static_cast<int>(config_.integer("pretrain.checkpoint_episodes"));
+    const int every = settings_.pretrain.checkpoint_every;
+    const int validation = settings_.pretrain.checkpoint_episodes;
     std::vector<controllers::LlpAgent> best;
     double best_success = -1.0;
     int best_episode = 0;
@@ -340,7 +341,7 @@ class ExperimentRun {
       summary["checkpoints"] = {{"every", every}, {"validation_episodes", validation}, {"kept_episode", best_episode},
                                 {"kept_greedy_success", best_success}, {"list", checkpoints}};
 
-    const int eval = static_cast<int>(config_.integer("pretrain.eval_episodes"));
+    const int eval = settings_.pretrain.eval_episodes;
     if (eval > 0 && !setup_.cooperative) {
       summary["scripted_evaluation"] = scripted_evaluation(agents, eval);
       return;
@@ -356,7 +357,7 @@ class ExperimentRun {
   // invader that drives straight to the target. Win ratios (a timeout counts for the defender).
   json scripted_evaluation(std::vector<controllers::LlpAgent>& trained, int episodes) {
     const auto untrained = make_agents(setup_, names_, seed_);
-    const double steer_max = config_.real("territory.steer_max");
+    const double steer_max = settings_.territory_steer_max;
     struct Match {
       const char* name;
       int learner;
@@ -393,23 +394,21 @@ class ExperimentRun {
     learning_switch::TdCalibration td{};
   };
   SwitchScales switch_scales(std::vector<controllers::LlpAgent>& agents, SwitchParams& params, json& summary) {
-    SwitchScales scales{config_.real("switch.mu_range"), config_.real("switch.sigma_max"),
-                        config_.real("switch.threshold")};
-    if (!config_.flag("switch.calibrate") && needs_td_scales())
-      throw ConfigError("config: switch.input or switch.reward 'scaled' needs switch.calibrate=true");
-    const bool detector = learning_switch::is_detector_mode(config_.choice("switch.mode"));
-    if (!config_.flag("switch.calibrate") && !detector) return scales;
+    const auto& sw = settings_.switch_;
+    SwitchScales scales{sw.mu_range, sw.sigma_max, sw.threshold};
+    const bool detector = sw.mode == SwitchMode::kDetector;
+    if (!sw.calibration.calibrate && !detector) return scales;
     const LlpCalibration cal = calibrate_llp(setup_, agents, config_);
     scales.td = cal.off;
     summary["calibration"] = calibration_json(cal);
-    if (!config_.flag("switch.calibrate")) return scales;  // the detectors' calibration only
+    if (!sw.calibration.calibrate) return scales;  // the detectors' calibration only
     const double median = cal.median_td_std;
-    params.a = config_.real("switch.calibration_a") * median;
-    params.d = config_.real("switch.calibration_d") * median;
+    params.a = sw.calibration.a * median;
+    params.d = sw.calibration.d * median;
     params.scale_off = cal.off;
     params.scale_on = cal.on;
-    scales.mu_range = config_.real("switch.calibration_mu_range") * median;
-    scales.sigma_max = config_.real("switch.calibration_sigma_range") * median;
+    scales.mu_range = sw.calibration.mu_range * median;
+    scales.sigma_max = sw.calibration.sigma_range * median;
     summary["calibration"].update({{"a", params.a}, {"d", params.d}, {"mu_range", scales.mu_range},
                                    {"sigma_max", scales.sigma_max}});
     return scales;
@@ -423,9 +422,7 @@ class ExperimentRun {
     return j;
   }
 
-  bool needs_td_scales() const {
-    return config_.choice("switch.input") == "scaled" || config_.choice("switch.reward") != "td";
-  }
+  bool needs_td_scales() const { return settings_.switch_.scaled; }
 
   // The switch port for switch.mode; `learned` receives the learned switches (to be saved).
   InProcessSwitches make_switches(const std::string& mode, std::vector<std::unique_ptr<LearningSwitch>> hlps,
@@ -467,7 +464,7 @@ class ExperimentRun {
     };
     std::vector<Calibrated> calibrations{{params.a, params.d, params.scale_off, params.scale_on}};
     if (!request_.more_llps.empty()) {
-      if (!config_.flag("switch_train.reset_llp") || !config_.flag("switch.calibrate"))
+      if (!settings_.switch_train.reset_llp || !settings_.switch_.calibration.calibrate)
         throw ConfigError("config: switch training over several --llp needs switch_train.reset_llp=true and "
                           "switch.calibrate=true");
       json list = json::array({llp.string()});
@@ -477,8 +474,8 @@ class ExperimentRun {
         sets.emplace_back();
         for (auto& a : other) sets.back().emplace_back(a.policy().actor(), a.policy().critic());
         const LlpCalibration cal = calibrate_llp(setup_, other, config_);
-        calibrations.push_back({config_.real("switch.calibration_a") * cal.median_td_std,
-                                config_.real("switch.calibration_d") * cal.median_td_std, cal.off, cal.on});
+        calibrations.push_back({settings_.switch_.calibration.a * cal.median_td_std,
+                                settings_.switch_.calibration.d * cal.median_td_std, cal.off, cal.on});
         list.push_back(path.string());
       }
       summary["llps"] = list;
@@ -491,8 +488,9 @@ class ExperimentRun {
     // switch_train.candidates = K > 1, K switches are trained from independent streams (the first one
     // is the run's own, which writes episodes.csv) and the best checkpoint of all of them is kept:
     // switch training is noisy, and some seeds settle on "never learn".
-    const int every = static_cast<int>(config_.integer("switch_train.validate_every"));
-    const int candidates = static_cast<int>(config_.integer("switch_train.candidates"));
+    const ValidationSettings& validation = settings_.switch_train.validation;
+    const int every = validation.every;
+    const int candidates = settings_.switch_train.candidates;
     // With validate_every = 0 each candidate is validated once, at its end, to choose among them.
     const bool validating = every > 0 || candidates > 1;
     const auto pretrained = agents;
@@ -520,7 +518,7 @@ class ExperimentRun {
       std::vector<LearningSwitch*> learned;
       InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
       InProcessAgents agent_port(trained, game_.observation_size());
-      if (config_.flag("switch_train.reset_llp"))
+      if (settings_.switch_train.reset_llp)
         agent_port.reset_at_changes(sets, [&](size_t set) {
           for (auto* s : learned) s->set_calibration(calibrations[set].a, calibrations[set].d, calibrations[set].off,
                                                       calibrations[set].on);
@@ -531,8 +529,7 @@ class ExperimentRun {
           const auto& c = calibrations[0];  // the LLP validated with
           copy.set_calibration(c.a, c.d, c.off, c.on);
         });
-        const double score = v.success - config_.real("switch_train.validation_learning_cost") * v.learning +
-                             config_.real("switch_train.validation_reaction_weight") * v.reaction;
+        const double score = v.success - validation.learning_cost * v.learning + validation.reaction_weight * v.reaction;
         validations.push_back({{"candidate", k}, {"episode", e}, {"success", v.success},
                                {"learning_fraction", v.learning}, {"reaction", v.reaction}, {"score", score}});
         if (score >= best_score) {
@@ -548,8 +545,7 @@ class ExperimentRun {
       } else {
         Config other = config_;
         other.set("seed", std::to_string(seed % 9000000000000000000ULL), "switch_train.candidates");
-        const auto schedule = make_schedule(setup_, other, "random", episodes(),
-                                            static_cast<int>(config_.integer("switch_train.change_every")));
+        const auto schedule = make_schedule(setup_, other, "random", episodes(), settings_.switch_train.change_every);
         plant::EpisodeDriver driver(game_, schedule, agent_port, switches, facl::stream_seed(seed, "plant"));
         Progress progress(fmt::format("{} (candidate {})", request_.experiment, k + 1), episodes(), names_,
                           request_.quiet);
@@ -585,15 +581,16 @@ class ExperimentRun {
   // switch scores by reacting to breaking changes and by staying off through the others.
   plant::EnvironmentSchedule make_validation_schedule(const std::vector<controllers::LlpAgent>& pretrained,
                                                       json& summary) {
-    const int episodes = static_cast<int>(config_.integer("switch_train.validation_episodes"));
-    const int every = static_cast<int>(config_.integer("switch_train.validation_change_every"));
+    const ValidationSettings& validation = settings_.switch_train.validation;
+    const int episodes = validation.episodes;
+    const int every = validation.change_every;
     validation_breaking_.clear();
-    if (!config_.flag("switch_train.validation_screen"))
+    if (!validation.screen)
       return plant::EnvironmentSchedule::random(setup_.nominal, every, setup_.random_ranges,
                                                 facl::stream_seed(seed_, "validation/schedule"), episodes);
     const int changes = (episodes - 1) / every;
     const int wanted_breaking = (changes + 1) / 2, wanted_fine = changes / 2;
-    const int screen = static_cast<int>(config_.integer("switch_train.screen_episodes"));
+    const int screen = validation.screen_episodes;
     const int candidates = 20 * std::max(1, changes);
     const auto drawn = plant::EnvironmentSchedule::random(setup_.nominal, 1, setup_.random_ranges,
                                                           facl::stream_seed(seed_, "validation/screen"), candidates + 1);
@@ -640,7 +637,7 @@ class ExperimentRun {
       frozen.push_back(std::move(copy));
     }
     InProcessSwitches switches(std::move(frozen), agent_count(), team_combine_from(config_));
-    const int episodes = static_cast<int>(config_.integer("switch_train.validation_episodes"));
+    const int episodes = settings_.switch_train.validation.episodes;
     plant::EpisodeDriver driver(game_, schedule, port, switches, facl::stream_seed(seed_, "validation/plant"));
     History history(names_.size());
     play(driver, episodes, nullptr, &history, nullptr);
@@ -690,7 +687,7 @@ class ExperimentRun {
       hlps = load_hlp(trained_hlp(summary, llp), switch_units(config_, names_), params, seed_, false, setup_.hlp_kind());
       // A scaled switch reads the statistics in units of the LLP it runs with, which need not be the
       // one it was trained with.
-      if (needs_td_scales() && config_.flag("switch.calibrate")) {
+      if (needs_td_scales()) {  // calibrate is on (experiment_settings)
         const LlpCalibration cal = calibrate_llp(setup_, agents, config_);
         for (auto& h : hlps) h->set_calibration(params.a, params.d, cal.off, cal.on);
         params.scale_off = cal.off;
@@ -701,7 +698,7 @@ class ExperimentRun {
     // The threshold baseline's absolute level; the detectors calibrate on the LLP.
     const SwitchScales scales = learning_switch::is_detector_mode(mode)
                                     ? switch_scales(agents, params, summary)
-                                    : SwitchScales{0, 0, config_.real("switch.threshold")};
+                                    : SwitchScales{0, 0, settings_.switch_.threshold};
     std::vector<LearningSwitch*> learned;
     InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
     const auto schedule = main_schedule();
@@ -713,6 +710,7 @@ class ExperimentRun {
   const RunRequest& request_;
   Experiment kind_;
   Config config_;
+  ExperimentSettings settings_;
   std::uint64_t seed_;
   GameSetup setup_;
   plant::Game& game_;
