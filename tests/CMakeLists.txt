@@ -61,6 +61,7 @@ tdswitch_cli_test(cross_llp 600)
 tdswitch_unit_test(plant/territory_test.cpp)
 tdswitch_unit_test(app/config_test.cpp)
 tdswitch_unit_test(app/calibration_test.cpp LINKS tdswitch_app)
+tdswitch_unit_test(app/experiments_test.cpp LINKS tdswitch_app)
 tdswitch_unit_test(app/cli_test.cpp LINKS tdswitch_cli)
 tdswitch_unit_test(plant/scripted_opponents_test.cpp)
 # The deployed nodes' protocols, without DDS (deploy/ is built only with TDSWITCH_WITH_DDS).

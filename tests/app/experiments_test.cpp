@@ -1,0 +1,163 @@
+// The in-process experiments on tiny budgets: what each writes, the checkpoint and candidate
+// selection, the screened validation schedule, determinism, and the refusals.
+#include "app/experiments.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+namespace tdswitch::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct TempDir {
+  fs::path path = fs::temp_directory_path() / ("tdswitch-experiments-" + std::to_string(::getpid()) + "-" +
+                                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  TempDir() { fs::remove_all(path); }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return json::parse(in);
+}
+
+std::string bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+RunRequest request(const std::string& experiment, const fs::path& out) {
+  RunRequest r;
+  r.experiment = experiment;
+  r.out = out;
+  r.config = Config(game_of_experiment(experiment));
+  r.quiet = true;
+  return r;
+}
+
+// A pretrained hallway LLP of 300 episodes, shared by the tests below.
+fs::path pretrained(const fs::path& dir) {
+  RunRequest r = request("hallway-pretrain", dir / "pre");
+  r.config.set("pretrain.episodes", "300", "test");
+  r.config.set("pretrain.checkpoint_every", "100", "test");
+  r.config.set("pretrain.checkpoint_episodes", "10", "test");
+  r.config.set("pretrain.eval_episodes", "5", "test");
+  run_experiment(r);
+  return dir / "pre" / "policies" / "llp.tdp";
+}
+
+TEST(Experiments, PretrainKeepsTheBestCheckpoint) {
+  TempDir t;
+  pretrained(t.path);
+  const json s = read_json(t.path / "pre" / "summary.json");
+  ASSERT_EQ(s["checkpoints"]["list"].size(), 3u);  // at 100, 200, 300
+  double best = -1;
+  for (const auto& c : s["checkpoints"]["list"]) best = std::max(best, c["greedy_success"].get<double>());
+  EXPECT_EQ(s["checkpoints"]["kept_greedy_success"].get<double>(), best);
+  EXPECT_EQ(s["episodes"], 300);
+  for (const char* f : {"episodes.csv", "config.yaml", "policies/llp.tdp"}) EXPECT_TRUE(fs::exists(t.path / "pre" / f)) << f;
+}
+
+RunRequest switch_train(const fs::path& dir, const fs::path& llp, const std::string& out) {
+  RunRequest r = request("hallway-switch-train", dir / out);
+  r.llp = llp;
+  r.config.set("switch_train.episodes", "300", "test");
+  r.config.set("switch_train.change_every", "100", "test");
+  r.config.set("switch_train.candidates", "2", "test");
+  r.config.set("switch_train.validate_every", "150", "test");
+  r.config.set("switch_train.validation_episodes", "401", "test");
+  r.config.set("switch_train.validation_change_every", "100", "test");
+  r.config.set("switch_train.screen_episodes", "3", "test");
+  r.config.set("switch.calibration_episodes", "20", "test");
+  return r;
+}
+
+TEST(Experiments, SwitchTrainKeepsTheBestCheckpointOfAllCandidates) {
+  TempDir t;
+  const fs::path llp = pretrained(t.path);
+  run_experiment(switch_train(t.path, llp, "st"));
+  const json s = read_json(t.path / "st" / "summary.json");
+  const json& v = s["validation"];
+  EXPECT_EQ(v["candidates"], 2);
+  ASSERT_EQ(v["list"].size(), 4u);  // each candidate at 150 and 300
+  double best = -1e300;
+  json kept;
+  for (const auto& x : v["list"])
+    if (x["score"].get<double>() >= best) best = x["score"].get<double>(), kept = x;  // the last of equals wins
+  EXPECT_EQ(v["kept_score"].get<double>(), best);
+  EXPECT_EQ(v["kept_candidate"], kept["candidate"]);
+  EXPECT_EQ(v["kept_episode"], kept["episode"]);
+  for (const auto& x : v["list"]) {  // score = success - 0.1 learning + 0.1 reaction (the defaults)
+    EXPECT_NEAR(x["score"].get<double>(),
+                x["success"].get<double>() - 0.1 * x["learning_fraction"].get<double>() + 0.1 * x["reaction"].get<double>(),
+                1e-12);
+  }
+  // The screened schedule: at most 4 changes in 401 episodes, alternately breaking and not while both
+  // kinds last. This barely trained LLP breaks nearly everywhere, so the breaking ones are found first.
+  const json& screen = s["validation_screen"];
+  const int breaking = screen["breaking"].get<int>(), fine = screen["not_breaking"].get<int>();
+  EXPECT_GE(breaking, 1);
+  EXPECT_LE(breaking + fine, 4);
+  EXPECT_GE(screen["screened"].get<int>(), breaking + fine);
+  EXPECT_TRUE(fs::exists(t.path / "st" / "policies" / "hlp.tdp"));
+  // Only the first candidate's episodes are written: one row per episode and agent, plus the header.
+  std::ifstream csv(t.path / "st" / "episodes.csv");
+  EXPECT_EQ(std::count(std::istreambuf_iterator<char>(csv), {}, '\n'), 1 + 300 * 2);
+}
+
+TEST(Experiments, SwitchTrainIsDeterministic) {
+  TempDir t;
+  const fs::path llp = pretrained(t.path);
+  run_experiment(switch_train(t.path, llp, "a"));
+  run_experiment(switch_train(t.path, llp, "b"));
+  EXPECT_EQ(bytes(t.path / "a" / "episodes.csv"), bytes(t.path / "b" / "episodes.csv"));
+  EXPECT_EQ(bytes(t.path / "a" / "policies" / "hlp.tdp"), bytes(t.path / "b" / "policies" / "hlp.tdp"));
+  RunRequest other = switch_train(t.path, llp, "c");
+  other.config.set("seed", "2", "test");
+  run_experiment(other);
+  EXPECT_NE(bytes(t.path / "a" / "policies" / "hlp.tdp"), bytes(t.path / "c" / "policies" / "hlp.tdp"));
+}
+
+TEST(Experiments, DeployEveryModeWritesItsRun) {
+  TempDir t;
+  const fs::path llp = pretrained(t.path);
+  for (const char* mode : {"off", "on", "threshold", "scaled-threshold", "cusum", "page-hinkley", "adwin", "oracle"}) {
+    RunRequest r = request("hallway-deploy", t.path / mode);
+    r.llp = llp;
+    r.config.set("deploy.episodes", "120", "test");
+    r.config.set("switch.mode", mode, "test");
+    r.config.set("switch.calibration_episodes", "20", "test");
+    run_experiment(r);
+    const json s = read_json(t.path / mode / "summary.json");
+    EXPECT_EQ(s["team"]["episodes"], 120) << mode;
+    const int learning = s["team"]["learning_episodes"].get<int>();
+    if (std::string(mode) == "off") EXPECT_EQ(learning, 0);
+    if (std::string(mode) == "on") EXPECT_EQ(learning, 120);
+    if (std::string(mode) != "off" && std::string(mode) != "on" && std::string(mode) != "threshold" &&
+        std::string(mode) != "oracle")
+      EXPECT_TRUE(s.contains("calibration")) << mode << ": the detectors calibrate on the LLP";
+  }
+}
+
+TEST(Experiments, Refusals) {
+  TempDir t;
+  EXPECT_THROW(run_experiment(request("hallway-play", t.path / "x")), std::invalid_argument);
+  RunRequest r = request("hallway-pretrain", t.path / "x");
+  r.config = Config("territory");  // a territory configuration for a hallway experiment
+  EXPECT_THROW(run_experiment(r), std::invalid_argument);
+  RunRequest scaled = request("hallway-switch-train", t.path / "y");
+  scaled.config.set("switch.input", "scaled", "test");
+  scaled.config.set("switch.calibrate", "false", "test");
+  EXPECT_THROW(run_experiment(scaled), ConfigError);
+  EXPECT_FALSE(fs::exists(t.path / "y")) << "refused before anything was written";
+}
+
+}  // namespace
+}  // namespace tdswitch::app
