@@ -1,6 +1,7 @@
 #include "deploy/controller_protocol.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace tdswitch::deploy {
 
@@ -16,7 +17,22 @@ bool ControllerProtocol::start(int episode, bool learning) {
   return true;
 }
 
+namespace {
+
+// What the LLP may be fed: finite inputs and reward, and a status the driver sends.
+bool well_formed(const Observation& o) {
+  if (static_cast<std::uint8_t>(o.status) > static_cast<std::uint8_t>(msg::StepStatus::kTimeout)) return false;
+  if (!std::isfinite(o.reward)) return false;
+  return std::all_of(o.values.begin(), o.values.end(), [](double v) { return std::isfinite(v); });
+}
+
+}  // namespace
+
 Reply ControllerProtocol::observe(const Observation& o) {
+  if (!well_formed(o)) {
+    ++invalid_;  // never applied: a NaN input would end the LLP (the fuzzy partition refuses it)
+    return Reply::kDrop;
+  }
   if (o.episode > started_ && o.values.size() == size_) {
     std::copy(o.values.begin(), o.values.end(), deferred_values_.begin());
     deferred_ = o;

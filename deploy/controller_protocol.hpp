@@ -43,7 +43,7 @@ enum class Reply : std::uint8_t {
   kCommand,           // command()
   kCommandAndReport,  // command(), then report(): the episode is over
   kResend,            // command() again: the plant re-sent the observation
-  kDrop,              // nothing: stale or malformed (counted in dropped())
+  kDrop,              // nothing: stale or of the wrong size (dropped()), or not finite (invalid())
   kDeferred,          // nothing yet: its EpisodeStart is on the way (see replay_deferred)
 };
 
@@ -64,6 +64,7 @@ class ControllerProtocol final {
   int started() const { return started_; }
   int reported() const { return reported_; }
   std::uint64_t dropped() const { return dropped_; }
+  std::uint64_t invalid() const { return invalid_; }  // NaN or infinite values or reward, unknown status
 
  private:
   Reply handle(const Observation& o);
@@ -75,6 +76,7 @@ class ControllerProtocol final {
   int last_step_ = -1;  // of episode started_
   int reported_ = 0;
   std::uint64_t dropped_ = 0;
+  std::uint64_t invalid_ = 0;
   Command command_;
   Report report_;
   bool have_deferred_ = false;

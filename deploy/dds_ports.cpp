@@ -251,7 +251,7 @@ void DdsAgentPort::finish_episode(int episode, std::span<facl::TdSummary> td) {
         if (a < 0 || r.episode > episode) ++c.stale_dropped;  // older ones are the transient-local history
         return;
       }
-      if (!std::isfinite(r.td_mean) || !std::isfinite(r.td_std) || r.td_count < 0) {
+      if (!std::isfinite(r.td_mean) || !std::isfinite(r.td_std) || r.td_std < 0.0 || r.td_count < 0) {
         ++c.invalid_dropped;
         return;
       }

@@ -1,12 +1,21 @@
 #include "deploy/report_aggregator.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace tdswitch::deploy {
 
 ReportAggregator::ReportAggregator(std::vector<std::string> served) : served_(std::move(served)) {}
 
 bool ReportAggregator::add(const std::string& agent, int episode, const facl::TdSummary& td) {
+  if (!std::isfinite(td.mean) || !std::isfinite(td.std) || td.std < 0.0 || td.count < 0) {
+    ++invalid_;  // never fed to the switch: a NaN would end it, an absurd value would steer it
+    return false;
+  }
+  if (episode >= next_ + kWindow) {
+    ++future_;  // beyond any report the plant can have asked for yet: refused, and kept nowhere
+    return false;
+  }
   if (episode < next_) return false;
   const auto it = std::find(served_.begin(), served_.end(), agent);
   if (it == served_.end()) return false;

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace tdswitch::deploy {
 namespace {
 
@@ -84,6 +86,22 @@ TEST_F(ControllerProtocolTest, AnObservationAheadOfItsEpisodeStartIsAnsweredOnce
   EXPECT_EQ(protocol_.command().episode, 2);
   EXPECT_EQ(protocol_.command().step, 0);
   EXPECT_FALSE(protocol_.replay_deferred());  // once
+}
+
+TEST_F(ControllerProtocolTest, NonFiniteInputsRewardsAndUnknownStatusesAreDroppedAndCountedNeverApplied) {
+  ASSERT_TRUE(protocol_.start(1, true));
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(observe(1, 0, StepStatus::kFirst, nan), Reply::kDrop);  // the LLP would throw on a NaN input
+  EXPECT_EQ(observe(1, 0, StepStatus::kFirst, inf), Reply::kDrop);
+  EXPECT_EQ(observe(1, 0, StepStatus::kFirst, 0.25, nan), Reply::kDrop);
+  EXPECT_EQ(observe(1, 0, static_cast<StepStatus>(7), 0.25), Reply::kDrop);
+  EXPECT_EQ(observe(2, 0, StepStatus::kFirst, nan), Reply::kDrop) << "not kept for later either";
+  EXPECT_EQ(protocol_.invalid(), 5u);
+  EXPECT_EQ(protocol_.dropped(), 0u);
+  EXPECT_EQ(protocol_.command().step, -1) << "nothing was answered";
+  // The genuine observation is still answered as the first of the episode.
+  EXPECT_EQ(observe(1, 0, StepStatus::kFirst, 0.25), Reply::kCommand);
+  EXPECT_EQ(protocol_.command().step, 0);
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace tdswitch::deploy {
 namespace {
 
@@ -36,6 +38,24 @@ TEST(ReportAggregator, ARepeatedReportReplacesTheEarlierOne) {
   a.add("diana", 1, {1.0, 0.0, 1});
   a.add("diana", 1, {3.0, 0.0, 1});
   EXPECT_EQ(a.take_complete()->front().mean, 3.0);
+}
+
+TEST(ReportAggregator, RefusesInvalidStatisticsAndFarFutureEpisodes) {
+  ReportAggregator a({"diana"});
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(a.add("diana", 1, {nan, 0.1, 10}));
+  EXPECT_FALSE(a.add("diana", 1, {0.0, inf, 10}));
+  EXPECT_FALSE(a.add("diana", 1, {0.0, -1.0, 10}));  // a std is never negative
+  EXPECT_FALSE(a.add("diana", 1, {0.0, 0.1, -5}));
+  EXPECT_EQ(a.invalid(), 4u);
+  EXPECT_FALSE(a.take_complete()) << "nothing invalid was kept";
+  EXPECT_FALSE(a.add("diana", 1 + ReportAggregator::kWindow, {0.0, 0.1, 10}));  // too far ahead
+  EXPECT_EQ(a.future(), 1u);
+  EXPECT_TRUE(a.add("diana", ReportAggregator::kWindow, {0.0, 0.1, 10}));  // the farthest accepted
+  EXPECT_TRUE(a.add("diana", 1, {0.01, 0.2, 10}));
+  const auto td = a.take_complete();
+  ASSERT_TRUE(td);
+  EXPECT_EQ((*td)[0].std, 0.2);
 }
 
 }  // namespace
