@@ -113,7 +113,15 @@ void load_llp(std::vector<controllers::LlpAgent>& agents, const std::vector<std:
     for (const char* part : {"actor", "critic"}) {
       const auto& e = file.entry(names[a] + "/" + part, source);
       facl::check_entry_shape(e, agents[a].policy().rules().inputs(), source);
-      (std::string(part) == "actor" ? agents[a].policy().actor() : agents[a].policy().critic()) = e.params;
+      const bool actor = std::string(part) == "actor";
+      if (actor) {  // the actor's weights are clipped to the action range while learning (SPEC section 1)
+        const double lo = agents[a].action_min(), hi = agents[a].action_max();
+        for (Eigen::Index l = 0; l < e.params.size(); ++l)
+          if (e.params[l] < lo || e.params[l] > hi)
+            throw facl::PolicyFileError(fmt::format("policy file {}: entry '{}': weight {} is {}, outside the action "
+                                                    "range [{}, {}]", source, e.name, l, e.params[l], lo, hi));
+      }
+      (actor ? agents[a].policy().actor() : agents[a].policy().critic()) = e.params;
     }
   }
 }

@@ -36,6 +36,8 @@ class LlpAgent final {
   facl::TdSummary td_summary() const { return td_.summary(); }
   double last_td() const { return last_td_; }
   bool learning() const { return learning_; }
+  double action_min() const { return action_min_; }  // the actor's weights stay within [min, max]
+  double action_max() const { return action_max_; }
 
   facl::ActorCritic& policy() { return policy_; }
   const facl::ActorCritic& policy() const { return policy_; }

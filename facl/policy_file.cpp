@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstdint>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -144,9 +145,24 @@ void write_policy_file(const std::filesystem::path& path, const PolicyFile& file
 
 PolicyFile read_policy_file(const std::filesystem::path& path) {
   const std::string source = path.string();
+  // Only a regular file, and only as many bytes as it holds: a directory or a device (/dev/zero
+  // reads without end) is refused by name before anything is read.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::is_directory(status))
+    throw PolicyFileError("policy file " + source + ": is a directory, not a policy file");
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw PolicyFileError("policy file " + source + ": is not a regular file (a device or a pipe?)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw PolicyFileError("cannot open policy file " + source + ": " + std::strerror(errno));
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto file_size = std::filesystem::file_size(path, ec);
+  if (ec) throw PolicyFileError("cannot read policy file " + source + ": " + ec.message());
+  if (file_size > kMaxPolicyFileBytes)
+    throw PolicyFileError("policy file " + source + ": " + std::to_string(file_size) + " bytes, more than any policy (" +
+                          std::to_string(kMaxPolicyFileBytes) + ")");
+  std::string bytes(static_cast<size_t>(file_size), '\0');
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
+    throw PolicyFileError("cannot read policy file " + source + ": " + std::strerror(errno));
   constexpr size_t kHeader = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
   if (bytes.size() < kHeader || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     throw PolicyFileError("policy file " + source + ": not a tdswitch policy file");
@@ -173,7 +189,10 @@ PolicyFile read_policy_file(const std::filesystem::path& path) {
   const auto meta_count = r.get<std::uint32_t>();
   for (std::uint32_t i = 0; i < meta_count; ++i) {
     std::string key = r.get_string();
-    file.meta.emplace_back(std::move(key), r.get<double>());
+    const double value = r.get<double>();
+    if (!std::isfinite(value))
+      throw PolicyFileError("policy file " + source + ": metadata '" + key + "' is not finite");
+    file.meta.emplace_back(std::move(key), value);
   }
   const auto entry_count = r.get<std::uint32_t>();
   for (std::uint32_t i = 0; i < entry_count; ++i) {
@@ -198,7 +217,12 @@ PolicyFile read_policy_file(const std::filesystem::path& path) {
                             std::to_string(params) + " parameters for " + std::to_string(rules) +
                             " rules");
     e.params.resize(params);
-    for (std::uint32_t k = 0; k < params; ++k) e.params[k] = r.get<double>();
+    for (std::uint32_t k = 0; k < params; ++k) {
+      e.params[k] = r.get<double>();
+      if (!std::isfinite(e.params[k]))  // a checksum proves integrity, not sense
+        throw PolicyFileError("policy file " + source + ": entry '" + e.name + "': parameter " + std::to_string(k) +
+                              " is not finite");
+    }
     file.entries.push_back(std::move(e));
   }
   if (!r.at_end()) throw PolicyFileError("policy file " + source + ": trailing bytes (corrupt)");

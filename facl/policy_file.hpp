@@ -41,6 +41,10 @@ struct PolicyFile {
   double meta_value(const std::string& key, const std::string& source) const;
 };
 
+// The largest file read_policy_file reads: far above any rule base (a 4 x 11 territory policy pair
+// is about 0.5 MB).
+inline constexpr std::uintmax_t kMaxPolicyFileBytes = 256u << 20;
+
 void write_policy_file(const std::filesystem::path& path, const PolicyFile& file);
 PolicyFile read_policy_file(const std::filesystem::path& path);
 

@@ -2,6 +2,8 @@
 // selection, the screened validation schedule, determinism, and the refusals.
 #include "app/experiments.hpp"
 
+#include "facl/policy_file.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -144,6 +146,24 @@ TEST(Experiments, DeployEveryModeWritesItsRun) {
         std::string(mode) != "oracle")
       EXPECT_TRUE(s.contains("calibration")) << mode << ": the detectors calibrate on the LLP";
   }
+}
+
+TEST(Experiments, AnLlpWhoseActorLeavesTheActionRangeIsRefused) {
+  TempDir t;
+  const fs::path llp = pretrained(t.path);
+  facl::PolicyFile file = facl::read_policy_file(llp);
+  file.entries[0].params[3] = 1e308;  // diana/actor: finite, checksummed, and far beyond |F| <= 2
+  facl::write_policy_file(t.path / "forged.tdp", file);
+  RunRequest r = request("hallway-deploy", t.path / "dep");
+  r.llp = t.path / "forged.tdp";
+  try {
+    run_experiment(r);
+    ADD_FAILURE() << "a forged LLP was accepted";
+  } catch (const facl::PolicyFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("weight 3 is 1e+308, outside the action range [-2, 2]"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(t.path / "dep")) << "refused before anything was written";
 }
 
 TEST(Experiments, Refusals) {

@@ -70,10 +70,10 @@ PolicyFile sample_file() {
                     {{0.0, 15.0, 7}, {-1.0, 3.0, 7}, {-5.0, 5.0, 7}, {-1.0, 3.0, 7}},
                     Eigen::VectorXd(2401)};
   for (Eigen::Index i = 0; i < actor.params.size(); ++i) actor.params[i] = w(rng);
-  // Special values must survive bit for bit.
+  // Special values must survive bit for bit (NaN and infinities are refused on reading).
   actor.params[0] = -0.0;
-  actor.params[1] = std::numeric_limits<double>::infinity();
-  actor.params[2] = std::numeric_limits<double>::quiet_NaN();
+  actor.params[1] = std::numeric_limits<double>::max();
+  actor.params[2] = std::numeric_limits<double>::lowest();
   actor.params[3] = std::numeric_limits<double>::denorm_min();
   actor.params[4] = 0.1;  // not representable exactly in decimal: a text format would round it
   PolicyEntry small{"switch/critic", {{-0.02, 0.02, 3}, {0.0, 0.3, 2}}, Eigen::VectorXd(6)};
@@ -133,6 +133,27 @@ class PolicyFileTest : public ::testing::Test {
 
   fs::path dir_;
 };
+
+TEST_F(PolicyFileTest, NonFiniteWeightsWithAValidChecksumAreRefused) {
+  // A forged file: the checksum matches its payload, the payload is nonsense.
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    PolicyFile forged = sample_file();
+    forged.entries[0].params[1] = bad;
+    const fs::path p = dir_ / "forged.bin";
+    write_policy_file(p, forged);
+    EXPECT_NE(read_error(p).find("parameter 1 is not finite"), std::string::npos);
+    forged = sample_file();
+    forged.meta.emplace_back("a", bad);
+    write_policy_file(p, forged);
+    EXPECT_NE(read_error(p).find("metadata 'a' is not finite"), std::string::npos);
+  }
+}
+
+TEST_F(PolicyFileTest, DirectoriesAndDevicesAreRefusedByName) {
+  EXPECT_NE(read_error(dir_).find("is a directory"), std::string::npos);
+  EXPECT_NE(read_error("/dev/zero").find("is not a regular file"), std::string::npos);  // it never ends
+  EXPECT_NE(read_error(dir_ / "missing.bin").find("cannot open policy file"), std::string::npos);
+}
 
 TEST_F(PolicyFileTest, RoundTripIsBitIdentical) {
   const PolicyFile original = sample_file();
