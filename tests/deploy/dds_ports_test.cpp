@@ -63,6 +63,17 @@ class FakePeer final {
     return got;
   }
 
+  void decide(const std::string& run, int episode, bool learning_on, double output, double reward) {
+    tdswitch_msg_SwitchDecision d{};
+    d.agent = const_cast<char*>("a");
+    d.run = const_cast<char*>(run.c_str());
+    d.episode = episode;
+    d.learning_on = learning_on;
+    d.hlp_output = output;
+    d.hlp_reward = reward;
+    decision_writer_.write(d);
+  }
+
   void command(int episode, int step, double action) {
     tdswitch_msg_AgentCommand c{};
     c.agent = const_cast<char*>("a");
@@ -140,6 +151,38 @@ TEST(DdsAgentPort, DropsStaleAndInvalidCommandsAndResendsAnUnansweredObservation
   EXPECT_EQ(c.stale_dropped, 1u);
   EXPECT_EQ(c.invalid_dropped, 2u);
   EXPECT_EQ(c.deadline_misses, 0u);
+}
+
+TEST(DdsSwitchPort, TakesTheDecisionOfThisEpisodeAndRunOnly) {
+  const std::string run = unique_run();
+  Participant plant(participant_options(run, "plant"));
+  DiscoveryBarrier barrier(plant, run);
+  PlantLink link(plant, barrier, options(run, Pacing::kLockstep, {}));
+  FakePeer peer(run, Pacing::kLockstep, {});
+  ASSERT_TRUE(link.wait_matched(10s));
+  DdsSwitchPort port(link);
+
+  // Bad decisions first, one at a time (the topic keeps one per agent), then the genuine one.
+  std::thread fake_switch([&] {
+    std::this_thread::sleep_for(200ms);
+    peer.decide(run + "-other", 1, true, 9.0, 9.0);  // another run's
+    std::this_thread::sleep_for(200ms);
+    peer.decide(run, 5, true, 8.0, 8.0);  // a later episode's
+    std::this_thread::sleep_for(200ms);
+    peer.decide(run, 1, true, std::nan(""), 0.0);  // not finite
+    std::this_thread::sleep_for(200ms);
+    peer.decide(run, 1, true, 0.75, 0.0);  // the answer
+  });
+  std::vector<plant::SwitchDecision> next(1);
+  port.first_decisions(next);
+  fake_switch.join();
+
+  EXPECT_TRUE(next[0].learning_on);
+  EXPECT_EQ(next[0].output, 0.75) << "a bad decision was applied";
+  const PortCounters& c = link.counters();
+  EXPECT_LE(c.invalid_dropped, 1u);  // each bad sample is dropped when it is seen (keep-last 1 may hide one)
+  EXPECT_LE(c.stale_dropped, 1u);
+  EXPECT_GE(c.invalid_dropped + c.stale_dropped, 1u);
 }
 
 TEST(DdsAgentPort, RealTimeHoldsTheLastActionWhenACommandMissesItsPeriod) {
