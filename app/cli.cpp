@@ -35,6 +35,18 @@ int run_tool(const char* tool, CLI::App& cli, int argc, char** argv, const std::
   } catch (const CLI::ParseError& e) {
     // --help and --help-all are "errors" with exit code 0: CLI11 prints them.
     if (e.get_exit_code() == 0) return cli.exit(e);
+    // A command that does not exist: say so, with the ones that do (CLI11 says "A subcommand is required").
+    const auto commands = cli.get_subcommands([](const CLI::App*) { return true; });
+    std::string known;
+    bool exists = false;
+    for (const auto* c : commands) {
+      known += (known.empty() ? "" : ", ") + c->get_name();
+      exists = exists || (argc > 1 && c->check_name(argv[1]));
+    }
+    if (!commands.empty() && argc > 1 && argv[1][0] != '-' && !exists) {
+      print_error(tool, "unknown command '" + std::string(argv[1]) + "' (known: " + known + ")");
+      return kExitBadInput;
+    }
     print_error(tool, std::string(e.what()) + " (see '" + tool + " --help')");
     return kExitBadInput;
   }

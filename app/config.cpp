@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <set>
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
@@ -59,6 +60,14 @@ size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+// A value or key as it is quoted in a message: a long one is cut, so that a 10 MB value gives a
+// one-line error.
+std::string quoted(const std::string& text) {
+  constexpr size_t kMax = 60;
+  if (text.size() <= kMax) return text;
+  return fmt::format("{}... ({} characters)", text.substr(0, kMax), text.size());
+}
+
 const KeySpec& spec_of(const std::string& key) {
   const KeySpec* nearest = nullptr;
   size_t best = 4;  // suggest only close spellings
@@ -67,7 +76,7 @@ const KeySpec& spec_of(const std::string& key) {
     const size_t d = edit_distance(s.name, key);
     if (d < best) best = d, nearest = &s;
   }
-  throw ConfigError(fmt::format("config: unknown key '{}'{}; 'tdswitch config' lists every key", key,
+  throw ConfigError(fmt::format("config: unknown key '{}'{}; 'tdswitch config' lists every key", quoted(key),
                                 nearest ? " (did you mean '" + nearest->name + "'?)" : ""));
 }
 
@@ -88,7 +97,7 @@ std::string allowed(const KeySpec& s) {
 Config::Value parse(const KeySpec& s, const std::string& text, const std::string& origin) {
   auto fail = [&] {
     return ConfigError(fmt::format("config ({}): key '{}': value '{}' is not allowed; expected {}", origin, s.name,
-                                   text, allowed(s)));
+                                   quoted(text), allowed(s)));
   };
   switch (s.type) {
     case KeyType::kInt: {
@@ -132,8 +141,14 @@ std::string format_value(const Config::Value& v) {
 void load_node(Config& config, const YAML::Node& node, const std::string& prefix, const std::string& origin) {
   if (!node.IsMap())
     throw ConfigError(fmt::format("config ({}): '{}' must be a map of keys", origin, prefix.empty() ? "top level" : prefix));
+  std::set<std::string> seen;
   for (const auto& item : node) {
-    const std::string key = prefix.empty() ? item.first.as<std::string>() : prefix + "." + item.first.as<std::string>();
+    if (!item.first.IsScalar())
+      throw ConfigError(fmt::format("config ({}): a key under '{}' is not a name", origin,
+                                    prefix.empty() ? "top level" : prefix));
+    const std::string key = prefix.empty() ? item.first.Scalar() : prefix + "." + item.first.Scalar();
+    if (!seen.insert(item.first.Scalar()).second)  // YAML forbids it; yaml-cpp would keep both silently
+      throw ConfigError(fmt::format("config ({}): key '{}' is given twice", origin, quoted(key)));
     if (item.second.IsMap()) {
       load_node(config, item.second, key, origin);
     } else if (item.second.IsScalar()) {
@@ -361,7 +376,11 @@ void Config::load_yaml_file(const std::filesystem::path& path) {
     throw ConfigError(fmt::format("config ({}): not valid YAML: {}", path.string(), e.what()));
   }
   if (root.IsNull()) return;  // an empty file changes nothing
-  load_node(*this, root, "", path.string());
+  try {
+    load_node(*this, root, "", path.string());
+  } catch (const YAML::Exception& e) {  // e.g. a value yaml-cpp cannot convert: name the file
+    throw ConfigError(fmt::format("config ({}): {}", path.string(), e.what()));
+  }
 }
 
 const Config::Value& Config::get(const std::string& key) const {

@@ -27,11 +27,22 @@ controllers::LlpParams llp_params(const Config& c, double action_max) {
   return p;
 }
 
+// The horizon in steps; refused before it could overflow (or make one episode take days).
+int episode_steps(const Config& c, const std::string& game) {
+  constexpr double kMaxSteps = 1e8;
+  const double steps = std::round(c.real(game + ".horizon") / c.real(game + ".dt"));
+  if (steps > kMaxSteps)
+    throw ConfigError(fmt::format("config: keys '{0}.horizon' and '{0}.dt': {1} s at {2} s a step is {3:.0f} steps "
+                                  "an episode; at most {4:.0f} are allowed", game, c.real(game + ".horizon"),
+                                  c.real(game + ".dt"), steps, kMaxSteps));
+  return static_cast<int>(steps);
+}
+
 GameSetup hallway(const Config& c) {
   plant::HallwayParams g;
   g.length = c.real("hallway.length");
   g.dt = c.real("hallway.dt");
-  g.max_steps = static_cast<int>(std::lround(c.real("hallway.horizon") / g.dt));
+  g.max_steps = episode_steps(c, "hallway");
   g.force_max = c.real("hallway.force_max");
   g.start_max = c.real("hallway.start_max");
   g.tolerance = c.real("hallway.tolerance");
@@ -66,7 +77,7 @@ GameSetup territory(const Config& c) {
   plant::TerritoryParams g;
   g.field_size = c.real("territory.field");
   g.dt = c.real("territory.dt");
-  g.max_steps = static_cast<int>(std::lround(c.real("territory.horizon") / g.dt));
+  g.max_steps = episode_steps(c, "territory");
   g.steer_max = c.real("territory.steer_max");
   g.capture_radius = c.real("territory.capture_radius");
   g.goal_radius = c.real("territory.goal_radius");

@@ -56,6 +56,21 @@ expect_error "hallway LLP for the territory" "expected 'llp/territory'" "$TDSWIT
 touch "$WORK/a-file"
 expect_error "unwritable output folder" "cannot create output folder" "$TDSWITCH" run hallway-pretrain --out "$WORK/a-file/sub" --episodes 1
 
+# Messages that used to be wrong or unbounded: each names the key, file or value, on one line.
+expect_error "unknown command" "unknown command 'reproduce' (known: run, evaluate, config, export)" "$TDSWITCH" reproduce
+printf 'llp:\n  alpha: 0.4\n  alpha: 0.3\n' >"$WORK/dup.yaml"
+expect_error "duplicate YAML key" "key 'llp.alpha' is given twice" "$TDSWITCH" run hallway-pretrain --out "$OUT" --config "$WORK/dup.yaml"
+printf '[1, 2]: 3\n' >"$WORK/list-key.yaml"
+expect_error "YAML key that is not a name" "config ($WORK/list-key.yaml): a key under 'top level' is not a name" "$TDSWITCH" run hallway-pretrain --out "$OUT" --config "$WORK/list-key.yaml"
+long=$(head -c 100000 /dev/zero | tr '\0' 'x')
+expect_error "a 100 kB value is cut" "(100000 characters)" "$TDSWITCH" run hallway-pretrain --out "$OUT" --set "llp.alpha=$long"
+[ "$(wc -c <"$WORK/err")" -lt 400 ] || fail "the error line quotes the whole value"
+expect_error "step count overflow" "keys 'hallway.horizon' and 'hallway.dt'" "$TDSWITCH" run hallway-pretrain --out "$OUT" --set hallway.dt=1e-8
+expect_error "empty --llp" "--llp: an empty path" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp ""
+expect_error "--llp a directory" "is a directory, not a policy file" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp "$WORK"
+expect_error "--llp a device" "is not a regular file" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp /dev/zero
+[ ! -e "$OUT" ] || fail "a refused run created its output folder"
+
 # Nothing already written is lost: the good policy file is untouched by all of the above.
 cmp -s "$GOOD" "$WORK/good/policies/llp.tdp" || fail "the good policy file changed"
 echo "all bad-input cases refused"
