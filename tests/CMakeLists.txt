@@ -115,11 +115,13 @@ if(TARGET tdswitch_runtime)
   # The driver's DDS ports against a fake peer in the same process (label dds).
   add_executable(dds_ports_test deploy/dds_ports_test.cpp)
   set_target_properties(dds_ports_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_include_directories(dds_ports_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(dds_ports_test PRIVATE GTest::gtest_main tdswitch_deploy)
   gtest_discover_tests(dds_ports_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds TIMEOUT 60)
   # The monitor's run graph from the built-in topics, against participants of the same process.
   add_executable(run_graph_test monitor/run_graph_test.cpp)
   set_target_properties(run_graph_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_include_directories(run_graph_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(run_graph_test PRIVATE GTest::gtest_main tdswitch_monitor)
   gtest_discover_tests(run_graph_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds TIMEOUT 60)
 

@@ -3,6 +3,8 @@
 // time a late command is a deadline miss that holds the last action.
 #include "deploy/dds_ports.hpp"
 
+#include "runtime/test_support.hpp"
+
 #include <gtest/gtest.h>
 #include <time.h>
 #include <unistd.h>
@@ -19,13 +21,7 @@ namespace {
 using namespace std::chrono_literals;
 using namespace tdswitch::runtime;
 
-std::string unique_run() {
-  static std::atomic<int> counter{0};
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return "ports-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
-         std::to_string(t.tv_nsec % 1000000);
-}
+using runtime::testing::unique_run_id;
 
 // One agent "a" with its own switch: the controller's and switch's endpoints, answered by hand.
 class FakePeer final {
@@ -120,12 +116,24 @@ plant::StepMessage message(int step, const std::vector<double>& observation, con
   return {1, step, step == 0 ? msg::StepStatus::kFirst : msg::StepStatus::kRunning, observation, reward};
 }
 
+// The plant's side and a fake peer on a run of their own, matched.
+struct Rig {
+  Rig(Pacing pacing, std::chrono::nanoseconds period)
+      : run(unique_run_id()),
+        plant(participant_options(run, "plant")),
+        barrier(plant, run),
+        link(plant, barrier, options(run, pacing, period)),
+        peer(run, pacing, period) {}
+  std::string run;
+  Participant plant;
+  DiscoveryBarrier barrier;
+  PlantLink link;
+  FakePeer peer;
+};
+
 TEST(DdsAgentPort, DropsStaleAndInvalidCommandsAndResendsAnUnansweredObservation) {
-  const std::string run = unique_run();
-  Participant plant(participant_options(run, "plant"));
-  DiscoveryBarrier barrier(plant, run);
-  PlantLink link(plant, barrier, options(run, Pacing::kLockstep, {}));
-  FakePeer peer(run, Pacing::kLockstep, {});
+  Rig rig(Pacing::kLockstep, {});
+  auto& [run, plant, barrier, link, peer] = rig;
   ASSERT_TRUE(link.wait_matched(10s));
   DdsAgentPort port(link);
 
@@ -154,11 +162,8 @@ TEST(DdsAgentPort, DropsStaleAndInvalidCommandsAndResendsAnUnansweredObservation
 }
 
 TEST(DdsSwitchPort, TakesTheDecisionOfThisEpisodeAndRunOnly) {
-  const std::string run = unique_run();
-  Participant plant(participant_options(run, "plant"));
-  DiscoveryBarrier barrier(plant, run);
-  PlantLink link(plant, barrier, options(run, Pacing::kLockstep, {}));
-  FakePeer peer(run, Pacing::kLockstep, {});
+  Rig rig(Pacing::kLockstep, {});
+  auto& [run, plant, barrier, link, peer] = rig;
   ASSERT_TRUE(link.wait_matched(10s));
   DdsSwitchPort port(link);
 
@@ -186,12 +191,9 @@ TEST(DdsSwitchPort, TakesTheDecisionOfThisEpisodeAndRunOnly) {
 }
 
 TEST(DdsAgentPort, RealTimeHoldsTheLastActionWhenACommandMissesItsPeriod) {
-  const std::string run = unique_run();
   const auto period = 20ms;
-  Participant plant(participant_options(run, "plant"));
-  DiscoveryBarrier barrier(plant, run);
-  PlantLink link(plant, barrier, options(run, Pacing::kRealtime, period));
-  FakePeer peer(run, Pacing::kRealtime, period);
+  Rig rig(Pacing::kRealtime, period);
+  auto& [run, plant, barrier, link, peer] = rig;
   ASSERT_TRUE(link.wait_matched(10s));
   DdsAgentPort port(link);
 

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "runtime/discovery.hpp"
+#include "runtime/test_support.hpp"
 #include "runtime/qos.hpp"
 #include "runtime/topics.hpp"
 
@@ -23,13 +24,7 @@ namespace {
 using namespace std::chrono_literals;
 using namespace tdswitch::runtime;
 
-std::string unique_run() {
-  static std::atomic<int> counter{0};
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return "graph-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
-         std::to_string(t.tv_nsec % 1000000);
-}
+using runtime::testing::unique_run_id;
 
 // Polls `graph` until `done` holds or 10 s pass.
 template <class Done>
@@ -44,7 +39,7 @@ bool poll(RunGraph& graph, Done done) {
 }
 
 TEST(RunGraph, SeesARunsParticipantsEndpointsAndTheirMatches) {
-  const std::string run = unique_run();
+  const std::string run = unique_run_id();
   Participant watcher(ParticipantOptions{});
   RunGraph graph(watcher);
 
