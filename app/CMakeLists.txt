@@ -1,5 +1,5 @@
 # In-process experiments, configuration, run outputs, evaluation.
-add_library(tdswitch_app config.cpp run_output.cpp progress.cpp experiments.cpp evaluation.cpp cross_evaluation.cpp settings.cpp
+add_library(tdswitch_app config.cpp run_output.cpp progress.cpp experiments.cpp evaluation.cpp cross_evaluation.cpp parallel_runs.cpp settings.cpp
   game_setup.cpp components.cpp calibration.cpp node_setup.cpp)
 tdswitch_folder_includes(tdswitch_app app PUBLIC)
 target_link_libraries(tdswitch_app

@@ -18,8 +18,9 @@ namespace {
 constexpr std::uint64_t kCalibrationSeed = 0x7d5c;
 
 
-// Appends every agent's TD std to `stds` and each switch unit's view of the statistics to `seen`.
-void play(const GameSetup& setup, std::vector<controllers::LlpAgent> agents, bool learning, int episodes,
+// Plays `agents` (the calibration's own copies: learning moves them); appends every agent's TD std
+// to `stds` and each switch unit's view of the statistics to `seen`.
+void play(const GameSetup& setup, std::vector<controllers::LlpAgent>& agents, bool learning, int episodes,
           const Config& config, std::vector<double>& stds, std::vector<facl::TdSummary>& seen) {
   const auto names = setup.game->agent_names();
   const int n = static_cast<int>(names.size());

@@ -1,19 +1,15 @@
 #include "app/cross_evaluation.hpp"
 
-#include <unistd.h>
-
-#include <atomic>
 #include <chrono>
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
-#include <thread>
 
 #include "app/experiments.hpp"
+#include "app/parallel_runs.hpp"
 #include "app/run_output.hpp"
 #include "app/spread.hpp"
 
@@ -56,55 +52,11 @@ bool already_done(const Job& j) {
                      [&](const fs::path& p) { return fs::exists(p) && fs::last_write_time(p) <= done; });
 }
 
-class Bar {
- public:
-  Bar(double total, bool quiet) : total_(total), quiet_(quiet), live_(::isatty(STDERR_FILENO)) {}
-  void add(double weight, int done, int jobs) {
-    std::lock_guard lock(mutex_);
-    done_ += weight;
-    if (quiet_) return;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const bool last = done == jobs;
-    if (!live_ && !last && elapsed - printed_ < 10) return;
-    printed_ = elapsed;
-    const int width = 30;
-    const double f = total_ > 0 ? done_ / total_ : 1.0;
-    const int filled = static_cast<int>(f * width);
-    const double eta = f > 0 ? elapsed / f * (1 - f) : 0.0;
-    fmt::print(stderr, "{}evaluate [{}{}] {}/{} runs, {:.0f} s, ETA {:.0f} s{}", live_ ? "\r\033[K" : "",
-               std::string(filled, '#'), std::string(width - filled, '.'), done, jobs, elapsed, eta,
-               live_ && !last ? "" : "\n");
-  }
-
- private:
-  using Clock = std::chrono::steady_clock;
-  std::mutex mutex_;
-  double total_, done_ = 0, printed_ = -1e9;
-  bool quiet_, live_;
-  Clock::time_point start_ = Clock::now();
-};
-
-// Runs the jobs on `threads` threads; the first failure stops the rest and is rethrown.
-void run_all(std::vector<Job>& jobs, int threads, Bar& bar, std::atomic<int>& done, int total) {
-  std::atomic<size_t> next{0};
-  std::mutex lock;
-  std::string first_error;
-  auto worker = [&] {
-    for (size_t i = next++; i < jobs.size(); i = next++) {
-      try {
-        if (!already_done(jobs[i])) run_experiment(jobs[i].run);
-      } catch (const std::exception& e) {
-        std::lock_guard g(lock);
-        if (first_error.empty()) first_error = fmt::format("{}: {}", jobs[i].run.out.string(), e.what());
-        next = jobs.size();
-      }
-      bar.add(jobs[i].weight, ++done, total);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (!first_error.empty()) throw RunError("evaluate: " + first_error);
+// Runs the jobs that are not done yet; the first failure stops the rest and is rethrown.
+void run_all(const std::vector<Job>& jobs, int threads, RunsProgress& progress) {
+  run_in_parallel(
+      jobs.size(), threads, [&](std::size_t i) { if (!already_done(jobs[i])) run_experiment(jobs[i].run); },
+      [&](std::size_t i) { return jobs[i].weight; }, [&](std::size_t i) { return jobs[i].run.out.string(); }, progress);
 }
 
 const DeploymentSchedule& schedule_named(const std::string& name, const std::string& game) {
@@ -306,12 +258,11 @@ void run_cross_evaluation(const CrossEvaluationRequest& r) {
   for (const auto* list : {&pretrain, &train, &deploy})
     for (const auto& j : *list) total += j.weight;
   const int count = static_cast<int>(pretrain.size() + train.size() + deploy.size());
-  Bar bar(total, r.quiet);
-  std::atomic<int> done{0};
+  RunsProgress progress(total, count, r.quiet);
   const auto start = std::chrono::steady_clock::now();
-  run_all(pretrain, r.jobs, bar, done, count);
-  run_all(train, r.jobs, bar, done, count);
-  run_all(deploy, r.jobs, bar, done, count);
+  run_all(pretrain, r.jobs, progress);
+  run_all(train, r.jobs, progress);
+  run_all(deploy, r.jobs, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // Score every run against the `off` run of the same LLP, schedule and seed.

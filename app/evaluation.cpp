@@ -1,18 +1,13 @@
 #include "app/evaluation.hpp"
 
-#include <unistd.h>
-
-#include <atomic>
-#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
-#include <mutex>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "app/experiments.hpp"
+#include "app/parallel_runs.hpp"
 #include "app/run_output.hpp"
 #include "app/spread.hpp"
 
@@ -34,17 +29,6 @@ struct Job {
 
 std::string cell(const json& v) { return v.is_null() ? "-" : v.dump(); }
 
-void progress_bar(int done, int total, std::chrono::steady_clock::time_point start, bool quiet) {
-  if (quiet) return;
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const int width = 30;
-  const int filled = total ? done * width / total : width;
-  const double eta = done ? elapsed / done * (total - done) : 0.0;
-  const bool live = ::isatty(STDERR_FILENO);
-  fmt::print(stderr, "{}evaluate [{}{}] {}/{} runs, {:.0f} s, ETA {:.0f} s{}", live ? "\r\033[K" : "",
-             std::string(filled, '#'), std::string(width - filled, '.'), done, total, elapsed, eta,
-             live && done < total ? "" : "\n");
-}
 
 }  // namespace
 
@@ -70,16 +54,10 @@ void run_evaluation(const EvaluationRequest& r) {
     }
   }
 
-  // Runs are independent and deterministic: their results do not depend on the order or the thread.
-  std::atomic<size_t> next{0};
-  std::atomic<int> done{0};
-  std::mutex error_lock;
-  std::string first_error;
-  const auto start = std::chrono::steady_clock::now();
-  progress_bar(0, static_cast<int>(jobs.size()), start, r.quiet);
-  auto worker = [&] {
-    for (size_t i = next++; i < jobs.size(); i = next++) {
-      try {
+  RunsProgress progress(static_cast<double>(jobs.size()), static_cast<int>(jobs.size()), r.quiet);
+  run_in_parallel(
+      jobs.size(), r.jobs,
+      [&](std::size_t i) {
         RunRequest run;
         run.experiment = "hallway-deploy";
         run.out = jobs[i].out;
@@ -90,20 +68,9 @@ void run_evaluation(const EvaluationRequest& r) {
         run.hlp = jobs[i].hlp;
         run.quiet = true;
         run_experiment(run);
-      } catch (const std::exception& e) {
-        std::lock_guard lock(error_lock);
-        if (first_error.empty()) first_error = fmt::format("{} (seed {}): {}", jobs[i].label, jobs[i].seed, e.what());
-        next = jobs.size();
-      }
-      const int d = ++done;
-      std::lock_guard lock(error_lock);
-      progress_bar(d, static_cast<int>(jobs.size()), start, r.quiet);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, r.jobs); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (!first_error.empty()) throw RunError("evaluate: " + first_error);
+      },
+      [](std::size_t) { return 1.0; },
+      [&](std::size_t i) { return fmt::format("{} (seed {})", jobs[i].label, jobs[i].seed); }, progress);
 
   // The table. Success and learning are the team's (summary.json "team"): the hallway's agents
   // succeed together; a learning episode is one in which any agent learned.
