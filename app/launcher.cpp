@@ -142,6 +142,33 @@ struct Children final {
   }
 };
 
+// The controllers' and switches' OUT/nodes/<role>.json into the plant's summary ("nodes"), so that
+// one file holds every node's drops. Best effort: a node that died wrote none.
+void merge_node_summaries(const fs::path& out_dir, const std::vector<Child>& children) {
+  for (const char* name : {"summary.json", "summary.failed.json"}) {
+    const fs::path path = out_dir / name;
+    nlohmann::json summary;
+    try {
+      std::ifstream in(path);
+      if (!in) continue;
+      summary = nlohmann::json::parse(in);
+    } catch (const std::exception&) {
+      continue;
+    }
+    nlohmann::json nodes = nlohmann::json::object();
+    for (const auto& c : children) {
+      if (c.role == "plant") continue;
+      try {
+        std::ifstream in(node_summary_path(out_dir, c.role));
+        if (in) nodes[c.role] = nlohmann::json::parse(in);
+      } catch (const std::exception&) {
+      }
+    }
+    summary["nodes"] = std::move(nodes);
+    write_file_atomically(path, summary.dump(2) + "\n");
+  }
+}
+
 }  // namespace
 
 void LaunchOptions::add_to(CLI::App& cli) {
@@ -305,6 +332,7 @@ void launch(LaunchOptions options) {
         if (failure.empty() && !(WIFEXITED(other.status) && WEXITSTATUS(other.status) == 0)) failure = describe(other);
     }
   }
+  merge_node_summaries(out_dir, children);
   if (g_signal != 0) throw app::Interrupted("stopped by signal " + std::to_string(g_signal));
   if (!failure.empty()) {
     std::string plant_says;

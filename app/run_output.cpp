@@ -1,5 +1,7 @@
 #include "app/run_output.hpp"
 
+#include <algorithm>
+
 #include <unistd.h>
 
 #include <cerrno>
@@ -35,6 +37,21 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
     std::filesystem::remove(tmp);
     throw RunError(fmt::format("cannot write '{}': {}", path.string(), ec.message()));
   }
+}
+
+std::filesystem::path node_summary_path(const std::filesystem::path& out, const std::string& role) {
+  std::string name = role;
+  std::replace(name.begin(), name.end(), '/', '-');
+  return out / "nodes" / (name + ".json");
+}
+
+void write_node_summary(const std::filesystem::path& out, const std::string& role, const std::string& run,
+                        const std::string& status, const nlohmann::json& dropped) {
+  const auto path = node_summary_path(out, role);
+  std::error_code ec;
+  std::filesystem::create_directories(path.parent_path(), ec);
+  const nlohmann::json j{{"role", role}, {"run", run}, {"status", status}, {"dropped", dropped}};
+  write_file_atomically(path, j.dump(2) + "\n");
 }
 
 EpisodeCsv::EpisodeCsv(const std::filesystem::path& path, std::vector<std::string> agent_names,

@@ -24,6 +24,13 @@ void prepare_output_folder(const std::filesystem::path& dir);
 // Write `text` to `path` atomically; throws RunError.
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
 
+// A deployed controller's or switch's own summary, OUT/nodes/<role>.json ("/" as "-"): role, run,
+// status (complete, failed, interrupted) and "dropped" (per reason). tdswitch-launch merges them
+// into OUT/summary.json ("nodes").
+std::filesystem::path node_summary_path(const std::filesystem::path& out, const std::string& role);
+void write_node_summary(const std::filesystem::path& out, const std::string& role, const std::string& run,
+                        const std::string& status, const nlohmann::json& dropped);
+
 class EpisodeCsv final {
  public:
   EpisodeCsv(const std::filesystem::path& path, std::vector<std::string> agent_names,

@@ -9,6 +9,7 @@
 #include "app/game_setup.hpp"
 #include "app/node_options.hpp"
 #include "app/node_setup.hpp"
+#include "app/run_output.hpp"
 #include "deploy/controller_node.hpp"
 
 using namespace tdswitch;
@@ -39,13 +40,30 @@ int main(int argc, char** argv) {
          node.startup_timeout(), served.idle_timeout_s, static_cast<int>(config.integer("deploy.episodes")),
          setup.game->observation_size()},
         agents[0]);
+    const auto summary = [&](const char* status) {
+      if (!served.out.empty())
+        app::write_node_summary(served.out, "controller/" + served.agent, node.run, status,
+                                controller.protocol().drops().to_json());
+    };
     if (controller.configure() == deploy::NodeResult::kInterrupted) return app::kExitSignal;
-    if (controller.run() == deploy::NodeResult::kInterrupted) return app::kExitSignal;
+    deploy::NodeResult result;
+    try {
+      result = controller.run();
+    } catch (...) {
+      summary("failed");
+      throw;
+    }
+    if (result == deploy::NodeResult::kInterrupted) {
+      summary("interrupted");
+      return app::kExitSignal;
+    }
     controller.shutdown();
+    summary("complete");
     std::filesystem::create_directories(policy_path.parent_path().empty() ? "." : policy_path.parent_path());
     facl::write_policy_file(policy_path, app::llp_file(agents, {served.agent}, setup.llp_kind()));
-    if (const auto dropped = controller.protocol().dropped(); dropped > 0)
-      std::fprintf(stderr, "%s: dropped %llu stale observations\n", command.tool, static_cast<unsigned long long>(dropped));
+    if (const auto dropped = controller.protocol().drops().total(); dropped > 0)
+      std::fprintf(stderr, "%s: dropped %llu samples (%s)\n", command.tool, static_cast<unsigned long long>(dropped),
+                   controller.protocol().drops().to_json().dump().c_str());
     return app::kExitOk;
   });
 }

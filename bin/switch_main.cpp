@@ -10,6 +10,7 @@
 #include "app/game_setup.hpp"
 #include "app/node_options.hpp"
 #include "app/node_setup.hpp"
+#include "app/run_output.hpp"
 #include "deploy/switch_node.hpp"
 
 using namespace tdswitch;
@@ -35,12 +36,28 @@ int main(int argc, char** argv) {
                                              static_cast<int>(config.integer("env.change_every")));
 
     deploy::SwitchNode node_switch({node.run, node.domain, served.agent,
-                                    served.agent == "team" ? names : std::vector<std::string>{served.agent}, command.tool,
+                                    served.agent == "team" ? names : std::vector<std::string>{served.agent}, names,
+                                    command.tool,
                                     node.startup_timeout(), served.idle_timeout_s, episodes, app::team_combine_from(config)},
                                    *policy.policy, schedule);
+    const auto summary = [&](const char* status) {
+      if (!served.out.empty())
+        app::write_node_summary(served.out, "switch/" + served.agent, node.run, status, node_switch.drops().to_json());
+    };
     if (node_switch.configure() == deploy::NodeResult::kInterrupted) return app::kExitSignal;
-    if (node_switch.run() == deploy::NodeResult::kInterrupted) return app::kExitSignal;
+    deploy::NodeResult result;
+    try {
+      result = node_switch.run();
+    } catch (...) {
+      summary("failed");
+      throw;
+    }
+    if (result == deploy::NodeResult::kInterrupted) {
+      summary("interrupted");
+      return app::kExitSignal;
+    }
     node_switch.shutdown();
+    summary("complete");
     if (policy.learned != nullptr && !served.out.empty()) {
       std::filesystem::create_directories(std::filesystem::path(served.out) / "policies");
       facl::write_policy_file(std::filesystem::path(served.out) / "policies" / ("hlp_" + served.agent + ".tdp"),

@@ -1,5 +1,6 @@
 #include "deploy/controller_node.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
@@ -10,6 +11,19 @@ namespace tdswitch::deploy {
 
 using namespace tdswitch::runtime;
 
+namespace {
+
+// Deeper than the topic's keep-last 1 (history is not request-offered, so it still matches): the
+// EpisodeStart instance is the run's, so a burst of foreign samples on it must not push out the
+// plant's before they are refused.
+Qos deep(TopicKind kind, Pacing pacing, std::chrono::nanoseconds period) {
+  QosProfile p = topic_profile(kind, pacing, period);
+  p.depth = std::max(p.depth, 8);
+  return make_qos(p);
+}
+
+}  // namespace
+
 struct ControllerNode::Endpoints {
   Endpoints(const Participant& participant, const ControllerNodeOptions& o)
       : publisher(participant, partition_qos(o.run)),
@@ -18,8 +32,8 @@ struct ControllerNode::Endpoints {
         observation_topic(make_topic<tdswitch_msg_AgentObservation>(participant, o.pacing, o.period)),
         command_topic(make_topic<tdswitch_msg_AgentCommand>(participant, o.pacing, o.period)),
         report_topic(make_topic<tdswitch_msg_EpisodeReport>(participant)),
-        start_reader(make_reader(subscriber, start_topic)),
-        observation_reader(make_reader(subscriber, observation_topic, o.pacing, o.period)),
+        start_reader(subscriber, start_topic, deep(TopicKind::kEpisodeStart, Pacing::kLockstep, {})),
+        observation_reader(subscriber, observation_topic, deep(TopicKind::kAgentObservation, o.pacing, o.period)),
         command_writer(make_writer(publisher, command_topic, o.pacing, o.period)),
         report_writer(make_writer(publisher, report_topic)),
         waitset(participant),
@@ -52,6 +66,7 @@ NodeResult ControllerNode::configure() {
   const std::vector<std::string> peers{"plant"};
   if (!member_->wait_for(signals_, peers, options_.startup_timeout)) return NodeResult::kInterrupted;
   endpoints_ = std::make_unique<Endpoints>(member_->participant, options_);
+  gate_ = std::make_unique<SenderGate>(member_->barrier);
   signals_.notify(endpoints_->waitset);
   if (!endpoints_->command_writer.wait_for_readers(1, options_.startup_timeout))
     throw std::runtime_error("the plant of run " + options_.run + " did not subscribe to commands");
@@ -91,16 +106,26 @@ void ControllerNode::act(Reply reply) {
 void ControllerNode::process() {
   std::lock_guard lock(mutex_);
   Endpoints& e = *endpoints_;
-  e.start_reader.take_each([&](const tdswitch_msg_EpisodeStart& s, const dds_sample_info_t&) {
-    if (s.run == nullptr || options_.run != s.run) return;
+  DropCounters& drops = protocol_.drops();
+  e.start_reader.take_each([&](const tdswitch_msg_EpisodeStart& s, const dds_sample_info_t& info) {
+    if (!gate_->accept(e.start_reader.handle(), info.publication_handle, "plant", drops)) return;
+    if (s.run == nullptr || options_.run != s.run) {
+      ++drops.wrong_run;
+      return;
+    }
     bool learning = false;
     for (std::uint32_t i = 0; i < s.learning._length; ++i)
       if (options_.agent == s.learning._buffer[i].agent) learning = s.learning._buffer[i].learning_on;
     if (protocol_.start(s.episode, learning)) last_seen_ = std::chrono::steady_clock::now();
   });
   if (const auto reply = protocol_.replay_deferred()) act(*reply);
-  e.observation_reader.take_each([&](const tdswitch_msg_AgentObservation& o, const dds_sample_info_t&) {
-    if (o.agent == nullptr || options_.agent != o.agent || o.run == nullptr || options_.run != o.run) return;
+  e.observation_reader.take_each([&](const tdswitch_msg_AgentObservation& o, const dds_sample_info_t& info) {
+    if (o.agent == nullptr || options_.agent != o.agent) return;  // another agent's: not ours to judge
+    if (!gate_->accept(e.observation_reader.handle(), info.publication_handle, "plant", drops)) return;
+    if (o.run == nullptr || options_.run != o.run) {
+      ++drops.wrong_run;
+      return;
+    }
     last_seen_ = std::chrono::steady_clock::now();
     act(protocol_.observe({o.episode, o.step, static_cast<msg::StepStatus>(o.status),
                            std::span<const double>(o.observation._buffer, o.observation._length), o.reward}));
@@ -135,9 +160,10 @@ NodeResult ControllerNode::run() {
     if (w.timed_out()) {
       const auto seen = last_seen_;
       const int at = protocol_.started();
+      member_->barrier.update();  // under the lock: the listener's SenderGate updates it too
+      const bool plant_present = member_->barrier.present("plant");
       lock.unlock();
-      member_->barrier.update();
-      if (!member_->barrier.present("plant"))
+      if (!plant_present)
         throw std::runtime_error("lost participant plant (run " + options_.run + ", episode " + std::to_string(at) + ")");
       if (std::chrono::steady_clock::now() - seen > std::chrono::duration<double>(options_.idle_timeout_s))
         throw std::runtime_error("no observation for " + std::to_string(options_.idle_timeout_s) + " s (run " +

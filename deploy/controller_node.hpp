@@ -18,6 +18,7 @@
 #include "deploy/controller_protocol.hpp"
 #include "deploy/node_result.hpp"
 #include "deploy/run_membership.hpp"
+#include "deploy/sender_gate.hpp"
 #include "runtime/dds.hpp"
 #include "runtime/discovery.hpp"
 #include "runtime/qos.hpp"
@@ -61,6 +62,7 @@ class ControllerNode final {
   runtime::ShutdownOnSignal signals_;
   std::unique_ptr<RunMembership> member_;
   std::unique_ptr<Endpoints> endpoints_;
+  std::unique_ptr<SenderGate> gate_;  // the plant's writers only; used under mutex_
   std::unique_ptr<runtime::Listener> listener_;  // last: unset before the readers go
 };
 

@@ -9,7 +9,14 @@ ControllerProtocol::ControllerProtocol(controllers::LlpAgent& agent, int observa
     : agent_(agent), size_(static_cast<std::size_t>(observation_size)), deferred_values_(size_) {}
 
 bool ControllerProtocol::start(int episode, bool learning) {
-  if (episode <= started_) return false;
+  if (episode <= started_) {
+    ++(episode == started_ && learning == learning_ ? drops_.duplicate : drops_.stale);
+    return false;
+  }
+  if (episode != started_ + 1 || reported_ < started_) {
+    ++drops_.future;  // far ahead, or while this episode is still being played
+    return false;
+  }
   started_ = episode;
   last_step_ = -1;
   learning_ = learning;
@@ -19,9 +26,11 @@ bool ControllerProtocol::start(int episode, bool learning) {
 
 namespace {
 
-// What the LLP may be fed: finite inputs and reward, and a status the driver sends.
+// What the LLP may be fed: finite inputs and reward, and a status the driver sends (kFirst exactly
+// at step 0).
 bool well_formed(const Observation& o) {
   if (static_cast<std::uint8_t>(o.status) > static_cast<std::uint8_t>(msg::StepStatus::kTimeout)) return false;
+  if (o.step < 0 || (o.step == 0) != (o.status == msg::StepStatus::kFirst)) return false;
   if (!std::isfinite(o.reward)) return false;
   return std::all_of(o.values.begin(), o.values.end(), [](double v) { return std::isfinite(v); });
 }
@@ -29,11 +38,15 @@ bool well_formed(const Observation& o) {
 }  // namespace
 
 Reply ControllerProtocol::observe(const Observation& o) {
-  if (!well_formed(o)) {
-    ++invalid_;  // never applied: a NaN input would end the LLP (the fuzzy partition refuses it)
+  if (!well_formed(o) || o.values.size() != size_) {
+    ++drops_.invalid;  // never applied: a NaN input would end the LLP (the fuzzy partition refuses it)
     return Reply::kDrop;
   }
-  if (o.episode > started_ && o.values.size() == size_) {
+  if (o.episode > started_ + 1 || (o.episode == started_ + 1 && reported_ < started_)) {
+    ++drops_.future;  // not kept: it must not displace the next episode's genuine first observation
+    return Reply::kDrop;
+  }
+  if (o.episode == started_ + 1) {
     std::copy(o.values.begin(), o.values.end(), deferred_values_.begin());
     deferred_ = o;
     deferred_.values = deferred_values_;
@@ -50,13 +63,17 @@ std::optional<Reply> ControllerProtocol::replay_deferred() {
 }
 
 Reply ControllerProtocol::handle(const Observation& o) {
-  if (o.episode != started_ || o.values.size() != size_) {
-    ++dropped_;
+  if (o.episode != started_) {
+    ++drops_.stale;
     return Reply::kDrop;
   }
   if (o.step == last_step_ && o.step == command_.step && o.episode == command_.episode) return Reply::kResend;
-  if (o.step <= last_step_) {
-    ++dropped_;
+  if (o.step <= last_step_ || reported_ >= o.episode) {
+    ++drops_.stale;  // an older step, or any step after the episode's last
+    return Reply::kDrop;
+  }
+  if (o.step != last_step_ + 1) {
+    ++drops_.future;  // skips a step: the plant never does
     return Reply::kDrop;
   }
   last_step_ = o.step;

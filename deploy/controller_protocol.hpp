@@ -1,17 +1,25 @@
 #pragma once
 // What a deployed controller does with the plant's messages, without DDS (ControllerNode carries
-// them): each EpisodeStart for a newer episode sets the agent's learning flag; each observation of
-// its agent is answered with a command (the LLP's action and TD), and after the last step of an
-// episode also with the EpisodeReport. A repeated observation (the plant re-sends after 100 ms
-// without an answer) is answered with the last command again; an older one, one of another
-// episode or one of the wrong size is dropped and counted. An observation of an episode whose
-// EpisodeStart has not arrived yet is kept (the last one only) and answered once it has.
+// them). It accepts only what the protocol expects next:
+//   - EpisodeStart of the next episode (started() + 1), once the current one is reported: it sets
+//     the agent's learning flag for that episode. A repeated or older one is "stale" (or
+//     "duplicate"), one further ahead or one that arrives mid-episode is "future": neither moves
+//     the episode on nor changes the learning flag.
+//   - The observation of the next step (0 with status kFirst, then 1, 2, ...) of the episode that
+//     started: answered with a command (the LLP's action and TD), after the last step of an episode
+//     also with the EpisodeReport. A repeated observation (the plant re-sends after 100 ms without
+//     an answer) is answered with the last command again; an older one is "stale", one that skips
+//     a step "future", one of the wrong size or with NaN/inf values "invalid". An observation of
+//     the next episode whose EpisodeStart has not arrived yet is kept (the last one only) and
+//     answered once it has.
+// Every drop is counted per reason (drops()).
 #include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
 
 #include "controllers/llp_agent.hpp"
+#include "deploy/drop_counters.hpp"
 #include "messages/driver_messages.hpp"
 
 namespace tdswitch::deploy {
@@ -52,8 +60,8 @@ class ControllerProtocol final {
   // `observation_size`: the game's observation length for one agent.
   ControllerProtocol(controllers::LlpAgent& agent, int observation_size);
 
-  // An EpisodeStart that names this agent's learning flag; an older or repeated one is ignored
-  // (false).
+  // An EpisodeStart that names this agent's learning flag; false (counted, ignored) unless it is
+  // the next episode's and the current one is over.
   bool start(int episode, bool learning);
   Reply observe(const Observation& o);
   // The kept observation, once its episode has started: its reply. Call after start().
@@ -63,8 +71,11 @@ class ControllerProtocol final {
   const Report& report() const { return report_; }
   int started() const { return started_; }
   int reported() const { return reported_; }
-  std::uint64_t dropped() const { return dropped_; }
-  std::uint64_t invalid() const { return invalid_; }  // NaN or infinite values or reward, unknown status
+  std::uint64_t dropped() const { return drops_.stale_total(); }  // wrong run, episode or step
+  std::uint64_t invalid() const { return drops_.invalid; }  // NaN/inf values or reward, bad status or size
+  // Per reason; the node adds what it drops before the protocol sees it (wrong run, foreign writer).
+  DropCounters& drops() { return drops_; }
+  const DropCounters& drops() const { return drops_; }
 
  private:
   Reply handle(const Observation& o);
@@ -75,8 +86,7 @@ class ControllerProtocol final {
   bool learning_ = false;
   int last_step_ = -1;  // of episode started_
   int reported_ = 0;
-  std::uint64_t dropped_ = 0;
-  std::uint64_t invalid_ = 0;
+  DropCounters drops_;
   Command command_;
   Report report_;
   bool have_deferred_ = false;

@@ -68,7 +68,13 @@ PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, 
       decision_reader_(subscriber_, decision_topic_, deep(TopicKind::kSwitchDecision, Pacing::kLockstep, {}, 8)),
       commands_(participant),
       reports_(participant),
-      decisions_(participant) {
+      decisions_(participant),
+      gate_(barrier) {
+  for (const auto& a : options_.agents) {
+    controller_roles_.push_back("controller/" + a);
+    const bool team = options_.units.size() == 1 && options_.units[0] == "team";
+    switch_roles_.push_back("switch/" + (team ? std::string("team") : a));
+  }
   commands_.attach(command_reader_, 1);
   reports_.attach(report_reader_, 1);
   decisions_.attach(decision_reader_, 1);
@@ -95,6 +101,28 @@ std::string PlantLink::lost_roles(const std::vector<std::string>& roles) {
   return out;
 }
 
+void PlantLink::drop_early() {
+  DropCounters& d = counters_.drops;
+  if (report_reader_.has_samples())
+    report_reader_.take_each([&](const tdswitch_msg_EpisodeReport& r, const dds_sample_info_t& info) {
+      const int a = index_of(options_.agents, r.agent);
+      if (a < 0) ++d.unknown_agent;
+      else if (!gate_.accept(report_reader_.handle(), info.publication_handle, controller_roles_[a], d)) return;
+      else if (!same_run(r.run, options_.run)) ++d.wrong_run;
+      else if (r.episode >= episode_) ++d.future;  // the plant has not finished that episode
+      else ++d.stale;
+    });
+  if (decision_reader_.has_samples())
+    decision_reader_.take_each([&](const tdswitch_msg_SwitchDecision& s, const dds_sample_info_t& info) {
+      const int a = index_of(options_.agents, s.agent);
+      if (a < 0) ++d.unknown_agent;
+      else if (!gate_.accept(decision_reader_.handle(), info.publication_handle, switch_roles_[a], d)) return;
+      else if (!same_run(s.run, options_.run)) ++d.wrong_run;
+      else if (s.episode > decided_) ++d.future;  // before the episode it follows has ended
+      else ++d.stale;
+    });
+}
+
 // ---- agents -------------------------------------------------------------------------------------
 
 DdsAgentPort::DdsAgentPort(PlantLink& link)
@@ -110,6 +138,8 @@ void DdsAgentPort::start_episode(const plant::EpisodeStart& start) {
   std::vector<tdswitch_msg_AgentLearning> learning;
   for (size_t a = 0; a < o.agents.size(); ++a)
     learning.push_back({const_cast<char*>(o.agents[a].c_str()), start.learning[a] != 0});
+  link_.episode_ = start.episode;
+  last_step_ = 0;
   tdswitch_msg_EpisodeStart s{};
   s.run = const_cast<char*>(o.run.c_str());
   s.episode = start.episode;
@@ -166,6 +196,8 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
     deadline = wakeup + period;
     next_deadline_ns_ += period;
   }
+  link_.drop_early();
+  last_step_ = m.step;
   std::fill(pending_.begin(), pending_.end(), 1);
   size_t left = pending_.size();
   // Before the write: on one CPU a controller may answer before the write returns.
@@ -175,14 +207,29 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
   const auto start = std::chrono::steady_clock::now();
   auto last_send = start;
   while (left > 0) {
-    link_.command_reader_.take_each([&](const tdswitch_msg_AgentCommand& cmd, const dds_sample_info_t&) {
+    link_.command_reader_.take_each([&](const tdswitch_msg_AgentCommand& cmd, const dds_sample_info_t& info) {
+      DropCounters& d = c.drops;
       const int a = index_of(o.agents, cmd.agent);
-      if (a < 0 || !same_run(cmd.run, o.run) || cmd.episode != m.episode || cmd.step != m.step || !pending_[a]) {
-        ++c.stale_dropped;
+      if (a < 0) {
+        ++d.unknown_agent;
+        return;
+      }
+      if (!link_.gate_.accept(link_.command_reader_.handle(), info.publication_handle, roles_[a], d)) return;
+      if (!same_run(cmd.run, o.run)) {
+        ++d.wrong_run;
+        return;
+      }
+      if (cmd.episode != m.episode || cmd.step != m.step) {
+        const bool ahead = cmd.episode > m.episode || (cmd.episode == m.episode && cmd.step > m.step);
+        ++(ahead ? d.future : d.stale);
+        return;
+      }
+      if (!pending_[a]) {
+        ++d.duplicate;
         return;
       }
       if (!std::isfinite(cmd.action) || cmd.action < o.action_min || cmd.action > o.action_max) {
-        ++c.invalid_dropped;
+        ++d.invalid;
         return;
       }
       actions[a] = cmd.action;
@@ -245,14 +292,29 @@ void DdsAgentPort::finish_episode(int episode, std::span<facl::TdSummary> td) {
   size_t left = pending_.size();
   const auto start = std::chrono::steady_clock::now();
   while (left > 0) {
-    link_.report_reader_.take_each([&](const tdswitch_msg_EpisodeReport& r, const dds_sample_info_t&) {
+    link_.report_reader_.take_each([&](const tdswitch_msg_EpisodeReport& r, const dds_sample_info_t& info) {
+      DropCounters& d = c.drops;
       const int a = index_of(o.agents, r.agent);
-      if (a < 0 || !same_run(r.run, o.run) || r.episode != episode || !pending_[a]) {
-        if (a < 0 || r.episode > episode) ++c.stale_dropped;  // older ones are the transient-local history
+      if (a < 0) {
+        ++d.unknown_agent;
         return;
       }
-      if (!std::isfinite(r.td_mean) || !std::isfinite(r.td_std) || r.td_std < 0.0 || r.td_count < 0) {
-        ++c.invalid_dropped;
+      if (!link_.gate_.accept(link_.report_reader_.handle(), info.publication_handle, roles_[a], d)) return;
+      if (!same_run(r.run, o.run)) {
+        ++d.wrong_run;
+        return;
+      }
+      if (r.episode != episode) {
+        ++(r.episode > episode ? d.future : d.stale);
+        return;
+      }
+      if (!pending_[a]) {
+        ++d.duplicate;
+        return;
+      }
+      if (!std::isfinite(r.td_mean) || !std::isfinite(r.td_std) || r.td_std < 0.0 || r.td_count < 0 ||
+          r.td_count > last_step_ || r.steps != last_step_) {
+        ++d.invalid;
         return;
       }
       td[a] = {r.td_mean, r.td_std, r.td_count};
@@ -304,14 +366,29 @@ void DdsSwitchPort::wait_decisions(int episode, std::span<double> rewards, std::
   const auto start = std::chrono::steady_clock::now();
   const nanoseconds timeout = episode == 1 ? o.episode_timeout * 2 : o.episode_timeout;
   while (left > 0) {
-    link_.decision_reader_.take_each([&](const tdswitch_msg_SwitchDecision& d, const dds_sample_info_t&) {
+    link_.decision_reader_.take_each([&](const tdswitch_msg_SwitchDecision& d, const dds_sample_info_t& info) {
+      DropCounters& drops = c.drops;
       const int a = index_of(o.agents, d.agent);
-      if (a < 0 || !same_run(d.run, o.run) || d.episode != episode || !pending[a]) {
-        if (a < 0 || d.episode > episode) ++c.stale_dropped;
+      if (a < 0) {
+        ++drops.unknown_agent;
+        return;
+      }
+      if (!link_.gate_.accept(link_.decision_reader_.handle(), info.publication_handle, link_.switch_roles_[a], drops))
+        return;
+      if (!same_run(d.run, o.run)) {
+        ++drops.wrong_run;
+        return;
+      }
+      if (d.episode != episode) {
+        ++(d.episode > episode ? drops.future : drops.stale);
+        return;
+      }
+      if (!pending[a]) {
+        ++drops.duplicate;
         return;
       }
       if (!std::isfinite(d.hlp_output) || !std::isfinite(d.hlp_reward)) {
-        ++c.invalid_dropped;
+        ++drops.invalid;
         return;
       }
       next[a] = {d.learning_on, d.hlp_output};
@@ -319,7 +396,10 @@ void DdsSwitchPort::wait_decisions(int episode, std::span<double> rewards, std::
       pending[a] = 0;
       --left;
     });
-    if (left == 0) break;
+    if (left == 0) {
+      link_.decided_ = episode;
+      break;
+    }
     const nanoseconds waited = std::chrono::steady_clock::now() - start;
     if (waited >= timeout) {
       std::string who;

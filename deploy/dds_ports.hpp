@@ -9,8 +9,13 @@
 //   DdsAgentPort::finish_episode  <- EpisodeReport per agent (TD mean, std, count)
 //   DdsSwitchPort::first_decisions / decide <- SwitchDecision per agent for the next episode
 //
-// Bad samples are dropped and counted, never applied: a command of another run, episode or step
-// ("stale"), a NaN, infinite or out-of-range action ("invalid"). In lockstep the port keeps waiting
+// Bad samples are dropped and counted per reason (DropCounters), never applied: a sample from a
+// writer whose participant does not hold the sender's role ("foreign_writer", SenderGate), of
+// another run ("wrong_run"), of an episode or step already done ("stale") or not reached yet
+// ("future": a report or decision sent before the plant reached the end of its episode counts so
+// too), a second one for what was taken ("duplicate"), of an agent the game does not have, and a
+// NaN, infinite or out-of-range value ("invalid"; a report whose td_count exceeds the episode's
+// steps, too). In lockstep the port keeps waiting
 // for a valid command until the step timeout, then throws naming the agent (and, when discovery
 // already lost it, "lost participant"); an unanswered observation is re-sent every 100 ms (the
 // controller answers a repeated one with its last command), so a sample lost in the match handshake
@@ -24,6 +29,8 @@
 #include <string>
 #include <vector>
 
+#include "deploy/drop_counters.hpp"
+#include "deploy/sender_gate.hpp"
 #include "plant/ports.hpp"
 #include "runtime/discovery.hpp"
 #include "runtime/loop_stats.hpp"
@@ -47,9 +54,8 @@ struct PlantLinkOptions {
 
 // LoopStats publishes the loop's share (steps, deadline misses, missed periods); summary.json all.
 struct PortCounters : runtime::LoopCounters {
-  std::uint64_t stale_dropped = 0;    // wrong run, episode or step (or a duplicate)
-  std::uint64_t invalid_dropped = 0;  // NaN, infinite or out of range
-  std::uint64_t resent = 0;           // lockstep: observations re-sent after 100 ms without answer
+  DropCounters drops;       // per reason; summary.json "dds"."dropped"
+  std::uint64_t resent = 0;  // lockstep: observations re-sent after 100 ms without answer
 };
 
 // The DDS entities of the plant; both ports use them. Must not outlive the participant.
@@ -75,6 +81,14 @@ class PlantLink final {
   friend class DdsSwitchPort;
   // The roles (of `pending`) that discovery no longer sees.
   std::string lost_roles(const std::vector<std::string>& roles);
+  // Between the steps of an episode: a report or decision that is there already was sent before
+  // the plant reached the end of the episode. Dropped and counted ("future", or "stale").
+  void drop_early();
+
+  int episode_ = 0;  // the episode being played
+  int decided_ = 0;  // the last episode whose decisions were taken
+  std::vector<std::string> controller_roles_;  // per agent: "controller/<agent>"
+  std::vector<std::string> switch_roles_;      // per agent: "switch/<agent>" or "switch/team"
 
   PlantLinkOptions options_;
   runtime::DiscoveryBarrier& barrier_;
@@ -94,6 +108,7 @@ class PlantLink final {
   runtime::WaitSet reports_;
   runtime::WaitSet decisions_;
   PortCounters counters_;
+  SenderGate gate_;
   runtime::LoopRecorder ticks_;
 };
 
@@ -111,6 +126,7 @@ class DdsAgentPort final : public plant::AgentPort {
   std::vector<std::uint8_t> pending_;
   std::vector<double> held_;  // real time: the last valid action per agent
   std::int64_t next_deadline_ns_ = 0;
+  int last_step_ = 0;  // of the episode being played: a report's td_count is at most this
 };
 
 class DdsSwitchPort final : public plant::SwitchPort {

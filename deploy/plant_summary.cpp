@@ -9,8 +9,9 @@ nlohmann::json merge_plant_summary(nlohmann::json summary, const PlantSummaryInp
                     {"domain", in.domain},
                     {"pace", in.pace},
                     {"steps", c.steps},
-                    {"dropped_stale", c.stale_dropped},
-                    {"dropped_invalid", c.invalid_dropped},
+                    {"dropped_stale", c.drops.stale_total()},
+                    {"dropped_invalid", c.drops.invalid},
+                    {"dropped", c.drops.to_json()},
                     {"resent_observations", c.resent}};
   if (in.pace == "realtime") {
     const runtime::TickStatistics& t = in.ticks;

@@ -5,23 +5,36 @@
 
 namespace tdswitch::deploy {
 
-ReportAggregator::ReportAggregator(std::vector<std::string> served) : served_(std::move(served)) {}
+ReportAggregator::ReportAggregator(std::vector<std::string> served, std::vector<std::string> known)
+    : served_(std::move(served)), known_(known.empty() ? served_ : std::move(known)) {}
 
-bool ReportAggregator::add(const std::string& agent, int episode, const facl::TdSummary& td) {
-  if (!std::isfinite(td.mean) || !std::isfinite(td.std) || td.std < 0.0 || td.count < 0) {
-    ++invalid_;  // never fed to the switch: a NaN would end it, an absurd value would steer it
+bool ReportAggregator::add(const std::string& agent, int episode, const facl::TdSummary& td, std::int64_t steps) {
+  const auto it = std::find(served_.begin(), served_.end(), agent);
+  if (it == served_.end()) {
+    if (std::find(known_.begin(), known_.end(), agent) == known_.end()) ++drops_.unknown_agent;
+    return false;  // another switch's agent
+  }
+  if (!std::isfinite(td.mean) || !std::isfinite(td.std) || td.std < 0.0 || td.count < 0 || steps < 0 ||
+      td.count > steps) {
+    ++drops_.invalid;  // never fed to the switch: a NaN would end it, an absurd value would steer it
     return false;
   }
   if (episode >= next_ + kWindow) {
-    ++future_;  // beyond any report the plant can have asked for yet: refused, and kept nowhere
+    ++drops_.future;  // beyond any report the plant can have asked for yet: refused, and kept nowhere
     return false;
   }
-  if (episode < next_) return false;
-  const auto it = std::find(served_.begin(), served_.end(), agent);
-  if (it == served_.end()) return false;
+  if (episode < next_) {
+    ++drops_.stale;
+    return false;
+  }
   auto& slot = reports_[episode];
   slot.resize(served_.size());
-  slot[static_cast<std::size_t>(it - served_.begin())] = td;
+  auto& mine = slot[static_cast<std::size_t>(it - served_.begin())];
+  if (mine) {
+    ++drops_.duplicate;
+    return false;
+  }
+  mine = td;
   return true;
 }
 

@@ -8,33 +8,40 @@
 #include <string>
 #include <vector>
 
+#include "deploy/drop_counters.hpp"
 #include "facl/td_stats.hpp"
 
 namespace tdswitch::deploy {
 
 class ReportAggregator final {
  public:
-  explicit ReportAggregator(std::vector<std::string> served);
+  // `known`: every agent of the game (a report of another one is counted in unknown_agent); empty:
+  // the served ones.
+  explicit ReportAggregator(std::vector<std::string> served, std::vector<std::string> known = {});
 
   // Reports further ahead of next() than this are refused (the EpisodeReport history is 64 deep).
   static constexpr int kWindow = 64;
 
-  // A report of `agent` for `episode`; false (ignored) when the agent is not served, the episode
-  // was already decided, is kWindow or more ahead (counted in future()), or the statistics are not
-  // finite, the std is negative or the count is (counted in invalid()). A repeated report replaces
-  // the earlier one.
-  bool add(const std::string& agent, int episode, const facl::TdSummary& td);
-  std::uint64_t invalid() const { return invalid_; }
-  std::uint64_t future() const { return future_; }
+  // A report of `agent` for `episode` after `steps` steps; false (ignored) when the agent is not
+  // served (counted only when the game has no such agent), or, counted per reason in drops(): the
+  // statistics are not finite, the std or the count is negative, the count exceeds the steps
+  // (invalid); the episode was already decided (stale), is kWindow or more ahead (future), or the
+  // agent's report of it is already in (duplicate: the first one, bound to its sender, stays).
+  bool add(const std::string& agent, int episode, const facl::TdSummary& td, std::int64_t steps);
+  std::uint64_t invalid() const { return drops_.invalid; }
+  std::uint64_t future() const { return drops_.future; }
+  DropCounters& drops() { return drops_; }
+  const DropCounters& drops() const { return drops_; }
   // The served agents' summaries of next(), in their order, once all are in; next() moves on.
   std::optional<std::vector<facl::TdSummary>> take_complete();
   int next() const { return next_; }  // the episode whose reports are awaited
 
  private:
   std::vector<std::string> served_;
+  std::vector<std::string> known_;
   std::map<int, std::vector<std::optional<facl::TdSummary>>> reports_;  // episode -> per served agent
   int next_ = 1;
-  std::uint64_t invalid_ = 0, future_ = 0;
+  DropCounters drops_;
 };
 
 }  // namespace tdswitch::deploy

@@ -33,7 +33,7 @@ struct SwitchNode::Endpoints {
 
 SwitchNode::SwitchNode(SwitchNodeOptions options, learning_switch::SwitchPolicy& policy,
                        const plant::EnvironmentSchedule& schedule)
-    : options_(std::move(options)), policy_(policy), schedule_(schedule), reports_(options_.served) {}
+    : options_(std::move(options)), policy_(policy), schedule_(schedule), reports_(options_.served, options_.agents) {}
 
 SwitchNode::~SwitchNode() = default;
 
@@ -43,6 +43,7 @@ NodeResult SwitchNode::configure() {
   const std::vector<std::string> peers{"plant"};
   if (!member_->wait_for(signals_, peers, options_.startup_timeout)) return NodeResult::kInterrupted;
   endpoints_ = std::make_unique<Endpoints>(member_->participant, options_, role);
+  gate_ = std::make_unique<SenderGate>(member_->barrier);
   signals_.notify(endpoints_->waitset);
   return NodeResult::kDone;
 }
@@ -68,9 +69,20 @@ NodeResult SwitchNode::run() {
   while (reports_.next() <= options_.episodes) {
     const auto w = e.waitset.wait(std::chrono::milliseconds(500));
     if (w.shutdown) return NodeResult::kInterrupted;
-    e.report_reader.take_each([&](const tdswitch_msg_EpisodeReport& r, const dds_sample_info_t&) {
-      if (r.run == nullptr || options_.run != r.run || r.agent == nullptr) return;
-      if (reports_.add(r.agent, r.episode, facl::TdSummary{r.td_mean, r.td_std, r.td_count}))
+    e.report_reader.take_each([&](const tdswitch_msg_EpisodeReport& r, const dds_sample_info_t& info) {
+      DropCounters& drops = reports_.drops();
+      if (r.agent == nullptr) {
+        ++drops.unknown_agent;
+        return;
+      }
+      role_ = "controller/";  // no allocation once the capacity is there
+      role_ += r.agent;
+      if (!gate_->accept(e.report_reader.handle(), info.publication_handle, role_, drops)) return;
+      if (r.run == nullptr || options_.run != r.run) {
+        ++drops.wrong_run;
+        return;
+      }
+      if (reports_.add(r.agent, r.episode, facl::TdSummary{r.td_mean, r.td_std, r.td_count}, r.steps))
         last_seen = std::chrono::steady_clock::now();
     });
     while (reports_.next() <= options_.episodes) {

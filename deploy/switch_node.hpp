@@ -17,6 +17,7 @@
 #include "deploy/node_result.hpp"
 #include "deploy/run_membership.hpp"
 #include "deploy/report_aggregator.hpp"
+#include "deploy/sender_gate.hpp"
 #include "plant/environment.hpp"
 #include "runtime/dds.hpp"
 #include "runtime/discovery.hpp"
@@ -30,6 +31,7 @@ struct SwitchNodeOptions {
   int domain = 0;
   std::string unit;                 // the agent, or "team"
   std::vector<std::string> served;  // the agents it decides for
+  std::vector<std::string> agents;  // every agent of the game (a report of another is counted)
   std::string process = "tdswitch-switch";
   std::chrono::nanoseconds startup_timeout = std::chrono::seconds(10);
   double idle_timeout_s = 60.0;  // without a report
@@ -49,6 +51,7 @@ class SwitchNode final {
   NodeResult configure();
   NodeResult run();
   void shutdown();
+  const DropCounters& drops() const { return reports_.drops(); }
 
  private:
   struct Endpoints;
@@ -61,6 +64,8 @@ class SwitchNode final {
   runtime::ShutdownOnSignal signals_;
   std::unique_ptr<RunMembership> member_;
   std::unique_ptr<Endpoints> endpoints_;
+  std::unique_ptr<SenderGate> gate_;  // reports from the served agents' controllers only
+  std::string role_;                  // the sender's expected role, reused per report
 };
 
 }  // namespace tdswitch::deploy

@@ -170,6 +170,14 @@ bool wait_for_matched_writers(dds_entity_t reader, std::uint32_t count, std::chr
   return wait_for_matched(reader, DDS_SUBSCRIPTION_MATCHED_STATUS, count, timeout, &matched_writers);
 }
 
+std::optional<WriterParticipant> writer_participant(dds_entity_t reader, dds_instance_handle_t publication) {
+  dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, publication);
+  if (e == nullptr) return std::nullopt;
+  WriterParticipant p{e->participant_instance_handle, e->participant_key};
+  dds_builtintopic_free_endpoint(e);
+  return p;
+}
+
 // ---- conditions and waitsets ----------------------------------------------------------------------
 
 GuardCondition::GuardCondition(const Participant& participant)

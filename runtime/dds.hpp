@@ -161,6 +161,15 @@ std::uint32_t matched_writers(dds_entity_t reader);
 bool wait_for_matched_readers(dds_entity_t writer, std::uint32_t count, std::chrono::nanoseconds timeout);
 bool wait_for_matched_writers(dds_entity_t reader, std::uint32_t count, std::chrono::nanoseconds timeout);
 
+// The participant of a writer matched by `reader` (the sample info's publication_handle): its
+// instance handle (as the built-in DCPSParticipant topic names it) and its GUID; nullopt when the
+// writer is no longer matched.
+struct WriterParticipant {
+  dds_instance_handle_t handle = 0;
+  dds_guid_t key{};
+};
+std::optional<WriterParticipant> writer_participant(dds_entity_t reader, dds_instance_handle_t publication);
+
 dds_entity_t create_writer(dds_entity_t publisher, dds_entity_t topic, const dds_qos_t* qos, const std::string& what);
 dds_entity_t create_reader(dds_entity_t subscriber, dds_entity_t topic, const dds_qos_t* qos, const std::string& what);
 dds_entity_t create_read_condition(dds_entity_t reader, const std::string& what);
@@ -216,6 +225,9 @@ class Reader final {
   std::size_t take_each(OnSample&& on_sample) {
     return take_each(std::forward<OnSample>(on_sample), [](const dds_sample_info_t&) {});
   }
+
+  // Whether the reader holds a sample: a cheap check (the read condition's trigger), no take.
+  bool has_samples() const { return dds_triggered(condition_.handle()) > 0; }
 
   std::uint32_t matched_writers() const { return runtime::matched_writers(entity_.handle()); }
   bool wait_for_writers(std::uint32_t count, std::chrono::nanoseconds timeout) const {

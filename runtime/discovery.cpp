@@ -1,6 +1,7 @@
 #include "runtime/discovery.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <cstdio>
 
 #include "runtime/qos.hpp"
@@ -87,6 +88,7 @@ void DiscoveryBarrier::update() {
       [this](const dds_builtintopic_participant_t& sample, const dds_sample_info_t& info) {
         if (info.instance_state != DDS_IST_ALIVE) {
           roles_.erase(info.instance_handle);
+          keys_.erase(info.instance_handle);
           return;
         }
         void* data = nullptr;
@@ -96,14 +98,27 @@ void DiscoveryBarrier::update() {
           id = parse_identity(std::string_view(static_cast<const char*>(data), size));
           dds_free(data);
         }
-        if (id && id->run == run_)
+        if (id && id->run == run_) {
           roles_[info.instance_handle] = std::move(id->role);
-        else
+          keys_[info.instance_handle] = sample.key;
+        } else {
           roles_.erase(info.instance_handle);  // not ours, or its user data changed
+          keys_.erase(info.instance_handle);
+        }
       },
       [this](const dds_sample_info_t& info) {
-        if (info.instance_state != DDS_IST_ALIVE) roles_.erase(info.instance_handle);
+        if (info.instance_state != DDS_IST_ALIVE) {
+          roles_.erase(info.instance_handle);
+          keys_.erase(info.instance_handle);
+        }
       });
+}
+
+std::optional<std::string> DiscoveryBarrier::role_of(dds_instance_handle_t participant, const dds_guid_t& key) const {
+  if (const auto it = roles_.find(participant); it != roles_.end()) return it->second;
+  for (const auto& [handle, k] : keys_)
+    if (std::memcmp(k.v, key.v, sizeof key.v) == 0) return roles_.at(handle);
+  return std::nullopt;
 }
 
 bool DiscoveryBarrier::present(std::string_view role) const {

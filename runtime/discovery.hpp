@@ -63,6 +63,9 @@ class DiscoveryBarrier final {
   std::vector<std::string> present_roles() const;  // sorted, each once
   std::vector<std::string> duplicated_roles() const;  // roles claimed by more than one participant
   std::vector<std::string> missing(std::span<const std::string> roles) const;  // in the given order
+  // The role of the participant with this instance handle (or, failing that, GUID), as of the last
+  // update; nullopt when it is not a live participant of this run.
+  std::optional<std::string> role_of(dds_instance_handle_t participant, const dds_guid_t& key) const;
 
   // Returns true once every one of `roles` is present; false if shutdown was requested on
   // waitset() first; throws DiscoveryTimeout naming the missing ones when `timeout` passed first.
@@ -76,6 +79,7 @@ class DiscoveryBarrier final {
   Reader<dds_builtintopic_participant_t> reader_;
   WaitSet waitset_;
   std::map<dds_instance_handle_t, std::string> roles_;  // alive participants of this run
+  std::map<dds_instance_handle_t, dds_guid_t> keys_;     // their GUIDs
 };
 
 }  // namespace tdswitch::runtime

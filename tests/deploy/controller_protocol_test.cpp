@@ -65,17 +65,58 @@ TEST_F(ControllerProtocolTest, ARepeatedObservationIsAnsweredAgainAnOlderOneDrop
 }
 
 TEST_F(ControllerProtocolTest, DropsOtherEpisodesAndWrongSizesAndIgnoresOldStarts) {
-  protocol_.start(2, false);
-  EXPECT_FALSE(protocol_.start(2, true));  // repeated
+  ASSERT_TRUE(protocol_.start(1, false));
+  observe(1, 0, StepStatus::kFirst, 0.25);
+  observe(1, 1, StepStatus::kTerminal, 0.9);
+  ASSERT_TRUE(protocol_.start(2, false));
+  EXPECT_FALSE(protocol_.start(2, true));  // repeated, with another flag
   EXPECT_FALSE(protocol_.start(1, true));  // older
   EXPECT_EQ(observe(1, 0, StepStatus::kFirst, 0.25), Reply::kDrop);
   const std::vector<double> two = {0.1, 0.2};
   EXPECT_EQ(protocol_.observe({2, 0, StepStatus::kFirst, two, 0.0}), Reply::kDrop);
-  EXPECT_EQ(protocol_.dropped(), 2u);
+  EXPECT_EQ(protocol_.dropped(), 3u);
+  EXPECT_EQ(protocol_.drops().stale, 3u);
+  EXPECT_EQ(protocol_.invalid(), 1u);  // the wrong size
+}
+
+TEST_F(ControllerProtocolTest, AFarEpisodeStartIsCountedAndLaterEpisodesStillStart) {
+  ASSERT_TRUE(protocol_.start(1, false));
+  EXPECT_FALSE(protocol_.start(1000000, true));  // a rogue's far episode
+  EXPECT_EQ(protocol_.drops().future, 1u);
+  EXPECT_EQ(protocol_.started(), 1);
+  observe(1, 0, StepStatus::kFirst, 0.25);
+  EXPECT_EQ(observe(1, 1, StepStatus::kTerminal, 0.9), Reply::kCommandAndReport);
+  EXPECT_TRUE(protocol_.start(2, false)) << "the far start made the controller ignore the next episode";
+  EXPECT_EQ(protocol_.started(), 2);
+}
+
+TEST_F(ControllerProtocolTest, AStartMidEpisodeDoesNotChangeLearning) {
+  ASSERT_TRUE(protocol_.start(1, false));
+  observe(1, 0, StepStatus::kFirst, 0.25);
+  EXPECT_FALSE(protocol_.start(1, true));  // re-sent with learning on
+  EXPECT_FALSE(protocol_.start(2, true));  // the next one, while episode 1 is still played
+  EXPECT_EQ(protocol_.drops().stale, 1u);
+  EXPECT_EQ(protocol_.drops().future, 1u);
+  EXPECT_EQ(observe(1, 1, StepStatus::kTerminal, 0.9), Reply::kCommandAndReport);
+  EXPECT_FALSE(protocol_.report().learning_on) << "learning changed mid-episode";
+}
+
+TEST_F(ControllerProtocolTest, AStepThatSkipsAheadOrAFarObservationIsNotApplied) {
+  ASSERT_TRUE(protocol_.start(1, false));
+  EXPECT_EQ(observe(1, 0, StepStatus::kFirst, 0.25), Reply::kCommand);
+  EXPECT_EQ(observe(1, 100000, StepStatus::kRunning, 0.9), Reply::kDrop);  // skips steps
+  EXPECT_EQ(observe(7, 0, StepStatus::kFirst, 0.9), Reply::kDrop);         // a far episode: not deferred
+  EXPECT_EQ(observe(1, 1, StepStatus::kFirst, 0.9), Reply::kDrop);         // kFirst after step 0: invalid
+  EXPECT_EQ(protocol_.drops().future, 2u);
+  EXPECT_EQ(protocol_.invalid(), 1u);
+  EXPECT_EQ(observe(1, 1, StepStatus::kRunning, 0.9), Reply::kCommand) << "the genuine next step";
+  EXPECT_EQ(protocol_.command().step, 1);
 }
 
 TEST_F(ControllerProtocolTest, AnObservationAheadOfItsEpisodeStartIsAnsweredOnceItStarts) {
   protocol_.start(1, false);
+  observe(1, 0, StepStatus::kFirst, 0.25);
+  observe(1, 1, StepStatus::kTerminal, 0.9);
   EXPECT_EQ(observe(2, 0, StepStatus::kFirst, 0.25), Reply::kDeferred);
   EXPECT_FALSE(protocol_.replay_deferred());  // episode 2 has not started
   values_[0] = 1.9;  // the caller's buffer may change: the protocol kept a copy
@@ -96,7 +137,8 @@ TEST_F(ControllerProtocolTest, NonFiniteInputsRewardsAndUnknownStatusesAreDroppe
   EXPECT_EQ(observe(1, 0, StepStatus::kFirst, 0.25, nan), Reply::kDrop);
   EXPECT_EQ(observe(1, 0, static_cast<StepStatus>(7), 0.25), Reply::kDrop);
   EXPECT_EQ(observe(2, 0, StepStatus::kFirst, nan), Reply::kDrop) << "not kept for later either";
-  EXPECT_EQ(protocol_.invalid(), 5u);
+  EXPECT_EQ(observe(1, 3, StepStatus::kFirst, 0.25), Reply::kDrop);  // kFirst is step 0's status
+  EXPECT_EQ(protocol_.invalid(), 6u);
   EXPECT_EQ(protocol_.dropped(), 0u);
   EXPECT_EQ(protocol_.command().step, -1) << "nothing was answered";
   // The genuine observation is still answered as the first of the episode.

@@ -156,8 +156,9 @@ TEST(DdsAgentPort, DropsStaleAndInvalidCommandsAndResendsAnUnansweredObservation
   const PortCounters& c = link.counters();
   EXPECT_EQ(c.steps, 1u);
   EXPECT_GE(c.resent, 1u);
-  EXPECT_EQ(c.stale_dropped, 1u);
-  EXPECT_EQ(c.invalid_dropped, 2u);
+  EXPECT_EQ(c.drops.future, 1u);  // step 7: not reached yet
+  EXPECT_EQ(c.drops.invalid, 2u);
+  EXPECT_EQ(c.drops.foreign_writer, 0u);
   EXPECT_EQ(c.deadline_misses, 0u);
 }
 
@@ -185,9 +186,9 @@ TEST(DdsSwitchPort, TakesTheDecisionOfThisEpisodeAndRunOnly) {
   EXPECT_TRUE(next[0].learning_on);
   EXPECT_EQ(next[0].output, 0.75) << "a bad decision was applied";
   const PortCounters& c = link.counters();
-  EXPECT_LE(c.invalid_dropped, 1u);  // each bad sample is dropped when it is seen (keep-last 1 may hide one)
-  EXPECT_LE(c.stale_dropped, 1u);
-  EXPECT_GE(c.invalid_dropped + c.stale_dropped, 1u);
+  EXPECT_LE(c.drops.invalid, 1u);  // each bad sample is dropped when it is seen (keep-last 1 may hide one)
+  EXPECT_LE(c.drops.wrong_run + c.drops.future, 2u);
+  EXPECT_GE(c.drops.invalid + c.drops.stale_total(), 1u);
 }
 
 TEST(DdsAgentPort, RealTimeHoldsTheLastActionWhenACommandMissesItsPeriod) {

@@ -12,8 +12,11 @@ PlantSummaryInput lockstep_input() {
   in.domain = 3;
   in.pace = "lockstep";
   in.counters.steps = 120;
-  in.counters.stale_dropped = 2;
-  in.counters.invalid_dropped = 1;
+  in.counters.drops.stale = 1;
+  in.counters.drops.future = 1;
+  in.counters.drops.invalid = 1;
+  in.counters.drops.foreign_writer = 3;
+  in.counters.drops.add_foreign_role("rogue");
   in.counters.resent = 4;
   return in;
 }
@@ -26,6 +29,9 @@ TEST(PlantSummary, AddsTheTransportCountersToTheRunsSummary) {
   EXPECT_EQ(s["dds"]["steps"], 120);
   EXPECT_EQ(s["dds"]["dropped_stale"], 2);
   EXPECT_EQ(s["dds"]["dropped_invalid"], 1);
+  EXPECT_EQ(s["dds"]["dropped"]["future"], 1);
+  EXPECT_EQ(s["dds"]["dropped"]["foreign_writer"], 3);
+  EXPECT_EQ(s["dds"]["dropped"]["foreign_writer_roles"][0], "rogue");
   EXPECT_EQ(s["dds"]["resent_observations"], 4);
   EXPECT_FALSE(s.contains("realtime"));
   EXPECT_FALSE(s.contains("error"));
