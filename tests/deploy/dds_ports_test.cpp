@@ -9,6 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <string>
@@ -26,10 +27,11 @@ using runtime::testing::unique_run_id;
 // One agent "a" with its own switch: the controller's and switch's endpoints, answered by hand.
 class FakePeer final {
  public:
-  FakePeer(const std::string& run, Pacing pacing, std::chrono::nanoseconds period)
+  FakePeer(const std::string& run, Pacing pacing, std::chrono::nanoseconds period,
+           const std::string& controller_role = "controller/a", const std::string& switch_role = "switch/a")
       : run_(run),
-        controller_(participant_options(run, "controller/a")),
-        switch_(participant_options(run, "switch/a")),
+        controller_(participant_options(run, controller_role)),
+        switch_(participant_options(run, switch_role)),
         publisher_(controller_, partition_qos(run)),
         subscriber_(controller_, partition_qos(run)),
         switch_publisher_(switch_, partition_qos(run)),
@@ -68,6 +70,11 @@ class FakePeer final {
     d.hlp_output = output;
     d.hlp_reward = reward;
     decision_writer_.write(d);
+  }
+
+  // Until the plant's readers of commands and decisions see this peer's writers.
+  bool wait_matched(std::chrono::nanoseconds timeout) {
+    return command_writer_.wait_for_readers(1, timeout) && decision_writer_.wait_for_readers(1, timeout);
   }
 
   void command(int episode, int step, double action) {
@@ -214,6 +221,89 @@ TEST(DdsAgentPort, RealTimeHoldsTheLastActionWhenACommandMissesItsPeriod) {
   EXPECT_EQ(actions[0], 0.75);  // held
   EXPECT_EQ(link.counters().deadline_misses, 1u);
   EXPECT_EQ(link.counters().steps, 2u);
+}
+
+// Samples bound to their sender: a command with the right numbers from a participant of another
+// role, or from a second participant claiming the controller's role, is refused and named; the
+// genuine one that comes after it is applied.
+TEST(DdsAgentPort, CommandsFromAForeignWriterAreRefusedEvenWithTheRightNumbers) {
+  Rig rig(Pacing::kLockstep, {});
+  auto& [run, plant, barrier, link, peer] = rig;
+  ASSERT_TRUE(link.wait_matched(10s));
+  DdsAgentPort port(link);
+  const std::vector<double> observation{0.5}, reward{0.0};
+  std::vector<double> actions{0.0};
+  std::thread first([&] {
+    ASSERT_GE(peer.receive(1, 5s).size(), 1u);
+    peer.command(1, 0, 0.25);  // binds controller/a to this participant
+  });
+  port.exchange(message(0, observation, reward), actions);
+  first.join();
+  ASSERT_EQ(actions[0], 0.25);
+
+  FakePeer claimant(run, Pacing::kLockstep, {}, "controller/a", "switch/x");  // a second controller/a
+  FakePeer rogue(run, Pacing::kLockstep, {}, "rogue", "rogue2");
+  ASSERT_TRUE(claimant.wait_matched(10s));
+  ASSERT_TRUE(rogue.wait_matched(10s));
+  std::thread second([&] {
+    ASSERT_GE(peer.receive(1, 5s).size(), 1u);
+    claimant.command(1, 1, 0.9);  // right episode and step
+    rogue.command(1, 1, 0.8);
+    std::this_thread::sleep_for(300ms);  // both are in before the genuine one
+    peer.command(1, 1, 0.5);
+  });
+  port.exchange(message(1, observation, reward), actions);
+  second.join();
+
+  EXPECT_EQ(actions[0], 0.5) << "a foreign command displaced the genuine one";
+  const DropCounters& d = link.counters().drops;
+  EXPECT_EQ(d.foreign_writer, 2u);
+  EXPECT_EQ(d.stale_total(), 0u);
+  const auto& roles = d.foreign_roles;
+  EXPECT_NE(std::find(roles.begin(), roles.end(), "rogue"), roles.end());
+  EXPECT_NE(std::find(roles.begin(), roles.end(), "controller/a (a second participant)"), roles.end());
+}
+
+// A decision for the next episode that is there before the plant reached the end of this one was
+// sent early: dropped as "future", never applied; the switch's own decision, after the episode,
+// is.
+TEST(DdsSwitchPort, ADecisionSentBeforeTheEpisodeEndedIsNotApplied) {
+  Rig rig(Pacing::kLockstep, {});
+  auto& [run, plant, barrier, link, peer] = rig;
+  ASSERT_TRUE(link.wait_matched(10s));
+  DdsAgentPort agents(link);
+  DdsSwitchPort switches(link);
+  peer.decide(run, 1, false, 0.0, 0.0);
+  std::vector<plant::SwitchDecision> next(1);
+  switches.first_decisions(next);
+
+  const std::vector<double> observation{0.5}, reward{0.0};
+  std::vector<double> actions{0.0};
+  std::thread controller([&] {
+    ASSERT_GE(peer.receive(1, 5s).size(), 1u);
+    peer.decide(run, 2, true, 0.875, 3.5);  // early: episode 1 is being played
+    std::this_thread::sleep_for(50ms);       // before the plant's re-send (100 ms)
+    peer.command(1, 0, 0.25);
+    for (int i = 0; i < 50; ++i) {  // until step 1's observation (a re-sent step 0 may come first)
+      const auto got = peer.receive(1, 100ms);
+      if (!got.empty() && got.back().second == 1) break;
+    }
+    peer.command(1, 1, 0.25);
+    std::this_thread::sleep_for(200ms);
+    peer.decide(run, 2, false, 0.5, 1.0);  // after the episode: the switch's answer
+  });
+  agents.exchange(message(0, observation, reward), actions);
+  agents.exchange(message(1, observation, reward), actions);  // the early decision is dropped here
+  const std::vector<facl::TdSummary> td(1);
+  const std::vector<std::uint8_t> learning(1);
+  std::vector<double> rewards(1);
+  switches.decide({1, td, learning, false}, rewards, next);
+  controller.join();
+
+  EXPECT_FALSE(next[0].learning_on);
+  EXPECT_EQ(next[0].output, 0.5) << "the early decision was applied";
+  EXPECT_EQ(rewards[0], 1.0);
+  EXPECT_EQ(link.counters().drops.future, 1u);
 }
 
 }  // namespace
