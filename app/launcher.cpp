@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "app/launcher.hpp"
+#include "facl/policy_file.hpp"
 
 #include "app/cli.hpp"
 #include "app/components.hpp"
@@ -167,6 +168,28 @@ void merge_node_summaries(const fs::path& out_dir, const std::vector<Child>& chi
     summary["nodes"] = std::move(nodes);
     write_file_atomically(path, summary.dump(2) + "\n");
   }
+}
+
+// The nodes' policy files (policies/llp_<agent>.tdp, policies/hlp_<unit>.tdp) as the one file of
+// each that `tdswitch run` writes (policies/llp.tdp, policies/hlp.tdp: the entries in the game's
+// order), which every command taking --llp or --hlp accepts. The parts are removed once the whole
+// is written (atomically); nothing is merged when a part is missing.
+void merge_policy_parts(const fs::path& policies, const std::string& prefix, const std::vector<std::string>& names) {
+  std::vector<fs::path> parts;
+  for (const auto& n : names) parts.push_back(policies / (prefix + "_" + n + ".tdp"));
+  for (const auto& p : parts)
+    if (!fs::exists(p)) return;
+  facl::PolicyFile whole;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    facl::PolicyFile part = facl::read_policy_file(parts[i]);
+    if (i == 0) {
+      whole.kind = part.kind;
+      whole.meta = part.meta;
+    }
+    for (auto& e : part.entries) whole.entries.push_back(std::move(e));
+  }
+  facl::write_policy_file(policies / (prefix + ".tdp"), whole);
+  for (const auto& p : parts) fs::remove(p);
 }
 
 }  // namespace
@@ -333,6 +356,10 @@ void launch(LaunchOptions options) {
     }
   }
   merge_node_summaries(out_dir, children);
+  if (g_signal == 0 && failure.empty()) {
+    merge_policy_parts(out_dir / "policies", "llp", names);
+    if (mode == "learned") merge_policy_parts(out_dir / "policies", "hlp", units);
+  }
   if (g_signal != 0) throw app::Interrupted("stopped by signal " + std::to_string(g_signal));
   if (!failure.empty()) {
     std::string plant_says;

@@ -15,4 +15,16 @@ timeout 120 "$TDSWITCH_BIN/tdswitch-launch" "$game-deploy" --out "$T/dds" --pace
 cmp "$T/inproc/episodes.csv" "$T/dds/episodes.csv" || fail "episodes.csv differ"
 [ "$(rows "$T/dds/episodes.csv")" -gt "$episodes" ] || fail "too few rows"
 grep -q '"dropped_invalid": 0' "$T/dds/summary.json" || fail "invalid samples in a clean run"
+# A launch writes the policy files `tdswitch run` writes, and they are accepted back by --llp/--hlp.
+for f in "$T"/inproc/policies/*.tdp; do
+  cmp "$f" "$T/dds/policies/$(basename "$f")" || fail "policies/$(basename "$f") differs from tdswitch run's"
+done
+ls "$T"/dds/policies/llp_*.tdp >/dev/null 2>&1 && fail "per-agent policy parts left behind"
+python3 - "$T/dds/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["dds"]["dropped"]["foreign_writer"] == 0 and s["dds"]["dropped_stale"] < 10, s["dds"]
+for role, n in s["nodes"].items():
+    assert n["status"] == "complete" and n["dropped"]["foreign_writer"] == 0 and n["dropped"]["invalid"] == 0, (role, n)
+PY
 echo "OK: $game-deploy $*, $episodes episodes, lockstep DDS == in-process ($(rows "$T/dds/episodes.csv") rows)"
