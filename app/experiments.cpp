@@ -198,17 +198,30 @@ class ExperimentRun {
     const std::string& name = request_.experiment;
     check_given_policies();  // a bad --llp or --hlp is refused before anything is written
     main_schedule();         // so is a schedule that does not fit the game
-    prepare_output_folder(request_.out);
-    prepare_output_folder(request_.out / "policies");
-    write_file_atomically(request_.out / "config.yaml", config_.to_yaml());
-    json summary{{"experiment", name}, {"seed", seed_}};
-    switch (kind_.stage) {
-      case Stage::kPretrain: pretrain(summary); break;
-      case Stage::kSwitchTrain: switch_train(summary); break;
-      case Stage::kDeploy: deploy(summary); break;
+    std::optional<RunRecord> record;
+    if (request_.claim_output) {
+      std::vector<fs::path> inputs(request_.more_llps);
+      if (request_.llp) inputs.push_back(*request_.llp);
+      if (request_.hlp) inputs.push_back(*request_.hlp);
+      record.emplace(request_.out, request_.force, inputs, name, config_.to_yaml());
     }
-    write_file_atomically(request_.out / "summary.json", summary.dump(2) + "\n");
-    if (request_.plot) run_plot(request_.out);
+    try {
+      prepare_output_folder(request_.out);
+      prepare_output_folder(request_.out / "policies");
+      write_file_atomically(request_.out / "config.yaml", config_.to_yaml());
+      json summary{{"experiment", name}, {"seed", seed_}};
+      switch (kind_.stage) {
+        case Stage::kPretrain: pretrain(summary); break;
+        case Stage::kSwitchTrain: switch_train(summary); break;
+        case Stage::kDeploy: deploy(summary); break;
+      }
+      write_file_atomically(request_.out / "summary.json", summary.dump(2) + "\n");
+      if (request_.plot) run_plot(request_.out);
+    } catch (...) {
+      if (record) record->finish("failed");
+      throw;
+    }
+    if (record) record->finish("complete");
   }
 
  private:
@@ -229,6 +242,7 @@ class ExperimentRun {
   fs::path pretrained_llp(json& summary) {
     if (request_.llp) return *request_.llp;
     RunRequest sub = request_;
+    sub.claim_output = false;  // a part of this run
     sub.experiment = setup_.name + "-pretrain";
     sub.out = request_.out / "pretrain";
     sub.plot = false;
@@ -243,6 +257,7 @@ class ExperimentRun {
   fs::path trained_hlp(json& summary, const fs::path& llp) {
     if (request_.hlp) return *request_.hlp;
     RunRequest sub = request_;
+    sub.claim_output = false;  // a part of this run
     sub.experiment = setup_.name + "-switch-train";
     sub.out = request_.out / "switch-train";
     sub.llp = llp;

@@ -25,6 +25,10 @@ struct RunRequest {
   std::vector<std::filesystem::path> more_llps;
   bool plot = false;
   bool quiet = false;  // no progress lines
+  // A command's own run (not a part of another one): claim `out` with OUT/run.json (RunRecord:
+  // refused when it holds another run, unless `force`, and when a --llp/--hlp lies inside it).
+  bool claim_output = false;
+  bool force = false;
   // Deployed: the agents and switches live in other processes behind these ports (a DDS transport).
   // Only for *-deploy; the run then builds no components of its own and saves no policies (each node
   // saves its own), but writes the same episodes.csv and summary.json.

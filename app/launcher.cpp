@@ -204,6 +204,7 @@ void LaunchOptions::add_to(CLI::App& cli) {
                  "CPUs for every node: a list such as 1 or 0,2-3, 'none', or 'auto' (default): in realtime "
                  "pacing all nodes on the last CPU this process may use, in lockstep not pinned");
   cli.add_flag("--quiet", quiet, "no progress lines");
+  cli.add_flag("--force", force, "run into an --out that holds another run: its results are removed first");
 }
 
 void launch(LaunchOptions options) {
@@ -249,8 +250,6 @@ void launch(LaunchOptions options) {
   const std::string& mode = config.choice("switch.mode");
 
   const fs::path out_dir = fs::absolute(out);
-  app::prepare_output_folder(out_dir);
-  app::prepare_output_folder(out_dir / "logs");
 
   // Given policy files are checked before anything is trained or started.
   if (!llp.empty()) {
@@ -261,6 +260,21 @@ void launch(LaunchOptions options) {
     learning_switch::SwitchParams params = app::switch_params_from(config);
     app::load_hlp(hlp, units, params, static_cast<std::uint64_t>(config.integer("seed")), false, setup.hlp_kind());
   }
+  // OUT/run.json: refused when OUT holds another run (unless --force) or an input; its status at
+  // the end, whichever way the launch ends.
+  RunRecord record(out_dir, options.force, {fs::path(llp), fs::path(hlp)}, experiment, config.to_yaml());
+  struct Finish {
+    RunRecord& record;
+    const char* status = "failed";
+    ~Finish() {
+      try {
+        record.finish(status);
+      } catch (const std::exception&) {  // a destructor must not throw; the run's own error wins
+      }
+    }
+  } finish{record};
+  app::prepare_output_folder(out_dir);
+  app::prepare_output_folder(out_dir / "logs");
   // Prerequisites, in-process, as `tdswitch run X-deploy` makes them.
   if (llp.empty()) {
     app::RunRequest sub;
@@ -360,7 +374,11 @@ void launch(LaunchOptions options) {
     merge_policy_parts(out_dir / "policies", "llp", names);
     if (mode == "learned") merge_policy_parts(out_dir / "policies", "hlp", units);
   }
-  if (g_signal != 0) throw app::Interrupted("stopped by signal " + std::to_string(g_signal));
+  if (g_signal != 0) {
+    finish.status = "interrupted";
+    throw app::Interrupted("stopped by signal " + std::to_string(g_signal));
+  }
+  if (failure.empty()) finish.status = "complete";
   if (!failure.empty()) {
     std::string plant_says;
     std::ifstream log(out_dir / "logs" / "plant.log");

@@ -17,6 +17,7 @@ struct LaunchOptions {
   std::string run;   // empty: made from the pid and the clock
   std::string cpus = "auto";
   bool quiet = false;
+  bool force = false;  // an --out holding another run: remove its results first (else refused)
 
   void add_to(CLI::App& cli);
 };

@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
+#include <stdexcept>
 #include <cstring>
 #include <fmt/format.h>
 #include <fstream>
@@ -37,6 +39,61 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
     std::filesystem::remove(tmp);
     throw RunError(fmt::format("cannot write '{}': {}", path.string(), ec.message()));
   }
+}
+
+namespace {
+
+std::string fnv1a_hex(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return fmt::format("{:016x}", h);
+}
+
+// Inside `dir` (or equal to it), by path after resolving what exists of it.
+bool inside(const std::filesystem::path& file, const std::filesystem::path& dir) {
+  const auto f = std::filesystem::weakly_canonical(std::filesystem::absolute(file));
+  const auto d = std::filesystem::weakly_canonical(std::filesystem::absolute(dir));
+  auto fi = f.begin();
+  for (auto di = d.begin(); di != d.end(); ++di, ++fi) {
+    if (di->empty()) continue;  // a trailing separator
+    if (fi == f.end() || *fi != *di) return false;
+  }
+  return true;
+}
+
+// What a run writes into its folder (and --force removes): nothing else is touched.
+constexpr const char* kRunOutputs[] = {"run.json",   "episodes.csv", "summary.json", "summary.failed.json",
+                                       "config.yaml", "plot.png",     "policies",     "pretrain",
+                                       "switch-train", "logs",        "nodes"};
+
+}  // namespace
+
+RunRecord::RunRecord(const std::filesystem::path& out, bool force, const std::vector<std::filesystem::path>& inputs,
+                     const std::string& experiment, const std::string& config_yaml)
+    : out_(out), experiment_(experiment), config_hash_(fnv1a_hex(config_yaml)) {
+  namespace fs = std::filesystem;
+  for (const auto& in : inputs)
+    if (!in.empty() && inside(in, out))
+      throw std::invalid_argument(fmt::format("--out {}: holds the input '{}', which the run would overwrite; give "
+                                              "another output folder", out.string(), in.string()));
+  const bool holds_run = fs::exists(out / kFile) || fs::exists(out / "episodes.csv") || fs::exists(out / "summary.json");
+  if (holds_run && !force)
+    throw std::invalid_argument(fmt::format("--out {}: holds the results of another run; give a new folder, or "
+                                            "--force to remove them first", out.string()));
+  if (holds_run) {
+    std::error_code ec;
+    for (const char* name : kRunOutputs) {
+      fs::remove_all(out / name, ec);
+      if (ec) throw RunError(fmt::format("--force: cannot remove '{}': {}", (out / name).string(), ec.message()));
+    }
+  }
+  prepare_output_folder(out);
+  finish("running");
+}
+
+void RunRecord::finish(const std::string& status) {
+  const nlohmann::json j{{"status", status}, {"experiment", experiment_}, {"config_hash", config_hash_}};
+  write_file_atomically(out_ / kFile, j.dump(2) + "\n");
 }
 
 std::filesystem::path node_summary_path(const std::filesystem::path& out, const std::string& role) {

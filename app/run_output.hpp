@@ -24,6 +24,27 @@ void prepare_output_folder(const std::filesystem::path& dir);
 // Write `text` to `path` atomically; throws RunError.
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
 
+// OUT/run.json: which run the folder holds and how it ended, so that no folder mixes two runs:
+// {"status": "running" | "complete" | "failed" | "interrupted", "experiment", "config_hash"}.
+class RunRecord final {
+ public:
+  // Claims `out` for a run of `experiment` with the effective config `config_yaml`. Refuses
+  // (std::invalid_argument, naming the folder) when `out` holds a run already (run.json,
+  // episodes.csv or summary.json), unless `force`: then the old run's results are removed first.
+  // Refuses an input file (a policy) that lies inside `out`, which the run would overwrite or
+  // remove. Writes run.json with status "running".
+  RunRecord(const std::filesystem::path& out, bool force, const std::vector<std::filesystem::path>& inputs,
+            const std::string& experiment, const std::string& config_yaml);
+  void finish(const std::string& status);  // "complete", "failed" or "interrupted"
+
+  static constexpr const char* kFile = "run.json";
+
+ private:
+  std::filesystem::path out_;
+  std::string experiment_;
+  std::string config_hash_;
+};
+
 // A deployed controller's or switch's own summary, OUT/nodes/<role>.json ("/" as "-"): role, run,
 // status (complete, failed, interrupted) and "dropped" (per reason). tdswitch-launch merges them
 // into OUT/summary.json ("nodes").

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   std::string experiment, out, hlp;
   std::vector<std::string> llps;
   ConfigOptions run_config;
-  bool plot = false, quiet = false;
+  bool plot = false, quiet = false, force = false;
   std::string names;
   for (const auto& n : experiment_names()) names += (names.empty() ? "" : ", ") + n;
 
@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   run->add_option("--hlp", hlp, "trained HLP (learning switch) policy file");
   run->add_flag("--plot", plot, "also draw OUT/plot.png (TD std, TD mean, success and switch state)");
   run->add_flag("--quiet", quiet, "no progress lines");
+  run->add_flag("--force", force, "run into an --out that holds another run: its results are removed first");
 
   EvaluationRequest eval;
   std::string eval_out, eval_llp, eval_config;
@@ -121,6 +122,8 @@ int main(int argc, char** argv) {
     request.out = out;
     request.plot = plot;
     request.quiet = quiet;
+    request.claim_output = true;
+    request.force = force;
     request.config = run_config.assemble(experiment);
     if (llps.size() > 1 && parse_experiment(experiment).stage != Stage::kSwitchTrain)
       throw ConfigError("--llp: several are accepted by *-switch-train only");

@@ -7,5 +7,9 @@ timeout 120 "$TDSWITCH_BIN/tdswitch-launch" hallway-deploy --out "$T/dds" --run 
   || { tail -n 5 "$T"/dds/logs/*.log >&2; fail "tdswitch-launch failed"; }
 [ -f "$T/dds/pretrain/policies/llp.tdp" ] && [ -f "$T/dds/switch-train/policies/hlp.tdp" ] || fail "no prerequisites trained"
 cmp "$T/inproc/episodes.csv" "$T/dds/episodes.csv" || fail "episodes.csv differ"
-for f in llp_diana llp_sharon hlp_team; do [ -s "$T/dds/policies/$f.tdp" ] || fail "no $f.tdp saved"; done
+# The policy files of `tdswitch run` (the nodes' parts merged), and they are accepted back by --llp/--hlp.
+for f in llp hlp; do cmp "$T/inproc/policies/$f.tdp" "$T/dds/policies/$f.tdp" || fail "policies/$f.tdp differs from tdswitch run's"; done
+grep -q '"status": "complete"' "$T/dds/run.json" || fail "run.json does not say complete"
+timeout 120 "$TDSWITCH_BIN/tdswitch" run hallway-deploy --out "$T/again" --episodes 2 --quiet \
+  --llp "$T/dds/policies/llp.tdp" --hlp "$T/dds/policies/hlp.tdp" || fail "the launch's policy files are refused by --llp/--hlp"
 echo "OK: prerequisites trained in-process, deployed run equal to tdswitch run"
