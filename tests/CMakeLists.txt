@@ -53,6 +53,7 @@ function(tdswitch_cli_test name timeout)
 endfunction()
 
 tdswitch_cli_test(bad_input 120)
+tdswitch_cli_test(output_rules 120)
 tdswitch_cli_test(determinism 300)
 tdswitch_cli_test(learning 300)
 tdswitch_cli_test(switch_modes 300)
