@@ -35,14 +35,16 @@ wait "$rogue" || true
 wait "$claimant" || true
 cat "$T/rogue.out" "$T/claimant.out"
 cmp "$T/inproc/episodes.csv" "$T/dds/episodes.csv" || fail "a rogue sample was applied: episodes.csv differ"
-cmp "$T/inproc/policies/llp_diana.tdp" "$T/dds/policies/llp_diana.tdp" 2>/dev/null \
-  || [ ! -f "$T/inproc/policies/llp_diana.tdp" ] || fail "diana's policy differs from the twin's"
+# A flipped learning flag applied would change the LLP weights: the policy files equal the twin's.
+for f in llp hlp; do cmp "$T/inproc/policies/$f.tdp" "$T/dds/policies/$f.tdp" || fail "policies/$f.tdp differs from the twin's"; done
 python3 - "$T/dds/summary.json" "$(grep -c . "$T/claimant.out")" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
 d = s["dds"]
 print("plant:", d["dropped"])
 assert d["dropped"]["foreign_writer"] > 0, "the plant counted no foreign writer"
+assert d["dropped"]["unknown_agent"] > 0, "the plant counted no command of an unknown agent"
+assert d["dropped"]["invalid"] == 0, "a foreign sample reached the plant's content checks"
 roles = d["dropped"]["foreign_writer_roles"]
 assert "rogue" in roles, roles
 nodes = s["nodes"]

@@ -1,0 +1,30 @@
+# The rogue publisher against a real-time launch (issue 13): a rogue participant attacks every topic
+# while the plant ticks at the game's period. No node may exit, and every receiver counts what it
+# refused under the right reason (deadline misses may happen and are not asserted: a flood costs CPU).
+source "$(dirname "$0")/common.sh"
+: "${ROGUE:?}"
+make_policies hallway
+run="$RUN_PREFIX-rogue-rt"
+timeout 60 "$ROGUE" "$run" diana 40 > "$T/rogue.out" 2>&1 &
+rogue=$!
+STARTED+=($rogue)
+timeout 90 "$TDSWITCH_BIN/tdswitch-launch" hallway-deploy --out "$T/rt" --run "$run" --pace realtime \
+  --episodes 3 --set hallway.horizon=1 --seed 5 --llp "$LLP" --hlp "$HLP" --quiet \
+  || { tail -n 5 "$T"/rt/logs/*.log >&2; fail "tdswitch-launch failed: a node exited"; }
+kill -TERM "$rogue" 2>/dev/null || true
+wait "$rogue" || true
+cat "$T/rogue.out"
+[ "$(rows "$T/rt/episodes.csv")" -eq 7 ] || fail "not every episode on disk"
+python3 - "$T/rt/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+d = s["dds"]["dropped"]
+print("plant:", d, "deadline misses:", s["realtime"]["deadline_misses"])
+assert d["foreign_writer"] > 0 and "rogue" in d["foreign_writer_roles"], d
+assert d["invalid"] == 0, "a foreign sample reached the plant's content checks"
+for role, n in s["nodes"].items():
+    print(role + ":", n["status"], n["dropped"])
+    assert n["status"] == "complete", role
+    assert n["dropped"]["foreign_writer"] > 0 and n["dropped"]["invalid"] == 0, role
+PY
+echo "OK: real time, rogue samples refused and counted in every node, no node exited"
