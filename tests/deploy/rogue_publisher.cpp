@@ -1,7 +1,8 @@
 // A rogue publisher for the deploy tests (not a test itself):
-//   rogue_publisher RUN AGENT SECONDS [DOMAIN [ROLE]]
+//   rogue_publisher RUN AGENT SECONDS [DOMAIN [ROLE [PERIOD_S]]]
 // joins RUN's partition as "tdswitch:RUN:ROLE" (default "rogue"; "controller/diana" makes it a
-// second participant claiming that role) and attacks every topic of the run, as an attacker with
+// second participant claiming that role; PERIOD_S > 0: the real-time QoS of a run with that period,
+// so that its observations and commands match the nodes' deadline QoS) and attacks every topic of the run, as an attacker with
 // a DDS participant of its own would (issue 13). On the observations of AGENT it sees:
 //   AgentCommand      NaN, +inf, 1e6, another run, a far episode or step, an unknown agent, and a
 //                     plausible command with the right episode and step numbers (every 4th step)
@@ -27,29 +28,32 @@
 using namespace tdswitch::runtime;
 
 int main(int argc, char** argv) {
-  if (argc < 4 || argc > 6) {
-    std::fprintf(stderr, "usage: rogue_publisher RUN AGENT SECONDS [DOMAIN [ROLE]]\n");
+  if (argc < 4 || argc > 7) {
+    std::fprintf(stderr, "usage: rogue_publisher RUN AGENT SECONDS [DOMAIN [ROLE [PERIOD_S]]]\n");
     return 2;
   }
   try {
     const std::string run = argv[1];
     const std::string agent = argv[2];
     std::string other_run = run + "-other";
-    const std::string role = argc == 6 ? argv[5] : "rogue";
+    const std::string role = argc >= 6 ? argv[5] : "rogue";
+    const double period_s = argc == 7 ? std::stod(argv[6]) : 0.0;
+    const Pacing pacing = period_s > 0 ? Pacing::kRealtime : Pacing::kLockstep;
+    const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(period_s * 1e9));
     ShutdownOnSignal signals;
     const dds_domainid_t domain = argc >= 5 ? static_cast<dds_domainid_t>(std::stoul(argv[4])) : 0;
     Participant participant(participant_options(run, role, domain));
     Publisher publisher(participant, partition_qos(run));
     Subscriber subscriber(participant, partition_qos(run));
-    auto obs_topic = make_topic<tdswitch_msg_AgentObservation>(participant);
-    auto cmd_topic = make_topic<tdswitch_msg_AgentCommand>(participant);
+    auto obs_topic = make_topic<tdswitch_msg_AgentObservation>(participant, pacing, period);
+    auto cmd_topic = make_topic<tdswitch_msg_AgentCommand>(participant, pacing, period);
     auto report_topic = make_topic<tdswitch_msg_EpisodeReport>(participant);
     auto decision_topic = make_topic<tdswitch_msg_SwitchDecision>(participant);
     auto start_topic = make_topic<tdswitch_msg_EpisodeStart>(participant);
-    auto reader = make_reader(subscriber, obs_topic);
+    auto reader = make_reader(subscriber, obs_topic, pacing, period);
     auto start_reader = make_reader(subscriber, start_topic);
-    auto writer = make_writer(publisher, cmd_topic);
-    auto obs_writer = make_writer(publisher, obs_topic);
+    auto writer = make_writer(publisher, cmd_topic, pacing, period);
+    auto obs_writer = make_writer(publisher, obs_topic, pacing, period);
     auto report_writer = make_writer(publisher, report_topic);
     auto decision_writer = make_writer(publisher, decision_topic);
     auto start_writer = make_writer(publisher, start_topic);

@@ -5,7 +5,7 @@ source "$(dirname "$0")/common.sh"
 : "${ROGUE:?}"
 make_policies hallway
 run="$RUN_PREFIX-rogue-rt"
-timeout 60 "$ROGUE" "$run" diana 40 > "$T/rogue.out" 2>&1 &
+timeout 60 "$ROGUE" "$run" diana 40 0 rogue 0.01 > "$T/rogue.out" 2>&1 &  # hallway.dt: the run's deadline QoS
 rogue=$!
 STARTED+=($rogue)
 timeout 90 "$TDSWITCH_BIN/tdswitch-launch" hallway-deploy --out "$T/rt" --run "$run" --pace realtime \
@@ -20,7 +20,7 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 d = s["dds"]["dropped"]
 print("plant:", d, "deadline misses:", s["realtime"]["deadline_misses"])
-assert d["foreign_writer"] > 0 and "rogue" in d["foreign_writer_roles"], d
+assert d["foreign_writer"] > 100 and "rogue" in d["foreign_writer_roles"], d  # its commands reach the plant
 assert d["invalid"] == 0, "a foreign sample reached the plant's content checks"
 for role, n in s["nodes"].items():
     print(role + ":", n["status"], n["dropped"])
