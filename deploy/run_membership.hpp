@@ -1,7 +1,9 @@
 #pragma once
 // A node's membership of a run: its participant, named by its role ("plant", "controller/<agent>",
 // "switch/<unit>"), and the discovery barrier over the run's partition. Every node joins so.
+#include <algorithm>
 #include <chrono>
+#include <stdexcept>
 #include <span>
 #include <string>
 
@@ -13,16 +15,28 @@ namespace tdswitch::deploy {
 
 struct RunMembership {
   RunMembership(const std::string& run, const std::string& role, int domain)
-      : participant(runtime::participant_options(run, role, domain)), barrier(participant, run) {}
+      : role(role), participant(runtime::participant_options(run, role, domain)), barrier(participant, run) {}
 
   // Until every one of `peers` is present: false when a signal came first (routed here from
-  // `signals`); throws runtime::DiscoveryTimeout naming the missing ones after `timeout`.
+  // `signals`); throws runtime::DiscoveryTimeout naming the missing ones after `timeout`, and
+  // std::runtime_error naming the role when two participants claim one of `peers` or this node's
+  // own role: samples are bound to the first participant of a role (SenderGate), so a claimant that
+  // is there before the genuine node must stop the run rather than be bound.
   bool wait_for(runtime::ShutdownOnSignal& signals, std::span<const std::string> peers,
                 std::chrono::nanoseconds timeout) {
     signals.notify(barrier.waitset());
-    return barrier.wait_for(peers, timeout);
+    if (!barrier.wait_for(peers, timeout)) return false;
+    barrier.update();
+    std::string twice;
+    for (const auto& r : barrier.duplicated_roles())
+      if (r == role || std::find(peers.begin(), peers.end(), r) != peers.end()) twice += (twice.empty() ? "" : ", ") + r;
+    if (!twice.empty())
+      throw std::runtime_error("more than one participant claims " + twice + " in run " + barrier.run() +
+                               ": refusing to bind its samples to either");
+    return true;
   }
 
+  std::string role;
   runtime::Participant participant;
   runtime::DiscoveryBarrier barrier;
 };

@@ -148,6 +148,7 @@ if(TARGET tdswitch_runtime)
   tdswitch_deploy_test(missing_participant missing_participant 60)
   tdswitch_deploy_test(rogue rogue 90)
   tdswitch_deploy_test(rogue_realtime rogue_realtime 90)
+  tdswitch_deploy_test(duplicate_role duplicate_role 90)
   # Timing: alone on the machine.
   # CHECK GAME EPISODES HORIZON MIN_TICKS: at least 20 s of ticks for the latency (an episode may
   # end before its horizon), 10 s for LoopStats.

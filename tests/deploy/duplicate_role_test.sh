@@ -1,0 +1,21 @@
+# A participant that claims a node's role before the run starts (issue 13): samples are bound to the
+# first participant of a role, so the genuine node must refuse to run rather than share its role.
+# The launch fails (exit 1), the controller names the role claimed twice, nothing is applied.
+source "$(dirname "$0")/common.sh"
+: "${ROGUE:?}"
+make_policies hallway
+run="$RUN_PREFIX-dup"
+timeout 60 "$ROGUE" "$run" diana 40 0 controller/diana > "$T/claimant.out" 2>&1 &
+STARTED+=($!)
+sleep 0.5  # discovered before the genuine controller starts
+set +e
+timeout 60 "$TDSWITCH_BIN/tdswitch-launch" hallway-deploy --out "$T/dds" --run "$run" --episodes 3 --seed 5 \
+  --llp "$LLP" --hlp "$HLP" --startup-timeout 5 --quiet 2> "$T/launch.err"
+rc=$?
+set -e
+cat "$T/launch.err"
+[ "$rc" -eq 1 ] || fail "the launch exited $rc with a second controller/diana in the run (expected 1)"
+grep -q "more than one participant claims controller/diana" "$T/dds/logs/controller-diana.log" \
+  || { cat "$T/dds/logs/controller-diana.log" >&2; fail "the controller does not name the role claimed twice"; }
+grep -q '"status": "failed"' "$T/dds/run.json" || fail "run.json does not say failed"
+echo "OK: a role claimed twice before the start is refused and named"
