@@ -81,6 +81,8 @@ Played play(plant::EpisodeDriver& driver, int episodes, EpisodeCsv* csv, History
     if (progress) progress->update(e + 1, last);
     if (after_episode) after_episode(e + 1);
     if (on_records) on_records(last);
+    if (const int sig = stop_signal().load(std::memory_order_relaxed); sig != 0 && e + 1 < episodes)
+      throw RunInterrupted("stopped by signal " + std::to_string(sig) + " after episode " + std::to_string(e + 1));
   }
   if (progress) progress->finish(episodes, last);
   return {std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
@@ -217,6 +219,9 @@ class ExperimentRun {
       }
       write_file_atomically(request_.out / "summary.json", summary.dump(2) + "\n");
       if (request_.plot) run_plot(request_.out);
+    } catch (const RunInterrupted&) {
+      if (record) record->finish("interrupted");
+      throw;
     } catch (...) {
       if (record) record->finish("failed");
       throw;

@@ -41,6 +41,11 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   }
 }
 
+std::atomic<int>& stop_signal() {
+  static std::atomic<int> signal{0};
+  return signal;
+}
+
 namespace {
 
 std::string fnv1a_hex(const std::string& text) {

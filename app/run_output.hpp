@@ -2,6 +2,7 @@
 // The files of a run: OUT/episodes.csv (one row per episode and agent, flushed after every episode
 // so that an interrupted run keeps what it finished), OUT/config.yaml, OUT/summary.json and
 // OUT/policies/. JSON and YAML are written atomically (temporary file, then rename).
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <span>
@@ -18,6 +19,15 @@ class RunError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// An in-process run stopped between two episodes because stop_signal() was set (tdswitch run's
+// SIGINT/SIGTERM handler): every finished episode is on disk, run.json says "interrupted".
+class RunInterrupted : public RunError {
+ public:
+  using RunError::RunError;
+};
+// Set (to the signal's number) by a signal handler; checked after every episode of a main run.
+std::atomic<int>& stop_signal();
 
 // Creates `dir` (and parents) and checks that a file can be written in it; throws RunError otherwise.
 void prepare_output_folder(const std::filesystem::path& dir);

@@ -6,12 +6,16 @@
 #include <fmt/format.h>
 #include <iostream>
 
+#include <csignal>
+#include <signal.h>
+
 #include "app/cli.hpp"
 #include "app/config.hpp"
 #include "app/cross_evaluation.hpp"
 #include "app/evaluation.hpp"
 #include "app/experiments.hpp"
 #include "app/fll_export.hpp"
+#include "app/run_output.hpp"
 #include "facl/policy_file.hpp"
 
 int main(int argc, char** argv) {
@@ -132,7 +136,21 @@ int main(int argc, char** argv) {
     if (!llps.empty()) request.llp = llps[0];
     for (size_t i = 1; i < llps.size(); ++i) request.more_llps.emplace_back(llps[i]);
     if (!hlp.empty()) request.hlp = hlp;
-    run_experiment(request);
+    // SIGINT/SIGTERM end the run after the current episode: what is finished stays, run.json says
+    // "interrupted" (a second signal kills at once).
+    struct sigaction sa {};
+    sa.sa_handler = [](int sig) {
+      stop_signal().store(sig);
+      std::signal(sig, SIG_DFL);
+    };
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(SIGINT, &sa, nullptr);
+    ::sigaction(SIGTERM, &sa, nullptr);
+    try {
+      run_experiment(request);
+    } catch (const RunInterrupted& e) {
+      throw Interrupted(e.what());
+    }
     return kExitOk;
   });
 }

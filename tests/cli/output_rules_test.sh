@@ -48,4 +48,19 @@ diff <(cd "$A" && find . -type f ! -name notes.txt | sort) <(cd "$WORK/fresh" &&
   || fail "--force left files of the old run"
 [ "$(cat "$A/notes.txt")" = keep ] || fail "--force removed a file that no run writes"
 grep -q '"status": "complete"' "$A/run.json" || fail "run.json after --force"
+# SIGTERM (as SIGINT; a background job of a script ignores SIGINT) ends a run after the current episode: exit 130, the finished episodes on disk, "interrupted".
+C="$WORK/c"
+# Not under timeout(1), so that the signal goes to tdswitch itself; bounded anyway: 100k episodes
+# take about 12 s here.
+"$TDSWITCH" run hallway-pretrain --out "$C" --episodes 100000 --set pretrain.eval_episodes=0 --quiet &
+pid=$!
+trap 'kill -9 "$pid" 2>/dev/null || true; rm -rf "$WORK"' EXIT
+for _ in $(seq 200); do [ -f "$C/episodes.csv" ] && [ "$(wc -l < "$C/episodes.csv")" -ge 20 ] && break; sleep 0.05; done
+kill -TERM "$pid"
+rc=0
+wait "$pid" || rc=$?
+[ "$rc" -eq 130 ] || fail "an interrupted run exited $rc (expected 130)"
+grep -q '"status": "interrupted"' "$C/run.json" || { cat "$C/run.json" >&2; fail "run.json does not say interrupted"; }
+[ "$(wc -l < "$C/episodes.csv")" -ge 20 ] || fail "finished episodes lost"
+echo "ok: SIGTERM -> exit 130, run.json interrupted, $(($(wc -l < "$C/episodes.csv") - 1)) episode rows kept"
 echo "OK: output rules hold"
