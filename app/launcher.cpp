@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "app/launcher.hpp"
+#include "facl/policy_file.hpp"
 
 #include "app/cli.hpp"
 #include "app/components.hpp"
@@ -142,6 +143,55 @@ struct Children final {
   }
 };
 
+// The controllers' and switches' OUT/nodes/<role>.json into the plant's summary ("nodes"), so that
+// one file holds every node's drops. Best effort: a node that died wrote none.
+void merge_node_summaries(const fs::path& out_dir, const std::vector<Child>& children) {
+  for (const char* name : {"summary.json", "summary.failed.json"}) {
+    const fs::path path = out_dir / name;
+    nlohmann::json summary;
+    try {
+      std::ifstream in(path);
+      if (!in) continue;
+      summary = nlohmann::json::parse(in);
+    } catch (const std::exception&) {
+      continue;
+    }
+    nlohmann::json nodes = nlohmann::json::object();
+    for (const auto& c : children) {
+      if (c.role == "plant") continue;
+      try {
+        std::ifstream in(node_summary_path(out_dir, c.role));
+        if (in) nodes[c.role] = nlohmann::json::parse(in);
+      } catch (const std::exception&) {
+      }
+    }
+    summary["nodes"] = std::move(nodes);
+    write_file_atomically(path, summary.dump(2) + "\n");
+  }
+}
+
+// The nodes' policy files (policies/llp_<agent>.tdp, policies/hlp_<unit>.tdp) as the one file of
+// each that `tdswitch run` writes (policies/llp.tdp, policies/hlp.tdp: the entries in the game's
+// order), which every command taking --llp or --hlp accepts. The parts are removed once the whole
+// is written (atomically); nothing is merged when a part is missing.
+void merge_policy_parts(const fs::path& policies, const std::string& prefix, const std::vector<std::string>& names) {
+  std::vector<fs::path> parts;
+  for (const auto& n : names) parts.push_back(policies / (prefix + "_" + n + ".tdp"));
+  for (const auto& p : parts)
+    if (!fs::exists(p)) return;
+  facl::PolicyFile whole;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    facl::PolicyFile part = facl::read_policy_file(parts[i]);
+    if (i == 0) {
+      whole.kind = part.kind;
+      whole.meta = part.meta;
+    }
+    for (auto& e : part.entries) whole.entries.push_back(std::move(e));
+  }
+  facl::write_policy_file(policies / (prefix + ".tdp"), whole);
+  for (const auto& p : parts) fs::remove(p);
+}
+
 }  // namespace
 
 void LaunchOptions::add_to(CLI::App& cli) {
@@ -154,6 +204,7 @@ void LaunchOptions::add_to(CLI::App& cli) {
                  "CPUs for every node: a list such as 1 or 0,2-3, 'none', or 'auto' (default): in realtime "
                  "pacing all nodes on the last CPU this process may use, in lockstep not pinned");
   cli.add_flag("--quiet", quiet, "no progress lines");
+  cli.add_flag("--force", force, "run into an --out that holds another run: its results are removed first");
 }
 
 void launch(LaunchOptions options) {
@@ -199,8 +250,6 @@ void launch(LaunchOptions options) {
   const std::string& mode = config.choice("switch.mode");
 
   const fs::path out_dir = fs::absolute(out);
-  app::prepare_output_folder(out_dir);
-  app::prepare_output_folder(out_dir / "logs");
 
   // Given policy files are checked before anything is trained or started.
   if (!llp.empty()) {
@@ -211,6 +260,21 @@ void launch(LaunchOptions options) {
     learning_switch::SwitchParams params = app::switch_params_from(config);
     app::load_hlp(hlp, units, params, static_cast<std::uint64_t>(config.integer("seed")), false, setup.hlp_kind());
   }
+  // OUT/run.json: refused when OUT holds another run (unless --force) or an input; its status at
+  // the end, whichever way the launch ends.
+  RunRecord record(out_dir, options.force, {fs::path(llp), fs::path(hlp)}, experiment, config.to_yaml());
+  struct Finish {
+    RunRecord& record;
+    const char* status = "failed";
+    ~Finish() {
+      try {
+        record.finish(status);
+      } catch (const std::exception&) {  // a destructor must not throw; the run's own error wins
+      }
+    }
+  } finish{record};
+  app::prepare_output_folder(out_dir);
+  app::prepare_output_folder(out_dir / "logs");
   // Prerequisites, in-process, as `tdswitch run X-deploy` makes them.
   if (llp.empty()) {
     app::RunRequest sub;
@@ -305,7 +369,16 @@ void launch(LaunchOptions options) {
         if (failure.empty() && !(WIFEXITED(other.status) && WEXITSTATUS(other.status) == 0)) failure = describe(other);
     }
   }
-  if (g_signal != 0) throw app::Interrupted("stopped by signal " + std::to_string(g_signal));
+  merge_node_summaries(out_dir, children);
+  if (g_signal == 0 && failure.empty()) {
+    merge_policy_parts(out_dir / "policies", "llp", names);
+    if (mode == "learned") merge_policy_parts(out_dir / "policies", "hlp", units);
+  }
+  if (g_signal != 0) {
+    finish.status = "interrupted";
+    throw app::Interrupted("stopped by signal " + std::to_string(g_signal));
+  }
+  if (failure.empty()) finish.status = "complete";
   if (!failure.empty()) {
     std::string plant_says;
     std::ifstream log(out_dir / "logs" / "plant.log");

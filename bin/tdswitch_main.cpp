@@ -6,12 +6,16 @@
 #include <fmt/format.h>
 #include <iostream>
 
+#include <csignal>
+#include <signal.h>
+
 #include "app/cli.hpp"
 #include "app/config.hpp"
 #include "app/cross_evaluation.hpp"
 #include "app/evaluation.hpp"
 #include "app/experiments.hpp"
 #include "app/fll_export.hpp"
+#include "app/run_output.hpp"
 #include "facl/policy_file.hpp"
 
 int main(int argc, char** argv) {
@@ -22,7 +26,7 @@ int main(int argc, char** argv) {
   std::string experiment, out, hlp;
   std::vector<std::string> llps;
   ConfigOptions run_config;
-  bool plot = false, quiet = false;
+  bool plot = false, quiet = false, force = false;
   std::string names;
   for (const auto& n : experiment_names()) names += (names.empty() ? "" : ", ") + n;
 
@@ -34,6 +38,7 @@ int main(int argc, char** argv) {
   run->add_option("--hlp", hlp, "trained HLP (learning switch) policy file");
   run->add_flag("--plot", plot, "also draw OUT/plot.png (TD std, TD mean, success and switch state)");
   run->add_flag("--quiet", quiet, "no progress lines");
+  run->add_flag("--force", force, "run into an --out that holds another run: its results are removed first");
 
   EvaluationRequest eval;
   std::string eval_out, eval_llp, eval_config;
@@ -121,6 +126,8 @@ int main(int argc, char** argv) {
     request.out = out;
     request.plot = plot;
     request.quiet = quiet;
+    request.claim_output = true;
+    request.force = force;
     request.config = run_config.assemble(experiment);
     if (llps.size() > 1 && parse_experiment(experiment).stage != Stage::kSwitchTrain)
       throw ConfigError("--llp: several are accepted by *-switch-train only");
@@ -129,7 +136,21 @@ int main(int argc, char** argv) {
     if (!llps.empty()) request.llp = llps[0];
     for (size_t i = 1; i < llps.size(); ++i) request.more_llps.emplace_back(llps[i]);
     if (!hlp.empty()) request.hlp = hlp;
-    run_experiment(request);
+    // SIGINT/SIGTERM end the run after the current episode: what is finished stays, run.json says
+    // "interrupted" (a second signal kills at once).
+    struct sigaction sa {};
+    sa.sa_handler = [](int sig) {
+      stop_signal().store(sig);
+      std::signal(sig, SIG_DFL);
+    };
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(SIGINT, &sa, nullptr);
+    ::sigaction(SIGTERM, &sa, nullptr);
+    try {
+      run_experiment(request);
+    } catch (const RunInterrupted& e) {
+      throw Interrupted(e.what());
+    }
     return kExitOk;
   });
 }
