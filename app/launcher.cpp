@@ -1,8 +1,9 @@
 // tdswitch-launch NAME [the options of tdswitch run] --pace lockstep|realtime [--run ID]
-//   [--domain N] [--dds-config FILE]
+//   [--domain N] [--dds-config FILE] [--secure DIR]
 // Starts one tdswitch-plant, one tdswitch-controller per agent and one tdswitch-switch per unit
 // (per agent, or one for switch.scope=team) as child processes (fork/exec, the binaries next to
-// this one), every child with the same run id, domain, DDS config and the effective configuration
+// this one), every child with the same run id, domain, DDS config, --secure folder (each child then
+// authenticates as its own role: plant, controller-<agent>, switch-<unit>) and the effective configuration
 // (written to OUT/config.yaml; the seed is in it). Each child's stdout and stderr go to
 // OUT/logs/<role>.log ("controller/diana" -> controller-diana.log); OUT/logs/pids.txt lists
 // "<role> <pid>". SIGINT and SIGTERM are forwarded. When a child fails, the others get a few
@@ -39,6 +40,7 @@
 #include "runtime/cpu_affinity.hpp"
 #include "runtime/discovery.hpp"
 #include "runtime/qos.hpp"
+#include "runtime/security.hpp"
 
 namespace fs = std::filesystem;
 
@@ -198,6 +200,16 @@ void launch(LaunchOptions options) {
   const auto units = app::switch_units(config, names);
   const std::string& mode = config.choice("switch.mode");
 
+  // --secure: every identity this launch needs must be there before anything is trained or started.
+  std::string secure = deploy.secure;
+  if (!secure.empty()) {
+    secure = fs::absolute(secure).string();
+    std::vector<std::string> roles{"plant", "launcher"};
+    for (const auto& a : names) roles.push_back("controller/" + a);
+    for (const auto& u : units) roles.push_back("switch/" + u);
+    for (const auto& r : roles) (void)runtime::security_config_xml(secure, runtime::identity_name(r));
+  }
+
   const fs::path out_dir = fs::absolute(out);
   app::prepare_output_folder(out_dir);
   app::prepare_output_folder(out_dir / "logs");
@@ -246,6 +258,7 @@ void launch(LaunchOptions options) {
                                   "--startup-timeout", std::to_string(deploy.startup_timeout_s)};
   if (!dds_config.empty()) common.insert(common.end(), {"--dds-config", dds_config});
   if (cpus != "none") common.insert(common.end(), {"--cpus", cpus});
+  if (!secure.empty()) common.insert(common.end(), {"--secure", secure});  // each child: its role's identity
 
   struct sigaction sa {};
   sa.sa_handler = on_signal;
@@ -269,7 +282,9 @@ void launch(LaunchOptions options) {
   start("plant", "tdswitch-plant", {"--out", out_dir.string(), "--quiet"});
   // The launcher joins the run too, after the last fork (a child must not inherit DDS threads), so
   // that tdswitch-monitor shows every process of the launch, the supervisor included.
-  runtime::set_default_domain_config(runtime::resolve_domain_config(dds_config));
+  runtime::DomainConfig dds = runtime::resolve_domain_config(dds_config);
+  if (!secure.empty()) dds = runtime::with_security(std::move(dds), secure, "launcher");
+  runtime::set_default_domain_config(std::move(dds));
   const runtime::Participant presence(runtime::participant_options(run, "launcher", domain));
   {
     std::ofstream pids(out_dir / "logs" / "pids.txt");

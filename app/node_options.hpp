@@ -3,7 +3,7 @@
 // alike; NodeOptions add what a node started by hand needs, so that it takes exactly what the
 // launcher passes down:
 //   NAME (a *-deploy experiment) --run ID --domain N --dds-config FILE --config FILE --set k=v
-//   --seed N --episodes N --pace lockstep|realtime --startup-timeout S --cpus LIST
+//   --seed N --episodes N --pace lockstep|realtime --startup-timeout S --cpus LIST --secure DIR
 // Header-only, for the executables of a deployed run (it needs the DDS runtime, which app/ does
 // not link: `tdswitch` builds without DDS).
 #include <CLI/CLI.hpp>
@@ -19,6 +19,7 @@
 #include "runtime/config.hpp"
 #include "runtime/cpu_affinity.hpp"
 #include "runtime/qos.hpp"
+#include "runtime/security.hpp"
 
 namespace tdswitch::app {
 
@@ -29,6 +30,7 @@ struct DeployOptions {
   ConfigOptions config;
   std::string pace = "lockstep";
   double startup_timeout_s = 10.0;
+  std::string secure;  // empty: no DDS Security; else the folder tdswitch-certs made
 
   void add_to(CLI::App& cli) {
     cli.add_option("name", experiment, "experiment: hallway-deploy or territory-deploy")->required();
@@ -38,6 +40,9 @@ struct DeployOptions {
     cli.add_option("--pace", pace, "lockstep or realtime")->check(CLI::IsMember({"lockstep", "realtime"}));
     cli.add_option("--startup-timeout", startup_timeout_s, "seconds to wait for the peers at start-up")
         ->check(CLI::Range(0.1, 3600.0));
+    cli.add_option("--secure", secure,
+                   "DDS Security (authentication, encryption, access control) with the identities in this folder, "
+                   "made by tdswitch-certs; each process uses its role's (plant, controller-<agent>, ...)");
   }
 
   // The experiment's config; `who` says in the error what refuses another experiment.
@@ -63,14 +68,17 @@ struct NodeOptions final : DeployOptions {
     cli.add_option("--cpus", cpus, "pin this node to these CPUs, e.g. 1 or 0,2-3 (default: not pinned)");
   }
 
-  // Validates the experiment, run id and config; pins the CPUs and applies --dds-config. Throws
-  // with a clear message.
-  Config make_config() const {
+  // Validates the experiment, run id and config; pins the CPUs and applies --dds-config and, with
+  // --secure, the identity of `role` ("plant", "controller/diana", "switch/team"). Throws with a
+  // clear message.
+  Config make_config(const std::string& role) const {
     Config c = assemble("a deployed node");
     runtime::validate_run_id(run);
     // Before the first participant: Cyclone's threads inherit the affinity.
     if (!cpus.empty()) runtime::pin_process_to(runtime::parse_cpu_list(cpus));
-    runtime::set_default_domain_config(runtime::resolve_domain_config(dds_config));
+    runtime::DomainConfig dds = runtime::resolve_domain_config(dds_config);
+    if (!secure.empty()) dds = runtime::with_security(std::move(dds), secure, runtime::identity_name(role));
+    runtime::set_default_domain_config(std::move(dds));
     return c;
   }
 };

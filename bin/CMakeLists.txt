@@ -19,3 +19,7 @@ if(TARGET tdswitch_monitor)
   add_executable(tdswitch-monitor monitor_main.cpp)
   target_link_libraries(tdswitch-monitor PRIVATE tdswitch_monitor tdswitch_cli)
 endif()
+# tdswitch-certs DIR: the CA, identities, governance and permissions of a secure run (openssl; a
+# shell script, copied next to the executables).
+configure_file(tdswitch-certs.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-certs COPYONLY
+               FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)

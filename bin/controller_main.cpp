@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   command.cli.add_option("--policy-out", policy_out, "where to save the policy (instead of OUT/policies/...)");
 
   return command.run(argc, argv, [&] {
-    const app::Config config = node.make_config();
+    const app::Config config = node.make_config("controller/" + served.agent);
     const app::GameSetup setup = app::make_game_setup(config.game(), config);
     app::require_agent(setup, served.agent);
     if (served.out.empty() && policy_out.empty()) throw std::invalid_argument("give --out or --policy-out");

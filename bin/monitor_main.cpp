@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
   cli.add_option("--timeout", common.timeout_s, "seconds to wait for a run to be visible")->check(CLI::Range(0.1, 3600.0));
   cli.add_option("--dds-config", common.dds_config, "Cyclone DDS XML config file (default: embedded loopback)");
 
+  cli.add_option("--secure", common.secure,
+                 "DDS Security: the folder tdswitch-certs made (the monitor's identity, read-only permissions)");
+
   auto* list = cli.add_subcommand("list", "the runs seen: participants (process, pid, host), topics, readers, writers and their matches");
 
   EchoOptions echo;

@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     request.experiment = node.experiment;
     request.out = out;
     request.quiet = quiet;
-    request.config = node.make_config();
+    request.config = node.make_config("plant");
     const app::GameSetup setup = app::make_game_setup(request.config.game(), request.config);
     const auto& names = setup.game->agent_names();
     const auto seconds = [](double s) { return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9)); };

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   command.cli.add_option("--hlp", hlp, "trained HLP policy file (switch.mode=learned)");
 
   return command.run(argc, argv, [&] {
-    const app::Config config = node.make_config();
+    const app::Config config = node.make_config("switch/" + served.agent);
     const app::GameSetup setup = app::make_game_setup(config.game(), config);
     const auto& names = setup.game->agent_names();
     app::require_switch_unit(config, names, served.agent);

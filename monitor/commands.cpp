@@ -23,6 +23,7 @@
 #include "runtime/config.hpp"
 #include "runtime/dds.hpp"
 #include "runtime/qos.hpp"
+#include "runtime/security.hpp"
 
 namespace tdswitch::monitor {
 namespace {
@@ -134,6 +135,7 @@ class Session final {
     runtime::ParticipantOptions p;
     p.domain = o.domain;
     p.config = runtime::resolve_domain_config(o.dds_config);
+    if (!o.secure.empty()) p.config = runtime::with_security(std::move(*p.config), o.secure, "monitor");
     return p;
   }
 

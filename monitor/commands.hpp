@@ -13,6 +13,7 @@ struct CommonOptions {
   std::string run;          // empty: the one run visible
   double timeout_s = 5.0;   // for a run to become visible
   std::string dds_config;   // empty: the embedded loopback config (or CYCLONEDDS_URI)
+  std::string secure;       // empty: no DDS Security; else tdswitch-certs' folder (identity "monitor")
 };
 
 int list_command(const CommonOptions& common);

@@ -3,7 +3,7 @@
 # or experiments. The only library that compiles the generated topic code (tdswitch_idl).
 find_package(Threads REQUIRED)
 
-add_library(tdswitch_runtime dds.cpp qos.cpp config.cpp discovery.cpp fixed_rate_loop.cpp timing_series.cpp cpu_affinity.cpp)
+add_library(tdswitch_runtime dds.cpp qos.cpp config.cpp discovery.cpp fixed_rate_loop.cpp timing_series.cpp cpu_affinity.cpp security.cpp)
 tdswitch_folder_includes(tdswitch_runtime runtime PUBLIC)
 target_include_directories(tdswitch_runtime PUBLIC
   # The generated tdswitch.h, without linking tdswitch_idl (which would compile tdswitch.c again).

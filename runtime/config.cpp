@@ -52,6 +52,12 @@ std::optional<DomainConfig>& default_override() {
 std::string_view embedded_config_xml() { return kLoopbackXml; }
 
 std::string DomainConfig::describe() const {
+  if (!security.empty()) {
+    DomainConfig plain = *this;
+    plain.security.clear();
+    plain.text = text.substr(0, text.rfind(",<CycloneDDS"));
+    return plain.describe() + " with DDS Security as " + security;
+  }
   switch (origin) {
     case ConfigOrigin::kEmbedded:
       return "the embedded loopback config";

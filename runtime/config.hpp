@@ -27,6 +27,9 @@ enum class ConfigOrigin { kEmbedded, kEnvironment, kFile };
 struct DomainConfig {
   ConfigOrigin origin = ConfigOrigin::kEmbedded;
   std::string text;  // what dds_create_domain gets: XML, or "file://<absolute path>", or CYCLONEDDS_URI as is
+  // Empty: no DDS Security. Else "<identity> of <folder>" (security.hpp: with_security adds the
+  // Security fragment to `text`).
+  std::string security;
   std::string describe() const;  // for messages: "embedded loopback config", "file /x.xml", ...
   bool operator==(const DomainConfig&) const = default;
 };

@@ -133,10 +133,13 @@ if(TARGET tdswitch_runtime)
   add_executable(loop_observer deploy/loop_observer.cpp)
   set_target_properties(loop_observer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_link_libraries(loop_observer PRIVATE tdswitch_runtime nlohmann_json::nlohmann_json)
+  add_executable(secure_probe deploy/secure_probe.cpp)
+  set_target_properties(secure_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(secure_probe PRIVATE tdswitch_runtime)
   function(tdswitch_deploy_test name script timeout)
     add_test(NAME deploy.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/${script}_test.sh ${ARGN})
     set_tests_properties(deploy.${name} PROPERTIES LABELS dds TIMEOUT ${timeout}
-      ENVIRONMENT "TDSWITCH_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY};ROGUE=$<TARGET_FILE:rogue_publisher>;OBSERVER=$<TARGET_FILE:loop_observer>")
+      ENVIRONMENT "TDSWITCH_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY};ROGUE=$<TARGET_FILE:rogue_publisher>;OBSERVER=$<TARGET_FILE:loop_observer>;PROBE=$<TARGET_FILE:secure_probe>")
   endfunction()
   tdswitch_deploy_test(equivalence_hallway equivalence 90 hallway 30)
   tdswitch_deploy_test(equivalence_territory equivalence 90 territory 10)
@@ -146,6 +149,13 @@ if(TARGET tdswitch_runtime)
   tdswitch_deploy_test(controller_killed controller_killed 90)
   tdswitch_deploy_test(missing_participant missing_participant 60)
   tdswitch_deploy_test(rogue rogue 90)
+  # DDS Security (--secure; tdswitch-certs): equivalence, an unauthenticated probe, wrong permissions.
+  tdswitch_deploy_test(secure secure 120)
+  # Two network namespaces joined by a veth pair (root and `ip netns`; skipped otherwise), plain and
+  # --secure: equivalence, loss, a cut link. They change the host's namespaces: one at a time.
+  tdswitch_deploy_test(two_hosts two_hosts 240 plain)
+  tdswitch_deploy_test(two_hosts_secure two_hosts 240 secure)
+  set_tests_properties(deploy.two_hosts deploy.two_hosts_secure PROPERTIES RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
   # Timing: alone on the machine.
   # CHECK GAME EPISODES HORIZON MIN_TICKS: at least 20 s of ticks for the latency (an episode may
   # end before its horizon), 10 s for LoopStats.

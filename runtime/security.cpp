@@ -1,0 +1,76 @@
+#include "runtime/security.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+
+namespace tdswitch::runtime {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kDebianLibraryDir = "/usr/lib/x86_64-linux-gnu/libddsc0debian";
+
+// A path goes into XML text inside a comma-separated list: refuse what would break either.
+std::string checked_path(const fs::path& p, const std::string& what) {
+  const std::string s = p.string();
+  if (s.find_first_of(",<>&\"'") != std::string::npos)
+    throw std::invalid_argument("--secure: the path '" + s + "' (" + what + ") contains one of , < > & \" '");
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec))
+    throw std::invalid_argument("--secure: missing " + what + " '" + s + "' (make the folder with tdswitch-certs)");
+  return s;
+}
+
+std::string library(const std::string& dir, const char* name, const char* init, const char* fini) {
+  const std::string path = checked_path(fs::path(dir) / name, "DDS Security plugin");
+  return std::string(R"(<Library path=")") + path + R"(" initFunction=")" + init + R"(" finalizeFunction=")" + fini +
+         R"("/>)";
+}
+
+}  // namespace
+
+std::string security_library_dir() {
+  const char* env = std::getenv("TDSWITCH_DDS_SECURITY_LIBDIR");
+  return env != nullptr && *env != '\0' ? std::string(env) : std::string(kDebianLibraryDir);
+}
+
+std::string identity_name(std::string_view role) {
+  if (role.empty()) throw std::invalid_argument("--secure: empty role");
+  std::string name(role);
+  for (char& c : name)
+    if (c == '/') c = '-';
+  return name;
+}
+
+std::string security_config_xml(const std::string& dir, std::string_view identity) {
+  std::error_code ec;
+  const fs::path root = fs::absolute(dir, ec);
+  if (ec || !fs::is_directory(root, ec))
+    throw std::invalid_argument("--secure " + dir + ": not a folder (make it with tdswitch-certs)");
+  const fs::path own = root / std::string(identity);
+  if (!fs::is_directory(own, ec))
+    throw std::invalid_argument("--secure " + dir + ": no identity '" + std::string(identity) + "' in it (expected " +
+                                own.string() + "/; tdswitch-certs --agents makes one per agent)");
+  const auto uri = [](const fs::path& p, const std::string& what) { return "file:" + checked_path(p, what); };
+  const std::string libs = security_library_dir();
+  return std::string(R"(<CycloneDDS xmlns="https://cdds.io/config"><Domain Id="any"><Security>)") +
+         "<Authentication>" + library(libs, "libdds_security_auth.so", "init_authentication", "finalize_authentication") +
+         "<IdentityCA>" + uri(root / "ca_cert.pem", "identity CA") + "</IdentityCA>" +
+         "<IdentityCertificate>" + uri(own / "cert.pem", "identity certificate") + "</IdentityCertificate>" +
+         "<PrivateKey>" + uri(own / "key.pem", "private key") + "</PrivateKey></Authentication>" +
+         "<AccessControl>" + library(libs, "libdds_security_ac.so", "init_access_control", "finalize_access_control") +
+         "<PermissionsCA>" + uri(root / "ca_cert.pem", "permissions CA") + "</PermissionsCA>" +
+         "<Governance>" + uri(root / "governance.p7s", "signed governance") + "</Governance>" +
+         "<Permissions>" + uri(own / "permissions.p7s", "signed permissions") + "</Permissions></AccessControl>" +
+         "<Cryptographic>" + library(libs, "libdds_security_crypto.so", "init_crypto", "finalize_crypto") +
+         "</Cryptographic></Security></Domain></CycloneDDS>";
+}
+
+DomainConfig with_security(DomainConfig base, const std::string& dir, std::string_view identity) {
+  base.text += "," + security_config_xml(dir, identity);
+  base.security = std::string(identity) + " of " + fs::absolute(dir).string();
+  return base;
+}
+
+}  // namespace tdswitch::runtime

@@ -1,0 +1,61 @@
+# DDS Security (--secure DIR, tdswitch-certs DIR): a secure lockstep launch equals `tdswitch run`
+# byte for byte while three probes try the run: one without credentials (it may neither read nor
+# write any topic: nothing read, nothing matched, and the plant counts no foreign sample), one with
+# the monitor's identity (it reads, and every writer is refused) and one with controller-diana's
+# identity (its SwitchDecision writer is refused).
+source "$(dirname "$0")/common.sh"
+: "${PROBE:?set PROBE to the secure_probe helper}"
+make_policies hallway
+timeout 30 "$TDSWITCH_BIN/tdswitch-certs" "$T/certs" >/dev/null || fail "tdswitch-certs failed"
+for f in ca_cert.pem governance.p7s plant/cert.pem plant/key.pem plant/permissions.p7s controller-diana/permissions.p7s \
+         switch-team/cert.pem launcher/cert.pem monitor/permissions.p7s; do
+  [ -s "$T/certs/$f" ] || fail "tdswitch-certs made no $f"
+done
+openssl verify -CAfile "$T/certs/ca_cert.pem" "$T/certs/controller-diana/cert.pem" >/dev/null || fail "identity not signed by the CA"
+
+# A folder without the identities is refused before anything runs, naming what is missing.
+mkdir -p "$T/empty"
+set +e
+out=$(timeout 30 "$TDSWITCH_BIN/tdswitch-launch" hallway-deploy --out "$T/bad" --secure "$T/empty" --llp "$LLP" \
+      --hlp "$HLP" --episodes 2 --quiet 2>&1)
+rc=$?
+set -e
+[ $rc -eq 2 ] || fail "an empty --secure folder: exit $rc, expected 2 ($out)"
+echo "$out" | grep -q "no identity 'plant'" || fail "an empty --secure folder: unclear message: $out"
+
+episodes=30
+args=(--episodes "$episodes" --seed 7 --llp "$LLP" --hlp "$HLP" --quiet)
+timeout 120 "$TDSWITCH_BIN/tdswitch" run hallway-deploy --out "$T/inproc" "${args[@]}"
+
+run="$RUN_PREFIX-sec"
+# The probes start first and outlive the run (it takes a few seconds with its start-up).
+timeout 60 "$PROBE" "$run" 12 > "$T/anon.txt" 2> "$T/anon.err" & STARTED+=($!); anon=$!
+timeout 60 "$PROBE" "$run" 12 --secure "$T/certs" --identity monitor > "$T/mon.txt" 2> "$T/mon.err" & STARTED+=($!); mon=$!
+timeout 60 "$PROBE" "$run" 12 --secure "$T/certs" --identity controller-diana --write SwitchDecision \
+  > "$T/ctl.txt" 2> "$T/ctl.err" & STARTED+=($!); ctl=$!
+sleep 1
+timeout 120 "$TDSWITCH_BIN/tdswitch-launch" hallway-deploy --out "$T/dds" --pace lockstep --run "$run" \
+  --secure "$T/certs" "${args[@]}" || { tail -n 5 "$T"/dds/logs/*.log >&2; fail "secure tdswitch-launch failed"; }
+wait "$anon" || fail "the anonymous probe failed: $(cat "$T/anon.err")"
+wait "$mon" || fail "the monitor probe failed: $(cat "$T/mon.err")"
+wait "$ctl" || fail "the controller probe failed: $(cat "$T/ctl.err")"
+
+cmp "$T/inproc/episodes.csv" "$T/dds/episodes.csv" || fail "secure lockstep episodes.csv differs from in-process"
+grep -q '"dropped_invalid": 0' "$T/dds/summary.json" || fail "the plant received foreign samples (dropped_invalid)"
+grep -q '"dropped_stale": 0' "$T/dds/summary.json" || fail "the plant received foreign samples (dropped_stale)"
+grep -q "DDS Security as plant" "$T/dds/logs/plant.log" 2>/dev/null || true  # informative only
+
+# Without credentials: 7 topics, each with a reader and a writer that wrote, none matched, nothing read.
+[ "$(grep -c '^probe ' "$T/anon.txt")" -eq 7 ] || fail "anonymous probe: $(cat "$T/anon.txt" "$T/anon.err")"
+grep '^probe ' "$T/anon.txt" | grep -v 'reader=ok writer=ok read=0 written=[1-9][0-9]* matched_writers=0 matched_readers=0$' \
+  && fail "an unauthenticated participant read, wrote or matched (above)"
+# The monitor's identity: it reads the run (so a probe does see a secure run it may see) ...
+grep -q '^probe EpisodeStart .*reader=ok .*read=[1-9]' "$T/mon.txt" || fail "monitor identity read nothing: $(cat "$T/mon.txt")"
+grep -q '^probe AgentCommand .*reader=ok .*read=[1-9]' "$T/mon.txt" || fail "monitor identity read no command: $(cat "$T/mon.txt")"
+# ... and may write nothing.
+[ "$(grep -c '^probe .* writer=refused ' "$T/mon.txt")" -eq 7 ] || fail "monitor identity could write: $(cat "$T/mon.txt")"
+grep -q "not allowed by security\|NOT_ALLOWED_BY_SECURITY\|not allowed" "$T/mon.err" || echo "note: refusal reason: $(head -n 1 "$T/mon.err")"
+# A controller's identity may not write SwitchDecision.
+grep -q '^probe SwitchDecision .*writer=refused ' "$T/ctl.txt" || fail "controller identity wrote SwitchDecision: $(cat "$T/ctl.txt")"
+echo "OK: secure lockstep == in-process ($(rows "$T/dds/episodes.csv") rows); anonymous probe: nothing read or matched on 7 topics;"
+echo "    monitor identity: reads, 7 writers refused; controller identity: SwitchDecision writer refused ($(grep SwitchDecision "$T/ctl.err" | head -n 1))"
