@@ -17,7 +17,8 @@
 #               subscribes EpisodeStart, AgentObservation, SwitchDecision
 #   switch      publishes SwitchDecision, LoopStats; subscribes EpisodeStart, EpisodeReport
 #   launcher    publishes nothing; subscribes LoopStats (it only announces itself)
-#   monitor     publishes nothing; subscribes every topic
+#   monitor     publishes nothing; subscribes every topic (named one by one: a topic "*" is not
+#               matched by the access control plugin of Cyclone 0.10 at topic creation)
 # DDS permissions are per topic and partition, not per key: controller-diana may write
 # AgentCommand samples keyed "sharon" (docs/deploy.md says what that costs and what would fix it).
 #
@@ -144,7 +145,7 @@ identity() {
 
 identity plant "EpisodeStart AgentObservation EpisodeResult LoopStats" "AgentCommand EpisodeReport SwitchDecision"
 identity launcher "" "LoopStats"
-identity monitor "" "*"
+identity monitor "" "EpisodeStart AgentObservation AgentCommand EpisodeReport SwitchDecision LoopStats EpisodeResult"
 for a in $(echo "$AGENTS" | tr ',' ' '); do
   identity "controller-$a" "AgentCommand EpisodeReport LoopStats" "EpisodeStart AgentObservation SwitchDecision"
   identity "switch-$a" "SwitchDecision LoopStats" "EpisodeStart EpisodeReport"

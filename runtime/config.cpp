@@ -79,11 +79,11 @@ DomainConfig resolve_domain_config(const std::string& explicit_file, const char*
     // Cyclone reads a list of URIs and XML fragments; a path with a comma would be split there.
     if (path.string().find(',') != std::string::npos)
       throw std::invalid_argument("dds config: the path '" + explicit_file + "' contains a comma");
-    return {ConfigOrigin::kFile, "file://" + path.string()};
+    return {ConfigOrigin::kFile, "file://" + path.string(), {}};
   }
   if (environment_uri != nullptr && *environment_uri != '\0')
-    return {ConfigOrigin::kEnvironment, environment_uri};
-  return {ConfigOrigin::kEmbedded, std::string(kLoopbackXml)};
+    return {ConfigOrigin::kEnvironment, environment_uri, {}};
+  return {ConfigOrigin::kEmbedded, std::string(kLoopbackXml), {}};
 }
 
 DomainConfig resolve_domain_config(const std::string& explicit_file) {

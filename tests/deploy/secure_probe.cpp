@@ -42,6 +42,14 @@ struct Probe {
   virtual Line line() = 0;
 };
 
+// Its own endpoints must not match each other: only the run's count.
+template <typename T>
+Qos foreign_only() {
+  Qos q = topic_qos(TopicTraits<T>::kind);
+  dds_qset_ignorelocal(q.get(), DDS_IGNORELOCAL_PARTICIPANT);
+  return q;
+}
+
 template <typename T>
 class ProbeOf final : public Probe {
  public:
@@ -55,7 +63,7 @@ class ProbeOf final : public Probe {
       return;
     }
     try {
-      reader_.emplace(make_reader(sub, *topic_));
+      reader_.emplace(sub, *topic_, foreign_only<T>());
       line_.reader = "ok";
     } catch (const std::exception& e) {
       std::fprintf(stderr, "secure_probe: %s: reader refused: %s\n", name, e.what());
@@ -63,7 +71,7 @@ class ProbeOf final : public Probe {
     }
     if (!write) return;
     try {
-      writer_.emplace(make_writer(pub, *topic_));
+      writer_.emplace(pub, *topic_, foreign_only<T>());
       line_.writer = "ok";
     } catch (const std::exception& e) {
       std::fprintf(stderr, "secure_probe: %s: writer refused: %s\n", name, e.what());
