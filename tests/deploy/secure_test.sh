@@ -43,7 +43,6 @@ wait "$ctl" || fail "the controller probe failed: $(cat "$T/ctl.err")"
 cmp "$T/inproc/episodes.csv" "$T/dds/episodes.csv" || fail "secure lockstep episodes.csv differs from in-process"
 grep -q '"dropped_invalid": 0' "$T/dds/summary.json" || fail "the plant received foreign samples (dropped_invalid)"
 grep -q '"dropped_stale": 0' "$T/dds/summary.json" || fail "the plant received foreign samples (dropped_stale)"
-grep -q "DDS Security as plant" "$T/dds/logs/plant.log" 2>/dev/null || true  # informative only
 
 # Without credentials: 7 topics, each with a reader and a writer that wrote, none matched, nothing read.
 [ "$(grep -c '^probe ' "$T/anon.txt")" -eq 7 ] || fail "anonymous probe: $(cat "$T/anon.txt" "$T/anon.err")"
@@ -54,7 +53,7 @@ grep -q '^probe EpisodeStart .*reader=ok .*read=[1-9]' "$T/mon.txt" || fail "mon
 grep -q '^probe AgentCommand .*reader=ok .*read=[1-9]' "$T/mon.txt" || fail "monitor identity read no command: $(cat "$T/mon.txt")"
 # ... and may write nothing.
 [ "$(grep -c '^probe .* writer=refused ' "$T/mon.txt")" -eq 7 ] || fail "monitor identity could write: $(cat "$T/mon.txt")"
-grep -q "not allowed by security\|NOT_ALLOWED_BY_SECURITY\|not allowed" "$T/mon.err" || echo "note: refusal reason: $(head -n 1 "$T/mon.err")"
+grep -qi "writer refused: .*not allowed by security" "$T/mon.err" || fail "monitor identity: no refusal by security: $(cat "$T/mon.err")"
 # A controller's identity may not write SwitchDecision.
 grep -q '^probe SwitchDecision .*writer=refused ' "$T/ctl.txt" || fail "controller identity wrote SwitchDecision: $(cat "$T/ctl.txt")"
 echo "OK: secure lockstep == in-process ($(rows "$T/dds/episodes.csv") rows); anonymous probe: nothing read or matched on 7 topics;"

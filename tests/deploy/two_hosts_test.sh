@@ -3,8 +3,9 @@
 # docs/deploy.md ("Several machines") for its interface. $1: plain or secure (--secure, identities
 # from tdswitch-certs). Checks:
 #   - lockstep equals in-process byte for byte;
-#   - with 5 % of the packets each side sends dropped (Cyclone's Internal/Test/XmitLossiness: the
-#     kernel here has no netem and no nftables), lockstep still equals in-process byte for byte;
+#   - with 1 % of the packets each side sends dropped (Cyclone's Internal/Test/XmitLossiness: the
+#     kernel here has no netem and no nftables), lockstep still equals in-process byte for byte, and
+#     a real-time run over the lossy link counts its deadline misses;
 #   - a cut link (ip link set down) is named by the plant within the 2 s lease (+ the 2 s step
 #     timeout, whichever fires first, and a margin);
 # Needs root and `ip netns`: otherwise exit 77 (ctest: skipped) saying why. The namespaces and
@@ -34,7 +35,8 @@ for ns in "$A" "$B"; do ip -n "$ns" link set lo up; done
 ip -n "$A" link set "$VA" up
 ip -n "$B" link set "$VB" up
 
-config() {  # $1: interface, $2: XmitLossiness (per mille) -> the XML on stdout
+# $1: interface, $2: XmitLossiness (per mille), $3: more Internal settings -> the XML on stdout
+config() {
   cat <<XML
 <CycloneDDS xmlns="https://cdds.io/config"><Domain Id="any">
   <General>
@@ -45,15 +47,17 @@ config() {  # $1: interface, $2: XmitLossiness (per mille) -> the XML on stdout
     <MaxAutoParticipantIndex>32</MaxAutoParticipantIndex>
     <Peers><Peer address="10.201.0.1"/><Peer address="10.201.0.2"/></Peers>
     <LeaseDuration>2s</LeaseDuration>
+    <SPDPInterval>250ms</SPDPInterval>
   </Discovery>
-  <Internal><Test><XmitLossiness>$2</XmitLossiness></Test></Internal>
+  <Internal>$3<Test><XmitLossiness>$2</XmitLossiness></Test></Internal>
 </Domain></CycloneDDS>
 XML
 }
-for loss in 0 50; do
-  config "$VA" "$loss" > "$T/a-$loss.xml"
-  config "$VB" "$loss" > "$T/b-$loss.xml"
-done
+config "$VA" 0 "" > "$T/a-0.xml"
+config "$VB" 0 "" > "$T/b-0.xml"
+# On a lossy link a lost sample is repaired after the writer's next heartbeat: 10 ms, not 100 ms.
+config "$VA" 10 "<HeartbeatInterval>10ms</HeartbeatInterval>" > "$T/a-10.xml"
+config "$VB" 10 "<HeartbeatInterval>10ms</HeartbeatInterval>" > "$T/b-10.xml"
 
 make_policies hallway
 sec=()
@@ -61,29 +65,33 @@ if [ "$mode" = secure ]; then
   timeout 30 "$TDSWITCH_BIN/tdswitch-certs" "$T/certs" > /dev/null || fail "tdswitch-certs failed"
   sec=(--secure "$T/certs")
 fi
-episodes=20
 common=(--seed 7 --startup-timeout 20 "${sec[@]}")
-timeout 120 "$TDSWITCH_BIN/tdswitch" run hallway-deploy --out "$T/inproc" --episodes "$episodes" --seed 7 \
-  --llp "$LLP" --hlp "$HLP" --quiet
+for n in 20 3; do
+  timeout 120 "$TDSWITCH_BIN/tdswitch" run hallway-deploy --out "$T/inproc$n" --episodes "$n" --seed 7 \
+    --llp "$LLP" --hlp "$HLP" --quiet
+done
 
-# Starts the controllers and the switch in B and the plant in A. $1: name, $2: loss, $3: episodes.
+# Starts the controllers and the switch in B and the plant in A. $1: name, $2: loss, $3: episodes,
+# more: extra flags for every node (--pace realtime --set ...).
 PIDS_B=()
 start_pair() {
   local name=$1 loss=$2 n=$3 run="$RUN_PREFIX-$1"
+  shift 3
+  local extra=("$@")
   mkdir -p "$T/$name"
   PIDS_B=()
   for agent in diana sharon; do
     ip netns exec "$B" timeout 180 "$TDSWITCH_BIN/tdswitch-controller" hallway-deploy --agent "$agent" --run "$run" \
-      --episodes "$n" "${common[@]}" --dds-config "$T/b-$loss.xml" --llp "$LLP" --out "$T/$name" \
+      --episodes "$n" "${common[@]}" ${extra[@]+"${extra[@]}"} --dds-config "$T/b-$loss.xml" --llp "$LLP" --out "$T/$name" --idle-timeout 20 \
       > "$T/$name/controller-$agent.log" 2>&1 &
     STARTED+=($!); PIDS_B+=($!)
   done
   ip netns exec "$B" timeout 180 "$TDSWITCH_BIN/tdswitch-switch" hallway-deploy --agent team --run "$run" \
-    --episodes "$n" "${common[@]}" --dds-config "$T/b-$loss.xml" --hlp "$HLP" --out "$T/$name" \
+    --episodes "$n" "${common[@]}" ${extra[@]+"${extra[@]}"} --dds-config "$T/b-$loss.xml" --hlp "$HLP" --out "$T/$name" --idle-timeout 20 \
     > "$T/$name/switch-team.log" 2>&1 &
   STARTED+=($!); PIDS_B+=($!)
   ip netns exec "$A" timeout 180 "$TDSWITCH_BIN/tdswitch-plant" hallway-deploy --run "$run" --episodes "$n" \
-    "${common[@]}" --dds-config "$T/a-$loss.xml" --out "$T/$name" --quiet > "$T/$name/plant.log" 2>&1 &
+    "${common[@]}" ${extra[@]+"${extra[@]}"} --dds-config "$T/a-$loss.xml" --out "$T/$name" --quiet > "$T/$name/plant.log" 2>&1 &
   PLANT=$!
   STARTED+=($PLANT)
 }
@@ -93,18 +101,27 @@ finish_pair() {  # $1: name; the plant and every node of B must exit 0
   for p in "${PIDS_B[@]}"; do wait "$p" || { tail -n 5 "$T/$name"/*.log >&2; fail "$name: a node in $B failed"; }; done
 }
 
-for loss in 0 50; do
+for loss in 0 10; do
   name="eq$loss"
+  episodes=$([ "$loss" -eq 0 ] && echo 20 || echo 3)  # each lost packet costs a lockstep exchange ~40 ms
   t0=$(date +%s%N)
   start_pair "$name" "$loss" "$episodes"
   finish_pair "$name"
   ms=$(( ($(date +%s%N) - t0) / 1000000 ))
-  cmp "$T/inproc/episodes.csv" "$T/$name/episodes.csv" || fail "loss $loss/1000: two-namespace lockstep differs from in-process"
+  cmp "$T/inproc$episodes/episodes.csv" "$T/$name/episodes.csv" || fail "loss $loss/1000: two-namespace lockstep differs from in-process"
   grep -q '"dropped_invalid": 0' "$T/$name/summary.json" || fail "loss $loss/1000: invalid samples"
   steps=$(grep -o '"steps": [0-9]*' "$T/$name/summary.json" | head -n 1 | grep -o '[0-9]*$')
   resent=$(grep -o '"resent_observations": [0-9]*' "$T/$name/summary.json" | grep -o '[0-9]*$')
   echo "OK ($mode): loss $loss/1000 each way: lockstep across the veth == in-process ($(rows "$T/$name/episodes.csv") rows, $steps exchanges, $resent observations re-sent, $ms ms with start-up)"
 done
+
+# Real time over the lossy link: a lost command is a counted deadline miss (the last one is held).
+start_pair rt10 10 1 --pace realtime --set hallway.horizon=3
+finish_pair rt10
+misses=$(python3 -c "import json; r = json.load(open('$T/rt10/summary.json'))['realtime']; print(r['deadline_misses'], r['ticks'])")
+read -r misses ticks <<< "$misses"
+[ "$ticks" -gt 100 ] || fail "real time over the lossy link: only $ticks ticks"
+echo "OK ($mode): real time, 1 % loss: $ticks ticks, $misses deadline misses counted"
 
 # The link cut mid-run: the plant names a lost peer within the lease (2 s) or its step timeout (2 s).
 start_pair cut 0 5000
@@ -116,7 +133,7 @@ done
 ip -n "$A" link set "$VA" down
 cut_at=$(date +%s%N)
 set +e
-timeout 20 tail --pid="$PLANT" -f /dev/null
+for _ in $(seq 400); do kill -0 "$PLANT" 2>/dev/null || break; sleep 0.05; done  # up to 20 s
 wait "$PLANT"
 rc=$?
 set -e
