@@ -4,7 +4,8 @@
 #      loopback config the nodes embed (passed via CYCLONEDDS_URI);
 #   2. tdswitch-launch hallway-deploy --pace lockstep: plant exchanges per second (one exchange =
 #      the observations of a step out to both controllers and both commands back) and agent steps
-#      per second (round trips plant <-> one controller).
+#      per second (round trips plant <-> one controller);
+#   3. the same launch with --secure (DDS Security, identities from tdswitch-certs), in the same run.
 # Prints both and the ratios. Usage: bench/dds_lockstep_bench.sh [BUILD_DIR] [EPISODES]
 set -euo pipefail
 BUILD=${1:-$(dirname "$0")/../build}
@@ -34,7 +35,15 @@ timeout 300 "$BIN/tdswitch-launch" hallway-deploy --out "$T/dds" --episodes "$EP
 read -r exchanges agent_steps <<< "$(python3 -c "
 import json; s = json.load(open('$T/dds/summary.json'))
 print('%.0f %.0f' % (s['dds']['steps'] / s['wall_time_s'], s['agent_steps_per_s']))")"
+"$BIN/tdswitch-certs" "$T/certs" > /dev/null
+timeout 300 "$BIN/tdswitch-launch" hallway-deploy --out "$T/sec" --episodes "$EPISODES" \
+  --pace lockstep --llp "$T/pre/policies/llp.tdp" --hlp "$T/st/policies/hlp.tdp" --run "bench$$s" --secure "$T/certs" --quiet
+read -r sec_exchanges sec_agent_steps <<< "$(python3 -c "
+import json; s = json.load(open('$T/sec/summary.json'))
+print('%.0f %.0f' % (s['dds']['steps'] / s['wall_time_s'], s['agent_steps_per_s']))")"
 echo "ddsperf ping/pong (waitset):       ${ddsperf_rt} round trips/s (half round trip median ${ddsperf_median:-?})"
 echo "lockstep hallway-deploy over DDS:  ${exchanges} plant exchanges/s (2 agents each), ${agent_steps} agent steps/s"
 python3 -c "print('ratio exchanges/ddsperf:   %.2f' % ($exchanges / max(1, $ddsperf_rt)))"
 python3 -c "print('ratio agent steps/ddsperf: %.2f' % ($agent_steps / max(1, $ddsperf_rt)))"
+echo "lockstep with --secure:            ${sec_exchanges} plant exchanges/s, ${sec_agent_steps} agent steps/s"
+python3 -c "print('ratio secure/plain:        %.2f' % ($sec_exchanges / max(1, $exchanges)))"

@@ -9,9 +9,11 @@ Measured in one run on this machine, each against its baseline:
      our full learning step (inference, TD, both updates);
   2. in-process agent-steps per second of hallway-pretrain and territory-pretrain (summary.json);
   3. lockstep DDS: plant exchanges per second of hallway-deploy against ddsperf ping/pong round trips
-     per second with the same loopback config;
+     per second with the same loopback config, and the same launch with --secure (DDS Security:
+     authentication, encryption, access control; identities from tdswitch-certs);
   4. real time: the plant's lateness and command round trip at 100 Hz (hallway) and 10 Hz
-     (territory), against cyclictest's wake-up latency at the same period on the same CPU.
+     (territory), against cyclictest's wake-up latency at the same period on the same CPU, and the
+     hallway's command round trip again with --secure.
 Nothing here is a test: the numbers go to the README's performance section.
 """
 import argparse
@@ -108,16 +110,29 @@ def ddsperf_round_trips(seconds):
     return sum(last) / len(last) if last else 0.0
 
 
+def certs(bin_dir, tmp):
+    """The identities of a secure run (tdswitch-certs), made once per bench run."""
+    d = tmp / "certs"
+    if not d.exists():
+        run([str(bin_dir / "tdswitch-certs"), str(d)], 60)
+    return d
+
+
 def lockstep(bin_dir, tmp, llp, hlp, episodes):
     perf = ddsperf_round_trips(7)
-    out = tmp / "lockstep"
     env = {k: v for k, v in os.environ.items() if k != "CYCLONEDDS_URI"}
-    run([str(bin_dir / "tdswitch-launch"), "hallway-deploy", "--out", str(out), "--episodes", str(episodes), "--pace",
-         "lockstep", "--llp", llp, "--hlp", hlp, "--run", "bench%d" % os.getpid(), "--quiet"], 600, env=env)
-    s = json.loads((out / "summary.json").read_text())
-    exchanges = s["dds"]["steps"] / s["wall_time_s"]
-    return {"ddsperf_round_trips_per_s": perf, "exchanges_per_s": exchanges, "agent_steps_per_s": s["agent_steps_per_s"],
-            "ratio": exchanges / perf if perf else None, "episodes": episodes}
+    rates = {}
+    for name, extra in (("plain", []), ("secure", ["--secure", str(certs(bin_dir, tmp))])):
+        out = tmp / ("lockstep-" + name)
+        run([str(bin_dir / "tdswitch-launch"), "hallway-deploy", "--out", str(out), "--episodes", str(episodes), "--pace",
+             "lockstep", "--llp", llp, "--hlp", hlp, "--run", "bench%d%s" % (os.getpid(), name[0]), "--quiet"] + extra,
+            600, env=env)
+        s = json.loads((out / "summary.json").read_text())
+        rates[name] = (s["dds"]["steps"] / s["wall_time_s"], s["agent_steps_per_s"])
+    exchanges = rates["plain"][0]
+    return {"ddsperf_round_trips_per_s": perf, "exchanges_per_s": exchanges, "agent_steps_per_s": rates["plain"][1],
+            "ratio": exchanges / perf if perf else None, "episodes": episodes,
+            "secure_exchanges_per_s": rates["secure"][0], "secure_over_plain": rates["secure"][0] / exchanges}
 
 
 def cyclictest(period_us, seconds, cpu):
@@ -127,17 +142,20 @@ def cyclictest(period_us, seconds, cpu):
     return {"min_us": int(m.group(1)), "avg_us": int(m.group(2)), "max_us": int(m.group(3))} if m else None
 
 
-def realtime(bin_dir, tmp, game, llp, hlp, episodes, horizon):
-    out = tmp / ("rt-" + game)
+def realtime(bin_dir, tmp, game, llp, hlp, episodes, horizon, secure=False):
+    out = tmp / ("rt-" + game + ("-secure" if secure else ""))
     env = {k: v for k, v in os.environ.items() if k != "CYCLONEDDS_URI"}
+    extra = ["--secure", str(certs(bin_dir, tmp))] if secure else []
     run([str(bin_dir / "tdswitch-launch"), game + "-deploy", "--out", str(out), "--pace", "realtime", "--episodes",
          str(episodes), "--set", "%s.horizon=%s" % (game, horizon), "--llp", llp, "--hlp", hlp,
-         "--run", "rt%d%s" % (os.getpid(), game[0]), "--quiet"], 600, env=env)
+         "--run", "rt%d%s%s" % (os.getpid(), game[0], "s" if secure else ""), "--quiet"] + extra, 600, env=env)
     r = json.loads((out / "summary.json").read_text())["realtime"]
     keep = ("period_s", "ticks", "deadline_misses", "missed_periods", "lateness_median_us", "lateness_p99_us",
             "lateness_max_us", "round_trip_median_us", "round_trip_p99_us", "round_trip_max_us", "cpus")
     result = {k: r[k] for k in keep}
     seconds = r["ticks"] * r["period_s"]
+    if secure:
+        return result
     result["cyclictest"] = cyclictest(int(r["period_s"] * 1e6), min(seconds, 20), r["cpus"].split(",")[0]) \
         if shutil.which("cyclictest") and r["cpus"] != "not pinned" else None
     return result
@@ -165,7 +183,9 @@ def table(res):
              "target >= 3 M"),
             ("ddsperf ping/pong, loopback", fmt(ls["ddsperf_round_trips_per_s"], " round trips/s"), "baseline"),
             ("lockstep hallway-deploy over DDS", fmt(ls["exchanges_per_s"], " exchanges/s"),
-             fmt(ls["ratio"], " of ddsperf (target >= 0.7)"))]
+             fmt(ls["ratio"], " of ddsperf (target >= 0.7)")),
+            ("  the same with --secure (DDS Security: authenticated, encrypted, access control)",
+             fmt(ls.get("secure_exchanges_per_s"), " exchanges/s"), fmt(ls.get("secure_over_plain"), " of plain"))]
     for game in ("hallway", "territory"):
         r = res["realtime"][game]
         hz = round(1 / r["period_s"])
@@ -174,6 +194,11 @@ def table(res):
                      "%d deadline misses, %d missed periods" % (r["deadline_misses"], r["missed_periods"])))
         rows.append(("  command round trip median / p99 / max", "%s / %s / %s us" % (
             fmt(r["round_trip_median_us"]), fmt(r["round_trip_p99_us"]), fmt(r["round_trip_max_us"])), "p99 target < 2 ms"))
+        if game == "hallway" and res["realtime"].get("hallway_secure"):
+            q = res["realtime"]["hallway_secure"]
+            rows.append(("  the same with --secure: round trip median / p99 / max", "%s / %s / %s us" % (
+                fmt(q["round_trip_median_us"]), fmt(q["round_trip_p99_us"]), fmt(q["round_trip_max_us"])),
+                "%d deadline misses, %d missed periods" % (q["deadline_misses"], q["missed_periods"])))
         c = r.get("cyclictest")
         if c:
             rows.append(("  cyclictest on the same CPU, same period: avg / max", "%d / %d us" % (c["avg_us"], c["max_us"]),
@@ -197,7 +222,7 @@ def main():
     ap.add_argument("--quick", action="store_true", help="fewer repetitions and episodes (a smoke run)")
     a = ap.parse_args()
     bin_dir = Path(a.build).resolve() / "bin"
-    for exe in ("tdswitch", "tdswitch-launch", "facl_bench"):
+    for exe in ("tdswitch", "tdswitch-launch", "tdswitch-certs", "facl_bench"):
         if not (bin_dir / exe).exists():
             sys.exit("bench: %s not found in %s (build first: cmake --build %s)" % (exe, bin_dir, a.build))
     if not shutil.which("ddsperf"):
@@ -215,6 +240,7 @@ def main():
         res["lockstep"] = lockstep(bin_dir, tmp, *hallway, 10 if a.quick else 30)
         print("bench: real time ...", file=sys.stderr)
         res["realtime"] = {"hallway": realtime(bin_dir, tmp, "hallway", *hallway, 5 if a.quick else 10, 2),
+                           "hallway_secure": realtime(bin_dir, tmp, "hallway", *hallway, 5 if a.quick else 10, 2, True),
                            "territory": realtime(bin_dir, tmp, "territory", *territory, 1 if a.quick else 2, 10)}
     res["table"] = table(res)
     Path(a.out).write_text(json.dumps(res, indent=2) + "\n")

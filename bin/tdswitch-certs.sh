@@ -1,5 +1,5 @@
 #!/bin/sh
-# tdswitch-certs DIR [--days N] [--agents a,b,...] [--org NAME]
+# tdswitch-certs DIR [--days N] [--agents a,b,...] [--org NAME] [--keep-ca]
 #
 # Makes the DDS Security files of a tdswitch deployment with openssl (docs/deploy.md, "Security"):
 #   DIR/ca_cert.pem, DIR/ca_key.pem        the CA (prime256v1). Keep ca_key.pem off the nodes.
@@ -23,21 +23,24 @@
 # AgentCommand samples keyed "sharon" (docs/deploy.md says what that costs and what would fix it).
 #
 # Exit 0 on success, 2 on bad arguments, 1 when openssl fails. Re-running replaces every file
-# (a new CA: every node needs the new DIR).
+# (a new CA: every node needs the new DIR), unless --keep-ca: then the CA already in DIR signs new
+# governance, identities and permissions (renewal, a new agent) and the nodes keep trusting it.
 set -eu
 
-usage() { echo "usage: tdswitch-certs DIR [--days N] [--agents a,b,...] [--org NAME]" >&2; exit 2; }
+usage() { echo "usage: tdswitch-certs DIR [--days N] [--agents a,b,...] [--org NAME] [--keep-ca]" >&2; exit 2; }
 [ $# -ge 1 ] || usage
-case "$1" in -h|--help) sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; -*) usage ;; esac
+case "$1" in -h|--help) sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; -*) usage ;; esac
 DIR=$1; shift
 DAYS=365
 AGENTS=diana,sharon,invader,defender
 ORG=tdswitch
+KEEP_CA=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --days) [ $# -ge 2 ] || usage; DAYS=$2; shift 2 ;;
     --agents) [ $# -ge 2 ] || usage; AGENTS=$2; shift 2 ;;
     --org) [ $# -ge 2 ] || usage; ORG=$2; shift 2 ;;
+    --keep-ca) KEEP_CA=1; shift ;;
     *) usage ;;
   esac
 done
@@ -57,8 +60,12 @@ trap 'rm -f "$log"' EXIT
 ossl() { openssl "$@" >>"$log" 2>&1 || { echo "tdswitch-certs: openssl $1 failed:" >&2; cat "$log" >&2; exit 1; }; }
 
 # The CA.
-ossl ecparam -name prime256v1 -genkey -noout -out ca_key.pem
-ossl req -new -x509 -key ca_key.pem -out ca_cert.pem -days "$DAYS" -subj "/C=NL/O=$ORG/CN=$ORG CA"
+if [ "$KEEP_CA" -eq 1 ]; then
+  [ -s ca_key.pem ] && [ -s ca_cert.pem ] || { echo "tdswitch-certs: --keep-ca: no ca_key.pem and ca_cert.pem in $DIR" >&2; exit 2; }
+else
+  ossl ecparam -name prime256v1 -genkey -noout -out ca_key.pem
+  ossl req -new -x509 -key ca_key.pem -out ca_cert.pem -days "$DAYS" -subj "/C=NL/O=$ORG/CN=$ORG CA"
+fi
 
 NOT_BEFORE=$(date -u +%Y-%m-%dT%H:%M:%S)
 NOT_AFTER=$(date -u -d "+$DAYS days" +%Y-%m-%dT%H:%M:%S)

@@ -12,6 +12,11 @@ for f in ca_cert.pem governance.p7s plant/cert.pem plant/key.pem plant/permissio
   [ -s "$T/certs/$f" ] || fail "tdswitch-certs made no $f"
 done
 openssl verify -CAfile "$T/certs/ca_cert.pem" "$T/certs/controller-diana/cert.pem" >/dev/null || fail "identity not signed by the CA"
+# Renewal and a new agent with the same CA (--keep-ca): the CA is unchanged and signs the new identity.
+cp -r "$T/certs" "$T/renewed"
+timeout 30 "$TDSWITCH_BIN/tdswitch-certs" "$T/renewed" --keep-ca --agents diana,newagent >/dev/null || fail "--keep-ca failed"
+cmp -s "$T/certs/ca_cert.pem" "$T/renewed/ca_cert.pem" || fail "--keep-ca changed the CA"
+openssl verify -CAfile "$T/certs/ca_cert.pem" "$T/renewed/controller-newagent/cert.pem" >/dev/null || fail "--keep-ca: not signed by the old CA"
 
 # A folder without the identities is refused before anything runs, naming what is missing.
 mkdir -p "$T/empty"
