@@ -13,14 +13,16 @@
 # Permissions (topics tdswitch_*, partitions tdswitch.*):
 #   plant       publishes EpisodeStart, AgentObservation, EpisodeResult, LoopStats;
 #               subscribes AgentCommand, EpisodeReport, SwitchDecision
-#   controller  publishes AgentCommand, EpisodeReport, LoopStats;
-#               subscribes EpisodeStart, AgentObservation, SwitchDecision
+#   controller  publishes AgentCommand and EpisodeReport only in its agent's partition
+#               (tdswitch.*.agent.<agent>), LoopStats; subscribes EpisodeStart, AgentObservation,
+#               SwitchDecision
 #   switch      publishes SwitchDecision, LoopStats; subscribes EpisodeStart, EpisodeReport
 #   launcher    publishes nothing; subscribes LoopStats (it only announces itself)
 #   monitor     publishes nothing; subscribes every topic (named one by one: a topic "*" is not
 #               matched by the access control plugin of Cyclone 0.10 at topic creation)
-# DDS permissions are per topic and partition, not per key: controller-diana may write
-# AgentCommand samples keyed "sharon" (docs/deploy.md says what that costs and what would fix it).
+# DDS permissions are per topic and partition, not per key: the per-agent partitions are what keep
+# controller-diana from writing sharon's commands and reports (the plant and the switch read each
+# agent only in its partition and drop another agent's key there).
 #
 # Exit 0 on success, 2 on bad arguments, 1 when openssl fails. Re-running replaces every file
 # (a new CA: every node needs the new DIR), unless --keep-ca: then the CA already in DIR signs new
@@ -103,8 +105,8 @@ cat > governance.xml <<'EOF'
 EOF
 sign governance.xml
 
-topics() {  # $1: publish|subscribe, then topic names
-  kind=$1; shift
+topics() {  # $1: publish|subscribe, $2: partition expression, then topic names
+  kind=$1; partition=$2; shift 2
   [ $# -gt 0 ] || return 0
   echo "        <$kind>"
   echo "          <topics>"
@@ -112,11 +114,12 @@ topics() {  # $1: publish|subscribe, then topic names
     if [ "$t" = "*" ]; then echo "            <topic>*</topic>"; else echo "            <topic>tdswitch_$t</topic>"; fi
   done
   echo "          </topics>"
-  echo "          <partitions><partition>tdswitch.*</partition></partitions>"
+  echo "          <partitions><partition>$partition</partition></partitions>"
   echo "        </$kind>"
 }
 
-# $1: identity (file name and CN); $2: topics published (space-separated); $3: topics subscribed.
+# $1: identity (file name and CN); $2: topics published (space-separated); $3: topics subscribed;
+# $4, $5 (controllers): topics published only in the agent's partition, the agent.
 identity() {
   id=$1
   mkdir -p "$id"
@@ -137,9 +140,11 @@ identity() {
     echo '      <allow_rule>'
     echo '        <domains><id_range><min>0</min><max>230</max></id_range></domains>'
     # shellcheck disable=SC2086
-    topics publish $2
+    topics publish 'tdswitch.*' $2
     # shellcheck disable=SC2086
-    topics subscribe $3
+    [ $# -lt 5 ] || topics publish "tdswitch.*.agent.$5" $4
+    # shellcheck disable=SC2086
+    topics subscribe 'tdswitch.*' $3
     echo '      </allow_rule>'
     echo '      <default>DENY</default>'
     echo '    </grant>'
@@ -154,7 +159,7 @@ identity plant "EpisodeStart AgentObservation EpisodeResult LoopStats" "AgentCom
 identity launcher "" "LoopStats"
 identity monitor "" "EpisodeStart AgentObservation AgentCommand EpisodeReport SwitchDecision LoopStats EpisodeResult"
 for a in $(echo "$AGENTS" | tr ',' ' '); do
-  identity "controller-$a" "AgentCommand EpisodeReport LoopStats" "EpisodeStart AgentObservation SwitchDecision"
+  identity "controller-$a" "LoopStats" "EpisodeStart AgentObservation SwitchDecision" "AgentCommand EpisodeReport" "$a"
   identity "switch-$a" "SwitchDecision LoopStats" "EpisodeStart EpisodeReport"
 done
 identity switch-team "SwitchDecision LoopStats" "EpisodeStart EpisodeReport"

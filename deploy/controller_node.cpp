@@ -12,7 +12,8 @@ using namespace tdswitch::runtime;
 
 struct ControllerNode::Endpoints {
   Endpoints(const Participant& participant, const ControllerNodeOptions& o)
-      : publisher(participant, partition_qos(o.run)),
+      // Commands and reports in this agent's partition (runtime::agent_partition_qos).
+      : publisher(participant, agent_partition_qos(o.run, o.agent)),
         subscriber(participant, partition_qos(o.run)),
         start_topic(make_topic<tdswitch_msg_EpisodeStart>(participant)),
         observation_topic(make_topic<tdswitch_msg_AgentObservation>(participant, o.pacing, o.period)),

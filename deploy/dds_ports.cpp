@@ -62,15 +62,16 @@ PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, 
       decision_topic_(make_topic<tdswitch_msg_SwitchDecision>(participant)),
       start_writer_(make_writer(publisher_, start_topic_)),
       observation_writer_(make_writer(publisher_, observation_topic_, options_.pacing, options_.period)),
-      command_reader_(subscriber_, command_topic_,
-                      deep(TopicKind::kAgentCommand, options_.pacing, options_.period, 32)),
-      report_reader_(make_reader(subscriber_, report_topic_)),
       decision_reader_(subscriber_, decision_topic_, deep(TopicKind::kSwitchDecision, Pacing::kLockstep, {}, 8)),
       commands_(participant),
       reports_(participant),
       decisions_(participant) {
-  commands_.attach(command_reader_, 1);
-  reports_.attach(report_reader_, 1);
+  for (const auto& agent : options_.agents) {
+    agent_readers_.push_back(
+        std::make_unique<AgentReaders>(participant, options_, agent, command_topic_, report_topic_));
+    commands_.attach(agent_readers_.back()->commands, 1);
+    reports_.attach(agent_readers_.back()->reports, 1);
+  }
   decisions_.attach(decision_reader_, 1);
   if (options_.pacing == Pacing::kRealtime) {
     // Tight timer wake-ups (CYCLONE.md). mlockall was tried and made p99 lateness worse here.
@@ -78,14 +79,22 @@ PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, 
   }
 }
 
+PlantLink::AgentReaders::AgentReaders(const Participant& participant, const PlantLinkOptions& o, const std::string& agent,
+                                      const Topic<tdswitch_msg_AgentCommand>& commands_topic,
+                                      const Topic<tdswitch_msg_EpisodeReport>& reports_topic)
+    : subscriber(participant, agent_partition_qos(o.run, agent)),
+      commands(subscriber, commands_topic, deep(TopicKind::kAgentCommand, o.pacing, o.period, 32)),
+      reports(make_reader(subscriber, reports_topic)) {}
+
 bool PlantLink::wait_matched(nanoseconds timeout) {
   const auto n = static_cast<std::uint32_t>(options_.agents.size());
   const auto u = static_cast<std::uint32_t>(options_.units.size());
   const auto end = std::chrono::steady_clock::now() + timeout;
   auto left = [&] { return std::max(nanoseconds(0), end - std::chrono::steady_clock::now()); };
-  return start_writer_.wait_for_readers(n, left()) && observation_writer_.wait_for_readers(n, left()) &&
-         command_reader_.wait_for_writers(n, left()) && report_reader_.wait_for_writers(n, left()) &&
-         decision_reader_.wait_for_writers(u, left());
+  if (!start_writer_.wait_for_readers(n, left()) || !observation_writer_.wait_for_readers(n, left())) return false;
+  for (const auto& r : agent_readers_)
+    if (!r->commands.wait_for_writers(1, left()) || !r->reports.wait_for_writers(1, left())) return false;
+  return decision_reader_.wait_for_writers(u, left());
 }
 
 std::string PlantLink::lost_roles(const std::vector<std::string>& roles) {
@@ -175,21 +184,23 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
   const auto start = std::chrono::steady_clock::now();
   auto last_send = start;
   while (left > 0) {
-    link_.command_reader_.take_each([&](const tdswitch_msg_AgentCommand& cmd, const dds_sample_info_t&) {
-      const int a = index_of(o.agents, cmd.agent);
-      if (a < 0 || !same_run(cmd.run, o.run) || cmd.episode != m.episode || cmd.step != m.step || !pending_[a]) {
-        ++c.stale_dropped;
-        return;
-      }
-      if (!std::isfinite(cmd.action) || cmd.action < o.action_min || cmd.action > o.action_max) {
-        ++c.invalid_dropped;
-        return;
-      }
-      actions[a] = cmd.action;
-      held_[a] = cmd.action;
-      pending_[a] = 0;
-      --left;
-    });
+    for (size_t from = 0; from < link_.agent_readers_.size(); ++from)
+      link_.agent_readers_[from]->commands.take_each([&](const tdswitch_msg_AgentCommand& cmd, const dds_sample_info_t&) {
+        const int a = index_of(o.agents, cmd.agent);
+        if (a != static_cast<int>(from) || !same_run(cmd.run, o.run) || cmd.episode != m.episode ||
+            cmd.step != m.step || !pending_[a]) {
+          ++c.stale_dropped;
+          return;
+        }
+        if (!std::isfinite(cmd.action) || cmd.action < o.action_min || cmd.action > o.action_max) {
+          ++c.invalid_dropped;
+          return;
+        }
+        actions[a] = cmd.action;
+        held_[a] = cmd.action;
+        pending_[a] = 0;
+        --left;
+      });
     if (left == 0) break;
     const auto now = std::chrono::steady_clock::now();
     if (realtime) {
@@ -245,20 +256,22 @@ void DdsAgentPort::finish_episode(int episode, std::span<facl::TdSummary> td) {
   size_t left = pending_.size();
   const auto start = std::chrono::steady_clock::now();
   while (left > 0) {
-    link_.report_reader_.take_each([&](const tdswitch_msg_EpisodeReport& r, const dds_sample_info_t&) {
-      const int a = index_of(o.agents, r.agent);
-      if (a < 0 || !same_run(r.run, o.run) || r.episode != episode || !pending_[a]) {
-        if (a < 0 || r.episode > episode) ++c.stale_dropped;  // older ones are the transient-local history
-        return;
-      }
-      if (!std::isfinite(r.td_mean) || !std::isfinite(r.td_std) || r.td_std < 0.0 || r.td_count < 0) {
-        ++c.invalid_dropped;
-        return;
-      }
-      td[a] = {r.td_mean, r.td_std, r.td_count};
-      pending_[a] = 0;
-      --left;
-    });
+    for (size_t from = 0; from < link_.agent_readers_.size(); ++from)
+      link_.agent_readers_[from]->reports.take_each([&](const tdswitch_msg_EpisodeReport& r, const dds_sample_info_t&) {
+        const int a = index_of(o.agents, r.agent);
+        if (a != static_cast<int>(from) || !same_run(r.run, o.run) || r.episode != episode || !pending_[a]) {
+          // Older ones are the transient-local history; another agent's key in this partition is foreign.
+          if (a != static_cast<int>(from) || r.episode > episode) ++c.stale_dropped;
+          return;
+        }
+        if (!std::isfinite(r.td_mean) || !std::isfinite(r.td_std) || r.td_std < 0.0 || r.td_count < 0) {
+          ++c.invalid_dropped;
+          return;
+        }
+        td[a] = {r.td_mean, r.td_std, r.td_count};
+        pending_[a] = 0;
+        --left;
+      });
     if (left == 0) break;
     const nanoseconds waited = std::chrono::steady_clock::now() - start;
     if (waited >= o.episode_timeout) {

@@ -20,6 +20,7 @@
 // lateness and missed periods instead).
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -87,8 +88,19 @@ class PlantLink final {
   runtime::Topic<tdswitch_msg_SwitchDecision> decision_topic_;
   runtime::Writer<tdswitch_msg_EpisodeStart> start_writer_;
   runtime::Writer<tdswitch_msg_AgentObservation> observation_writer_;
-  runtime::Reader<tdswitch_msg_AgentCommand> command_reader_;
-  runtime::Reader<tdswitch_msg_EpisodeReport> report_reader_;
+  // Per agent, in the game's order: a subscriber in its partition (runtime::agent_partition_qos)
+  // with its command and report readers. A sample is taken only from its own agent's readers, and
+  // one keyed for another agent is dropped (stale): with --secure only that agent's controller may
+  // write in its partition.
+  struct AgentReaders {
+    AgentReaders(const runtime::Participant& participant, const PlantLinkOptions& o, const std::string& agent,
+                 const runtime::Topic<tdswitch_msg_AgentCommand>& commands_topic,
+                 const runtime::Topic<tdswitch_msg_EpisodeReport>& reports_topic);
+    runtime::Subscriber subscriber;
+    runtime::Reader<tdswitch_msg_AgentCommand> commands;
+    runtime::Reader<tdswitch_msg_EpisodeReport> reports;
+  };
+  std::vector<std::unique_ptr<AgentReaders>> agent_readers_;
   runtime::Reader<tdswitch_msg_SwitchDecision> decision_reader_;
   runtime::WaitSet commands_;
   runtime::WaitSet reports_;

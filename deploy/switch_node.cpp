@@ -1,6 +1,8 @@
 #include "deploy/switch_node.hpp"
 
+#include <memory>
 #include <stdexcept>
+#include <vector>
 
 #include "runtime/loop_stats.hpp"
 #include "runtime/topics.hpp"
@@ -12,20 +14,24 @@ using namespace tdswitch::runtime;
 struct SwitchNode::Endpoints {
   Endpoints(const Participant& participant, const SwitchNodeOptions& o, const std::string& role)
       : publisher(participant, partition_qos(o.run)),
-        subscriber(participant, partition_qos(o.run)),
         report_topic(make_topic<tdswitch_msg_EpisodeReport>(participant)),
         decision_topic(make_topic<tdswitch_msg_SwitchDecision>(participant)),
-        report_reader(make_reader(subscriber, report_topic)),
         decision_writer(make_writer(publisher, decision_topic)),
         waitset(participant),
         stats(participant, o.run, role, o.process, Pacing::kLockstep, {}) {
-    waitset.attach(report_reader, 1);
+    for (const auto& agent : o.served) {
+      subscribers.push_back(std::make_unique<Subscriber>(participant, agent_partition_qos(o.run, agent)));
+      report_readers.push_back(std::make_unique<Reader<tdswitch_msg_EpisodeReport>>(
+          make_reader(*subscribers.back(), report_topic)));
+      waitset.attach(*report_readers.back(), 1);
+    }
   }
   Publisher publisher;
-  Subscriber subscriber;
   Topic<tdswitch_msg_EpisodeReport> report_topic;
   Topic<tdswitch_msg_SwitchDecision> decision_topic;
-  Reader<tdswitch_msg_EpisodeReport> report_reader;
+  // Per served agent (o.served's order): a subscriber in its partition and the reader of its reports.
+  std::vector<std::unique_ptr<Subscriber>> subscribers;
+  std::vector<std::unique_ptr<Reader<tdswitch_msg_EpisodeReport>>> report_readers;
   Writer<tdswitch_msg_SwitchDecision> decision_writer;
   WaitSet waitset;
   LoopStatsPublisher stats;
@@ -68,11 +74,13 @@ NodeResult SwitchNode::run() {
   while (reports_.next() <= options_.episodes) {
     const auto w = e.waitset.wait(std::chrono::milliseconds(500));
     if (w.shutdown) return NodeResult::kInterrupted;
-    e.report_reader.take_each([&](const tdswitch_msg_EpisodeReport& r, const dds_sample_info_t&) {
-      if (r.run == nullptr || options_.run != r.run || r.agent == nullptr) return;
-      if (reports_.add(r.agent, r.episode, facl::TdSummary{r.td_mean, r.td_std, r.td_count}))
-        last_seen = std::chrono::steady_clock::now();
-    });
+    for (size_t from = 0; from < e.report_readers.size(); ++from)
+      e.report_readers[from]->take_each([&](const tdswitch_msg_EpisodeReport& r, const dds_sample_info_t&) {
+        if (r.run == nullptr || options_.run != r.run || r.agent == nullptr) return;
+        if (options_.served[from] != r.agent) return;  // another agent's key in this agent's partition
+        if (reports_.add(r.agent, r.episode, facl::TdSummary{r.td_mean, r.td_std, r.td_count}))
+          last_seen = std::chrono::steady_clock::now();
+      });
     while (reports_.next() <= options_.episodes) {
       const int episode = reports_.next();
       const auto td = reports_.take_complete();

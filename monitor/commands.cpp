@@ -150,7 +150,7 @@ class Session final {
 class Taps final {
  public:
   Taps(Session& session, const std::string& run, const std::vector<TopicKind>& kinds)
-      : subscriber_(session.participant(), runtime::partition_qos(run)) {
+      : subscriber_(session.participant(), runtime::watch_all_partitions_qos(run)) {
     dds_attach_t token = 100;
     for (const TopicKind k : kinds) {
       taps_.push_back(make_tap(session.participant(), subscriber_, k));

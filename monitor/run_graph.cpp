@@ -53,8 +53,12 @@ std::vector<std::string> partitions(const dds_qos_t* qos) {
   return out;
 }
 
+// The run's partition "tdswitch.<run>" or one of its agents' "tdswitch.<run>.agent.<agent>".
 bool in_run(const EndpointInfo& e, const std::string& partition) {
-  return std::find(e.partitions.begin(), e.partitions.end(), partition) != e.partitions.end();
+  const std::string agents = partition + ".agent.";
+  return std::any_of(e.partitions.begin(), e.partitions.end(), [&](const std::string& p) {
+    return p == partition || p.rfind(agents, 0) == 0;
+  });
 }
 
 bool common_partition(const EndpointInfo& a, const EndpointInfo& b) {

@@ -29,7 +29,7 @@ struct DomainConfig {
   std::string text;  // what dds_create_domain gets: XML, or "file://<absolute path>", or CYCLONEDDS_URI as is
   // Empty: no DDS Security. Else "<identity> of <folder>" (security.hpp: with_security adds the
   // Security fragment to `text`).
-  std::string security;
+  std::string security = {};
   std::string describe() const;  // for messages: "embedded loopback config", "file /x.xml", ...
   bool operator==(const DomainConfig&) const = default;
 };

@@ -92,4 +92,25 @@ Qos partition_qos(std::string_view run) {
   return qos;
 }
 
+std::string agent_partition_name(std::string_view run, std::string_view agent) {
+  validate_run_id(agent);  // the same characters: no wildcard, no separator
+  return partition_name(run) + ".agent." + std::string(agent);
+}
+
+Qos agent_partition_qos(std::string_view run, std::string_view agent) {
+  const std::string name = agent_partition_name(run, agent);
+  Qos qos;
+  dds_qset_partition1(qos.get(), name.c_str());
+  return qos;
+}
+
+Qos watch_all_partitions_qos(std::string_view run) {
+  const std::string own = partition_name(run);
+  const std::string agents = own + ".agent.*";
+  const char* names[] = {own.c_str(), agents.c_str()};
+  Qos qos;
+  dds_qset_partition(qos.get(), 2, names);
+  return qos;
+}
+
 }  // namespace tdswitch::runtime

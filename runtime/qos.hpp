@@ -67,5 +67,12 @@ inline Qos topic_qos(TopicKind kind, Pacing pacing = Pacing::kLockstep, std::chr
 void validate_run_id(std::string_view run);
 std::string partition_name(std::string_view run);  // "tdswitch.<run>"
 Qos partition_qos(std::string_view run);  // for the Publisher and Subscriber of a run
+// Per agent: AgentCommand and EpisodeReport travel in "tdswitch.<run>.agent.<agent>", so that the
+// permissions of --secure can let only that agent's controller write them (DDS permissions are per
+// topic and partition, not per key). The agent follows the run id's rule. Readers of one agent use
+// agent_partition_qos; a watcher of every agent (the monitor) also the wildcard "tdswitch.<run>.agent.*".
+std::string agent_partition_name(std::string_view run, std::string_view agent);
+Qos agent_partition_qos(std::string_view run, std::string_view agent);
+Qos watch_all_partitions_qos(std::string_view run);  // "tdswitch.<run>" and "tdswitch.<run>.agent.*"
 
 }  // namespace tdswitch::runtime

@@ -23,9 +23,14 @@ std::string checked_path(const fs::path& p, const std::string& what) {
 }
 
 std::string library(const std::string& dir, const char* name, const char* init, const char* fini) {
-  const std::string path = checked_path(fs::path(dir) / name, "DDS Security plugin");
-  return std::string(R"(<Library path=")") + path + R"(" initFunction=")" + init + R"(" finalizeFunction=")" + fini +
-         R"("/>)";
+  std::string xml = R"(<Library path=")";
+  xml += checked_path(fs::path(dir) / name, "DDS Security plugin");
+  xml += R"(" initFunction=")";
+  xml += init;
+  xml += R"(" finalizeFunction=")";
+  xml += fini;
+  xml += R"("/>)";
+  return xml;
 }
 
 }  // namespace
@@ -54,22 +59,31 @@ std::string security_config_xml(const std::string& dir, std::string_view identit
                                 own.string() + "/; tdswitch-certs --agents makes one per agent)");
   const auto uri = [](const fs::path& p, const std::string& what) { return "file:" + checked_path(p, what); };
   const std::string libs = security_library_dir();
-  return std::string(R"(<CycloneDDS xmlns="https://cdds.io/config"><Domain Id="any"><Security>)") +
-         "<Authentication>" + library(libs, "libdds_security_auth.so", "init_authentication", "finalize_authentication") +
-         "<IdentityCA>" + uri(root / "ca_cert.pem", "identity CA") + "</IdentityCA>" +
-         "<IdentityCertificate>" + uri(own / "cert.pem", "identity certificate") + "</IdentityCertificate>" +
-         "<PrivateKey>" + uri(own / "key.pem", "private key") + "</PrivateKey></Authentication>" +
-         "<AccessControl>" + library(libs, "libdds_security_ac.so", "init_access_control", "finalize_access_control") +
-         "<PermissionsCA>" + uri(root / "ca_cert.pem", "permissions CA") + "</PermissionsCA>" +
-         "<Governance>" + uri(root / "governance.p7s", "signed governance") + "</Governance>" +
-         "<Permissions>" + uri(own / "permissions.p7s", "signed permissions") + "</Permissions></AccessControl>" +
-         "<Cryptographic>" + library(libs, "libdds_security_crypto.so", "init_crypto", "finalize_crypto") +
-         "</Cryptographic></Security></Domain></CycloneDDS>";
+  // Appended piece by piece: one long chain of operator+ trips a false -Wrestrict in GCC 12.
+  std::string xml = R"(<CycloneDDS xmlns="https://cdds.io/config"><Domain Id="any"><Security>)";
+  xml += "<Authentication>";
+  xml += library(libs, "libdds_security_auth.so", "init_authentication", "finalize_authentication");
+  xml += "<IdentityCA>" + uri(root / "ca_cert.pem", "identity CA") + "</IdentityCA>";
+  xml += "<IdentityCertificate>" + uri(own / "cert.pem", "identity certificate") + "</IdentityCertificate>";
+  xml += "<PrivateKey>" + uri(own / "key.pem", "private key") + "</PrivateKey></Authentication>";
+  xml += "<AccessControl>";
+  xml += library(libs, "libdds_security_ac.so", "init_access_control", "finalize_access_control");
+  xml += "<PermissionsCA>" + uri(root / "ca_cert.pem", "permissions CA") + "</PermissionsCA>";
+  xml += "<Governance>" + uri(root / "governance.p7s", "signed governance") + "</Governance>";
+  xml += "<Permissions>" + uri(own / "permissions.p7s", "signed permissions") + "</Permissions></AccessControl>";
+  xml += "<Cryptographic>";
+  xml += library(libs, "libdds_security_crypto.so", "init_crypto", "finalize_crypto");
+  xml += "</Cryptographic></Security></Domain></CycloneDDS>";
+  return xml;
 }
 
 DomainConfig with_security(DomainConfig base, const std::string& dir, std::string_view identity) {
-  base.text += "," + security_config_xml(dir, identity);
-  base.security = std::string(identity) + " of " + fs::absolute(dir).string();
+  const std::string xml = security_config_xml(dir, identity);
+  base.text += ',';
+  base.text += xml;
+  base.security = identity;
+  base.security += " of ";
+  base.security += fs::absolute(dir).string();
   return base;
 }
 

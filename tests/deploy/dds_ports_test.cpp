@@ -30,7 +30,7 @@ class FakePeer final {
       : run_(run),
         controller_(participant_options(run, "controller/a")),
         switch_(participant_options(run, "switch/a")),
-        publisher_(controller_, partition_qos(run)),
+        publisher_(controller_, agent_partition_qos(run, "a")),  // commands and reports: the agent's partition
         subscriber_(controller_, partition_qos(run)),
         switch_publisher_(switch_, partition_qos(run)),
         start_topic_(make_topic<tdswitch_msg_EpisodeStart>(controller_)),
@@ -159,6 +159,41 @@ TEST(DdsAgentPort, DropsStaleAndInvalidCommandsAndResendsAnUnansweredObservation
   EXPECT_EQ(c.stale_dropped, 1u);
   EXPECT_EQ(c.invalid_dropped, 2u);
   EXPECT_EQ(c.deadline_misses, 0u);
+}
+
+// Commands travel in the agent's partition (tdswitch.<run>.agent.<agent>; --secure lets only that
+// agent's controller write there): a valid command of agent "a" written in the run's partition by
+// someone else never reaches the plant.
+TEST(DdsAgentPort, TakesCommandsOnlyFromTheAgentsPartition) {
+  Rig rig(Pacing::kLockstep, {});
+  auto& [run, plant, barrier, link, peer] = rig;
+  ASSERT_TRUE(link.wait_matched(10s));
+  DdsAgentPort port(link);
+  Participant other(participant_options(run, "rogue"));
+  Publisher in_run_partition(other, partition_qos(run));
+  auto topic = make_topic<tdswitch_msg_AgentCommand>(other);
+  auto forged = make_writer(in_run_partition, topic);
+
+  std::thread controller([&] {
+    ASSERT_EQ(peer.receive(1, 5s).size(), 1u);
+    tdswitch_msg_AgentCommand c{};
+    c.agent = const_cast<char*>("a");
+    c.run = const_cast<char*>(run.c_str());
+    c.episode = 1;
+    c.step = 0;
+    c.action = 0.9;  // valid: it would be applied if it arrived
+    forged.write(c);
+    std::this_thread::sleep_for(50ms);
+    peer.command(1, 0, 0.25);
+  });
+  const std::vector<double> observation{0.5}, reward{0.0};
+  std::vector<double> actions{0.0};
+  port.exchange(message(0, observation, reward), actions);
+  controller.join();
+
+  EXPECT_EQ(actions[0], 0.25);
+  EXPECT_EQ(link.counters().stale_dropped, 0u);
+  EXPECT_EQ(forged.matched_readers(), 0u);
 }
 
 TEST(DdsSwitchPort, TakesTheDecisionOfThisEpisodeAndRunOnly) {

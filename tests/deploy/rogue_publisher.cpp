@@ -32,14 +32,15 @@ int main(int argc, char** argv) {
     const dds_domainid_t domain = argc == 5 ? static_cast<dds_domainid_t>(std::stoul(argv[4])) : 0;
     Participant participant(participant_options(run, "rogue", domain));
     Publisher publisher(participant, partition_qos(run));
+    Publisher agent_publisher(participant, agent_partition_qos(run, agent));  // where the plant reads AGENT
     Subscriber subscriber(participant, partition_qos(run));
     auto obs_topic = make_topic<tdswitch_msg_AgentObservation>(participant);
     auto cmd_topic = make_topic<tdswitch_msg_AgentCommand>(participant);
     auto report_topic = make_topic<tdswitch_msg_EpisodeReport>(participant);
     auto reader = make_reader(subscriber, obs_topic);
-    auto writer = make_writer(publisher, cmd_topic);
+    auto writer = make_writer(agent_publisher, cmd_topic);
     auto obs_writer = make_writer(publisher, obs_topic);
-    auto report_writer = make_writer(publisher, report_topic);
+    auto report_writer = make_writer(agent_publisher, report_topic);
     WaitSet waitset(participant);
     signals.notify(waitset);
     waitset.attach(reader, 1);

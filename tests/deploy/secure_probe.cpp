@@ -1,8 +1,12 @@
 // A probe for the DDS Security tests (not a test itself):
 //   secure_probe RUN SECONDS [--domain N] [--secure DIR --identity NAME] [--write TOPIC,...]
-// joins RUN's partition as "tdswitch:RUN:probe", without credentials or as identity NAME of DIR
+//                [--agent-partition AGENT] [--read-all]
+// joins RUN as "tdswitch:RUN:probe", without credentials or as identity NAME of DIR
 // (tdswitch-certs), and for every topic of a run tries to create the topic, a reader and a writer
-// (--write: only those topics get a writer; default all). For SECONDS it takes what its readers
+// (--write: only those topics get a writer; default all). Its readers and writers are in the run's
+// partition, or with --agent-partition in AGENT's (where the plant and the switch read AGENT's
+// commands and reports); --read-all: its readers in the run's and every agent's, as the monitor's.
+// (Two probes without credentials would match each other: give them different partitions.) For SECONDS it takes what its readers
 // receive and writes one harmless sample per writer every 20 ms (NaN values, or another run's key:
 // a node that received one drops and counts it). Then one line per topic:
 //   probe TOPIC topic=ok|refused reader=ok|refused|- writer=ok|refused|- read=N written=N
@@ -107,29 +111,42 @@ int main(int argc, char** argv) {
     std::string run = argv[1];
     const double seconds = std::stod(argv[2]);
     dds_domainid_t domain = 0;
-    std::string secure, identity;
+    std::string secure, identity, agent_partition;
+    bool read_all = false;
     std::optional<std::set<std::string>> only;
-    for (int i = 3; i + 1 < argc; i += 2) {
-      const std::string flag = argv[i], value = argv[i + 1];
+    std::vector<std::string> args(argv + 3, argv + argc);
+    for (auto it = args.begin(); it != args.end();)
+      if (*it == "--read-all") {
+        read_all = true;
+        it = args.erase(it);
+      } else {
+        ++it;
+      }
+    for (size_t i = 0; i + 1 < args.size(); i += 2) {
+      const std::string flag = args[i], value = args[i + 1];
       if (flag == "--domain") domain = static_cast<dds_domainid_t>(std::stoul(value));
       else if (flag == "--secure") secure = value;
       else if (flag == "--identity") identity = value;
+      else if (flag == "--agent-partition") agent_partition = value;
       else if (flag == "--write") {
         only.emplace();
         std::stringstream ss(value);
         for (std::string t; std::getline(ss, t, ',');) only->insert(t);
       } else throw std::invalid_argument("unknown flag " + flag);
     }
-    if ((argc - 3) % 2 != 0) throw std::invalid_argument("a flag without its value");
+    if (args.size() % 2 != 0) throw std::invalid_argument("a flag without its value");
     ParticipantOptions po = participant_options(run, "probe", domain);
     if (!secure.empty()) po.config = with_security(po.config ? *po.config : default_domain_config(), secure, identity);
     Participant participant(po);
-    Publisher publisher(participant, partition_qos(run));
-    Subscriber subscriber(participant, partition_qos(run));
+    Publisher publisher(participant,
+                        agent_partition.empty() ? partition_qos(run) : agent_partition_qos(run, agent_partition));
+    Subscriber subscriber(participant, read_all                  ? watch_all_partitions_qos(run)
+                                       : agent_partition.empty() ? partition_qos(run)
+                                                                 : agent_partition_qos(run, agent_partition));
     const auto writes = [&](const char* t) { return !only || only->count(t) > 0; };
 
     std::string other = run + "-probe";  // another run's key: harmless where a node checks the run
-    std::string agent = "diana";
+    std::string agent = agent_partition.empty() ? "diana" : agent_partition;
     std::vector<std::pair<std::string, std::unique_ptr<Probe>>> probes;
     {
       tdswitch_msg_EpisodeStart s{};

@@ -1,8 +1,9 @@
 # DDS Security (--secure DIR, tdswitch-certs DIR): a secure lockstep launch equals `tdswitch run`
-# byte for byte while three probes try the run: one without credentials (it may neither read nor
-# write any topic: nothing read, nothing matched, and the plant counts no foreign sample), one with
-# the monitor's identity (it reads, and every writer is refused) and one with controller-diana's
-# identity (its SwitchDecision writer is refused).
+# byte for byte while probes try the run: two without credentials, writing in the run's partition
+# and in diana's (they may neither read nor write any topic: nothing read, nothing matched, and the
+# plant counts no foreign sample); one with the monitor's identity (it reads, every writer is
+# refused); two with controller-diana's identity (its SwitchDecision writer is refused, and so are
+# its AgentCommand and EpisodeReport writers in sharon's partition, while in its own they are not).
 source "$(dirname "$0")/common.sh"
 : "${PROBE:?set PROBE to the secure_probe helper}"
 make_policies hallway
@@ -35,13 +36,18 @@ timeout 120 "$TDSWITCH_BIN/tdswitch" run hallway-deploy --out "$T/inproc" "${arg
 run="$RUN_PREFIX-sec"
 # The probes start first and outlive the run (it takes a few seconds with its start-up).
 timeout 60 "$PROBE" "$run" 12 > "$T/anon.txt" 2> "$T/anon.err" & STARTED+=($!); anon=$!
-timeout 60 "$PROBE" "$run" 12 --secure "$T/certs" --identity monitor > "$T/mon.txt" 2> "$T/mon.err" & STARTED+=($!); mon=$!
+timeout 60 "$PROBE" "$run" 12 --agent-partition diana > "$T/anon2.txt" 2> "$T/anon2.err" & STARTED+=($!); anon2=$!
+timeout 60 "$PROBE" "$run" 12 --secure "$T/certs" --identity monitor --read-all > "$T/mon.txt" 2> "$T/mon.err" & STARTED+=($!); mon=$!
 timeout 60 "$PROBE" "$run" 12 --secure "$T/certs" --identity controller-diana --write SwitchDecision \
   > "$T/ctl.txt" 2> "$T/ctl.err" & STARTED+=($!); ctl=$!
+timeout 60 "$PROBE" "$run" 12 --secure "$T/certs" --identity controller-diana --agent-partition sharon \
+  --write AgentCommand,EpisodeReport > "$T/ctl2.txt" 2> "$T/ctl2.err" & STARTED+=($!); ctl2=$!
 sleep 1
 timeout 120 "$TDSWITCH_BIN/tdswitch-launch" hallway-deploy --out "$T/dds" --pace lockstep --run "$run" \
   --secure "$T/certs" "${args[@]}" || { tail -n 5 "$T"/dds/logs/*.log >&2; fail "secure tdswitch-launch failed"; }
 wait "$anon" || fail "the anonymous probe failed: $(cat "$T/anon.err")"
+wait "$anon2" || fail "the second anonymous probe failed: $(cat "$T/anon2.err")"
+wait "$ctl2" || fail "the second controller probe failed: $(cat "$T/ctl2.err")"
 wait "$mon" || fail "the monitor probe failed: $(cat "$T/mon.err")"
 wait "$ctl" || fail "the controller probe failed: $(cat "$T/ctl.err")"
 
@@ -50,9 +56,11 @@ grep -q '"dropped_invalid": 0' "$T/dds/summary.json" || fail "the plant received
 grep -q '"dropped_stale": 0' "$T/dds/summary.json" || fail "the plant received foreign samples (dropped_stale)"
 
 # Without credentials: 7 topics, each with a reader and a writer that wrote, none matched, nothing read.
-[ "$(grep -c '^probe ' "$T/anon.txt")" -eq 7 ] || fail "anonymous probe: $(cat "$T/anon.txt" "$T/anon.err")"
-grep '^probe ' "$T/anon.txt" | grep -v 'reader=ok writer=ok read=0 written=[1-9][0-9]* matched_writers=0 matched_readers=0$' \
-  && fail "an unauthenticated participant read, wrote or matched (above)"
+for f in anon anon2; do
+  [ "$(grep -c '^probe ' "$T/$f.txt")" -eq 7 ] || fail "anonymous probe: $(cat "$T/$f.txt" "$T/$f.err")"
+  grep '^probe ' "$T/$f.txt" | grep -v 'reader=ok writer=ok read=0 written=[1-9][0-9]* matched_writers=0 matched_readers=0$' \
+    && fail "an unauthenticated participant read, wrote or matched (above, $f)"
+done
 # The monitor's identity: it reads the run (so a probe does see a secure run it may see) ...
 grep -q '^probe EpisodeStart .*reader=ok .*read=[1-9]' "$T/mon.txt" || fail "monitor identity read nothing: $(cat "$T/mon.txt")"
 grep -q '^probe AgentCommand .*reader=ok .*read=[1-9]' "$T/mon.txt" || fail "monitor identity read no command: $(cat "$T/mon.txt")"
@@ -61,5 +69,14 @@ grep -q '^probe AgentCommand .*reader=ok .*read=[1-9]' "$T/mon.txt" || fail "mon
 grep -qi "writer refused: .*not allowed by security" "$T/mon.err" || fail "monitor identity: no refusal by security: $(cat "$T/mon.err")"
 # A controller's identity may not write SwitchDecision.
 grep -q '^probe SwitchDecision .*writer=refused ' "$T/ctl.txt" || fail "controller identity wrote SwitchDecision: $(cat "$T/ctl.txt")"
+# ... nor another agent's commands and reports (per-agent partitions) ...
+grep -q '^probe AgentCommand .*writer=refused ' "$T/ctl2.txt" || fail "controller-diana wrote sharon's commands: $(cat "$T/ctl2.txt")"
+grep -q '^probe EpisodeReport .*writer=refused ' "$T/ctl2.txt" || fail "controller-diana wrote sharon's reports: $(cat "$T/ctl2.txt")"
+# ... while in its own partition it may (outside the run: nothing is written to it).
+timeout 30 "$PROBE" "$run-own" 0 --secure "$T/certs" --identity controller-diana --agent-partition diana \
+  --write AgentCommand,EpisodeReport > "$T/ctl3.txt" 2> "$T/ctl3.err" || fail "own-partition probe failed: $(cat "$T/ctl3.err")"
+grep -q '^probe AgentCommand .*writer=ok ' "$T/ctl3.txt" || fail "controller-diana may not write its own commands: $(cat "$T/ctl3.txt" "$T/ctl3.err")"
+grep -q '^probe EpisodeReport .*writer=ok ' "$T/ctl3.txt" || fail "controller-diana may not write its own reports: $(cat "$T/ctl3.txt" "$T/ctl3.err")"
 echo "OK: secure lockstep == in-process ($(rows "$T/dds/episodes.csv") rows); anonymous probe: nothing read or matched on 7 topics;"
-echo "    monitor identity: reads, 7 writers refused; controller identity: SwitchDecision writer refused ($(grep SwitchDecision "$T/ctl.err" | head -n 1))"
+echo "    monitor identity: reads, 7 writers refused; controller-diana: SwitchDecision writer refused ($(grep SwitchDecision "$T/ctl.err" | head -n 1)),"
+echo "    AgentCommand and EpisodeReport refused in sharon's partition, allowed in its own"
