@@ -23,6 +23,7 @@
 #include "runtime/config.hpp"
 #include "runtime/dds.hpp"
 #include "runtime/qos.hpp"
+#include "runtime/security.hpp"
 
 namespace tdswitch::monitor {
 namespace {
@@ -134,6 +135,7 @@ class Session final {
     runtime::ParticipantOptions p;
     p.domain = o.domain;
     p.config = runtime::resolve_domain_config(o.dds_config);
+    if (!o.secure.empty()) p.config = runtime::with_security(std::move(*p.config), o.secure, "monitor");
     return p;
   }
 
@@ -148,7 +150,7 @@ class Session final {
 class Taps final {
  public:
   Taps(Session& session, const std::string& run, const std::vector<TopicKind>& kinds)
-      : subscriber_(session.participant(), runtime::partition_qos(run)) {
+      : subscriber_(session.participant(), runtime::watch_all_partitions_qos(run)) {
     dds_attach_t token = 100;
     for (const TopicKind k : kinds) {
       taps_.push_back(make_tap(session.participant(), subscriber_, k));

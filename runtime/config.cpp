@@ -52,6 +52,12 @@ std::optional<DomainConfig>& default_override() {
 std::string_view embedded_config_xml() { return kLoopbackXml; }
 
 std::string DomainConfig::describe() const {
+  if (!security.empty()) {
+    DomainConfig plain = *this;
+    plain.security.clear();
+    plain.text = text.substr(0, text.rfind(",<CycloneDDS"));
+    return plain.describe() + " with DDS Security as " + security;
+  }
   switch (origin) {
     case ConfigOrigin::kEmbedded:
       return "the embedded loopback config";
@@ -73,11 +79,11 @@ DomainConfig resolve_domain_config(const std::string& explicit_file, const char*
     // Cyclone reads a list of URIs and XML fragments; a path with a comma would be split there.
     if (path.string().find(',') != std::string::npos)
       throw std::invalid_argument("dds config: the path '" + explicit_file + "' contains a comma");
-    return {ConfigOrigin::kFile, "file://" + path.string()};
+    return {ConfigOrigin::kFile, "file://" + path.string(), {}};
   }
   if (environment_uri != nullptr && *environment_uri != '\0')
-    return {ConfigOrigin::kEnvironment, environment_uri};
-  return {ConfigOrigin::kEmbedded, std::string(kLoopbackXml)};
+    return {ConfigOrigin::kEnvironment, environment_uri, {}};
+  return {ConfigOrigin::kEmbedded, std::string(kLoopbackXml), {}};
 }
 
 DomainConfig resolve_domain_config(const std::string& explicit_file) {

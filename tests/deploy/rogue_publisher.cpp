@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
     const dds_domainid_t domain = argc >= 5 ? static_cast<dds_domainid_t>(std::stoul(argv[4])) : 0;
     Participant participant(participant_options(run, role, domain));
     Publisher publisher(participant, partition_qos(run));
+    Publisher agent_publisher(participant, agent_partition_qos(run, agent));  // where the plant reads AGENT
     Subscriber subscriber(participant, partition_qos(run));
     auto obs_topic = make_topic<tdswitch_msg_AgentObservation>(participant, pacing, period);
     auto cmd_topic = make_topic<tdswitch_msg_AgentCommand>(participant, pacing, period);
@@ -52,9 +53,9 @@ int main(int argc, char** argv) {
     auto start_topic = make_topic<tdswitch_msg_EpisodeStart>(participant);
     auto reader = make_reader(subscriber, obs_topic, pacing, period);
     auto start_reader = make_reader(subscriber, start_topic);
-    auto writer = make_writer(publisher, cmd_topic, pacing, period);
+    auto writer = make_writer(agent_publisher, cmd_topic, pacing, period);
     auto obs_writer = make_writer(publisher, obs_topic, pacing, period);
-    auto report_writer = make_writer(publisher, report_topic);
+    auto report_writer = make_writer(agent_publisher, report_topic);
     auto decision_writer = make_writer(publisher, decision_topic);
     auto start_writer = make_writer(publisher, start_topic);
     WaitSet waitset(participant);
