@@ -11,6 +11,7 @@
 // first trains them in-process into OUT/pretrain and OUT/switch-train, as `tdswitch run X-deploy`.
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -46,6 +47,9 @@ namespace tdswitch::app {
 
 namespace {
 
+// How long the launcher listens for a live run with its id before it starts anything.
+constexpr std::chrono::milliseconds kLiveRunWindow{1000};
+
 volatile sig_atomic_t g_signal = 0;
 void on_signal(int s) { g_signal = s; }
 
@@ -74,9 +78,13 @@ pid_t spawn(const fs::path& exe, const std::vector<std::string>& args, const fs:
   std::vector<char*> argv;
   for (auto& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
+    // A launcher killed with -9 takes its children with it: each gets SIGTERM (and writes its
+    // summary.failed.json) instead of running on into OUT. If the launcher died before prctl, leave.
+    if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || ::getppid() != parent) ::_exit(1);
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd >= 0) {
       ::dup2(fd, 1);
@@ -103,6 +111,39 @@ int reap(std::vector<Child>& children, bool block) {
       return static_cast<int>(i);
     }
   return -1;
+}
+
+// The last line of a child's log that reports an error (what the child itself said), or "".
+std::string error_line(const fs::path& log) {
+  std::ifstream in(log);
+  std::string said;
+  for (std::string line; std::getline(in, line);)
+    if (line.find("error") != std::string::npos || line.find("failed") != std::string::npos) said = line;
+  constexpr std::size_t kLongest = 400;
+  if (said.size() > kLongest) said = said.substr(0, kLongest) + "...";
+  return said;
+}
+
+// Two launches with one run id would read each other's samples: refuse an id that some participant
+// of the domain already announces. Discovery on one host answers in milliseconds; `window` bounds the
+// wait for a quiet domain. The participant is gone again before any fork.
+void refuse_live_run(const std::string& run, int domain, std::chrono::milliseconds window) {
+  runtime::ParticipantOptions anonymous;  // no identity: it does not count as a member of the run
+  anonymous.domain = domain;
+  const runtime::Participant probe(anonymous);
+  runtime::DiscoveryBarrier barrier(probe, run);
+  const auto until = std::chrono::steady_clock::now() + window;
+  while (std::chrono::steady_clock::now() < until) {
+    barrier.update();
+    const auto roles = barrier.present_roles();
+    if (!roles.empty()) {
+      std::string list;
+      for (const auto& r : roles) list += (list.empty() ? "" : ", ") + r;
+      throw std::invalid_argument("--run " + run + ": this run id is live in domain " + std::to_string(domain) +
+                                  " (" + list + "); choose another id or stop that run");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 bool any_running(const std::vector<Child>& children) {
@@ -198,6 +239,9 @@ void launch(LaunchOptions options) {
   const auto units = app::switch_units(config, names);
   const std::string& mode = config.choice("switch.mode");
 
+  runtime::set_default_domain_config(runtime::resolve_domain_config(dds_config));
+  refuse_live_run(run, domain, kLiveRunWindow);
+
   const fs::path out_dir = fs::absolute(out);
   app::prepare_output_folder(out_dir);
   app::prepare_output_folder(out_dir / "logs");
@@ -269,7 +313,6 @@ void launch(LaunchOptions options) {
   start("plant", "tdswitch-plant", {"--out", out_dir.string(), "--quiet"});
   // The launcher joins the run too, after the last fork (a child must not inherit DDS threads), so
   // that tdswitch-monitor shows every process of the launch, the supervisor included.
-  runtime::set_default_domain_config(runtime::resolve_domain_config(dds_config));
   const runtime::Participant presence(runtime::participant_options(run, "launcher", domain));
   {
     std::ofstream pids(out_dir / "logs" / "pids.txt");
@@ -281,6 +324,7 @@ void launch(LaunchOptions options) {
                  cpus == "none" ? "" : (" on CPU " + cpus).c_str(), (out_dir / "logs").c_str());
 
   std::string failure;
+  std::string failed_role;
   const size_t plant = children.size() - 1;
   bool forwarded = false;
   while (any_running(children)) {
@@ -297,22 +341,27 @@ void launch(LaunchOptions options) {
     const bool ok = WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0;
     if (!ok && failure.empty()) {
       failure = describe(c);
+      failed_role = c.role;
       // The plant names the lost peer itself within its timeouts: give it time, then stop all.
       stop_all(children, std::chrono::milliseconds(static_cast<size_t>(i) == plant ? 1000 : 4000));
     } else if (ok && static_cast<size_t>(i) == plant) {
       stop_all(children, std::chrono::milliseconds(10000));  // the nodes end after the last episode
       for (const auto& other : children)
-        if (failure.empty() && !(WIFEXITED(other.status) && WEXITSTATUS(other.status) == 0)) failure = describe(other);
+        if (failure.empty() && !(WIFEXITED(other.status) && WEXITSTATUS(other.status) == 0)) {
+          failure = describe(other);
+          failed_role = other.role;
+        }
     }
   }
   if (g_signal != 0) throw app::Interrupted("stopped by signal " + std::to_string(g_signal));
   if (!failure.empty()) {
-    std::string plant_says;
-    std::ifstream log(out_dir / "logs" / "plant.log");
-    for (std::string line; std::getline(log, line);)
-      if (line.find("error") != std::string::npos) plant_says = line;
-    throw std::runtime_error(failure + (plant_says.empty() ? "" : "; " + plant_says) + " (logs in " +
-                             (out_dir / "logs").string() + ")");
+    // The failed child's own words first; the plant's, when it is another node and named the loss.
+    const std::string own = error_line(out_dir / "logs" / log_name(failed_role));
+    const std::string plant_says = failed_role == "plant" ? "" : error_line(out_dir / "logs" / "plant.log");
+    std::string text = failure;
+    if (!own.empty()) text += ": " + own;
+    if (!plant_says.empty() && plant_says != own) text += "; plant: " + plant_says;
+    throw std::runtime_error(text + " (logs in " + (out_dir / "logs").string() + ")");
   }
 }
 

@@ -116,8 +116,19 @@ NodeResult ControllerNode::run() {
   listener_->attach(e.start_reader);
   listener_->attach(e.observation_reader);
   process();  // what arrived before the listener was set
+  constexpr std::chrono::milliseconds kSupervise{500};
+  // A wake-up this much past its timeout means the process itself was stopped (SIGSTOP, a stalled
+  // VM): the peers may have given it up. It must then name its own stall, not blame the plant.
+  constexpr std::chrono::seconds kStall{1};
+  std::chrono::steady_clock::time_point stalled_at{};
+  double stalled_s = 0.0;
   while (true) {
-    const auto w = e.waitset.wait(std::chrono::milliseconds(500));
+    const auto due = std::chrono::steady_clock::now() + kSupervise;
+    const auto w = e.waitset.wait(kSupervise);
+    if (const auto late = std::chrono::steady_clock::now() - due; late > kStall) {
+      stalled_at = std::chrono::steady_clock::now();
+      stalled_s = std::chrono::duration<double>(late).count();
+    }
     std::unique_lock lock(mutex_);
     if (const auto error = listener_->error()) {
       lock.unlock();
@@ -129,7 +140,11 @@ NodeResult ControllerNode::run() {
       const int reported = protocol_.reported();
       lock.unlock();
       listener_->detach_all();
-      std::fprintf(stderr, "%s: stopped by signal after episode %d\n", options_.process.c_str(), reported);
+      // A signal that waited out a stop (the launcher ends a run whose plant gave this node up).
+      const std::string stall = stalled_s > 0.0 && std::chrono::steady_clock::now() - stalled_at < std::chrono::seconds(10)
+                                    ? " (this controller had been stalled for " + std::to_string(stalled_s).substr(0, 4) + " s)"
+                                    : "";
+      std::fprintf(stderr, "%s: stopped by signal after episode %d%s\n", options_.process.c_str(), reported, stall.c_str());
       return NodeResult::kInterrupted;
     }
     if (w.timed_out()) {
@@ -137,8 +152,13 @@ NodeResult ControllerNode::run() {
       const int at = protocol_.started();
       lock.unlock();
       member_->barrier.update();
-      if (!member_->barrier.present("plant"))
+      if (!member_->barrier.present("plant")) {
+        if (stalled_s > 0.0 && std::chrono::steady_clock::now() - stalled_at < std::chrono::seconds(10))
+          throw std::runtime_error("this controller was stalled for " + std::to_string(stalled_s).substr(0, 4) +
+                                   " s, longer than its lease: the plant ended the run without it (run " + options_.run +
+                                   ", episode " + std::to_string(at) + ")");
         throw std::runtime_error("lost participant plant (run " + options_.run + ", episode " + std::to_string(at) + ")");
+      }
       if (std::chrono::steady_clock::now() - seen > std::chrono::duration<double>(options_.idle_timeout_s))
         throw std::runtime_error("no observation for " + std::to_string(options_.idle_timeout_s) + " s (run " +
                                  options_.run + ")");

@@ -69,6 +69,8 @@ PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, 
       commands_(participant),
       reports_(participant),
       decisions_(participant) {
+  for (const auto& a : options_.agents) peer_roles_.push_back("controller/" + a);
+  for (const auto& u : options_.units) peer_roles_.push_back("switch/" + u);
   commands_.attach(command_reader_, 1);
   reports_.attach(report_reader_, 1);
   decisions_.attach(decision_reader_, 1);
@@ -93,6 +95,15 @@ std::string PlantLink::lost_roles(const std::vector<std::string>& roles) {
   std::string out;
   for (const auto& r : barrier_.missing(roles)) out += (out.empty() ? "" : ", ") + r;
   return out;
+}
+
+void PlantLink::check_tick(int episode, int step) {
+  if (commands_.shutdown_requested()) throw std::runtime_error("interrupted");
+  const std::string lost = lost_roles(peer_roles_);
+  if (!lost.empty())
+    throw std::runtime_error("lost participant " + lost + " (dead, or stalled longer than its lease) (run " +
+                             options_.run + ", episode " + std::to_string(episode) + ", step " + std::to_string(step) +
+                             ")");
 }
 
 // ---- agents -------------------------------------------------------------------------------------
@@ -203,7 +214,7 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
           }
         break;
       }
-      link_.commands_.wait(nanoseconds(deadline - t));
+      if (link_.commands_.wait(nanoseconds(deadline - t)).shutdown) throw std::runtime_error("interrupted");
       continue;
     }
     const nanoseconds waited = now - start;
@@ -235,6 +246,7 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
     link_.ticks_.round_trip(sent, done);
     if (done - sent > 2'000'000 && std::getenv("TDSWITCH_DEBUG_MISSES"))
       std::fprintf(stderr, "slow round trip: %.2f ms, episode %d step %d\n", (done - sent) / 1e6, m.episode, m.step);
+    link_.check_tick(m.episode, m.step);  // after the round trip, outside what it measures
   }
 }
 

@@ -75,6 +75,10 @@ class PlantLink final {
   friend class DdsSwitchPort;
   // The roles (of `pending`) that discovery no longer sees.
   std::string lost_roles(const std::vector<std::string>& roles);
+  // Real time, every tick: a signal ends the run now, and so does a controller or switch that
+  // discovery lost (dead, or stalled past its lease), named at once rather than at the episode end.
+  void check_tick(int episode, int step);
+  std::vector<std::string> peer_roles_;  // every controller and switch of the run
 
   PlantLinkOptions options_;
   runtime::DiscoveryBarrier& barrier_;

@@ -1,5 +1,7 @@
 #include "deploy/switch_node.hpp"
 
+#include <cstdio>
+
 #include <stdexcept>
 
 #include "runtime/loop_stats.hpp"
@@ -67,7 +69,10 @@ NodeResult SwitchNode::run() {
   auto last_seen = std::chrono::steady_clock::now();
   while (reports_.next() <= options_.episodes) {
     const auto w = e.waitset.wait(std::chrono::milliseconds(500));
-    if (w.shutdown) return NodeResult::kInterrupted;
+    if (w.shutdown) {
+      std::fprintf(stderr, "%s: stopped by signal after episode %d\n", options_.process.c_str(), reports_.next() - 1);
+      return NodeResult::kInterrupted;
+    }
     e.report_reader.take_each([&](const tdswitch_msg_EpisodeReport& r, const dds_sample_info_t&) {
       if (r.run == nullptr || options_.run != r.run || r.agent == nullptr) return;
       if (reports_.add(r.agent, r.episode, facl::TdSummary{r.td_mean, r.td_std, r.td_count}))

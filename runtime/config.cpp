@@ -26,6 +26,10 @@ constexpr std::string_view kLoopbackXml =
     R"(<Peers><Peer address="127.0.0.1"/></Peers>)"
     // A killed peer is noticed when its lease expires: 2 s rather than the default 10 s (DESIGN.md).
     R"(<LeaseDuration>2s</LeaseDuration></Discovery>)"
+    // A deleted reliable writer waits this long for unacknowledged samples (default 1 s). The nodes
+    // wait for their acknowledgements themselves before a clean exit; on SIGTERM the linger is what
+    // stood between the summary and the exit (about 180 ms).
+    R"(<Internal><WriterLingerDuration>20ms</WriterLingerDuration></Internal>)"
     R"(</Domain></CycloneDDS>)";
 
 // Recursive: a DomainHandle's destructor takes it too, and may run while it is held (the last

@@ -146,6 +146,11 @@ if(TARGET tdswitch_runtime)
   tdswitch_deploy_test(controller_killed controller_killed 90)
   tdswitch_deploy_test(missing_participant missing_participant 60)
   tdswitch_deploy_test(rogue rogue 90)
+  # Failures in real time and at the launcher; their time limits need the machine to themselves.
+  foreach(kind controller switch sigterm-plant sigterm-controller sigterm-switch stall launcher)
+    tdswitch_deploy_test(failure_${kind} failures 90 ${kind})
+    set_tests_properties(deploy.failure_${kind} PROPERTIES RUN_SERIAL TRUE)
+  endforeach()
   # Timing: alone on the machine.
   # CHECK GAME EPISODES HORIZON MIN_TICKS: at least 20 s of ticks for the latency (an episode may
   # end before its horizon), 10 s for LoopStats.
