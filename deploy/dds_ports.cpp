@@ -72,6 +72,8 @@ PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, 
     const bool team = options_.units.size() == 1 && options_.units[0] == "team";
     switch_roles_.push_back("switch/" + (team ? std::string("team") : a));
   }
+  for (const auto& a : options_.agents) peer_roles_.push_back("controller/" + a);
+  for (const auto& u : options_.units) peer_roles_.push_back("switch/" + u);
   for (const auto& agent : options_.agents) {
     agent_readers_.push_back(
         std::make_unique<AgentReaders>(participant, options_, agent, command_topic_, report_topic_));
@@ -133,6 +135,15 @@ void PlantLink::drop_early() {
       else if (s.episode > decided_) ++d.future;  // before the episode it follows has ended
       else ++d.stale;
     });
+}
+
+void PlantLink::check_tick(int episode, int step) {
+  if (commands_.shutdown_requested()) throw std::runtime_error("interrupted");
+  const std::string lost = lost_roles(peer_roles_);
+  if (!lost.empty())
+    throw std::runtime_error("lost participant " + lost + " (dead, or stalled longer than its lease) (run " +
+                             options_.run + ", episode " + std::to_string(episode) + ", step " + std::to_string(step) +
+                             ")");
 }
 
 // ---- agents -------------------------------------------------------------------------------------
@@ -265,7 +276,7 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
           }
         break;
       }
-      link_.commands_.wait(nanoseconds(deadline - t));
+      if (link_.commands_.wait(nanoseconds(deadline - t)).shutdown) throw std::runtime_error("interrupted");
       continue;
     }
     const nanoseconds waited = now - start;
@@ -297,6 +308,7 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
     link_.ticks_.round_trip(sent, done);
     if (done - sent > 2'000'000 && std::getenv("TDSWITCH_DEBUG_MISSES"))
       std::fprintf(stderr, "slow round trip: %.2f ms, episode %d step %d\n", (done - sent) / 1e6, m.episode, m.step);
+    link_.check_tick(m.episode, m.step);  // after the round trip, outside what it measures
   }
 }
 

@@ -90,6 +90,10 @@ class PlantLink final {
   int decided_ = 0;  // the last episode whose decisions were taken
   std::vector<std::string> controller_roles_;  // per agent: "controller/<agent>"
   std::vector<std::string> switch_roles_;      // per agent: "switch/<agent>" or "switch/team"
+  // Real time, every tick: a signal ends the run now, and so does a controller or switch that
+  // discovery lost (dead, or stalled past its lease), named at once rather than at the episode end.
+  void check_tick(int episode, int step);
+  std::vector<std::string> peer_roles_;  // every controller and switch of the run
 
   PlantLinkOptions options_;
   runtime::DiscoveryBarrier& barrier_;

@@ -1,5 +1,6 @@
 #include "deploy/switch_node.hpp"
 
+#include <cstdio>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -74,7 +75,10 @@ NodeResult SwitchNode::run() {
   auto last_seen = std::chrono::steady_clock::now();
   while (reports_.next() <= options_.episodes) {
     const auto w = e.waitset.wait(std::chrono::milliseconds(500));
-    if (w.shutdown) return NodeResult::kInterrupted;
+    if (w.shutdown) {
+      std::fprintf(stderr, "%s: stopped by signal after episode %d\n", options_.process.c_str(), reports_.next() - 1);
+      return NodeResult::kInterrupted;
+    }
     for (size_t from = 0; from < e.report_readers.size(); ++from) {
       auto& reader = *e.report_readers[from];
       reader.take_each([&](const tdswitch_msg_EpisodeReport& r, const dds_sample_info_t& info) {
