@@ -200,7 +200,7 @@ TEST(DdsAgentPort, TakesCommandsOnlyFromTheAgentsPartition) {
   controller.join();
 
   EXPECT_EQ(actions[0], 0.25);
-  EXPECT_EQ(link.counters().stale_dropped, 0u);
+  EXPECT_EQ(link.counters().drops.total(), 0u);
   EXPECT_EQ(forged.matched_readers(), 0u);
 }
 
