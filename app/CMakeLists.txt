@@ -1,6 +1,6 @@
 # In-process experiments, configuration, run outputs, evaluation.
 add_library(tdswitch_app config.cpp run_output.cpp progress.cpp experiments.cpp evaluation.cpp cross_evaluation.cpp parallel_runs.cpp settings.cpp
-  game_setup.cpp components.cpp calibration.cpp node_setup.cpp)
+  game_setup.cpp components.cpp calibration.cpp node_setup.cpp reproduce.cpp)
 tdswitch_folder_includes(tdswitch_app app PUBLIC)
 target_link_libraries(tdswitch_app
   PUBLIC tdswitch_plant tdswitch_controllers tdswitch_switch nlohmann_json::nlohmann_json

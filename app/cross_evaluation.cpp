@@ -22,13 +22,7 @@ using nlohmann::json;
 constexpr int kReactionEpisodes = 20;
 constexpr double kBreaking = 0.95;
 
-struct Job {
-  RunRequest run;
-  double weight = 1;  // episodes, for the progress bar's ETA
-  std::int64_t llp = 0;  // pretraining seed (deployment runs)
-  std::string schedule, label;  // deployment runs
-  std::int64_t seed = 0;
-};
+using Job = CrossEvaluationJob;
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p);
@@ -37,25 +31,10 @@ std::string read_text(const fs::path& p) {
   return s.str();
 }
 
-// A finished run is reused when it has the configuration this job would write and is newer than
-// the policy files it read (as make does: a retrained LLP or switch invalidates what used it).
-bool already_done(const Job& j) {
-  const fs::path summary = j.run.out / "summary.json";
-  if (!fs::exists(summary) || !fs::exists(j.run.out / "config.yaml") ||
-      read_text(j.run.out / "config.yaml") != j.run.config.to_yaml())
-    return false;
-  std::vector<fs::path> inputs = j.run.more_llps;
-  if (j.run.llp) inputs.push_back(*j.run.llp);
-  if (j.run.hlp) inputs.push_back(*j.run.hlp);
-  const auto done = fs::last_write_time(summary);
-  return std::all_of(inputs.begin(), inputs.end(),
-                     [&](const fs::path& p) { return fs::exists(p) && fs::last_write_time(p) <= done; });
-}
-
 // Runs the jobs that are not done yet; the first failure stops the rest and is rethrown.
 void run_all(const std::vector<Job>& jobs, int threads, RunsProgress& progress) {
   run_in_parallel(
-      jobs.size(), threads, [&](std::size_t i) { if (!already_done(jobs[i])) run_experiment(jobs[i].run); },
+      jobs.size(), threads, [&](std::size_t i) { run_unless_complete(jobs[i].run); },
       [&](std::size_t i) { return jobs[i].weight; }, [&](std::size_t i) { return jobs[i].run.out.string(); }, progress);
 }
 
@@ -159,7 +138,7 @@ const std::vector<DeploymentSchedule>& deployment_schedules() {
   return list;
 }
 
-void run_cross_evaluation(const CrossEvaluationRequest& r) {
+CrossEvaluationPlan plan_cross_evaluation(const CrossEvaluationRequest& r) {
   if (r.pretrain_seeds.empty()) throw ConfigError("evaluate: --pretrain-seeds is empty");
   if (r.seeds.empty()) throw ConfigError("evaluate: --seeds is empty");
   if (r.schedules.empty()) throw ConfigError("evaluate: --schedules is empty");
@@ -254,17 +233,32 @@ void run_cross_evaluation(const CrossEvaluationRequest& r) {
       }
     }
   }
+  return {std::move(pretrain), std::move(train), std::move(deploy)};
+}
+
+void run_cross_evaluation(const CrossEvaluationRequest& r) {
+  const CrossEvaluationPlan plan = plan_cross_evaluation(r);
   double total = 0;
-  for (const auto* list : {&pretrain, &train, &deploy})
+  for (const auto* list : {&plan.pretrain, &plan.train, &plan.deploy})
     for (const auto& j : *list) total += j.weight;
-  const int count = static_cast<int>(pretrain.size() + train.size() + deploy.size());
+  const int count = static_cast<int>(plan.pretrain.size() + plan.train.size() + plan.deploy.size());
   RunsProgress progress(total, count, r.quiet);
   const auto start = std::chrono::steady_clock::now();
-  run_all(pretrain, r.jobs, progress);
-  run_all(train, r.jobs, progress);
-  run_all(deploy, r.jobs, progress);
+  run_all(plan.pretrain, r.jobs, progress);
+  run_all(plan.train, r.jobs, progress);
+  run_all(plan.deploy, r.jobs, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  score_cross_evaluation(r, plan, wall);
+  if (!r.quiet) {
+    const std::string md = read_text(r.out / "cross_evaluation.md");
+    fmt::print(stderr, "{}", md.substr(0, md.find("\n## Per LLP and schedule")) + "\n");
+  }
+}
 
+json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluationPlan& plan, double wall) {
+  const std::string game = r.game;
+  const auto& deploy = plan.deploy;
+  const int count = static_cast<int>(plan.pretrain.size() + plan.train.size() + plan.deploy.size());
   // Score every run against the `off` run of the same LLP, schedule and seed.
   std::map<std::tuple<std::int64_t, std::string, std::int64_t>, std::vector<Segment>> off;
   for (const auto& j : deploy)
@@ -307,7 +301,7 @@ void run_cross_evaluation(const CrossEvaluationRequest& r) {
     if (g != j.label) per_switch[{j.llp, j.label}].add(t);
     runs.push_back({{"llp", j.llp}, {"schedule", j.schedule}, {"label", j.label}, {"seed", j.seed},
                     {"success", t.success[0]}, {"learning_episodes", learning}, {"breaking_changes", t.breaking},
-                    {"reacted", t.reacted}, {"out", j.run.out.string()}});
+                    {"reacted", t.reacted}, {"out", j.run.out.lexically_relative(r.out).generic_string()}});
   }
 
   json out{{"game", game},
@@ -371,7 +365,7 @@ void run_cross_evaluation(const CrossEvaluationRequest& r) {
   md += fmt::format("\nWall time {:.0f} s ({} runs, {} threads).\n", wall, count, r.jobs);
   write_file_atomically(r.out / "cross_evaluation.json", out.dump(2) + "\n");
   write_file_atomically(r.out / "cross_evaluation.md", md);
-  if (!r.quiet) fmt::print(stderr, "{}", md.substr(0, md.find("\n## Per LLP and schedule")) + "\n");
+  return out;
 }
 
 }  // namespace tdswitch::app

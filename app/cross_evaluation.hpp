@@ -17,7 +17,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "app/config.hpp"
+#include "app/experiments.hpp"
 
 namespace tdswitch::app {
 
@@ -44,6 +47,28 @@ struct DeploymentSchedule {
 };
 const std::vector<DeploymentSchedule>& deployment_schedules();
 
+// One run of the protocol, with what the tables need to know about it.
+struct CrossEvaluationJob {
+  RunRequest run;
+  double weight = 1;  // episodes, for the progress bar's ETA
+  std::int64_t llp = 0;  // pretraining seed (deployment runs)
+  std::string schedule, label;  // deployment runs
+  std::int64_t seed = 0;
+};
+// The runs in the order they must be done: every pretraining before any switch training, every
+// switch training before any deployment.
+struct CrossEvaluationPlan {
+  std::vector<CrossEvaluationJob> pretrain, train, deploy;
+};
+
+// Checks the request (ConfigError) and lists its runs; runs nothing. `tdswitch reproduce` runs the
+// plans of both games in one pool.
+CrossEvaluationPlan plan_cross_evaluation(const CrossEvaluationRequest& request);
+// Scores the finished deployments of `plan`, writes OUT/cross_evaluation.md and .json and returns
+// the JSON (run folders relative to OUT; the wall time only under "wall_time_s").
+nlohmann::json score_cross_evaluation(const CrossEvaluationRequest& request, const CrossEvaluationPlan& plan,
+                                      double wall_seconds);
+// Plan, run (reusing what is done), score.
 void run_cross_evaluation(const CrossEvaluationRequest& request);
 
 }  // namespace tdswitch::app

@@ -6,6 +6,8 @@
 #include <mutex>
 #include <string>
 
+#include "app/experiments.hpp"
+
 namespace tdswitch::app {
 
 // "evaluate [#####.....] done/runs, elapsed, ETA" on stderr: a live line on a terminal, a plain line
@@ -13,7 +15,7 @@ namespace tdswitch::app {
 // short runs is honest. Thread-safe.
 class RunsProgress final {
  public:
-  RunsProgress(double total_weight, int runs, bool quiet);
+  RunsProgress(double total_weight, int runs, bool quiet, std::string label = "evaluate");
   void finished(double weight);
 
  private:
@@ -22,8 +24,17 @@ class RunsProgress final {
   double total_, done_weight_ = 0, printed_ = -1e9;
   int runs_, done_ = 0;
   bool quiet_, live_;
+  std::string label_;
   Clock::time_point start_ = Clock::now();
 };
+
+// A run is complete when OUT/complete exists, holds what this request would run (experiment,
+// configuration, input policy files) and is newer than those policy files (as make does: a
+// retrained LLP or switch invalidates what used it). The marker is written atomically after the
+// run has written everything else, so a run interrupted at any moment is not complete.
+bool run_is_complete(const RunRequest& request);
+// Runs `request` unless it is complete: removes a stale marker, runs, writes the marker.
+void run_unless_complete(const RunRequest& request);
 
 // Calls run(i) for i in [0, count) on `threads` threads, and progress.finished(weight(i)) after each.
 // The first failure stops what has not started and is rethrown as RunError("evaluate: <what(i)>: ...").

@@ -1,6 +1,7 @@
 // tdswitch: the in-process experiments. `tdswitch run NAME --out DIR [options]`,
 // `tdswitch config` prints every configuration key with its default and what it allows,
-// `tdswitch export --fll FILE [--entry NAME]` writes one actor or critic in fuzzylite's FLL.
+// `tdswitch export --fll FILE [--entry NAME]` writes one actor or critic in fuzzylite's FLL,
+// `tdswitch reproduce --out DIR` runs every experiment of both games and writes one report.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fmt/format.h>
@@ -12,6 +13,7 @@
 #include "app/evaluation.hpp"
 #include "app/experiments.hpp"
 #include "app/fll_export.hpp"
+#include "app/reproduce.hpp"
 #include "facl/policy_file.hpp"
 
 int main(int argc, char** argv) {
@@ -62,6 +64,17 @@ int main(int argc, char** argv) {
   evaluate->add_option("--jobs", eval.jobs, "runs in parallel")->default_val(2);
   evaluate->add_flag("--quiet", eval.quiet, "no progress bar or table on stderr");
 
+  ReproduceRequest repro;
+  std::string repro_out;
+  auto* reproduce = cli.add_subcommand("reproduce", "every experiment of SPEC section 5 for both games, one report");
+  reproduce->add_option("--out", repro_out, "output folder: report.md, report.json, figures/, the runs")->required();
+  reproduce->add_option("--seeds", repro.seeds, "pretraining seeds per game (6 .. 5+N)")->default_val(5);
+  reproduce->add_option("--jobs", repro.jobs, "runs in parallel")->default_val(2);
+  reproduce->add_flag("--quick", repro.quick, "a reduced budget (1 seed of each kind, short training), for CI");
+  reproduce->add_flag("!--no-multi-llp", repro.multi_llp, "leave out the hallway switch trained over LLPs 1-3");
+  reproduce->add_flag("--no-figures", [&](std::int64_t) { repro.figures = false; }, "do not draw the figures");
+  reproduce->add_flag("--quiet", repro.quiet, "no progress bar");
+
   std::string config_game = "hallway";
   auto* config_cmd = cli.add_subcommand("config", "print every configuration key, its default and what it allows");
   config_cmd->add_option("--game", config_game, "defaults of this game: hallway or territory")
@@ -83,6 +96,11 @@ int main(int argc, char** argv) {
       const std::string fll = to_fll(entry, "tdswitch policy " + file.kind + ", entry " + entry.name);
       if (std::fwrite(fll.data(), 1, fll.size(), stdout) != fll.size() || std::fflush(stdout) != 0)
         throw std::runtime_error("cannot write the FLL to stdout");
+      return 0;
+    }
+    if (reproduce->parsed()) {
+      repro.out = repro_out;
+      run_reproduce(repro);
       return 0;
     }
     if (evaluate->parsed() && !cross.pretrain_seeds.empty()) {

@@ -10,6 +10,11 @@ configure_file(plot_fig7.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-plot-fig7
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
                    GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 
+# tools/plot_report.py: the figures of `tdswitch reproduce`, as tdswitch-plot-report.
+configure_file(plot_report.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-plot-report COPYONLY
+  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
+                   GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+
 if(TDSWITCH_BUILD_TESTS)
   # The top-level file calls enable_testing() only after this directory; enabling it here too
   # makes CMake write this directory's CTestTestfile (harmless if already enabled).

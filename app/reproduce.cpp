@@ -1,0 +1,756 @@
+#include "app/reproduce.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "app/cross_evaluation.hpp"
+#include "app/experiments.hpp"
+#include "app/parallel_runs.hpp"
+#include "app/run_output.hpp"
+#include "app/spread.hpp"
+
+extern char** environ;
+
+namespace tdswitch::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Hallway episodes per territory episode of about the same cost (roughly measured; the territory's
+// 14,641-rule system against the hallway's shorter episodes), so that the ETA holds over both games.
+constexpr double kTerritoryEpisodeCost = 2.0;
+constexpr int kSpikeEpisodes = 20;  // the TD-std spike: the largest td_std in this many episodes after a change
+constexpr double kFull = 1.0 - 1e-9;
+
+// The quick budget (--quick): the same plan with shorter training, for CI.
+const std::vector<std::pair<std::string, std::string>> kQuickSets{
+    {"pretrain.episodes", "3000"},         {"pretrain.checkpoint_episodes", "30"},
+    {"pretrain.eval_episodes", "30"},      {"switch_train.episodes", "4000"},
+    {"switch_train.candidates", "1"},      {"switch_train.validation_episodes", "600"},
+    {"switch_train.screen_episodes", "10"}, {"switch.calibration_episodes", "50"}};
+const std::vector<std::pair<std::string, std::string>> kQuickHallwaySets{{"pretrain.checkpoint_every", "1000"},
+                                                                         {"switch_train.validate_every", "2000"}};
+
+std::string quick_sets() {
+  std::string s;
+  for (const auto& [k, v] : kQuickSets) s += (s.empty() ? "" : ", ") + k + "=" + v;
+  for (const auto& [k, v] : kQuickHallwaySets) s += ", " + k + "=" + v + " (hallway)";
+  return s;
+}
+json quick_sets_json(bool quick) {  // per game, as --set arguments
+  json out{{"hallway", json::array()}, {"territory", json::array()}};
+  if (!quick) return out;
+  for (const auto& [k, v] : kQuickSets)
+    for (const char* game : {"hallway", "territory"}) out[game].push_back(k + "=" + v);
+  for (const auto& [k, v] : kQuickHallwaySets) out["hallway"].push_back(k + "=" + v);
+  out["territory"].push_back("switch_train.change_every=1000");
+  return out;
+}
+json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw RunError(fmt::format("reproduce: cannot read {}", p.string()));
+  return json::parse(in);
+}
+std::string rel(const fs::path& p, const fs::path& base) { return p.lexically_relative(base).generic_string(); }
+
+// The columns of episodes.csv the report reads, per agent (episode e at index e - 1).
+struct Series {
+  std::vector<std::string> agents;
+  std::vector<std::vector<double>> td_mean, td_std, success_ratio;
+  std::vector<std::vector<char>> learning, success;
+  int agent(const std::string& name) const {
+    const auto it = std::find(agents.begin(), agents.end(), name);
+    if (it == agents.end()) throw RunError("reproduce: episodes.csv has no agent " + name);
+    return static_cast<int>(it - agents.begin());
+  }
+};
+
+Series read_series(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw RunError(fmt::format("reproduce: cannot read {}", path.string()));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> head;
+  std::vector<std::string_view> cells;
+  auto split = [&](const std::string& l) {
+    cells.clear();
+    std::size_t a = 0;
+    for (std::size_t b = 0; b <= l.size(); ++b)
+      if (b == l.size() || l[b] == ',') {
+        cells.emplace_back(l.data() + a, b - a);
+        a = b + 1;
+      }
+  };
+  split(line);
+  for (auto c : cells) head.emplace_back(c);
+  auto col = [&](const char* name) {
+    const auto it = std::find(head.begin(), head.end(), name);
+    if (it == head.end()) throw RunError(fmt::format("reproduce: {} has no column {}", path.string(), name));
+    return static_cast<std::size_t>(it - head.begin());
+  };
+  const std::size_t c_agent = col("agent"), c_learning = col("learning_on"), c_mean = col("td_mean"),
+                    c_std = col("td_std"), c_success = col("success"), c_ratio = col("success_ratio");
+  Series s;
+  auto num = [](std::string_view v) { return std::strtod(std::string(v).c_str(), nullptr); };
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    split(line);
+    if (cells.size() < head.size()) continue;  // a line cut by an interrupt cannot be in a finished run
+    const std::string name(cells[c_agent]);
+    auto it = std::find(s.agents.begin(), s.agents.end(), name);
+    std::size_t a = static_cast<std::size_t>(it - s.agents.begin());
+    if (it == s.agents.end()) {
+      s.agents.push_back(name);
+      for (auto* v : {&s.td_mean, &s.td_std, &s.success_ratio}) v->emplace_back();
+      for (auto* v : {&s.learning, &s.success}) v->emplace_back();
+    }
+    s.learning[a].push_back(cells[c_learning] == "1");
+    s.success[a].push_back(cells[c_success] == "1");
+    s.td_mean[a].push_back(num(cells[c_mean]));
+    s.td_std[a].push_back(num(cells[c_std]));
+    s.success_ratio[a].push_back(num(cells[c_ratio]));
+  }
+  return s;
+}
+
+json spread_json(const std::vector<double>& v) { return to_json(spread(v)); }
+std::string ms(const std::vector<double>& v, const char* f = "{:.3f}") {  // "mean (sd)"
+  if (v.empty()) return "-";
+  const Spread s = spread(v);
+  return fmt::format(fmt::runtime(std::string(f) + " (" + f + ")"), s.mean, s.std);
+}
+std::string ms_json(const json& s, const char* f = "{:.3f}", double scale = 1) {
+  if (s.is_null() || s["n"].get<int>() == 0) return "-";
+  return fmt::format(fmt::runtime(std::string(f) + " (sd " + f + ", " + f + "-" + f + ")"), scale * s["mean"].get<double>(),
+                     scale * s["std"].get<double>(), scale * s["min"].get<double>(), scale * s["max"].get<double>());
+}
+std::string join(const std::vector<std::int64_t>& v) { return fmt::format("{}", fmt::join(v, ",")); }
+
+struct Phase {
+  std::string name;
+  std::vector<CrossEvaluationJob> jobs;
+  double seconds = 0;
+  int reused = 0;
+};
+
+double cost(const CrossEvaluationJob& j) {
+  return j.weight * (j.run.experiment.rfind("territory", 0) == 0 ? kTerritoryEpisodeCost : 1.0);
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+// ---- Per change of a hallway deployment (the comparison with the paper's Fig. 4-6) -------------
+
+struct ChangeStats {
+  std::vector<double> spike, before, on_after_change, on_after_failure, learning_to_95, learning_to_100;
+  int runs = 0, failed = 0, never_on = 0, not_95 = 0, not_100 = 0;
+};
+
+void add_change_stats(const json& change, const Series& s, ChangeStats& st) {
+  const int begin = change["episode"].get<int>(), end = change["segment_end"].get<int>();
+  ++st.runs;
+  std::optional<int> failure, learning;
+  for (const auto& [name, a] : change["agents"].items()) {
+    if (!a["first_failure"].is_null()) failure = std::min(failure.value_or(1 << 30), a["first_failure"].get<int>());
+    if (!a["first_learning"].is_null()) learning = std::min(learning.value_or(1 << 30), a["first_learning"].get<int>());
+  }
+  for (std::size_t a = 0; a < s.agents.size(); ++a) {
+    double spike = 0, before = 0;
+    const int last = std::min(end, begin + kSpikeEpisodes - 1);
+    for (int e = begin; e <= last; ++e) spike = std::max(spike, s.td_std[a][e - 1]);
+    st.spike.push_back(spike);
+    const int from = std::max(1, begin - kSpikeEpisodes);
+    for (int e = from; e < begin; ++e) before += s.td_std[a][e - 1] / (begin - from);
+    if (begin > 1) st.before.push_back(before);
+  }
+  if (!failure) return;  // a change the policy survived: no reaction or recovery to measure
+  ++st.failed;
+  if (learning) {
+    st.on_after_change.push_back(*learning - begin);
+    int on = *failure;  // learning at or after the first failure (0 when it was on already)
+    while (on <= end && !s.learning[0][on - 1]) ++on;
+    if (on <= end) st.on_after_failure.push_back(on - *failure);
+  } else {
+    ++st.never_on;
+  }
+  // Learning episodes from the change until the last-100 success is back at 0.95 (the summary's
+  // recovered_episode) and at 1 (100 successes in a row), for the first agent (the team switch
+  // decides for both, and success in the hallway is the team's).
+  const json& a0 = change["agents"].begin().value();
+  auto learning_until = [&](int stop) {
+    int n = 0;
+    for (int e = begin; e < stop; ++e) n += s.learning[0][e - 1];
+    return static_cast<double>(n);
+  };
+  if (a0["recovered_episode"].is_null()) ++st.not_95;
+  else st.learning_to_95.push_back(learning_until(a0["recovered_episode"].get<int>()));
+  std::optional<int> dipped, full;
+  for (int e = begin; e <= end; ++e) {
+    const double r = s.success_ratio[0][e - 1];
+    if (r < kFull && !dipped) dipped = e;
+    if (dipped && !full && r >= kFull) full = e;
+  }
+  if (!dipped) st.learning_to_100.push_back(0);
+  else if (full) st.learning_to_100.push_back(learning_until(*full));
+  else ++st.not_100;
+}
+
+json change_stats_json(const ChangeStats& st) {
+  return {{"runs", st.runs},
+          {"runs_with_a_failure", st.failed},
+          {"never_on_after_a_failure", st.never_on},
+          {"td_std_spike", spread_json(st.spike)},
+          {"td_std_before", spread_json(st.before)},
+          {"episodes_change_to_on", spread_json(st.on_after_change)},
+          {"episodes_first_failure_to_on", spread_json(st.on_after_failure)},
+          {"learning_episodes_to_95", spread_json(st.learning_to_95)},
+          {"not_back_at_95", st.not_95},
+          {"learning_episodes_to_100", spread_json(st.learning_to_100)},
+          {"not_back_at_100", st.not_100}};
+}
+
+// The paper's values for the changes of `fig6` (its Fig. 6 text; the switch-training Figs. 4/5 give
+// the general ones).
+const char* paper_fig6(int change) {
+  switch (change) {
+    case 0: return "on after 13 episodes (514); 3 learning episodes in all";
+    case 1: return "on the next episode; 184 episodes to adapt";
+    case 2: return "134 learning episodes in all, settled at 2034";
+    default: return "-";
+  }
+}
+
+// ---- The territory's Fig. 7 metrics ---------------------------------------------------------
+
+json territory_metrics(const fs::path& run) {
+  const json s = read_json(run / "summary.json");
+  const Series series = read_series(run / "episodes.csv");
+  const int d = series.agent("defender");
+  const int first = s["changes"].empty() ? 1 : s["changes"][0]["episode"].get<int>();
+  double abs_mean = 0, std_sum = 0;
+  int n = 0;
+  for (std::size_t e = static_cast<std::size_t>(first - 1); e < series.td_mean[d].size(); ++e, ++n) {
+    abs_mean += std::abs(series.td_mean[d][e]);
+    std_sum += series.td_std[d][e];
+  }
+  return {{"first_change", first},
+          {"abs_td_mean", n ? abs_mean / n : 0.0},
+          {"td_std", n ? std_sum / n : 0.0},
+          {"learning_fraction", s["team"]["learning_episodes"].get<double>() / s["team"]["episodes"].get<double>()},
+          {"invader_win_ratio", s["agents"]["invader"]["success_overall"].get<double>()}};
+}
+
+void run_figures(const fs::path& out) {
+  const fs::path self = fs::read_symlink("/proc/self/exe");
+  const std::string tool = (self.parent_path() / "tdswitch-plot-report").string();
+  const std::string dir = out.string();
+  std::vector<char*> argv{const_cast<char*>(tool.c_str()), const_cast<char*>(dir.c_str()), nullptr};
+  pid_t pid = 0;
+  if (::posix_spawn(&pid, tool.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
+    throw RunError(fmt::format("reproduce: cannot start '{}'", tool));
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw RunError(fmt::format("reproduce: '{}' failed (exit status {})", tool, WEXITSTATUS(status)));
+}
+
+}  // namespace
+
+void run_reproduce(const ReproduceRequest& r) {
+  if (r.seeds < 1) throw ConfigError("reproduce: --seeds must be at least 1");
+  if (r.jobs < 1) throw ConfigError("reproduce: --jobs must be at least 1");
+  prepare_output_folder(r.out);
+  const int seeds = r.quick ? 1 : r.seeds;
+  const bool multi = r.multi_llp && !r.quick;
+  std::vector<std::int64_t> pretrain_seeds;
+  for (int i = 0; i < seeds; ++i) pretrain_seeds.push_back(6 + i);
+  const std::vector<std::int64_t> switch_seeds = r.quick ? std::vector<std::int64_t>{1} : std::vector<std::int64_t>{1, 2, 3};
+  const std::vector<std::int64_t> deploy_seeds =
+      r.quick ? std::vector<std::int64_t>{11} : std::vector<std::int64_t>{11, 12, 13};
+  const std::vector<std::string> hallway_modes{"learned",   "off",         "on",           "threshold",
+                                               "scaled-threshold", "cusum", "page-hinkley", "adwin"};
+  const std::vector<std::string> hallway_schedules{"fig6", "hard", "random500", "every300"};
+
+  auto request_for = [&](const std::string& game) {
+    CrossEvaluationRequest c;
+    c.out = r.out / game;
+    c.game = game;
+    c.config = Config(game);
+    if (r.quick) {
+      for (const auto& [k, v] : kQuickSets) c.config.set(k, v, "reproduce --quick");
+      if (game == "hallway")
+        for (const auto& [k, v] : kQuickHallwaySets) c.config.set(k, v, "reproduce --quick");
+      else
+        c.config.set("switch_train.change_every", "1000", "reproduce --quick");
+    }
+    c.pretrain_seeds = pretrain_seeds;
+    c.switch_seeds = switch_seeds;
+    c.seeds = deploy_seeds;
+    c.jobs = r.jobs;
+    c.quiet = true;
+    return c;
+  };
+  CrossEvaluationRequest hallway = request_for("hallway");
+  hallway.schedules = hallway_schedules;
+  hallway.modes = hallway_modes;
+  if (multi) hallway.train_llps = {1, 2, 3};
+  CrossEvaluationRequest territory = request_for("territory");
+  territory.schedules = {"shifts"};
+  territory.modes = {"learned", "off", "on"};
+  prepare_output_folder(hallway.out);
+  const CrossEvaluationPlan hplan = plan_cross_evaluation(hallway);
+  const CrossEvaluationPlan tplan = plan_cross_evaluation(territory);
+  // Fig. 7: territory-switch-train with learning off and always on, beside the learned switch's run
+  // (the cross-LLP plan's switch training of the same LLP and seed).
+  std::vector<CrossEvaluationJob> fig7;
+  std::map<std::pair<std::int64_t, std::int64_t>, std::map<std::string, fs::path>> fig7_runs;  // (llp, seed) -> mode -> run
+  for (const auto& j : tplan.train) {
+    const std::int64_t llp = std::stoll(j.run.out.filename().string().substr(3));
+    fig7_runs[{llp, j.seed}]["learned"] = j.run.out;
+    for (const std::string mode : {"off", "on"}) {
+      CrossEvaluationJob k = j;
+      k.run.out = territory.out / "fig7" / fmt::format("llp{}-seed{}-{}", llp, j.seed, mode);
+      k.run.config.set("switch.mode", mode, "reproduce");
+      k.llp = llp;
+      k.label = mode;
+      fig7_runs[{llp, j.seed}][mode] = k.run.out;
+      fig7.push_back(std::move(k));
+    }
+  }
+
+  std::vector<Phase> phases(3);
+  phases[0].name = "pretraining";
+  phases[1].name = "switch training";
+  phases[2].name = "deployment";
+  for (const auto* plan : {&hplan, &tplan}) {
+    phases[0].jobs.insert(phases[0].jobs.end(), plan->pretrain.begin(), plan->pretrain.end());
+    phases[1].jobs.insert(phases[1].jobs.end(), plan->train.begin(), plan->train.end());
+    phases[2].jobs.insert(phases[2].jobs.end(), plan->deploy.begin(), plan->deploy.end());
+  }
+  phases[1].jobs.insert(phases[1].jobs.end(), fig7.begin(), fig7.end());
+  // Only what is left to do counts for the bar; the longest runs first keep both threads busy.
+  double total = 0;
+  int count = 0;
+  for (auto& p : phases) {
+    std::vector<CrossEvaluationJob> todo;
+    for (auto& j : p.jobs)
+      if (run_is_complete(j.run)) ++p.reused;
+      else todo.push_back(std::move(j));
+    std::stable_sort(todo.begin(), todo.end(), [](const auto& a, const auto& b) { return cost(a) > cost(b); });
+    for (const auto& j : todo) total += cost(j);
+    count += static_cast<int>(todo.size());
+    p.jobs = std::move(todo);
+  }
+  RunsProgress progress(total, count, r.quiet, "reproduce");
+  const auto start = std::chrono::steady_clock::now();
+  for (auto& p : phases) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run_in_parallel(
+        p.jobs.size(), r.jobs, [&](std::size_t i) { run_unless_complete(p.jobs[i].run); },
+        [&](std::size_t i) { return cost(p.jobs[i]); }, [&](std::size_t i) { return p.jobs[i].run.out.string(); },
+        progress);
+    p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const double run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // ---- The report --------------------------------------------------------------------------
+  const auto report_start = std::chrono::steady_clock::now();
+  json report;
+  report["command"] = r.quick ? std::string("tdswitch reproduce --quick")
+                              : fmt::format("tdswitch reproduce --seeds {}{}", r.seeds, multi ? "" : " --no-multi-llp");
+  report["plan"] = {{"pretrain_seeds", pretrain_seeds},
+                    {"switch_seeds", switch_seeds},
+                    {"deploy_seeds", deploy_seeds},
+                    {"hallway_schedules", hallway_schedules},
+                    {"hallway_modes", hallway_modes},
+                    {"multi_llp_train_llps", hallway.train_llps},
+                    {"quick", r.quick},
+                    {"quick_sets", quick_sets_json(r.quick)}};
+  std::string md = "# Reproduction: every experiment of SPEC section 5\n\n";
+  md += fmt::format(
+      "Generated by `{}` (`docs/results/reproduce.md` explains the plan). Pretraining seeds {} for each game; "
+      "switch-training seeds {}; deployment seeds {}.{} Spreads are over seeds: mean (sd, min-max).\n\n",
+      report["command"].get<std::string>(), join(pretrain_seeds), join(switch_seeds), join(deploy_seeds),
+      r.quick ? " **Quick budget** (for CI; the numbers are not results): " + quick_sets() + "." : "");
+
+  // Hallway pretraining.
+  {
+    json rows = json::array();
+    std::vector<double> kept, greedy, first95;
+    md += "## Hallway: pretraining\n\n`hallway-pretrain` per seed: the greedy success at every checkpoint "
+          "(figure `pretrain.png`), the checkpoint kept and a greedy evaluation of it.\n\n"
+          "| seed | first checkpoint >= 0.95 | kept checkpoint (greedy success) | greedy evaluation |\n|---|---|---|---|\n";
+    for (const auto& j : hplan.pretrain) {
+      const json s = read_json(j.run.out / "summary.json");
+      json row{{"seed", j.seed}, {"curve", json::array()}};
+      std::optional<int> f95;
+      if (s.contains("checkpoints")) {
+        for (const auto& c : s["checkpoints"]["list"]) {
+          row["curve"].push_back({c["episode"], c["greedy_success"]});
+          if (!f95 && c["greedy_success"].get<double>() >= 0.95) f95 = c["episode"].get<int>();
+        }
+        row["kept_episode"] = s["checkpoints"]["kept_episode"];
+        row["kept_greedy_success"] = s["checkpoints"]["kept_greedy_success"];
+        kept.push_back(s["checkpoints"]["kept_greedy_success"].get<double>());
+      }
+      row["first_checkpoint_95"] = f95 ? json(*f95) : json(nullptr);
+      if (f95) first95.push_back(*f95);
+      row["greedy_evaluation"] = s.contains("greedy_evaluation") ? s["greedy_evaluation"]["success_ratio"] : json(nullptr);
+      if (!row["greedy_evaluation"].is_null()) greedy.push_back(row["greedy_evaluation"].get<double>());
+      md += fmt::format("| {} | {} | {} ({}) | {} |\n", j.seed, f95 ? fmt::format("{}", *f95) : "never",
+                        row.value("kept_episode", json(nullptr)).dump(),
+                        row.contains("kept_greedy_success") ? fmt::format("{:.2f}", row["kept_greedy_success"].get<double>()) : "-",
+                        row["greedy_evaluation"].is_null() ? "-" : fmt::format("{:.3f}", row["greedy_evaluation"].get<double>()));
+      rows.push_back(row);
+    }
+    md += fmt::format("| mean (sd) | {} | ({}) | {} |\n\n", ms(first95, "{:.0f}"), ms(kept, "{:.3f}"), ms(greedy));
+    report["hallway"]["pretrain"] = {{"runs", rows},
+                                     {"kept_greedy_success", spread_json(kept)},
+                                     {"greedy_evaluation", spread_json(greedy)}};
+  }
+  // Hallway switch training (Figs. 4/5).
+  {
+    json rows = json::array();
+    std::map<std::string, std::vector<double>> learn, succ, score;
+    md += "## Hallway: switch training (Figs. 4 and 5)\n\n`hallway-switch-train` per LLP and switch seed, default "
+          "pipeline: learning fraction and success over the training run, and the kept checkpoint's validation "
+          "score. Figures `fig4.png` (the whole run of the first LLP's first switch) and `fig5.png` (episodes "
+          "4,500-10,000 of it).\n\n| switches for | runs | learning fraction | success | kept validation score |\n"
+          "|---|---|---|---|---|\n";
+    std::vector<std::string> order;
+    for (const auto& j : hplan.train) {
+      const json s = read_json(j.run.out / "summary.json");
+      const std::string who = j.run.out.filename().string();
+      const std::string group = who.substr(0, who.rfind("-seed"));
+      if (std::find(order.begin(), order.end(), group) == order.end()) order.push_back(group);
+      const double lf = s["team"]["learning_episodes"].get<double>() / s["team"]["episodes"].get<double>();
+      const double su = s["team"]["success_overall"].get<double>();
+      learn[group].push_back(lf);
+      succ[group].push_back(su);
+      json row{{"run", who}, {"learning_fraction", lf}, {"success", su}};
+      if (s.contains("validation")) {
+        row["kept_score"] = s["validation"]["kept_score"];
+        score[group].push_back(s["validation"]["kept_score"].get<double>());
+      }
+      rows.push_back(row);
+    }
+    std::vector<double> all_l, all_s, all_k;
+    for (const auto& g : order) {
+      md += fmt::format("| {} | {} | {} | {} | {} |\n", g, learn[g].size(), ms(learn[g]), ms(succ[g]), ms(score[g]));
+      if (g.find('-') == std::string::npos) {
+        all_l.insert(all_l.end(), learn[g].begin(), learn[g].end());
+        all_s.insert(all_s.end(), succ[g].begin(), succ[g].end());
+        all_k.insert(all_k.end(), score[g].begin(), score[g].end());
+      }
+    }
+    md += fmt::format("| every LLP of the plan | {} | {} | {} | {} |\n\n", all_l.size(), ms(all_l), ms(all_s), ms(all_k));
+    report["hallway"]["switch_train"] = {{"runs", rows},
+                                         {"learning_fraction", spread_json(all_l)},
+                                         {"success", spread_json(all_s)}};
+    if (!hplan.train.empty())
+      report["figures"]["fig4"] = {{"run", rel(hplan.train.front().run.out, r.out)}, {"agent", "sharon"}};
+  }
+  // Hallway deployment: the cross-LLP tables.
+  {
+    json cross = score_cross_evaluation(hallway, hplan, run_seconds);
+    cross.erase("wall_time_s");
+    for (auto& run : cross["runs"]) run["out"] = rel(hallway.out / run["out"].get<std::string>(), r.out);
+    md += "## Hallway: deployment, every switch mode and detector\n\n"
+          "The cross-LLP protocol (`tdswitch evaluate --pretrain-seeds`, `docs/results/cross-llp.md` for the "
+          "definitions): a change is *breaking* when the `off` run of the same LLP and seed succeeds less than 95 % "
+          "of its segment; *reacted* when learning goes on at most 20 episodes after the segment's first failure. "
+          "Success and learning fraction are per run: mean (sd, min-max) over LLPs, switch seeds and deployment "
+          "seeds. The full tables are in `hallway/cross_evaluation.md`.\n\n";
+    const char* head =
+        "| mode | runs | success | learning fraction (%) | reacted within 20 / breaking | never on / runs with a "
+        "breaking change | learning without a breaking change (%) |\n|---|---|---|---|---|---|---|\n";
+    std::vector<std::string> groups;  // the plan's order, not the JSON's
+    for (const auto& m : hallway_modes) {
+      if (cross["overall"].contains(m)) groups.push_back(m);
+      if (m == "learned" && cross["overall"].contains("learned, multi-LLP")) groups.push_back("learned, multi-LLP");
+    }
+    auto rows = [&](const json& table) {
+      std::string t = head;
+      for (const auto& mode : groups) {
+        if (!table.contains(mode)) continue;
+        const json& v = table[mode];
+        t += fmt::format("| {} | {} | {} | {} | {}/{} | {}/{} | {} |\n", mode, v["runs"].get<int>(),
+                         ms_json(v["success"]), ms_json(v["learning_fraction"], "{:.1f}", 100),
+                         v["reacted_within_20"].get<int>(), v["breaking_changes"].get<int>(),
+                         v["never_on_with_breaking_change"].get<int>(), v["runs_with_breaking_change"].get<int>(),
+                         ms_json(v["learning_fraction_without_breaking_change"], "{:.1f}", 100));
+      }
+      return t + "\n";
+    };
+    for (const auto& sc : hallway_schedules) md += fmt::format("### {}\n\n", sc) + rows(cross["schedules_summary"][sc]);
+    md += "### Over every schedule\n\n" + rows(cross["overall"]);
+    md += "### Per LLP, pooled over the schedules: mean success\n\n| LLP |";
+    for (const auto& g : groups) md += " " + g + " |";
+    md += "\n|---|" + [&] { std::string s; for (size_t i = 0; i < groups.size(); ++i) s += "---|"; return s; }() + "\n";
+    for (auto p : pretrain_seeds) {
+      md += fmt::format("| {} |", p);
+      for (const auto& g : groups) {
+        const json& v = cross["per_llp"][std::to_string(p)][g];
+        md += fmt::format(" {:.3f}", v["success"]["mean"].get<double>());
+        if (g == "learned") md += fmt::format(", reacted {}/{}", v["reacted_within_20"].get<int>(), v["breaking_changes"].get<int>());
+        md += " |";
+      }
+      md += "\n";
+    }
+    md += "\n";
+    report["hallway"]["deploy"] = cross;
+    for (const auto& j : hplan.deploy)
+      if (j.schedule == "fig6" && j.label == "learned-st1" && j.llp == pretrain_seeds.front() && j.seed == deploy_seeds.front())
+        report["figures"]["fig6"] = {{"run", rel(j.run.out, r.out)}, {"agent", "sharon"}};
+  }
+  // Per change, beside the paper.
+  {
+    md += fmt::format(
+        "## Hallway: per change, beside the paper\n\nThe learned switch (every LLP, switch seed and deployment seed) on "
+        "the fixed schedules. *Spike*: the largest raw per-episode td_std of each agent in the {} episodes from the "
+        "change (*before*: the mean td_std of the {} episodes before it). The reaction and recovery columns count "
+        "only runs that failed in the segment: episodes from the change and from the first failure until learning "
+        "is on, and learning episodes from the change until the last-100 success is back at 0.95 and at 100 %. "
+        "Values: mean (sd, min-max) [n; the spike counts each agent of each run].\n\n"
+        "| schedule, change | environment | failed / runs | TD std spike (before) | change -> on | failure -> on | "
+        "learning to 0.95 | learning to 100 % | paper |\n|---|---|---|---|---|---|---|---|---|\n",
+        kSpikeEpisodes, kSpikeEpisodes);
+    json per = json::object();
+    ChangeStats pooled;
+    for (const std::string sc : {"fig6", "hard"}) {
+      std::vector<ChangeStats> stats;
+      json env = json::array();
+      for (const auto& j : hplan.deploy) {
+        if (j.schedule != sc || j.label.rfind("learned-st", 0) != 0) continue;
+        const json s = read_json(j.run.out / "summary.json");
+        const Series series = read_series(j.run.out / "episodes.csv");
+        if (stats.empty()) {
+          stats.resize(s["changes"].size());
+          for (const auto& c : s["changes"]) env.push_back({{"episode", c["episode"]}, {"environment", c["environment"]}});
+        }
+        for (std::size_t c = 0; c < stats.size() && c < s["changes"].size(); ++c)
+          add_change_stats(s["changes"][c], series, stats[c]);
+      }
+      for (std::size_t c = 0; c < stats.size(); ++c) {
+        const ChangeStats& st = stats[c];
+        auto cell = [](const std::vector<double>& v, const char* f) {
+          if (v.empty()) return std::string("-");
+          const Spread s = spread(v);
+          return fmt::format(fmt::runtime(std::string(f) + " (" + f + ", " + f + "-" + f + ") [{}]"), s.mean, s.std, s.min,
+                             s.max, s.n);
+        };
+        std::string e;
+        for (const auto& [k, v] : env[c]["environment"].items()) e += fmt::format("{}{} {:g}", e.empty() ? "" : ", ", k, v.get<double>());
+        md += fmt::format("| {} at {} | {} | {}/{} | {} ({}) | {} | {} | {}{} | {}{} | {} |\n", sc,
+                          env[c]["episode"].get<int>(), e, st.failed, st.runs, cell(st.spike, "{:.3f}"),
+                          st.before.empty() ? "-" : fmt::format("{:.3f}", spread(st.before).mean),
+                          cell(st.on_after_change, "{:.1f}"), cell(st.on_after_failure, "{:.1f}"),
+                          cell(st.learning_to_95, "{:.1f}"), st.not_95 ? fmt::format(", {} not back", st.not_95) : "",
+                          cell(st.learning_to_100, "{:.1f}"), st.not_100 ? fmt::format(", {} not back", st.not_100) : "",
+                          sc == "fig6" ? paper_fig6(static_cast<int>(c)) : "-");
+        json j = change_stats_json(st);
+        j["episode"] = env[c]["episode"];
+        j["environment"] = env[c]["environment"];
+        per[sc].push_back(j);
+        for (auto [dst, src] : {std::pair{&pooled.spike, &st.spike}, {&pooled.before, &st.before},
+                                {&pooled.on_after_change, &st.on_after_change}, {&pooled.on_after_failure, &st.on_after_failure},
+                                {&pooled.learning_to_95, &st.learning_to_95}, {&pooled.learning_to_100, &st.learning_to_100}})
+          dst->insert(dst->end(), src->begin(), src->end());
+        pooled.runs += st.runs;
+        pooled.failed += st.failed;
+        pooled.never_on += st.never_on;
+        pooled.not_95 += st.not_95;
+        pooled.not_100 += st.not_100;
+      }
+    }
+    const Spread spike = spread(pooled.spike), before = spread(pooled.before), on = spread(pooled.on_after_change),
+                 l95 = spread(pooled.learning_to_95), l100 = spread(pooled.learning_to_100);
+    md += fmt::format(
+        "| paper (Figs. 4-6) | | | about 2.07 | 1-14 | next episode | | 3-5 (small changes) to 134-184 (large) | |\n\n"
+        "**Where ours differ.** Our TD-std spike after a change is {:.3f} on average ({:.3f}-{:.3f}), {:.1f} times the "
+        "level before the change ({:.3f}); the paper's spike is about 2.07 with a std that settles near 0.3. The TD "
+        "scale depends on the reward scale and the critic, which the paper does not fully give (SPEC fixes ours), so "
+        "only the ratio to the pre-change level compares, not the absolute values. Learning went on {:.1f} episodes "
+        "after a change on average (range {:.0f}-{:.0f}; {} of {} failing segments never turned it on), against the "
+        "paper's 1-14. Recovery to 0.95 took {:.1f} learning episodes on average and to 100 % {:.1f} ({:.0f}-{:.0f}; "
+        "{} segments not back at 100 % before the next change), against the paper's 3-5 for small changes and "
+        "134-184 for large ones: the paper's counts are single runs, ours are over every run that failed.\n\n",
+        spike.mean, spike.min, spike.max, before.mean > 0 ? spike.mean / before.mean : 0.0, before.mean, on.mean, on.min,
+        on.max, pooled.never_on, pooled.failed, l95.mean, l100.mean, l100.min, l100.max, pooled.not_100);
+    per["pooled"] = change_stats_json(pooled);
+    report["hallway"]["per_change"] = per;
+  }
+  // Territory pretraining.
+  {
+    json rows = json::array();
+    std::vector<double> inv, tri, trd;
+    md += "## Territory: pretraining\n\n`territory-pretrain` (self-play) per seed: the invader's last-100 win "
+          "ratio at the end, and each side greedy against a scripted opponent (trained, untrained).\n\n"
+          "| seed | invader last-100 win ratio | invader vs pure-pursuit defender | defender vs straight-to-goal invader |\n"
+          "|---|---|---|---|\n";
+    for (const auto& j : tplan.pretrain) {
+      const json s = read_json(j.run.out / "summary.json");
+      json row{{"seed", j.seed}, {"invader_final_win_ratio", s["agents"]["invader"]["final_success_ratio"]}};
+      inv.push_back(row["invader_final_win_ratio"].get<double>());
+      std::string a = "-", b = "-";
+      if (s.contains("scripted_evaluation")) {
+        const json& e = s["scripted_evaluation"];
+        row["scripted_evaluation"] = e;
+        tri.push_back(e["invader_vs_pure_pursuit_defender"]["trained"].get<double>());
+        trd.push_back(e["defender_vs_straight_to_goal_invader"]["trained"].get<double>());
+        a = fmt::format("{:.3f} ({:.3f})", tri.back(), e["invader_vs_pure_pursuit_defender"]["untrained"].get<double>());
+        b = fmt::format("{:.3f} ({:.3f})", trd.back(), e["defender_vs_straight_to_goal_invader"]["untrained"].get<double>());
+      }
+      md += fmt::format("| {} | {:.2f} | {} | {} |\n", j.seed, inv.back(), a, b);
+      rows.push_back(row);
+    }
+    md += fmt::format("| mean (sd) | {} | {} | {} |\n\n", ms(inv), ms(tri), ms(trd));
+    report["territory"]["pretrain"] = {{"runs", rows},
+                                       {"invader_final_win_ratio", spread_json(inv)},
+                                       {"invader_vs_pure_pursuit_trained", spread_json(tri)},
+                                       {"defender_vs_straight_to_goal_trained", spread_json(trd)}};
+  }
+  // Territory Fig. 7.
+  {
+    md += "## Territory: the Fig. 7 protocol\n\n`territory-switch-train --set switch.mode=learned|off|on` per LLP and "
+          "switch seed. The defender's mean per-episode |TD mean| and TD std over the episodes after the first change, "
+          "and the learning fraction. Issue 11's criteria per run: learned within 2 % of `on`'s |TD mean|, TD std no "
+          "higher than `off`'s, learning in at most 60 % of the episodes. Figure `fig7.png`.\n\n"
+          "| LLP | seed | learned: abs TD mean / TD std / learning | on | off | learned vs on | learned std <= off |\n"
+          "|---|---|---|---|---|---|---|\n";
+    json rows = json::array();
+    std::map<std::string, std::vector<double>> m, sd, lf;
+    std::vector<double> vs_on;
+    int within2 = 0, std_ok = 0, learn_ok = 0;
+    for (const auto& [key, runs] : fig7_runs) {
+      json row{{"llp", key.first}, {"seed", key.second}};
+      for (const auto& [mode, run] : runs) {
+        row[mode] = territory_metrics(run);
+        m[mode].push_back(row[mode]["abs_td_mean"].get<double>());
+        sd[mode].push_back(row[mode]["td_std"].get<double>());
+        lf[mode].push_back(row[mode]["learning_fraction"].get<double>());
+      }
+      const double l = row["learned"]["abs_td_mean"].get<double>(), o = row["on"]["abs_td_mean"].get<double>();
+      const double rel_on = o > 0 ? l / o - 1 : 0.0;
+      vs_on.push_back(rel_on);
+      const bool ok_std = row["learned"]["td_std"].get<double>() <= row["off"]["td_std"].get<double>();
+      within2 += rel_on <= 0.02;
+      std_ok += ok_std;
+      learn_ok += row["learned"]["learning_fraction"].get<double>() <= 0.6;
+      row["learned_vs_on"] = rel_on;
+      md += fmt::format("| {} | {} | {:.4f} / {:.4f} / {:.0f} % | {:.4f} / {:.4f} | {:.4f} / {:.4f} | {:+.1f} % | {} |\n",
+                        key.first, key.second, l, row["learned"]["td_std"].get<double>(),
+                        100 * row["learned"]["learning_fraction"].get<double>(), o, row["on"]["td_std"].get<double>(),
+                        row["off"]["abs_td_mean"].get<double>(), row["off"]["td_std"].get<double>(), 100 * rel_on,
+                        ok_std ? "yes" : "no");
+      rows.push_back(row);
+    }
+    md += "\n| mode | abs TD mean | TD std | learning fraction |\n|---|---|---|---|\n";
+    json modes;
+    for (const std::string mode : {"learned", "on", "off"}) {
+      md += fmt::format("| {} | {} | {} | {} |\n", mode, ms(m[mode], "{:.4f}"), ms(sd[mode], "{:.4f}"), ms(lf[mode]));
+      modes[mode] = {{"abs_td_mean", spread_json(m[mode])}, {"td_std", spread_json(sd[mode])},
+                     {"learning_fraction", spread_json(lf[mode])}};
+    }
+    const int n = static_cast<int>(rows.size());
+    md += fmt::format("\nCriteria met in {}/{} runs (within 2 % of on), {}/{} (std <= off), {}/{} (learning <= 60 %); "
+                      "learned against on: {:+.1f} % on average.\n\n",
+                      within2, n, std_ok, n, learn_ok, n, 100 * spread(vs_on).mean);
+    report["territory"]["fig7"] = {{"runs", rows}, {"modes", modes}, {"learned_vs_on", spread_json(vs_on)},
+                                   {"within_2_percent_of_on", within2}, {"std_at_most_off", std_ok},
+                                   {"learning_at_most_60_percent", learn_ok}};
+    if (!fig7_runs.empty()) {
+      const auto& first = fig7_runs.begin()->second;
+      report["figures"]["fig7"] = {{"learned", rel(first.at("learned"), r.out)}, {"off", rel(first.at("off"), r.out)},
+                                   {"on", rel(first.at("on"), r.out)}, {"agent", "defender"}};
+    }
+  }
+  // Territory deployment.
+  {
+    json cross = score_cross_evaluation(territory, tplan, run_seconds);
+    md += "## Territory: deployment (`territory-deploy`, schedule `shifts`)\n\nFrozen switches per LLP and switch "
+          "seed, deployed on seeds " + join(deploy_seeds) +
+          ". The defender's |TD mean| and TD std after the first change, the learning fraction and the invader's "
+          "win ratio, over runs.\n\n| mode | runs | abs TD mean | TD std | learning fraction | invader win ratio |\n"
+          "|---|---|---|---|---|---|\n";
+    std::map<std::string, std::vector<double>> m, sd, lf, w;
+    std::vector<std::string> order;
+    json rows = json::array();
+    for (const auto& j : tplan.deploy) {
+      const std::string g = j.label.rfind("learned-st", 0) == 0 ? "learned" : j.label;
+      if (std::find(order.begin(), order.end(), g) == order.end()) order.push_back(g);
+      json t = territory_metrics(j.run.out);
+      m[g].push_back(t["abs_td_mean"].get<double>());
+      sd[g].push_back(t["td_std"].get<double>());
+      lf[g].push_back(t["learning_fraction"].get<double>());
+      w[g].push_back(t["invader_win_ratio"].get<double>());
+      t["llp"] = j.llp;
+      t["label"] = j.label;
+      t["seed"] = j.seed;
+      rows.push_back(t);
+    }
+    json modes;
+    for (const auto& g : order) {
+      md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", g, m[g].size(), ms(m[g], "{:.4f}"), ms(sd[g], "{:.4f}"),
+                        ms(lf[g]), ms(w[g]));
+      modes[g] = {{"abs_td_mean", spread_json(m[g])}, {"td_std", spread_json(sd[g])},
+                  {"learning_fraction", spread_json(lf[g])}, {"invader_win_ratio", spread_json(w[g])}};
+    }
+    md += "\n";
+    report["territory"]["deploy"] = {{"runs", rows}, {"modes", modes}};
+  }
+  md += "## Figures\n\n"
+        "![pretraining](figures/pretrain.png)\n\n![Fig. 4](figures/fig4.png)\n\n![Fig. 5](figures/fig5.png)\n\n"
+        "![Fig. 6](figures/fig6.png)\n\n![Fig. 7](figures/fig7.png)\n\n";
+  const double report_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - report_start).count();
+
+  // Timing last: everything above is a function of the runs; this is not.
+  int reused = 0, ran = 0;
+  json phase_json = json::array();
+  md += "## Wall time and machine\n\n| phase | runs done now | runs reused | wall time (s) |\n|---|---|---|---|\n";
+  for (const auto& p : phases) {
+    md += fmt::format("| {} | {} | {} | {:.1f} |\n", p.name, p.jobs.size(), p.reused, p.seconds);
+    phase_json.push_back({{"phase", p.name}, {"runs", p.jobs.size()}, {"reused", p.reused}, {"seconds", p.seconds}});
+    reused += p.reused;
+    ran += static_cast<int>(p.jobs.size());
+  }
+  const unsigned cores = std::thread::hardware_concurrency();
+  md += fmt::format("| report (tables) | | | {:.1f} |\n\nRuns: {} done now, {} reused; {} threads. Machine: {} cores "
+                    "(nproc), {}.\n",
+                    report_seconds, ran, reused, r.jobs, cores, cpu_model());
+  report["timing"] = {{"phases", phase_json}, {"report_seconds", report_seconds}, {"runs_seconds", run_seconds},
+                      {"jobs", r.jobs},       {"nproc", cores},                   {"cpu", cpu_model()}};
+  write_file_atomically(r.out / "report.json", report.dump(2) + "\n");
+  write_file_atomically(r.out / "report.md", md);
+  if (r.figures) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run_figures(r.out);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    report["timing"]["figures_seconds"] = s;
+    md += fmt::format("Figures: {:.1f} s.\n", s);
+    write_file_atomically(r.out / "report.json", report.dump(2) + "\n");
+    write_file_atomically(r.out / "report.md", md);
+  }
+  if (!r.quiet) fmt::print(stderr, "reproduce: wrote {} and {}\n", (r.out / "report.md").string(), (r.out / "report.json").string());
+}
+
+}  // namespace tdswitch::app

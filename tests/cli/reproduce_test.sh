@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# `tdswitch reproduce --quick`: the whole plan of both games on a reduced budget.
+# - every section of report.md is there, every number of report.json is finite, the figures exist;
+# - one table cell (LLP 6, hard, threshold, seed 11) equals the same runs made command by command;
+# - a reproduction killed (SIGKILL) at a random moment and restarted writes the same report.json
+#   (timing aside) and report.md (its timing section aside) as the uninterrupted one.
+source "$(dirname "$0")/common.sh"
+start=$(date +%s)
+run_t 300 "$TDSWITCH" reproduce --out "$WORK/a" --quick --quiet
+echo "quick reproduction: $(( $(date +%s) - start )) s"
+for f in report.md report.json figures/pretrain.png figures/fig4.png figures/fig5.png figures/fig6.png figures/fig7.png \
+         hallway/cross_evaluation.json territory/cross_evaluation.json; do
+  [ -s "$WORK/a/$f" ] || fail "reproduce did not write $f"
+done
+for section in "## Hallway: pretraining" "## Hallway: switch training" "### fig6" "### hard" "### random500" \
+               "### every300" "### Over every schedule" "## Hallway: per change, beside the paper" "**Where ours differ.**" \
+               "## Territory: pretraining" "## Territory: the Fig. 7 protocol" "## Territory: deployment" \
+               "## Wall time and machine"; do
+  grep -qF -- "$section" "$WORK/a/report.md" || fail "report.md has no '$section'"
+done
+grep -q "nan\|inf" "$WORK/a/report.md" && fail "report.md has a nan or inf: $(grep -n 'nan\|inf' "$WORK/a/report.md" | head -3)"
+python3 - "$WORK/a/report.json" <<'PY' || fail "report.json: a missing or non-finite number"
+import json, math, sys
+r = json.load(open(sys.argv[1]))
+def walk(v, path):
+    if isinstance(v, float):
+        assert math.isfinite(v), path
+    elif isinstance(v, dict):
+        for k, x in v.items(): walk(x, f"{path}.{k}")
+    elif isinstance(v, list):
+        for i, x in enumerate(v): walk(x, f"{path}[{i}]")
+walk(r, "report")
+h, t = r["hallway"], r["territory"]
+for mode in ["learned", "off", "on", "threshold", "scaled-threshold", "cusum", "page-hinkley", "adwin"]:
+    for sc in ["fig6", "hard", "random500", "every300"]:
+        s = h["deploy"]["schedules_summary"][sc][mode]["success"]
+        assert s["n"] >= 1 and math.isfinite(s["mean"]), (sc, mode)
+assert h["pretrain"]["runs"][0]["curve"], "no greedy learning curve"
+assert h["per_change"]["fig6"] and h["per_change"]["hard"], "no per-change table"
+assert h["per_change"]["pooled"]["td_std_spike"]["n"] >= 1
+for mode in ["learned", "on", "off"]:
+    m = t["fig7"]["modes"][mode]["abs_td_mean"]
+    assert m["n"] >= 1 and m["mean"] > 0, mode
+    assert t["deploy"]["modes"][mode]["td_std"]["n"] >= 1, mode
+assert [p["phase"] for p in r["timing"]["phases"]] == ["pretraining", "switch training", "deployment"]
+PY
+# One cell, command by command: pretrain LLP 6 and deploy the threshold rule on `hard`, seed 11.
+mapfile -t sets < <(python3 -c 'import json,sys; print("\n".join(json.load(open(sys.argv[1]))["plan"]["quick_sets"]["hallway"]))' "$WORK/a/report.json")
+setargs=(); for s in "${sets[@]}"; do setargs+=(--set "$s"); done
+run_t 120 "$TDSWITCH" run hallway-pretrain --out "$WORK/pre6" --seed 6 "${setargs[@]}" --quiet
+run_t 60 "$TDSWITCH" run hallway-deploy --out "$WORK/dep" --seed 11 --llp "$WORK/pre6/policies/llp.tdp" "${setargs[@]}" \
+    --set switch.mode=threshold --set env.schedule=hard --set env.seed=0 --set deploy.episodes=2000 --quiet
+python3 - "$WORK/a/report.json" "$WORK/dep/summary.json" <<'PY' || fail "the report's cell differs from the same runs made by hand"
+import json, sys
+r = json.load(open(sys.argv[1])); d = json.load(open(sys.argv[2]))
+cell = [x for x in r["hallway"]["deploy"]["runs"]
+        if x["llp"] == 6 and x["schedule"] == "hard" and x["label"] == "threshold" and x["seed"] == 11]
+assert len(cell) == 1, cell
+print("report", cell[0]["success"], cell[0]["learning_episodes"], "by hand", d["team"]["success_overall"], d["team"]["learning_episodes"])
+assert cell[0]["success"] == d["team"]["success_overall"]
+assert cell[0]["learning_episodes"] == d["team"]["learning_episodes"]
+PY
+# Resume: killed at a random moment, restarted.
+"$TDSWITCH" reproduce --out "$WORK/b" --quick --quiet --no-figures &
+pid=$!
+sleep $(( 3 + RANDOM % 20 ))
+kill -KILL $pid 2>/dev/null || echo "the first run had finished before the kill"
+wait $pid 2>/dev/null || true
+run_t 300 "$TDSWITCH" reproduce --out "$WORK/b" --quick --quiet --no-figures
+strip='import json,sys; r=json.load(open(sys.argv[1])); r.pop("timing"); print(json.dumps(r, indent=1, sort_keys=True))'
+diff <(python3 -c "$strip" "$WORK/a/report.json") <(python3 -c "$strip" "$WORK/b/report.json") >&2 \
+  || fail "report.json after an interrupt differs from the uninterrupted one"
+diff <(sed '/^## Wall time and machine/,$d' "$WORK/a/report.md") <(sed '/^## Wall time and machine/,$d' "$WORK/b/report.md") >&2 \
+  || fail "report.md after an interrupt differs from the uninterrupted one"
+echo "reproduce: ok ($(( $(date +%s) - start )) s)"
