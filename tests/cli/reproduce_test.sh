@@ -5,9 +5,10 @@
 # - a reproduction killed (SIGKILL) at a random moment and restarted writes the same report.json
 #   (timing aside) and report.md (its timing section aside) as the uninterrupted one.
 source "$(dirname "$0")/common.sh"
-start=$(date +%s)
+start=$(date +%s%N)
 run_t 300 "$TDSWITCH" reproduce --out "$WORK/a" --quick --quiet
-echo "quick reproduction: $(( $(date +%s) - start )) s"
+quick_ms=$(( ($(date +%s%N) - start) / 1000000 ))
+echo "quick reproduction: $(( quick_ms / 1000 )) s"
 for f in report.md report.json figures/pretrain.png figures/fig4.png figures/fig5.png figures/fig6.png figures/fig7.png \
          hallway/cross_evaluation.json territory/cross_evaluation.json; do
   [ -s "$WORK/a/$f" ] || fail "reproduce did not write $f"
@@ -60,16 +61,25 @@ print("report", cell[0]["success"], cell[0]["learning_episodes"], "by hand", d["
 assert cell[0]["success"] == d["team"]["success_overall"]
 assert cell[0]["learning_episodes"] == d["team"]["learning_episodes"]
 PY
-# Resume: killed at a random moment, restarted.
-"$TDSWITCH" reproduce --out "$WORK/b" --quick --quiet --no-figures &
-pid=$!
-sleep $(( 3 + RANDOM % 20 ))
-kill -KILL $pid 2>/dev/null || echo "the first run had finished before the kill"
-wait $pid 2>/dev/null || true
+# Resume: killed at a random moment (between 10 % and 80 % of the uninterrupted time), restarted. If
+# the kill came after the end (a faster machine now), try again sooner.
+for attempt in 1 2 3 4; do
+  rm -rf "$WORK/b"
+  "$TDSWITCH" reproduce --out "$WORK/b" --quick --quiet --no-figures &
+  pid=$!
+  wait_ms=$(( quick_ms * (10 + RANDOM % 71) / 100 / attempt ))
+  sleep "$(( wait_ms / 1000 )).$(printf %03d $(( wait_ms % 1000 )))"
+  kill -KILL $pid 2>/dev/null || true
+  wait $pid 2>/dev/null || true
+  [ -e "$WORK/b/report.json" ] || break
+  echo "attempt $attempt: the kill after $wait_ms ms came after the end; again"
+done
+[ ! -e "$WORK/b/report.json" ] || fail "could not kill the reproduction before its end"
+echo "killed after $wait_ms ms with $(find "$WORK/b" -name complete | wc -l) runs complete"
 run_t 300 "$TDSWITCH" reproduce --out "$WORK/b" --quick --quiet --no-figures
 strip='import json,sys; r=json.load(open(sys.argv[1])); r.pop("timing"); print(json.dumps(r, indent=1, sort_keys=True))'
 diff <(python3 -c "$strip" "$WORK/a/report.json") <(python3 -c "$strip" "$WORK/b/report.json") >&2 \
   || fail "report.json after an interrupt differs from the uninterrupted one"
 diff <(sed '/^## Wall time and machine/,$d' "$WORK/a/report.md") <(sed '/^## Wall time and machine/,$d' "$WORK/b/report.md") >&2 \
   || fail "report.md after an interrupt differs from the uninterrupted one"
-echo "reproduce: ok ($(( $(date +%s) - start )) s)"
+echo "reproduce: ok ($(( ($(date +%s%N) - start) / 1000000000 )) s)"
