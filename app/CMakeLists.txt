@@ -1,7 +1,16 @@
+# The git commit of the sources, written at every build (cmake/source_commit.cmake).
+set(TDSWITCH_COMMIT_CPP ${CMAKE_CURRENT_BINARY_DIR}/source_commit.cpp)
+add_custom_target(tdswitch_source_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${TDSWITCH_COMMIT_CPP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/source_commit.cmake
+  BYPRODUCTS ${TDSWITCH_COMMIT_CPP}
+  COMMENT "source commit")
+
 # In-process experiments, configuration, run outputs, evaluation.
-add_library(tdswitch_app config.cpp run_output.cpp progress.cpp experiments.cpp evaluation.cpp cross_evaluation.cpp parallel_runs.cpp settings.cpp
+add_library(tdswitch_app ${TDSWITCH_COMMIT_CPP} config.cpp run_output.cpp progress.cpp experiments.cpp evaluation.cpp cross_evaluation.cpp parallel_runs.cpp settings.cpp
   game_setup.cpp components.cpp calibration.cpp node_setup.cpp reproduce.cpp)
 tdswitch_folder_includes(tdswitch_app app PUBLIC)
+add_dependencies(tdswitch_app tdswitch_source_commit)
 target_link_libraries(tdswitch_app
   PUBLIC tdswitch_plant tdswitch_controllers tdswitch_switch nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp fmt::fmt)
