@@ -159,6 +159,13 @@ std::string cpu_model() {
   return "unknown";
 }
 
+std::string load_average() {  // other processes share the cores: the timings are read with it
+  std::ifstream in("/proc/loadavg");
+  std::string one, five, fifteen;
+  in >> one >> five >> fifteen;
+  return one.empty() ? std::string("unknown") : one + " " + five + " " + fifteen;
+}
+
 // ---- Per change of a hallway deployment (the comparison with the paper's Fig. 4-6) -------------
 
 struct ChangeStats {
@@ -363,6 +370,11 @@ void run_reproduce(const ReproduceRequest& r) {
   }
   RunsProgress progress(total, count, r.quiet, "reproduce");
   const auto start = std::chrono::steady_clock::now();
+  // The wall time of every invocation on this folder, phase by phase as each ends, so that a
+  // reproduction made in several sessions still reports what its runs cost.
+  const fs::path history_file = r.out / "timing_history.json";
+  json history = fs::exists(history_file) ? read_json(history_file) : json{{"sessions", json::array()}};
+  history["sessions"].push_back({{"jobs", r.jobs}, {"phases", json::array()}});
   for (auto& p : phases) {
     const auto t0 = std::chrono::steady_clock::now();
     run_in_parallel(
@@ -370,6 +382,8 @@ void run_reproduce(const ReproduceRequest& r) {
         [&](std::size_t i) { return cost(p.jobs[i]); }, [&](std::size_t i) { return p.jobs[i].run.out.string(); },
         progress);
     p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    history["sessions"].back()["phases"].push_back({{"phase", p.name}, {"runs", p.jobs.size()}, {"seconds", p.seconds}});
+    write_file_atomically(history_file, history.dump(2) + "\n");
   }
   const double run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -589,9 +603,10 @@ void run_reproduce(const ReproduceRequest& r) {
     md += fmt::format(
         "| paper (Figs. 4-6) | | | about 2.07 | 1-14 | next episode | | 3-5 (small changes) to 134-184 (large) | |\n\n"
         "**Where ours differ.** Our TD-std spike after a change is {:.3f} on average ({:.3f}-{:.3f}), {:.1f} times the "
-        "level before the change ({:.3f}); the paper's spike is about 2.07 with a std that settles near 0.3. The TD "
-        "scale depends on the reward scale and the critic, which the paper does not fully give (SPEC fixes ours), so "
-        "only the ratio to the pre-change level compares, not the absolute values. Learning went on {:.1f} episodes "
+        "level before the change ({:.3f}). The paper reports one spike to 2.07 (Fig. 5) and a std settling near 0.3 "
+        "after a large change (Fig. 6): its TD scale is about ten times ours, which SPEC's prototype found too (it "
+        "never saw 2.07). The TD scale follows the reward scale and the critic's inputs, which the paper does not "
+        "fully give, so only the rise relative to the level before a change compares. Learning went on {:.1f} episodes "
         "after a change on average (range {:.0f}-{:.0f}; {} of {} failing segments never turned it on), against the "
         "paper's 1-14. Recovery to 0.95 took {:.1f} learning episodes on average and to 100 % {:.1f} ({:.0f}-{:.0f}; "
         "{} segments not back at 100 % before the next change), against the paper's 3-5 for small changes and "
@@ -728,19 +743,36 @@ void run_reproduce(const ReproduceRequest& r) {
   // Timing last: everything above is a function of the runs; this is not.
   int reused = 0, ran = 0;
   json phase_json = json::array();
-  md += "## Wall time and machine\n\n| phase | runs done now | runs reused | wall time (s) |\n|---|---|---|---|\n";
+  std::map<std::string, double> all_seconds;
+  std::map<std::string, int> all_runs;
+  for (const auto& session : history["sessions"])
+    for (const auto& p : session["phases"]) {
+      all_seconds[p["phase"].get<std::string>()] += p["seconds"].get<double>();
+      all_runs[p["phase"].get<std::string>()] += p["runs"].get<int>();
+    }
+  const std::size_t sessions = history["sessions"].size();
+  md += fmt::format("## Wall time and machine\n\n| phase | runs done now | runs reused | wall time now (s) | over all {} "
+                    "invocation(s) on this folder: runs, wall time (s) |\n|---|---|---|---|---|\n",
+                    sessions);
+  double all_total = 0;
   for (const auto& p : phases) {
-    md += fmt::format("| {} | {} | {} | {:.1f} |\n", p.name, p.jobs.size(), p.reused, p.seconds);
-    phase_json.push_back({{"phase", p.name}, {"runs", p.jobs.size()}, {"reused", p.reused}, {"seconds", p.seconds}});
+    md += fmt::format("| {} | {} | {} | {:.1f} | {}, {:.1f} |\n", p.name, p.jobs.size(), p.reused, p.seconds,
+                      all_runs[p.name], all_seconds[p.name]);
+    phase_json.push_back({{"phase", p.name}, {"runs", p.jobs.size()}, {"reused", p.reused}, {"seconds", p.seconds},
+                          {"all_sessions_runs", all_runs[p.name]}, {"all_sessions_seconds", all_seconds[p.name]}});
     reused += p.reused;
     ran += static_cast<int>(p.jobs.size());
+    all_total += all_seconds[p.name];
   }
   const unsigned cores = std::thread::hardware_concurrency();
-  md += fmt::format("| report (tables) | | | {:.1f} |\n\nRuns: {} done now, {} reused; {} threads. Machine: {} cores "
-                    "(nproc), {}.\n",
-                    report_seconds, ran, reused, r.jobs, cores, cpu_model());
-  report["timing"] = {{"phases", phase_json}, {"report_seconds", report_seconds}, {"runs_seconds", run_seconds},
-                      {"jobs", r.jobs},       {"nproc", cores},                   {"cpu", cpu_model()}};
+  md += fmt::format("| report (tables) | | | {:.1f} | |\n\nRuns: {} done now, {} reused; {} threads. The runs took {:.0f} s "
+                    "now, {:.0f} s over every invocation (`timing_history.json`; a phase cut by an interrupt is not "
+                    "counted). Machine: {} cores (nproc), {}; load average at the end {}.\n",
+                    report_seconds, ran, reused, r.jobs, run_seconds, all_total, cores, cpu_model(), load_average());
+  report["timing"] = {{"phases", phase_json},  {"report_seconds", report_seconds}, {"runs_seconds", run_seconds},
+                      {"all_sessions_runs_seconds", all_total}, {"sessions", sessions},
+                      {"jobs", r.jobs},        {"nproc", cores},                   {"cpu", cpu_model()},
+                      {"load_average", load_average()}};
   write_file_atomically(r.out / "report.json", report.dump(2) + "\n");
   write_file_atomically(r.out / "report.md", md);
   if (r.figures) {
