@@ -35,6 +35,7 @@ using nlohmann::json;
 constexpr double kTerritoryEpisodeCost = 2.0;
 constexpr int kSpikeEpisodes = 20;  // the TD-std spike: the largest td_std in this many episodes after a change
 constexpr double kFull = 1.0 - 1e-9;
+constexpr int kOracleSpan = 600;  // territory Fig. 7: the oracle's learning span after each change
 
 // The quick budget (--quick): the same plan with shorter training, for CI.
 const std::vector<std::pair<std::string, std::string>> kQuickSets{
@@ -334,10 +335,13 @@ void run_reproduce(const ReproduceRequest& r) {
   for (const auto& j : tplan.train) {
     const std::int64_t llp = std::stoll(j.run.out.filename().string().substr(3));
     fig7_runs[{llp, j.seed}]["learned"] = j.run.out;
-    for (const std::string mode : {"off", "on"}) {
+    for (const std::string mode : {"off", "on", "oracle"}) {
       CrossEvaluationJob k = j;
       k.run.out = territory.out / "fig7" / fmt::format("llp{}-seed{}-{}", llp, j.seed, mode);
       k.run.config.set("switch.mode", mode, "reproduce");
+      // The oracle knows the schedule: on for the first 600 of every 1,000 episodes after a change,
+      // the most a switch learning 60 % of the time could do (docs/results/cross-llp.md).
+      if (mode == "oracle") k.run.config.set("switch.min_on", std::to_string(kOracleSpan), "reproduce");
       k.llp = llp;
       k.label = mode;
       fig7_runs[{llp, j.seed}][mode] = k.run.out;
@@ -648,16 +652,17 @@ void run_reproduce(const ReproduceRequest& r) {
   }
   // Territory Fig. 7.
   {
-    md += "## Territory: the Fig. 7 protocol\n\n`territory-switch-train --set switch.mode=learned|off|on` per LLP and "
-          "switch seed. The defender's mean per-episode |TD mean| and TD std over the episodes after the first change, "
-          "and the learning fraction. Issue 11's criteria per run: learned within 2 % of `on`'s |TD mean|, TD std no "
-          "higher than `off`'s, learning in at most 60 % of the episodes. Figure `fig7.png`.\n\n"
-          "| LLP | seed | learned: abs TD mean / TD std / learning | on | off | learned vs on | learned std <= off |\n"
-          "|---|---|---|---|---|---|---|\n";
+    md += "## Territory: the Fig. 7 protocol\n\n`territory-switch-train --set switch.mode=learned|off|on|oracle` per "
+          "LLP and switch seed. The defender's mean per-episode |TD mean| and TD std over the episodes after the first "
+          "change, and the learning fraction. The oracle (analysis only) learns in the first 600 episodes after each "
+          "change. Issue 11's criteria per run: learned within 2 % of `on`'s |TD mean|, TD std no higher than `off`'s, "
+          "learning in at most 60 % of the episodes. Figure `fig7.png`.\n\n"
+          "| LLP | seed | learned: abs TD mean / TD std / learning | on | off | oracle | learned vs on | learned std <= off "
+          "| oracle vs on |\n|---|---|---|---|---|---|---|---|---|\n";
     json rows = json::array();
     std::map<std::string, std::vector<double>> m, sd, lf;
     std::vector<double> vs_on;
-    int within2 = 0, std_ok = 0, learn_ok = 0;
+    int within2 = 0, std_ok = 0, learn_ok = 0, oracle_within2 = 0;
     for (const auto& [key, runs] : fig7_runs) {
       json row{{"llp", key.first}, {"seed", key.second}};
       for (const auto& [mode, run] : runs) {
@@ -674,27 +679,33 @@ void run_reproduce(const ReproduceRequest& r) {
       std_ok += ok_std;
       learn_ok += row["learned"]["learning_fraction"].get<double>() <= 0.6;
       row["learned_vs_on"] = rel_on;
-      md += fmt::format("| {} | {} | {:.4f} / {:.4f} / {:.0f} % | {:.4f} / {:.4f} | {:.4f} / {:.4f} | {:+.1f} % | {} |\n",
-                        key.first, key.second, l, row["learned"]["td_std"].get<double>(),
-                        100 * row["learned"]["learning_fraction"].get<double>(), o, row["on"]["td_std"].get<double>(),
-                        row["off"]["abs_td_mean"].get<double>(), row["off"]["td_std"].get<double>(), 100 * rel_on,
-                        ok_std ? "yes" : "no");
+      const double oracle = row["oracle"]["abs_td_mean"].get<double>(), oracle_vs_on = o > 0 ? oracle / o - 1 : 0.0;
+      row["oracle_vs_on"] = oracle_vs_on;
+      oracle_within2 += oracle_vs_on <= 0.02;
+      md += fmt::format(
+          "| {} | {} | {:.4f} / {:.4f} / {:.0f} % | {:.4f} / {:.4f} | {:.4f} / {:.4f} | {:.4f} / {:.4f} / {:.0f} % | {:+.1f} % "
+          "| {} | {:+.1f} % |\n",
+          key.first, key.second, l, row["learned"]["td_std"].get<double>(),
+          100 * row["learned"]["learning_fraction"].get<double>(), o, row["on"]["td_std"].get<double>(),
+          row["off"]["abs_td_mean"].get<double>(), row["off"]["td_std"].get<double>(), oracle,
+          row["oracle"]["td_std"].get<double>(), 100 * row["oracle"]["learning_fraction"].get<double>(), 100 * rel_on,
+          ok_std ? "yes" : "no", 100 * oracle_vs_on);
       rows.push_back(row);
     }
     md += "\n| mode | abs TD mean | TD std | learning fraction |\n|---|---|---|---|\n";
     json modes;
-    for (const std::string mode : {"learned", "on", "off"}) {
+    for (const std::string mode : {"learned", "on", "off", "oracle"}) {
       md += fmt::format("| {} | {} | {} | {} |\n", mode, ms(m[mode], "{:.4f}"), ms(sd[mode], "{:.4f}"), ms(lf[mode]));
       modes[mode] = {{"abs_td_mean", spread_json(m[mode])}, {"td_std", spread_json(sd[mode])},
                      {"learning_fraction", spread_json(lf[mode])}};
     }
     const int n = static_cast<int>(rows.size());
     md += fmt::format("\nCriteria met in {}/{} runs (within 2 % of on), {}/{} (std <= off), {}/{} (learning <= 60 %); "
-                      "learned against on: {:+.1f} % on average.\n\n",
-                      within2, n, std_ok, n, learn_ok, n, 100 * spread(vs_on).mean);
+                      "learned against on: {:+.1f} % on average. The oracle is within 2 % of on in {}/{} runs.\n\n",
+                      within2, n, std_ok, n, learn_ok, n, 100 * spread(vs_on).mean, oracle_within2, n);
     report["territory"]["fig7"] = {{"runs", rows}, {"modes", modes}, {"learned_vs_on", spread_json(vs_on)},
                                    {"within_2_percent_of_on", within2}, {"std_at_most_off", std_ok},
-                                   {"learning_at_most_60_percent", learn_ok}};
+                                   {"learning_at_most_60_percent", learn_ok}, {"oracle_within_2_percent_of_on", oracle_within2}};
     if (!fig7_runs.empty()) {
       const auto& first = fig7_runs.begin()->second;
       report["figures"]["fig7"] = {{"learned", rel(first.at("learned"), r.out)}, {"off", rel(first.at("off"), r.out)},

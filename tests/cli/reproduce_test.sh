@@ -39,10 +39,10 @@ for mode in ["learned", "off", "on", "threshold", "scaled-threshold", "cusum", "
 assert h["pretrain"]["runs"][0]["curve"], "no greedy learning curve"
 assert h["per_change"]["fig6"] and h["per_change"]["hard"], "no per-change table"
 assert h["per_change"]["pooled"]["td_std_spike"]["n"] >= 1
-for mode in ["learned", "on", "off"]:
+for mode in ["learned", "on", "off", "oracle"]:
     m = t["fig7"]["modes"][mode]["abs_td_mean"]
     assert m["n"] >= 1 and m["mean"] > 0, mode
-    assert t["deploy"]["modes"][mode]["td_std"]["n"] >= 1, mode
+    assert mode == "oracle" or t["deploy"]["modes"][mode]["td_std"]["n"] >= 1, mode
 assert [p["phase"] for p in r["timing"]["phases"]] == ["pretraining", "switch training", "deployment"]
 PY
 # One cell, command by command: pretrain LLP 6 and deploy the threshold rule on `hard`, seed 11.
