@@ -189,6 +189,7 @@ CrossEvaluationPlan plan_cross_evaluation(const CrossEvaluationRequest& r) {
       for (auto p : r.pretrain_seeds) {
         Job j = base("switch-train", s, r.out / "switch-train" / fmt::format("llp{}-seed{}", p, s));
         j.run.llp = llp_of(p);
+        j.llp = p;
         j.weight = switch_train_weight(j.run.config);
         train.push_back(std::move(j));
       }

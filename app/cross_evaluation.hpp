@@ -51,7 +51,7 @@ const std::vector<DeploymentSchedule>& deployment_schedules();
 struct CrossEvaluationJob {
   RunRequest run;
   double weight = 1;  // episodes, for the progress bar's ETA
-  std::int64_t llp = 0;  // pretraining seed (deployment runs)
+  std::int64_t llp = 0;  // pretraining seed (deployment runs, and switch training for one LLP)
   std::string schedule, label;  // deployment runs
   std::int64_t seed = 0;
 };

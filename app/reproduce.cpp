@@ -30,9 +30,16 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// Hallway episodes per territory episode of about the same cost (roughly measured; the territory's
-// 14,641-rule system against the hallway's shorter episodes), so that the ETA holds over both games.
-constexpr double kTerritoryEpisodeCost = 2.0;
+// The cost of an episode (a weight unit of the plan: switch training counts its candidates and
+// validations) relative to a hallway deployment episode, roughly measured on this machine, so that
+// the progress bar's ETA holds over a mix of phases and games: pretraining episodes start long
+// (an untrained LLP times out), territory episodes are short.
+double episode_cost(const std::string& experiment) {
+  if (experiment == "hallway-pretrain") return 1.6;
+  if (experiment == "hallway-switch-train") return 0.9;
+  if (experiment.rfind("territory", 0) == 0) return 0.7;
+  return 1.0;
+}
 constexpr int kSpikeEpisodes = 20;  // the TD-std spike: the largest td_std in this many episodes after a change
 constexpr double kFull = 1.0 - 1e-9;
 constexpr int kOracleSpan = 600;  // territory Fig. 7: the oracle's learning span after each change
@@ -148,9 +155,7 @@ struct Phase {
   int reused = 0;
 };
 
-double cost(const CrossEvaluationJob& j) {
-  return j.weight * (j.run.experiment.rfind("territory", 0) == 0 ? kTerritoryEpisodeCost : 1.0);
-}
+double cost(const CrossEvaluationJob& j) { return j.weight * episode_cost(j.run.experiment); }
 
 std::string cpu_model() {
   std::ifstream in("/proc/cpuinfo");
@@ -193,28 +198,30 @@ void add_change_stats(const json& change, const Series& s, ChangeStats& st) {
   }
   if (!failure) return;  // a change the policy survived: no reaction or recovery to measure
   ++st.failed;
+  // The team switch decides for both agents, and success in the hallway is the team's: the first
+  // agent of the summary speaks for the team.
+  const std::size_t i0 = static_cast<std::size_t>(s.agent(change["agents"].begin().key()));
   if (learning) {
     st.on_after_change.push_back(*learning - begin);
     int on = *failure;  // learning at or after the first failure (0 when it was on already)
-    while (on <= end && !s.learning[0][on - 1]) ++on;
+    while (on <= end && !s.learning[i0][on - 1]) ++on;
     if (on <= end) st.on_after_failure.push_back(on - *failure);
   } else {
     ++st.never_on;
   }
   // Learning episodes from the change until the last-100 success is back at 0.95 (the summary's
-  // recovered_episode) and at 1 (100 successes in a row), for the first agent (the team switch
-  // decides for both, and success in the hallway is the team's).
+  // recovered_episode) and at 1 (100 successes in a row).
   const json& a0 = change["agents"].begin().value();
   auto learning_until = [&](int stop) {
     int n = 0;
-    for (int e = begin; e < stop; ++e) n += s.learning[0][e - 1];
+    for (int e = begin; e < stop; ++e) n += s.learning[i0][e - 1];
     return static_cast<double>(n);
   };
   if (a0["recovered_episode"].is_null()) ++st.not_95;
   else st.learning_to_95.push_back(learning_until(a0["recovered_episode"].get<int>()));
   std::optional<int> dipped, full;
   for (int e = begin; e <= end; ++e) {
-    const double r = s.success_ratio[0][e - 1];
+    const double r = s.success_ratio[i0][e - 1];
     if (r < kFull && !dipped) dipped = e;
     if (dipped && !full && r >= kFull) full = e;
   }
@@ -333,7 +340,7 @@ void run_reproduce(const ReproduceRequest& r) {
   std::vector<CrossEvaluationJob> fig7;
   std::map<std::pair<std::int64_t, std::int64_t>, std::map<std::string, fs::path>> fig7_runs;  // (llp, seed) -> mode -> run
   for (const auto& j : tplan.train) {
-    const std::int64_t llp = std::stoll(j.run.out.filename().string().substr(3));
+    const std::int64_t llp = j.llp;
     fig7_runs[{llp, j.seed}]["learned"] = j.run.out;
     for (const std::string mode : {"off", "on", "oracle"}) {
       CrossEvaluationJob k = j;

@@ -5,6 +5,12 @@
 # - a reproduction killed (SIGKILL) at a random moment and restarted writes the same report.json
 #   (timing aside) and report.md (its timing section aside) as the uninterrupted one.
 source "$(dirname "$0")/common.sh"
+# Bad arguments: one line naming what was wrong, exit 2, nothing run.
+for bad in "--seeds 0" "--jobs 0"; do
+  set +e; out=$(run_t 30 "$TDSWITCH" reproduce --out "$WORK/bad" $bad 2>&1); rc=$?; set -e
+  [ $rc -eq 2 ] || fail "reproduce $bad: exit $rc, expected 2 ($out)"
+  echo "$out" | grep -q -- "${bad% *}" || fail "reproduce $bad: the message does not name ${bad% *}: $out"
+done
 start=$(date +%s%N)
 run_t 300 "$TDSWITCH" reproduce --out "$WORK/a" --quick --quiet
 quick_ms=$(( ($(date +%s%N) - start) / 1000000 ))
