@@ -136,6 +136,12 @@ Series read_series(const fs::path& path) {
 }
 
 json spread_json(const std::vector<double>& v) { return to_json(spread(v)); }
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
 std::string ms(const std::vector<double>& v, const char* f = "{:.3f}") {  // "mean (sd)"
   if (v.empty()) return "-";
   const Spread s = spread(v);
@@ -262,16 +268,18 @@ json territory_metrics(const fs::path& run) {
   const Series series = read_series(run / "episodes.csv");
   const int d = series.agent("defender");
   const int first = s["changes"].empty() ? 1 : s["changes"][0]["episode"].get<int>();
-  double abs_mean = 0, std_sum = 0;
+  double abs_mean = 0, std_sum = 0, learning = 0;
   int n = 0;
   for (std::size_t e = static_cast<std::size_t>(first - 1); e < series.td_mean[d].size(); ++e, ++n) {
     abs_mean += std::abs(series.td_mean[d][e]);
     std_sum += series.td_std[d][e];
+    learning += series.learning[d][e];
   }
   return {{"first_change", first},
           {"abs_td_mean", n ? abs_mean / n : 0.0},
           {"td_std", n ? std_sum / n : 0.0},
-          {"learning_fraction", s["team"]["learning_episodes"].get<double>() / s["team"]["episodes"].get<double>()},
+          {"learning_fraction", n ? learning / n : 0.0},  // the defender's, as the other two
+          {"team_learning_fraction", s["team"]["learning_episodes"].get<double>() / s["team"]["episodes"].get<double>()},
           {"invader_win_ratio", s["agents"]["invader"]["success_overall"].get<double>()}};
 }
 
@@ -442,14 +450,22 @@ void run_reproduce(const ReproduceRequest& r) {
       row["first_checkpoint_95"] = f95 ? json(*f95) : json(nullptr);
       if (f95) first95.push_back(*f95);
       row["greedy_evaluation"] = s.contains("greedy_evaluation") ? s["greedy_evaluation"]["success_ratio"] : json(nullptr);
-      if (!row["greedy_evaluation"].is_null()) greedy.push_back(row["greedy_evaluation"].get<double>());
-      md += fmt::format("| {} | {} | {} ({}) | {} |\n", j.seed, f95 ? fmt::format("{}", *f95) : "never",
+      const bool in_plan = std::find(pretrain_seeds.begin(), pretrain_seeds.end(), j.seed) != pretrain_seeds.end();
+      row["for_multi_llp_switch_only"] = !in_plan;
+      if (!in_plan) {  // LLPs 1-3 of the multi-LLP switch: listed, not in the plan's means
+        if (f95) first95.pop_back();
+        if (row.contains("kept_greedy_success")) kept.pop_back();
+      } else if (!row["greedy_evaluation"].is_null()) {
+        greedy.push_back(row["greedy_evaluation"].get<double>());
+      }
+      md += fmt::format("| {}{} | {} | {} ({}) | {} |\n", j.seed, in_plan ? "" : " (multi-LLP switch)", f95 ? fmt::format("{}", *f95) : "never",
                         row.value("kept_episode", json(nullptr)).dump(),
                         row.contains("kept_greedy_success") ? fmt::format("{:.2f}", row["kept_greedy_success"].get<double>()) : "-",
                         row["greedy_evaluation"].is_null() ? "-" : fmt::format("{:.3f}", row["greedy_evaluation"].get<double>()));
       rows.push_back(row);
     }
-    md += fmt::format("| mean (sd) | {} | ({}) | {} |\n\n", ms(first95, "{:.0f}"), ms(kept, "{:.3f}"), ms(greedy));
+    md += fmt::format("| mean (sd), seeds {} | {} | ({}) | {} |\n\n", join(pretrain_seeds), ms(first95, "{:.0f}"),
+                      ms(kept, "{:.3f}"), ms(greedy));
     report["hallway"]["pretrain"] = {{"runs", rows},
                                      {"kept_greedy_success", spread_json(kept)},
                                      {"greedy_evaluation", spread_json(greedy)}};
@@ -617,13 +633,15 @@ void run_reproduce(const ReproduceRequest& r) {
         "level before the change ({:.3f}). The paper reports one spike to 2.07 (Fig. 5) and a std settling near 0.3 "
         "after a large change (Fig. 6): its TD scale is about ten times ours, which SPEC's prototype found too (it "
         "never saw 2.07). The TD scale follows the reward scale and the critic's inputs, which the paper does not "
-        "fully give, so only the rise relative to the level before a change compares. Learning went on {:.1f} episodes "
-        "after a change on average (range {:.0f}-{:.0f}; {} of {} failing segments never turned it on), against the "
-        "paper's 1-14. Recovery to 0.95 took {:.1f} learning episodes on average and to 100 % {:.1f} ({:.0f}-{:.0f}; "
+        "fully give, so only the rise relative to the level before a change compares. Where the policy failed, learning "
+        "went on {:.1f} episodes after the first failure on average (median {:.0f}) and {:.1f} after the change "
+        "(median {:.0f}, range {:.0f}-{:.0f}; the first failure can come long after the change); {} of {} failing "
+        "segments never turned it on. The paper's switch was on within 1-14 episodes of its changes. Recovery to 0.95 took {:.1f} learning episodes on average and to 100 % {:.1f} ({:.0f}-{:.0f}; "
         "{} segments not back at 100 % before the next change), against the paper's 3-5 for small changes and "
         "134-184 for large ones: the paper's counts are single runs, ours are over every run that failed.\n\n",
-        spike.mean, spike.min, spike.max, before.mean > 0 ? spike.mean / before.mean : 0.0, before.mean, on.mean, on.min,
-        on.max, pooled.never_on, pooled.failed, l95.mean, l100.mean, l100.min, l100.max, pooled.not_100);
+        spike.mean, spike.min, spike.max, before.mean > 0 ? spike.mean / before.mean : 0.0, before.mean,
+        spread(pooled.on_after_failure).mean, median(pooled.on_after_failure), on.mean, median(pooled.on_after_change),
+        on.min, on.max, pooled.never_on, pooled.failed, l95.mean, l100.mean, l100.min, l100.max, pooled.not_100);
     per["pooled"] = change_stats_json(pooled);
     report["hallway"]["per_change"] = per;
   }
@@ -660,8 +678,8 @@ void run_reproduce(const ReproduceRequest& r) {
   // Territory Fig. 7.
   {
     md += "## Territory: the Fig. 7 protocol\n\n`territory-switch-train --set switch.mode=learned|off|on|oracle` per "
-          "LLP and switch seed. The defender's mean per-episode |TD mean| and TD std over the episodes after the first "
-          "change, and the learning fraction. The oracle (analysis only) learns in the first 600 episodes after each "
+          "LLP and switch seed. The defender's mean per-episode |TD mean| and TD std, and the share of its episodes "
+          "with learning on, over the episodes after the first change. The oracle (analysis only) learns in the first 600 episodes after each "
           "change. Issue 11's criteria per run: learned within 2 % of `on`'s |TD mean|, TD std no higher than `off`'s, "
           "learning in at most 60 % of the episodes. Figure `fig7.png`.\n\n"
           "| LLP | seed | learned: abs TD mean / TD std / learning | on | off | oracle | learned vs on | learned std <= off "
@@ -724,8 +742,8 @@ void run_reproduce(const ReproduceRequest& r) {
     json cross = score_cross_evaluation(territory, tplan, run_seconds);
     md += "## Territory: deployment (`territory-deploy`, schedule `shifts`)\n\nFrozen switches per LLP and switch "
           "seed, deployed on seeds " + join(deploy_seeds) +
-          ". The defender's |TD mean| and TD std after the first change, the learning fraction and the invader's "
-          "win ratio, over runs.\n\n| mode | runs | abs TD mean | TD std | learning fraction | invader win ratio |\n"
+          ". The defender's |TD mean|, TD std and share of episodes with learning on after the first change, and "
+          "the invader's win ratio, over runs.\n\n| mode | runs | abs TD mean | TD std | learning fraction | invader win ratio |\n"
           "|---|---|---|---|---|---|\n";
     std::map<std::string, std::vector<double>> m, sd, lf, w;
     std::vector<std::string> order;
