@@ -561,9 +561,14 @@ void run_reproduce(const ReproduceRequest& r) {
     }
     md += "\n";
     report["hallway"]["deploy"] = cross;
-    for (const auto& j : hplan.deploy)
-      if (j.schedule == "fig6" && j.label == "learned-st1" && j.llp == pretrain_seeds.front() && j.seed == deploy_seeds.front())
-        report["figures"]["fig6"] = {{"run", rel(j.run.out, r.out)}, {"agent", "sharon"}};
+    // Fig. 6: the first switch's run on fig6 with the lowest success (the first of equals), so that
+    // the figure shows a change that breaks the policy when there is one.
+    double lowest = 2;
+    for (const auto& run : cross["runs"])
+      if (run["schedule"] == "fig6" && run["label"] == "learned-st1" && run["success"].get<double>() < lowest) {
+        lowest = run["success"].get<double>();
+        report["figures"]["fig6"] = {{"run", run["out"]}, {"agent", "sharon"}};
+      }
   }
   // Per change, beside the paper.
   {
