@@ -127,8 +127,8 @@ std::string error_line(const fs::path& log) {
   return said;
 }
 
-// Two launches with one run id would read each other's samples: refuse an id that some participant
-// of the domain already announces. Discovery on one host answers in milliseconds; `window` bounds the
+// Two launches with one run id would read each other's samples: refuse an id whose plant or
+// launcher some participant of the domain already announces. Discovery on one host answers in milliseconds; `window` bounds the
 // wait for a quiet domain. The participant is gone again before any fork.
 void refuse_live_run(const std::string& run, int domain, std::chrono::milliseconds window) {
   runtime::ParticipantOptions anonymous;  // no identity: it does not count as a member of the run
@@ -138,8 +138,10 @@ void refuse_live_run(const std::string& run, int domain, std::chrono::millisecon
   const auto until = std::chrono::steady_clock::now() + window;
   while (std::chrono::steady_clock::now() < until) {
     barrier.update();
+    // Live means another launch or plant: a stray participant claiming some other role of the run
+    // is the nodes' to refuse (duplicate roles) or to ignore (the sender gate).
     const auto roles = barrier.present_roles();
-    if (!roles.empty()) {
+    if (barrier.present("plant") || barrier.present("launcher")) {
       std::string list;
       for (const auto& r : roles) list += (list.empty() ? "" : ", ") + r;
       throw std::invalid_argument("--run " + run + ": this run id is live in domain " + std::to_string(domain) +

@@ -57,7 +57,7 @@ struct ControllerNode::Endpoints {
 };
 
 ControllerNode::ControllerNode(ControllerNodeOptions options, controllers::LlpAgent& agent)
-    : options_(std::move(options)), protocol_(agent, options_.observation_size) {}
+    : options_(std::move(options)), protocol_(agent, options_.observation_size, options_.pacing == Pacing::kRealtime) {}
 
 ControllerNode::~ControllerNode() = default;
 

@@ -5,8 +5,10 @@
 
 namespace tdswitch::deploy {
 
-ControllerProtocol::ControllerProtocol(controllers::LlpAgent& agent, int observation_size)
-    : agent_(agent), size_(static_cast<std::size_t>(observation_size)), deferred_values_(size_) {}
+ControllerProtocol::ControllerProtocol(controllers::LlpAgent& agent, int observation_size, bool steps_may_skip)
+    : agent_(agent), size_(static_cast<std::size_t>(observation_size)), deferred_values_(size_) {
+  steps_may_skip_ = steps_may_skip;
+}
 
 bool ControllerProtocol::start(int episode, bool learning) {
   if (episode <= started_) {
@@ -72,8 +74,8 @@ Reply ControllerProtocol::handle(const Observation& o) {
     ++drops_.stale;  // an older step, or any step after the episode's last
     return Reply::kDrop;
   }
-  if (o.step != last_step_ + 1) {
-    ++drops_.future;  // skips a step: the plant never does
+  if (o.step != last_step_ + 1 && !steps_may_skip_) {
+    ++drops_.future;  // skips a step: the plant never does in lockstep
     return Reply::kDrop;
   }
   last_step_ = o.step;

@@ -57,8 +57,10 @@ enum class Reply : std::uint8_t {
 
 class ControllerProtocol final {
  public:
-  // `observation_size`: the game's observation length for one agent.
-  ControllerProtocol(controllers::LlpAgent& agent, int observation_size);
+  // `observation_size`: the game's observation length for one agent. `steps_may_skip`: real time,
+  // where the plant ticks on without a late answer and a lost observation leaves a gap; in
+  // lockstep the plant never skips a step, so a gap is refused.
+  ControllerProtocol(controllers::LlpAgent& agent, int observation_size, bool steps_may_skip = false);
 
   // An EpisodeStart that names this agent's learning flag; false (counted, ignored) unless it is
   // the next episode's and the current one is over.
@@ -85,6 +87,7 @@ class ControllerProtocol final {
   int started_ = 0;     // the last episode started
   bool learning_ = false;
   int last_step_ = -1;  // of episode started_
+  bool steps_may_skip_ = false;
   int reported_ = 0;
   DropCounters drops_;
   Command command_;

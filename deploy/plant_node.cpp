@@ -47,14 +47,6 @@ NodeResult PlantNode::configure() {
   if (!link.wait_matched(startup_timeout))
     throw std::runtime_error("the peers of run " + o.run + " were discovered but their endpoints did not match within " +
                              std::to_string(options_.startup_timeout_s) + " s");
-  // Two launches that started with one run id at the same moment both passed the launcher's check.
-  member_->barrier.update();
-  if (const auto twice = member_->barrier.duplicated_roles(); !twice.empty()) {
-    std::string list;
-    for (const auto& r : twice) list += (list.empty() ? "" : ", ") + r;
-    throw std::runtime_error("run " + o.run + ": more than one process claims " + list +
-                             " (two launches with one run id?)");
-  }
   entities_->stats = std::make_unique<LoopStatsPublisher>(member_->participant, o.run, "plant", options_.process, o.pacing,
                                                           o.period);
   entities_->agents = std::make_unique<DdsAgentPort>(link);

@@ -101,6 +101,16 @@ TEST_F(ControllerProtocolTest, AStartMidEpisodeDoesNotChangeLearning) {
   EXPECT_FALSE(protocol_.report().learning_on) << "learning changed mid-episode";
 }
 
+TEST_F(ControllerProtocolTest, InRealTimeALostObservationLeavesAGapThatIsAnswered) {
+  ControllerProtocol realtime(agent_, 1, /*steps_may_skip=*/true);
+  ASSERT_TRUE(realtime.start(1, false));
+  const std::vector<double> v{0.25};
+  EXPECT_EQ(realtime.observe({1, 0, StepStatus::kFirst, v, 0.0}), Reply::kCommand);
+  EXPECT_EQ(realtime.observe({1, 3, StepStatus::kRunning, v, 0.0}), Reply::kCommand) << "steps 1 and 2 were lost";
+  EXPECT_EQ(realtime.observe({1, 2, StepStatus::kRunning, v, 0.0}), Reply::kDrop) << "an older step after a newer one";
+  EXPECT_EQ(realtime.command().step, 3);
+}
+
 TEST_F(ControllerProtocolTest, AStepThatSkipsAheadOrAFarObservationIsNotApplied) {
   ASSERT_TRUE(protocol_.start(1, false));
   EXPECT_EQ(observe(1, 0, StepStatus::kFirst, 0.25), Reply::kCommand);
