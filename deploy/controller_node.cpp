@@ -156,6 +156,7 @@ NodeResult ControllerNode::run() {
       stalled_s = std::chrono::duration<double>(late).count();
     }
     std::unique_lock lock(mutex_);
+    e.stats->set_drops(loop_stats_drops(protocol_.drops()));  // the listener counts under this lock
     if (const auto error = listener_->error()) {
       lock.unlock();
       listener_->detach_all();

@@ -61,6 +61,7 @@ const PortCounters& PlantNode::counters() const { return entities_->link.counter
 const LoopRecorder& PlantNode::ticks() const { return entities_->link.ticks(); }
 
 void PlantNode::publish_results(std::span<const plant::EpisodeRecord> records) {
+  entities_->stats->set_drops(loop_stats_drops(entities_->link.counters().drops));
   const auto& names = options_.link.agents;
   for (const auto& r : records) {
     const std::string outcome(plant::outcome_name(r.outcome));

@@ -16,6 +16,7 @@
 
 #include "deploy/drop_counters.hpp"
 #include "runtime/discovery.hpp"
+#include "runtime/loop_stats.hpp"
 
 namespace tdswitch::deploy {
 
@@ -44,5 +45,10 @@ class SenderGate final {
   std::vector<Bound> bound_;  // role -> the first participant that wrote for it
   Seen stranger_;             // the last writer whose participant holds no role of this run
 };
+
+// A node's drops as its LoopStats carries them.
+inline runtime::DropTally loop_stats_drops(const DropCounters& d) {
+  return {d.invalid, d.wrong_run, d.stale, d.future, d.duplicate, d.unknown_agent, d.foreign_writer};
+}
 
 }  // namespace tdswitch::deploy

@@ -98,6 +98,7 @@ NodeResult SwitchNode::run() {
           last_seen = std::chrono::steady_clock::now();
       });
     }
+    e.stats.set_drops(loop_stats_drops(reports_.drops()));
     while (reports_.next() <= options_.episodes) {
       const int episode = reports_.next();
       const auto td = reports_.take_complete();

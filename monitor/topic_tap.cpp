@@ -72,7 +72,15 @@ Json to_json(const tdswitch_msg_LoopStats& s) {
           {"lateness", percentiles(s.lateness)},
           {"exec", percentiles(s.exec)},
           {"missed_periods", s.missed_periods},
-          {"deadline_misses", s.deadline_misses}};
+          {"deadline_misses", s.deadline_misses},
+          {"dropped",
+           {{"invalid", s.dropped.invalid},
+            {"wrong_run", s.dropped.wrong_run},
+            {"stale", s.dropped.stale},
+            {"future", s.dropped.future},
+            {"duplicate", s.dropped.duplicate},
+            {"unknown_agent", s.dropped.unknown_agent},
+            {"foreign_writer", s.dropped.foreign_writer}}}};
 }
 
 Json to_json(const tdswitch_msg_EpisodeResult& s) {

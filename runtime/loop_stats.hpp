@@ -26,6 +26,12 @@ struct LoopCounters {
   std::uint64_t missed_periods = 0;   // real time: ticks skipped because an iteration overran
 };
 
+// The node's refused samples per reason, as LoopStats carries them (DropCounts in the IDL).
+struct DropTally {
+  std::uint64_t invalid = 0, wrong_run = 0, stale = 0, future = 0, duplicate = 0, unknown_agent = 0,
+                foreign_writer = 0;
+};
+
 class LoopStatsPublisher final {
  public:
   LoopStatsPublisher(const Participant& participant, std::string run, std::string role, std::string process,
@@ -45,6 +51,11 @@ class LoopStatsPublisher final {
     counters_.store(counters);
   }
   void count_iteration() { iterations_.fetch_add(1, std::memory_order_relaxed); }
+  // Set by the node's own thread at its safe points; published with the next sample.
+  void set_drops(const DropTally& drops) {
+    std::lock_guard lock(drops_mutex_);
+    drops_ = drops;
+  }
 
   void stop() {
     {
@@ -82,6 +93,11 @@ class LoopStatsPublisher final {
       copy(t.lateness, s.lateness);
       copy(t.exec, s.exec);
     }
+    {
+      std::lock_guard drops_lock(drops_mutex_);
+      s.dropped = {drops_.invalid, drops_.wrong_run,  drops_.stale,         drops_.future,
+                   drops_.duplicate, drops_.unknown_agent, drops_.foreign_writer};
+    }
     writer_.try_write(s);  // best effort: a lost sample is replaced a second later
   }
 
@@ -93,6 +109,8 @@ class LoopStatsPublisher final {
   std::atomic<const LoopCounters*> counters_{nullptr};
   std::atomic<const LoopRecorder*> ticks_{nullptr};
   std::atomic<std::uint64_t> iterations_{0};
+  std::mutex drops_mutex_;
+  DropTally drops_;
   std::mutex mutex_;
   std::condition_variable wake_;
   bool stopping_ = false;

@@ -8,11 +8,16 @@ run="$RUN_PREFIX-rogue-rt"
 timeout 60 "$ROGUE" "$run" diana 40 0 rogue 0.01 > "$T/rogue.out" 2>&1 &  # hallway.dt: the run's deadline QoS
 rogue=$!
 STARTED+=($rogue)
+# Every node's LoopStats carries its drops per reason: watched here as a user would.
+timeout 60 "$TDSWITCH_BIN/tdswitch-monitor" --run "$run" --timeout 30 echo LoopStats --json > "$T/stats.jsonl" 2> "$T/monitor.err" &
+monitor=$!
+STARTED+=($monitor)
 timeout 90 "$TDSWITCH_BIN/tdswitch-launch" hallway-deploy --out "$T/rt" --run "$run" --pace realtime \
   --episodes 3 --set hallway.horizon=1 --seed 5 --llp "$LLP" --hlp "$HLP" --quiet \
   || { tail -n 5 "$T"/rt/logs/*.log >&2; fail "tdswitch-launch failed: a node exited"; }
-kill -TERM "$rogue" 2>/dev/null || true
+kill -TERM "$rogue" "$monitor" 2>/dev/null || true
 wait "$rogue" || true
+wait "$monitor" || true
 cat "$T/rogue.out"
 [ "$(rows "$T/rt/episodes.csv")" -eq 7 ] || fail "not every episode on disk"
 python3 - "$T/rt/summary.json" <<'PY'
@@ -27,4 +32,17 @@ for role, n in s["nodes"].items():
     assert n["status"] == "complete", role
     assert n["dropped"]["foreign_writer"] > 0 and n["dropped"]["invalid"] == 0, role
 PY
-echo "OK: real time, rogue samples refused and counted in every node, no node exited"
+python3 - "$T/stats.jsonl" <<'PY'
+import json, sys
+last = {}
+for line in open(sys.argv[1]):
+    line = line.strip()
+    if line.startswith("{"):
+        s = json.loads(line)
+        last[s["participant"]] = s["dropped"]
+for role in ("plant", "controller/diana", "controller/sharon", "switch/team"):
+    assert role in last, f"no LoopStats from {role}: {sorted(last)}"
+    print("LoopStats", role + ":", last[role])
+    assert last[role]["foreign_writer"] > 0, f"{role}'s LoopStats counts no foreign writer"
+PY
+echo "OK: real time, rogue samples refused and counted in every node (summary and LoopStats), no node exited"
