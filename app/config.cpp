@@ -60,12 +60,19 @@ size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-// A value or key as it is quoted in a message: a long one is cut, so that a 10 MB value gives a
-// one-line error.
+// A value or key as it is quoted in a message: a long one is cut and control characters are
+// escaped (a YAML block scalar holds newlines), so that a 10 MB value gives a one-line error.
 std::string quoted(const std::string& text) {
   constexpr size_t kMax = 60;
-  if (text.size() <= kMax) return text;
-  return fmt::format("{}... ({} characters)", text.substr(0, kMax), text.size());
+  std::string out;
+  for (const char c : text.substr(0, kMax)) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') out += "\\n";
+    else if (u < 0x20 || u == 0x7f) out += fmt::format("\\x{:02x}", u);
+    else out += c;
+  }
+  if (text.size() <= kMax) return out;
+  return fmt::format("{}... ({} characters)", out, text.size());
 }
 
 const KeySpec& spec_of(const std::string& key) {
@@ -366,6 +373,19 @@ void Config::set_assignment(const std::string& assignment) {
   set(assignment.substr(0, eq), assignment.substr(eq + 1), "--set");
 }
 
+namespace {
+
+void load_root(Config& config, const YAML::Node& root, const std::string& origin) {
+  if (root.IsNull()) return;  // an empty file changes nothing
+  try {
+    load_node(config, root, "", origin);
+  } catch (const YAML::Exception& e) {  // e.g. a value yaml-cpp cannot convert: name the file
+    throw ConfigError(fmt::format("config ({}): {}", origin, e.what()));
+  }
+}
+
+}  // namespace
+
 void Config::load_yaml_file(const std::filesystem::path& path) {
   YAML::Node root;
   try {
@@ -375,12 +395,17 @@ void Config::load_yaml_file(const std::filesystem::path& path) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(fmt::format("config ({}): not valid YAML: {}", path.string(), e.what()));
   }
-  if (root.IsNull()) return;  // an empty file changes nothing
+  load_root(*this, root, path.string());
+}
+
+void Config::load_yaml_text(const std::string& text, const std::string& origin) {
+  YAML::Node root;
   try {
-    load_node(*this, root, "", path.string());
-  } catch (const YAML::Exception& e) {  // e.g. a value yaml-cpp cannot convert: name the file
-    throw ConfigError(fmt::format("config ({}): {}", path.string(), e.what()));
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("config ({}): not valid YAML: {}", origin, e.what()));
   }
+  load_root(*this, root, origin);
 }
 
 const Config::Value& Config::get(const std::string& key) const {

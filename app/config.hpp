@@ -47,6 +47,8 @@ class Config final {
   // "key=value", as given to --set.
   void set_assignment(const std::string& assignment);
   void load_yaml_file(const std::filesystem::path& path);
+  // The text of a YAML file; `origin` names it in the errors. Throws ConfigError only.
+  void load_yaml_text(const std::string& text, const std::string& origin);
 
   std::int64_t integer(const std::string& key) const;
   double real(const std::string& key) const;  // also reads integer keys

@@ -92,7 +92,7 @@ double PolicyFile::meta_value(const std::string& key, const std::string& source)
   throw PolicyFileError("policy file " + source + ": no metadata '" + key + "'");
 }
 
-void write_policy_file(const std::filesystem::path& path, const PolicyFile& file) {
+std::string policy_file_bytes(const PolicyFile& file) {
   Writer payload;
   payload.put_string(file.kind);
   payload.put(static_cast<std::uint32_t>(file.meta.size()));
@@ -118,13 +118,16 @@ void write_policy_file(const std::filesystem::path& path, const PolicyFile& file
   whole.put(static_cast<std::uint64_t>(payload.bytes().size()));
   whole.bytes() += payload.bytes();
   whole.put(fnv1a(payload.bytes()));
+  return std::move(whole.bytes());
+}
 
+void write_policy_file(const std::filesystem::path& path, const PolicyFile& file) {
+  const std::string bytes = policy_file_bytes(file);
   const std::string target = path.string();
   const std::string tmp = target + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0)
     throw PolicyFileError("cannot write policy file " + target + ": " + std::strerror(errno));
-  const std::string& bytes = whole.bytes();
   size_t done = 0;
   bool ok = true;
   while (ok && done < bytes.size()) {
@@ -163,6 +166,10 @@ PolicyFile read_policy_file(const std::filesystem::path& path) {
   std::string bytes(static_cast<size_t>(file_size), '\0');
   if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
     throw PolicyFileError("cannot read policy file " + source + ": " + std::strerror(errno));
+  return parse_policy_file(bytes, source);
+}
+
+PolicyFile parse_policy_file(const std::string& bytes, const std::string& source) {
   constexpr size_t kHeader = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
   if (bytes.size() < kHeader || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     throw PolicyFileError("policy file " + source + ": not a tdswitch policy file");

@@ -46,7 +46,16 @@ struct PolicyFile {
 inline constexpr std::uintmax_t kMaxPolicyFileBytes = 256u << 20;
 
 void write_policy_file(const std::filesystem::path& path, const PolicyFile& file);
+// Refuses a path that is not a regular file or holds more than kMaxPolicyFileBytes, then
+// parse_policy_file on its bytes.
 PolicyFile read_policy_file(const std::filesystem::path& path);
+
+// The file's bytes, as write_policy_file writes them.
+std::string policy_file_bytes(const PolicyFile& file);
+// The bytes of a file as read_policy_file reads them; `source` names it in the errors. Throws
+// PolicyFileError on anything but a well-formed file of this version with finite values (the
+// checksum proves integrity, not sense). parse_policy_file(policy_file_bytes(f)) == f.
+PolicyFile parse_policy_file(const std::string& bytes, const std::string& source);
 
 // Throws PolicyFileError unless `entry` has exactly `inputs` and inputs-many rules' parameters.
 void check_entry_shape(const PolicyEntry& entry, const std::vector<FuzzyPartition>& inputs,

@@ -1,0 +1,112 @@
+seed: 1
+hallway:
+  length: 15
+  dt: 0.01
+  horizon: 30
+  force_max: 2
+  start_max: 5
+  tolerance: 0.25
+  w: 0.98
+  reward_success: 15
+  reward_alone: 3
+  mass: 1
+  friction: 0.1
+  mfs: 7
+  velocity_min: -1
+  velocity_max: 3
+  partner_range: 5
+llp:
+  alpha: 0.1
+  beta: 0.05
+  sigma: 0.5
+  gamma: 0.7
+territory:
+  field: 10
+  dt: 0.1
+  horizon: 100
+  steer_max: 0.7853981633974483
+  capture_radius: 0.5
+  goal_radius: 0.5
+  min_separation: 2
+  w_invader: 0.5
+  w_defender: 0.5
+  v_invader: 1
+  v_defender: 1
+  l_invader: 1
+  l_defender: 1
+  mfs: 11
+env:
+  schedule: default
+  change_every: 1000
+  mass_min: 0.1
+  mass_max: 3
+  friction_min: 0.01
+  friction_max: 0.5
+  speed_min: 0.6
+  speed_max: 1.4
+  l_min: 0.25
+  l_max: 1.5
+  seed: 0
+switch:
+  mode: learned
+  scope: agent
+  team_combine: mean
+  threshold: 0.12
+  detector_span: 20
+  scaled_threshold: 6
+  cusum_k: 2
+  cusum_h: 100
+  ph_delta: 1
+  ph_lambda: 50
+  adwin_delta: 0.002
+  adwin_scaled: false
+  rule: bernoulli
+  mfs: 11
+  mu_range: 0.02
+  sigma_max: 0.3
+  a: 0.01
+  d: 0.05
+  cost_on: 1.5
+  filter: 0.95
+  min_on: 100
+  input: change
+  reward: td
+  explore_floor: 0
+  scaled_a: 3
+  scaled_d: 3
+  scaled_range: 10
+  baseline: 0.995
+  change_range: 1
+  gamma: 0.995
+  alpha: 1
+  beta: 0.5
+  sigma: 0.5
+  weight_clip: 5
+  calibrate: true
+  calibration_episodes: 300
+  calibration_sigma_range: 10
+  calibration_mu_range: 2
+  calibration_a: 1
+  calibration_d: 3
+pretrain:
+  episodes: 50000
+  eval_episodes: 200
+  checkpoint_every: 0
+  checkpoint_episodes: 100
+switch_train:
+  episodes: 50000
+  change_every: 1000
+  reset_llp: false
+  validate_every: 0
+  validation_episodes: 3000
+  validation_change_every: 250
+  candidates: 1
+  validation_screen: false
+  screen_episodes: 20
+  validation_learning_cost: 0.1
+  validation_reaction_weight: 0.1
+deploy:
+  episodes: 2500
+auto:
+  pretrain_episodes: 50000
+  switch_train_episodes: 50000

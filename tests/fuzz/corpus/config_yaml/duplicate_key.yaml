@@ -1,0 +1,3 @@
+llp:
+  alpha: 0.3
+  alpha: 0.4

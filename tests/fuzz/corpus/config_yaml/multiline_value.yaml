@@ -1,0 +1,4 @@
+switch:
+  mode: |
+    learned
+    off

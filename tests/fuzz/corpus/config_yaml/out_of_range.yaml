@@ -1,0 +1,1 @@
+hallway: {dt: 0}
