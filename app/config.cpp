@@ -76,10 +76,12 @@ std::string quoted(const std::string& text) {
 }
 
 const KeySpec& spec_of(const std::string& key) {
+  for (const auto& s : config_schema())
+    if (s.name == key) return s;
+  // Only an unknown key pays for the edit distances (a whole config file is a hundred look-ups).
   const KeySpec* nearest = nullptr;
   size_t best = 4;  // suggest only close spellings
   for (const auto& s : config_schema()) {
-    if (s.name == key) return s;
     const size_t d = edit_distance(s.name, key);
     if (d < best) best = d, nearest = &s;
   }

@@ -19,10 +19,10 @@ bool ControllerProtocol::start(int episode, bool learning) {
 
 namespace {
 
-// What the LLP may be fed: finite inputs and reward, and a status the driver sends.
+// What the LLP may be fed: finite inputs, a reward within kMaxReward, and a status the driver sends.
 bool well_formed(const Observation& o) {
   if (static_cast<std::uint8_t>(o.status) > static_cast<std::uint8_t>(msg::StepStatus::kTimeout)) return false;
-  if (!std::isfinite(o.reward)) return false;
+  if (!(std::fabs(o.reward) <= ControllerProtocol::kMaxReward)) return false;  // NaN too
   return std::all_of(o.values.begin(), o.values.end(), [](double v) { return std::isfinite(v); });
 }
 

@@ -4,7 +4,8 @@
 // its agent is answered with a command (the LLP's action and TD), and after the last step of an
 // episode also with the EpisodeReport. A repeated observation (the plant re-sends after 100 ms
 // without an answer) is answered with the last command again; an older one, one of another
-// episode or one of the wrong size is dropped and counted. An observation of an episode whose
+// episode or one of the wrong size is dropped and counted, one with a non-finite value or an absurd
+// reward refused as invalid. An observation of an episode whose
 // EpisodeStart has not arrived yet is kept (the last one only) and answered once it has.
 #include <cstdint>
 #include <optional>
@@ -49,6 +50,12 @@ enum class Reply : std::uint8_t {
 
 class ControllerProtocol final {
  public:
+  // The largest reward magnitude fed to the LLP: far above any game's (the configuration bounds each
+  // hallway reward term to 1e9, a territory reward to the field's size). A larger finite reward (a
+  // rogue publisher's 1e308) is invalid like a NaN: it would overflow the critic to infinity, and
+  // every TD after it to NaN.
+  static constexpr double kMaxReward = 1e12;
+
   // `observation_size`: the game's observation length for one agent.
   ControllerProtocol(controllers::LlpAgent& agent, int observation_size);
 
@@ -64,7 +71,8 @@ class ControllerProtocol final {
   int started() const { return started_; }
   int reported() const { return reported_; }
   std::uint64_t dropped() const { return dropped_; }
-  std::uint64_t invalid() const { return invalid_; }  // NaN or infinite values or reward, unknown status
+  // NaN or infinite values, a NaN, infinite or larger than kMaxReward reward, an unknown status.
+  std::uint64_t invalid() const { return invalid_; }
 
  private:
   Reply handle(const Observation& o);

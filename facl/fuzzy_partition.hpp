@@ -17,7 +17,8 @@ struct Fuzzified {
 
 class FuzzyPartition final {
  public:
-  // Throws std::invalid_argument unless lo < hi, both finite, and count >= 2.
+  // Throws std::invalid_argument unless lo < hi, both finite, count >= 2, and the spacing
+  // (hi - lo) / (count - 1) and its inverse are finite.
   FuzzyPartition(double lo, double hi, int count);
 
   double lo() const { return lo_; }

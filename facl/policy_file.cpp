@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <sstream>
 
 namespace tdswitch::facl {
@@ -57,16 +58,34 @@ class Reader {
     return s;
   }
   bool at_end() const { return pos_ == in_.size(); }
-
- private:
-  void need(size_t n) const {
+  void need(std::uint64_t n) const {
     if (in_.size() - pos_ < n)
       throw PolicyFileError("policy file " + source_ + ": payload ends early (corrupt)");
   }
+
+ private:
   const std::string& in_;
   std::string source_;
   size_t pos_ = 0;
 };
+
+// A name read from a file as a message quotes it: cut, control characters escaped, so that a
+// corrupt file of megabytes gives a one-line error.
+std::string cut_name(const std::string& name) {
+  constexpr size_t kMax = 60;
+  std::string out;
+  for (const char c : name.substr(0, kMax)) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      constexpr char kHex[] = "0123456789abcdef";
+      out += {'\\', 'x', kHex[u >> 4], kHex[u & 15]};
+    } else {
+      out += c;
+    }
+  }
+  if (name.size() > kMax) out += "... (" + std::to_string(name.size()) + " characters)";
+  return out;
+}
 
 std::string describe(const std::vector<FuzzyPartition>& inputs) {
   std::ostringstream s;
@@ -83,13 +102,13 @@ std::string describe(const std::vector<FuzzyPartition>& inputs) {
 const PolicyEntry& PolicyFile::entry(const std::string& name, const std::string& source) const {
   for (const auto& e : entries)
     if (e.name == name) return e;
-  throw PolicyFileError("policy file " + source + ": no entry '" + name + "'");
+  throw PolicyFileError("policy file " + source + ": no entry '" + cut_name(name) + "'");
 }
 
 double PolicyFile::meta_value(const std::string& key, const std::string& source) const {
   for (const auto& [k, v] : meta)
     if (k == key) return v;
-  throw PolicyFileError("policy file " + source + ": no metadata '" + key + "'");
+  throw PolicyFileError("policy file " + source + ": no metadata '" + cut_name(key) + "'");
 }
 
 std::string policy_file_bytes(const PolicyFile& file) {
@@ -198,7 +217,7 @@ PolicyFile parse_policy_file(const std::string& bytes, const std::string& source
     std::string key = r.get_string();
     const double value = r.get<double>();
     if (!std::isfinite(value))
-      throw PolicyFileError("policy file " + source + ": metadata '" + key + "' is not finite");
+      throw PolicyFileError("policy file " + source + ": metadata '" + cut_name(key) + "' is not finite");
     file.meta.emplace_back(std::move(key), value);
   }
   const auto entry_count = r.get<std::uint32_t>();
@@ -214,20 +233,24 @@ PolicyFile parse_policy_file(const std::string& bytes, const std::string& source
       try {
         e.inputs.emplace_back(lo, hi, static_cast<int>(count));
       } catch (const std::invalid_argument& ex) {
-        throw PolicyFileError("policy file " + source + ": entry '" + e.name + "': " + ex.what());
+        throw PolicyFileError("policy file " + source + ": entry '" + cut_name(e.name) + "': " + ex.what());
       }
+      // A u32 counts the parameters: more rules than that is corrupt, and the product stays in range.
+      if (rules > std::numeric_limits<std::uint32_t>::max() / count)  // count >= 2 here
+        throw PolicyFileError("policy file " + source + ": entry '" + cut_name(e.name) + "': more than 2^32 rules (corrupt)");
       rules *= count;
     }
     const auto params = r.get<std::uint32_t>();
     if (params != rules)
-      throw PolicyFileError("policy file " + source + ": entry '" + e.name + "' has " +
+      throw PolicyFileError("policy file " + source + ": entry '" + cut_name(e.name) + "' has " +
                             std::to_string(params) + " parameters for " + std::to_string(rules) +
                             " rules");
+    r.need(std::uint64_t{params} * sizeof(double));  // before the allocation: a count is not its bytes
     e.params.resize(params);
     for (std::uint32_t k = 0; k < params; ++k) {
       e.params[k] = r.get<double>();
       if (!std::isfinite(e.params[k]))  // a checksum proves integrity, not sense
-        throw PolicyFileError("policy file " + source + ": entry '" + e.name + "': parameter " + std::to_string(k) +
+        throw PolicyFileError("policy file " + source + ": entry '" + cut_name(e.name) + "': parameter " + std::to_string(k) +
                               " is not finite");
     }
     file.entries.push_back(std::move(e));
@@ -239,13 +262,13 @@ PolicyFile parse_policy_file(const std::string& bytes, const std::string& source
 void check_entry_shape(const PolicyEntry& entry, const std::vector<FuzzyPartition>& inputs,
                        const std::string& source) {
   if (entry.inputs != inputs)
-    throw PolicyFileError("policy file " + source + ": entry '" + entry.name + "' has " +
+    throw PolicyFileError("policy file " + source + ": entry '" + cut_name(entry.name) + "' has " +
                           describe(entry.inputs) + ", the configuration expects " +
                           describe(inputs));
   std::int64_t rules = 1;
   for (const auto& p : inputs) rules *= p.count();
   if (entry.params.size() != rules)
-    throw PolicyFileError("policy file " + source + ": entry '" + entry.name + "' has " +
+    throw PolicyFileError("policy file " + source + ": entry '" + cut_name(entry.name) + "' has " +
                           std::to_string(entry.params.size()) + " parameters for " + std::to_string(rules) + " rules");
 }
 

@@ -7,9 +7,9 @@
 // protocol's state (so that the fuzzer reaches the answered paths) or from the whole range of their
 // type (raw bits for doubles: NaN and infinities included).
 // Invariants: nothing throws; start() accepts only a newer episode; each refusal is counted once
-// (dropped() or invalid()), a non-finite value or an unknown status always in invalid(); an
-// answered observation is of the started episode and gets a finite action within the action range
-// and a finite TD; a report is of that episode, once, with finite statistics.
+// (dropped() or invalid()), a non-finite value, a reward beyond kMaxReward or an unknown status
+// always in invalid(); an answered observation is of the started episode and gets a finite action
+// within the action range and a finite TD; a report is of that episode, once, with finite statistics.
 #include "fuzz/FuzzedDataProvider.h"  // a copy of LLVM 14's, so that g++ builds the replays
 
 #include <cmath>
@@ -41,6 +41,8 @@ controllers::LlpAgent tiny_agent() {
 }
 
 constexpr int kObservationSize = 2;
+
+int after(int x) { return x == std::numeric_limits<int>::max() ? x : x + 1; }
 
 int draw_int(FuzzedDataProvider& in, int near) {
   if (in.ConsumeBool()) return in.ConsumeIntegral<int>();
@@ -98,7 +100,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     switch (in.ConsumeIntegralInRange(0, 3)) {
       case 0: {
         const int before = protocol.started();
-        const int episode = draw_int(in, before + 1);
+        const int episode = draw_int(in, after(before));
         const bool accepted = protocol.start(episode, in.ConsumeBool());
         TDSWITCH_FUZZ_CHECK(accepted == (episode > before), "start(" + std::to_string(episode) + ")");
         TDSWITCH_FUZZ_CHECK(protocol.started() == (accepted ? episode : before), "started()");
@@ -108,7 +110,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case 2: {
         deploy::Observation o;
         o.episode = draw_int(in, protocol.started());
-        o.step = draw_int(in, protocol.command().episode == o.episode ? protocol.command().step + 1 : 0);
+        o.step = draw_int(in, protocol.command().episode == o.episode ? after(protocol.command().step) : 0);
         const auto status = in.ConsumeBool() ? in.ConsumeIntegral<std::uint8_t>() : in.ConsumeIntegralInRange(0, 3);
         o.status = static_cast<msg::StepStatus>(status);
         values.resize(in.ConsumeBool() ? kObservationSize : in.ConsumeIntegralInRange(0, 4));
@@ -116,13 +118,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         for (auto& v : values) finite = std::isfinite(v = draw_double(in)) && finite;
         o.values = values;
         o.reward = draw_double(in);
-        finite = finite && std::isfinite(o.reward);
+        finite = finite && std::fabs(o.reward) <= deploy::ControllerProtocol::kMaxReward;
         const auto reply = protocol.observe(o);
         const auto refused = (protocol.dropped() - dropped) + (protocol.invalid() - invalid);
         TDSWITCH_FUZZ_CHECK(refused == (reply == deploy::Reply::kDrop ? 1u : 0u), "refusals counted");
         if (!finite || status > 3)
           TDSWITCH_FUZZ_CHECK(reply == deploy::Reply::kDrop && protocol.invalid() == invalid + 1,
-                              "a non-finite value or an unknown status is invalid");
+                              "a non-finite value, an absurd reward or an unknown status is invalid");
         check_answer(reply, o.episode);
         break;
       }
