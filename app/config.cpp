@@ -82,6 +82,8 @@ const KeySpec& spec_of(const std::string& key) {
   const KeySpec* nearest = nullptr;
   size_t best = 4;  // suggest only close spellings
   for (const auto& s : config_schema()) {
+    // The distance is at least the difference in length: a 10 MB key costs no 10 MB rows.
+    if ((s.name.size() > key.size() ? s.name.size() - key.size() : key.size() - s.name.size()) >= best) continue;
     const size_t d = edit_distance(s.name, key);
     if (d < best) best = d, nearest = &s;
   }

@@ -199,10 +199,13 @@ PolicyFile parse_policy_file(const std::string& bytes, const std::string& source
   if (version != kPolicyFileVersion)
     throw PolicyFileError("policy file " + source + ": version " + std::to_string(version) +
                           ", this build reads version " + std::to_string(kPolicyFileVersion));
-  if (bytes.size() != kHeader + size + sizeof(std::uint64_t))
+  // Compared as the payload's size: kHeader + size + the checksum wraps around for a size near 2^64
+  // (a file of a few bytes then passed, and the checksum was read from before the buffer).
+  constexpr size_t kChecksum = sizeof(std::uint64_t);
+  if (bytes.size() < kHeader + kChecksum || size != bytes.size() - kHeader - kChecksum)
     throw PolicyFileError("policy file " + source + ": " + std::to_string(bytes.size()) +
-                          " bytes, the header promises " +
-                          std::to_string(kHeader + size + sizeof(std::uint64_t)) + " (truncated?)");
+                          " bytes, the header promises a payload of " + std::to_string(size) + " bytes and " +
+                          std::to_string(kHeader + kChecksum) + " of header and checksum (truncated?)");
   const std::string payload = bytes.substr(kHeader, size);
   std::uint64_t checksum;
   std::memcpy(&checksum, bytes.data() + kHeader + size, sizeof checksum);

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 namespace tdswitch::deploy {
@@ -102,6 +103,18 @@ TEST_F(ControllerProtocolTest, NonFiniteInputsRewardsAndUnknownStatusesAreDroppe
   // The genuine observation is still answered as the first of the episode.
   EXPECT_EQ(observe(1, 0, StepStatus::kFirst, 0.25), Reply::kCommand);
   EXPECT_EQ(protocol_.command().step, 0);
+}
+
+// Found by the controller_protocol fuzz target (corpus/controller_protocol/found_huge_reward_td_inf):
+// a finite reward of 1e308 overflowed the critic, and the TD sent back was -inf.
+TEST_F(ControllerProtocolTest, ARewardBeyondAnyGamesIsInvalid) {
+  ASSERT_TRUE(protocol_.start(1, true));
+  EXPECT_EQ(observe(1, 0, StepStatus::kFirst, 0.25), Reply::kCommand);
+  EXPECT_EQ(observe(1, 1, StepStatus::kRunning, 0.9, 1e308), Reply::kDrop);
+  EXPECT_EQ(observe(1, 1, StepStatus::kRunning, 0.9, -2 * ControllerProtocol::kMaxReward), Reply::kDrop);
+  EXPECT_EQ(protocol_.invalid(), 2u);
+  EXPECT_EQ(observe(1, 1, StepStatus::kRunning, 0.9, ControllerProtocol::kMaxReward), Reply::kCommand);
+  EXPECT_TRUE(std::isfinite(protocol_.command().td));
 }
 
 }  // namespace

@@ -184,5 +184,23 @@ TEST(FuzzyPartition, EqualityComparesRangeAndCount) {
   EXPECT_NE(FuzzyPartition(0.0, 6.0, 4), FuzzyPartition(-1.0, 6.0, 4));
 }
 
+// Found by the policy_file fuzz target: ranges and counts whose spacing, or its inverse, is not a
+// finite positive number made fuzzify compute inf * 0 and cast the NaN to int.
+TEST(FuzzyPartition, ASpacingThatOverflowsIsRefused) {
+  EXPECT_THROW(FuzzyPartition(-1e308, 1e308, 2), std::invalid_argument);  // hi - lo = inf
+  EXPECT_THROW(FuzzyPartition(0.0, 1e-300, 2147483647), std::invalid_argument);  // 1 / spacing = inf
+  const FuzzyPartition wide(-1e307, 1e307, 3);  // still representable
+  EXPECT_EQ(wide.fuzzify(1e308).lower, 1);
+}
+
+TEST(FuzzyPartition, BoundsInMessagesAreShort) {
+  try {
+    FuzzyPartition(1e306, -1e306, 2);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("[1e+306, -1e+306]"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace tdswitch::facl

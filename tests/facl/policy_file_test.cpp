@@ -283,6 +283,71 @@ TEST_F(PolicyFileTest, InconsistentPayloadWithValidChecksumIsRefused) {
   EXPECT_THAT(read_error(p), HasSubstr("ends early"));
 }
 
+// Found by the policy_file fuzz target (tests/fuzz/corpus/policy_file/found_*): the parser's own
+// messages and sizes, on payloads with a valid checksum, without files.
+namespace payload {
+std::string u32(std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), sizeof v); }
+std::string f64(double v) { return std::string(reinterpret_cast<const char*>(&v), sizeof v); }
+std::string str(const std::string& s) { return u32(static_cast<std::uint32_t>(s.size())) + s; }
+// kind "k", no metadata, one entry `name` with inputs [0, 1] x count each, then `tail`.
+std::string one_entry(const std::string& name, const std::vector<std::uint32_t>& counts, const std::string& tail) {
+  std::string p = str("k") + u32(0) + u32(1) + str(name) + u32(static_cast<std::uint32_t>(counts.size()));
+  for (const auto c : counts) p += f64(0.0) + f64(1.0) + u32(c);
+  return p + tail;
+}
+std::string error_of(const std::string& bytes) {
+  try {
+    parse_policy_file(bytes, "p.tdp");
+  } catch (const PolicyFileError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no PolicyFileError";
+  return "";
+}
+}  // namespace payload
+
+TEST_F(PolicyFileTest, MoreRulesThanAParameterCountHoldsAreRefusedWithoutOverflow) {
+  const std::string header = policy_file_bytes(PolicyFile{}).substr(0, kPayloadOffset);
+  // (2^31 - 1)^3 rules overflowed the int64 product (UBSan) before it was compared.
+  const std::string p = payload::one_entry("a/actor", {0x7fffffff, 0x7fffffff, 0x7fffffff}, payload::u32(0));
+  EXPECT_THAT(payload::error_of(wrap(header, p)), HasSubstr("more than 2^32 rules"));
+}
+
+TEST_F(PolicyFileTest, AParameterCountIsCheckedAgainstTheBytesBeforeItIsAllocated) {
+  const std::string header = policy_file_bytes(PolicyFile{}).substr(0, kPayloadOffset);
+  // 65536 x 65535 rules: 4294901760 parameters (32 GiB) promised by a file of a few bytes.
+  const std::string p = payload::one_entry("a/actor", {65536, 65535}, payload::u32(4294901760u));
+  EXPECT_THAT(payload::error_of(wrap(header, p)), HasSubstr("ends early"));
+}
+
+TEST_F(PolicyFileTest, NamesInMessagesAreCutAndEscaped) {
+  const std::string header = policy_file_bytes(PolicyFile{}).substr(0, kPayloadOffset);
+  const std::string name = "a\nb" + std::string(1000, 'x');
+  const std::string message = payload::error_of(wrap(header, payload::one_entry(name, {1}, "")));
+  EXPECT_THAT(message, HasSubstr("entry 'a\\x0ab"));
+  EXPECT_THAT(message, HasSubstr("(1003 characters)"));
+  EXPECT_EQ(message.find('\n'), std::string::npos);
+  EXPECT_LT(message.size(), 300u);
+}
+
+TEST_F(PolicyFileTest, APayloadSizeThatWrapsAroundIsRefused) {
+  // header + 2^64 - 1 + checksum == 27 (mod 2^64): a 27-byte file passed the size check, and its
+  // checksum was read from 2^64 - 1 bytes further (UBSan: pointer overflow).
+  std::string bytes = policy_file_bytes(PolicyFile{}).substr(0, kPayloadOffset) + std::string(7, 'x');
+  const std::uint64_t size = ~std::uint64_t{0};
+  std::memcpy(bytes.data() + kVersionOffset + 4, &size, sizeof size);
+  EXPECT_THAT(payload::error_of(bytes), HasSubstr("truncated"));
+}
+
+TEST_F(PolicyFileTest, BytesRoundTripWithoutAFile) {
+  const PolicyFile f = sample_file();
+  const std::string bytes = policy_file_bytes(f);
+  EXPECT_EQ(policy_file_bytes(parse_policy_file(bytes, "memory")), bytes);
+  const fs::path p = dir_ / "policy.bin";
+  write_policy_file(p, f);
+  EXPECT_EQ(read_bytes(p), bytes);
+}
+
 TEST_F(PolicyFileTest, CheckEntryShapeNamesBothShapes) {
   const PolicyFile f = sample_file();
   const PolicyEntry& e = f.entries[0];  // 4 inputs x 7
