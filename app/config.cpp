@@ -156,7 +156,7 @@ void load_node(Config& config, const YAML::Node& node, const std::string& prefix
   for (const auto& item : node) {
     if (!item.first.IsScalar())
       throw ConfigError(fmt::format("config ({}): a key under '{}' is not a name", origin,
-                                    prefix.empty() ? "top level" : prefix));
+                                    prefix.empty() ? "top level" : quoted(prefix)));
     const std::string key = prefix.empty() ? item.first.Scalar() : prefix + "." + item.first.Scalar();
     if (!seen.insert(item.first.Scalar()).second)  // YAML forbids it; yaml-cpp would keep both silently
       throw ConfigError(fmt::format("config ({}): key '{}' is given twice", origin, quoted(key)));
@@ -166,7 +166,7 @@ void load_node(Config& config, const YAML::Node& node, const std::string& prefix
       config.set(key, item.second.Scalar(), origin);
     } else {
       spec_of(key);  // unknown keys are named as such first
-      throw ConfigError(fmt::format("config ({}): key '{}' must be a single value", origin, key));
+      throw ConfigError(fmt::format("config ({}): key '{}' must be a single value", origin, quoted(key)));
     }
   }
 }
@@ -373,7 +373,7 @@ void Config::set(const std::string& key, const std::string& text, const std::str
 void Config::set_assignment(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw ConfigError(fmt::format("config (--set): '{}' is not of the form key=value", assignment));
+    throw ConfigError(fmt::format("config (--set): '{}' is not of the form key=value", quoted(assignment)));
   set(assignment.substr(0, eq), assignment.substr(eq + 1), "--set");
 }
 

@@ -59,6 +59,23 @@ TEST(Config, SetValidatesTypeAndRange) {
   EXPECT_DOUBLE_EQ(c.real("llp.gamma"), 0.995);  // a refused value changes nothing
 }
 
+// Each message is one bounded line (docs/fuzzing.md; the config fuzz targets check it on every
+// refusal): long values and keys are cut, control characters escaped.
+TEST(Config, MessagesQuoteLongOrMultiLineTextOnOneShortLine) {
+  Config c;
+  const std::string no_equals = error_of([&] { c.set_assignment(std::string(700, 'x')); });
+  EXPECT_NE(no_equals.find("(700 characters)"), std::string::npos) << no_equals;
+  EXPECT_LT(no_equals.size(), 200u);
+  const std::string block = error_of([&] { c.load_yaml_text("switch:\n  mode: |\n    learned\n    off\n", "f.yaml"); });
+  EXPECT_NE(block.find("value 'learned\\noff\\n'"), std::string::npos) << block;
+  const std::string not_a_name = error_of([&] { c.load_yaml_text(std::string(700, 'b') + ":\n  ? [x]\n  : 1\n", "f.yaml"); });
+  EXPECT_NE(not_a_name.find("a key under 'bbb"), std::string::npos) << not_a_name;
+  EXPECT_LT(not_a_name.size(), 200u);
+  // An unknown key of a megabyte is named at once (no edit distance to keys of other lengths).
+  const std::string huge = error_of([&] { c.set(std::string(1 << 20, 'k'), "1"); });
+  EXPECT_NE(huge.find("(1048576 characters)"), std::string::npos);
+}
+
 TEST(Config, YamlFileAndEffectiveYamlRoundTrip) {
   const auto dir = std::filesystem::temp_directory_path() / ("tdswitch-config-test-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
