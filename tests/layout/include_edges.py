@@ -52,7 +52,8 @@ def owner(root, path):
 def check(root):
     errors = []
     for top in sorted(p for p in root.iterdir() if p.is_dir() and not p.name.startswith(".")):
-        if top.name in ("build", "tests", "docs", "cmake", "tools", "scripts", "idl"):
+        # build-*/: other build folders (.gitignore), e.g. bench/fuzz.sh's build-fuzz/
+        if top.name in ("build", "tests", "docs", "cmake", "tools", "scripts", "idl") or top.name.startswith("build-"):
             continue
         if any(f.suffix in SOURCES for f in top.rglob("*")) and top.name not in ALLOWED:
             errors.append(f"{top.name}/: a folder with sources but no floor (add it to ALLOWED)")
