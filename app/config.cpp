@@ -60,19 +60,30 @@ size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-// A value or key as it is quoted in a message: a long one is cut, so that a 10 MB value gives a
-// one-line error.
+// A value or key as it is quoted in a message: a long one is cut and control characters are
+// escaped (a YAML block scalar holds newlines), so that a 10 MB value gives a one-line error.
 std::string quoted(const std::string& text) {
   constexpr size_t kMax = 60;
-  if (text.size() <= kMax) return text;
-  return fmt::format("{}... ({} characters)", text.substr(0, kMax), text.size());
+  std::string out;
+  for (const char c : text.substr(0, kMax)) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') out += "\\n";
+    else if (u < 0x20 || u == 0x7f) out += fmt::format("\\x{:02x}", u);
+    else out += c;
+  }
+  if (text.size() <= kMax) return out;
+  return fmt::format("{}... ({} characters)", out, text.size());
 }
 
 const KeySpec& spec_of(const std::string& key) {
+  for (const auto& s : config_schema())
+    if (s.name == key) return s;
+  // Only an unknown key pays for the edit distances (a whole config file is a hundred look-ups).
   const KeySpec* nearest = nullptr;
   size_t best = 4;  // suggest only close spellings
   for (const auto& s : config_schema()) {
-    if (s.name == key) return s;
+    // The distance is at least the difference in length: a 10 MB key costs no 10 MB rows.
+    if ((s.name.size() > key.size() ? s.name.size() - key.size() : key.size() - s.name.size()) >= best) continue;
     const size_t d = edit_distance(s.name, key);
     if (d < best) best = d, nearest = &s;
   }
@@ -145,7 +156,7 @@ void load_node(Config& config, const YAML::Node& node, const std::string& prefix
   for (const auto& item : node) {
     if (!item.first.IsScalar())
       throw ConfigError(fmt::format("config ({}): a key under '{}' is not a name", origin,
-                                    prefix.empty() ? "top level" : prefix));
+                                    prefix.empty() ? "top level" : quoted(prefix)));
     const std::string key = prefix.empty() ? item.first.Scalar() : prefix + "." + item.first.Scalar();
     if (!seen.insert(item.first.Scalar()).second)  // YAML forbids it; yaml-cpp would keep both silently
       throw ConfigError(fmt::format("config ({}): key '{}' is given twice", origin, quoted(key)));
@@ -155,7 +166,7 @@ void load_node(Config& config, const YAML::Node& node, const std::string& prefix
       config.set(key, item.second.Scalar(), origin);
     } else {
       spec_of(key);  // unknown keys are named as such first
-      throw ConfigError(fmt::format("config ({}): key '{}' must be a single value", origin, key));
+      throw ConfigError(fmt::format("config ({}): key '{}' must be a single value", origin, quoted(key)));
     }
   }
 }
@@ -362,9 +373,22 @@ void Config::set(const std::string& key, const std::string& text, const std::str
 void Config::set_assignment(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw ConfigError(fmt::format("config (--set): '{}' is not of the form key=value", assignment));
+    throw ConfigError(fmt::format("config (--set): '{}' is not of the form key=value", quoted(assignment)));
   set(assignment.substr(0, eq), assignment.substr(eq + 1), "--set");
 }
+
+namespace {
+
+void load_root(Config& config, const YAML::Node& root, const std::string& origin) {
+  if (root.IsNull()) return;  // an empty file changes nothing
+  try {
+    load_node(config, root, "", origin);
+  } catch (const YAML::Exception& e) {  // e.g. a value yaml-cpp cannot convert: name the file
+    throw ConfigError(fmt::format("config ({}): {}", origin, e.what()));
+  }
+}
+
+}  // namespace
 
 void Config::load_yaml_file(const std::filesystem::path& path) {
   YAML::Node root;
@@ -375,12 +399,17 @@ void Config::load_yaml_file(const std::filesystem::path& path) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(fmt::format("config ({}): not valid YAML: {}", path.string(), e.what()));
   }
-  if (root.IsNull()) return;  // an empty file changes nothing
+  load_root(*this, root, path.string());
+}
+
+void Config::load_yaml_text(const std::string& text, const std::string& origin) {
+  YAML::Node root;
   try {
-    load_node(*this, root, "", path.string());
-  } catch (const YAML::Exception& e) {  // e.g. a value yaml-cpp cannot convert: name the file
-    throw ConfigError(fmt::format("config ({}): {}", path.string(), e.what()));
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("config ({}): not valid YAML: {}", origin, e.what()));
   }
+  load_root(*this, root, origin);
 }
 
 const Config::Value& Config::get(const std::string& key) const {

@@ -33,7 +33,7 @@ namespace {
 bool well_formed(const Observation& o) {
   if (static_cast<std::uint8_t>(o.status) > static_cast<std::uint8_t>(msg::StepStatus::kTimeout)) return false;
   if (o.step < 0 || (o.step == 0) != (o.status == msg::StepStatus::kFirst)) return false;
-  if (!std::isfinite(o.reward)) return false;
+  if (!(std::fabs(o.reward) <= ControllerProtocol::kMaxReward)) return false;  // NaN too
   return std::all_of(o.values.begin(), o.values.end(), [](double v) { return std::isfinite(v); });
 }
 

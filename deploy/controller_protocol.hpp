@@ -9,7 +9,7 @@
 //     started: answered with a command (the LLP's action and TD), after the last step of an episode
 //     also with the EpisodeReport. A repeated observation (the plant re-sends after 100 ms without
 //     an answer) is answered with the last command again; an older one is "stale", one that skips
-//     a step "future", one of the wrong size or with NaN/inf values "invalid". An observation of
+//     a step "future", one of the wrong size or with NaN/inf values or a reward beyond kMaxReward "invalid". An observation of
 //     the next episode whose EpisodeStart has not arrived yet is kept (the last one only) and
 //     answered once it has.
 // Every drop is counted per reason (drops()).
@@ -57,6 +57,12 @@ enum class Reply : std::uint8_t {
 
 class ControllerProtocol final {
  public:
+  // The largest reward magnitude fed to the LLP: far above any game's (the configuration bounds each
+  // hallway reward term to 1e9, a territory reward to the field's size). A larger finite reward (a
+  // rogue publisher's 1e308) is invalid like a NaN: it would overflow the critic to infinity, and
+  // every TD after it to NaN.
+  static constexpr double kMaxReward = 1e12;
+
   // `observation_size`: the game's observation length for one agent. `steps_may_skip`: real time,
   // where the plant ticks on without a late answer and a lost observation leaves a gap; in
   // lockstep the plant never skips a step, so a gap is refused.

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <sstream>
 
 namespace tdswitch::facl {
@@ -57,16 +58,34 @@ class Reader {
     return s;
   }
   bool at_end() const { return pos_ == in_.size(); }
-
- private:
-  void need(size_t n) const {
+  void need(std::uint64_t n) const {
     if (in_.size() - pos_ < n)
       throw PolicyFileError("policy file " + source_ + ": payload ends early (corrupt)");
   }
+
+ private:
   const std::string& in_;
   std::string source_;
   size_t pos_ = 0;
 };
+
+// A name read from a file as a message quotes it: cut, control characters escaped, so that a
+// corrupt file of megabytes gives a one-line error.
+std::string cut_name(const std::string& name) {
+  constexpr size_t kMax = 60;
+  std::string out;
+  for (const char c : name.substr(0, kMax)) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      constexpr char kHex[] = "0123456789abcdef";
+      out += {'\\', 'x', kHex[u >> 4], kHex[u & 15]};
+    } else {
+      out += c;
+    }
+  }
+  if (name.size() > kMax) out += "... (" + std::to_string(name.size()) + " characters)";
+  return out;
+}
 
 std::string describe(const std::vector<FuzzyPartition>& inputs) {
   std::ostringstream s;
@@ -83,16 +102,16 @@ std::string describe(const std::vector<FuzzyPartition>& inputs) {
 const PolicyEntry& PolicyFile::entry(const std::string& name, const std::string& source) const {
   for (const auto& e : entries)
     if (e.name == name) return e;
-  throw PolicyFileError("policy file " + source + ": no entry '" + name + "'");
+  throw PolicyFileError("policy file " + source + ": no entry '" + cut_name(name) + "'");
 }
 
 double PolicyFile::meta_value(const std::string& key, const std::string& source) const {
   for (const auto& [k, v] : meta)
     if (k == key) return v;
-  throw PolicyFileError("policy file " + source + ": no metadata '" + key + "'");
+  throw PolicyFileError("policy file " + source + ": no metadata '" + cut_name(key) + "'");
 }
 
-void write_policy_file(const std::filesystem::path& path, const PolicyFile& file) {
+std::string policy_file_bytes(const PolicyFile& file) {
   Writer payload;
   payload.put_string(file.kind);
   payload.put(static_cast<std::uint32_t>(file.meta.size()));
@@ -118,13 +137,16 @@ void write_policy_file(const std::filesystem::path& path, const PolicyFile& file
   whole.put(static_cast<std::uint64_t>(payload.bytes().size()));
   whole.bytes() += payload.bytes();
   whole.put(fnv1a(payload.bytes()));
+  return std::move(whole.bytes());
+}
 
+void write_policy_file(const std::filesystem::path& path, const PolicyFile& file) {
+  const std::string bytes = policy_file_bytes(file);
   const std::string target = path.string();
   const std::string tmp = target + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0)
     throw PolicyFileError("cannot write policy file " + target + ": " + std::strerror(errno));
-  const std::string& bytes = whole.bytes();
   size_t done = 0;
   bool ok = true;
   while (ok && done < bytes.size()) {
@@ -163,6 +185,10 @@ PolicyFile read_policy_file(const std::filesystem::path& path) {
   std::string bytes(static_cast<size_t>(file_size), '\0');
   if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
     throw PolicyFileError("cannot read policy file " + source + ": " + std::strerror(errno));
+  return parse_policy_file(bytes, source);
+}
+
+PolicyFile parse_policy_file(const std::string& bytes, const std::string& source) {
   constexpr size_t kHeader = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
   if (bytes.size() < kHeader || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     throw PolicyFileError("policy file " + source + ": not a tdswitch policy file");
@@ -173,10 +199,13 @@ PolicyFile read_policy_file(const std::filesystem::path& path) {
   if (version != kPolicyFileVersion)
     throw PolicyFileError("policy file " + source + ": version " + std::to_string(version) +
                           ", this build reads version " + std::to_string(kPolicyFileVersion));
-  if (bytes.size() != kHeader + size + sizeof(std::uint64_t))
+  // Compared as the payload's size: kHeader + size + the checksum wraps around for a size near 2^64
+  // (a file of a few bytes then passed, and the checksum was read from before the buffer).
+  constexpr size_t kChecksum = sizeof(std::uint64_t);
+  if (bytes.size() < kHeader + kChecksum || size != bytes.size() - kHeader - kChecksum)
     throw PolicyFileError("policy file " + source + ": " + std::to_string(bytes.size()) +
-                          " bytes, the header promises " +
-                          std::to_string(kHeader + size + sizeof(std::uint64_t)) + " (truncated?)");
+                          " bytes, the header promises a payload of " + std::to_string(size) + " bytes and " +
+                          std::to_string(kHeader + kChecksum) + " of header and checksum (truncated?)");
   const std::string payload = bytes.substr(kHeader, size);
   std::uint64_t checksum;
   std::memcpy(&checksum, bytes.data() + kHeader + size, sizeof checksum);
@@ -191,7 +220,7 @@ PolicyFile read_policy_file(const std::filesystem::path& path) {
     std::string key = r.get_string();
     const double value = r.get<double>();
     if (!std::isfinite(value))
-      throw PolicyFileError("policy file " + source + ": metadata '" + key + "' is not finite");
+      throw PolicyFileError("policy file " + source + ": metadata '" + cut_name(key) + "' is not finite");
     file.meta.emplace_back(std::move(key), value);
   }
   const auto entry_count = r.get<std::uint32_t>();
@@ -207,20 +236,24 @@ PolicyFile read_policy_file(const std::filesystem::path& path) {
       try {
         e.inputs.emplace_back(lo, hi, static_cast<int>(count));
       } catch (const std::invalid_argument& ex) {
-        throw PolicyFileError("policy file " + source + ": entry '" + e.name + "': " + ex.what());
+        throw PolicyFileError("policy file " + source + ": entry '" + cut_name(e.name) + "': " + ex.what());
       }
+      // A u32 counts the parameters: more rules than that is corrupt, and the product stays in range.
+      if (rules > std::numeric_limits<std::uint32_t>::max() / count)  // count >= 2 here
+        throw PolicyFileError("policy file " + source + ": entry '" + cut_name(e.name) + "': more than 2^32 rules (corrupt)");
       rules *= count;
     }
     const auto params = r.get<std::uint32_t>();
     if (params != rules)
-      throw PolicyFileError("policy file " + source + ": entry '" + e.name + "' has " +
+      throw PolicyFileError("policy file " + source + ": entry '" + cut_name(e.name) + "' has " +
                             std::to_string(params) + " parameters for " + std::to_string(rules) +
                             " rules");
+    r.need(std::uint64_t{params} * sizeof(double));  // before the allocation: a count is not its bytes
     e.params.resize(params);
     for (std::uint32_t k = 0; k < params; ++k) {
       e.params[k] = r.get<double>();
       if (!std::isfinite(e.params[k]))  // a checksum proves integrity, not sense
-        throw PolicyFileError("policy file " + source + ": entry '" + e.name + "': parameter " + std::to_string(k) +
+        throw PolicyFileError("policy file " + source + ": entry '" + cut_name(e.name) + "': parameter " + std::to_string(k) +
                               " is not finite");
     }
     file.entries.push_back(std::move(e));
@@ -232,13 +265,13 @@ PolicyFile read_policy_file(const std::filesystem::path& path) {
 void check_entry_shape(const PolicyEntry& entry, const std::vector<FuzzyPartition>& inputs,
                        const std::string& source) {
   if (entry.inputs != inputs)
-    throw PolicyFileError("policy file " + source + ": entry '" + entry.name + "' has " +
+    throw PolicyFileError("policy file " + source + ": entry '" + cut_name(entry.name) + "' has " +
                           describe(entry.inputs) + ", the configuration expects " +
                           describe(inputs));
   std::int64_t rules = 1;
   for (const auto& p : inputs) rules *= p.count();
   if (entry.params.size() != rules)
-    throw PolicyFileError("policy file " + source + ": entry '" + entry.name + "' has " +
+    throw PolicyFileError("policy file " + source + ": entry '" + cut_name(entry.name) + "' has " +
                           std::to_string(entry.params.size()) + " parameters for " + std::to_string(rules) + " rules");
 }
 
