@@ -308,7 +308,9 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
     link_.ticks_.round_trip(sent, done);
     if (done - sent > 2'000'000 && std::getenv("TDSWITCH_DEBUG_MISSES"))
       std::fprintf(stderr, "slow round trip: %.2f ms, episode %d step %d\n", (done - sent) / 1e6, m.episode, m.step);
-    link_.check_tick(m.episode, m.step);  // after the round trip, outside what it measures
+    // After the round trip, outside what it measures; not after an episode's last step, whose
+    // answer may be a node's last word (it ends once it has reported the run's last episode).
+    if (!msg::episode_over(m.status)) link_.check_tick(m.episode, m.step);
   }
 }
 

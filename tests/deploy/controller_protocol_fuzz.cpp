@@ -6,7 +6,8 @@
 // observe(episode, step, status, values, reward) or replay_deferred(). Numbers are drawn near the
 // protocol's state (so that the fuzzer reaches the answered paths) or from the whole range of their
 // type (raw bits for doubles: NaN and infinities included).
-// Invariants: nothing throws; start() accepts only a newer episode; each refusal is counted once
+// Invariants: nothing throws; start() accepts only the next episode, once the current one is
+// reported; each refusal is counted once
 // (dropped() or invalid()), a non-finite value, a reward beyond kMaxReward or an unknown status
 // always in invalid(); an answered observation is of the started episode and gets a finite action
 // within the action range and a finite TD; a report is of that episode, once, with finite statistics.
@@ -102,7 +103,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const int before = protocol.started();
         const int episode = draw_int(in, after(before));
         const bool accepted = protocol.start(episode, in.ConsumeBool());
-        TDSWITCH_FUZZ_CHECK(accepted == (episode > before), "start(" + std::to_string(episode) + ")");
+        // Only the next episode, once the current one is reported.
+        const bool expected = episode == before + 1 && protocol.reported() >= before;
+        TDSWITCH_FUZZ_CHECK(accepted == expected, "start(" + std::to_string(episode) + ")");
+        TDSWITCH_FUZZ_CHECK(protocol.dropped() - dropped == (accepted ? 0u : 1u), "a refused start is counted");
         TDSWITCH_FUZZ_CHECK(protocol.started() == (accepted ? episode : before), "started()");
         break;
       }

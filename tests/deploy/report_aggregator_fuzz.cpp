@@ -7,10 +7,10 @@
 // a served name or any string; episodes near next() or any int; statistics raw bits (NaN and
 // infinities included) or ordinary values.
 // Invariants, against a model of the documented rules: add() accepts exactly a served agent's
-// finite report (std and count not negative) of an episode in [next(), next() + kWindow), counting
-// each refusal of bad statistics in invalid() and of a far future in future(); take_complete()
-// gives, once every served agent has reported next(), the last report of each in their order, and
-// moves next() on by one.
+// first finite report (std and count not negative, the count within the steps) of an episode in
+// [next(), next() + kWindow), counting each served agent's refusal of bad statistics in invalid()
+// and of a far future in future(); take_complete() gives, once every served agent has reported
+// next(), the first report of each in their order, and moves next() on by one.
 #include "fuzz/FuzzedDataProvider.h"  // a copy of LLVM 14's, so that g++ builds the replays
 
 #include <algorithm>
@@ -57,7 +57,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int first = in.ConsumeIntegralInRange(0, 2), count = in.ConsumeIntegralInRange(1, 3 - first);
   for (int i = first; i < first + count; ++i) served.push_back(kNames[i]);
   ReportAggregator aggregator(served);
-  std::map<int, std::map<std::string, TdSummary>> model;  // episode -> agent -> its last accepted report
+  std::map<int, std::map<std::string, TdSummary>> model;  // episode -> agent -> its accepted (first) report
   int next = 1;
   std::uint64_t invalid = 0, future = 0;
 
@@ -70,12 +70,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       td.mean = draw_double(in);
       td.std = in.ConsumeBool() ? std::fabs(draw_double(in)) : draw_double(in);
       td.count = in.ConsumeBool() ? in.ConsumeIntegral<std::int64_t>() : in.ConsumeIntegralInRange<std::int64_t>(0, 3000);
-      const bool good = std::isfinite(td.mean) && std::isfinite(td.std) && td.std >= 0.0 && td.count >= 0;
+      const std::int64_t steps =
+          in.ConsumeBool() ? in.ConsumeIntegral<std::int64_t>() : in.ConsumeIntegralInRange<std::int64_t>(0, 3000);
+      const bool good = std::isfinite(td.mean) && std::isfinite(td.std) && td.std >= 0.0 && td.count >= 0 &&
+                        steps >= 0 && td.count <= steps;
       const bool is_served = std::find(served.begin(), served.end(), agent) != served.end();
-      const bool expected = good && is_served && episode >= next && episode - next < ReportAggregator::kWindow;
-      if (!good) ++invalid;
-      else if (episode >= next && episode - next >= ReportAggregator::kWindow) ++future;
-      const bool accepted = aggregator.add(agent, episode, td);
+      const bool far = episode >= next && episode - next >= ReportAggregator::kWindow;
+      const bool in_window = episode >= next && !far;
+      const bool already = in_window && model.count(episode) != 0 && model[episode].count(agent) != 0;
+      const bool expected = is_served && good && in_window && !already;
+      if (is_served && !good) ++invalid;
+      else if (is_served && far) ++future;
+      const bool accepted = aggregator.add(agent, episode, td, steps);
       TDSWITCH_FUZZ_CHECK(accepted == expected, "add(" + agent.substr(0, 20) + ", " + std::to_string(episode) + ")");
       TDSWITCH_FUZZ_CHECK(aggregator.invalid() == invalid && aggregator.future() == future, "refusals counted");
       if (accepted) model[episode][agent] = td;
@@ -87,7 +93,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (complete) {
         TDSWITCH_FUZZ_CHECK(complete->size() == served.size(), "one summary per served agent");
         for (std::size_t a = 0; a < served.size(); ++a)
-          TDSWITCH_FUZZ_CHECK(same((*complete)[a], it->second.at(served[a])), "the last report of " + served[a]);
+          TDSWITCH_FUZZ_CHECK(same((*complete)[a], it->second.at(served[a])), "the first report of " + served[a]);
         model.erase(it);
         ++next;
       }
