@@ -10,6 +10,7 @@
 #include "app/node_options.hpp"
 #include "app/node_setup.hpp"
 #include "app/run_output.hpp"
+#include "run_node.hpp"
 #include "deploy/controller_node.hpp"
 
 using namespace tdswitch;
@@ -45,20 +46,7 @@ int main(int argc, char** argv) {
         app::write_node_summary(served.out, "controller/" + served.agent, node.run, status,
                                 controller.protocol().drops().to_json());
     };
-    if (controller.configure() == deploy::NodeResult::kInterrupted) return app::kExitSignal;
-    deploy::NodeResult result;
-    try {
-      result = controller.run();
-    } catch (...) {
-      summary("failed");
-      throw;
-    }
-    if (result == deploy::NodeResult::kInterrupted) {
-      summary("interrupted");
-      return app::kExitSignal;
-    }
-    controller.shutdown();
-    summary("complete");
+    if (const auto exit_code = bin::run_node(controller, summary)) return *exit_code;
     std::filesystem::create_directories(policy_path.parent_path().empty() ? "." : policy_path.parent_path());
     facl::write_policy_file(policy_path, app::llp_file(agents, {served.agent}, setup.llp_kind()));
     if (const auto dropped = controller.protocol().drops().total(); dropped > 0)

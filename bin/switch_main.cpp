@@ -11,6 +11,7 @@
 #include "app/node_options.hpp"
 #include "app/node_setup.hpp"
 #include "app/run_output.hpp"
+#include "run_node.hpp"
 #include "deploy/switch_node.hpp"
 
 using namespace tdswitch;
@@ -44,20 +45,7 @@ int main(int argc, char** argv) {
       if (!served.out.empty())
         app::write_node_summary(served.out, "switch/" + served.agent, node.run, status, node_switch.drops().to_json());
     };
-    if (node_switch.configure() == deploy::NodeResult::kInterrupted) return app::kExitSignal;
-    deploy::NodeResult result;
-    try {
-      result = node_switch.run();
-    } catch (...) {
-      summary("failed");
-      throw;
-    }
-    if (result == deploy::NodeResult::kInterrupted) {
-      summary("interrupted");
-      return app::kExitSignal;
-    }
-    node_switch.shutdown();
-    summary("complete");
+    if (const auto exit_code = bin::run_node(node_switch, summary)) return *exit_code;
     if (policy.learned != nullptr && !served.out.empty()) {
       std::filesystem::create_directories(std::filesystem::path(served.out) / "policies");
       facl::write_policy_file(std::filesystem::path(served.out) / "policies" / ("hlp_" + served.agent + ".tdp"),
