@@ -246,8 +246,11 @@ void LaunchOptions::add_to(CLI::App& cli) {
   cli.add_option("--hlp", hlp, "trained HLP policy file (default: train one first)");
   cli.add_option("--run", run, "run id (default: made from the pid and the clock)");
   cli.add_option("--cpus", cpus,
-                 "CPUs for every node: a list such as 1 or 0,2-3, 'none', or 'auto' (default): in realtime "
-                 "pacing all nodes on the last CPU this process may use, in lockstep not pinned");
+                 "CPUs for every node: a list such as 1 or 0,2-3, 'none', or 'auto' (default): all nodes on the "
+                 "last CPU this process may use (an exchange is a chain of hand-offs: on one CPU each is a "
+                 "context switch, across CPUs a wake-up of an idle one)");
+  cli.add_option("--sched", sched, "the nodes' scheduling: batch, normal, or auto (default): SCHED_BATCH in lockstep")
+      ->check(CLI::IsMember({"auto", "batch", "normal"}));
   cli.add_flag("--quiet", quiet, "no progress lines");
   cli.add_flag("--force", force, "run into an --out that holds another run: its results are removed first");
 }
@@ -274,8 +277,7 @@ void launch(LaunchOptions options) {
     run = "r" + std::to_string(::getpid()) + "-" + std::to_string(t.tv_sec % 100000000);
   }
   runtime::validate_run_id(run);
-  if (cpus == "auto")
-    cpus = pace == "realtime" ? std::to_string(runtime::allowed_cpus().back()) : "none";
+  if (cpus == "auto") cpus = std::to_string(runtime::allowed_cpus().back());
   if (cpus != "none") {
     const auto list = runtime::parse_cpu_list(cpus);
     const auto allowed = runtime::allowed_cpus();
@@ -370,6 +372,7 @@ void launch(LaunchOptions options) {
                                   "--startup-timeout", std::to_string(deploy.startup_timeout_s)};
   if (!dds_config.empty()) common.insert(common.end(), {"--dds-config", dds_config});
   if (cpus != "none") common.insert(common.end(), {"--cpus", cpus});
+  common.insert(common.end(), {"--sched", options.sched});
   if (!secure.empty()) common.insert(common.end(), {"--secure", secure});  // each child: its role's identity
 
   struct sigaction sa {};

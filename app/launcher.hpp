@@ -16,6 +16,7 @@ struct LaunchOptions {
   std::string hlp;   // empty: train one first (switch.mode=learned)
   std::string run;   // empty: made from the pid and the clock
   std::string cpus = "auto";
+  std::string sched = "auto";  // the nodes' --sched
   bool quiet = false;
   bool force = false;  // an --out holding another run: remove its results first (else refused)
 

@@ -61,11 +61,14 @@ struct DeployOptions {
 struct NodeOptions final : DeployOptions {
   std::string run = "default";
   std::string cpus;  // empty: not pinned
+  std::string sched = "auto";
 
   void add_to(CLI::App& cli) {
     DeployOptions::add_to(cli);
     cli.add_option("--run", run, "run id (partition tdswitch.<run>): 1-64 of [A-Za-z0-9._-]");
     cli.add_option("--cpus", cpus, "pin this node to these CPUs, e.g. 1 or 0,2-3 (default: not pinned)");
+    cli.add_option("--sched", sched, "batch, normal, or auto (default): SCHED_BATCH in lockstep, normal in realtime")
+        ->check(CLI::IsMember({"auto", "batch", "normal"}));
   }
 
   // Validates the experiment, run id and config; pins the CPUs and applies --dds-config and, with
@@ -76,6 +79,7 @@ struct NodeOptions final : DeployOptions {
     runtime::validate_run_id(run);
     // Before the first participant: Cyclone's threads inherit the affinity.
     if (!cpus.empty()) runtime::pin_process_to(runtime::parse_cpu_list(cpus));
+    if (sched == "batch" || (sched == "auto" && pacing() == runtime::Pacing::kLockstep)) runtime::use_batch_scheduling();
     runtime::DomainConfig dds = runtime::resolve_domain_config(dds_config);
     if (!secure.empty()) dds = runtime::with_security(std::move(dds), secure, runtime::identity_name(role));
     runtime::set_default_domain_config(std::move(dds));

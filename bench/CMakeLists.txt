@@ -6,3 +6,7 @@ if(TARGET fuzzylite::fuzzylite)
   target_compile_definitions(facl_bench PRIVATE TDSWITCH_BENCH_FUZZYLITE=1)
   target_link_libraries(facl_bench PRIVATE tdswitch_fll_export fuzzylite::fuzzylite)
 endif()
+
+# Lockstep exchange time against the number of agents (build/bin/lockstep_scaling; bench/run_bench.py).
+add_executable(lockstep_scaling lockstep_scaling.cpp)
+target_link_libraries(lockstep_scaling PRIVATE tdswitch_runtime tdswitch_idl)

@@ -9,8 +9,11 @@ Measured in one run on this machine, each against its baseline:
      our full learning step (inference, TD, both updates);
   2. in-process agent-steps per second of hallway-pretrain and territory-pretrain (summary.json);
   3. lockstep DDS: plant exchanges per second of hallway-deploy against ddsperf ping/pong round trips
-     per second with the same loopback config, and the same launch with --secure (DDS Security:
-     authentication, encryption, access control; identities from tdswitch-certs);
+     per second with the same loopback config (listener and waitset delivery, not pinned and on the
+     launch's CPU), alternated pair by pair; the per-exchange breakdown (wall and CPU time, context
+     switches, datagrams) in three placements; the same launch with --secure (DDS Security:
+     authentication, encryption, access control; identities from tdswitch-certs); and the synthetic
+     lockstep with 1, 2, 4 and 8 controllers (lockstep_scaling);
   4. real time: the plant's lateness and command round trip at 100 Hz (hallway) and 10 Hz
      (territory), against cyclictest's wake-up latency at the same period on the same CPU, and the
      hallway's command round trip again with --secure.
@@ -21,6 +24,7 @@ import json
 import os
 import platform
 import re
+import resource
 import shutil
 import subprocess
 import sys
@@ -95,19 +99,53 @@ def policies(bin_dir, tmp, game):
     return str(pre / "policies" / "llp.tdp"), str(st / "policies" / "hlp.tdp")
 
 
-def ddsperf_round_trips(seconds):
+def pin_to(cpu):
+    return (lambda: os.sched_setaffinity(0, {cpu})) if cpu is not None else None
+
+
+def ddsperf_round_trips(mode, cpu=None):
+    """Round trips/s of ddsperf ping/pong with the nodes' loopback config: the median of the per-second
+    cnt lines. mode "listener" (ddsperf's default delivery) or "waitset", with the issue's command lines;
+    cpu: both processes on that CPU (the placement of a default lockstep launch), else not pinned."""
     env = dict(os.environ, CYCLONEDDS_URI=LOOPBACK)
-    pong = subprocess.Popen(["ddsperf", "-D", str(seconds + 4), "pong", "waitset"], env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    pong_cmd = ["ddsperf", "-D9", "pong"] + (["waitset"] if mode == "waitset" else [])
+    ping_cmd = ["ddsperf", "-D7", "ping", "waitset"] if mode == "waitset" else ["ddsperf", "-D6", "ping", "size", "64"]
+    pong = subprocess.Popen(pong_cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            preexec_fn=pin_to(cpu))
     try:
         time.sleep(0.5)
-        ping = run(["ddsperf", "-D", str(seconds), "ping", "waitset"], seconds + 20, env=env)
+        ping = run(ping_cmd, 30, env=env, preexec_fn=pin_to(cpu))
     finally:
         pong.kill()
         pong.wait()
-    counts = [int(c) for c in re.findall(r"cnt (\d+)", ping.stdout)]
-    last = counts[-4:]  # the steady seconds
-    return sum(last) / len(last) if last else 0.0
+    counts = sorted(int(c) for c in re.findall(r"cnt (\d+)", ping.stdout))
+    return float(counts[len(counts) // 2]) if counts else 0.0
+
+
+def udp_out_datagrams():
+    rows = [line.split() for line in Path("/proc/net/snmp").read_text().splitlines() if line.startswith("Udp:")]
+    return int(rows[1][rows[0].index("OutDatagrams")])
+
+
+def launch_lockstep(bin_dir, tmp, name, llp, hlp, episodes, extra):
+    """One lockstep hallway-deploy: exchanges/s and, per exchange, the CPU time and context switches of
+    every node (the launcher waits for its nodes, so they count as this process's children) and UDP
+    datagrams sent on this host."""
+    out = tmp / ("lockstep-" + name)
+    shutil.rmtree(out, ignore_errors=True)
+    env = {k: v for k, v in os.environ.items() if k != "CYCLONEDDS_URI"}
+    before, udp = resource.getrusage(resource.RUSAGE_CHILDREN), udp_out_datagrams()
+    run([str(bin_dir / "tdswitch-launch"), "hallway-deploy", "--out", str(out), "--episodes", str(episodes), "--pace",
+         "lockstep", "--llp", llp, "--hlp", hlp, "--run", "bench%d%s" % (os.getpid(), name), "--quiet"] + extra,
+        600, env=env)
+    after, udp = resource.getrusage(resource.RUSAGE_CHILDREN), udp_out_datagrams() - udp
+    s = json.loads((out / "summary.json").read_text())
+    n = s["dds"]["steps"]
+    cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
+    switches = (after.ru_nvcsw + after.ru_nivcsw) - (before.ru_nvcsw + before.ru_nivcsw)
+    return {"exchanges_per_s": n / s["wall_time_s"], "agent_steps_per_s": s["agent_steps_per_s"],
+            "us_per_exchange": s["wall_time_s"] / n * 1e6, "cpu_us_per_exchange": cpu / n * 1e6,
+            "context_switches_per_exchange": switches / n, "datagrams_per_exchange": udp / n}
 
 
 def certs(bin_dir, tmp):
@@ -118,21 +156,52 @@ def certs(bin_dir, tmp):
     return d
 
 
-def lockstep(bin_dir, tmp, llp, hlp, episodes):
-    perf = ddsperf_round_trips(7)
-    env = {k: v for k, v in os.environ.items() if k != "CYCLONEDDS_URI"}
-    rates = {}
-    for name, extra in (("plain", []), ("secure", ["--secure", str(certs(bin_dir, tmp))])):
-        out = tmp / ("lockstep-" + name)
-        run([str(bin_dir / "tdswitch-launch"), "hallway-deploy", "--out", str(out), "--episodes", str(episodes), "--pace",
-             "lockstep", "--llp", llp, "--hlp", hlp, "--run", "bench%d%s" % (os.getpid(), name[0]), "--quiet"] + extra,
-            600, env=env)
-        s = json.loads((out / "summary.json").read_text())
-        rates[name] = (s["dds"]["steps"] / s["wall_time_s"], s["agent_steps_per_s"])
-    exchanges = rates["plain"][0]
-    return {"ddsperf_round_trips_per_s": perf, "exchanges_per_s": exchanges, "agent_steps_per_s": rates["plain"][1],
-            "ratio": exchanges / perf if perf else None, "episodes": episodes,
-            "secure_exchanges_per_s": rates["secure"][0], "secure_over_plain": rates["secure"][0] / exchanges}
+def median(values):
+    v = sorted(values)
+    return v[len(v) // 2] if len(v) % 2 else (v[len(v) // 2 - 1] + v[len(v) // 2]) / 2
+
+
+def lockstep(bin_dir, tmp, llp, hlp, episodes, pairs):
+    """Lockstep against ddsperf, alternated pair by pair (ddsperf listener, then the launch), the
+    median ratio; then ddsperf's other modes and placements, the placements of the launch (the
+    per-exchange breakdown) and --secure, once each in the same run."""
+    cpu = sorted(os.sched_getaffinity(0))[-1]  # where a default launch puts every node
+    ratios, perf, ours = [], [], []
+    for _ in range(pairs):
+        perf.append(ddsperf_round_trips("listener"))
+        ours.append(launch_lockstep(bin_dir, tmp, "default", llp, hlp, episodes, []))
+        ratios.append(ours[-1]["exchanges_per_s"] / perf[-1] if perf[-1] else 0.0)
+    best = sorted(ours, key=lambda r: r["exchanges_per_s"])[len(ours) // 2]
+    r = {"episodes": episodes, "pairs": pairs, "cpu": cpu,
+         "ddsperf_listener_round_trips_per_s": perf, "exchanges_per_s_runs": [o["exchanges_per_s"] for o in ours],
+         "ratio_to_listener_pairs": ratios, "ratio_to_listener": median(ratios),
+         "exchanges_per_s": best["exchanges_per_s"], "agent_steps_per_s": best["agent_steps_per_s"]}
+    r["ddsperf_waitset_round_trips_per_s"] = ddsperf_round_trips("waitset")
+    r["ddsperf_listener_pinned_round_trips_per_s"] = ddsperf_round_trips("listener", cpu)
+    r["ddsperf_waitset_pinned_round_trips_per_s"] = ddsperf_round_trips("waitset", cpu)
+    r["ratio_to_waitset"] = r["exchanges_per_s"] / r["ddsperf_waitset_round_trips_per_s"]
+    # One exchange is two round trips (one per agent); ddsperf's is one.
+    r["agent_round_trips_over_ddsperf_pinned_listener"] = 2 * r["exchanges_per_s"] / r["ddsperf_listener_pinned_round_trips_per_s"]
+    r["breakdown"] = {"one CPU, SCHED_BATCH (the default)": best,
+                      "one CPU, normal scheduling": launch_lockstep(bin_dir, tmp, "normal", llp, hlp, episodes,
+                                                                    ["--sched", "normal"]),
+                      "not pinned, normal scheduling (before issue 16)": launch_lockstep(
+                          bin_dir, tmp, "unpinned", llp, hlp, episodes, ["--cpus", "none", "--sched", "normal"])}
+    sec = launch_lockstep(bin_dir, tmp, "secure", llp, hlp, episodes, ["--secure", str(certs(bin_dir, tmp))])
+    r["secure_exchanges_per_s"] = sec["exchanges_per_s"]
+    r["secure_over_plain"] = sec["exchanges_per_s"] / r["exchanges_per_s"]
+    return r
+
+
+def scaling(bin_dir, steps):
+    """The synthetic lockstep (bench/lockstep_scaling.cpp) with 1, 2, 4 and 8 controllers."""
+    rows = {}
+    for placement, args in (("one_cpu_batch", []), ("not_pinned", ["--cpus", "none", "--sched", "normal"])):
+        out = run([str(bin_dir / "lockstep_scaling"), "--steps", str(steps)] + args, 600).stdout
+        rows[placement] = [{"agents": int(a), "exchanges_per_s": float(b), "us_per_exchange": float(c),
+                            "us_per_agent": float(d)}
+                           for a, b, c, d in re.findall(r"^(\d+)\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)$", out, re.M)]
+    return rows
 
 
 def cyclictest(period_us, seconds, cpu):
@@ -142,13 +211,13 @@ def cyclictest(period_us, seconds, cpu):
     return {"min_us": int(m.group(1)), "avg_us": int(m.group(2)), "max_us": int(m.group(3))} if m else None
 
 
-def realtime(bin_dir, tmp, game, llp, hlp, episodes, horizon, secure=False):
-    out = tmp / ("rt-" + game + ("-secure" if secure else ""))
+def realtime(bin_dir, tmp, game, llp, hlp, episodes, horizon, secure=False, tag=""):
+    out = tmp / ("rt-" + game + ("-secure" if secure else "") + tag)
     env = {k: v for k, v in os.environ.items() if k != "CYCLONEDDS_URI"}
     extra = ["--secure", str(certs(bin_dir, tmp))] if secure else []
     run([str(bin_dir / "tdswitch-launch"), game + "-deploy", "--out", str(out), "--pace", "realtime", "--episodes",
          str(episodes), "--set", "%s.horizon=%s" % (game, horizon), "--llp", llp, "--hlp", hlp,
-         "--run", "rt%d%s%s" % (os.getpid(), game[0], "s" if secure else ""), "--quiet"] + extra, 600, env=env)
+         "--run", "rt%d%s%s%s" % (os.getpid(), game[0], "s" if secure else "", tag), "--quiet"] + extra, 600, env=env)
     r = json.loads((out / "summary.json").read_text())["realtime"]
     keep = ("period_s", "ticks", "deadline_misses", "missed_periods", "lateness_median_us", "lateness_p99_us",
             "lateness_max_us", "round_trip_median_us", "round_trip_p99_us", "round_trip_max_us", "cpus")
@@ -181,11 +250,25 @@ def table(res):
             ("in-process hallway-pretrain", fmt(ip["hallway"]["agent_steps_per_s"] / 1e6, " M agent-steps/s"), ""),
             ("in-process territory-pretrain", fmt(ip["territory"]["agent_steps_per_s"] / 1e6, " M agent-steps/s"),
              "target >= 3 M"),
-            ("ddsperf ping/pong, loopback", fmt(ls["ddsperf_round_trips_per_s"], " round trips/s"), "baseline"),
-            ("lockstep hallway-deploy over DDS", fmt(ls["exchanges_per_s"], " exchanges/s"),
-             fmt(ls["ratio"], " of ddsperf (target >= 0.7)")),
+            ("ddsperf ping/pong, loopback, listener delivery (median of %d)" % ls["pairs"],
+             fmt(median(ls["ddsperf_listener_round_trips_per_s"]), " round trips/s"), "baseline"),
+            ("  waitset delivery", fmt(ls["ddsperf_waitset_round_trips_per_s"], " round trips/s"), ""),
+            ("  listener, both on CPU %d" % ls["cpu"], fmt(ls["ddsperf_listener_pinned_round_trips_per_s"], " round trips/s"), ""),
+            ("  waitset, both on CPU %d" % ls["cpu"], fmt(ls["ddsperf_waitset_pinned_round_trips_per_s"], " round trips/s"), ""),
+            ("lockstep hallway-deploy over DDS (2 agents; median of %d)" % ls["pairs"], fmt(ls["exchanges_per_s"], " exchanges/s"),
+             "%s of ddsperf listener (median of pair ratios; target >= 0.7), %s of waitset" % (
+                 fmt(ls["ratio_to_listener"]), fmt(ls["ratio_to_waitset"]))),
+            ("  agent round trips against ddsperf listener on the same CPU", fmt(2 * ls["exchanges_per_s"], " /s"),
+             fmt(ls["agent_round_trips_over_ddsperf_pinned_listener"], " of ddsperf")),
             ("  the same with --secure (DDS Security: authenticated, encrypted, access control)",
              fmt(ls.get("secure_exchanges_per_s"), " exchanges/s"), fmt(ls.get("secure_over_plain"), " of plain"))]
+    for name, b in ls["breakdown"].items():
+        rows.append(("  per exchange, %s" % name, "%s us wall, %s us CPU" % (fmt(b["us_per_exchange"]), fmt(b["cpu_us_per_exchange"])),
+                     "%s context switches, %s datagrams" % (fmt(b["context_switches_per_exchange"]), fmt(b["datagrams_per_exchange"]))))
+    for placement, label in (("one_cpu_batch", "one CPU, SCHED_BATCH"), ("not_pinned", "not pinned")):
+        for row in res["scaling"][placement]:
+            rows.append(("synthetic lockstep, %d controller%s, %s" % (row["agents"], "s" if row["agents"] > 1 else "", label),
+                         fmt(row["us_per_exchange"], " us/exchange"), fmt(row["us_per_agent"], " us per agent")))
     for game in ("hallway", "territory"):
         r = res["realtime"][game]
         hz = round(1 / r["period_s"])
@@ -193,12 +276,18 @@ def table(res):
                      "%s / %s / %s us" % (fmt(r["lateness_median_us"]), fmt(r["lateness_p99_us"]), fmt(r["lateness_max_us"])),
                      "%d deadline misses, %d missed periods" % (r["deadline_misses"], r["missed_periods"])))
         rows.append(("  command round trip median / p99 / max", "%s / %s / %s us" % (
-            fmt(r["round_trip_median_us"]), fmt(r["round_trip_p99_us"]), fmt(r["round_trip_max_us"])), "p99 target < 2 ms"))
+            fmt(r["round_trip_median_us"]), fmt(r["round_trip_p99_us"]), fmt(r["round_trip_max_us"])), "target median < 150 us, p99 < 500 us" if game == "hallway" else "p99 target < 2 ms"))
         if game == "hallway" and res["realtime"].get("hallway_secure"):
             q = res["realtime"]["hallway_secure"]
             rows.append(("  the same with --secure: round trip median / p99 / max", "%s / %s / %s us" % (
                 fmt(q["round_trip_median_us"]), fmt(q["round_trip_p99_us"]), fmt(q["round_trip_max_us"])),
                 "%d deadline misses, %d missed periods" % (q["deadline_misses"], q["missed_periods"])))
+        for i, extra in enumerate(res["realtime"].get("hallway_runs", [])[1:] if game == "hallway" else [], 2):
+            rows.append(("  run %d: round trip median / p99 / max" % i, "%s / %s / %s us" % (
+                fmt(extra["round_trip_median_us"]), fmt(extra["round_trip_p99_us"]), fmt(extra["round_trip_max_us"])),
+                "%d deadline misses, %d missed periods%s" % (extra["deadline_misses"], extra["missed_periods"],
+                    "; cyclictest avg / max %d / %d us" % (extra["cyclictest"]["avg_us"], extra["cyclictest"]["max_us"])
+                    if extra.get("cyclictest") else "")))
         c = r.get("cyclictest")
         if c:
             rows.append(("  cyclictest on the same CPU, same period: avg / max", "%d / %d us" % (c["avg_us"], c["max_us"]),
@@ -222,7 +311,7 @@ def main():
     ap.add_argument("--quick", action="store_true", help="fewer repetitions and episodes (a smoke run)")
     a = ap.parse_args()
     bin_dir = Path(a.build).resolve() / "bin"
-    for exe in ("tdswitch", "tdswitch-launch", "tdswitch-certs", "facl_bench"):
+    for exe in ("tdswitch", "tdswitch-launch", "tdswitch-certs", "facl_bench", "lockstep_scaling"):
         if not (bin_dir / exe).exists():
             sys.exit("bench: %s not found in %s (build first: cmake --build %s)" % (exe, bin_dir, a.build))
     if not shutil.which("ddsperf"):
@@ -237,9 +326,14 @@ def main():
         hallway = policies(bin_dir, tmp, "hallway")
         territory = policies(bin_dir, tmp, "territory")
         print("bench: lockstep over DDS against ddsperf ...", file=sys.stderr)
-        res["lockstep"] = lockstep(bin_dir, tmp, *hallway, 10 if a.quick else 30)
+        res["lockstep"] = lockstep(bin_dir, tmp, *hallway, 10 if a.quick else 30, 1 if a.quick else 3)
+        print("bench: lockstep scaling with the number of controllers ...", file=sys.stderr)
+        res["scaling"] = scaling(bin_dir, 2000 if a.quick else 20000)
         print("bench: real time ...", file=sys.stderr)
-        res["realtime"] = {"hallway": realtime(bin_dir, tmp, "hallway", *hallway, 5 if a.quick else 10, 2),
+        # The hallway's 100 Hz loop: 3 runs of 60 s (30 episodes of 2 s), each with cyclictest after it.
+        runs = [realtime(bin_dir, tmp, "hallway", *hallway, 5 if a.quick else 30, 2, tag=str(i))
+                for i in range(1 if a.quick else 3)]
+        res["realtime"] = {"hallway": runs[0], "hallway_runs": runs,
                            "hallway_secure": realtime(bin_dir, tmp, "hallway", *hallway, 5 if a.quick else 10, 2, True),
                            "territory": realtime(bin_dir, tmp, "territory", *territory, 1 if a.quick else 2, 10)}
     res["table"] = table(res)

@@ -26,15 +26,16 @@ Qos deep(TopicKind kind, Pacing pacing, std::chrono::nanoseconds period) {
 
 struct ControllerNode::Endpoints {
   Endpoints(const Participant& participant, const ControllerNodeOptions& o)
-      // Commands and reports in this agent's partition (runtime::agent_partition_qos).
+      // Observations, commands and reports in this agent's partition (runtime::agent_partition_qos).
       : publisher(participant, agent_partition_qos(o.run, o.agent)),
         subscriber(participant, partition_qos(o.run)),
+        agent_subscriber(participant, agent_partition_qos(o.run, o.agent)),
         start_topic(make_topic<tdswitch_msg_EpisodeStart>(participant)),
         observation_topic(make_topic<tdswitch_msg_AgentObservation>(participant, o.pacing, o.period)),
         command_topic(make_topic<tdswitch_msg_AgentCommand>(participant, o.pacing, o.period)),
         report_topic(make_topic<tdswitch_msg_EpisodeReport>(participant)),
         start_reader(subscriber, start_topic, deep(TopicKind::kEpisodeStart, Pacing::kLockstep, {})),
-        observation_reader(subscriber, observation_topic, deep(TopicKind::kAgentObservation, o.pacing, o.period)),
+        observation_reader(agent_subscriber, observation_topic, deep(TopicKind::kAgentObservation, o.pacing, o.period)),
         command_writer(make_writer(publisher, command_topic, o.pacing, o.period)),
         report_writer(make_writer(publisher, report_topic)),
         waitset(participant),
@@ -43,6 +44,7 @@ struct ControllerNode::Endpoints {
   }
   Publisher publisher;
   Subscriber subscriber;
+  Subscriber agent_subscriber;  // observations, in this agent's partition: only its own
   Topic<tdswitch_msg_EpisodeStart> start_topic;
   Topic<tdswitch_msg_AgentObservation> observation_topic;
   Topic<tdswitch_msg_AgentCommand> command_topic;
@@ -121,8 +123,11 @@ void ControllerNode::process() {
   });
   if (const auto reply = protocol_.replay_deferred()) act(*reply);
   e.observation_reader.take_each([&](const tdswitch_msg_AgentObservation& o, const dds_sample_info_t& info) {
-    if (o.agent == nullptr || options_.agent != o.agent) return;  // another agent's: not ours to judge
     if (!gate_->accept(e.observation_reader.handle(), info.publication_handle, "plant", drops)) return;
+    if (o.agent == nullptr || options_.agent != o.agent) {  // our partition holds only our agent's
+      ++drops.unknown_agent;
+      return;
+    }
     if (o.run == nullptr || options_.run != o.run) {
       ++drops.wrong_run;
       return;

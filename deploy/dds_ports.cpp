@@ -61,7 +61,6 @@ PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, 
       report_topic_(make_topic<tdswitch_msg_EpisodeReport>(participant)),
       decision_topic_(make_topic<tdswitch_msg_SwitchDecision>(participant)),
       start_writer_(make_writer(publisher_, start_topic_)),
-      observation_writer_(make_writer(publisher_, observation_topic_, options_.pacing, options_.period)),
       decision_reader_(subscriber_, decision_topic_, deep(TopicKind::kSwitchDecision, Pacing::kLockstep, {}, 8)),
       commands_(participant),
       reports_(participant),
@@ -76,7 +75,7 @@ PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, 
   for (const auto& u : options_.units) peer_roles_.push_back("switch/" + u);
   for (const auto& agent : options_.agents) {
     agent_readers_.push_back(
-        std::make_unique<AgentReaders>(participant, options_, agent, command_topic_, report_topic_));
+        std::make_unique<AgentReaders>(participant, options_, agent, observation_topic_, command_topic_, report_topic_));
     commands_.attach(agent_readers_.back()->commands, 1);
     reports_.attach(agent_readers_.back()->reports, 1);
   }
@@ -88,9 +87,12 @@ PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, 
 }
 
 PlantLink::AgentReaders::AgentReaders(const Participant& participant, const PlantLinkOptions& o, const std::string& agent,
+                                      const Topic<tdswitch_msg_AgentObservation>& observations_topic,
                                       const Topic<tdswitch_msg_AgentCommand>& commands_topic,
                                       const Topic<tdswitch_msg_EpisodeReport>& reports_topic)
-    : subscriber(participant, agent_partition_qos(o.run, agent)),
+    : publisher(participant, agent_partition_qos(o.run, agent)),
+      subscriber(participant, agent_partition_qos(o.run, agent)),
+      observations(make_writer(publisher, observations_topic, o.pacing, o.period)),
       commands(subscriber, commands_topic, deep(TopicKind::kAgentCommand, o.pacing, o.period, 32)),
       reports(make_reader(subscriber, reports_topic)) {}
 
@@ -99,9 +101,9 @@ bool PlantLink::wait_matched(nanoseconds timeout) {
   const auto u = static_cast<std::uint32_t>(options_.units.size());
   const auto end = std::chrono::steady_clock::now() + timeout;
   auto left = [&] { return std::max(nanoseconds(0), end - std::chrono::steady_clock::now()); };
-  if (!start_writer_.wait_for_readers(n, left()) || !observation_writer_.wait_for_readers(n, left())) return false;
+  if (!start_writer_.wait_for_readers(n, left())) return false;
   for (const auto& r : agent_readers_)
-    if (!r->commands.wait_for_writers(1, left()) || !r->reports.wait_for_writers(1, left())) return false;
+    if (!r->observations.wait_for_readers(1, left()) || !r->commands.wait_for_writers(1, left()) || !r->reports.wait_for_writers(1, left())) return false;
   return decision_reader_.wait_for_writers(u, left());
 }
 
@@ -187,7 +189,7 @@ void DdsAgentPort::publish_observations(const plant::StepMessage& m, bool only_p
     s.observation = {static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(k),
                      const_cast<double*>(m.observations.data() + a * k), false};
     s.reward = m.rewards[a];
-    link_.observation_writer_.write(s);
+    link_.agent_readers_[a]->observations.write(s);
   }
 }
 

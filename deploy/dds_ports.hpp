@@ -105,16 +105,19 @@ class PlantLink final {
   runtime::Topic<tdswitch_msg_EpisodeReport> report_topic_;
   runtime::Topic<tdswitch_msg_SwitchDecision> decision_topic_;
   runtime::Writer<tdswitch_msg_EpisodeStart> start_writer_;
-  runtime::Writer<tdswitch_msg_AgentObservation> observation_writer_;
-  // Per agent, in the game's order: a subscriber in its partition (runtime::agent_partition_qos)
-  // with its command and report readers. A sample is taken only from its own agent's readers, and
-  // one keyed for another agent is dropped (stale): with --secure only that agent's controller may
-  // write in its partition.
+  // Per agent, in the game's order, in its partition (runtime::agent_partition_qos): its
+  // observation writer, and its command and report readers. A controller thus receives only its own
+  // agent's observations (one wake-up per step, not one per agent). A sample is taken only from its
+  // own agent's readers, and one keyed for another agent is dropped (unknown_agent): with --secure
+  // only that agent's controller may write in its partition.
   struct AgentReaders {
     AgentReaders(const runtime::Participant& participant, const PlantLinkOptions& o, const std::string& agent,
+                 const runtime::Topic<tdswitch_msg_AgentObservation>& observations_topic,
                  const runtime::Topic<tdswitch_msg_AgentCommand>& commands_topic,
                  const runtime::Topic<tdswitch_msg_EpisodeReport>& reports_topic);
+    runtime::Publisher publisher;
     runtime::Subscriber subscriber;
+    runtime::Writer<tdswitch_msg_AgentObservation> observations;
     runtime::Reader<tdswitch_msg_AgentCommand> commands;
     runtime::Reader<tdswitch_msg_EpisodeReport> reports;
   };

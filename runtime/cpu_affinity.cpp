@@ -64,6 +64,12 @@ std::vector<int> allowed_cpus() {
   return cpus;
 }
 
+void use_batch_scheduling() {
+  const sched_param param{};
+  if (sched_setscheduler(0, SCHED_BATCH, &param) != 0)
+    throw std::runtime_error(std::string("cannot use SCHED_BATCH: ") + std::strerror(errno));
+}
+
 void pin_process_to(const std::vector<int>& cpus) {
   cpu_set_t set;
   CPU_ZERO(&set);

@@ -16,6 +16,12 @@ std::string format_cpu_list(const std::vector<int>& cpus);
 // The CPUs this process may run on (sched_getaffinity).
 std::vector<int> allowed_cpus();
 
+// SCHED_BATCH for the calling thread and every thread created after it (Cyclone's). In lockstep a
+// node only answers its peer: a woken batch task does not preempt the running one, so on one CPU
+// the plant writes every agent's observation before any controller runs, and an exchange costs
+// about 5 context switches instead of 9 (docs/results/speed.md). Throws naming the error.
+void use_batch_scheduling();
+
 // Pins the calling process (every thread created after this) to `cpus`. Throws
 // std::runtime_error naming the CPUs when the kernel refuses (e.g. a CPU that is not online).
 void pin_process_to(const std::vector<int>& cpus);

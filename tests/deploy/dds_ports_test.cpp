@@ -34,6 +34,7 @@ class FakePeer final {
         switch_(participant_options(run, switch_role)),
         publisher_(controller_, agent_partition_qos(run, "a")),  // commands and reports: the agent's partition
         subscriber_(controller_, partition_qos(run)),
+        agent_subscriber_(controller_, agent_partition_qos(run, "a")),  // observations: the agent's partition
         switch_publisher_(switch_, partition_qos(run)),
         start_topic_(make_topic<tdswitch_msg_EpisodeStart>(controller_)),
         observation_topic_(make_topic<tdswitch_msg_AgentObservation>(controller_, pacing, period)),
@@ -41,7 +42,7 @@ class FakePeer final {
         report_topic_(make_topic<tdswitch_msg_EpisodeReport>(controller_)),
         decision_topic_(make_topic<tdswitch_msg_SwitchDecision>(switch_)),
         start_reader_(make_reader(subscriber_, start_topic_)),
-        observation_reader_(make_reader(subscriber_, observation_topic_, pacing, period)),
+        observation_reader_(make_reader(agent_subscriber_, observation_topic_, pacing, period)),
         command_writer_(make_writer(publisher_, command_topic_, pacing, period)),
         report_writer_(make_writer(publisher_, report_topic_)),
         decision_writer_(make_writer(switch_publisher_, decision_topic_)),
@@ -93,6 +94,7 @@ class FakePeer final {
   Participant switch_;
   Publisher publisher_;
   Subscriber subscriber_;
+  Subscriber agent_subscriber_;
   Publisher switch_publisher_;
   Topic<tdswitch_msg_EpisodeStart> start_topic_;
   Topic<tdswitch_msg_AgentObservation> observation_topic_;

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
     const std::string agent = argv[2];
     ShutdownOnSignal signals;
     Participant participant(participant_options(run, "observer", 0));
-    Subscriber subscriber(participant, partition_qos(run));
+    Subscriber subscriber(participant, watch_all_partitions_qos(run));  // LoopStats, and AGENT's observations
     auto obs_topic = make_topic<tdswitch_msg_AgentObservation>(participant);
     auto stats_topic = make_topic<tdswitch_msg_LoopStats>(participant);
     // Best effort, as tdswitch-monitor reads it: a reliable watcher would add acknowledgements to

@@ -46,15 +46,16 @@ int main(int argc, char** argv) {
     Publisher publisher(participant, partition_qos(run));
     Publisher agent_publisher(participant, agent_partition_qos(run, agent));  // where the plant reads AGENT
     Subscriber subscriber(participant, partition_qos(run));
+    Subscriber agent_subscriber(participant, agent_partition_qos(run, agent));  // where AGENT's controller reads
     auto obs_topic = make_topic<tdswitch_msg_AgentObservation>(participant, pacing, period);
     auto cmd_topic = make_topic<tdswitch_msg_AgentCommand>(participant, pacing, period);
     auto report_topic = make_topic<tdswitch_msg_EpisodeReport>(participant);
     auto decision_topic = make_topic<tdswitch_msg_SwitchDecision>(participant);
     auto start_topic = make_topic<tdswitch_msg_EpisodeStart>(participant);
-    auto reader = make_reader(subscriber, obs_topic, pacing, period);
+    auto reader = make_reader(agent_subscriber, obs_topic, pacing, period);
     auto start_reader = make_reader(subscriber, start_topic);
     auto writer = make_writer(agent_publisher, cmd_topic, pacing, period);
-    auto obs_writer = make_writer(publisher, obs_topic, pacing, period);
+    auto obs_writer = make_writer(agent_publisher, obs_topic, pacing, period);
     auto report_writer = make_writer(agent_publisher, report_topic);
     auto decision_writer = make_writer(publisher, decision_topic);
     auto start_writer = make_writer(publisher, start_topic);
