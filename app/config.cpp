@@ -332,6 +332,10 @@ const std::vector<KeySpec>& config_schema() {
       real_key("switch_train.validation_reaction_weight", 0.1, 0, 1e6,
                "validation score + this x the share of screened breaking changes reacted to within 20 episodes"),
       territory(integer_key("deploy.episodes", 2000, 1, 1e9, "deploy episodes (hallway: paper; territory: the shifts schedule)"), "2500"),
+      bool_key("deploy.deadline_qos", false,
+               "real time: the DDS deadline QoS (= the period) on AgentObservation and AgentCommand; off, Cyclone "
+               "keeps no deadline timers (about 70 us less per 100 Hz round trip) and the plant still counts its "
+               "deadline misses"),
       integer_key("auto.pretrain_episodes", 50000, 1, 1e9,
                   "budget for pretraining an LLP a run needs when no --llp is given"),
       territory(integer_key("auto.switch_train_episodes", 80000, 1, 1e9,

@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
     deploy::ControllerNode controller(
         {node.run, node.domain, served.agent, command.tool, node.pacing(), app::game_period(setup, config),
          node.startup_timeout(), served.idle_timeout_s, static_cast<int>(config.integer("deploy.episodes")),
-         setup.game->observation_size()},
+         setup.game->observation_size(), config.flag("deploy.deadline_qos")},
         agents[0]);
     const auto summary = [&](const char* status) {
       if (!served.out.empty())

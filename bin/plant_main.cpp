@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
     const auto seconds = [](double s) { return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9)); };
     deploy::PlantNode plant({{node.run, node.pacing(), app::game_period(setup, request.config), seconds(step_timeout),
                               seconds(episode_timeout), names, app::switch_units(request.config, names),
-                              setup.game->observation_size(), setup.llp.action_min, setup.llp.action_max},
+                              setup.game->observation_size(), setup.llp.action_min, setup.llp.action_max,
+                              request.config.flag("deploy.deadline_qos")},
                              node.domain, command.tool, node.startup_timeout_s});
     if (plant.configure() == deploy::NodeResult::kInterrupted) throw app::Interrupted("interrupted");
     request.remote_agents = &plant.agents();

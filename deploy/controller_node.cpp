@@ -22,6 +22,8 @@ Qos deep(TopicKind kind, Pacing pacing, std::chrono::nanoseconds period) {
   return make_qos(p);
 }
 
+Pacing step_qos(const ControllerNodeOptions& o) { return step_qos_pacing(o.pacing, o.deadline_qos); }
+
 }  // namespace
 
 struct ControllerNode::Endpoints {
@@ -31,12 +33,12 @@ struct ControllerNode::Endpoints {
         subscriber(participant, partition_qos(o.run)),
         agent_subscriber(participant, agent_partition_qos(o.run, o.agent)),
         start_topic(make_topic<tdswitch_msg_EpisodeStart>(participant)),
-        observation_topic(make_topic<tdswitch_msg_AgentObservation>(participant, o.pacing, o.period)),
-        command_topic(make_topic<tdswitch_msg_AgentCommand>(participant, o.pacing, o.period)),
+        observation_topic(make_topic<tdswitch_msg_AgentObservation>(participant, step_qos(o), o.period)),
+        command_topic(make_topic<tdswitch_msg_AgentCommand>(participant, step_qos(o), o.period)),
         report_topic(make_topic<tdswitch_msg_EpisodeReport>(participant)),
         start_reader(subscriber, start_topic, deep(TopicKind::kEpisodeStart, Pacing::kLockstep, {})),
-        observation_reader(agent_subscriber, observation_topic, deep(TopicKind::kAgentObservation, o.pacing, o.period)),
-        command_writer(make_writer(publisher, command_topic, o.pacing, o.period)),
+        observation_reader(agent_subscriber, observation_topic, deep(TopicKind::kAgentObservation, step_qos(o), o.period)),
+        command_writer(make_writer(publisher, command_topic, step_qos(o), o.period)),
         report_writer(make_writer(publisher, report_topic)),
         waitset(participant),
         done(participant) {

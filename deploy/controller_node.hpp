@@ -36,6 +36,7 @@ struct ControllerNodeOptions {
   double idle_timeout_s = 30.0;  // without an observation
   int episodes = 0;
   int observation_size = 0;
+  bool deadline_qos = false;  // real time: the DDS deadline QoS on the step path (runtime::step_qos_pacing)
 };
 
 class ControllerNode final {

@@ -48,6 +48,8 @@ Qos deep(TopicKind kind, Pacing pacing, nanoseconds period, std::int32_t depth) 
   return make_qos(p);
 }
 
+Pacing step_qos(const PlantLinkOptions& o) { return step_qos_pacing(o.pacing, o.deadline_qos); }
+
 }  // namespace
 
 PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, PlantLinkOptions options)
@@ -56,8 +58,8 @@ PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, 
       publisher_(participant, partition_qos(options_.run)),
       subscriber_(participant, partition_qos(options_.run)),
       start_topic_(make_topic<tdswitch_msg_EpisodeStart>(participant)),
-      observation_topic_(make_topic<tdswitch_msg_AgentObservation>(participant, options_.pacing, options_.period)),
-      command_topic_(make_topic<tdswitch_msg_AgentCommand>(participant, options_.pacing, options_.period)),
+      observation_topic_(make_topic<tdswitch_msg_AgentObservation>(participant, step_qos(options_), options_.period)),
+      command_topic_(make_topic<tdswitch_msg_AgentCommand>(participant, step_qos(options_), options_.period)),
       report_topic_(make_topic<tdswitch_msg_EpisodeReport>(participant)),
       decision_topic_(make_topic<tdswitch_msg_SwitchDecision>(participant)),
       start_writer_(make_writer(publisher_, start_topic_)),
@@ -92,8 +94,8 @@ PlantLink::AgentReaders::AgentReaders(const Participant& participant, const Plan
                                       const Topic<tdswitch_msg_EpisodeReport>& reports_topic)
     : publisher(participant, agent_partition_qos(o.run, agent)),
       subscriber(participant, agent_partition_qos(o.run, agent)),
-      observations(make_writer(publisher, observations_topic, o.pacing, o.period)),
-      commands(subscriber, commands_topic, deep(TopicKind::kAgentCommand, o.pacing, o.period, 32)),
+      observations(make_writer(publisher, observations_topic, step_qos(o), o.period)),
+      commands(subscriber, commands_topic, deep(TopicKind::kAgentCommand, step_qos(o), o.period, 32)),
       reports(make_reader(subscriber, reports_topic)) {}
 
 bool PlantLink::wait_matched(nanoseconds timeout) {

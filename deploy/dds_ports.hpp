@@ -51,6 +51,7 @@ struct PlantLinkOptions {
   int observation_size = 0;
   double action_min = -1.0;
   double action_max = 1.0;
+  bool deadline_qos = false;  // real time: the DDS deadline QoS on the step path (runtime::step_qos_pacing)
 };
 
 // LoopStats publishes the loop's share (steps, deadline misses, missed periods); summary.json all.

@@ -57,6 +57,12 @@ QosProfile topic_profile(TopicKind kind, Pacing pacing = Pacing::kLockstep, std:
 
 // The profile as a QoS for a topic, reader or writer.
 Qos make_qos(const QosProfile& profile);
+// The pacing whose QoS an AgentObservation or AgentCommand endpoint uses: real time with the
+// deadline QoS only when the run asks for it (deploy.deadline_qos). Without it Cyclone keeps no
+// deadline timer per instance: about 5 context switches and 60-90 us less per 100 Hz round trip
+// here (docs/results/speed.md); the plant counts its own deadline misses either way.
+inline Pacing step_qos_pacing(Pacing pacing, bool deadline_qos) { return deadline_qos ? pacing : Pacing::kLockstep; }
+
 inline Qos topic_qos(TopicKind kind, Pacing pacing = Pacing::kLockstep, std::chrono::nanoseconds period = {}) {
   return make_qos(topic_profile(kind, pacing, period));
 }

@@ -118,6 +118,7 @@ PlantLinkOptions options(const std::string& run, Pacing pacing, std::chrono::nan
   o.agents = {"a"};
   o.units = {"a"};
   o.observation_size = 1;
+  o.deadline_qos = true;  // the fake peer offers and requests the deadline in real time
   return o;
 }
 

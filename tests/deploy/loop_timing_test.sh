@@ -8,7 +8,8 @@
 #     nominal period, and the iterations LoopStats counted between its first and last sample within
 #     3 (+0.5 %) of the observations the watcher received in between. A separate run because the
 #     watcher perturbs the latency: even on the other CPU, reading best effort, it raised the
-#     round trip's median from about 0.35 to 0.7 ms.
+#     round trip's median from about 0.35 to 0.7 ms. This run also sets deploy.deadline_qos=true, so
+#     the DDS deadline QoS on the step path (off by default) keeps matching.
 # A VM stall can still spoil a latency run: a failed attempt is printed and the run tried again, up
 # to five times; the test fails unless an attempt passes every check. A LoopStats disagreement fails
 # at once.
@@ -17,12 +18,14 @@ check=$1 game=$2 episodes=$3 horizon=$4 min_ticks=$5
 case "$check" in latency|loopstats) ;; *) fail "usage: loop_timing_test.sh latency|loopstats GAME EPISODES HORIZON MIN_TICKS" ;; esac
 agent=$([ "$game" = hallway ] && echo diana || echo defender)
 make_policies "$game"
+extra=()
+[ "$check" = loopstats ] && extra=(--set deploy.deadline_qos=true)
 watcher_cpu=$(python3 -c "import os; print(sorted(os.sched_getaffinity(0))[0])")
 for attempt in 1 2 3 4 5; do
   run="$RUN_PREFIX-lt$attempt"
   out="$T/rt$attempt"
   timeout 120 "$TDSWITCH_BIN/tdswitch-launch" "$game-deploy" --out "$out" --pace realtime --run "$run" \
-    --episodes "$episodes" --set "$game.horizon=$horizon" --llp "$LLP" --hlp "$HLP" --quiet &
+    --episodes "$episodes" --set "$game.horizon=$horizon" --llp "$LLP" --hlp "$HLP" --quiet "${extra[@]}" &
   STARTED+=($!)
   launch=$!
   echo '{}' > "$T/observer$attempt.json"

@@ -38,7 +38,8 @@ int main(int argc, char** argv) {
     std::string other_run = run + "-other";
     const std::string role = argc >= 6 ? argv[5] : "rogue";
     const double period_s = argc == 7 ? std::stod(argv[6]) : 0.0;
-    const Pacing pacing = period_s > 0 ? Pacing::kRealtime : Pacing::kLockstep;
+    // The nodes' step-path QoS: no deadline QoS unless a run sets deploy.deadline_qos.
+    const Pacing pacing = step_qos_pacing(period_s > 0 ? Pacing::kRealtime : Pacing::kLockstep, false);
     const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(period_s * 1e9));
     ShutdownOnSignal signals;
     const dds_domainid_t domain = argc >= 5 ? static_cast<dds_domainid_t>(std::stoul(argv[4])) : 0;
