@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "app/experiments.hpp"
+#include "facl/checkpoint.hpp"
 #include "facl/policy_file.hpp"
 
 namespace tdswitch::app {
@@ -62,6 +63,9 @@ int run_tool(const char* tool, CLI::App& cli, int argc, char** argv, const std::
     print_error(tool, e.what());
     return kExitBadInput;
   } catch (const facl::PolicyFileError& e) {
+    print_error(tool, e.what());
+    return kExitBadInput;
+  } catch (const facl::CheckpointError& e) {  // --resume of a folder whose checkpoints do not load
     print_error(tool, e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {

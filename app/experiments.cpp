@@ -54,6 +54,24 @@ struct History {
   std::vector<std::vector<std::uint8_t>> learning, success;
   std::vector<std::vector<float>> success_ratio;
   explicit History(size_t agents) : learning(agents), success(agents), success_ratio(agents) {}
+  void save_state(facl::StateWriter& out) const {
+    for (size_t a = 0; a < learning.size(); ++a) {
+      out.put_bytes(learning[a]);
+      out.put_bytes(success[a]);
+      out.put_doubles(std::vector<double>(success_ratio[a].begin(), success_ratio[a].end()));  // floats exactly
+    }
+  }
+  void load_state(facl::StateReader& in, size_t episodes) {
+    for (size_t a = 0; a < learning.size(); ++a) {
+      learning[a] = in.get_bytes();
+      success[a] = in.get_bytes();
+      const auto ratio = in.get_doubles();
+      success_ratio[a].assign(ratio.begin(), ratio.end());
+      if (learning[a].size() != episodes || success[a].size() != episodes || ratio.size() != episodes)
+        in.fail("the history holds " + std::to_string(learning[a].size()) + " episodes, the checkpoint is of episode " +
+                std::to_string(episodes));
+    }
+  }
   void add(std::span<const plant::EpisodeRecord> records) {
     for (const auto& r : records) {
       learning[r.agent].push_back(r.learning_on);
@@ -68,21 +86,76 @@ struct Played {
   std::int64_t agent_steps = 0;
 };
 
+// The main run's checkpoints: when to save and what. `build(e, driver)` makes the checkpoint of
+// the state after episode e from the driver's saved bytes and the run's other components.
+class Checkpointing final {
+ public:
+  using Build = std::function<facl::Checkpoint(int episode, const std::string& driver)>;
+  // `snapshot`: keep the driver's bytes after every episode, so that a failure in the middle of
+  // an episode (a deployed plant's ports throw) still saves the last complete one.
+  Checkpointing(const CheckpointStore& store, CheckpointCadence cadence, bool snapshot, Build build)
+      : store_(store), clock_(cadence), snapshot_(snapshot), build_(std::move(build)) {}
+
+  void after_episode(int e, const plant::EpisodeDriver& driver, bool last) {
+    if (snapshot_) {
+      driver_bytes_ = bytes_of(driver);
+      at_ = e;
+    }
+    if (last || clock_.due(e)) save(e, snapshot_ ? driver_bytes_ : bytes_of(driver));
+  }
+  void stopped(int e, const plant::EpisodeDriver& driver) { save(e, snapshot_ ? driver_bytes_ : bytes_of(driver)); }
+  // A failure mid-episode: the snapshot of the last complete episode, if any (best effort).
+  void failed() {
+    if (!snapshot_ || at_ < 0) return;
+    try {
+      save(at_, driver_bytes_);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "could not save the checkpoint of episode {}: {}\n", at_, e.what());
+    }
+  }
+  void save(int e, const std::string& driver) {
+    store_.save(e, build_(e, driver));
+    clock_.saved();
+  }
+  static std::string bytes_of(const plant::EpisodeDriver& driver) {
+    facl::StateWriter w;
+    driver.save_state(w);
+    return w.bytes();
+  }
+
+ private:
+  const CheckpointStore& store_;
+  CheckpointClock clock_;
+  bool snapshot_;
+  Build build_;
+  std::string driver_bytes_;
+  int at_ = -1;
+};
+
 Played play(plant::EpisodeDriver& driver, int episodes, EpisodeCsv* csv, History* history, Progress* progress,
             const std::function<void(int)>& after_episode = {},
-            const std::function<void(std::span<const plant::EpisodeRecord>)>& on_records = {}) {
+            const std::function<void(std::span<const plant::EpisodeRecord>)>& on_records = {},
+            Checkpointing* checkpoints = nullptr) {
   const auto start = std::chrono::steady_clock::now();
   const std::int64_t steps_before = driver.agent_steps();
   std::span<const plant::EpisodeRecord> last;
-  for (int e = 0; e < episodes; ++e) {
-    last = driver.play_episode();
+  for (int e = driver.episodes_played(); e < episodes; ++e) {  // a resumed driver has played some
+    try {
+      last = driver.play_episode();
+    } catch (...) {
+      if (checkpoints) checkpoints->failed();
+      throw;
+    }
     if (csv) csv->write(last);
     if (history) history->add(last);
     if (progress) progress->update(e + 1, last);
     if (after_episode) after_episode(e + 1);
     if (on_records) on_records(last);
-    if (const int sig = stop_signal().load(std::memory_order_relaxed); sig != 0 && e + 1 < episodes)
+    if (checkpoints) checkpoints->after_episode(e + 1, driver, e + 1 == episodes);
+    if (const int sig = stop_signal().load(std::memory_order_relaxed); sig != 0 && e + 1 < episodes) {
+      if (checkpoints) checkpoints->stopped(e + 1, driver);
       throw RunInterrupted("stopped by signal " + std::to_string(sig) + " after episode " + std::to_string(e + 1));
+    }
   }
   if (progress) progress->finish(episodes, last);
   return {std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
@@ -201,7 +274,21 @@ class ExperimentRun {
     check_given_policies();  // a bad --llp or --hlp is refused before anything is written
     main_schedule();         // so is a schedule that does not fit the game
     std::optional<RunRecord> record;
-    if (request_.claim_output) {
+    if (request_.resume) {
+      if (!checkpointed())
+        throw std::invalid_argument("--resume: " + name + " runs are not checkpointed (only *-pretrain and *-deploy resume)");
+      if (request_.claim_output) {
+        RunRecord::check_resume(request_.out, name, config_.to_yaml());
+        if (read_run_status(request_.out)->status == "complete") {
+          fmt::print(stderr, "--resume {}: the run is complete already; nothing to do\n", request_.out.string());
+          return;
+        }
+      }
+      if (checkpoint_store().episodes().empty())
+        throw facl::CheckpointError("--resume " + request_.out.string() + ": no checkpoint in " +
+                                    checkpoint_store().dir().string() + " (was the run started by this version?)");
+      if (request_.claim_output) record.emplace(RunRecord::Resume{}, request_.out, name, config_.to_yaml());
+    } else if (request_.claim_output) {
       std::vector<fs::path> inputs(request_.more_llps);
       if (request_.llp) inputs.push_back(*request_.llp);
       if (request_.hlp) inputs.push_back(*request_.hlp);
@@ -248,8 +335,12 @@ class ExperimentRun {
     if (request_.llp) return *request_.llp;
     RunRequest sub = request_;
     sub.claim_output = false;  // a part of this run
+    sub.checkpoint_role.clear();
+    sub.resume = false;
     sub.experiment = setup_.name + "-pretrain";
     sub.out = request_.out / "pretrain";
+    // Resumed: a prerequisite that finished (its summary is written last) is not trained again.
+    if (request_.resume && fs::exists(sub.out / "summary.json")) return sub.out / "policies" / "llp.tdp";
     sub.plot = false;
     sub.config.set("pretrain.episodes", std::to_string(settings_.auto_pretrain_episodes), "auto");
     if (!request_.quiet) fmt::print(stderr, "no --llp given: pretraining one ({} episodes) in {}\n",
@@ -263,8 +354,11 @@ class ExperimentRun {
     if (request_.hlp) return *request_.hlp;
     RunRequest sub = request_;
     sub.claim_output = false;  // a part of this run
+    sub.checkpoint_role.clear();
+    sub.resume = false;
     sub.experiment = setup_.name + "-switch-train";
     sub.out = request_.out / "switch-train";
+    if (request_.resume && fs::exists(sub.out / "summary.json")) return sub.out / "policies" / "hlp.tdp";
     sub.llp = llp;
     sub.plot = false;
     sub.config.set("switch_train.episodes", std::to_string(settings_.auto_switch_train_episodes), "auto");
@@ -276,15 +370,79 @@ class ExperimentRun {
     return sub.out / "policies" / "hlp.tdp";
   }
 
-  // Plays `episodes` in `schedule` with the given switch port; writes CSV and summary.
+  std::pair<int, facl::Checkpoint> resume_checkpoint(const CheckpointStore& store) const {
+    if (request_.resume_episode) return {*request_.resume_episode, store.load(*request_.resume_episode)};
+    auto latest = store.load_latest();
+    if (!latest) throw facl::CheckpointError("--resume " + request_.out.string() + ": no checkpoint in " + store.dir().string());
+    return std::move(*latest);
+  }
+
+  // What else a checkpoint of the main run holds, beyond the driver, the history and the agents:
+  // the switches' state, pretraining's best policy so far.
+  struct Extra {
+    std::function<void(facl::Checkpoint&)> save;
+    std::function<void(const facl::Checkpoint&, const std::string& source)> load;
+  };
+
+  bool checkpointed() const { return !request_.checkpoint_role.empty() && kind_.stage != Stage::kSwitchTrain; }
+  CheckpointStore checkpoint_store() const {
+    return CheckpointStore(request_.out, {request_.experiment, config_hash(config_.to_yaml()), request_.checkpoint_role});
+  }
+
+  // Plays `episodes` in `schedule` with the given switch port; writes CSV and summary. Resumed, it
+  // first loads the driver, history, agents and `extra` from the checkpoint and cuts the CSV there.
   void play_main(std::vector<controllers::LlpAgent>* agents, plant::AgentPort& agent_port, plant::SwitchPort& switches,
                  const plant::EnvironmentSchedule& schedule, json& summary,
-                 const std::function<void(int)>& after_episode = {}) {
+                 const std::function<void(int)>& after_episode = {}, const Extra& extra = {}) {
     plant::EpisodeDriver driver(game_, schedule, agent_port, switches, facl::stream_seed(seed_, "plant"));
-    EpisodeCsv csv(request_.out / "episodes.csv", names_, env_names_);
     History history(names_.size());
+    std::optional<CheckpointStore> store;
+    std::optional<Checkpointing> checkpoints;
+    std::optional<std::size_t> keep_rows;
+    if (checkpointed()) {
+      store.emplace(checkpoint_store());
+      checkpoints.emplace(*store, request_.checkpoint_cadence, request_.remote_agents != nullptr,
+                          [&](int e, const std::string& driver_bytes) {
+                            facl::Checkpoint c;
+                            c.add("driver", driver_bytes);
+                            facl::StateWriter h;
+                            history.save_state(h);
+                            c.add("history", h.bytes());
+                            if (agents) {
+                              facl::StateWriter w;
+                              for (const auto& a : *agents) a.save_state(w);
+                              c.add("agents", w.bytes());
+                            }
+                            if (extra.save) extra.save(c);
+                            (void)e;
+                            return c;
+                          });
+      if (request_.resume) {
+        auto [e, c] = resume_checkpoint(*store);
+        const std::string source = (store->dir() / fmt::format("ep-{:08d}.ckpt", e)).string();
+        auto reader = [&](const char* name) { return facl::StateReader(c.section(name, source), source + " (" + name + ")"); };
+        facl::StateReader d = reader("driver");
+        driver.load_state(d);
+        d.expect_end();
+        if (driver.episodes_played() != e) d.fail("the driver is at episode " + std::to_string(driver.episodes_played()));
+        facl::StateReader h = reader("history");
+        history.load_state(h, static_cast<size_t>(e));
+        h.expect_end();
+        if (agents) {
+          facl::StateReader a = reader("agents");
+          for (auto& agent : *agents) agent.load_state(a);
+          a.expect_end();
+        }
+        if (extra.load) extra.load(c, source);
+        keep_rows = static_cast<std::size_t>(e) * names_.size();
+        if (!request_.quiet) fmt::print(stderr, "resuming {} after episode {} ({})\n", request_.experiment, e, source);
+      }
+    }
+    EpisodeCsv csv(request_.out / "episodes.csv", names_, env_names_, keep_rows);
+    if (checkpoints && !request_.resume) checkpoints->save(0, Checkpointing::bytes_of(driver));
     Progress progress(request_.experiment, episodes(), names_, request_.quiet);
-    const Played played = play(driver, episodes(), &csv, &history, &progress, after_episode, request_.on_episode);
+    const Played played = play(driver, episodes(), &csv, &history, &progress, after_episode, request_.on_episode,
+                               checkpoints ? &*checkpoints : nullptr);
     if (after_episode_done_) after_episode_done_();
     summary["episodes"] = episodes();
     summary["wall_time_s"] = played.wall_seconds;
@@ -355,7 +513,29 @@ class ExperimentRun {
         agents[a].policy().critic() = best[a].policy().critic();
       }
     };
-    play_main(&agents, agent_port, always_on, schedule, summary, checkpoint);
+    Extra extra;  // the best greedy policy so far, and the validations behind it
+    extra.save = [&](facl::Checkpoint& c) {
+      facl::StateWriter w;
+      w.put(best_success);
+      w.put(static_cast<std::int32_t>(best_episode));
+      w.put_string(checkpoints.dump());
+      w.put(static_cast<std::int32_t>(best.size()));
+      for (const auto& a : best) a.save_state(w);
+      c.add("pretrain", w.bytes());
+    };
+    extra.load = [&](const facl::Checkpoint& c, const std::string& source) {
+      facl::StateReader r(c.section("pretrain", source), source + " (pretrain)");
+      best_success = r.get<double>();
+      best_episode = r.get<std::int32_t>();
+      checkpoints = json::parse(r.get_string());
+      const auto kept = r.get<std::int32_t>();
+      best.clear();
+      if (kept != 0 && kept != static_cast<std::int32_t>(agents.size())) r.fail("a best policy of another team size");
+      if (kept > 0) best = agents;
+      for (auto& a : best) a.load_state(r);
+      r.expect_end();
+    };
+    play_main(&agents, agent_port, always_on, schedule, summary, checkpoint, extra);
     after_episode_done_ = {};
     if (every > 0)
       summary["checkpoints"] = {{"every", every}, {"validation_episodes", validation}, {"kept_episode", best_episode},
@@ -722,7 +902,18 @@ class ExperimentRun {
     std::vector<LearningSwitch*> learned;
     InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
     const auto schedule = main_schedule();
-    play_main(&agents, agent_port, switches, schedule, summary);
+    Extra extra;
+    extra.save = [&](facl::Checkpoint& c) {
+      facl::StateWriter w;
+      switches.save_state(w);
+      c.add("switches", w.bytes());
+    };
+    extra.load = [&](const facl::Checkpoint& c, const std::string& source) {
+      facl::StateReader r(c.section("switches", source), source + " (switches)");
+      switches.load_state(r);
+      r.expect_end();
+    };
+    play_main(&agents, agent_port, switches, schedule, summary, {}, extra);
     if (!learned.empty())
       facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(learned, switch_units(config_, names_), params, setup_.hlp_kind()));
   }
@@ -756,6 +947,8 @@ std::string episodes_key(const std::string& experiment) {
   }
   return "deploy.episodes";
 }
+
+bool resumable(const std::string& experiment) { return parse_experiment(experiment).stage != Stage::kSwitchTrain; }
 
 void run_experiment(const RunRequest& request) {
   episodes_key(request.experiment);  // refuses an unknown experiment before anything is written

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/checkpoints.hpp"
 #include "app/config.hpp"
 #include "plant/episode_driver.hpp"
 #include "plant/ports.hpp"
@@ -34,6 +35,16 @@ struct RunRequest {
   // saves its own), but writes the same episodes.csv and summary.json.
   plant::AgentPort* remote_agents = nullptr;
   plant::SwitchPort* remote_switches = nullptr;
+  // Checkpoints of the main run (app/checkpoints): saved into OUT/checkpoints/<checkpoint_role>/
+  // after episode 0, at the cadence, after the last episode and when the run is stopped; none
+  // with an empty role (a prerequisite trained inside another run). Only *-pretrain and *-deploy
+  // are checkpointed and resume.
+  std::string checkpoint_role = "run";
+  CheckpointCadence checkpoint_cadence;
+  // Continue the run in `out` from a checkpoint: the newest that loads, or `resume_episode`
+  // (a deployed plant: the episode the launcher chose for every node).
+  bool resume = false;
+  std::optional<int> resume_episode;
   // Called after each episode of the main run with its records (the deployed plant publishes them
   // for tdswitch-monitor); empty: nothing.
   std::function<void(std::span<const plant::EpisodeRecord>)> on_episode;
@@ -44,5 +55,7 @@ const std::vector<std::string>& experiment_names();
 std::string episodes_key(const std::string& experiment);
 // Throws ConfigError (bad values), RunError (output, policy files) or std::invalid_argument.
 void run_experiment(const RunRequest& request);
+// Whether `experiment` can be checkpointed and resumed (*-pretrain, *-deploy).
+bool resumable(const std::string& experiment);
 
 }  // namespace tdswitch::app

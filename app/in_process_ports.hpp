@@ -101,6 +101,14 @@ class InProcessSwitches final : public plant::SwitchPort {
     for (size_t s = 0; s < switches_.size(); ++s) broadcast(s, switches_[s]->first_decision(), next);
   }
 
+  // Every switch's state, in order (a checkpoint's "switches" section).
+  void save_state(facl::StateWriter& out) const {
+    for (const auto& s : switches_) s->save_state(out);
+  }
+  void load_state(facl::StateReader& in) {
+    for (auto& s : switches_) s->load_state(in);
+  }
+
   void decide(const plant::SwitchInput& in, std::span<double> rewards, std::span<plant::SwitchDecision> next) override {
     for (size_t s = 0; s < switches_.size(); ++s) {
       const facl::TdSummary td = team() ? learning_switch::combine_td(in.td, combine_) : in.td[s];

@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -31,6 +32,7 @@
 #include "app/launcher.hpp"
 #include "facl/policy_file.hpp"
 
+#include "app/checkpoints.hpp"
 #include "app/cli.hpp"
 #include "app/components.hpp"
 #include "app/config.hpp"
@@ -76,6 +78,7 @@ std::string log_name(std::string role) {
 }
 
 pid_t spawn(const fs::path& exe, const std::vector<std::string>& args, const fs::path& log) {
+  // (A respawned deployment logs into <role>.respawn-<k>.log: the first attempt's logs stay.)
   std::vector<std::string> all{exe.string()};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -241,7 +244,17 @@ void merge_policy_parts(const fs::path& policies, const std::string& prefix, con
 
 void LaunchOptions::add_to(CLI::App& cli) {
   deploy.add_to(cli);
-  cli.add_option("--out", out, "output folder (created if missing)")->required();
+  cli.add_option("--out", out, "output folder (created if missing)");
+  cli.add_option("--resume", resume,
+                 "continue the interrupted launch in this folder from the newest episode every node has a checkpoint "
+                 "of (give the original launch's options)");
+  cli.add_flag("--respawn", respawn,
+               "when a node dies, stop the others (each saves its checkpoint) and start the deployment again from "
+               "the newest common checkpoint");
+  cli.add_option("--max-respawns", max_respawns, "with --respawn: give up after this many restarts (default 3)")
+      ->check(CLI::Range(0, 1000));
+  cli.add_option("--checkpoint-every", checkpoint_every, "every node saves a checkpoint after every N-th episode")
+      ->check(CLI::Range(1, 1000000));
   cli.add_option("--llp", llp, "pretrained LLP policy file (default: pretrain one first)");
   cli.add_option("--hlp", hlp, "trained HLP policy file (default: train one first)");
   cli.add_option("--run", run, "run id (default: made from the pid and the clock)");
@@ -259,7 +272,13 @@ void launch(LaunchOptions options) {
   std::string& hlp = options.hlp;
   std::string& run = options.run;
   std::string& cpus = options.cpus;
-  const std::string& out = options.out;
+  if (options.out.empty() && options.resume.empty()) throw std::invalid_argument("give --out DIR (or --resume DIR)");
+  if (!options.out.empty() && !options.resume.empty() && options.out != options.resume)
+    throw std::invalid_argument("--out " + options.out + " and --resume " + options.resume + " name different folders");
+  if (!options.resume.empty() && options.force)
+    throw std::invalid_argument("--resume keeps what the run wrote; --force would remove it");
+  const bool resuming = !options.resume.empty();
+  const std::string out = resuming ? options.resume : options.out;
   const bool quiet = options.quiet;
   Children kids;
   std::vector<Child>& children = kids.list;
@@ -320,9 +339,39 @@ void launch(LaunchOptions options) {
     learning_switch::SwitchParams params = app::switch_params_from(config);
     app::load_hlp(hlp, units, params, static_cast<std::uint64_t>(config.integer("seed")), false, setup.hlp_kind());
   }
+  // The roles whose checkpoints a resumed launch needs, and the episode they all have.
+  std::vector<std::string> roles{"plant"};
+  for (const auto& a : names) roles.push_back("controller/" + a);
+  for (const auto& u : units) roles.push_back("switch/" + u);
+  const auto common_checkpoint = [&]() { return latest_common_checkpoint(out_dir, roles); };
+  int resume_from = -1;
+  if (resuming) {
+    RunRecord::check_resume(out_dir, experiment, config.to_yaml());
+    if (read_run_status(out_dir)->status == "complete") {
+      std::fprintf(stderr, "tdswitch-launch: --resume %s: the run is complete already; nothing to do\n", out_dir.c_str());
+      return;
+    }
+    const auto e = common_checkpoint();
+    if (!e) {
+      std::string have;
+      for (const auto& r : roles) {
+        const auto list = CheckpointStore(out_dir, {experiment, "", r}).episodes();
+        have += (have.empty() ? "" : ", ") + r + ": " + (list.empty() ? "none" : std::to_string(list.size()) + " up to " + std::to_string(list.back()));
+      }
+      throw facl::CheckpointError("--resume " + out_dir.string() + ": no episode that every node has a checkpoint of (" +
+                                  have + ")");
+    }
+    resume_from = *e;
+  }
   // OUT/run.json: refused when OUT holds another run (unless --force) or an input; its status at
   // the end, whichever way the launch ends.
-  RunRecord record(out_dir, options.force, {fs::path(llp), fs::path(hlp)}, experiment, config.to_yaml());
+  std::optional<RunRecord> record_holder;
+  if (resuming)
+    record_holder.emplace(RunRecord::Resume{}, out_dir, experiment, config.to_yaml());
+  else
+    record_holder.emplace(out_dir, options.force, std::vector<fs::path>{fs::path(llp), fs::path(hlp)}, experiment,
+                          config.to_yaml());
+  RunRecord& record = *record_holder;
   struct Finish {
     RunRecord& record;
     const char* status = "failed";
@@ -335,16 +384,20 @@ void launch(LaunchOptions options) {
   } finish{record};
   app::prepare_output_folder(out_dir);
   app::prepare_output_folder(out_dir / "logs");
-  // Prerequisites, in-process, as `tdswitch run X-deploy` makes them.
+  // Prerequisites, in-process, as `tdswitch run X-deploy` makes them (a resumed launch reuses
+  // those that finished: their summary.json is written last).
   if (llp.empty()) {
     app::RunRequest sub;
     sub.experiment = setup.name + "-pretrain";
     sub.out = out_dir / "pretrain";
     sub.config = config;
     sub.quiet = quiet;
+    sub.checkpoint_role.clear();
     sub.config.set("pretrain.episodes", std::to_string(config.integer("auto.pretrain_episodes")), "auto");
-    if (!quiet) std::fprintf(stderr, "no --llp given: pretraining one in %s\n", sub.out.c_str());
-    app::run_experiment(sub);
+    if (!(resuming && fs::exists(sub.out / "summary.json"))) {
+      if (!quiet) std::fprintf(stderr, "no --llp given: pretraining one in %s\n", sub.out.c_str());
+      app::run_experiment(sub);
+    }
     llp = (sub.out / "policies" / "llp.tdp").string();
   }
   if (mode == "learned" && hlp.empty()) {
@@ -354,10 +407,13 @@ void launch(LaunchOptions options) {
     sub.config = config;
     sub.quiet = quiet;
     sub.llp = llp;
+    sub.checkpoint_role.clear();
     sub.config.set("switch_train.episodes", std::to_string(config.integer("auto.switch_train_episodes")), "auto");
     sub.config.set("env.schedule", "default", "auto");
-    if (!quiet) std::fprintf(stderr, "no --hlp given: training one in %s\n", sub.out.c_str());
-    app::run_experiment(sub);
+    if (!(resuming && fs::exists(sub.out / "summary.json"))) {
+      if (!quiet) std::fprintf(stderr, "no --hlp given: training one in %s\n", sub.out.c_str());
+      app::run_experiment(sub);
+    }
     hlp = (sub.out / "policies" / "hlp.tdp").string();
   }
   llp = fs::absolute(llp).string();
@@ -365,12 +421,6 @@ void launch(LaunchOptions options) {
 
   const fs::path config_path = out_dir / "config.yaml";
   app::write_file_atomically(config_path, config.to_yaml());
-  std::vector<std::string> common{experiment,          "--config", config_path.string(), "--run", run,
-                                  "--domain",          std::to_string(domain), "--pace", pace,
-                                  "--startup-timeout", std::to_string(deploy.startup_timeout_s)};
-  if (!dds_config.empty()) common.insert(common.end(), {"--dds-config", dds_config});
-  if (cpus != "none") common.insert(common.end(), {"--cpus", cpus});
-  if (!secure.empty()) common.insert(common.end(), {"--secure", secure});  // each child: its role's identity
 
   struct sigaction sa {};
   sa.sa_handler = on_signal;
@@ -379,60 +429,97 @@ void launch(LaunchOptions options) {
   ::sigaction(SIGTERM, &sa, nullptr);
 
   const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
-  auto start = [&](const std::string& role, const std::string& exe, std::vector<std::string> args) {
-    args.insert(args.begin(), common.begin(), common.end());
-    Child c{role, spawn(bin / exe, args, out_dir / "logs" / log_name(role)), true, 0};
-    children.push_back(c);
-  };
-  // Controllers and switches first: the plant starts the clock once they are there.
-  for (const auto& a : names) start("controller/" + a, "tdswitch-controller", {"--agent", a, "--llp", llp, "--out", out_dir.string()});
-  for (const auto& u : units) {
-    std::vector<std::string> args{"--agent", u, "--out", out_dir.string()};
-    if (mode == "learned") args.insert(args.end(), {"--hlp", hlp});
-    start("switch/" + u, "tdswitch-switch", args);
-  }
-  start("plant", "tdswitch-plant", {"--out", out_dir.string(), "--quiet"});
-  // The launcher joins the run too, after the last fork (a child must not inherit DDS threads), so
-  // that tdswitch-monitor shows every process of the launch, the supervisor included.
-  const runtime::Participant presence(runtime::participant_options(run, "launcher", domain));
-  {
-    std::ofstream pids(out_dir / "logs" / "pids.txt");
-    pids << "launcher " << ::getpid() << '\n';
-    for (const auto& c : children) pids << c.role << ' ' << c.pid << '\n';
-  }
-  if (!quiet)
-    std::fprintf(stderr, "tdswitch-launch: run %s: %zu processes%s, logs in %s\n", run.c_str(), children.size(),
-                 cpus == "none" ? "" : (" on CPU " + cpus).c_str(), (out_dir / "logs").c_str());
-
   std::string failure;
   std::string failed_role;
-  const size_t plant = children.size() - 1;
-  bool forwarded = false;
-  while (any_running(children)) {
-    if (g_signal != 0 && !forwarded) {
-      signal_all(children, SIGTERM);
-      forwarded = true;
+  std::string log_suffix;
+  // One deployment per attempt: the first, then (--respawn) one per node death, each from the
+  // newest episode every node has a checkpoint of, under a run id of its own (the dead node's
+  // participant may linger in discovery until its lease ends, and would claim its role twice).
+  for (int attempt = 0;; ++attempt) {
+    const std::string attempt_run = attempt == 0 ? run : run + "-r" + std::to_string(attempt);
+    log_suffix = attempt == 0 ? "" : ".respawn-" + std::to_string(attempt);
+    std::vector<std::string> common{experiment,          "--config", config_path.string(), "--run", attempt_run,
+                                    "--domain",          std::to_string(domain), "--pace", pace,
+                                    "--startup-timeout", std::to_string(deploy.startup_timeout_s),
+                                    "--checkpoint-every", std::to_string(options.checkpoint_every)};
+    if (resume_from >= 0) common.insert(common.end(), {"--resume-from", std::to_string(resume_from)});
+    if (!dds_config.empty()) common.insert(common.end(), {"--dds-config", dds_config});
+    if (cpus != "none") common.insert(common.end(), {"--cpus", cpus});
+    if (!secure.empty()) common.insert(common.end(), {"--secure", secure});  // each child: its role's identity
+
+    children.clear();
+    auto start = [&](const std::string& role, const std::string& exe, std::vector<std::string> args) {
+      args.insert(args.begin(), common.begin(), common.end());
+      const fs::path log = out_dir / "logs" / (log_name(role).substr(0, log_name(role).size() - 4) + log_suffix + ".log");
+      Child c{role, spawn(bin / exe, args, log), true, 0};
+      children.push_back(c);
+    };
+    // Controllers and switches first: the plant starts the clock once they are there.
+    for (const auto& a : names) start("controller/" + a, "tdswitch-controller", {"--agent", a, "--llp", llp, "--out", out_dir.string()});
+    for (const auto& u : units) {
+      std::vector<std::string> args{"--agent", u, "--out", out_dir.string()};
+      if (mode == "learned") args.insert(args.end(), {"--hlp", hlp});
+      start("switch/" + u, "tdswitch-switch", args);
     }
-    const int i = reap(children, false);
-    if (i < 0) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      continue;
+    start("plant", "tdswitch-plant", {"--out", out_dir.string(), "--quiet"});
+    // The launcher joins the run too, after the last fork (a child must not inherit DDS threads), so
+    // that tdswitch-monitor shows every process of the launch, the supervisor included.
+    std::optional<runtime::Participant> presence(std::in_place, runtime::participant_options(attempt_run, "launcher", domain));
+    {
+      std::ofstream pids(out_dir / "logs" / "pids.txt");
+      pids << "launcher " << ::getpid() << '\n';
+      for (const auto& c : children) pids << c.role << ' ' << c.pid << '\n';
     }
-    const Child& c = children[static_cast<size_t>(i)];
-    const bool ok = WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0;
-    if (!ok && failure.empty()) {
-      failure = describe(c);
-      failed_role = c.role;
-      // The plant names the lost peer itself within its timeouts: give it time, then stop all.
-      stop_all(children, std::chrono::milliseconds(static_cast<size_t>(i) == plant ? 1000 : 4000));
-    } else if (ok && static_cast<size_t>(i) == plant) {
-      stop_all(children, std::chrono::milliseconds(10000));  // the nodes end after the last episode
-      for (const auto& other : children)
-        if (failure.empty() && !(WIFEXITED(other.status) && WEXITSTATUS(other.status) == 0)) {
-          failure = describe(other);
-          failed_role = other.role;
-        }
+    if (!quiet)
+      std::fprintf(stderr, "tdswitch-launch: run %s: %zu processes%s%s, logs in %s\n", attempt_run.c_str(), children.size(),
+                   cpus == "none" ? "" : (" on CPU " + cpus).c_str(),
+                   resume_from >= 0 ? (" from the checkpoint of episode " + std::to_string(resume_from)).c_str() : "",
+                   (out_dir / "logs").c_str());
+
+    failure.clear();
+    failed_role.clear();
+    const size_t plant = children.size() - 1;
+    bool forwarded = false;
+    while (any_running(children)) {
+      if (g_signal != 0 && !forwarded) {
+        signal_all(children, SIGTERM);
+        forwarded = true;
+      }
+      const int i = reap(children, false);
+      if (i < 0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        continue;
+      }
+      const Child& c = children[static_cast<size_t>(i)];
+      const bool ok = WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0;
+      if (!ok && failure.empty()) {
+        failure = describe(c);
+        failed_role = c.role;
+        // The plant names the lost peer itself within its timeouts: give it time, then stop all
+        // (SIGTERM: each survivor saves its checkpoint of the last complete episode).
+        stop_all(children, std::chrono::milliseconds(static_cast<size_t>(i) == plant ? 1000 : 4000));
+      } else if (ok && static_cast<size_t>(i) == plant) {
+        stop_all(children, std::chrono::milliseconds(10000));  // the nodes end after the last episode
+        for (const auto& other : children)
+          if (failure.empty() && !(WIFEXITED(other.status) && WEXITSTATUS(other.status) == 0)) {
+            failure = describe(other);
+            failed_role = other.role;
+          }
+      }
     }
+    presence.reset();  // before any fork of the next attempt
+    if (g_signal != 0 || failure.empty() || !options.respawn) break;
+    const std::string own = error_line(out_dir / "logs" / (log_name(failed_role).substr(0, log_name(failed_role).size() - 4) + log_suffix + ".log"));
+    if (attempt >= options.max_respawns) {
+      failure = "gave up after " + std::to_string(options.max_respawns) + " respawns; the last failure: " + failure;
+      break;
+    }
+    const auto e = common_checkpoint();
+    resume_from = e ? *e : -1;
+    std::fprintf(stderr, "tdswitch-launch: %s%s; respawning every node from %s (respawn %d of at most %d)\n",
+                 failure.c_str(), own.empty() ? "" : (": " + own).c_str(),
+                 e ? ("the checkpoint of episode " + std::to_string(*e)).c_str() : "the start (no common checkpoint)",
+                 attempt + 1, options.max_respawns);
   }
   merge_node_summaries(out_dir, children);
   if (g_signal == 0 && failure.empty()) {
@@ -446,8 +533,11 @@ void launch(LaunchOptions options) {
   if (failure.empty()) finish.status = "complete";
   if (!failure.empty()) {
     // The failed child's own words first; the plant's, when it is another node and named the loss.
-    const std::string own = error_line(out_dir / "logs" / log_name(failed_role));
-    const std::string plant_says = failed_role == "plant" ? "" : error_line(out_dir / "logs" / "plant.log");
+    const auto log_of = [&](const std::string& role) {
+      return out_dir / "logs" / (log_name(role).substr(0, log_name(role).size() - 4) + log_suffix + ".log");
+    };
+    const std::string own = failed_role.empty() ? "" : error_line(log_of(failed_role));
+    const std::string plant_says = failed_role == "plant" || failed_role.empty() ? "" : error_line(log_of("plant"));
     std::string text = failure;
     if (!own.empty()) text += ": " + own;
     if (!plant_says.empty() && plant_says != own) text += "; plant: " + plant_says;

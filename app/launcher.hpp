@@ -18,6 +18,10 @@ struct LaunchOptions {
   std::string cpus = "auto";
   bool quiet = false;
   bool force = false;  // an --out holding another run: remove its results first (else refused)
+  std::string resume;  // --resume OUT: continue the run in OUT from the newest episode every node has a checkpoint of
+  bool respawn = false;  // a node that dies: stop the others (they checkpoint), start all again from the checkpoint
+  int max_respawns = 3;
+  int checkpoint_every = 20;  // episodes, passed to every node
 
   void add_to(CLI::App& cli);
 };

@@ -61,11 +61,21 @@ struct DeployOptions {
 struct NodeOptions final : DeployOptions {
   std::string run = "default";
   std::string cpus;  // empty: not pinned
+  // Checkpoints in OUT/checkpoints/<role>/ (app/checkpoints): every node of a run must be given
+  // the same --checkpoint-every, so that their checkpoints fall on the same episodes.
+  int checkpoint_every = 20;
+  int resume_from = -1;  // >= 0: start from this episode's checkpoint (tdswitch-launch --resume)
 
   void add_to(CLI::App& cli) {
     DeployOptions::add_to(cli);
     cli.add_option("--run", run, "run id (partition tdswitch.<run>): 1-64 of [A-Za-z0-9._-]");
     cli.add_option("--cpus", cpus, "pin this node to these CPUs, e.g. 1 or 0,2-3 (default: not pinned)");
+    cli.add_option("--checkpoint-every", checkpoint_every,
+                   "save a checkpoint after every N-th episode (the same N for every node of a run)")
+        ->check(CLI::Range(1, 1000000));
+    cli.add_option("--resume-from", resume_from,
+                   "start from the checkpoint of this episode in OUT/checkpoints/<role>/ (the launcher's --resume)")
+        ->check(CLI::Range(0, 100000000));
   }
 
   // Validates the experiment, run id and config; pins the CPUs and applies --dds-config and, with

@@ -46,13 +46,26 @@ std::atomic<int>& stop_signal() {
   return signal;
 }
 
-namespace {
-
-std::string fnv1a_hex(const std::string& text) {
+std::string config_hash(const std::string& config_yaml) {
   std::uint64_t h = 1469598103934665603ull;
-  for (const unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  for (const unsigned char c : config_yaml) h = (h ^ c) * 1099511628211ull;
   return fmt::format("{:016x}", h);
 }
+
+std::optional<RunStatus> read_run_status(const std::filesystem::path& out) {
+  const auto path = out / RunRecord::kFile;
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    return RunStatus{j.at("status").get<std::string>(), j.at("experiment").get<std::string>(),
+                     j.at("config_hash").get<std::string>()};
+  } catch (const std::exception& e) {
+    throw RunError(fmt::format("'{}' does not parse: {}", path.string(), e.what()));
+  }
+}
+
+namespace {
 
 // Inside `dir` (or equal to it), by path after resolving what exists of it.
 bool inside(const std::filesystem::path& file, const std::filesystem::path& dir) {
@@ -69,13 +82,14 @@ bool inside(const std::filesystem::path& file, const std::filesystem::path& dir)
 // What a run writes into its folder (and --force removes): nothing else is touched.
 constexpr const char* kRunOutputs[] = {"run.json",   "episodes.csv", "summary.json", "summary.failed.json",
                                        "config.yaml", "plot.png",     "policies",     "pretrain",
-                                       "switch-train", "logs",        "nodes"};
+                                       "switch-train", "logs",        "nodes",
+                                       "checkpoints"};
 
 }  // namespace
 
 RunRecord::RunRecord(const std::filesystem::path& out, bool force, const std::vector<std::filesystem::path>& inputs,
                      const std::string& experiment, const std::string& config_yaml)
-    : out_(out), experiment_(experiment), config_hash_(fnv1a_hex(config_yaml)) {
+    : out_(out), experiment_(experiment), config_hash_(config_hash(config_yaml)) {
   namespace fs = std::filesystem;
   for (const auto& in : inputs)
     if (!in.empty() && inside(in, out))
@@ -94,6 +108,29 @@ RunRecord::RunRecord(const std::filesystem::path& out, bool force, const std::ve
   }
   prepare_output_folder(out);
   finish("running");
+}
+
+RunRecord::RunRecord(Resume, const std::filesystem::path& out, const std::string& experiment,
+                     const std::string& config_yaml)
+    : out_(out), experiment_(experiment), config_hash_(config_hash(config_yaml)) {
+  check_resume(out, experiment, config_yaml);
+  finish("running");
+}
+
+void RunRecord::check_resume(const std::filesystem::path& out, const std::string& experiment,
+                             const std::string& config_yaml) {
+  const std::string hash = config_hash(config_yaml);
+  const auto status = read_run_status(out);
+  if (!status)
+    throw std::invalid_argument(fmt::format("--resume {}: no {} there: not the folder of a run", out.string(), kFile));
+  if (status->experiment != experiment)
+    throw std::invalid_argument(fmt::format("--resume {}: holds a run of '{}', not '{}'", out.string(),
+                                            status->experiment, experiment));
+  if (status->config_hash != hash)
+    throw std::invalid_argument(fmt::format(
+        "--resume {}: the configuration differs from the run's (config hash {}, the run's is {}); give the "
+        "options of the original run (its effective configuration is {})",
+        out.string(), hash, status->config_hash, (out / "config.yaml").string()));
 }
 
 void RunRecord::finish(const std::string& status) {
@@ -117,14 +154,38 @@ void write_node_summary(const std::filesystem::path& out, const std::string& rol
 }
 
 EpisodeCsv::EpisodeCsv(const std::filesystem::path& path, std::vector<std::string> agent_names,
-                       std::vector<std::string> environment_names)
+                       std::vector<std::string> environment_names, std::optional<std::size_t> keep_rows)
     : path_(path.string()), agent_names_(std::move(agent_names)), environment_names_(std::move(environment_names)) {
-  file_ = std::fopen(path_.c_str(), "w");
-  if (!file_) throw RunError(fmt::format("cannot write '{}': {}", path_, std::strerror(errno)));
   std::string header =
       "episode,agent,learning_on,td_mean,td_std,td_count,return,steps,outcome,success,success_ratio";
   for (const auto& e : environment_names_) header += "," + e;
   header += ",hlp_output,hlp_reward\n";
+  if (keep_rows) {
+    // Resumed: keep the header and the rows up to the checkpoint's episode; a row half written by
+    // a killed run, and the rows played after the checkpoint, are cut.
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) throw RunError(fmt::format("--resume: cannot read '{}'", path_));
+    std::string line;
+    std::uintmax_t keep = 0;
+    if (!std::getline(in, line) || line + "\n" != header)
+      throw RunError(fmt::format("--resume: '{}' does not start with the header of this run", path_));
+    keep = header.size();
+    for (std::size_t row = 0; row < *keep_rows; ++row) {
+      if (!std::getline(in, line) || in.eof())
+        throw RunError(fmt::format("--resume: '{}' holds {} complete rows, the checkpoint needs {}", path_, row,
+                                   *keep_rows));
+      keep += line.size() + 1;
+    }
+    in.close();
+    std::error_code ec;
+    std::filesystem::resize_file(path, keep, ec);
+    if (ec) throw RunError(fmt::format("--resume: cannot cut '{}': {}", path_, ec.message()));
+    file_ = std::fopen(path_.c_str(), "a");
+    if (!file_) throw RunError(fmt::format("cannot write '{}': {}", path_, std::strerror(errno)));
+    return;
+  }
+  file_ = std::fopen(path_.c_str(), "w");
+  if (!file_) throw RunError(fmt::format("cannot write '{}': {}", path_, std::strerror(errno)));
   std::fputs(header.c_str(), file_);
   std::fflush(file_);
 }

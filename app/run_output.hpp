@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -34,6 +35,16 @@ void prepare_output_folder(const std::filesystem::path& dir);
 // Write `text` to `path` atomically; throws RunError.
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
 
+// FNV-1a of a run's effective config (its config.yaml), as run.json and the checkpoints record it.
+std::string config_hash(const std::string& config_yaml);
+
+// What OUT/run.json says of the run in `out` (status, experiment, config_hash); nullopt when there
+// is no run.json. Throws RunError when it does not parse.
+struct RunStatus {
+  std::string status, experiment, config_hash;
+};
+std::optional<RunStatus> read_run_status(const std::filesystem::path& out);
+
 // OUT/run.json: which run the folder holds and how it ended, so that no folder mixes two runs:
 // {"status": "running" | "complete" | "failed" | "interrupted", "experiment", "config_hash"}.
 class RunRecord final {
@@ -45,6 +56,12 @@ class RunRecord final {
   // remove. Writes run.json with status "running".
   RunRecord(const std::filesystem::path& out, bool force, const std::vector<std::filesystem::path>& inputs,
             const std::string& experiment, const std::string& config_yaml);
+  // --resume: takes over the run in `out` again. Refuses (std::invalid_argument, naming what is
+  // wrong) a folder without run.json, a run of another experiment or with another config hash.
+  // The caller checks first that the run is not complete. Writes status "running".
+  struct Resume {};
+  static void check_resume(const std::filesystem::path& out, const std::string& experiment, const std::string& config_yaml);
+  RunRecord(Resume, const std::filesystem::path& out, const std::string& experiment, const std::string& config_yaml);
   void finish(const std::string& status);  // "complete", "failed" or "interrupted"
 
   static constexpr const char* kFile = "run.json";
@@ -64,8 +81,10 @@ void write_node_summary(const std::filesystem::path& out, const std::string& rol
 
 class EpisodeCsv final {
  public:
+  // With `keep_rows` (a resumed run): the file must exist with this header and at least that many
+  // rows; it is cut after them and appended to. Throws RunError naming what does not fit.
   EpisodeCsv(const std::filesystem::path& path, std::vector<std::string> agent_names,
-             std::vector<std::string> environment_names);
+             std::vector<std::string> environment_names, std::optional<std::size_t> keep_rows = std::nullopt);
   ~EpisodeCsv();
   EpisodeCsv(const EpisodeCsv&) = delete;
   EpisodeCsv& operator=(const EpisodeCsv&) = delete;

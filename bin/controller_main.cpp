@@ -3,7 +3,9 @@
 // acts exactly as the in-process agent. After the last episode it saves its policy
 // (OUT/policies/llp_<agent>.tdp or --policy-out), atomically.
 #include <filesystem>
+#include <optional>
 
+#include "app/checkpoints.hpp"
 #include "app/cli.hpp"
 #include "app/components.hpp"
 #include "app/game_setup.hpp"
@@ -35,13 +37,38 @@ int main(int argc, char** argv) {
                             : std::filesystem::path(served.out) / "policies" / ("llp_" + served.agent + ".tdp");
     auto agents = app::make_agents(setup, {served.agent}, static_cast<std::uint64_t>(config.integer("seed")));
     app::load_llp(agents, {served.agent}, llp, setup.llp_kind());
+    const std::string role = "controller/" + served.agent;
+    const int episodes = static_cast<int>(config.integer("deploy.episodes"));
+    if (served.out.empty() && node.resume_from >= 0) throw std::invalid_argument("--resume-from needs --out");
+    // The LLP's state after every episode: checkpoints in OUT/checkpoints/controller-<agent>/.
+    std::optional<app::NodeCheckpoints> checkpoints;
+    if (!served.out.empty())
+      checkpoints.emplace(served.out, app::CheckpointIdentity{node.experiment, app::config_hash(config.to_yaml()), role},
+                          node.checkpoint_every, episodes);
+    const auto state_of = [&] {
+      facl::StateWriter w;
+      agents[0].save_state(w);
+      return w.bytes();
+    };
+    if (node.resume_from >= 0) {
+      const std::string state = checkpoints->load(node.resume_from);
+      facl::StateReader in(state, role + " checkpoint of episode " + std::to_string(node.resume_from));
+      agents[0].load_state(in);
+      in.expect_end();
+    } else if (checkpoints) {
+      checkpoints->episode_done(0, state_of());
+    }
 
     deploy::ControllerNode controller(
         {node.run, node.domain, served.agent, command.tool, node.pacing(), app::game_period(setup, config),
-         node.startup_timeout(), served.idle_timeout_s, static_cast<int>(config.integer("deploy.episodes")),
+         node.startup_timeout(), served.idle_timeout_s, episodes,
          setup.game->observation_size()},
         agents[0]);
+    if (node.resume_from >= 0) controller.protocol().resume_after(node.resume_from);
+    if (checkpoints) controller.protocol().on_reported([&](int e) { checkpoints->episode_done(e, state_of()); });
     const auto summary = [&](const char* status) {
+      // Stopped early (a signal, a lost peer): the state as of the last complete episode.
+      if (checkpoints && std::string(status) != "complete") checkpoints->save_last();
       if (!served.out.empty())
         app::write_node_summary(served.out, "controller/" + served.agent, node.run, status,
                                 controller.protocol().drops().to_json());

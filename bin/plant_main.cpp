@@ -35,6 +35,12 @@ int main(int argc, char** argv) {
     request.out = out;
     request.quiet = quiet;
     request.config = node.make_config("plant");
+    request.checkpoint_role = "plant";
+    request.checkpoint_cadence.every_episodes = node.checkpoint_every;
+    if (node.resume_from >= 0) {
+      request.resume = true;
+      request.resume_episode = node.resume_from;
+    }
     const app::GameSetup setup = app::make_game_setup(request.config.game(), request.config);
     const auto& names = setup.game->agent_names();
     const auto seconds = [](double s) { return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9)); };

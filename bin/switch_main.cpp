@@ -3,8 +3,11 @@
 // in-process (app::make_switch_policy): "learned" loads --hlp (rng stream "hlp/<unit>"),
 // "threshold" a ThresholdSwitch, "on"/"off" a FixedSwitch. Whether the next episode starts a
 // scheduled change it computes from the same schedule as the plant (a function of the config).
+#include <algorithm>
 #include <filesystem>
+#include <optional>
 
+#include "app/checkpoints.hpp"
 #include "app/cli.hpp"
 #include "app/components.hpp"
 #include "app/game_setup.hpp"
@@ -15,6 +18,35 @@
 #include "deploy/switch_node.hpp"
 
 using namespace tdswitch;
+
+namespace {
+
+// The switch policy, counting its episodes: after each decision its state goes to the node's
+// checkpoints (the node calls after_episode once per episode, in order).
+class CheckpointedSwitch final : public learning_switch::SwitchPolicy {
+ public:
+  CheckpointedSwitch(learning_switch::SwitchPolicy& inner, app::NodeCheckpoints* checkpoints, int episode)
+      : inner_(inner), checkpoints_(checkpoints), episode_(episode) {}
+  learning_switch::Decision first_decision() override { return inner_.first_decision(); }
+  learning_switch::SwitchStep after_episode(const facl::TdSummary& td, bool period_ends) override {
+    const auto step = inner_.after_episode(td, period_ends);
+    ++episode_;
+    if (checkpoints_) checkpoints_->episode_done(episode_, state());
+    return step;
+  }
+  std::string state() const {
+    facl::StateWriter w;
+    inner_.save_state(w);
+    return w.bytes();
+  }
+
+ private:
+  learning_switch::SwitchPolicy& inner_;
+  app::NodeCheckpoints* checkpoints_;
+  int episode_;
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   app::NodeCommand command("tdswitch-switch",
@@ -36,12 +68,29 @@ int main(int argc, char** argv) {
     const auto schedule = app::make_schedule(setup, config, setup.deploy_schedule, episodes,
                                              static_cast<int>(config.integer("env.change_every")));
 
+    const std::string role = "switch/" + served.agent;
+    if (served.out.empty() && node.resume_from >= 0) throw std::invalid_argument("--resume-from needs --out");
+    std::optional<app::NodeCheckpoints> checkpoints;
+    if (!served.out.empty())
+      checkpoints.emplace(served.out, app::CheckpointIdentity{node.experiment, app::config_hash(config.to_yaml()), role},
+                          node.checkpoint_every, episodes);
+    CheckpointedSwitch checkpointed(*policy.policy, checkpoints ? &*checkpoints : nullptr, std::max(0, node.resume_from));
+    if (node.resume_from >= 0) {
+      const std::string state = checkpoints->load(node.resume_from);
+      facl::StateReader in(state, role + " checkpoint of episode " + std::to_string(node.resume_from));
+      policy.policy->load_state(in);
+      in.expect_end();
+    } else if (checkpoints) {
+      checkpoints->episode_done(0, checkpointed.state());
+    }
     deploy::SwitchNode node_switch({node.run, node.domain, served.agent,
                                     served.agent == "team" ? names : std::vector<std::string>{served.agent}, names,
                                     command.tool,
-                                    node.startup_timeout(), served.idle_timeout_s, episodes, app::team_combine_from(config)},
-                                   *policy.policy, schedule);
+                                    node.startup_timeout(), served.idle_timeout_s, episodes, app::team_combine_from(config),
+                                    std::max(0, node.resume_from)},
+                                   checkpointed, schedule);
     const auto summary = [&](const char* status) {
+      if (checkpoints && std::string(status) != "complete") checkpoints->save_last();
       if (!served.out.empty())
         app::write_node_summary(served.out, "switch/" + served.agent, node.run, status, node_switch.drops().to_json());
     };

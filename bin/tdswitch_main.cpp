@@ -34,7 +34,15 @@ int main(int argc, char** argv) {
 
   auto* run = cli.add_subcommand("run", "run an experiment: " + names);
   run->add_option("name", experiment, "experiment: " + names)->required();
-  run->add_option("--out", out, "output folder (created if missing)")->required();
+  std::string resume;
+  double checkpoint_seconds = 1.0;
+  run->add_option("--out", out, "output folder (created if missing)");
+  run->add_option("--resume", resume,
+                  "continue the interrupted run in this folder from its last checkpoint (*-pretrain, *-deploy; give "
+                  "the original run's options)");
+  run->add_option("--checkpoint-seconds", checkpoint_seconds,
+                  "save a checkpoint at the first episode end this many seconds after the last (default 1)")
+      ->check(CLI::Range(0.0, 86400.0));
   run_config.add_to(*run, "episodes of this experiment (e.g. pretrain.episodes)");
   run->add_option("--llp", llps, "pretrained LLP policy file (*-switch-train: repeat to train one switch over several)");
   run->add_option("--hlp", hlp, "trained HLP (learning switch) policy file");
@@ -139,9 +147,15 @@ int main(int argc, char** argv) {
       run_evaluation(eval);
       return 0;
     }
+    if (out.empty() && resume.empty()) throw ConfigError("run: give --out DIR (or --resume DIR)");
+    if (!out.empty() && !resume.empty() && out != resume)
+      throw ConfigError("run: --out " + out + " and --resume " + resume + " name different folders; give one");
+    if (!resume.empty() && force) throw ConfigError("run: --resume keeps what the run wrote; --force would remove it");
     RunRequest request;
     request.experiment = experiment;
-    request.out = out;
+    request.out = resume.empty() ? out : resume;
+    request.resume = !resume.empty();
+    request.checkpoint_cadence.every_seconds = checkpoint_seconds;
     request.plot = plot;
     request.quiet = quiet;
     request.claim_output = true;

@@ -10,6 +10,7 @@
 #include <span>
 
 #include "facl/actor_critic.hpp"
+#include "facl/checkpoint.hpp"
 #include "facl/normal.hpp"
 #include "facl/random.hpp"
 #include "facl/td_stats.hpp"
@@ -41,6 +42,11 @@ class LlpAgent final {
 
   facl::ActorCritic& policy() { return policy_; }
   const facl::ActorCritic& policy() const { return policy_; }
+
+  // Between episodes: the actor, the critic and the exploration stream are all that carries over
+  // (the TD statistics and the firing buffers restart with every episode).
+  void save_state(facl::StateWriter& out) const;
+  void load_state(facl::StateReader& in);
 
  private:
   facl::ActorCritic policy_;

@@ -49,6 +49,7 @@ class ControllerNode final {
   NodeResult run();
   void shutdown();
   const ControllerProtocol& protocol() const { return protocol_; }
+  ControllerProtocol& protocol() { return protocol_; }  // before configure(): resume, checkpoint hook
 
  private:
   struct Endpoints;

@@ -86,6 +86,7 @@ Reply ControllerProtocol::handle(const Observation& o) {
   if (!msg::episode_over(o.status) || reported_ >= o.episode) return Reply::kCommand;
   report_ = Report{o.episode, o.step, agent_.td_summary(), learning_};
   reported_ = o.episode;
+  if (on_reported_) on_reported_(o.episode);
   return Reply::kCommandAndReport;
 }
 

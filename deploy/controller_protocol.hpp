@@ -14,6 +14,7 @@
 //     answered once it has.
 // Every drop is counted per reason (drops()).
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -71,6 +72,12 @@ class ControllerProtocol final {
   // An EpisodeStart that names this agent's learning flag; false (counted, ignored) unless it is
   // the next episode's and the current one is over.
   bool start(int episode, bool learning);
+  // A controller resumed from its checkpoint of `episode`: that episode counts as started and
+  // reported, so the plant's next EpisodeStart is episode + 1.
+  void resume_after(int episode) { started_ = reported_ = episode; }
+  // Called once per episode, when its last step was answered (before the report goes out): the
+  // agent is then between episodes, which is when a checkpoint may be taken.
+  void on_reported(std::function<void(int)> callback) { on_reported_ = std::move(callback); }
   Reply observe(const Observation& o);
   // The kept observation, once its episode has started: its reply. Call after start().
   std::optional<Reply> replay_deferred();
@@ -101,6 +108,7 @@ class ControllerProtocol final {
   bool have_deferred_ = false;
   Observation deferred_;
   std::vector<double> deferred_values_;  // sized once: a deferred observation costs no allocation
+  std::function<void(int)> on_reported_;
 };
 
 }  // namespace tdswitch::deploy

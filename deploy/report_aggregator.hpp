@@ -35,6 +35,8 @@ class ReportAggregator final {
   // The served agents' summaries of next(), in their order, once all are in; next() moves on.
   std::optional<std::vector<facl::TdSummary>> take_complete();
   int next() const { return next_; }  // the episode whose reports are awaited
+  // A switch resumed from its checkpoint of `episode`: the reports of episode + 1 come next.
+  void resume_after(int episode) { next_ = episode + 1; }
 
  private:
   std::vector<std::string> served_;

@@ -40,7 +40,9 @@ struct SwitchNode::Endpoints {
 
 SwitchNode::SwitchNode(SwitchNodeOptions options, learning_switch::SwitchPolicy& policy,
                        const plant::EnvironmentSchedule& schedule)
-    : options_(std::move(options)), policy_(policy), schedule_(schedule), reports_(options_.served, options_.agents) {}
+    : options_(std::move(options)), policy_(policy), schedule_(schedule), reports_(options_.served, options_.agents) {
+  if (options_.resume_after > 0) reports_.resume_after(options_.resume_after);
+}
 
 SwitchNode::~SwitchNode() = default;
 
@@ -70,7 +72,7 @@ void SwitchNode::publish(int episode, const learning_switch::Decision& d, double
 
 NodeResult SwitchNode::run() {
   Endpoints& e = *endpoints_;
-  publish(1, policy_.first_decision(), 0.0);
+  if (options_.resume_after == 0) publish(1, policy_.first_decision(), 0.0);
   const bool team = options_.unit == "team";
   auto last_seen = std::chrono::steady_clock::now();
   while (reports_.next() <= options_.episodes) {

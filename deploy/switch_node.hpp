@@ -37,6 +37,9 @@ struct SwitchNodeOptions {
   double idle_timeout_s = 60.0;  // without a report
   int episodes = 0;
   learning_switch::TeamCombine combine{};  // a team's TD summaries into one
+  // > 0: resumed from the checkpoint of this episode; the plant holds the decision for the next
+  // one already (its own checkpoint), so none is published before the next reports.
+  int resume_after = 0;
 };
 
 class SwitchNode final {

@@ -20,6 +20,36 @@ EpisodeDriver::EpisodeDriver(Game& game, const EnvironmentSchedule& schedule, Ag
   records_.resize(n);
 }
 
+void EpisodeDriver::save_state(facl::StateWriter& out) const {
+  out.put(static_cast<std::int32_t>(decisions_.size()));
+  out.put(static_cast<std::int32_t>(episode_));
+  out.put(agent_steps_);
+  out.put_rng(rng_);
+  for (size_t a = 0; a < decisions_.size(); ++a) {
+    out.put(decisions_[a].learning_on);
+    out.put(decisions_[a].output);
+    out.put_bytes(std::vector<std::uint8_t>(recent_success_[a].begin(), recent_success_[a].end()));
+    out.put(static_cast<std::int32_t>(success_count_[a]));
+  }
+}
+
+void EpisodeDriver::load_state(facl::StateReader& in) {
+  const auto agents = in.get<std::int32_t>();
+  if (agents != static_cast<std::int32_t>(decisions_.size()))
+    in.fail("the driver's state is for " + std::to_string(agents) + " agents, this game has " +
+            std::to_string(decisions_.size()));
+  episode_ = in.get<std::int32_t>();
+  agent_steps_ = in.get<std::int64_t>();
+  in.get_rng(rng_);
+  for (size_t a = 0; a < decisions_.size(); ++a) {
+    decisions_[a].learning_on = in.get<bool>();
+    decisions_[a].output = in.get<double>();
+    const auto window = in.get_bytes();
+    recent_success_[a].assign(window.begin(), window.end());
+    success_count_[a] = in.get<std::int32_t>();
+  }
+}
+
 std::span<const EpisodeRecord> EpisodeDriver::play_episode() {
   const int n = game_.agent_count();
   if (episode_ == 0) switches_.first_decisions(decisions_);

@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "facl/checkpoint.hpp"
 #include "facl/random.hpp"
 #include "plant/environment.hpp"
 #include "plant/game.hpp"
@@ -40,6 +41,12 @@ class EpisodeDriver final {
   // Plays the next episode (the first call plays episode 1); returns one record per agent, valid
   // until the next call.
   std::span<const EpisodeRecord> play_episode();
+
+  // Between episodes, for a checkpoint: the episode count, the plant's random stream, the
+  // decisions for the next episode and the success windows. A driver loaded with a state continues
+  // exactly as the one that saved it (the schedule is a function of the config, not state).
+  void save_state(facl::StateWriter& out) const;
+  void load_state(facl::StateReader& in);
 
   int episodes_played() const { return episode_; }
   std::int64_t agent_steps() const { return agent_steps_; }

@@ -51,6 +51,20 @@ class ThresholdSwitch final : public SwitchPolicy {
     }
     return {reward, {on_, filtered_}};
   }
+  void save_state(facl::StateWriter& out) const override {
+    out.put(started_);
+    out.put(on_);
+    out.put(held_);
+    out.put(filtered_);
+    detector_.save_state(out);
+  }
+  void load_state(facl::StateReader& in) override {
+    started_ = in.get<bool>();
+    on_ = in.get<bool>();
+    held_ = in.get<int>();
+    filtered_ = in.get<double>();
+    detector_.load_state(in);
+  }
 
  private:
   double level_;
@@ -73,6 +87,14 @@ class OracleSwitch final : public SwitchPolicy {
     on_ = left_ > 0;
     if (left_ > 0) --left_;
     return {reward, {on_, 0.0}};
+  }
+  void save_state(facl::StateWriter& out) const override {
+    out.put(on_);
+    out.put(left_);
+  }
+  void load_state(facl::StateReader& in) override {
+    on_ = in.get<bool>();
+    left_ = in.get<int>();
   }
 
  private:

@@ -42,6 +42,7 @@
 #include <limits>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string_view>
 #include <vector>
 
@@ -70,6 +71,9 @@ class DriftDetector {
   virtual bool update(double x) = 0;  // true: an alarm at this value
   virtual void reset() = 0;           // restart from scratch (re-arm)
   virtual double statistic() const = 0;
+  // For a checkpoint; a detector that cannot be saved refuses rather than resume wrong.
+  virtual void save_state(facl::StateWriter&) const { throw std::logic_error("this detector cannot be checkpointed"); }
+  virtual void load_state(facl::StateReader&) { throw std::logic_error("this detector cannot be checkpointed"); }
 };
 
 class ScaledThresholdDetector final : public DriftDetector {
@@ -80,6 +84,14 @@ class ScaledThresholdDetector final : public DriftDetector {
   void reset() override { started_ = false; f_ = 0.0; }
   double statistic() const override { return f_; }
   double level() const { return level_; }
+  void save_state(facl::StateWriter& out) const override {
+    out.put(started_);
+    out.put(f_);
+  }
+  void load_state(facl::StateReader& in) override {
+    started_ = in.get<bool>();
+    f_ = in.get<double>();
+  }
 
  private:
   double level_, filter_;
@@ -93,6 +105,8 @@ class CusumDetector final : public DriftDetector {
   bool update(double x) override;
   void reset() override { s_ = 0.0; }
   double statistic() const override { return s_; }
+  void save_state(facl::StateWriter& out) const override { out.put(s_); }
+  void load_state(facl::StateReader& in) override { s_ = in.get<double>(); }
 
  private:
   double k_, h_;
@@ -110,6 +124,14 @@ class PageHinkleyDetector final : public DriftDetector {
     down_max_ = -std::numeric_limits<double>::infinity();
   }
   double statistic() const override { return stat_; }
+  void save_state(facl::StateWriter& out) const override {
+    out.put(n_);
+    for (const double x : {mean_, up_, down_, stat_, up_min_, down_max_}) out.put(x);
+  }
+  void load_state(facl::StateReader& in) override {
+    n_ = in.get<std::int64_t>();
+    for (double* x : {&mean_, &up_, &down_, &stat_, &up_min_, &down_max_}) *x = in.get<double>();
+  }
 
  private:
   double delta_, lambda_;
@@ -130,6 +152,13 @@ class AdwinDetector final : public DriftDetector {
   void reset() override { window_.clear(); }
   double statistic() const override { return static_cast<double>(window_.size()); }
   size_t width() const { return window_.size(); }
+  void save_state(facl::StateWriter& out) const override {
+    out.put_doubles(std::vector<double>(window_.begin(), window_.end()));
+  }
+  void load_state(facl::StateReader& in) override {
+    const auto v = in.get_doubles();
+    window_.assign(v.begin(), v.end());
+  }
 
  private:
   bool cut_once();  // drops the older part of the first split that differs; true if it did
@@ -152,6 +181,16 @@ class DetectorSwitch final : public SwitchPolicy {
   Decision first_decision() override { return {false, 0.0}; }
   SwitchStep after_episode(const facl::TdSummary& td, bool period_ends) override;
   const DriftDetector& detector() const { return *detector_; }
+  void save_state(facl::StateWriter& out) const override {
+    out.put(on_);
+    out.put(left_);
+    detector_->save_state(out);
+  }
+  void load_state(facl::StateReader& in) override {
+    on_ = in.get<bool>();
+    left_ = in.get<int>();
+    detector_->load_state(in);
+  }
 
  private:
   std::unique_ptr<DriftDetector> detector_;

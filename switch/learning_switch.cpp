@@ -41,6 +41,20 @@ std::array<double, 2> ChangeDetector::update(const facl::TdSummary& td) {
   return z;
 }
 
+void ChangeDetector::save_state(facl::StateWriter& out) const {
+  out.put(n_);
+  out.put(weight_);
+  for (const auto* a : {&f_, &b_, &v_})
+    for (const double x : *a) out.put(x);
+}
+
+void ChangeDetector::load_state(facl::StateReader& in) {
+  n_ = in.get<int>();
+  weight_ = in.get<double>();
+  for (auto* a : {&f_, &b_, &v_})
+    for (double& x : *a) x = in.get<double>();
+}
+
 LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params, facl::Rng rng, bool training)
     : policy_(std::move(rules), params.learning),
       params_(params),
@@ -95,6 +109,50 @@ SwitchStep LearningSwitch::after_episode(const facl::TdSummary& td, bool period_
   state_ = next_state;
   firing_ = next;
   return {reward, decide()};
+}
+
+void LearningSwitch::save_state(facl::StateWriter& out) const {
+  out.put_vector(policy_.actor());
+  out.put_vector(policy_.critic());
+  out.put_rng(rng_);
+  // The calibration may have changed since construction (switch training over several LLPs).
+  for (const double x : {params_.a, params_.d}) out.put(x);
+  for (const TdCalibration* t : {&params_.scale_off, &params_.scale_on})
+    for (const double x : {t->std_median, t->std_spread, t->mean_median, t->mean_spread}) out.put(x);
+  out.put(training_);
+  out.put(state_[0]);
+  out.put(state_[1]);
+  out.put(filter_started_);
+  out.put(learning_on_);
+  out.put(direction_);
+  out.put(held_);
+  detector_.save_state(out);
+}
+
+void LearningSwitch::load_state(facl::StateReader& in) {
+  const Eigen::Index rules = policy_.rules().rule_count();
+  Eigen::VectorXd actor = in.get_vector(rules);
+  Eigen::VectorXd critic = in.get_vector(rules);
+  in.get_rng(rng_);
+  policy_.actor() = std::move(actor);
+  policy_.critic() = std::move(critic);
+  params_.a = in.get<double>();
+  params_.d = in.get<double>();
+  for (TdCalibration* t : {&params_.scale_off, &params_.scale_on}) {
+    t->std_median = in.get<double>();
+    t->std_spread = in.get<double>();
+    t->mean_median = in.get<double>();
+    t->mean_spread = in.get<double>();
+  }
+  training_ = in.get<bool>();
+  state_[0] = in.get<double>();
+  state_[1] = in.get<double>();
+  filter_started_ = in.get<bool>();
+  learning_on_ = in.get<bool>();
+  direction_ = in.get<double>();
+  held_ = in.get<int>();
+  detector_.load_state(in);
+  policy_.rules().fire(state_, firing_);  // firing_ is always that of state_
 }
 
 Decision LearningSwitch::decide() {

@@ -78,6 +78,8 @@ class ChangeDetector {
   ChangeDetector(double fast, double slow) : fast_(fast), slow_(slow) {}
   void reset() { n_ = 0; }
   std::array<double, 2> update(const facl::TdSummary& td);
+  void save_state(facl::StateWriter& out) const;
+  void load_state(facl::StateReader& in);
 
  private:
   double fast_, slow_;
@@ -99,6 +101,8 @@ class LearningSwitch final : public SwitchPolicy {
   Decision first_decision() override;
   // Episode e ended with `td`; `period_ends` when episode e+1 starts a scheduled change.
   SwitchStep after_episode(const facl::TdSummary& td, bool period_ends) override;
+  void save_state(facl::StateWriter& out) const override;
+  void load_state(facl::StateReader& in) override;
 
   // The LLP it watches changed (deployed with another LLP than it was trained with, or switch
   // training over several LLPs): its calibration, and the reward scales a, d.

@@ -2,6 +2,9 @@
 // What decides, after each LLP episode, whether the LLP learns in the next one: the learned switch
 // (HLP), or a baseline it is compared with (fixed on/off, a threshold on the TD std). One small
 // interface, so that the in-process port and the switch process treat every mode alike.
+#include <stdexcept>
+
+#include "facl/checkpoint.hpp"
 #include "facl/td_stats.hpp"
 
 namespace tdswitch::learning_switch {
@@ -24,6 +27,10 @@ class SwitchPolicy {
   // Episode e ended with `td` (learning was on in it or not); `period_ends` when episode e+1 starts a
   // scheduled change.
   virtual SwitchStep after_episode(const facl::TdSummary& td, bool period_ends) = 0;
+  // Between episodes, for a checkpoint: everything after_episode's next call depends on (weights,
+  // random stream, filters, spans). A switch that keeps nothing writes nothing.
+  virtual void save_state(facl::StateWriter&) const {}
+  virtual void load_state(facl::StateReader&) {}
 };
 
 }  // namespace tdswitch::learning_switch
