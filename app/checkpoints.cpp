@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <utility>
 #include <fmt/format.h>
 
 namespace tdswitch::app {
@@ -58,6 +59,26 @@ void CheckpointStore::save(int episode, facl::Checkpoint c) const {
   facl::write_checkpoint(path_of(episode), c);
   const auto list = episodes_in(dir_);
   for (size_t i = 0; i + kKeptCheckpoints < list.size(); ++i) fs::remove(path_of(list[i]), ec);
+}
+
+CheckpointStore::~CheckpointStore() {
+  if (writer_.joinable()) writer_.join();
+}
+
+void CheckpointStore::save_async(int episode, facl::Checkpoint c) {
+  wait();
+  writer_ = std::thread([this, episode, c = std::move(c)]() mutable {
+    try {
+      save(episode, std::move(c));
+    } catch (...) {
+      error_ = std::current_exception();
+    }
+  });
+}
+
+void CheckpointStore::wait() {
+  if (writer_.joinable()) writer_.join();
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
 std::vector<int> CheckpointStore::episodes() const { return episodes_in(dir_); }
@@ -133,7 +154,7 @@ std::string NodeCheckpoints::load(int episode) const {
 void NodeCheckpoints::write(int episode, const std::string& state) {
   facl::Checkpoint c;
   c.add("state", state);
-  store_.save(episode, std::move(c));
+  store_.save_async(episode, std::move(c));
   saved_ = episode;
 }
 
@@ -148,7 +169,9 @@ void NodeCheckpoints::save_last() noexcept {
   std::lock_guard lock(mutex_);
   if (last_ < 0 || last_ == saved_) return;
   try {
+    store_.wait();
     write(last_, state_);
+    store_.wait();
     std::fprintf(stderr, "saved the checkpoint of episode %d in %s\n", last_, store_.dir().c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "could not save the checkpoint of episode %d: %s\n", last_, e.what());

@@ -6,7 +6,9 @@
 // periodic ones plus the one it saved when it was stopped, so that nodes that stopped an episode
 // apart still share one (latest_common).
 #include <filesystem>
+#include <exception>
 #include <mutex>
+#include <thread>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,11 +35,19 @@ struct CheckpointCadence {
 class CheckpointStore final {
  public:
   CheckpointStore(const std::filesystem::path& out, CheckpointIdentity identity);
+  ~CheckpointStore();
+  CheckpointStore(CheckpointStore&&) = default;
 
   const std::filesystem::path& dir() const { return dir_; }
   const CheckpointIdentity& identity() const { return identity_; }
   // Adds the header section, writes atomically, then prunes to the newest kKeptCheckpoints.
   void save(int episode, facl::Checkpoint c) const;
+  // The same on a thread of its own: `c` holds the state already (serialised by the caller at the
+  // episode end), and the disk's fsync (50-100 ms on this VM) no longer holds the run up. A save
+  // while one is in flight waits for it first.
+  void save_async(int episode, facl::Checkpoint c);
+  // Waits for the write in flight; throws its error, if it failed.
+  void wait();
   // The episodes with a checkpoint file, ascending (not yet read: a file may still be corrupt).
   std::vector<int> episodes() const;
   // Reads and checks episode `e`'s file: CheckpointError when it is corrupt, of another
@@ -53,6 +63,8 @@ class CheckpointStore final {
   std::filesystem::path path_of(int episode) const;
   std::filesystem::path dir_;
   CheckpointIdentity identity_;
+  std::thread writer_;
+  std::exception_ptr error_;
 };
 
 // The newest episode every role has a checkpoint file of (tdswitch-launch --resume); nullopt if none.

@@ -93,7 +93,7 @@ class Checkpointing final {
   using Build = std::function<facl::Checkpoint(int episode, const std::string& driver)>;
   // `snapshot`: keep the driver's bytes after every episode, so that a failure in the middle of
   // an episode (a deployed plant's ports throw) still saves the last complete one.
-  Checkpointing(const CheckpointStore& store, CheckpointCadence cadence, bool snapshot, Build build)
+  Checkpointing(CheckpointStore& store, CheckpointCadence cadence, bool snapshot, Build build)
       : store_(store), clock_(cadence), snapshot_(snapshot), build_(std::move(build)) {}
 
   void after_episode(int e, const plant::EpisodeDriver& driver, bool last) {
@@ -103,18 +103,25 @@ class Checkpointing final {
     }
     if (last || clock_.due(e)) save(e, snapshot_ ? driver_bytes_ : bytes_of(driver));
   }
-  void stopped(int e, const plant::EpisodeDriver& driver) { save(e, snapshot_ ? driver_bytes_ : bytes_of(driver)); }
+  void stopped(int e, const plant::EpisodeDriver& driver) {
+    save(e, snapshot_ ? driver_bytes_ : bytes_of(driver));
+    store_.wait();
+  }
+  void finish() { store_.wait(); }  // the last write must be on disk before the run says complete
   // A failure mid-episode: the snapshot of the last complete episode, if any (best effort).
   void failed() {
     if (!snapshot_ || at_ < 0) return;
     try {
+      store_.wait();
       save(at_, driver_bytes_);
+      store_.wait();
+      fmt::print(stderr, "saved the checkpoint of episode {} in {}\n", at_, store_.dir().string());
     } catch (const std::exception& e) {
       fmt::print(stderr, "could not save the checkpoint of episode {}: {}\n", at_, e.what());
     }
   }
   void save(int e, const std::string& driver) {
-    store_.save(e, build_(e, driver));
+    store_.save_async(e, build_(e, driver));
     clock_.saved();
   }
   static std::string bytes_of(const plant::EpisodeDriver& driver) {
@@ -124,7 +131,7 @@ class Checkpointing final {
   }
 
  private:
-  const CheckpointStore& store_;
+  CheckpointStore& store_;
   CheckpointClock clock_;
   bool snapshot_;
   Build build_;
@@ -157,6 +164,7 @@ Played play(plant::EpisodeDriver& driver, int episodes, EpisodeCsv* csv, History
       throw RunInterrupted("stopped by signal " + std::to_string(sig) + " after episode " + std::to_string(e + 1));
     }
   }
+  if (checkpoints) checkpoints->finish();
   if (progress) progress->finish(episodes, last);
   return {std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
           driver.agent_steps() - steps_before};
@@ -435,7 +443,7 @@ class ExperimentRun {
         }
         if (extra.load) extra.load(c, source);
         keep_rows = static_cast<std::size_t>(e) * names_.size();
-        if (!request_.quiet) fmt::print(stderr, "resuming {} after episode {} ({})\n", request_.experiment, e, source);
+        fmt::print(stderr, "resuming {} after episode {} ({})\n", request_.experiment, e, source);
       }
     }
     EpisodeCsv csv(request_.out / "episodes.csv", names_, env_names_, keep_rows);

@@ -470,7 +470,7 @@ void launch(LaunchOptions options) {
       pids << "launcher " << ::getpid() << '\n';
       for (const auto& c : children) pids << c.role << ' ' << c.pid << '\n';
     }
-    if (!quiet)
+    if (!quiet || resume_from >= 0)
       std::fprintf(stderr, "tdswitch-launch: run %s: %zu processes%s%s, logs in %s\n", attempt_run.c_str(), children.size(),
                    cpus == "none" ? "" : (" on CPU " + cpus).c_str(),
                    resume_from >= 0 ? (" from the checkpoint of episode " + std::to_string(resume_from)).c_str() : "",

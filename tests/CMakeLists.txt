@@ -55,6 +55,7 @@ endfunction()
 
 tdswitch_cli_test(bad_input 120)
 tdswitch_cli_test(output_rules 120)
+tdswitch_cli_test(resume 120)
 tdswitch_cli_test(determinism 300)
 tdswitch_cli_test(learning 300)
 tdswitch_cli_test(switch_modes 300)
@@ -167,6 +168,11 @@ if(TARGET tdswitch_runtime)
   foreach(kind controller switch sigterm-plant sigterm-controller sigterm-switch stall launcher)
     tdswitch_deploy_test(failure_${kind} failures 90 ${kind})
     set_tests_properties(deploy.failure_${kind} PROPERTIES RUN_SERIAL TRUE)
+  endforeach()
+  # Resume after a kill -9 and --respawn (lockstep): equal to an uninterrupted twin.
+  foreach(kind launcher controller respawn)
+    tdswitch_deploy_test(resume_${kind} resume 120 ${kind})
+    set_tests_properties(deploy.resume_${kind} PROPERTIES RUN_SERIAL TRUE)
   endforeach()
   # Timing: alone on the machine.
   # CHECK GAME EPISODES HORIZON MIN_TICKS: at least 20 s of ticks for the latency (an episode may

@@ -1,0 +1,108 @@
+# Resume and respawn of a lockstep deployment (issue 15). $1 picks the case:
+#   launcher   the launcher and its children killed with -9 (the whole process group) at a random
+#              moment; `tdswitch-launch --resume OUT` completes the run
+#   controller one controller killed with -9; the launch fails (exit 1), --resume completes it
+#   respawn    --respawn: one controller killed with -9; the launcher restarts the deployment from
+#              the newest common checkpoint and the launch completes (exit 0)
+# Each time episodes.csv and the policy files are byte-identical to an uninterrupted twin (in
+# process, which deploy.equivalence shows equal to lockstep; respawn: also a lockstep launch). The
+# moment is drawn from FAILURE_SEED (printed).
+source "$(dirname "$0")/common.sh"
+case_name=${1:?usage: resume_test.sh launcher|controller|respawn}
+seed=${FAILURE_SEED:-$(( $(date +%s%N) % 1000 ))}
+echo "FAILURE_SEED=$seed"
+RANDOM=$seed
+make_policies hallway
+args=(--episodes 30 --seed 7 --llp "$LLP" --hlp "$HLP" --quiet)
+launch=("$TDSWITCH_BIN/tdswitch-launch" hallway-deploy "${args[@]}" --pace lockstep --checkpoint-every 5)
+timeout 120 "$TDSWITCH_BIN/tdswitch" run hallway-deploy --out "$T/twin" "${args[@]}"
+
+same_as_twin() {  # $1: the run's folder
+  cmp "$T/twin/episodes.csv" "$1/episodes.csv" || fail "episodes.csv differs from the twin's"
+  for f in "$T"/twin/policies/*.tdp; do
+    cmp "$f" "$1/policies/$(basename "$f")" || fail "policies/$(basename "$f") differs from the twin's"
+  done
+  grep -q '"status": "complete"' "$1/run.json" || fail "run.json does not say complete"
+}
+pid_of() { awk -v r="$2" '$1 == r { print $2 }' "$1/logs/pids.txt"; }
+# Waits for the run in $1 to play its first episode, then a random 0-2.5 s (the run takes ~4 s).
+random_moment() {
+  for _ in $(seq 400); do
+    [ -f "$1/episodes.csv" ] && [ "$(rows "$1/episodes.csv")" -gt 2 ] && break
+    sleep 0.05
+  done
+  [ -f "$1/logs/pids.txt" ] || fail "the launch did not start"
+  sleep "$(( RANDOM % 3 )).$(( RANDOM % 10 ))"
+  echo "killing after $(( $(rows "$1/episodes.csv") / 2 )) episodes"
+}
+wait_rc() {
+  set +e
+  wait "$1"
+  rc=$?
+  set -e
+}
+# Until every pid of $1/logs/pids.txt is gone, at most 5 s.
+all_gone() {
+  for _ in $(seq 250); do
+    local alive=0
+    while read -r _ pid; do [ -d "/proc/$pid" ] && [ "$(awk '{ print $3 }' "/proc/$pid/stat" 2>/dev/null)" != Z ] && alive=1; done < "$1/logs/pids.txt"
+    [ "$alive" -eq 0 ] && return 0
+    sleep 0.02
+  done
+  fail "processes of $1 still running 5 s after the kill"
+}
+resume() {  # $1: folder
+  timeout 120 "$TDSWITCH_BIN/tdswitch-launch" hallway-deploy --resume "$1" "${args[@]}" --pace lockstep --checkpoint-every 5 \
+    > "$T/resume.out" 2>&1 || { cat "$T/resume.out"; tail -n 5 "$1"/logs/*.log >&2; fail "--resume failed"; }
+  cat "$T/resume.out"
+}
+
+case $case_name in
+launcher)
+  setsid timeout 120 "${launch[@]}" --out "$T/run" --run "$RUN_PREFIX-l" > "$T/run.out" 2>&1 &
+  LAUNCH=$!
+  STARTED+=($LAUNCH)
+  random_moment "$T/run"
+  kill -9 -- "-$LAUNCH" 2>/dev/null || true  # the whole group: launcher, timeout, every node
+  wait_rc "$LAUNCH"
+  all_gone "$T/run"
+  ls "$T"/run/checkpoints/*/ | tr '\n' ' '; echo
+  resume "$T/run"
+  same_as_twin "$T/run"
+  echo "OK: the launcher's group killed with -9, --resume: byte-identical to the twin"
+  ;;
+controller)
+  timeout 120 "${launch[@]}" --out "$T/run" --run "$RUN_PREFIX-c" > "$T/run.out" 2>&1 &
+  LAUNCH=$!
+  STARTED+=($LAUNCH)
+  random_moment "$T/run"
+  kill -9 "$(pid_of "$T/run" controller/diana)"
+  wait_rc "$LAUNCH"
+  if [ "$rc" -eq 0 ]; then
+    echo "the run completed before the kill landed"
+  else
+    [ "$rc" -eq 1 ] || { cat "$T/run.out"; fail "tdswitch-launch exited $rc (expected 1: a node died)"; }
+    grep -q "controller/diana" "$T/run.out" || fail "the launcher did not name controller/diana"
+  fi
+  resume "$T/run"
+  same_as_twin "$T/run"
+  echo "OK: controller/diana killed with -9, --resume: byte-identical to the twin"
+  ;;
+respawn)
+  timeout 120 "${launch[@]}" --out "$T/lockstep" --run "$RUN_PREFIX-t" > /dev/null 2>&1 || fail "the lockstep twin failed"
+  cmp "$T/twin/episodes.csv" "$T/lockstep/episodes.csv" || fail "the lockstep twin differs from the in-process one"
+  timeout 120 "${launch[@]}" --out "$T/run" --run "$RUN_PREFIX-r" --respawn > "$T/run.out" 2>&1 &
+  LAUNCH=$!
+  STARTED+=($LAUNCH)
+  random_moment "$T/run"
+  kill -9 "$(pid_of "$T/run" controller/diana)"
+  wait_rc "$LAUNCH"
+  cat "$T/run.out"
+  [ "$rc" -eq 0 ] || { tail -n 5 "$T"/run/logs/*.log; fail "the respawning launch exited $rc"; }
+  grep -q "respawning every node" "$T/run.out" || echo "(the kill came after the last episode: nothing to respawn)"
+  same_as_twin "$T/run"
+  for f in "$T"/lockstep/policies/*.tdp; do cmp "$f" "$T/run/policies/$(basename "$f")" || fail "differs from the lockstep twin"; done
+  echo "OK: --respawn after controller/diana was killed with -9: the launch completed, byte-identical to its lockstep twin"
+  ;;
+*) fail "unknown case $case_name" ;;
+esac
