@@ -25,15 +25,17 @@ same_as_twin() {  # $1: the run's folder
   grep -q '"status": "complete"' "$1/run.json" || fail "run.json does not say complete"
 }
 pid_of() { awk -v r="$2" '$1 == r { print $2 }' "$1/logs/pids.txt"; }
-# Waits for the run in $1 to play its first episode, then a random 0-2.5 s (the run takes ~4 s).
+# Waits until the run in $1 has played a random 1-27 of its 30 episodes, then a random part of an
+# episode (~0.1-0.2 s here): the moment is drawn in the run's progress, whatever the machine's speed.
 random_moment() {
-  for _ in $(seq 400); do
-    [ -f "$1/episodes.csv" ] && [ "$(rows "$1/episodes.csv")" -gt 2 ] && break
+  local episodes=$(( 1 + RANDOM % 27 ))
+  for _ in $(seq 1200); do
+    [ -f "$1/episodes.csv" ] && [ "$(rows "$1/episodes.csv")" -gt $(( 2 * episodes )) ] && break
     sleep 0.05
   done
   [ -f "$1/logs/pids.txt" ] || fail "the launch did not start"
-  sleep "$(( RANDOM % 3 )).$(( RANDOM % 10 ))"
-  echo "killing after $(( $(rows "$1/episodes.csv") / 2 )) episodes"
+  sleep "0.0$(( RANDOM % 10 ))"
+  echo "killing after $(( $(rows "$1/episodes.csv") / 2 )) episodes (drawn: $episodes)"
 }
 wait_rc() {
   set +e
@@ -76,7 +78,7 @@ controller)
   LAUNCH=$!
   STARTED+=($LAUNCH)
   random_moment "$T/run"
-  kill -9 "$(pid_of "$T/run" controller/diana)"
+  kill -9 "$(pid_of "$T/run" controller/diana)" 2>/dev/null || true
   wait_rc "$LAUNCH"
   if [ "$rc" -eq 0 ]; then
     echo "the run completed before the kill landed"
@@ -95,7 +97,7 @@ respawn)
   LAUNCH=$!
   STARTED+=($LAUNCH)
   random_moment "$T/run"
-  kill -9 "$(pid_of "$T/run" controller/diana)"
+  kill -9 "$(pid_of "$T/run" controller/diana)" 2>/dev/null || true
   wait_rc "$LAUNCH"
   cat "$T/run.out"
   [ "$rc" -eq 0 ] || { tail -n 5 "$T"/run/logs/*.log; fail "the respawning launch exited $rc"; }
