@@ -46,7 +46,7 @@ CheckpointStore::CheckpointStore(const fs::path& out, CheckpointIdentity identit
 
 fs::path CheckpointStore::path_of(int episode) const { return dir_ / fmt::format("ep-{:08d}.ckpt", episode); }
 
-void CheckpointStore::save(int episode, facl::Checkpoint c) const {
+void CheckpointStore::save(int episode, facl::Checkpoint c, bool durable) const {
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) throw facl::CheckpointError(fmt::format("cannot create '{}': {}", dir_.string(), ec.message()));
@@ -56,7 +56,7 @@ void CheckpointStore::save(int episode, facl::Checkpoint c) const {
   header.put_string(identity_.role);
   header.put(static_cast<std::int32_t>(episode));
   c.sections.insert(c.sections.begin(), {"header", header.bytes()});
-  facl::write_checkpoint(path_of(episode), c);
+  facl::write_checkpoint(path_of(episode), c, durable);
   const auto list = episodes_in(dir_);
   for (size_t i = 0; i + kKeptCheckpoints < list.size(); ++i) fs::remove(path_of(list[i]), ec);
 }
@@ -121,7 +121,16 @@ std::optional<std::pair<int, facl::Checkpoint>> CheckpointStore::load_latest() c
 std::optional<int> latest_common_checkpoint(const fs::path& out, const std::vector<std::string>& roles) {
   std::optional<std::vector<int>> common;
   for (const auto& role : roles) {
-    const auto mine = episodes_in(CheckpointStore::role_dir(out, role));
+    const fs::path dir = CheckpointStore::role_dir(out, role);
+    std::vector<int> mine;
+    for (const int e : episodes_in(dir)) {
+      try {
+        (void)facl::read_checkpoint(dir / fmt::format("ep-{:08d}.ckpt", e));
+        mine.push_back(e);
+      } catch (const facl::CheckpointError& error) {
+        std::fprintf(stderr, "skipping a checkpoint that does not read back: %s\n", error.what());
+      }
+    }
     if (!common) {
       common = mine;
       continue;
@@ -170,8 +179,10 @@ void NodeCheckpoints::save_last() noexcept {
   if (last_ < 0 || last_ == saved_) return;
   try {
     store_.wait();
-    write(last_, state_);
-    store_.wait();
+    facl::Checkpoint c;
+    c.add("state", state_);
+    store_.save(last_, std::move(c), false);
+    saved_ = last_;
     std::fprintf(stderr, "saved the checkpoint of episode %d in %s\n", last_, store_.dir().c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "could not save the checkpoint of episode %d: %s\n", last_, e.what());

@@ -41,7 +41,8 @@ class CheckpointStore final {
   const std::filesystem::path& dir() const { return dir_; }
   const CheckpointIdentity& identity() const { return identity_; }
   // Adds the header section, writes atomically, then prunes to the newest kKeptCheckpoints.
-  void save(int episode, facl::Checkpoint c) const;
+  // `durable`: facl::write_checkpoint's (false for the save of a node being stopped).
+  void save(int episode, facl::Checkpoint c, bool durable = true) const;
   // The same on a thread of its own: `c` holds the state already (serialised by the caller at the
   // episode end), and the disk's fsync (50-100 ms on this VM) no longer holds the run up. A save
   // while one is in flight waits for it first.
@@ -67,7 +68,8 @@ class CheckpointStore final {
   std::exception_ptr error_;
 };
 
-// The newest episode every role has a checkpoint file of (tdswitch-launch --resume); nullopt if none.
+// The newest episode every role has a checkpoint of that reads back whole (tdswitch-launch
+// --resume; the nodes check the rest when they load it); nullopt if none.
 std::optional<int> latest_common_checkpoint(const std::filesystem::path& out, const std::vector<std::string>& roles);
 
 // Decides when a run saves: due(e) after episode e.

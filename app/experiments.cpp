@@ -113,8 +113,7 @@ class Checkpointing final {
     if (!snapshot_ || at_ < 0) return;
     try {
       store_.wait();
-      save(at_, driver_bytes_);
-      store_.wait();
+      store_.save(at_, build_(at_, driver_bytes_), false);  // not fsync'ed: a stopped plant ends within 100 ms
       fmt::print(stderr, "saved the checkpoint of episode {} in {}\n", at_, store_.dir().string());
     } catch (const std::exception& e) {
       fmt::print(stderr, "could not save the checkpoint of episode {}: {}\n", at_, e.what());

@@ -436,7 +436,7 @@ void launch(LaunchOptions options) {
   // newest episode every node has a checkpoint of, under a run id of its own (the dead node's
   // participant may linger in discovery until its lease ends, and would claim its role twice).
   for (int attempt = 0;; ++attempt) {
-    const std::string attempt_run = attempt == 0 ? run : run + "-r" + std::to_string(attempt);
+    const std::string attempt_run = attempt == 0 ? run : run.substr(0, 58) + "-r" + std::to_string(attempt);  // ids: <= 64
     log_suffix = attempt == 0 ? "" : ".respawn-" + std::to_string(attempt);
     std::vector<std::string> common{experiment,          "--config", config_path.string(), "--run", attempt_run,
                                     "--domain",          std::to_string(domain), "--pace", pace,

@@ -164,7 +164,7 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source)
   return c;
 }
 
-void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c, bool durable) {
   const std::string bytes = checkpoint_bytes(c);
   const std::string target = path.string();
   const std::string tmp = target + ".tmp." + std::to_string(::getpid());
@@ -179,13 +179,14 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
     if (ok) done += static_cast<std::size_t>(n);
   }
   const int saved = errno;
-  ok = ok && ::fsync(fd) == 0;
+  ok = ok && (!durable || ::fsync(fd) == 0);
   ::close(fd);
   if (!ok || ::rename(tmp.c_str(), target.c_str()) != 0) {
     const int err = ok ? errno : saved;
     ::unlink(tmp.c_str());
     throw CheckpointError("cannot write checkpoint " + target + ": " + std::strerror(err));
   }
+  if (!durable) return;
   // The rename itself must reach the disk before an older checkpoint is removed.
   const std::string dir = path.has_parent_path() ? path.parent_path().string() : std::string(".");
   if (const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {

@@ -95,7 +95,9 @@ std::string checkpoint_bytes(const Checkpoint& c);
 // Throws CheckpointError on anything but a well-formed file of this version (bad magic, a
 // truncated or corrupt payload: the checksum).
 Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source);
-void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c);
+// `durable` = false skips the fsyncs (still atomic against a killed process, not against a power
+// loss): a node saving as it is stopped must end within 100 ms of SIGTERM.
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c, bool durable = true);
 Checkpoint read_checkpoint(const std::filesystem::path& path);
 
 }  // namespace tdswitch::facl

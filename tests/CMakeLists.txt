@@ -170,7 +170,7 @@ if(TARGET tdswitch_runtime)
     set_tests_properties(deploy.failure_${kind} PROPERTIES RUN_SERIAL TRUE)
   endforeach()
   # Resume after a kill -9 and --respawn (lockstep): equal to an uninterrupted twin.
-  foreach(kind launcher controller respawn)
+  foreach(kind launcher controller respawn respawn_limit)
     tdswitch_deploy_test(resume_${kind} resume 120 ${kind})
     set_tests_properties(deploy.resume_${kind} PROPERTIES RUN_SERIAL TRUE)
   endforeach()

@@ -4,11 +4,13 @@
 #   controller one controller killed with -9; the launch fails (exit 1), --resume completes it
 #   respawn    --respawn: one controller killed with -9; the launcher restarts the deployment from
 #              the newest common checkpoint and the launch completes (exit 0)
+#   respawn_limit  --respawn --max-respawns 1: the controller killed twice; the launch gives up
+#              (exit 1) naming the limit, and --resume completes it
 # Each time episodes.csv and the policy files are byte-identical to an uninterrupted twin (in
 # process, which deploy.equivalence shows equal to lockstep; respawn: also a lockstep launch). The
 # moment is drawn from FAILURE_SEED (printed).
 source "$(dirname "$0")/common.sh"
-case_name=${1:?usage: resume_test.sh launcher|controller|respawn}
+case_name=${1:?usage: resume_test.sh launcher|controller|respawn|respawn_limit}
 seed=${FAILURE_SEED:-$(( $(date +%s%N) % 1000 ))}
 echo "FAILURE_SEED=$seed"
 RANDOM=$seed
@@ -105,6 +107,31 @@ respawn)
   same_as_twin "$T/run"
   for f in "$T"/lockstep/policies/*.tdp; do cmp "$f" "$T/run/policies/$(basename "$f")" || fail "differs from the lockstep twin"; done
   echo "OK: --respawn after controller/diana was killed with -9: the launch completed, byte-identical to its lockstep twin"
+  ;;
+respawn_limit)
+  # A crash loop ends: with --max-respawns 1 a second death fails the launch, naming the limit;
+  # what it saved still resumes to the twin's bytes.
+  timeout 120 "${launch[@]}" --out "$T/run" --run "$RUN_PREFIX-m" --respawn --max-respawns 1 > "$T/run.out" 2>&1 &
+  LAUNCH=$!
+  STARTED+=($LAUNCH)
+  for _ in $(seq 400); do [ -f "$T/run/episodes.csv" ] && [ "$(rows "$T/run/episodes.csv")" -gt 6 ] && break; sleep 0.05; done
+  first=$(pid_of "$T/run" controller/diana)
+  kill -9 "$first"
+  for _ in $(seq 400); do
+    second=$(pid_of "$T/run" controller/diana 2>/dev/null || true)
+    [ -n "$second" ] && [ "$second" != "$first" ] && break
+    sleep 0.05
+  done
+  [ -n "$second" ] && [ "$second" != "$first" ] || { cat "$T/run.out"; fail "no respawn within 20 s"; }
+  sleep 1
+  kill -9 "$second" 2>/dev/null || true
+  wait_rc "$LAUNCH"
+  cat "$T/run.out"
+  [ "$rc" -eq 1 ] || fail "the launch exited $rc after a second death with --max-respawns 1 (expected 1)"
+  grep -q "gave up after 1 respawns" "$T/run.out" || fail "the launcher did not name the respawn limit"
+  resume "$T/run"
+  same_as_twin "$T/run"
+  echo "OK: a second death with --max-respawns 1 ends the launch (exit 1); --resume: byte-identical to the twin"
   ;;
 *) fail "unknown case $case_name" ;;
 esac
