@@ -55,6 +55,12 @@ int main(int argc, char** argv) {
       facl::StateReader in(state, role + " checkpoint of episode " + std::to_string(node.resume_from));
       agents[0].load_state(in);
       in.expect_end();
+      if (node.resume_from >= episodes) {  // nothing to play: the policy as of the end, without DDS (see tdswitch-plant)
+        std::filesystem::create_directories(policy_path.parent_path().empty() ? "." : policy_path.parent_path());
+        facl::write_policy_file(policy_path, app::llp_file(agents, {served.agent}, setup.llp_kind()));
+        app::write_node_summary(served.out, role, node.run, "complete", deploy::DropCounters{}.to_json());
+        return app::kExitOk;
+      }
     } else if (checkpoints) {
       checkpoints->episode_done(0, state_of());
     }

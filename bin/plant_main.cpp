@@ -15,6 +15,25 @@
 
 using namespace tdswitch;
 
+namespace {
+
+// A plant resumed after the run's last episode plays nothing: it only writes the summary from its
+// checkpoint. Its peers do the same without DDS, so neither waits for the other (some would be
+// gone before the discovery barrier saw them). Any call is a bug.
+class NoPeers final : public plant::AgentPort, public plant::SwitchPort {
+ public:
+  void start_episode(const plant::EpisodeStart&) override { fail(); }
+  void exchange(const plant::StepMessage&, std::span<double>) override { fail(); }
+  void finish_episode(int, std::span<facl::TdSummary>) override { fail(); }
+  void first_decisions(std::span<plant::SwitchDecision>) override { fail(); }
+  void decide(const plant::SwitchInput&, std::span<double>, std::span<plant::SwitchDecision>) override { fail(); }
+
+ private:
+  [[noreturn]] static void fail() { throw std::logic_error("a plant resumed after the last episode has no episode to play"); }
+};
+
+}  // namespace
+
 int main(int argc, char** argv) {
   app::NodeCommand command("tdswitch-plant",
                            "tdswitch-plant: the plant of a deployed run (game, schedule, episode driver over DDS)");
@@ -43,6 +62,19 @@ int main(int argc, char** argv) {
     }
     const app::GameSetup setup = app::make_game_setup(request.config.game(), request.config);
     const auto& names = setup.game->agent_names();
+    if (node.resume_from >= 0 && node.resume_from >= request.config.integer("deploy.episodes")) {
+      NoPeers none;
+      request.remote_agents = &none;
+      request.remote_switches = &none;
+      app::run_experiment(request);
+      const std::filesystem::path summary_path = std::filesystem::path(out) / "summary.json";
+      std::ifstream in(summary_path);
+      nlohmann::json summary = nlohmann::json::parse(in);
+      summary = deploy::merge_plant_summary(std::move(summary), {node.run, node.domain, node.pace, {},
+                                                                 request.config.real(setup.name + ".dt"), {}, node.cpus, ""});
+      app::write_file_atomically(summary_path, summary.dump(2) + "\n");
+      return app::kExitOk;
+    }
     const auto seconds = [](double s) { return std::chrono::nanoseconds(static_cast<std::int64_t>(s * 1e9)); };
     deploy::PlantNode plant({{node.run, node.pacing(), app::game_period(setup, request.config), seconds(step_timeout),
                               seconds(episode_timeout), names, app::switch_units(request.config, names),

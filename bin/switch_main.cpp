@@ -80,6 +80,15 @@ int main(int argc, char** argv) {
       facl::StateReader in(state, role + " checkpoint of episode " + std::to_string(node.resume_from));
       policy.policy->load_state(in);
       in.expect_end();
+      if (node.resume_from >= episodes) {  // nothing to play: the policy as of the end, without DDS (see tdswitch-plant)
+        if (policy.learned != nullptr) {
+          std::filesystem::create_directories(std::filesystem::path(served.out) / "policies");
+          facl::write_policy_file(std::filesystem::path(served.out) / "policies" / ("hlp_" + served.agent + ".tdp"),
+                                  app::hlp_file({policy.learned}, {served.agent}, policy.params, setup.hlp_kind()));
+        }
+        app::write_node_summary(served.out, role, node.run, "complete", deploy::DropCounters{}.to_json());
+        return app::kExitOk;
+      }
     } else if (checkpoints) {
       checkpoints->episode_done(0, checkpointed.state());
     }
