@@ -37,9 +37,10 @@ struct RunRequest {
   plant::SwitchPort* remote_switches = nullptr;
   // Checkpoints of the main run (app/checkpoints): saved into OUT/checkpoints/<checkpoint_role>/
   // after episode 0, at the cadence, after the last episode and when the run is stopped; none
-  // with an empty role (a prerequisite trained inside another run). Only *-pretrain and *-deploy
-  // are checkpointed and resume.
-  std::string checkpoint_role = "run";
+  // with an empty role (the default: evaluate and reproduce have completion markers of their own,
+  // and a prerequisite is a part of another run). `tdswitch run` sets "run", the plant "plant".
+  // Only *-pretrain and *-deploy are checkpointed and resume.
+  std::string checkpoint_role;
   CheckpointCadence checkpoint_cadence;
   // Continue the run in `out` from a checkpoint: the newest that loads, or `resume_episode`
   // (a deployed plant: the episode the launcher chose for every node).

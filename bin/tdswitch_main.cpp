@@ -155,6 +155,7 @@ int main(int argc, char** argv) {
     request.experiment = experiment;
     request.out = resume.empty() ? out : resume;
     request.resume = !resume.empty();
+    request.checkpoint_role = "run";
     request.checkpoint_cadence.every_seconds = checkpoint_seconds;
     request.plot = plot;
     request.quiet = quiet;

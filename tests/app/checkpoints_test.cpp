@@ -41,6 +41,7 @@ RunRequest request(const std::string& experiment, const fs::path& out) {
   r.config = Config(game_of_experiment(experiment));
   r.quiet = true;
   r.claim_output = true;
+  r.checkpoint_role = "run";
   r.config.set("pretrain.checkpoint_every", "10", "test");
   r.config.set("pretrain.checkpoint_episodes", "5", "test");
   r.config.set("pretrain.eval_episodes", "5", "test");
