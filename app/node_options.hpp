@@ -65,6 +65,7 @@ struct NodeOptions final : DeployOptions {
   // the same --checkpoint-every, so that their checkpoints fall on the same episodes.
   int checkpoint_every = 20;
   int resume_from = -1;  // >= 0: start from this episode's checkpoint (tdswitch-launch --resume)
+  std::string sched = "auto";
 
   void add_to(CLI::App& cli) {
     DeployOptions::add_to(cli);
@@ -76,6 +77,8 @@ struct NodeOptions final : DeployOptions {
     cli.add_option("--resume-from", resume_from,
                    "start from the checkpoint of this episode in OUT/checkpoints/<role>/ (the launcher's --resume)")
         ->check(CLI::Range(0, 100000000));
+    cli.add_option("--sched", sched, "batch, normal, or auto (default): SCHED_BATCH in lockstep, normal in realtime")
+        ->check(CLI::IsMember({"auto", "batch", "normal"}));
   }
 
   // Validates the experiment, run id and config; pins the CPUs and applies --dds-config and, with
@@ -86,6 +89,7 @@ struct NodeOptions final : DeployOptions {
     runtime::validate_run_id(run);
     // Before the first participant: Cyclone's threads inherit the affinity.
     if (!cpus.empty()) runtime::pin_process_to(runtime::parse_cpu_list(cpus));
+    if (sched == "batch" || (sched == "auto" && pacing() == runtime::Pacing::kLockstep)) runtime::use_batch_scheduling();
     runtime::DomainConfig dds = runtime::resolve_domain_config(dds_config);
     if (!secure.empty()) dds = runtime::with_security(std::move(dds), secure, runtime::identity_name(role));
     runtime::set_default_domain_config(std::move(dds));

@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
     deploy::ControllerNode controller(
         {node.run, node.domain, served.agent, command.tool, node.pacing(), app::game_period(setup, config),
          node.startup_timeout(), served.idle_timeout_s, episodes,
-         setup.game->observation_size()},
+         setup.game->observation_size(), config.flag("deploy.deadline_qos")},
         agents[0]);
     if (node.resume_from >= 0) controller.protocol().resume_after(node.resume_from);
     if (checkpoints) controller.protocol().on_reported([&](int e) { checkpoints->episode_done(e, state_of()); });
