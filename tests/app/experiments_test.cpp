@@ -140,11 +140,16 @@ TEST(Experiments, DeployEveryModeWritesItsRun) {
     const json s = read_json(t.path / mode / "summary.json");
     EXPECT_EQ(s["team"]["episodes"], 120) << mode;
     const int learning = s["team"]["learning_episodes"].get<int>();
-    if (std::string(mode) == "off") EXPECT_EQ(learning, 0);
-    if (std::string(mode) == "on") EXPECT_EQ(learning, 120);
+    if (std::string(mode) == "off") {
+      EXPECT_EQ(learning, 0);
+    }
+    if (std::string(mode) == "on") {
+      EXPECT_EQ(learning, 120);
+    }
     if (std::string(mode) != "off" && std::string(mode) != "on" && std::string(mode) != "threshold" &&
-        std::string(mode) != "oracle")
+        std::string(mode) != "oracle") {
       EXPECT_TRUE(s.contains("calibration")) << mode << ": the detectors calibrate on the LLP";
+    }
   }
 }
 
