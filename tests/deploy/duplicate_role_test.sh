@@ -7,7 +7,11 @@ make_policies hallway
 run="$RUN_PREFIX-dup"
 timeout 60 "$ROGUE" "$run" diana 40 0 controller/diana > "$T/claimant.out" 2>&1 &
 STARTED+=($!)
-sleep 0.5  # discovered before the genuine controller starts
+# Discovered before the genuine controller starts: wait (at most 10 s) until the monitor lists it.
+for _ in $(seq 20); do
+  timeout 5 "$TDSWITCH_BIN/tdswitch-monitor" --run "$run" --timeout 0.5 list 2>/dev/null | grep -q "controller/diana" && break
+  sleep 0.5
+done
 set +e
 timeout 60 "$TDSWITCH_BIN/tdswitch-launch" hallway-deploy --out "$T/dds" --run "$run" --episodes 3 --seed 5 \
   --llp "$LLP" --hlp "$HLP" --startup-timeout 5 --quiet 2> "$T/launch.err"
