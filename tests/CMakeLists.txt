@@ -165,7 +165,7 @@ if(TARGET tdswitch_runtime)
   tdswitch_deploy_test(two_hosts_secure two_hosts 240 secure)
   set_tests_properties(deploy.two_hosts deploy.two_hosts_secure PROPERTIES RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
   # Failures in real time and at the launcher; their time limits need the machine to themselves.
-  foreach(kind controller switch sigterm-plant sigterm-controller sigterm-switch stall launcher)
+  foreach(kind controller switch plant sigterm-plant sigterm-controller sigterm-switch stall launcher)
     tdswitch_deploy_test(failure_${kind} failures 90 ${kind})
     set_tests_properties(deploy.failure_${kind} PROPERTIES RUN_SERIAL TRUE)
   endforeach()

@@ -1,5 +1,7 @@
 # Failures in real time and at the launcher (issue: failures named at once). $1 picks the case:
 #   controller | switch   killed with SIGKILL mid-episode in real time: the plant names it within 2.5 s
+#   plant                 killed with SIGKILL mid-episode in real time: the launcher names it within
+#                         2.5 s, and no other node outlives the launch
 #   sigterm-ROLE          SIGTERM to the plant, a controller or the switch mid-episode in real time:
 #                         it ends within 1 s (the measured time is printed; the goal is 100 ms) and
 #                         the run leaves summary.failed.json
@@ -10,7 +12,7 @@
 #                         child with it within 1 s
 # The moments are drawn from FAILURE_SEED (printed), so a failing draw can be replayed.
 source "$(dirname "$0")/common.sh"
-case_name=${1:?usage: failures_test.sh controller|switch|sigterm-plant|sigterm-controller|sigterm-switch|stall|launcher}
+case_name=${1:?usage: failures_test.sh controller|switch|plant|sigterm-plant|sigterm-controller|sigterm-switch|stall|launcher}
 seed=${FAILURE_SEED:-$(( $(date +%s%N) % 1000 ))}
 echo "FAILURE_SEED=$seed"
 make_policies hallway
@@ -62,6 +64,19 @@ controller | switch)
   grep -q "$role" "$T/$case_name.out" || fail "the launcher did not name $role"
   [ -f "$T/$case_name/summary.failed.json" ] || fail "no summary.failed.json"
   echo "OK: real time, $role killed mid-episode, named by the plant after $ms ms"
+  ;;
+plant)
+  start_realtime plant
+  kill -9 "$(pid_of plant plant)"
+  killed=$(now_ms)
+  ms=$(time_until_line "launcher" "$killed" "$T/plant.out" "error: plant" 2500)
+  wait_rc "$LAUNCH"
+  [ "$rc" -eq 1 ] || fail "tdswitch-launch exited $rc after its plant was killed (expected 1)"
+  for role in controller/diana controller/sharon switch/team; do
+    pid=$(pid_of plant "$role")
+    ! kill -0 "$pid" 2> /dev/null || fail "$role (pid $pid) outlived the launch"
+  done
+  echo "OK: real time, the plant killed mid-episode, named by the launcher after $ms ms: $(grep -m1 'error: plant' "$T/plant.out")"
   ;;
 sigterm-plant | sigterm-controller | sigterm-switch)
   role=${case_name#sigterm-}
