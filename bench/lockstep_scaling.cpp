@@ -6,6 +6,11 @@
 // in each controller).
 //
 //   lockstep_scaling [--agents 1,2,4,8] [--steps 20000] [--cpus auto|none|LIST] [--sched batch|normal]
+//                    [--plant waitset|listener]
+//
+// --plant listener: the plant writes the next observations from its command listener (Cyclone's
+// receive thread), as ddsperf's listener mode does, instead of waking its own thread: what running
+// the episode driver on the receive thread would gain.
 //
 // Prints one line per agent count: exchanges/s, microseconds per exchange and per agent. The
 // processes are forked before any DDS entity exists (Cyclone is not fork-safe once initialised).
@@ -78,7 +83,7 @@ struct Result {
 };
 
 // The plant: `steps` exchanges with every controller, after one warm-up exchange.
-Result plant(const std::string& run, int agents, int steps) {
+Result plant(const std::string& run, int agents, int steps, bool listener_plant) {
   Participant participant({.identity = "tdswitch:" + run + ":plant"});
   auto observations = make_topic<tdswitch_msg_AgentObservation>(participant);
   auto commands = make_topic<tdswitch_msg_AgentCommand>(participant);
@@ -142,7 +147,58 @@ Result plant(const std::string& run, int agents, int steps) {
   };
   exchange(0);
   const auto start = Clock::now();
-  for (int s = 1; s <= steps; ++s) exchange(s);
+  if (!listener_plant) {
+    for (int s = 1; s <= steps; ++s) exchange(s);
+  } else {
+    // What a plant answering in Cyclone's receive thread would cost (as ddsperf's ping does): the
+    // command listener writes the next step's observations once every command of this step is in,
+    // and this thread only waits for the end. No re-send: the first exchange made the handshake.
+    std::mutex mutex;
+    int step = 1;
+    int left = agents;
+    GuardCondition done(participant);
+    WaitSet end(participant);
+    end.attach(done, 1);
+    auto publish = [&](int s) {
+      tdswitch_msg_AgentObservation o{};
+      o.run = const_cast<char*>(run.c_str());
+      o.episode = 1;
+      o.step = s;
+      o.observation = {4, 4, value, false};
+      for (auto& a : all) {
+        o.agent = const_cast<char*>(a->name.c_str());
+        a->writer.write(o);
+      }
+    };
+    std::fill(pending.begin(), pending.end(), 1);
+    Listener listener([&] {
+      std::lock_guard lock(mutex);
+      for (int i = 0; i < agents; ++i)
+        all[i]->reader.take_each([&](const tdswitch_msg_AgentCommand& c, const dds_sample_info_t&) {
+          if (c.step == step && pending[i]) {
+            pending[i] = 0;
+            --left;
+          }
+        });
+      if (left > 0 || step > steps) return;
+      if (step == steps) {
+        ++step;
+        done.set(true);
+        return;
+      }
+      ++step;
+      left = agents;
+      std::fill(pending.begin(), pending.end(), 1);
+      publish(step);
+    });
+    for (auto& a : all) listener.attach(a->reader);
+    {
+      std::lock_guard lock(mutex);
+      publish(1);
+    }
+    if (end.wait(std::chrono::seconds(60)).timed_out()) throw std::runtime_error("the listener plant stalled");
+    listener.detach_all();
+  }
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   return {steps / wall, wall / steps * 1e6};
 }
@@ -163,16 +219,22 @@ int main(int argc, char** argv) {
   int steps = 20000;
   std::string cpus = "auto";
   std::string sched = "batch";
+  std::string plant_mode = "waitset";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--agents") counts = argv[i + 1];
     else if (flag == "--steps") steps = std::atoi(argv[i + 1]);
     else if (flag == "--cpus") cpus = argv[i + 1];
     else if (flag == "--sched") sched = argv[i + 1];
+    else if (flag == "--plant") plant_mode = argv[i + 1];
     else {
       std::fprintf(stderr, "lockstep_scaling: unknown option %s\n", argv[i]);
       return 2;
     }
+  }
+  if (plant_mode != "waitset" && plant_mode != "listener") {
+    std::fprintf(stderr, "lockstep_scaling: --plant must be waitset or listener\n");
+    return 2;
   }
   if (steps < 1) {
     std::fprintf(stderr, "lockstep_scaling: --steps must be at least 1\n");
@@ -209,7 +271,7 @@ int main(int argc, char** argv) {
       if (plant_pid == 0) {
         int rc = 1;
         try {
-          const Result r = plant(run, n, steps);
+          const Result r = plant(run, n, steps, plant_mode == "listener");
           std::printf("%-7d %12.0f %14.2f %18.2f\n", n, r.exchanges_per_s, r.us_per_exchange, r.us_per_exchange / n);
           rc = 0;
         } catch (const std::exception& e) {

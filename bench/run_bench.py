@@ -196,7 +196,8 @@ def lockstep(bin_dir, tmp, llp, hlp, episodes, pairs):
 def scaling(bin_dir, steps):
     """The synthetic lockstep (bench/lockstep_scaling.cpp) with 1, 2, 4 and 8 controllers."""
     rows = {}
-    for placement, args in (("one_cpu_batch", []), ("not_pinned", ["--cpus", "none", "--sched", "normal"])):
+    for placement, args in (("one_cpu_batch", []), ("one_cpu_batch_listener_plant", ["--plant", "listener"]),
+                            ("not_pinned", ["--cpus", "none", "--sched", "normal"])):
         out = run([str(bin_dir / "lockstep_scaling"), "--steps", str(steps)] + args, 600).stdout
         rows[placement] = [{"agents": int(a), "exchanges_per_s": float(b), "us_per_exchange": float(c),
                             "us_per_agent": float(d)}
@@ -265,7 +266,9 @@ def table(res):
     for name, b in ls["breakdown"].items():
         rows.append(("  per exchange, %s" % name, "%s us wall, %s us CPU" % (fmt(b["us_per_exchange"]), fmt(b["cpu_us_per_exchange"])),
                      "%s context switches, %s datagrams" % (fmt(b["context_switches_per_exchange"]), fmt(b["datagrams_per_exchange"]))))
-    for placement, label in (("one_cpu_batch", "one CPU, SCHED_BATCH"), ("not_pinned", "not pinned")):
+    for placement, label in (("one_cpu_batch", "one CPU, SCHED_BATCH"),
+                             ("one_cpu_batch_listener_plant", "one CPU, plant answering in its listener"),
+                             ("not_pinned", "not pinned")):
         for row in res["scaling"][placement]:
             rows.append(("synthetic lockstep, %d controller%s, %s" % (row["agents"], "s" if row["agents"] > 1 else "", label),
                          fmt(row["us_per_exchange"], " us/exchange"), fmt(row["us_per_agent"], " us per agent")))
