@@ -185,7 +185,7 @@ def lockstep(bin_dir, tmp, llp, hlp, episodes, pairs):
     r["breakdown"] = {"one CPU, SCHED_BATCH (the default)": best,
                       "one CPU, normal scheduling": launch_lockstep(bin_dir, tmp, "normal", llp, hlp, episodes,
                                                                     ["--sched", "normal"]),
-                      "not pinned, normal scheduling (before issue 16)": launch_lockstep(
+                      "not pinned, normal scheduling (the placement before issue 16)": launch_lockstep(
                           bin_dir, tmp, "unpinned", llp, hlp, episodes, ["--cpus", "none", "--sched", "normal"])}
     sec = launch_lockstep(bin_dir, tmp, "secure", llp, hlp, episodes, ["--secure", str(certs(bin_dir, tmp))])
     r["secure_exchanges_per_s"] = sec["exchanges_per_s"]
