@@ -33,7 +33,7 @@ if [ ${#missing[@]} -gt 0 ]; then
     || { $sudo apt-get update && $sudo apt-get install -y --no-install-recommends "${missing[@]}"; }
 fi
 
-build=build-fuzz
+build=${FUZZ_BUILD_DIR:-build-fuzz}  # FUZZ_BUILD_DIR: another build folder (the same options)
 CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTDSWITCH_FUZZ=ON \
   -DTDSWITCH_BUILD_TESTS=OFF -DTDSWITCH_BUILD_BENCH=OFF -DTDSWITCH_WITH_FUZZYLITE=OFF >/dev/null
 cmake --build "$build" -j "$(nproc 2>/dev/null || echo 2)" --target "${targets[@]}"
@@ -66,7 +66,13 @@ for t in "${targets[@]}"; do
   done
   rm -f "$log.run"
   found=$(( $(find "$artifacts" -type f | wc -l) - before ))
-  line=$(printf '%-20s %12d executions  %d crashes  %d new artifacts in %s' "$t" "$executions" "$crashes" "$found" "$artifacts/")
+  # libFuzzer's last status line: coverage (edges), features, corpus size (files/bytes).
+  last=$(grep -E '^#[0-9]+.*cov: ' "$log" | tail -1)
+  cov=$(echo "$last" | grep -o 'cov: [0-9]*' | awk '{print $2}')
+  ft=$(echo "$last" | grep -o 'ft: [0-9]*' | awk '{print $2}')
+  corp=$(echo "$last" | grep -o 'corp: [0-9]*/[0-9]*[a-zA-Z]*' | awk '{print $2}')
+  line=$(printf '%-20s %12d executions  %d crashes  cov %s  ft %s  corpus %s  %d new artifacts in %s' "$t" \
+    "$executions" "$crashes" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$found" "$artifacts/")
   echo "   $line"
   summary+=("$line")
 done
