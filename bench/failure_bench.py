@@ -296,17 +296,18 @@ def main():
     Path(a.out).write_text(json.dumps(doc, indent=1) + "\n")
 
     print("\nFAILURE_BENCH_SEED=%d, %d trials in %.0f s" % (seed, len(results), doc["wall_time_s"]))
-    print("%-20s %3s %5s | %-34s %7s | %-27s %6s %6s %5s" % (
-        "kind", "n", "errs", "named ms: min / median / p90 / max", "<=2.5s", "node gone ms: median / max", "<=100ms",
-        "failed", "left"))
+    print("%-20s %3s %4s | %-34s %7s | %-15s %7s | %-15s | %6s %5s" % (
+        "kind", "n", "errs", "named ms: min / median / p90 / max", "<=2.5s", "gone ms: med/max", "<=100ms",
+        "all gone med/max", "failed", "left"))
     f = lambda v: "-" if v is None else "%.0f" % v
     for kind, s in per_kind.items():
-        n, g = s["named_ms"], s["victim_gone_ms"]
-        print("%-20s %3d %5d | %-34s %3d/%-3d | %-27s %3d/%-2d %3d/%-2d %5d" % (
+        n, g, al = s["named_ms"], s["victim_gone_ms"], s["all_gone_ms"]
+        print("%-20s %3d %4d | %-34s %3d/%-3d | %-15s %3d/%-3d | %-15s | %3d/%-2d %5d" % (
             kind, s["trials"], s["errors"],
             "%s / %s / %s / %s" % (f(n.get("min")), f(n.get("median")), f(n.get("p90")), f(n.get("max"))),
             s["named_within_2500ms"], n["n"] + s["never_named"],
             "%s / %s" % (f(g.get("median")), f(g.get("max"))), s["victim_gone_within_100ms"], g["n"],
+            "%s / %s" % (f(al.get("median")), f(al.get("max"))),
             s["summary_failed_json"], s["trials"] - s["errors"], s["left_running"]))
     print("(failed: runs that left summary.failed.json; left: trials with a node still running after the launcher exited)")
     print("results in %s" % a.out)
