@@ -72,7 +72,10 @@ def main():
     ap.add_argument("--out", default=str(ROOT / "bench" / "soak_results.json"))
     ap.add_argument("--seed", type=int, default=3)
     ap.add_argument("--sample", type=float, default=10.0, help="seconds between RSS samples")
-    ap.add_argument("--keep", action="store_true", help="keep the run folder")
+    ap.add_argument("--keep", action="store_true", help="keep the run folder (kept anyway when the launch fails)")
+    ap.add_argument("--domain", type=int, default=0,
+                    help="DDS domain: another than the one other launches on the machine use keeps their "
+                         "participants out of this run's discovery")
     a = ap.parse_args()
     bin_dir = Path(a.build).resolve() / "bin"
     tmp = Path(tempfile.mkdtemp(prefix="tdswitch-soak."))
@@ -105,7 +108,7 @@ def main():
 
     out_dir = tmp / "rt"
     cmd = [str(bin_dir / "tdswitch-launch"), "hallway-deploy", "--out", str(out_dir), "--pace", "realtime",
-           "--run", "soak%d" % os.getpid(), "--episodes", str(episodes)] + common
+           "--run", "soak%d" % os.getpid(), "--domain", str(a.domain), "--episodes", str(episodes)] + common
     log = open(tmp / "launch.out", "w")
     started = time.time()
     launch = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
@@ -175,6 +178,10 @@ def main():
                                              "lateness_us", "round_trip_us", "exec_us", "cpus")},
         "percentiles_note": "min, max and mean over every tick of the run; median and p99 over the plant's last "
                             "%s ticks (LoopRecorder window)" % rt.get("percentiles_over_last_ticks"),
+        "domain": a.domain,
+        "launcher_output": (tmp / "launch.out").read_text()[-2000:] if (tmp / "launch.out").exists() else None,
+        "node_log_tails": {p.name: p.read_text()[-1500:] for p in sorted((out_dir / "logs").glob("*.log"))}
+        if rc != 0 and (out_dir / "logs").exists() else None,
         "dds": summary.get("dds"), "team_success": summary.get("team", {}).get("success") if isinstance(
             summary.get("team"), dict) else None, "error": summary.get("error"),
         "rss": {"sampled_every_s": a.sample, "minute1_at_s": minute1 and minute1[0], "end_at_s": final and final[0],
@@ -204,7 +211,7 @@ def main():
     print("  load average (1 min) during the run: min %s, mean %s, max %s" % (
         result["load_1min"]["min"], result["load_1min"]["mean"], result["load_1min"]["max"]))
     print("results in %s" % a.out)
-    if not a.keep:
+    if not a.keep and rc == 0:
         subprocess.run(["rm", "-rf", str(tmp)], timeout=60)
     else:
         print("run folder kept: %s" % tmp)
