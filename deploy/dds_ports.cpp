@@ -370,8 +370,16 @@ void DdsAgentPort::finish_episode(int episode, std::span<facl::TdSummary> td) {
     const auto w = link_.reports_.wait(std::min(kSlice, o.episode_timeout - waited));
     if (w.shutdown) throw std::runtime_error("interrupted");
     if (w.timed_out()) {
-      const std::string lost = link_.lost_roles(roles_);
-      if (!lost.empty())
+      // Only the controllers still owed a report: one that reported the run's last episode may
+      // leave. And what arrived since the wait timed out is taken first: a controller leaves once
+      // its report is acknowledged, which can be before this thread has seen it.
+      std::vector<std::string> owed;
+      for (size_t a = 0; a < pending_.size(); ++a)
+        if (pending_[a]) owed.push_back(roles_[a]);
+      const std::string lost = link_.lost_roles(owed);
+      bool arrived = false;
+      for (const auto& r : link_.agent_readers_) arrived = arrived || r->reports.has_samples();
+      if (!lost.empty() && !arrived)
         throw std::runtime_error("lost participant " + lost + " (run " + o.run + ", episode " +
                                  std::to_string(episode) + ")");
     }
@@ -448,8 +456,9 @@ void DdsSwitchPort::wait_decisions(int episode, std::span<double> rewards, std::
     const auto w = link_.decisions_.wait(std::min(kSlice, timeout - waited));
     if (w.shutdown) throw std::runtime_error("interrupted");
     if (w.timed_out()) {
+      // What arrived since the wait timed out is taken first (see finish_episode).
       const std::string lost = link_.lost_roles(roles);
-      if (!lost.empty())
+      if (!lost.empty() && !link_.decision_reader_.has_samples())
         throw std::runtime_error("lost participant " + lost + " (run " + o.run + ", episode " +
                                  std::to_string(episode) + ")");
     }

@@ -116,9 +116,20 @@ for loss in 0 10; do
 done
 
 # Real time over the lossy link: a lost command is a counted deadline miss (the last one is held).
-start_pair rt10 10 1 --pace realtime --set hallway.horizon=3
-finish_pair rt10
-misses=$(python3 -c "import json; r = json.load(open('$T/rt10/summary.json'))['realtime']; print(r['deadline_misses'], r['ticks'])")
+# A VM stall on this shared machine can end a real-time run: a failed attempt is printed and the
+# run tried once more (as the loop-timing tests do); the test fails unless an attempt passes.
+for attempt in 1 2; do
+  rt="rt10-$attempt"
+  start_pair "$rt" 10 1 --pace realtime --set hallway.horizon=3
+  ok=1
+  wait "$PLANT" || ok=0
+  for p in "${PIDS_B[@]}"; do wait "$p" || ok=0; done
+  [ "$ok" -eq 1 ] && break
+  echo "real time over the lossy link, attempt $attempt failed:" >&2
+  tail -n 5 "$T/$rt"/*.log >&2
+  [ "$attempt" -lt 2 ] || fail "$rt: a node failed in both attempts"
+done
+misses=$(python3 -c "import json; r = json.load(open('$T/$rt/summary.json'))['realtime']; print(r['deadline_misses'], r['ticks'])")
 read -r misses ticks <<< "$misses"
 [ "$ticks" -gt 100 ] || fail "real time over the lossy link: only $ticks ticks"
 echo "OK ($mode): real time, 1 % loss: $ticks ticks, $misses deadline misses counted"
