@@ -49,18 +49,13 @@ double LlpAgent::observe(std::span<const double> observation, double reward, msg
 }
 
 void LlpAgent::save_state(facl::StateWriter& out) const {
-  out.put_vector(policy_.actor());
-  out.put_vector(policy_.critic());
+  policy_.save_weights(out);
   out.put_rng(rng_);
 }
 
 void LlpAgent::load_state(facl::StateReader& in) {
-  const Eigen::Index rules = policy_.rules().rule_count();
-  Eigen::VectorXd actor = in.get_vector(rules);
-  Eigen::VectorXd critic = in.get_vector(rules);
+  policy_.load_weights(in);
   in.get_rng(rng_);
-  policy_.actor() = std::move(actor);
-  policy_.critic() = std::move(critic);
 }
 
 }  // namespace tdswitch::controllers

@@ -24,6 +24,9 @@ struct ActorCriticParams {
   double weight_max = 1e300;
 };
 
+class StateWriter;  // facl/checkpoint.hpp
+class StateReader;
+
 class ActorCritic final {
  public:
   ActorCritic(RuleBase rules, ActorCriticParams params);
@@ -34,6 +37,11 @@ class ActorCritic final {
   Eigen::VectorXd& critic() { return critic_; }
   const Eigen::VectorXd& actor() const { return actor_; }
   const Eigen::VectorXd& critic() const { return critic_; }
+
+  // Checkpoints: both weight vectors; a load replaces them only once both read back whole and
+  // of this rule base's size (else CheckpointError).
+  void save_weights(StateWriter& out) const;
+  void load_weights(StateReader& in);
 
   double action(const Firing& f) const { return evaluate(actor_, f); }
   double value(const Firing& f) const { return evaluate(critic_, f); }

@@ -112,8 +112,7 @@ SwitchStep LearningSwitch::after_episode(const facl::TdSummary& td, bool period_
 }
 
 void LearningSwitch::save_state(facl::StateWriter& out) const {
-  out.put_vector(policy_.actor());
-  out.put_vector(policy_.critic());
+  policy_.save_weights(out);
   out.put_rng(rng_);
   // The calibration may have changed since construction (switch training over several LLPs).
   for (const double x : {params_.a, params_.d}) out.put(x);
@@ -130,12 +129,8 @@ void LearningSwitch::save_state(facl::StateWriter& out) const {
 }
 
 void LearningSwitch::load_state(facl::StateReader& in) {
-  const Eigen::Index rules = policy_.rules().rule_count();
-  Eigen::VectorXd actor = in.get_vector(rules);
-  Eigen::VectorXd critic = in.get_vector(rules);
+  policy_.load_weights(in);
   in.get_rng(rng_);
-  policy_.actor() = std::move(actor);
-  policy_.critic() = std::move(critic);
   params_.a = in.get<double>();
   params_.d = in.get<double>();
   for (TdCalibration* t : {&params_.scale_off, &params_.scale_on}) {
