@@ -44,7 +44,7 @@ std::string agent_name(int i) { return "a" + std::to_string(i); }
 // A controller: answers each observation of its agent with a command, on Cyclone's receive thread.
 int controller(const std::string& run, int index, int steps) {
   const std::string agent = agent_name(index);
-  Participant participant({.identity = "tdswitch:" + run + ":controller/" + agent});
+  Participant participant(participant_options(run, "controller/" + agent));
   Publisher publisher(participant, agent_partition_qos(run, agent));
   Subscriber subscriber(participant, agent_partition_qos(run, agent));
   auto observations = make_topic<tdswitch_msg_AgentObservation>(participant);
@@ -84,7 +84,7 @@ struct Result {
 
 // The plant: `steps` exchanges with every controller, after one warm-up exchange.
 Result plant(const std::string& run, int agents, int steps, bool listener_plant) {
-  Participant participant({.identity = "tdswitch:" + run + ":plant"});
+  Participant participant(participant_options(run, "plant"));
   auto observations = make_topic<tdswitch_msg_AgentObservation>(participant);
   auto commands = make_topic<tdswitch_msg_AgentCommand>(participant);
   struct Agent {
@@ -112,16 +112,21 @@ Result plant(const std::string& run, int agents, int steps, bool listener_plant)
       throw std::runtime_error("the controllers did not match within 20 s");
   double value[4] = {0.1, 0.2, 0.3, 0.4};
   std::vector<std::uint8_t> pending(agents);
-  auto exchange = [&](int step) {
+  // One observation per agent for `step` (only to those still pending when `only_pending`).
+  auto publish = [&](int step, bool only_pending) {
     tdswitch_msg_AgentObservation o{};
     o.run = const_cast<char*>(run.c_str());
     o.episode = 1;
     o.step = step;
     o.observation = {4, 4, value, false};
-    for (auto& a : all) {
-      o.agent = const_cast<char*>(a->name.c_str());
-      a->writer.write(o);
+    for (int i = 0; i < agents; ++i) {
+      if (only_pending && !pending[i]) continue;
+      o.agent = const_cast<char*>(all[i]->name.c_str());
+      all[i]->writer.write(o);
     }
+  };
+  auto exchange = [&](int step) {
+    publish(step, false);
     std::fill(pending.begin(), pending.end(), 1);
     int left = agents;
     const auto start = Clock::now();
@@ -137,11 +142,7 @@ Result plant(const std::string& run, int agents, int steps, bool listener_plant)
       // The first exchange may wait for the reliable handshake; re-send as the port does.
       if (waitset.wait(std::chrono::milliseconds(100)).timed_out()) {
         if (Clock::now() - start > std::chrono::seconds(10)) throw std::runtime_error("no command within 10 s");
-        for (int i = 0; i < agents; ++i)
-          if (pending[i]) {
-            o.agent = const_cast<char*>(all[i]->name.c_str());
-            all[i]->writer.write(o);
-          }
+        publish(step, true);
       }
     }
   };
@@ -159,17 +160,6 @@ Result plant(const std::string& run, int agents, int steps, bool listener_plant)
     GuardCondition done(participant);
     WaitSet end(participant);
     end.attach(done, 1);
-    auto publish = [&](int s) {
-      tdswitch_msg_AgentObservation o{};
-      o.run = const_cast<char*>(run.c_str());
-      o.episode = 1;
-      o.step = s;
-      o.observation = {4, 4, value, false};
-      for (auto& a : all) {
-        o.agent = const_cast<char*>(a->name.c_str());
-        a->writer.write(o);
-      }
-    };
     std::fill(pending.begin(), pending.end(), 1);
     Listener listener([&] {
       std::lock_guard lock(mutex);
@@ -189,12 +179,12 @@ Result plant(const std::string& run, int agents, int steps, bool listener_plant)
       ++step;
       left = agents;
       std::fill(pending.begin(), pending.end(), 1);
-      publish(step);
+      publish(step, false);
     });
     for (auto& a : all) listener.attach(a->reader);
     {
       std::lock_guard lock(mutex);
-      publish(1);
+      publish(1, false);
     }
     if (end.wait(std::chrono::seconds(60)).timed_out()) throw std::runtime_error("the listener plant stalled");
     listener.detach_all();
