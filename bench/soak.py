@@ -76,6 +76,7 @@ def main():
     ap.add_argument("--domain", type=int, default=0,
                     help="DDS domain: another than the one other launches on the machine use keeps their "
                          "participants out of this run's discovery")
+    ap.add_argument("--dds-config", default="", help="a Cyclone XML file for the launch (default: the embedded one)")
     a = ap.parse_args()
     bin_dir = Path(a.build).resolve() / "bin"
     tmp = Path(tempfile.mkdtemp(prefix="tdswitch-soak."))
@@ -109,6 +110,8 @@ def main():
     out_dir = tmp / "rt"
     cmd = [str(bin_dir / "tdswitch-launch"), "hallway-deploy", "--out", str(out_dir), "--pace", "realtime",
            "--run", "soak%d" % os.getpid(), "--domain", str(a.domain), "--episodes", str(episodes)] + common
+    if a.dds_config:
+        cmd += ["--dds-config", str(Path(a.dds_config).resolve())]
     log = open(tmp / "launch.out", "w")
     started = time.time()
     launch = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)

@@ -30,6 +30,11 @@ constexpr std::string_view kLoopbackXml =
     // wait for their acknowledgements themselves before a clean exit; on SIGTERM the linger is what
     // stood between the summary and the exit (about 180 ms).
     R"(<Internal><WriterLingerDuration>20ms</WriterLingerDuration></Internal>)"
+    // Receive buffers of 128 KiB instead of 1 MiB: a buffer's pages become resident as messages
+    // fill it, so with the default an idle node's RSS grew ~140 KiB a minute until the first
+    // buffer was full (bench/soak.py); with these it is flat after 2-3 minutes. A chunk holds
+    // one datagram: 16 KiB is above MaxMessageSize (14720 B), and larger samples are fragmented.
+    R"(<Sizing><ReceiveBufferSize>128KiB</ReceiveBufferSize><ReceiveBufferChunkSize>16KiB</ReceiveBufferChunkSize></Sizing>)"
     R"(</Domain></CycloneDDS>)";
 
 // Recursive: a DomainHandle's destructor takes it too, and may run while it is held (the last

@@ -49,6 +49,7 @@ config() {
     <LeaseDuration>2s</LeaseDuration>
     <SPDPInterval>250ms</SPDPInterval>
   </Discovery>
+  <Sizing><ReceiveBufferSize>128KiB</ReceiveBufferSize><ReceiveBufferChunkSize>16KiB</ReceiveBufferChunkSize></Sizing>
   <Internal>$3<Test><XmitLossiness>$2</XmitLossiness></Test></Internal>
 </Domain></CycloneDDS>
 XML
