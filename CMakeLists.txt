@@ -48,6 +48,7 @@ endfunction()
 add_subdirectory(facl)
 if(TDSWITCH_WITH_DDS)
   find_package(CycloneDDS REQUIRED)
+  find_package(Boost 1.74 REQUIRED COMPONENTS context)  # deploy/driver_fiber: the plant's steps on the receive thread
   add_subdirectory(idl)
   add_subdirectory(runtime)
 endif()

@@ -336,6 +336,10 @@ const std::vector<KeySpec>& config_schema() {
                "real time: the DDS deadline QoS (= the period) on AgentObservation and AgentCommand; off, Cyclone "
                "keeps no deadline timers (about 70 us less per 100 Hz round trip) and the plant still counts its "
                "deadline misses"),
+      choice_key("deploy.plant_delivery", "listener", {"listener", "waitset"},
+                 "lockstep: the plant plays each step on Cyclone's receive thread as the last command arrives "
+                 "(listener: one thread hand-off less per exchange), or on its own thread woken by a waitset; "
+                 "real time always uses the waitset (the plant sleeps to its tick)"),
       integer_key("auto.pretrain_episodes", 50000, 1, 1e9,
                   "budget for pretraining an LLP a run needs when no --llp is given"),
       territory(integer_key("auto.switch_train_episodes", 80000, 1, 1e9,

@@ -79,7 +79,8 @@ int main(int argc, char** argv) {
     deploy::PlantNode plant({{node.run, node.pacing(), app::game_period(setup, request.config), seconds(step_timeout),
                               seconds(episode_timeout), names, app::switch_units(request.config, names),
                               setup.game->observation_size(), setup.llp.action_min, setup.llp.action_max,
-                              request.config.flag("deploy.deadline_qos")},
+                              request.config.flag("deploy.deadline_qos"),
+                              request.config.choice("deploy.plant_delivery") == "listener"},
                              node.domain, command.tool, node.startup_timeout_s});
     if (plant.configure() == deploy::NodeResult::kInterrupted) throw app::Interrupted("interrupted");
     request.remote_agents = &plant.agents();
@@ -88,7 +89,7 @@ int main(int argc, char** argv) {
 
     std::string failure;
     try {
-      app::run_experiment(request);
+      plant.drive([&] { app::run_experiment(request); });
     } catch (const std::exception& e) {
       failure = e.what();
     }

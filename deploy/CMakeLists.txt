@@ -1,9 +1,9 @@
 # The DDS side of a deployed run: the episode driver's ports over DDS (the plant's side) and the
 # node classes of tdswitch-plant, -controller and -switch (configure / run / shutdown).
-add_library(tdswitch_deploy dds_ports.cpp sender_gate.cpp controller_node.cpp switch_node.cpp plant_node.cpp plant_summary.cpp)
+add_library(tdswitch_deploy dds_ports.cpp driver_fiber.cpp sender_gate.cpp controller_node.cpp switch_node.cpp plant_node.cpp plant_summary.cpp)
 tdswitch_folder_includes(tdswitch_deploy deploy PUBLIC)
 target_link_libraries(tdswitch_deploy PUBLIC tdswitch_deploy_protocol tdswitch_runtime tdswitch_plant tdswitch_switch
-                                      nlohmann_json::nlohmann_json)
+                                      nlohmann_json::nlohmann_json Boost::context)
 
 # The protocols of the nodes as plain classes, without DDS (unit-tested so): what a controller
 # answers, what a switch waits for.

@@ -67,6 +67,8 @@ PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, 
       commands_(participant),
       reports_(participant),
       decisions_(participant),
+      wake_plant_(participant),
+      driver_(participant),
       gate_(barrier) {
   for (const auto& a : options_.agents) {
     controller_roles_.push_back("controller/" + a);
@@ -82,6 +84,7 @@ PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, 
     reports_.attach(agent_readers_.back()->reports, 1);
   }
   decisions_.attach(decision_reader_, 1);
+  driver_.attach(wake_plant_, 1);
   if (options_.pacing == Pacing::kRealtime) {
     // Tight timer wake-ups (CYCLONE.md). mlockall was tried and made p99 lateness worse here.
     ::prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
@@ -141,6 +144,10 @@ void PlantLink::drop_early() {
     });
 }
 
+void PlantLink::to_plant_thread() {
+  if (fiber_ != nullptr && fiber_on_receive_thread_) fiber_->suspend(DriverFiber::Request::kMain);
+}
+
 void PlantLink::check_tick(int episode, int step) {
   if (commands_.shutdown_requested()) throw std::runtime_error("interrupted");
   const std::string lost = lost_roles(peer_roles_);
@@ -158,6 +165,7 @@ DdsAgentPort::DdsAgentPort(PlantLink& link)
 }
 
 void DdsAgentPort::start_episode(const plant::EpisodeStart& start) {
+  link_.to_plant_thread();
   const auto& o = link_.options_;
   std::vector<tdswitch_msg_NamedValue> env;
   for (const auto& [name, value] : start.environment->values())
@@ -226,48 +234,24 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
   link_.drop_early();
   last_step_ = m.step;
   std::fill(pending_.begin(), pending_.end(), 1);
-  size_t left = pending_.size();
+  left_ = pending_.size();
+  if (link_.fiber_ != nullptr) {
+    // Listener delivery: the commands are taken by on_commands (or by run_fiber, if they were in
+    // before the fiber suspended), which resumes the fiber once all are.
+    message_ = &m;
+    actions_ = actions;
+    publish_observations(m, false);
+    link_.fiber_->suspend(DriverFiber::Request::kCommands);
+    if (!failure_.empty()) throw std::runtime_error(failure_);
+    return;
+  }
   // Before the write: on one CPU a controller may answer before the write returns.
   const std::int64_t sent = realtime ? monotonic_now_ns() : 0;
   publish_observations(m, false);
 
   const auto start = std::chrono::steady_clock::now();
   auto last_send = start;
-  while (left > 0) {
-    for (size_t from = 0; from < link_.agent_readers_.size(); ++from) {
-      auto& reader = link_.agent_readers_[from]->commands;
-      reader.take_each([&](const tdswitch_msg_AgentCommand& cmd, const dds_sample_info_t& info) {
-        DropCounters& d = c.drops;
-        const int a = index_of(o.agents, cmd.agent);
-        if (a != static_cast<int>(from)) {  // unknown, or another agent's key in this agent's partition
-          ++d.unknown_agent;
-          return;
-        }
-        if (!link_.gate_.accept(reader.handle(), info.publication_handle, roles_[a], d)) return;
-        if (!same_run(cmd.run, o.run)) {
-          ++d.wrong_run;
-          return;
-        }
-        if (cmd.episode != m.episode || cmd.step != m.step) {
-          const bool ahead = cmd.episode > m.episode || (cmd.episode == m.episode && cmd.step > m.step);
-          ++(ahead ? d.future : d.stale);
-          return;
-        }
-        if (!pending_[a]) {
-          ++d.duplicate;
-          return;
-        }
-        if (!std::isfinite(cmd.action) || cmd.action < o.action_min || cmd.action > o.action_max) {
-          ++d.invalid;
-          return;
-        }
-        actions[a] = cmd.action;
-        held_[a] = cmd.action;
-        pending_[a] = 0;
-        --left;
-      });
-    }
-    if (left == 0) break;
+  while (!take_commands(m, actions)) {
     const auto now = std::chrono::steady_clock::now();
     if (realtime) {
       const std::int64_t t = monotonic_now_ns();
@@ -284,17 +268,7 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
       continue;
     }
     const nanoseconds waited = now - start;
-    if (waited >= o.step_timeout) {
-      std::string who;
-      for (size_t a = 0; a < pending_.size(); ++a)
-        if (pending_[a]) who += (who.empty() ? "" : ", ") + roles_[a];
-      const std::string lost = link_.lost_roles(roles_);
-      throw std::runtime_error(
-          (lost.empty() ? "no valid command from " + who : "lost participant " + lost) + " within " +
-          std::to_string(seconds(o.step_timeout)).substr(0, 4) + " s" +
-          (lost.empty() ? ": participant lost or stalled" : "") + " (run " + o.run + ", episode " +
-          std::to_string(m.episode) + ", step " + std::to_string(m.step) + ")");
-    }
+    if (waited >= o.step_timeout) throw std::runtime_error(step_timeout_error(m));
     if (now - last_send >= kResendAfter) {
       const std::string lost = link_.lost_roles(roles_);
       if (!lost.empty())
@@ -318,7 +292,145 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
   }
 }
 
+bool DdsAgentPort::take_commands(const plant::StepMessage& m, std::span<double> actions) {
+  const auto& o = link_.options_;
+  auto& c = link_.counters_;
+  for (size_t from = 0; from < link_.agent_readers_.size(); ++from) {
+    auto& reader = link_.agent_readers_[from]->commands;
+    reader.take_each([&](const tdswitch_msg_AgentCommand& cmd, const dds_sample_info_t& info) {
+      DropCounters& d = c.drops;
+      const int a = index_of(o.agents, cmd.agent);
+      if (a != static_cast<int>(from)) {  // unknown, or another agent's key in this agent's partition
+        ++d.unknown_agent;
+        return;
+      }
+      if (!link_.gate_.accept(reader.handle(), info.publication_handle, roles_[a], d)) return;
+      if (!same_run(cmd.run, o.run)) {
+        ++d.wrong_run;
+        return;
+      }
+      if (cmd.episode != m.episode || cmd.step != m.step) {
+        const bool ahead = cmd.episode > m.episode || (cmd.episode == m.episode && cmd.step > m.step);
+        ++(ahead ? d.future : d.stale);
+        return;
+      }
+      if (!pending_[a]) {
+        ++d.duplicate;
+        return;
+      }
+      if (!std::isfinite(cmd.action) || cmd.action < o.action_min || cmd.action > o.action_max) {
+        ++d.invalid;
+        return;
+      }
+      actions[a] = cmd.action;
+      held_[a] = cmd.action;
+      pending_[a] = 0;
+      --left_;
+    });
+  }
+  return left_ == 0;
+}
+
+std::string DdsAgentPort::step_timeout_error(const plant::StepMessage& m) {
+  const auto& o = link_.options_;
+  std::string who;
+  for (size_t a = 0; a < pending_.size(); ++a)
+    if (pending_[a]) who += (who.empty() ? "" : ", ") + roles_[a];
+  const std::string lost = link_.lost_roles(roles_);
+  return (lost.empty() ? "no valid command from " + who : "lost participant " + lost) + " within " +
+         std::to_string(seconds(o.step_timeout)).substr(0, 4) + " s" +
+         (lost.empty() ? ": participant lost or stalled" : "") + " (run " + o.run + ", episode " +
+         std::to_string(m.episode) + ", step " + std::to_string(m.step) + ")";
+}
+
+// ---- listener delivery --------------------------------------------------------------------------
+
+void DdsAgentPort::drive(const std::function<void()>& body) {
+  if (link_.options_.pacing != Pacing::kLockstep || !link_.options_.listener_delivery) {
+    body();
+    return;
+  }
+  DriverFiber fiber(body);
+  link_.fiber_ = &fiber;
+  state_ = FiberState::kRunning;
+  listener_ = std::make_unique<Listener>([this] { on_commands(); });
+  struct Detach {  // before the fiber and this port's fields go
+    DdsAgentPort& port;
+    ~Detach() {
+      port.listener_->detach_all();
+      port.link_.fiber_ = nullptr;
+    }
+  } detach{*this};
+  for (const auto& r : link_.agent_readers_) listener_->attach(r->commands);
+
+  run_fiber(false);
+  for (;;) {
+    std::unique_lock lock(mutex_);
+    if (state_ == FiberState::kDone) break;
+    std::string failure;
+    if (state_ == FiberState::kAwaitingCommands) failure = supervise_step(std::chrono::steady_clock::now());
+    if (state_ == FiberState::kWantsPlantThread || !failure.empty()) {
+      failure_ = failure;  // exchange() throws it on this thread: the run unwinds here
+      state_ = FiberState::kRunning;
+      lock.unlock();
+      run_fiber(false);
+      continue;
+    }
+    lock.unlock();
+    (void)link_.driver_.wait(kSlice);  // a fiber that wants this thread, a signal, or the next check
+    (void)link_.wake_plant_.take();
+  }
+  if (fiber.error()) std::rethrow_exception(fiber.error());
+}
+
+void DdsAgentPort::run_fiber(bool on_receive_thread) {
+  using Request = DriverFiber::Request;
+  for (;;) {
+    link_.fiber_on_receive_thread_ = on_receive_thread;
+    const Request why = link_.fiber_->resume();
+    if (why == Request::kMain && !on_receive_thread) continue;  // on the plant's thread already
+    std::lock_guard lock(mutex_);
+    if (why == Request::kCommands) {
+      if (take_commands(*message_, actions_)) continue;  // all in before it suspended: play on
+      awaiting_since_ = last_send_ = std::chrono::steady_clock::now();
+      state_ = FiberState::kAwaitingCommands;
+      return;
+    }
+    state_ = why == Request::kDone ? FiberState::kDone : FiberState::kWantsPlantThread;
+    link_.wake_plant_.set(true);
+    return;
+  }
+}
+
+void DdsAgentPort::on_commands() {
+  {
+    std::lock_guard lock(mutex_);
+    // Not waiting (the fiber runs, or the step's commands are in): what came stays in the reader
+    // for the next step's take, which counts it (stale, duplicate, ...).
+    if (state_ != FiberState::kAwaitingCommands || !take_commands(*message_, actions_)) return;
+    state_ = FiberState::kRunning;
+  }
+  run_fiber(true);
+}
+
+std::string DdsAgentPort::supervise_step(std::chrono::steady_clock::time_point now) {
+  if (link_.driver_.shutdown_requested()) return "interrupted";
+  if (const auto error = listener_->error()) return *error;
+  if (now - awaiting_since_ >= link_.options_.step_timeout) return step_timeout_error(*message_);
+  if (now - last_send_ >= kResendAfter) {
+    const std::string lost = link_.lost_roles(roles_);
+    if (!lost.empty())
+      return "lost participant " + lost + " (run " + link_.options_.run + ", episode " +
+             std::to_string(message_->episode) + ", step " + std::to_string(message_->step) + ")";
+    publish_observations(*message_, true);
+    ++link_.counters_.resent;
+    last_send_ = now;
+  }
+  return "";
+}
+
 void DdsAgentPort::finish_episode(int episode, std::span<facl::TdSummary> td) {
+  link_.to_plant_thread();
   const auto& o = link_.options_;
   auto& c = link_.counters_;
   std::fill(pending_.begin(), pending_.end(), 1);
@@ -401,6 +513,7 @@ void DdsSwitchPort::decide(const plant::SwitchInput& input, std::span<double> re
 }
 
 void DdsSwitchPort::wait_decisions(int episode, std::span<double> rewards, std::span<plant::SwitchDecision> next) {
+  link_.to_plant_thread();
   const auto& o = link_.options_;
   auto& c = link_.counters_;
   std::vector<std::uint8_t> pending(o.agents.size(), 1);

@@ -23,13 +23,25 @@
 // deadlines: a command that is not in one period after its observation was published is a counted
 // deadline miss and the agent's last command is held (a late wake-up of the plant counts as
 // lateness and missed periods instead).
+//
+// Plant delivery (lockstep; PlantLinkOptions::listener_delivery). DdsAgentPort::drive runs the
+// episode driver on a DriverFiber. Each exchange publishes the step's observations and suspends the
+// fiber; the listener on the command readers (Cyclone's receive thread) takes the commands and, with
+// the last one, resumes the fiber there: the next game step is played and published without waking
+// the plant's thread. The plant's thread supervises: it re-sends, names a timeout and ends the run
+// on a signal, as the waitset path does, and it runs everything between the steps (reports,
+// decisions, files), since those block on waitsets. Same samples in the same order: the run is
+// byte-identical to the waitset path and to an in-process run.
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "deploy/driver_fiber.hpp"
 #include "deploy/drop_counters.hpp"
 #include "deploy/sender_gate.hpp"
 #include "plant/ports.hpp"
@@ -52,6 +64,7 @@ struct PlantLinkOptions {
   double action_min = -1.0;
   double action_max = 1.0;
   bool deadline_qos = false;  // real time: the DDS deadline QoS on the step path (runtime::step_qos_pacing)
+  bool listener_delivery = false;  // lockstep: play each step on the receive thread (deploy.plant_delivery)
 };
 
 // LoopStats publishes the loop's share (steps, deadline misses, missed periods); summary.json all.
@@ -77,6 +90,7 @@ class PlantLink final {
   runtime::WaitSet& commands_waitset() { return commands_; }
   runtime::WaitSet& reports_waitset() { return reports_; }
   runtime::WaitSet& decisions_waitset() { return decisions_; }
+  runtime::WaitSet& driver_waitset() { return driver_; }
 
  private:
   friend class DdsAgentPort;
@@ -86,6 +100,11 @@ class PlantLink final {
   // Between the steps of an episode: a report or decision that is there already was sent before
   // the plant reached the end of the episode. Dropped and counted ("future", or "stale").
   void drop_early();
+  // Listener delivery: a port about to block on a waitset first moves the driver's fiber back to
+  // the plant's thread (Cyclone's receive thread must not block: it delivers what the port awaits).
+  void to_plant_thread();
+  DriverFiber* fiber_ = nullptr;         // while DdsAgentPort::drive runs one
+  bool fiber_on_receive_thread_ = false;  // set by whoever resumes the fiber
 
   int episode_ = 0;  // the episode being played
   int decided_ = 0;  // the last episode whose decisions were taken
@@ -127,6 +146,8 @@ class PlantLink final {
   runtime::WaitSet commands_;
   runtime::WaitSet reports_;
   runtime::WaitSet decisions_;
+  runtime::GuardCondition wake_plant_;  // the fiber wants the plant's thread, or ended
+  runtime::WaitSet driver_;             // wake_plant_ and the shutdown guard
   PortCounters counters_;
   SenderGate gate_;
   runtime::LoopRecorder ticks_;
@@ -139,10 +160,33 @@ class DdsAgentPort final : public plant::AgentPort {
   void exchange(const plant::StepMessage& message, std::span<double> actions) override;
   void finish_episode(int episode, std::span<facl::TdSummary> td) override;
 
+  // Runs `body`, which plays episodes through this port, and returns when it does (rethrowing what
+  // it threw). Lockstep with listener_delivery: on a DriverFiber, as described above; otherwise
+  // body() on this thread.
+  void drive(const std::function<void()>& body);
+
  private:
   void publish_observations(const plant::StepMessage& m, bool only_pending);
+  // Takes and validates the step's commands into `actions`; true once every agent's is in.
+  bool take_commands(const plant::StepMessage& m, std::span<double> actions);
+  // The lockstep step timeout's error, naming who did not answer (or who discovery lost).
+  std::string step_timeout_error(const plant::StepMessage& m);
+  // Listener delivery.
+  enum class FiberState { kRunning, kAwaitingCommands, kWantsPlantThread, kDone };
+  void on_commands();                        // the listener: Cyclone's receive thread
+  void run_fiber(bool on_receive_thread);    // resumes the fiber, serves it until it waits
+  std::string supervise_step(std::chrono::steady_clock::time_point now);  // under mutex_: a failure, or ""
+  std::mutex mutex_;                   // state_ and, while kAwaitingCommands, the step's fields
+  FiberState state_ = FiberState::kRunning;
+  const plant::StepMessage* message_ = nullptr;  // the step the fiber waits on
+  std::span<double> actions_;
+  std::chrono::steady_clock::time_point awaiting_since_, last_send_;
+  std::string failure_;                // set by the supervisor: exchange() throws it in the fiber
+  std::unique_ptr<runtime::Listener> listener_;
+
   PlantLink& link_;
   std::vector<std::string> roles_;  // "controller/<agent>"
+  size_t left_ = 0;                 // of the step's commands, still to come
   std::vector<std::uint8_t> pending_;
   std::vector<double> held_;  // real time: the last valid action per agent
   std::int64_t next_deadline_ns_ = 0;

@@ -44,6 +44,7 @@ NodeResult PlantNode::configure() {
   signals_.notify(link.commands_waitset());
   signals_.notify(link.reports_waitset());
   signals_.notify(link.decisions_waitset());
+  signals_.notify(link.driver_waitset());
   if (!link.wait_matched(startup_timeout))
     throw std::runtime_error("the peers of run " + o.run + " were discovered but their endpoints did not match within " +
                              std::to_string(options_.startup_timeout_s) + " s");
@@ -59,6 +60,8 @@ plant::AgentPort& PlantNode::agents() { return *entities_->agents; }
 plant::SwitchPort& PlantNode::switches() { return *entities_->switches; }
 const PortCounters& PlantNode::counters() const { return entities_->link.counters(); }
 const LoopRecorder& PlantNode::ticks() const { return entities_->link.ticks(); }
+
+void PlantNode::drive(const std::function<void()>& body) { entities_->agents->drive(body); }
 
 void PlantNode::publish_results(std::span<const plant::EpisodeRecord> records) {
   entities_->stats->set_drops(loop_stats_drops(entities_->link.counters().drops));

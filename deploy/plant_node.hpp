@@ -10,6 +10,7 @@
 //
 // configure() throws when a peer is missing (naming it) or does not match; a signal ends it with
 // NodeResult::kInterrupted, and makes a port's wait throw (interrupted() tells).
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -41,6 +42,9 @@ class PlantNode final {
   plant::AgentPort& agents();
   plant::SwitchPort& switches();
   void publish_results(std::span<const plant::EpisodeRecord> records);
+  // Runs `body` (the episode driver, playing through agents() and switches()): in lockstep with
+  // listener delivery its steps are played on Cyclone's receive thread (DdsAgentPort::drive).
+  void drive(const std::function<void()>& body);
   void shutdown();
 
   bool interrupted() const { return signals_.signal_number() != 0; }

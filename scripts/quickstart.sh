@@ -10,7 +10,7 @@ what=${1:-main}
 case "$what" in main|test) ;; *) echo "usage: $0 main|test" >&2; exit 2 ;; esac
 
 packages=(cmake make g++ libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
-          cyclonedds-dev cyclonedds-tools libfuzzylite-dev tmux rt-tests
+          cyclonedds-dev cyclonedds-tools libboost-context-dev libfuzzylite-dev tmux rt-tests
           libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib openssl iproute2)
 missing=()
 for p in "${packages[@]}"; do

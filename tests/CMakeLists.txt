@@ -150,6 +150,8 @@ if(TARGET tdswitch_runtime)
   tdswitch_deploy_test(equivalence_hallway equivalence 90 hallway 30)
   tdswitch_deploy_test(equivalence_territory equivalence 90 territory 10)
   tdswitch_deploy_test(equivalence_agent_switches equivalence 90 hallway 10 switch.scope=agent switch.mode=threshold)
+  # The plant's steps on its own thread (waitset) rather than on the receive thread (the default).
+  tdswitch_deploy_test(equivalence_waitset equivalence 90 hallway 10 deploy.plant_delivery=waitset)
   tdswitch_deploy_test(isolation isolation 90)
   tdswitch_deploy_test(auto_prerequisites auto_prerequisites 90)
   tdswitch_deploy_test(controller_killed controller_killed 90)

@@ -13,6 +13,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include "app/experiments.hpp"
 #include "app/run_output.hpp"
 
@@ -22,24 +24,13 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("tdswitch-checkpoints-" + std::to_string(::getpid()) + "-" +
-                                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  TempDir() { fs::remove_all(path); }
-  ~TempDir() { fs::remove_all(path); }
+struct TempDir : testing::TempDir {
+  TempDir() : testing::TempDir("checkpoints") {}
 };
-
-std::string bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+using testing::bytes;
 
 RunRequest request(const std::string& experiment, const fs::path& out) {
-  RunRequest r;
-  r.experiment = experiment;
-  r.out = out;
-  r.config = Config(game_of_experiment(experiment));
-  r.quiet = true;
+  RunRequest r = testing::quiet_request(experiment, out);
   r.claim_output = true;
   r.checkpoint_role = "run";
   r.config.set("pretrain.checkpoint_every", "10", "test");

@@ -12,37 +12,25 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 namespace tdswitch::app {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("tdswitch-experiments-" + std::to_string(::getpid()) + "-" +
-                                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  TempDir() { fs::remove_all(path); }
-  ~TempDir() { fs::remove_all(path); }
+struct TempDir : testing::TempDir {
+  TempDir() : testing::TempDir("experiments") {}
 };
+using testing::bytes;
 
 json read_json(const fs::path& p) {
   std::ifstream in(p);
   return json::parse(in);
 }
 
-std::string bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
-RunRequest request(const std::string& experiment, const fs::path& out) {
-  RunRequest r;
-  r.experiment = experiment;
-  r.out = out;
-  r.config = Config(game_of_experiment(experiment));
-  r.quiet = true;
-  return r;
-}
+RunRequest request(const std::string& experiment, const fs::path& out) { return testing::quiet_request(experiment, out); }
 
 // A pretrained hallway LLP of 300 episodes, shared by the tests below.
 fs::path pretrained(const fs::path& dir) {

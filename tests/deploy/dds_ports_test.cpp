@@ -6,6 +6,7 @@
 #include "runtime/test_support.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/syscall.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -109,12 +110,14 @@ class FakePeer final {
   WaitSet waitset_;
 };
 
-PlantLinkOptions options(const std::string& run, Pacing pacing, std::chrono::nanoseconds period) {
+PlantLinkOptions options(const std::string& run, Pacing pacing, std::chrono::nanoseconds period,
+                         bool listener_delivery = false, std::chrono::nanoseconds step_timeout = 5s) {
   PlantLinkOptions o;
+  o.listener_delivery = listener_delivery;
   o.run = run;
   o.pacing = pacing;
   o.period = period;
-  o.step_timeout = 5s;
+  o.step_timeout = step_timeout;
   o.agents = {"a"};
   o.units = {"a"};
   o.observation_size = 1;
@@ -128,11 +131,12 @@ plant::StepMessage message(int step, const std::vector<double>& observation, con
 
 // The plant's side and a fake peer on a run of their own, matched.
 struct Rig {
-  Rig(Pacing pacing, std::chrono::nanoseconds period)
+  Rig(Pacing pacing, std::chrono::nanoseconds period, bool listener_delivery = false,
+      std::chrono::nanoseconds step_timeout = 5s)
       : run(unique_run_id()),
         plant(participant_options(run, "plant")),
         barrier(plant, run),
-        link(plant, barrier, options(run, pacing, period)),
+        link(plant, barrier, options(run, pacing, period, listener_delivery, step_timeout)),
         peer(run, pacing, period) {}
   std::string run;
   Participant plant;
@@ -342,6 +346,173 @@ TEST(DdsSwitchPort, ADecisionSentBeforeTheEpisodeEndedIsNotApplied) {
   EXPECT_EQ(next[0].output, 0.5) << "the early decision was applied";
   EXPECT_EQ(rewards[0], 1.0);
   EXPECT_EQ(link.counters().drops.future, 1u);
+}
+
+// ---- listener delivery (lockstep): the driver's steps on Cyclone's receive thread ---------------
+
+long thread_id() { return ::syscall(SYS_gettid); }  // a system call: never kept across a suspension
+
+// Until the peer sees the observation of `step` (a re-sent earlier one may come first).
+bool await_step(FakePeer& peer, int step) {
+  for (int i = 0; i < 100; ++i) {
+    const auto got = peer.receive(1, 50ms);
+    if (!got.empty() && got.back().second == step) return true;
+  }
+  return false;
+}
+
+// The steps after the first exchange run on the receive thread, through the same validation: a
+// future and an invalid command dropped and counted, an unanswered observation re-sent.
+TEST(DdsAgentPortListener, PlaysTheStepsOnTheReceiveThreadWithTheSameValidation) {
+  Rig rig(Pacing::kLockstep, {}, true);
+  auto& [run, plant, barrier, link, peer] = rig;
+  ASSERT_TRUE(link.wait_matched(10s));
+  DdsAgentPort port(link);
+  constexpr int kSteps = 20;
+  std::thread controller([&] {
+    const auto got = peer.receive(2, 5s);  // the first observation, ignored, then re-sent
+    ASSERT_EQ(got.size(), 2u);
+    EXPECT_EQ(got[1], got[0]);
+    peer.command(1, 7, 0.1);            // future
+    peer.command(1, 0, std::nan(""));  // invalid
+    peer.command(1, 0, 0.0);
+    for (int step = 1; step < kSteps; ++step) {
+      ASSERT_TRUE(await_step(peer, step)) << "step " << step;
+      peer.command(1, step, step / 100.0);
+    }
+  });
+  const std::vector<double> observation{0.5}, reward{0.0};
+  std::vector<double> actions{0.0};
+  std::vector<double> applied;
+  std::vector<long> threads;
+  const long caller = thread_id();
+  port.drive([&] {
+    for (int step = 0; step < kSteps; ++step) {
+      actions[0] = -1.0;
+      port.exchange(message(step, observation, reward), actions);
+      applied.push_back(actions[0]);
+      threads.push_back(thread_id());
+    }
+  });
+  controller.join();
+
+  ASSERT_EQ(applied.size(), static_cast<size_t>(kSteps));
+  for (int step = 0; step < kSteps; ++step) EXPECT_EQ(applied[step], step / 100.0) << "step " << step;
+  // Only a timeout, a signal or a blocking wait would hand the driver back to this thread.
+  for (int step = 0; step < kSteps; ++step) EXPECT_NE(threads[step], caller) << "step " << step;
+  const PortCounters& c = link.counters();
+  EXPECT_EQ(c.steps, static_cast<std::uint64_t>(kSteps));
+  EXPECT_GE(c.resent, 1u);
+  EXPECT_EQ(c.drops.future, 1u);
+  EXPECT_EQ(c.drops.invalid, 1u);
+}
+
+TEST(DdsAgentPortListener, NamesASilentControllerAfterTheStepTimeout) {
+  Rig rig(Pacing::kLockstep, {}, true, 350ms);
+  auto& [run, plant, barrier, link, peer] = rig;
+  ASSERT_TRUE(link.wait_matched(10s));
+  DdsAgentPort port(link);
+  const std::vector<double> observation{0.5}, reward{0.0};
+  std::vector<double> actions{0.0};
+  std::string error;
+  try {
+    port.drive([&] { port.exchange(message(0, observation, reward), actions); });
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find("no valid command from controller/a within 0.35 s"), std::string::npos) << error;
+  EXPECT_GE(link.counters().resent, 2u);  // every 100 ms until then
+}
+
+TEST(DdsAgentPortListener, ASignalEndsTheWaitForCommands) {
+  Rig rig(Pacing::kLockstep, {}, true);
+  auto& [run, plant, barrier, link, peer] = rig;
+  ASSERT_TRUE(link.wait_matched(10s));
+  DdsAgentPort port(link);
+  std::thread signal([&] {
+    std::this_thread::sleep_for(200ms);
+    link.driver_waitset().request_shutdown();
+  });
+  const std::vector<double> observation{0.5}, reward{0.0};
+  std::vector<double> actions{0.0};
+  std::string error;
+  try {
+    port.drive([&] { port.exchange(message(0, observation, reward), actions); });
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  signal.join();
+  EXPECT_EQ(error, "interrupted");
+}
+
+// What the driver throws while it plays on the receive thread reaches drive()'s caller, and
+// nothing unwinds into Cyclone.
+TEST(DdsAgentPortListener, WhatTheDriverThrowsOnTheReceiveThreadReachesTheCaller) {
+  Rig rig(Pacing::kLockstep, {}, true);
+  auto& [run, plant, barrier, link, peer] = rig;
+  ASSERT_TRUE(link.wait_matched(10s));
+  DdsAgentPort port(link);
+  std::thread controller([&] {
+    ASSERT_TRUE(await_step(peer, 0));
+    std::this_thread::sleep_for(50ms);  // after the fiber suspended: the listener takes it
+    peer.command(1, 0, 0.25);
+  });
+  const std::vector<double> observation{0.5}, reward{0.0};
+  std::vector<double> actions{0.0};
+  const long caller = thread_id();
+  long thrown_on = 0;
+  std::string error;
+  try {
+    port.drive([&] {
+      port.exchange(message(0, observation, reward), actions);
+      thrown_on = thread_id();
+      throw std::runtime_error("the game failed");
+    });
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  controller.join();
+  EXPECT_EQ(error, "the game failed");
+  EXPECT_NE(thrown_on, caller);
+}
+
+// A wait for decisions (a waitset) runs on the plant's thread: the receive thread must stay free
+// to deliver them.
+TEST(DdsAgentPortListener, AWaitForDecisionsMovesTheDriverBackToThePlantsThread) {
+  Rig rig(Pacing::kLockstep, {}, true);
+  auto& [run, plant, barrier, link, peer] = rig;
+  ASSERT_TRUE(link.wait_matched(10s));
+  DdsAgentPort agents(link);
+  DdsSwitchPort switches(link);
+  peer.decide(run, 1, false, 0.0, 0.0);
+  std::thread peers([&] {
+    ASSERT_TRUE(await_step(peer, 0));
+    std::this_thread::sleep_for(50ms);  // after the fiber suspended: the listener takes it
+    peer.command(1, 0, 0.25);
+    std::this_thread::sleep_for(200ms);
+    peer.decide(run, 2, true, 0.5, 1.0);
+  });
+  const std::vector<double> observation{0.5}, reward{0.0};
+  std::vector<double> actions{0.0};
+  std::vector<plant::SwitchDecision> next(1);
+  std::vector<double> rewards(1);
+  const long caller = thread_id();
+  long after_step = 0, after_decisions = 0;
+  agents.drive([&] {
+    switches.first_decisions(next);
+    agents.exchange(message(0, observation, reward), actions);
+    after_step = thread_id();
+    const std::vector<facl::TdSummary> td(1);
+    const std::vector<std::uint8_t> learning(1);
+    switches.decide({1, td, learning, false}, rewards, next);
+    after_decisions = thread_id();
+  });
+  peers.join();
+  EXPECT_EQ(actions[0], 0.25);
+  EXPECT_TRUE(next[0].learning_on);
+  EXPECT_EQ(rewards[0], 1.0);
+  EXPECT_NE(after_step, caller);
+  EXPECT_EQ(after_decisions, caller);
 }
 
 }  // namespace

@@ -1,13 +1,13 @@
 # Equivalence: `tdswitch-launch X --pace lockstep` and `tdswitch run X` with the same seed, config,
 # --llp and --hlp write byte-identical episodes.csv. $1: hallway or territory; $2: episodes; more:
-# --set assignments for a baseline switch mode (then without --hlp).
+# --set assignments (a baseline switch.mode: then without --hlp).
 source "$(dirname "$0")/common.sh"
 game=$1
 episodes=$2
 shift 2
 make_policies "$game"
 args=(--episodes "$episodes" --seed 7 --llp "$LLP" --quiet)
-if [ $# -eq 0 ]; then args+=(--hlp "$HLP"); fi
+case " $* " in *" switch.mode="*) ;; *) args+=(--hlp "$HLP") ;; esac
 for s in "$@"; do args+=(--set "$s"); done
 timeout 120 "$TDSWITCH_BIN/tdswitch" run "$game-deploy" --out "$T/inproc" "${args[@]}"
 timeout 120 "$TDSWITCH_BIN/tdswitch-launch" "$game-deploy" --out "$T/dds" --pace lockstep --run "$RUN_PREFIX-eq" "${args[@]}" \
