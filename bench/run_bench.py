@@ -182,7 +182,9 @@ def lockstep(bin_dir, tmp, llp, hlp, episodes, pairs):
     r["ratio_to_waitset"] = r["exchanges_per_s"] / r["ddsperf_waitset_round_trips_per_s"]
     # One exchange is two round trips (one per agent); ddsperf's is one.
     r["agent_round_trips_over_ddsperf_pinned_listener"] = 2 * r["exchanges_per_s"] / r["ddsperf_listener_pinned_round_trips_per_s"]
-    r["breakdown"] = {"one CPU, SCHED_BATCH (the default)": best,
+    r["breakdown"] = {"one CPU, SCHED_BATCH, plant on the receive thread (the default)": best,
+                      "one CPU, SCHED_BATCH, plant on its own thread (deploy.plant_delivery=waitset)": launch_lockstep(
+                          bin_dir, tmp, "waitset", llp, hlp, episodes, ["--set", "deploy.plant_delivery=waitset"]),
                       "one CPU, normal scheduling": launch_lockstep(bin_dir, tmp, "normal", llp, hlp, episodes,
                                                                     ["--sched", "normal"]),
                       "not pinned, normal scheduling (the placement before issue 16)": launch_lockstep(

@@ -361,6 +361,18 @@ bool await_step(FakePeer& peer, int step) {
   return false;
 }
 
+// Drives one unanswered exchange; what drive() threw ("" if nothing).
+std::string drive_one_exchange(DdsAgentPort& port) {
+  const std::vector<double> observation{0.5}, reward{0.0};
+  std::vector<double> actions{0.0};
+  try {
+    port.drive([&] { port.exchange(message(0, observation, reward), actions); });
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 // The steps after the first exchange run on the receive thread, through the same validation: a
 // future and an invalid command dropped and counted, an unanswered observation re-sent.
 TEST(DdsAgentPortListener, PlaysTheStepsOnTheReceiveThreadWithTheSameValidation) {
@@ -412,14 +424,7 @@ TEST(DdsAgentPortListener, NamesASilentControllerAfterTheStepTimeout) {
   auto& [run, plant, barrier, link, peer] = rig;
   ASSERT_TRUE(link.wait_matched(10s));
   DdsAgentPort port(link);
-  const std::vector<double> observation{0.5}, reward{0.0};
-  std::vector<double> actions{0.0};
-  std::string error;
-  try {
-    port.drive([&] { port.exchange(message(0, observation, reward), actions); });
-  } catch (const std::runtime_error& e) {
-    error = e.what();
-  }
+  const std::string error = drive_one_exchange(port);
   EXPECT_NE(error.find("no valid command from controller/a within 0.35 s"), std::string::npos) << error;
   EXPECT_GE(link.counters().resent, 2u);  // every 100 ms until then
 }
@@ -433,14 +438,7 @@ TEST(DdsAgentPortListener, ASignalEndsTheWaitForCommands) {
     std::this_thread::sleep_for(200ms);
     link.driver_waitset().request_shutdown();
   });
-  const std::vector<double> observation{0.5}, reward{0.0};
-  std::vector<double> actions{0.0};
-  std::string error;
-  try {
-    port.drive([&] { port.exchange(message(0, observation, reward), actions); });
-  } catch (const std::runtime_error& e) {
-    error = e.what();
-  }
+  const std::string error = drive_one_exchange(port);
   signal.join();
   EXPECT_EQ(error, "interrupted");
 }
