@@ -43,7 +43,8 @@ LoopPercentiles TimingSeries::summarise(std::vector<std::int64_t>& scratch) cons
 }
 
 LoopRecorder::LoopRecorder(std::size_t window)
-    : period_(window), lateness_(window), exec_(window), round_trip_(window) {}
+    : period_(window), lateness_(window), exec_(window), round_trip_(window), copy_(window),
+      scratch_(copy_.window()) {}
 
 void LoopRecorder::tick(std::int64_t wakeup_ns, std::int64_t deadline_ns) noexcept {
   std::lock_guard lock(mutex_);
@@ -68,16 +69,22 @@ void LoopRecorder::ready(std::int64_t now_ns) noexcept {
 }
 
 TickStatistics LoopRecorder::snapshot() const {
-  std::unique_lock lock(mutex_);
-  const TimingSeries period = period_, lateness = lateness_, exec = exec_, round_trip = round_trip_;
+  std::lock_guard one_at_a_time(snapshot_mutex_);  // copy_ and scratch_ are shared
   TickStatistics s;
-  s.ticks = ticks_;
-  lock.unlock();
-  std::vector<std::int64_t> scratch(period.window());
-  s.period = period.summarise(scratch);
-  s.lateness = lateness.summarise(scratch);
-  s.exec = exec.summarise(scratch);
-  s.round_trip = round_trip.summarise(scratch);
+  // One series at a time: the lock covers a copy into copy_'s own storage (same window, no
+  // allocation); the percentiles are computed after it is released.
+  const auto summarise = [&](const TimingSeries& series) {
+    {
+      std::lock_guard lock(mutex_);
+      copy_ = series;
+      if (&series == &period_) s.ticks = ticks_;
+    }
+    return copy_.summarise(scratch_);
+  };
+  s.period = summarise(period_);
+  s.lateness = summarise(lateness_);
+  s.exec = summarise(exec_);
+  s.round_trip = summarise(round_trip_);
   return s;
 }
 

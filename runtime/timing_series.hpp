@@ -5,8 +5,8 @@
 // rank) cover that window; min, max and mean the whole series.
 // LoopRecorder is the plant's record of its real-time ticks (period, lateness, execution, command
 // round trip): one thread records, any thread may take a snapshot (for LoopStats, about 1 Hz). A
-// mutex guards the rings: uncontended on the hot path except while a snapshot copies them (about
-// 50 us for full rings); the percentiles are computed after the lock is released.
+// mutex guards the rings: uncontended on the hot path except while a snapshot copies one (about
+// 12 us for a full ring); the percentiles are computed after the lock is released.
 #include <cstddef>
 #include <cstdint>
 #include <mutex>
@@ -62,11 +62,16 @@ class LoopRecorder final {
   // The plant is about to sleep until its next tick.
   void ready(std::int64_t now_ns) noexcept;
 
-  TickStatistics snapshot() const;  // any thread; allocates
+  // Any thread. No allocation: LoopStats takes one every second, and the copies of the windows
+  // it made per call (640 KiB) churned the heap of a long run (bench/soak.py).
+  TickStatistics snapshot() const;
 
  private:
   mutable std::mutex mutex_;
   TimingSeries period_, lateness_, exec_, round_trip_;
+  mutable std::mutex snapshot_mutex_;  // one snapshot at a time: it uses the two below
+  mutable TimingSeries copy_;          // a series as of the snapshot
+  mutable std::vector<std::int64_t> scratch_;
   std::uint64_t ticks_ = 0;
   std::int64_t last_wakeup_ns_ = 0;
   bool awake_ = false;  // between tick() and ready()
