@@ -25,7 +25,10 @@ constexpr std::string_view kLoopbackXml =
     R"(<MaxAutoParticipantIndex>32</MaxAutoParticipantIndex>)"
     R"(<Peers><Peer address="127.0.0.1"/></Peers>)"
     // A killed peer is noticed when its lease expires: 2 s rather than the default 10 s (DESIGN.md).
-    R"(<LeaseDuration>2s</LeaseDuration></Discovery>)"
+    // With that lease Cyclone announces a participant every 1.6 s, and an idle one (a switch within
+    // an episode) renews its lease by little else: a stall of the host of about 1 s could expire
+    // it. Announced every 250 ms, a stall shorter than 1.75 s is ridden through.
+    R"(<LeaseDuration>2s</LeaseDuration><SPDPInterval>250ms</SPDPInterval></Discovery>)"
     // A deleted reliable writer waits this long for unacknowledged samples (default 1 s). The nodes
     // wait for their acknowledgements themselves before a clean exit; on SIGTERM the linger is what
     // stood between the summary and the exit (about 180 ms).

@@ -1,6 +1,6 @@
 # A participant that claims a node's role before the run starts (issue 13): samples are bound to the
 # first participant of a role, so the genuine node must refuse to run rather than share its role.
-# The launch fails (exit 1), the controller names the role claimed twice, nothing is applied.
+# The launch fails (exit 1), the role claimed twice is named, nothing is applied.
 source "$(dirname "$0")/common.sh"
 : "${ROGUE:?}"
 make_policies hallway
@@ -19,7 +19,9 @@ rc=$?
 set -e
 cat "$T/launch.err"
 [ "$rc" -eq 1 ] || fail "the launch exited $rc with a second controller/diana in the run (expected 1)"
-grep -q "more than one participant claims controller/diana" "$T/dds/logs/controller-diana.log" \
-  || { cat "$T/dds/logs/controller-diana.log" >&2; fail "the controller does not name the role claimed twice"; }
+# Named by the genuine controller, or by the plant if it sees the claim first (the launcher then
+# stops the rest, the controller included, before it has looked).
+grep -q "more than one participant claims controller/diana" "$T/dds/logs/controller-diana.log" "$T/dds/logs/plant.log" \
+  || { tail -n 3 "$T"/dds/logs/*.log >&2; fail "neither the controller nor the plant names the role claimed twice"; }
 grep -q '"status": "failed"' "$T/dds/run.json" || fail "run.json does not say failed"
 echo "OK: a role claimed twice before the start is refused and named"

@@ -5,7 +5,8 @@
 #   sigterm-ROLE          SIGTERM to the plant, a controller or the switch mid-episode in real time:
 #                         it ends within 1 s (the measured time is printed; the goal is 100 ms) and
 #                         the run leaves summary.failed.json
-#   stall                 a controller stopped (SIGSTOP) for 0.5 s is ridden through, with its misses
+#   stall                 every node stopped (SIGSTOP) for 1.5 s at once, as in a stall of the host,
+#                         and a controller stopped for 0.5 s are ridden through, with the misses
 #                         counted; stopped for 4 s, longer than the lease, the plant names it and the
 #                         controller names its own stall, not a lost plant
 #   launcher              the same --run twice is refused; the launcher killed with -9 takes every
@@ -102,6 +103,12 @@ sigterm-plant | sigterm-controller | sigterm-switch)
   ;;
 stall)
   start_realtime stall
+  nodes=$(awk '$1 != "launcher" { print $2 }' "$T/stall/logs/pids.txt")
+  kill -STOP $nodes
+  sleep 1.5
+  kill -CONT $nodes
+  sleep 1
+  kill -0 "$(pid_of stall plant)" 2> /dev/null || { cat "$T/stall/logs/plant.log" >&2; fail "a 1.5 s stall of every node ended the run"; }
   victim=$(pid_of stall controller/diana)
   kill -STOP "$victim"
   sleep 0.5
@@ -122,7 +129,7 @@ stall)
   misses=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['realtime']['deadline_misses'])" \
     "$T/stall/summary.failed.json")
   [ "$misses" -gt 0 ] || fail "the stalls left no deadline misses in summary.failed.json"
-  echo "OK: a 0.5 s stall ridden through; a 4 s one named by the plant after $ms ms; $misses deadline misses counted;" \
+  echo "OK: a 1.5 s stall of every node and a 0.5 s one of a controller ridden through; a 4 s one named by the plant after $ms ms; $misses deadline misses counted;" \
     "the controller says: $(grep stalled "$T/stall/logs/controller-diana.log" | tail -1)"
   ;;
 launcher)
