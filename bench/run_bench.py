@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The benchmark suite (issue 7): one command, a table on stdout and bench/results.json.
 
-  python3 bench/run_bench.py [--build build] [--out bench/results.json] [--quick]
+  python3 bench/run_bench.py [--build build] [--out bench/results.json] [--quick] [--realtime-only]
 
 Measured in one run on this machine, each against its baseline:
   1. one FACL inference of the 4-input, 7-MF, 2401-rule Takagi-Sugeno system: our sparse inference,
@@ -309,11 +309,25 @@ def table(res):
     return "\n".join(lines)
 
 
+def measure_the_rest(res, bin_dir, tmp, quick, hallway):
+    """Everything but real time: FACL, in-process, lockstep against ddsperf, scaling."""
+    print("bench: FACL inference and step ...", file=sys.stderr)
+    res["facl"] = facl(bin_dir, tmp, 2 if quick else 5)
+    print("bench: in-process pretraining ...", file=sys.stderr)
+    res["in_process"] = in_process(bin_dir, tmp, quick)
+    print("bench: lockstep over DDS against ddsperf ...", file=sys.stderr)
+    res["lockstep"] = lockstep(bin_dir, tmp, *hallway, 10 if quick else 30, 1 if quick else 3)
+    print("bench: lockstep scaling with the number of controllers ...", file=sys.stderr)
+    res["scaling"] = scaling(bin_dir, 2000 if quick else 20000)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--build", default=str(ROOT / "build"))
     ap.add_argument("--out", default=str(ROOT / "bench" / "results.json"))
     ap.add_argument("--quick", action="store_true", help="fewer repetitions and episodes (a smoke run)")
+    ap.add_argument("--realtime-only", action="store_true",
+                    help="measure only the real-time runs; the other sections are kept from --out")
     a = ap.parse_args()
     bin_dir = Path(a.build).resolve() / "bin"
     for exe in ("tdswitch", "tdswitch-launch", "tdswitch-certs", "facl_bench", "lockstep_scaling"):
@@ -322,18 +336,16 @@ def main():
     if not shutil.which("ddsperf"):
         sys.exit("bench: ddsperf not found (apt-get install cyclonedds-tools)")
     res = {"machine": machine()}
+    if a.realtime_only:
+        kept = json.loads(Path(a.out).read_text())
+        res = {k: v for k, v in kept.items() if k not in ("realtime", "table")}
+        res["machine_realtime"] = machine()
     with tempfile.TemporaryDirectory(prefix="tdswitch-bench.") as d:
         tmp = Path(d)
-        print("bench: FACL inference and step ...", file=sys.stderr)
-        res["facl"] = facl(bin_dir, tmp, 2 if a.quick else 5)
-        print("bench: in-process pretraining ...", file=sys.stderr)
-        res["in_process"] = in_process(bin_dir, tmp, a.quick)
         hallway = policies(bin_dir, tmp, "hallway")
         territory = policies(bin_dir, tmp, "territory")
-        print("bench: lockstep over DDS against ddsperf ...", file=sys.stderr)
-        res["lockstep"] = lockstep(bin_dir, tmp, *hallway, 10 if a.quick else 30, 1 if a.quick else 3)
-        print("bench: lockstep scaling with the number of controllers ...", file=sys.stderr)
-        res["scaling"] = scaling(bin_dir, 2000 if a.quick else 20000)
+        if not a.realtime_only:
+            measure_the_rest(res, bin_dir, tmp, a.quick, hallway)
         print("bench: real time ...", file=sys.stderr)
         # The hallway's 100 Hz loop: 3 runs of 60 s (30 episodes of 2 s), each with cyclictest after it.
         runs = [realtime(bin_dir, tmp, "hallway", *hallway, 5 if a.quick else 30, 2, tag=str(i))
