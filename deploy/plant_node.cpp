@@ -80,7 +80,7 @@ void PlantNode::publish_results(std::span<const plant::EpisodeRecord> records) {
     m.learning_on = r.learning_on;
     m.td_mean = r.td.mean;
     m.td_std = r.td.std;
-    (void)entities_->result_writer.try_write(m);  // for watchers only: a failed write must not end the run
+    (void)entities_->result_writer.write_if_watched(m);  // for watchers only: a failed write must not end the run
   }
 }
 

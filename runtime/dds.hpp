@@ -185,6 +185,16 @@ class Writer final {
   void write(const T& sample) { check(dds_write(entity_.handle(), &sample), what_); }
   // Real-time path: no throw, the DDS return code (DDS_RETCODE_OK = 0).
   dds_return_t try_write(const T& sample) noexcept { return dds_write(entity_.handle(), &sample); }
+  // For watchers only (LoopStats, EpisodeResult): nothing is written while no reader is matched.
+  // Cyclone 0.10.2 keeps about 280 bytes per sample written without a matched reader and frees
+  // them in batches of a thousand or two, so a node's RSS wandered by up to ~300 KiB over the first
+  // half hour of a run that nobody watched (bench/soak.py). Returns DDS_RETCODE_OK when skipped.
+  dds_return_t write_if_watched(const T& sample) noexcept {
+    dds_publication_matched_status_t status{};
+    if (dds_get_publication_matched_status(entity_.handle(), &status) == DDS_RETCODE_OK && status.current_count == 0)
+      return DDS_RETCODE_OK;
+    return dds_write(entity_.handle(), &sample);
+  }
 
   std::uint32_t matched_readers() const { return runtime::matched_readers(entity_.handle()); }
   bool wait_for_readers(std::uint32_t count, std::chrono::nanoseconds timeout) const {

@@ -98,7 +98,7 @@ class LoopStatsPublisher final {
       s.dropped = {drops_.invalid, drops_.wrong_run,  drops_.stale,         drops_.future,
                    drops_.duplicate, drops_.unknown_agent, drops_.foreign_writer};
     }
-    writer_.try_write(s);  // best effort: a lost sample is replaced a second later
+    writer_.write_if_watched(s);  // best effort: a lost sample is replaced a second later
   }
 
   std::string run_, role_, process_;
