@@ -80,7 +80,9 @@ void PlantNode::publish_results(std::span<const plant::EpisodeRecord> records) {
     m.learning_on = r.learning_on;
     m.td_mean = r.td.mean;
     m.td_std = r.td.std;
-    (void)entities_->result_writer.write_if_watched(m);  // for watchers only: a failed write must not end the run
+    // For watchers only: a failed write must not end the run. Written even while no monitor is
+    // there: the topic is transient-local, so a monitor that joins later gets the last 64.
+    (void)entities_->result_writer.try_write(m);
   }
 }
 

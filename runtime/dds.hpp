@@ -185,7 +185,7 @@ class Writer final {
   void write(const T& sample) { check(dds_write(entity_.handle(), &sample), what_); }
   // Real-time path: no throw, the DDS return code (DDS_RETCODE_OK = 0).
   dds_return_t try_write(const T& sample) noexcept { return dds_write(entity_.handle(), &sample); }
-  // For watchers only (LoopStats, EpisodeResult): nothing is written while no reader is matched.
+  // For watchers only (LoopStats): nothing is written while no reader is matched.
   // Cyclone 0.10.2 keeps about 280 bytes per sample written without a matched reader and frees
   // them in batches of a thousand or two, so a node's RSS wandered by up to ~300 KiB over the first
   // half hour of a run that nobody watched (bench/soak.py). Returns DDS_RETCODE_OK when skipped.
