@@ -26,23 +26,19 @@ DriverFiber::DriverFiber(std::function<void()> body) : body_(std::move(body)) {
                                      error_ = std::current_exception();
                                    }
                                    request_ = Request::kDone;
-                                   inside_ = false;
                                    return std::move(caller_);
                                  });
 }
 
 DriverFiber::Request DriverFiber::resume() {
   if (!fiber_) throw std::logic_error("DriverFiber::resume: the fiber has ended or is running");
-  inside_ = true;
   fiber_ = std::move(fiber_).resume();
   return request_;
 }
 
 void DriverFiber::suspend(Request why) {
   request_ = why;
-  inside_ = false;
   caller_ = std::move(caller_).resume();
-  inside_ = true;
 }
 
 }  // namespace tdswitch::deploy

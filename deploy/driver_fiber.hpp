@@ -36,7 +36,6 @@ class DriverFiber final {
   // From inside the fiber: hands it back to the thread that resumed it.
   void suspend(Request why);
 
-  bool inside() const noexcept { return inside_; }  // whether the caller runs on the fiber
   std::exception_ptr error() const noexcept { return error_; }
 
  private:
@@ -44,7 +43,6 @@ class DriverFiber final {
   boost::context::fiber fiber_;   // the suspended fiber (empty while it runs, and once it ended)
   boost::context::fiber caller_;  // inside the fiber: the resumer's continuation
   Request request_ = Request::kDone;
-  bool inside_ = false;
   std::exception_ptr error_;
 };
 
