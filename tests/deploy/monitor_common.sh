@@ -18,5 +18,14 @@ launch_realtime() {
   LAUNCH=$!
   STARTED+=($LAUNCH)
 }
-# The last "average rate" of hz output file $1.
-last_rate() { grep 'average rate:' "$1" | tail -n 1 | sed 's/.*average rate: \([0-9.]*\) Hz.*/\1/'; }
+# The median "average rate" of hz output file $1 (at least 3 windows): one stall of a loaded host
+# lowers one window's rate; a wrong rate computation moves them all.
+median_rate() {
+  python3 - "$1" <<'PY'
+import re, statistics, sys
+rates = [float(m) for m in re.findall(r"average rate: ([0-9.]+) Hz", open(sys.argv[1]).read())]
+if len(rates) < 3:
+    sys.exit(f"{sys.argv[1]}: {len(rates)} hz windows, want at least 3")
+print(statistics.median(rates))
+PY
+}

@@ -56,11 +56,11 @@ grep -Eq "^EpisodeResult agent=diana run=$RUN episode=1 outcome=[a-z_]+ success=
 echo "OK: late joiner got episode 1 in $ms ms"
 
 # hz: 100 +- 5 Hz per tick, and for one agent.
-set +e; timeout --foreground --preserve-status -s INT 5 "$MON" --run "$RUN" hz AgentObservation > "$T/hz.out" 2>&1; rc=$?; set -e; [ $rc -eq 0 ] || { cat "$T/hz.out"; fail "hz failed: exit $rc"; }
-set +e; timeout --foreground --preserve-status -s INT 4 "$MON" --run "$RUN" hz AgentObservation --agent sharon > "$T/hz1.out" 2>&1; rc=$?; set -e; [ $rc -eq 0 ] || { cat "$T/hz1.out"; fail "hz --agent failed: exit $rc"; }
+set +e; timeout --foreground --preserve-status -s INT 6 "$MON" --run "$RUN" hz AgentObservation > "$T/hz.out" 2>&1; rc=$?; set -e; [ $rc -eq 0 ] || { cat "$T/hz.out"; fail "hz failed: exit $rc"; }
+set +e; timeout --foreground --preserve-status -s INT 5 "$MON" --run "$RUN" hz AgentObservation --agent sharon > "$T/hz1.out" 2>&1; rc=$?; set -e; [ $rc -eq 0 ] || { cat "$T/hz1.out"; fail "hz --agent failed: exit $rc"; }
 cat "$T/hz.out" "$T/hz1.out"
 for f in hz hz1; do
-  r=$(last_rate "$T/$f.out")
+  r=$(median_rate "$T/$f.out") || fail "$f: too few hz windows"
   python3 -c "import sys; r=float('$r'); sys.exit(0 if 95 <= r <= 105 else 1)" || fail "$f: $r Hz, not 100 +- 5"
   echo "OK: $f $r Hz"
 done

@@ -7,7 +7,7 @@ launch_realtime territory ter 3
 
 timeout --foreground --preserve-status -s INT 9 "$MON" --run "$RUN" --timeout 10 hz AgentObservation > "$T/hz.out" || fail "hz failed (or not 0 on Ctrl-C)"
 cat "$T/hz.out"
-r=$(last_rate "$T/hz.out")
+r=$(median_rate "$T/hz.out") || fail "territory: too few hz windows"
 python3 -c "import sys; r=float('$r'); sys.exit(0 if 9.5 <= r <= 10.5 else 1)" || fail "territory: $r Hz, not 10 +- 0.5"
 echo "OK: territory $r Hz"
 
