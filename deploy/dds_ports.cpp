@@ -157,6 +157,46 @@ void PlantLink::check_tick(int episode, int step) {
                              ")");
 }
 
+namespace {
+std::vector<std::string> unique_roles(const std::vector<std::string>& roles, const std::vector<std::uint8_t>* pending) {
+  std::vector<std::string> out;
+  for (size_t a = 0; a < roles.size(); ++a)
+    if ((pending == nullptr || (*pending)[a]) && std::find(out.begin(), out.end(), roles[a]) == out.end())
+      out.push_back(roles[a]);
+  return out;
+}
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+}  // namespace
+
+void PlantLink::await_all(runtime::WaitSet& waitset, nanoseconds timeout, int episode, const char* what,
+                          const std::vector<std::uint8_t>& pending, const std::vector<std::string>& roles,
+                          const std::function<bool()>& take, const std::function<bool()>& arrived) {
+  const auto where = [&] { return " (run " + options_.run + ", episode " + std::to_string(episode) + ")"; };
+  const auto start = std::chrono::steady_clock::now();
+  while (!take()) {
+    const nanoseconds waited = std::chrono::steady_clock::now() - start;
+    if (waited >= timeout) {
+      const std::string lost = lost_roles(unique_roles(roles, nullptr));
+      throw std::runtime_error((lost.empty() ? std::string("no ") + what + " from " + joined(unique_roles(roles, &pending))
+                                             : "lost participant " + lost) +
+                               where());
+    }
+    const auto w = waitset.wait(std::min(kSlice, timeout - waited));
+    if (w.shutdown) throw std::runtime_error("interrupted");
+    if (w.timed_out()) {
+      // Only a peer still owed counts: one that has answered the run's last episode may leave. And
+      // what arrived since the wait timed out is taken first: a peer leaves once its answer is
+      // acknowledged, which can be before this thread has seen it.
+      const std::string lost = lost_roles(unique_roles(roles, &pending));
+      if (!lost.empty() && !arrived()) throw std::runtime_error("lost participant " + lost + where());
+    }
+  }
+}
+
 // ---- agents -------------------------------------------------------------------------------------
 
 DdsAgentPort::DdsAgentPort(PlantLink& link)
@@ -435,8 +475,7 @@ void DdsAgentPort::finish_episode(int episode, std::span<facl::TdSummary> td) {
   auto& c = link_.counters_;
   std::fill(pending_.begin(), pending_.end(), 1);
   size_t left = pending_.size();
-  const auto start = std::chrono::steady_clock::now();
-  while (left > 0) {
+  const auto take = [&] {
     for (size_t from = 0; from < link_.agent_readers_.size(); ++from) {
       auto& reader = link_.agent_readers_[from]->reports;
       reader.take_each([&](const tdswitch_msg_EpisodeReport& r, const dds_sample_info_t& info) {
@@ -469,33 +508,14 @@ void DdsAgentPort::finish_episode(int episode, std::span<facl::TdSummary> td) {
         --left;
       });
     }
-    if (left == 0) break;
-    const nanoseconds waited = std::chrono::steady_clock::now() - start;
-    if (waited >= o.episode_timeout) {
-      std::string who;
-      for (size_t a = 0; a < pending_.size(); ++a)
-        if (pending_[a]) who += (who.empty() ? "" : ", ") + roles_[a];
-      const std::string lost = link_.lost_roles(roles_);
-      throw std::runtime_error((lost.empty() ? "no episode report from " + who : "lost participant " + lost) +
-                               " (run " + o.run + ", episode " + std::to_string(episode) + ")");
-    }
-    const auto w = link_.reports_.wait(std::min(kSlice, o.episode_timeout - waited));
-    if (w.shutdown) throw std::runtime_error("interrupted");
-    if (w.timed_out()) {
-      // Only the controllers still owed a report: one that reported the run's last episode may
-      // leave. And what arrived since the wait timed out is taken first: a controller leaves once
-      // its report is acknowledged, which can be before this thread has seen it.
-      std::vector<std::string> owed;
-      for (size_t a = 0; a < pending_.size(); ++a)
-        if (pending_[a]) owed.push_back(roles_[a]);
-      const std::string lost = link_.lost_roles(owed);
-      bool arrived = false;
-      for (const auto& r : link_.agent_readers_) arrived = arrived || r->reports.has_samples();
-      if (!lost.empty() && !arrived)
-        throw std::runtime_error("lost participant " + lost + " (run " + o.run + ", episode " +
-                                 std::to_string(episode) + ")");
-    }
-  }
+    return left == 0;
+  };
+  const auto arrived = [&] {
+    for (const auto& r : link_.agent_readers_)
+      if (r->reports.has_samples()) return true;
+    return false;
+  };
+  link_.await_all(link_.reports_, o.episode_timeout, episode, "episode report", pending_, roles_, take, arrived);
 }
 
 // ---- switches -----------------------------------------------------------------------------------
@@ -518,11 +538,7 @@ void DdsSwitchPort::wait_decisions(int episode, std::span<double> rewards, std::
   auto& c = link_.counters_;
   std::vector<std::uint8_t> pending(o.agents.size(), 1);
   size_t left = pending.size();
-  std::vector<std::string> roles;
-  for (const auto& u : o.units) roles.push_back("switch/" + u);
-  const auto start = std::chrono::steady_clock::now();
-  const nanoseconds timeout = episode == 1 ? o.episode_timeout * 2 : o.episode_timeout;
-  while (left > 0) {
+  const auto take = [&] {
     link_.decision_reader_.take_each([&](const tdswitch_msg_SwitchDecision& d, const dds_sample_info_t& info) {
       DropCounters& drops = c.drops;
       const int a = index_of(o.agents, d.agent);
@@ -553,29 +569,13 @@ void DdsSwitchPort::wait_decisions(int episode, std::span<double> rewards, std::
       pending[a] = 0;
       --left;
     });
-    if (left == 0) {
-      link_.decided_ = episode;
-      break;
-    }
-    const nanoseconds waited = std::chrono::steady_clock::now() - start;
-    if (waited >= timeout) {
-      std::string who;
-      for (size_t a = 0; a < pending.size(); ++a)
-        if (pending[a]) who += (who.empty() ? "" : ", ") + o.agents[a];
-      const std::string lost = link_.lost_roles(roles);
-      throw std::runtime_error((lost.empty() ? "no switch decision for " + who : "lost participant " + lost) +
-                               " (run " + o.run + ", episode " + std::to_string(episode) + ")");
-    }
-    const auto w = link_.decisions_.wait(std::min(kSlice, timeout - waited));
-    if (w.shutdown) throw std::runtime_error("interrupted");
-    if (w.timed_out()) {
-      // What arrived since the wait timed out is taken first (see finish_episode).
-      const std::string lost = link_.lost_roles(roles);
-      if (!lost.empty() && !link_.decision_reader_.has_samples())
-        throw std::runtime_error("lost participant " + lost + " (run " + o.run + ", episode " +
-                                 std::to_string(episode) + ")");
-    }
-  }
+    return left == 0;
+  };
+  const auto arrived = [&] { return link_.decision_reader_.has_samples(); };
+  // The first decisions wait for the switches' start-up as well.
+  const nanoseconds timeout = episode == 1 ? o.episode_timeout * 2 : o.episode_timeout;
+  link_.await_all(link_.decisions_, timeout, episode, "switch decision", pending, link_.switch_roles_, take, arrived);
+  link_.decided_ = episode;
 }
 
 }  // namespace tdswitch::deploy

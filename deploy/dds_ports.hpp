@@ -97,6 +97,13 @@ class PlantLink final {
   friend class DdsSwitchPort;
   // The roles (of `pending`) that discovery no longer sees.
   std::string lost_roles(const std::vector<std::string>& roles);
+  // Between episodes: waits on `waitset` until `take` returns true (nothing owed), for at most
+  // `timeout`. Per agent, `pending` says who still owes and `roles` which role owes it. A lost peer
+  // that still owes ends the wait at once; at the timeout the error names who owes ("no <what> from
+  // ...") or a lost peer.
+  void await_all(runtime::WaitSet& waitset, std::chrono::nanoseconds timeout, int episode, const char* what,
+                 const std::vector<std::uint8_t>& pending, const std::vector<std::string>& roles,
+                 const std::function<bool()>& take, const std::function<bool()>& arrived);
   // Between the steps of an episode: a report or decision that is there already was sent before
   // the plant reached the end of the episode. Dropped and counted ("future", or "stale").
   void drop_early();

@@ -13,6 +13,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -346,6 +348,43 @@ TEST(DdsSwitchPort, ADecisionSentBeforeTheEpisodeEndedIsNotApplied) {
   EXPECT_EQ(next[0].output, 0.5) << "the early decision was applied";
   EXPECT_EQ(rewards[0], 1.0);
   EXPECT_EQ(link.counters().drops.future, 1u);
+}
+
+// Between episodes a peer that owes its report or decision is named: as silent after the episode
+// timeout, and as lost once discovery no longer sees it.
+TEST(DdsPorts, APeerOwingItsReportOrDecisionIsNamed) {
+  const std::string run = unique_run_id();
+  Participant plant(participant_options(run, "plant"));
+  DiscoveryBarrier barrier(plant, run);
+  PlantLinkOptions o = options(run, Pacing::kLockstep, {});
+  o.episode_timeout = 500ms;
+  PlantLink link(plant, barrier, o);
+  auto peer = std::make_unique<FakePeer>(run, Pacing::kLockstep, std::chrono::nanoseconds{});
+  ASSERT_TRUE(link.wait_matched(10s));
+  DdsAgentPort agents(link);
+  DdsSwitchPort switches(link);
+  std::vector<facl::TdSummary> td(1);
+  const std::vector<std::uint8_t> learning(1);
+  std::vector<double> rewards(1);
+  std::vector<plant::SwitchDecision> next(1);
+  const auto error = [](const std::function<void()>& wait) {
+    try {
+      wait();
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(nothing thrown)");
+  };
+  const auto started = std::chrono::steady_clock::now();
+  EXPECT_EQ(error([&] { agents.finish_episode(1, td); }), "no episode report from controller/a (run " + run + ", episode 1)");
+  EXPECT_GE(std::chrono::steady_clock::now() - started, 500ms);
+  EXPECT_EQ(error([&] { switches.decide({1, td, learning, false}, rewards, next); }),
+            "no switch decision from switch/a (run " + run + ", episode 2)");
+
+  peer.reset();  // both of its participants leave
+  EXPECT_EQ(error([&] { agents.finish_episode(2, td); }), "lost participant controller/a (run " + run + ", episode 2)");
+  EXPECT_EQ(error([&] { switches.decide({2, td, learning, false}, rewards, next); }),
+            "lost participant switch/a (run " + run + ", episode 3)");
 }
 
 // ---- listener delivery (lockstep): the driver's steps on Cyclone's receive thread ---------------
