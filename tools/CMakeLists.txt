@@ -5,6 +5,10 @@ configure_file(plot_run.py ${TDSWITCH_PLOT} COPYONLY
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
                    GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 
+# tools/tdswitch_plots.py: what the two below share (a module beside them: Python finds it in the
+# script's own directory).
+configure_file(tdswitch_plots.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch_plots.py COPYONLY)
+
 # tools/plot_fig7.py: the territory's Fig. 7 (learned switch against learning off), as tdswitch-plot-fig7.
 configure_file(plot_fig7.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-plot-fig7 COPYONLY
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
@@ -21,4 +25,7 @@ if(TDSWITCH_BUILD_TESTS)
   enable_testing()
   add_test(NAME plot_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_run.sh ${TDSWITCH_PLOT})
   set_tests_properties(plot_run PROPERTIES LABELS "unit" TIMEOUT 60)
+  add_test(NAME plot_fig7 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_fig7.sh
+           ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-plot-fig7)
+  set_tests_properties(plot_fig7 PROPERTIES LABELS "unit" TIMEOUT 60)
 endif()

@@ -11,57 +11,23 @@ DIR/figures/pretrain.png, fig4.png, fig5.png, fig6.png and fig7.png, shaped like
 
 usage: tdswitch-plot-report DIR        Errors: one line on stderr starting with "plot_report: ", exit 2.
 """
-import csv
 import json
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
+import tdswitch_plots  # first: it selects matplotlib's Agg backend
+from tdswitch_plots import draw_fig7
 import matplotlib.pyplot as plt  # noqa: E402
+
+TOOL = "plot_report"
 
 
 def fail(message):
-    print(f"plot_report: {message}", file=sys.stderr)
-    sys.exit(2)
+    tdswitch_plots.fail(TOOL, message)
 
 
 def load(run, agent):
-    """Per-episode columns of one agent, and the episodes where the environment changed."""
-    path = os.path.join(run, "episodes.csv")
-    if not os.path.isfile(path):
-        fail(f"no episodes.csv in {run}")
-    cols = {"episode": [], "td_std": [], "td_mean": [], "success_ratio": [], "learning_on": []}
-    changes, last_env = [], None
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        head = next(reader)
-        idx = {c: head.index(c) for c in cols}
-        env_cols = [i for i in range(head.index("success_ratio") + 1, head.index("hlp_output"))]
-        ia = head.index("agent")
-        for row in reader:
-            if len(row) < len(head) or row[ia] != agent:
-                continue
-            for c, i in idx.items():
-                cols[c].append(float(row[i]))
-            env = tuple(row[i] for i in env_cols)
-            if last_env is not None and env != last_env:
-                changes.append(int(row[idx["episode"]]))
-            last_env = env
-    if not cols["episode"]:
-        fail(f"no rows for agent '{agent}' in {path}")
-    return cols, changes
-
-
-def moving_average(values, n):
-    out, total = [], 0.0
-    for i, v in enumerate(values):
-        total += v
-        if i >= n:
-            total -= values[i - n]
-        out.append(total / min(i + 1, n))
-    return out
+    return tdswitch_plots.load(TOOL, run, agent)
 
 
 def window(cols, lo, hi):
@@ -135,29 +101,12 @@ def main():
                      os.path.join(figs, "fig6.png"))
     if "fig7" in spec:
         s = spec["fig7"]
-        fig, ax = plt.subplots(3, 1, figsize=(10, 7), sharex=True)
-        changes = []
-        for mode, color in (("off", "tab:gray"), ("on", "tab:green"), ("learned", "tab:blue")):
-            cols, ch = load(os.path.join(root, s[mode]), s["agent"])
-            if mode == "learned":
-                changes = ch
-                ax[2].plot(cols["episode"], moving_average(cols["learning_on"], 50), color="tab:red", lw=0.6)
-            ax[0].plot(cols["episode"], moving_average(cols["td_std"], 50), color=color, lw=0.6, label=mode)
-            ax[1].plot(cols["episode"], moving_average(cols["td_mean"], 50), color=color, lw=0.6, label=mode)
-        ax[0].set_ylabel("TD std (mov. avg 50)")
-        ax[1].set_ylabel("TD mean (mov. avg 50)")
-        ax[1].axhline(0, color="k", lw=0.3)
-        ax[2].set_ylabel("learning share (50)")
-        ax[2].set_xlabel("episode")
-        ax[0].legend(fontsize=7)
-        for a in ax:
-            for c in changes:
-                a.axvline(c, color="gray", ls="--", lw=0.3)
-        fig.suptitle(f"Fig. 7: territory switch training, the defender ({s['learned']})")
-        fig.tight_layout()
-        fig.savefig(os.path.join(figs, "fig7.png"), dpi=90)
-        plt.close(fig)
-
+        runs = {mode: load(os.path.join(root, s[mode]), s["agent"]) for mode in ("off", "on", "learned")}
+        learned, changes = runs["learned"]
+        draw_fig7(os.path.join(figs, "fig7.png"),
+                  [("learning off", "tab:gray", runs["off"][0]), ("always on", "tab:green", runs["on"][0]),
+                   ("learned switch", "tab:blue", learned)],
+                  learned, changes, s["agent"], 50, f"Fig. 7: territory switch training ({s['learned']})", dpi=90)
 
 if __name__ == "__main__":
     main()
