@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 
 seconds=${1:-600}
 shift || true
-all=(config_yaml config_set policy_file controller_protocol report_aggregator)
+all=(config_yaml config_set policy_file controller_protocol report_aggregator plant_checks)
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
 case "$seconds" in ''|*[!0-9]*) echo "usage: $0 [SECONDS] [TARGET...]  (targets: ${all[*]})" >&2; exit 2 ;; esac

@@ -6,8 +6,8 @@ target_link_libraries(tdswitch_deploy PUBLIC tdswitch_deploy_protocol tdswitch_r
                                       nlohmann_json::nlohmann_json Boost::context)
 
 # The protocols of the nodes as plain classes, without DDS (unit-tested so): what a controller
-# answers, what a switch waits for.
-add_library(tdswitch_deploy_protocol controller_protocol.cpp report_aggregator.cpp)
+# answers, what a switch waits for, what the plant takes.
+add_library(tdswitch_deploy_protocol controller_protocol.cpp report_aggregator.cpp plant_checks.cpp)
 tdswitch_folder_includes(tdswitch_deploy_protocol deploy PUBLIC)
 target_link_libraries(tdswitch_deploy_protocol PUBLIC tdswitch_controllers tdswitch_messages tdswitch_facl
                                                nlohmann_json::nlohmann_json)

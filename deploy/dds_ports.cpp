@@ -4,12 +4,12 @@
 #include <time.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
+#include "deploy/plant_checks.hpp"
 #include "runtime/fixed_rate_loop.hpp"
 
 namespace tdswitch::deploy {
@@ -345,23 +345,8 @@ bool DdsAgentPort::take_commands(const plant::StepMessage& m, std::span<double> 
         return;
       }
       if (!link_.gate_.accept(reader.handle(), info.publication_handle, roles_[a], d)) return;
-      if (!same_run(cmd.run, o.run)) {
-        ++d.wrong_run;
-        return;
-      }
-      if (cmd.episode != m.episode || cmd.step != m.step) {
-        const bool ahead = cmd.episode > m.episode || (cmd.episode == m.episode && cmd.step > m.step);
-        ++(ahead ? d.future : d.stale);
-        return;
-      }
-      if (!pending_[a]) {
-        ++d.duplicate;
-        return;
-      }
-      if (!std::isfinite(cmd.action) || cmd.action < o.action_min || cmd.action > o.action_max) {
-        ++d.invalid;
-        return;
-      }
+      const Expected e{o.run, m.episode, m.step, pending_[a] == 0};
+      if (!count(d, check_command(e, cmd.run, cmd.episode, cmd.step, cmd.action, o.action_min, o.action_max))) return;
       actions[a] = cmd.action;
       held_[a] = cmd.action;
       pending_[a] = 0;
@@ -486,23 +471,8 @@ void DdsAgentPort::finish_episode(int episode, std::span<facl::TdSummary> td) {
           return;
         }
         if (!link_.gate_.accept(reader.handle(), info.publication_handle, roles_[a], d)) return;
-        if (!same_run(r.run, o.run)) {
-          ++d.wrong_run;
-          return;
-        }
-        if (r.episode != episode) {
-          ++(r.episode > episode ? d.future : d.stale);
-          return;
-        }
-        if (!pending_[a]) {
-          ++d.duplicate;
-          return;
-        }
-        if (!std::isfinite(r.td_mean) || !std::isfinite(r.td_std) || r.td_std < 0.0 || r.td_count < 0 ||
-            r.td_count > last_step_ || r.steps != last_step_) {
-          ++d.invalid;
-          return;
-        }
+        const Expected e{o.run, episode, 0, pending_[a] == 0};
+        if (!count(d, check_report(e, r.run, r.episode, r.td_mean, r.td_std, r.td_count, r.steps, last_step_))) return;
         td[a] = {r.td_mean, r.td_std, r.td_count};
         pending_[a] = 0;
         --left;
@@ -548,22 +518,8 @@ void DdsSwitchPort::wait_decisions(int episode, std::span<double> rewards, std::
       }
       if (!link_.gate_.accept(link_.decision_reader_.handle(), info.publication_handle, link_.switch_roles_[a], drops))
         return;
-      if (!same_run(d.run, o.run)) {
-        ++drops.wrong_run;
-        return;
-      }
-      if (d.episode != episode) {
-        ++(d.episode > episode ? drops.future : drops.stale);
-        return;
-      }
-      if (!pending[a]) {
-        ++drops.duplicate;
-        return;
-      }
-      if (!std::isfinite(d.hlp_output) || !std::isfinite(d.hlp_reward)) {
-        ++drops.invalid;
-        return;
-      }
+      const Expected e{o.run, episode, 0, pending[a] == 0};
+      if (!count(drops, check_decision(e, d.run, d.episode, d.hlp_output, d.hlp_reward))) return;
       next[a] = {d.learning_on, d.hlp_output};
       rewards[a] = d.hlp_reward;
       pending[a] = 0;

@@ -24,10 +24,10 @@ endfunction()
 tdswitch_fuzz_target(config_yaml app/config_yaml_fuzz.cpp LINKS tdswitch_app)
 tdswitch_fuzz_target(config_set app/config_set_fuzz.cpp LINKS tdswitch_app)
 tdswitch_fuzz_target(policy_file facl/policy_file_fuzz.cpp LINKS tdswitch_facl)
-# The deployed nodes' protocols without DDS (deploy/ is configured only with TDSWITCH_WITH_DDS). The
-# plant's checks of AgentCommand, EpisodeReport and SwitchDecision samples are inside the DDS ports
-# (deploy/dds_ports.cpp) and have no target.
+# The deployed nodes' protocols without DDS (deploy/ is configured only with TDSWITCH_WITH_DDS): the
+# controller's, the switch's, and the plant's checks of the samples it takes.
 if(TARGET tdswitch_deploy_protocol)
   tdswitch_fuzz_target(controller_protocol deploy/controller_protocol_fuzz.cpp LINKS tdswitch_deploy_protocol)
   tdswitch_fuzz_target(report_aggregator deploy/report_aggregator_fuzz.cpp LINKS tdswitch_deploy_protocol)
+  tdswitch_fuzz_target(plant_checks deploy/plant_checks_fuzz.cpp LINKS tdswitch_deploy_protocol)
 endif()
