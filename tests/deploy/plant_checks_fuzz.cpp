@@ -13,28 +13,17 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <string>
 
 #include "deploy/plant_checks.hpp"
 #include "fuzz/fuzz_check.hpp"
+#include "fuzz/fuzz_values.hpp"
 
 namespace {
 
 using namespace tdswitch::deploy;
 
-double draw_double(FuzzedDataProvider& in) {
-  switch (in.ConsumeIntegralInRange(0, 2)) {
-    case 0: {
-      const auto bits = in.ConsumeIntegral<std::uint64_t>();
-      double v;
-      std::memcpy(&v, &bits, sizeof v);
-      return v;
-    }
-    case 1: return in.ConsumeFloatingPoint<double>();
-    default: return in.ConsumeFloatingPointInRange(-1.5, 1.5);
-  }
-}
+double draw_double(FuzzedDataProvider& in) { return tdswitch::fuzz::draw_double(in, -1.5, 1.5); }
 
 int near(FuzzedDataProvider& in, int expected) {
   if (in.ConsumeBool()) return in.ConsumeIntegral<int>();
@@ -42,7 +31,18 @@ int near(FuzzedDataProvider& in, int expected) {
   return v < INT32_MIN || v > INT32_MAX ? expected : static_cast<int>(v);
 }
 
-std::uint64_t counted(const DropCounters& d) { return d.total(); }
+// The counter of a drop's reason (0 for kTake).
+std::uint64_t counter(const DropCounters& d, Verdict v) {
+  switch (v) {
+    case Verdict::kWrongRun: return d.wrong_run;
+    case Verdict::kStale: return d.stale;
+    case Verdict::kFuture: return d.future;
+    case Verdict::kDuplicate: return d.duplicate;
+    case Verdict::kInvalid: return d.invalid;
+    case Verdict::kTake: break;
+  }
+  return 0;
+}
 
 }  // namespace
 
@@ -100,20 +100,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const DropCounters before = drops;
     const bool take = count(drops, v);
     TDSWITCH_FUZZ_CHECK(take == (v == Verdict::kTake), "count() says take only for kTake");
-    TDSWITCH_FUZZ_CHECK(counted(drops) == counted(before) + (take ? 0 : 1), "one counter per drop");
-    const std::uint64_t* reason = v == Verdict::kWrongRun ? &drops.wrong_run
-                                  : v == Verdict::kStale  ? &drops.stale
-                                  : v == Verdict::kFuture ? &drops.future
-                                  : v == Verdict::kDuplicate ? &drops.duplicate
-                                  : v == Verdict::kInvalid   ? &drops.invalid
-                                                             : nullptr;
-    const std::uint64_t* reason_before = v == Verdict::kWrongRun ? &before.wrong_run
-                                         : v == Verdict::kStale  ? &before.stale
-                                         : v == Verdict::kFuture ? &before.future
-                                         : v == Verdict::kDuplicate ? &before.duplicate
-                                         : v == Verdict::kInvalid   ? &before.invalid
-                                                                    : nullptr;
-    TDSWITCH_FUZZ_CHECK(reason == nullptr || *reason == *reason_before + 1, "the drop counted under its reason");
+    TDSWITCH_FUZZ_CHECK(drops.total() == before.total() + (take ? 0 : 1), "one counter per drop");
+    TDSWITCH_FUZZ_CHECK(take || counter(drops, v) == counter(before, v) + 1, "the drop counted under its reason");
   }
   return 0;
 }

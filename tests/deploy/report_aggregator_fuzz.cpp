@@ -24,24 +24,14 @@
 
 #include "deploy/report_aggregator.hpp"
 #include "fuzz/fuzz_check.hpp"
+#include "fuzz/fuzz_values.hpp"
 
 namespace {
 
 using tdswitch::deploy::ReportAggregator;
 using tdswitch::facl::TdSummary;
 
-double draw_double(FuzzedDataProvider& in) {
-  switch (in.ConsumeIntegralInRange(0, 2)) {
-    case 0: {
-      const auto bits = in.ConsumeIntegral<std::uint64_t>();
-      double v;
-      std::memcpy(&v, &bits, sizeof v);
-      return v;
-    }
-    case 1: return in.ConsumeFloatingPoint<double>();
-    default: return in.ConsumeFloatingPointInRange(-1.0, 1.0);
-  }
-}
+double draw_double(FuzzedDataProvider& in) { return tdswitch::fuzz::draw_double(in, -1.0, 1.0); }
 
 bool same(const TdSummary& a, const TdSummary& b) {
   return std::memcmp(&a.mean, &b.mean, sizeof a.mean) == 0 && std::memcmp(&a.std, &b.std, sizeof a.std) == 0 &&
