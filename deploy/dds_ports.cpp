@@ -32,7 +32,20 @@ int index_of(const std::vector<std::string>& names, const char* name) {
   return -1;
 }
 
-bool same_run(const char* run, const std::string& expected) { return run != nullptr && expected == run; }
+// The roles of `roles` (per agent) whose agent is still `pending` (all if null), each once.
+std::vector<std::string> unique_roles(const std::vector<std::string>& roles, const std::vector<std::uint8_t>* pending) {
+  std::vector<std::string> out;
+  for (size_t a = 0; a < roles.size(); ++a)
+    if ((pending == nullptr || (*pending)[a]) && std::find(out.begin(), out.end(), roles[a]) == out.end())
+      out.push_back(roles[a]);
+  return out;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
 
 void sleep_until_ns(std::int64_t t) {
   timespec ts{static_cast<time_t>(t / 1000000000), static_cast<long>(t % 1000000000)};
@@ -114,9 +127,7 @@ bool PlantLink::wait_matched(nanoseconds timeout) {
 
 std::string PlantLink::lost_roles(const std::vector<std::string>& roles) {
   barrier_.update();
-  std::string out;
-  for (const auto& r : barrier_.missing(roles)) out += (out.empty() ? "" : ", ") + r;
-  return out;
+  return joined(barrier_.missing(roles));
 }
 
 void PlantLink::drop_early() {
@@ -156,21 +167,6 @@ void PlantLink::check_tick(int episode, int step) {
                              options_.run + ", episode " + std::to_string(episode) + ", step " + std::to_string(step) +
                              ")");
 }
-
-namespace {
-std::vector<std::string> unique_roles(const std::vector<std::string>& roles, const std::vector<std::uint8_t>* pending) {
-  std::vector<std::string> out;
-  for (size_t a = 0; a < roles.size(); ++a)
-    if ((pending == nullptr || (*pending)[a]) && std::find(out.begin(), out.end(), roles[a]) == out.end())
-      out.push_back(roles[a]);
-  return out;
-}
-std::string joined(const std::vector<std::string>& names) {
-  std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-}  // namespace
 
 void PlantLink::await_all(runtime::WaitSet& waitset, nanoseconds timeout, int episode, const char* what,
                           const std::vector<std::uint8_t>& pending, const std::vector<std::string>& roles,
@@ -358,9 +354,7 @@ bool DdsAgentPort::take_commands(const plant::StepMessage& m, std::span<double> 
 
 std::string DdsAgentPort::step_timeout_error(const plant::StepMessage& m) {
   const auto& o = link_.options_;
-  std::string who;
-  for (size_t a = 0; a < pending_.size(); ++a)
-    if (pending_[a]) who += (who.empty() ? "" : ", ") + roles_[a];
+  const std::string who = joined(unique_roles(roles_, &pending_));
   const std::string lost = link_.lost_roles(roles_);
   return (lost.empty() ? "no valid command from " + who : "lost participant " + lost) + " within " +
          std::to_string(seconds(o.step_timeout)).substr(0, 4) + " s" +

@@ -3,9 +3,9 @@
 #include <cmath>
 
 namespace tdswitch::deploy {
-namespace {
-
 bool same_run(const char* run, const std::string& expected) { return run != nullptr && expected == run; }
+
+namespace {
 
 // The run, then the position (episode, step) against the expected one, then a duplicate: the order
 // in which the plant has always counted.

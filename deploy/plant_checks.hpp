@@ -13,6 +13,9 @@ namespace tdswitch::deploy {
 // Why a sample is dropped, or kTake.
 enum class Verdict { kTake, kWrongRun, kStale, kFuture, kDuplicate, kInvalid };
 
+// A sample's run id (null: none) is the expected one.
+bool same_run(const char* run, const std::string& expected);
+
 // Counts a drop in `d`; true for kTake.
 bool count(DropCounters& d, Verdict v);
 
