@@ -8,7 +8,7 @@ add_custom_target(tdswitch_source_commit
 
 # In-process experiments, configuration, run outputs, evaluation.
 add_library(tdswitch_app ${TDSWITCH_COMMIT_CPP} config.cpp run_output.cpp progress.cpp experiments.cpp evaluation.cpp cross_evaluation.cpp parallel_runs.cpp settings.cpp
-  game_setup.cpp components.cpp calibration.cpp checkpoints.cpp node_setup.cpp reproduce.cpp)
+  game_setup.cpp components.cpp calibration.cpp checkpoints.cpp node_setup.cpp reproduce.cpp segment_judgement.cpp)
 tdswitch_folder_includes(tdswitch_app app PUBLIC)
 add_dependencies(tdswitch_app tdswitch_source_commit)
 target_link_libraries(tdswitch_app

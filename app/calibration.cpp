@@ -21,7 +21,8 @@ constexpr std::uint64_t kCalibrationSeed = 0x7d5c;
 // Plays `agents` (the calibration's own copies: learning moves them); appends every agent's TD std
 // to `stds` and each switch unit's view of the statistics to `seen`.
 void play(const GameSetup& setup, std::vector<controllers::LlpAgent>& agents, bool learning, int episodes,
-          const Config& config, std::vector<double>& stds, std::vector<facl::TdSummary>& seen) {
+          const Config& config, std::vector<double>& stds, std::vector<facl::TdSummary>& seen,
+          std::vector<std::uint8_t>& success) {
   const auto names = setup.game->agent_names();
   const int n = static_cast<int>(names.size());
   InProcessAgents port(agents, setup.game->observation_size());
@@ -34,12 +35,19 @@ void play(const GameSetup& setup, std::vector<controllers::LlpAgent>& agents, bo
   std::vector<facl::TdSummary> td;
   for (int e = 0; e < episodes; ++e) {
     td.clear();
+    bool all = true;
     for (const auto& r : driver.play_episode()) {
       stds.push_back(r.td.std);
       td.push_back(r.td);
+      all = all && r.success;
+      if (!team) success.push_back(r.success ? 1 : 0);
     }
-    if (team) seen.push_back(learning_switch::combine_td(td, combine));
-    else seen.insert(seen.end(), td.begin(), td.end());
+    if (team) {
+      seen.push_back(learning_switch::combine_td(td, combine));
+      success.push_back(all ? 1 : 0);
+    } else {
+      seen.insert(seen.end(), td.begin(), td.end());
+    }
   }
 }
 
@@ -57,12 +65,15 @@ LlpCalibration calibrate_llp(const GameSetup& setup, const std::vector<controlle
   }
   std::vector<double> stds, ignored;
   std::vector<facl::TdSummary> seen;
-  play(setup, copies, false, c.episodes, config, stds, seen);
+  std::vector<std::uint8_t> success, ignored_success;
+  play(setup, copies, false, c.episodes, config, stds, seen, success);
+  c.greedy_success = static_cast<double>(std::count(success.begin(), success.end(), 1)) /
+                     static_cast<double>(std::max<std::size_t>(1, success.size()));
   c.median_td_std = learning_switch::median_of(stds);
   if (!(c.median_td_std > 0)) throw RunError("switch calibration: the median TD std is 0; cannot scale the switch");
   c.off = learning_switch::calibrate_td(seen);
   seen.clear();
-  play(setup, copies, true, c.episodes, config, ignored, seen);
+  play(setup, copies, true, c.episodes, config, ignored, seen, ignored_success);
   c.on = learning_switch::calibrate_td(seen);
   return c;
 }

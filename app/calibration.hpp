@@ -22,6 +22,7 @@ struct LlpCalibration {
   int episodes = 0;
   double median_td_std = 0.0;  // over every agent's episodes, learning off
   learning_switch::TdCalibration off, on;  // of what each switch unit sees (switch.scope, switch.team_combine)
+  double greedy_success = 0.0;  // the share of greedy episodes each switch unit saw succeed (team: every agent)
 };
 
 // Plays switch.calibration_episodes episodes greedily and as many learning, in setup.nominal.

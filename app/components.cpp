@@ -26,12 +26,23 @@ facl::PolicyFile policy_file_of(const std::string& kind, const std::vector<std::
 
 // The reward scales, and the calibrated TD scales of both modes (used by input or reward "scaled").
 std::vector<std::pair<std::string, double>> hlp_meta(const SwitchParams& p) {
-  std::vector<std::pair<std::string, double>> meta{{"a", p.a}, {"d", p.d}};
+  // What the HLP's two inputs are (SwitchInputKind): a file trained on one kind is refused for another.
+  std::vector<std::pair<std::string, double>> meta{{"a", p.a}, {"d", p.d}, {"input", static_cast<double>(p.input)}};
   for (const auto& [mode, t] : {std::pair{"off", &p.scale_off}, std::pair{"on", &p.scale_on}})
     for (const auto& [what, v] : {std::pair{"mean_median", t->mean_median}, std::pair{"mean_spread", t->mean_spread},
                                   std::pair{"std_median", t->std_median}, std::pair{"std_spread", t->std_spread}})
       meta.emplace_back(fmt::format("{}_{}", mode, what), v);
   return meta;
+}
+
+const char* input_name(int kind) {
+  switch (static_cast<learning_switch::SwitchInputKind>(kind)) {
+    case learning_switch::SwitchInputKind::kLevel: return "level";
+    case learning_switch::SwitchInputKind::kChange: return "change";
+    case learning_switch::SwitchInputKind::kScaled: return "scaled";
+    case learning_switch::SwitchInputKind::kOutcome: return "outcome";
+  }
+  return "unknown";
 }
 
 bool has_meta(const facl::PolicyFile& f, const std::string& key) {
@@ -56,12 +67,17 @@ SwitchParams switch_params_from(const Config& c) {
   p.cost_on = c.real("switch.cost_on");
   p.filter = c.real("switch.filter");
   p.min_on = static_cast<int>(c.integer("switch.min_on"));
-  p.input = c.choice("switch.input") == "change" ? learning_switch::SwitchInputKind::kChange
-                                                 : learning_switch::SwitchInputKind::kLevel;
+  const std::string& input = c.choice("switch.input");
+  p.input = input == "change"    ? learning_switch::SwitchInputKind::kChange
+            : input == "outcome" ? learning_switch::SwitchInputKind::kOutcome
+                                 : learning_switch::SwitchInputKind::kLevel;
+  p.outcome_window = static_cast<int>(c.integer("switch.outcome_window"));
+  p.failure_cost = c.real("switch.failure_cost");
   p.baseline = c.real("switch.baseline");
   const std::string& reward = c.choice("switch.reward");
   p.reward = reward == "scaled"    ? learning_switch::SwitchRewardKind::kScaled
              : reward == "anomaly" ? learning_switch::SwitchRewardKind::kAnomaly
+             : reward == "outcome" ? learning_switch::SwitchRewardKind::kOutcome
                                    : learning_switch::SwitchRewardKind::kTd;
   p.explore_floor = c.real("switch.explore_floor");
   p.scaled_a = c.real("switch.scaled_a");
@@ -93,6 +109,8 @@ std::vector<facl::FuzzyPartition> switch_inputs_from(const Config& c, double mu_
     const double r = c.real("switch.change_range");
     return {facl::FuzzyPartition(-r, r, k), facl::FuzzyPartition(-r, r, k)};
   }
+  if (c.choice("switch.input") == "outcome")  // the failure ratio, the filtered TD std
+    return {facl::FuzzyPartition(0.0, 1.0, k), facl::FuzzyPartition(0.0, sigma_max, k)};
   return {facl::FuzzyPartition(-mu_range, mu_range, k), facl::FuzzyPartition(0.0, sigma_max, k)};
 }
 
@@ -160,8 +178,20 @@ std::vector<std::unique_ptr<LearningSwitch>> load_hlp(const fs::path& path, cons
     throw facl::PolicyFileError(fmt::format("policy file {}: holds '{}', expected '{}'", source, file.kind, kind));
   params.a = file.meta_value("a", source);
   params.d = file.meta_value("d", source);
+  // Files written before the input kind was recorded were all trained on kLevel or kChange inputs.
+  const auto trained_input = has_meta(file, "input") ? static_cast<int>(file.meta_value("input", source)) : -1;
+  const auto input = static_cast<int>(params.input);
+  const bool td_only = params.input == learning_switch::SwitchInputKind::kLevel ||
+                       params.input == learning_switch::SwitchInputKind::kChange;
+  if (trained_input >= 0 ? trained_input != input : !td_only)
+    throw facl::PolicyFileError(fmt::format("policy file {}: the HLP was trained with switch.input={}, this run has "
+                                            "switch.input={} (give the same switch.input, e.g. --config "
+                                            "app/configs/td-switch.yaml for a TD-only switch)", source,
+                                            trained_input >= 0 ? input_name(trained_input) : "level or change",
+                                            input_name(input)));
   const bool scaled = params.input == learning_switch::SwitchInputKind::kScaled ||
-                      params.reward != learning_switch::SwitchRewardKind::kTd;
+                      params.reward == learning_switch::SwitchRewardKind::kScaled ||
+                      params.reward == learning_switch::SwitchRewardKind::kAnomaly;
   if (scaled && !has_meta(file, "off_std_spread"))
     throw facl::PolicyFileError(fmt::format("policy file {}: switch.input or switch.reward is 'scaled', but the file "
                                             "has no calibrated TD scales (was it trained with them?)", source));

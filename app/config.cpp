@@ -227,19 +227,26 @@ const std::vector<KeySpec>& config_schema() {
       integer_key("env.seed", 0, 0, 9.0e18, "random schedule seed; 0 = derived from the run seed"),
       // The learning switch (SPEC section 4).
       choice_key("switch.mode", "learned",
-                 {"learned", "off", "on", "threshold", "oracle", "scaled-threshold", "cusum", "page-hinkley", "adwin"},
+                 {"learned", "off", "on", "threshold", "oracle", "scaled-threshold", "cusum", "page-hinkley", "adwin",
+                  "success-threshold"},
                  "learned: the HLP decides; off: LLP learning never; on: always; threshold: on while the "
                  "filtered TD std exceeds switch.threshold; oracle: on for the first switch.min_on episodes "
                  "after each scheduled change (a reference that knows the schedule); change detectors, "
                  "calibrated on the LLP, each on for switch.detector_span episodes when it fires: "
                  "scaled-threshold (filtered TD std > switch.scaled_threshold x calibrated median), cusum, "
                  "page-hinkley (on the TD std standardised by the calibrated median and spread), adwin "
-                 "(on the raw TD std)"),
+                 "(on the raw TD std); success-threshold: on while the success ratio of the last "
+                 "switch.success_window episodes is below the LLP's calibrated greedy success minus "
+                 "switch.success_margin"),
       territory(choice_key("switch.scope", "team", {"agent", "team"},
                  "agent: one switch per agent (paper); team: one switch for all agents (hallway)"), "agent"),
       choice_key("switch.team_combine", "mean", {"mean", "worst"},
                  "team switch input: the agents' TD statistics averaged, or those of the agent with the largest std"),
       real_key("switch.threshold", 0.12, 0, 1e6, "threshold baseline: learning on while the filtered TD std exceeds it"),
+      // Tuned on the LLPs of pretraining seeds 1-5 for its own best success (docs/switch.md).
+      integer_key("switch.success_window", 20, 1, 100000, "success-threshold: episodes of the success ratio"),
+      real_key("switch.success_margin", 0.1, 0, 1,
+               "success-threshold: on while the success ratio is below the calibrated greedy success minus this"),
       // Change-detector baselines (SPEC section 4; laws in switch/change_detectors.hpp).
       integer_key("switch.detector_span", 20, 1, 1e9,
                   "change detectors: learning episodes after an alarm; the detector is frozen during them "
@@ -267,7 +274,7 @@ const std::vector<KeySpec>& config_schema() {
       real_key("switch.sigma_max", 0.3, 0, 1e6, "HLP TD-std input range [0, max]", true),
       real_key("switch.a", 0.01, 0, 1e6, "reward (18) scale of the TD mean", true),
       real_key("switch.d", 0.05, 0, 1e6, "reward (18) scale of the TD std", true),
-      territory(real_key("switch.cost_on", 0, 0, 1e6, "cost subtracted from the reward of a learning episode "
+      territory(real_key("switch.cost_on", 0.1, 0, 1e6, "cost subtracted from the reward of a learning episode "
                          "(territory: 1.5)"), "1.5"),
       territory(real_key("switch.filter", 0.5, 0, 0.999, "exponential TD filter factor lambda; 0 = off (territory: 0.95)"),
                 "0.95"),
@@ -275,15 +282,21 @@ const std::vector<KeySpec>& config_schema() {
                   "learned and threshold switches: once learning is switched on it stays on for at least this "
                   "many episodes (a learning span; 1 = decide every episode; territory: 100); oracle: the span "
                   "after each change"), "100"),
-      territory(choice_key("switch.input", "level", {"level", "change", "scaled"},
+      territory(choice_key("switch.input", "outcome", {"level", "change", "scaled", "outcome"},
                  "what the HLP (and threshold) sees: level: the filtered TD mean and std; change: their z-scores "
                  "(switch.filter-filtered minus a switch.baseline-filtered baseline, over its spread; territory); scaled: the "
-                 "filtered TD mean and std in units of the LLP's calibrated spread, per mode (learning on or off)"),
+                 "filtered TD mean and std in units of the LLP's calibrated spread, per mode (learning on or off); "
+                 "outcome: the failure ratio of the last switch.outcome_window episodes and the filtered TD std "
+                 "(hallway default; app/configs/td-switch.yaml restores level)"),
                 "change"),
-      choice_key("switch.reward", "td", {"td", "scaled", "anomaly"},
+      territory(choice_key("switch.reward", "outcome", {"td", "scaled", "anomaly", "outcome"},
                  "td: reward (18) on the raw TD statistics (scales switch.a, switch.d); scaled: on the standardised "
                  "ones (scales switch.scaled_a, switch.scaled_d; needs switch.calibrate); anomaly: scaled, but a "
-                 "learning episode is not charged for its TD std (learning pays while the std is anomalous)"),
+                 "learning episode is not charged for its TD std (learning pays while the std is anomalous); outcome: "
+                 "1 for a success (minus switch.cost_on when learning), -switch.failure_cost for a failure played "
+                 "greedily, -switch.cost_on for one played learning (hallway default)"), "td"),
+      integer_key("switch.outcome_window", 10, 1, 100000, "switch.input=outcome: episodes of the failure ratio"),
+      real_key("switch.failure_cost", 1, 0, 1e6, "switch.reward=outcome: charge of a failure played with learning off"),
       real_key("switch.explore_floor", 0, 0, 0.49,
                "bernoulli rule in switch training: the probability of either decision is at least this"),
       real_key("switch.scaled_a", 3, 0, 1e6, "switch.reward=scaled: scale of the standardised TD mean", true),

@@ -11,6 +11,7 @@
 #include "app/experiments.hpp"
 #include "app/parallel_runs.hpp"
 #include "app/run_output.hpp"
+#include "app/segment_judgement.hpp"
 #include "app/spread.hpp"
 
 namespace tdswitch::app {
@@ -19,8 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr int kReactionEpisodes = 20;
-constexpr double kBreaking = 0.95;
+constexpr int kReactionEpisodes = kCriteria.reaction_episodes;
+constexpr double kBreaking = kCriteria.breaking;
 
 using Job = CrossEvaluationJob;
 
@@ -47,34 +48,6 @@ const DeploymentSchedule& schedule_named(const std::string& name, const std::str
   throw ConfigError(fmt::format("evaluate: --schedules: '{}' is not a {} schedule ({})", name, game, known));
 }
 
-// Per change of one run: the segment's success, first failure and first learning (over the agents).
-struct Segment {
-  double success = 1;
-  std::optional<int> first_failure, first_learning;
-};
-
-std::vector<Segment> segments_of(const json& summary) {
-  std::vector<Segment> out;
-  for (const auto& c : summary["changes"]) {
-    Segment s;
-    bool first = true;
-    for (const auto& [name, a] : c["agents"].items()) {
-      if (first) s.success = a["segment_success"].get<double>();
-      first = false;
-      if (!a["first_failure"].is_null()) {
-        const int f = a["first_failure"].get<int>();
-        if (!s.first_failure || f < *s.first_failure) s.first_failure = f;
-      }
-      if (!a["first_learning"].is_null()) {
-        const int l = a["first_learning"].get<int>();
-        if (!s.first_learning || l < *s.first_learning) s.first_learning = l;
-      }
-    }
-    out.push_back(s);
-  }
-  return out;
-}
-
 json read_json(const fs::path& p) {
   std::ifstream in(p);
   return json::parse(in);
@@ -85,7 +58,9 @@ struct Tally {
   std::vector<double> success, learning;  // per run; learning as a fraction of episodes
   int breaking = 0, reacted = 0, zero_with_breaking = 0, runs_with_breaking = 0;
   std::vector<double> learning_without_breaking;
+  SegmentTally segments;
   void add(const Tally& o) {
+    segments.add(o.segments);
     success.insert(success.end(), o.success.begin(), o.success.end());
     learning.insert(learning.end(), o.learning.begin(), o.learning.end());
     learning_without_breaking.insert(learning_without_breaking.end(), o.learning_without_breaking.begin(),
@@ -103,7 +78,8 @@ struct Tally {
             {"reacted_within_20", reacted},
             {"runs_with_breaking_change", runs_with_breaking},
             {"never_on_with_breaking_change", zero_with_breaking},
-            {"learning_fraction_without_breaking_change", app::to_json(spread(learning_without_breaking))}};
+            {"learning_fraction_without_breaking_change", app::to_json(spread(learning_without_breaking))},
+            {"segments", segments.to_json()}};
   }
 };
 
@@ -111,15 +87,19 @@ std::string pct(int a, int b) { return b ? fmt::format("{}/{} ({:.0f} %)", a, b,
 
 std::string row(const std::string& head, const Tally& t) {
   const Spread s = spread(t.success), l = spread(t.learning), n = spread(t.learning_without_breaking);
-  return fmt::format("| {} | {} | {:.3f} ({:.3f}-{:.3f}) | {:.2f} % | {} | {} | {} |\n", head, t.success.size(), s.mean,
-                     s.min, s.max, 100 * l.mean, pct(t.reacted, t.breaking),
+  const SegmentTally& g = t.segments;
+  return fmt::format("| {} | {} | {:.3f} ({:.3f}-{:.3f}) | {:.2f} % | {} | {} | {} | {} | {} | {}/{} | {} |\n", head,
+                     t.success.size(), s.mean, s.min, s.max, 100 * l.mean, pct(t.reacted, t.breaking),
                      t.runs_with_breaking ? fmt::format("{}/{}", t.zero_with_breaking, t.runs_with_breaking) : "-",
-                     n.n ? fmt::format("{:.2f} % ({} runs)", 100 * n.mean, n.n) : "-");
+                     n.n ? fmt::format("{:.2f} % ({} runs)", 100 * n.mean, n.n) : "-", g.segments, g.collapses,
+                     g.shortfalls_breaking, g.breaking_segments, g.shortfalls - g.shortfalls_breaking, g.stuck);
 }
 
 const char* kHeader =
     "| {} | runs | success mean (min-max) | learning fraction | reacted within 20 episodes / breaking changes | "
-    "never on / runs with a breaking change | learning fraction without a breaking change |\n|---|---|---|---|---|---|---|\n";
+    "never on / runs with a breaking change | learning fraction without a breaking change | segments | collapses | "
+    "shortfalls / segments after a breaking change | shortfalls elsewhere | stuck |\n"
+    "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 
 std::string join(const std::vector<std::int64_t>& v) { return fmt::format("{}", fmt::join(v, ",")); }
 
@@ -230,7 +210,9 @@ CrossEvaluationPlan plan_cross_evaluation(const CrossEvaluationRequest& r) {
           if (!r.train_llps.empty())
             for (auto s : r.switch_seeds) add("learned", fmt::format("multi-st{}", s), hlp_of(multi, s));
         }
+        // The segment judgement compares every mode with `off` and `on` of the same LLP and seed.
         if (std::find(r.modes.begin(), r.modes.end(), "off") == r.modes.end()) add("off", "off", std::nullopt);
+        if (std::find(r.modes.begin(), r.modes.end(), "on") == r.modes.end()) add("on", "on", std::nullopt);
       }
     }
   }
@@ -261,9 +243,12 @@ json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluati
   const auto& deploy = plan.deploy;
   const int count = static_cast<int>(plan.pretrain.size() + plan.train.size() + plan.deploy.size());
   // Score every run against the `off` run of the same LLP, schedule and seed.
-  std::map<std::tuple<std::int64_t, std::string, std::int64_t>, std::vector<Segment>> off;
-  for (const auto& j : deploy)
+  std::map<std::tuple<std::int64_t, std::string, std::int64_t>, std::vector<SegmentView>> off, on;
+  for (const auto& j : deploy) {
     if (j.label == "off") off[{j.llp, j.schedule, j.seed}] = segments_of(read_json(j.run.out / "summary.json"));
+    if (j.label == "on") on[{j.llp, j.schedule, j.seed}] = segments_of(read_json(j.run.out / "summary.json"));
+  }
+  json bad_segments = json::array();
   auto group_of = [](const std::string& label) {
     if (label.rfind("learned-st", 0) == 0) return std::string("learned");
     if (label.rfind("multi-st", 0) == 0) return std::string("learned, multi-LLP");
@@ -280,6 +265,8 @@ json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluati
     const auto segs = segments_of(s);
     const auto& ref = off.at({j.llp, j.schedule, j.seed});
     Tally t;
+    judge_run(segs, ref, on.at({j.llp, j.schedule, j.seed}),
+              {{"llp", j.llp}, {"schedule", j.schedule}, {"label", j.label}, {"seed", j.seed}}, t.segments, bad_segments);
     const double episodes = s["team"]["episodes"].get<double>();
     const int learning = s["team"]["learning_episodes"].get<int>();
     t.success.push_back(s["team"]["success_overall"].get<double>());
@@ -302,7 +289,8 @@ json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluati
     if (g != j.label) per_switch[{j.llp, j.label}].add(t);
     runs.push_back({{"llp", j.llp}, {"schedule", j.schedule}, {"label", j.label}, {"seed", j.seed},
                     {"success", t.success[0]}, {"learning_episodes", learning}, {"breaking_changes", t.breaking},
-                    {"reacted", t.reacted}, {"out", j.run.out.lexically_relative(r.out).generic_string()}});
+                    {"reacted", t.reacted}, {"segments", t.segments.to_json()},
+                    {"out", j.run.out.lexically_relative(r.out).generic_string()}});
   }
 
   json out{{"game", game},
@@ -313,12 +301,17 @@ json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluati
            {"modes", r.modes},
            {"train_llps", r.train_llps},
            {"wall_time_s", wall},
-           {"runs", runs}};
+           {"runs", runs},
+           {"bad_segments", bad_segments}};
   std::string md = fmt::format("# Cross-LLP evaluation: {}\n\n", game);
   md += fmt::format(
       "Pretraining seeds {}; switch-training seeds {}; deployment seeds {}; schedules {}.{} A change is *breaking* "
       "when the `off` run of the same LLP and seed succeeds less than 95 % of its segment; it is *reacted to* when "
-      "learning goes on at most {} episodes after the segment's first failure.\n\n",
+      "learning goes on at most {} episodes after the segment's first failure. Segment by segment, the *tail* is the "
+      "success over a segment's last 100 episodes; against `off` and `on` of the same LLP and seed, a *collapse* is a "
+      "tail more than 0.05 below both, a *shortfall* more than 0.05 below the better, and a segment is *stuck* when its "
+      "tail is under 0.5 with learning off in each of its last 20 episodes. Every such segment is listed at the end "
+      "and in the JSON (`bad_segments`).\n\n",
       join(r.pretrain_seeds), join(r.switch_seeds), join(r.seeds), fmt::join(r.schedules, ", "),
       r.train_llps.empty() ? "" : fmt::format(" The multi-LLP switch was trained over LLPs {}.", join(r.train_llps)),
       kReactionEpisodes);
@@ -362,6 +355,21 @@ json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluati
       md += row(fmt::format("{} / {}", key.first, key.second), t);
       out["per_switch"][std::to_string(key.first)][key.second] = t.to_json();
     }
+  }
+  md += "\n## Collapsed, stuck and short segments\n\n";
+  if (bad_segments.empty()) md += "None.\n";
+  else
+    md += "| LLP | schedule | run | seed | segment (first episode) | tail | off | on | off's segment success | verdict | "
+          "learning in its last 20 |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& b : bad_segments) {
+    std::string verdict;
+    for (const char* what : {"collapse", "shortfall", "stuck"})
+      if (b[what].get<bool>()) verdict += (verdict.empty() ? "" : ", ") + std::string(what);
+    md += fmt::format("| {} | {} | {} | {} | {} ({}) | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {} | {} |\n", b["llp"].get<std::int64_t>(),
+                      b["schedule"].get<std::string>(), b["label"].get<std::string>(), b["seed"].get<std::int64_t>(),
+                      b["segment"].get<int>(), b["episode"].get<int>(), b["tail"].get<double>(), b["off_tail"].get<double>(),
+                      b["on_tail"].get<double>(), b["off_segment_success"].get<double>(), verdict,
+                      b["learning_in_last20"].get<int>());
   }
   md += fmt::format("\nWall time {:.0f} s ({} runs, {} threads).\n", wall, count, r.jobs);
   write_file_atomically(r.out / "cross_evaluation.json", out.dump(2) + "\n");

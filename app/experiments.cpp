@@ -27,6 +27,7 @@
 #include "plant/scripted_opponents.hpp"
 #include "plant/territory.hpp"
 #include "switch/learning_switch.hpp"
+#include "app/segment_judgement.hpp"
 #include "switch/team.hpp"
 
 extern char** environ;
@@ -40,10 +41,10 @@ using learning_switch::LearningSwitch;
 using learning_switch::SwitchParams;
 
 constexpr double kRecovered = 0.95;
-// A change breaks the policy when it succeeds less often than this with learning off.
-constexpr double kBreakingSuccess = 0.95;
-// A switch reacts to a breaking change when learning goes on within this many episodes of the first failure.
-constexpr int kReactionEpisodes = 20;
+// The evaluation's criteria (app/segment_judgement.hpp): a breaking change, a reaction, a stuck segment.
+constexpr double kBreakingSuccess = kCriteria.breaking;
+constexpr int kReactionEpisodes = kCriteria.reaction_episodes;
+constexpr int kStuckWindow = kCriteria.stuck_window;
 
 // ---- Building the components from the configuration -------------------------------------------
 
@@ -204,6 +205,10 @@ json change_summary(const plant::EnvironmentSchedule& schedule, const History& h
       const int tail_begin = std::max(begin, end - plant::kSuccessWindow + 1);
       for (int e = tail_begin; e <= end; ++e) tail += h.success[a][static_cast<size_t>(e - 1)];
       agent["last100_success"] = static_cast<double>(tail) / (end - tail_begin + 1);
+      // A switch is *stuck* in a failing segment that it leaves with learning off (app/segment_judgement).
+      int late_learning = 0;
+      for (int e = std::max(begin, end - kStuckWindow + 1); e <= end; ++e) late_learning += h.learning[a][static_cast<size_t>(e - 1)];
+      agent["last20_learning_episodes"] = late_learning;
       // Back at 0.95: the ratio over the last 100 episodes, after it first fell below 0.95 in this
       // segment; the change episode itself when it never fell.
       const std::optional<int> back = dipped ? recovered : std::optional<int>(begin);
@@ -599,14 +604,16 @@ class ExperimentRun {
   struct SwitchScales {
     double mu_range, sigma_max, threshold;
     learning_switch::TdCalibration td{};
+    double success_level = 0;  // success-threshold: the calibrated greedy success minus the margin
   };
   SwitchScales switch_scales(std::vector<controllers::LlpAgent>& agents, SwitchParams& params, json& summary) {
     const auto& sw = settings_.switch_;
     SwitchScales scales{sw.mu_range, sw.sigma_max, sw.threshold};
-    const bool detector = sw.mode == SwitchMode::kDetector;
+    const bool detector = sw.mode == SwitchMode::kDetector || sw.mode == SwitchMode::kSuccessThreshold;
     if (!sw.calibration.calibrate && !detector) return scales;
     const LlpCalibration cal = calibrate_llp(setup_, agents, config_);
     scales.td = cal.off;
+    scales.success_level = cal.greedy_success - sw.success_margin;
     summary["calibration"] = calibration_json(cal);
     if (!sw.calibration.calibrate) return scales;  // the detectors' calibration only
     const double median = cal.median_td_std;
@@ -622,7 +629,7 @@ class ExperimentRun {
   }
 
   static json calibration_json(const LlpCalibration& cal) {
-    json j{{"episodes", cal.episodes}, {"median_td_std", cal.median_td_std}};
+    json j{{"episodes", cal.episodes}, {"median_td_std", cal.median_td_std}, {"greedy_success", cal.greedy_success}};
     for (const auto& [mode, t] : {std::pair{"off", &cal.off}, std::pair{"on", &cal.on}})
       j["td_scale_" + std::string(mode)] = {{"mean_median", t->mean_median}, {"mean_spread", t->mean_spread},
                                             {"std_median", t->std_median}, {"std_spread", t->std_spread}};
@@ -645,6 +652,9 @@ class ExperimentRun {
         policies.push_back(std::make_unique<learning_switch::ThresholdSwitch>(scales.threshold, params));
       } else if (mode == "oracle") {
         policies.push_back(std::make_unique<learning_switch::OracleSwitch>(params));
+      } else if (mode == "success-threshold") {
+        policies.push_back(std::make_unique<learning_switch::SuccessThresholdSwitch>(
+            scales.success_level, settings_.switch_.success_window, params));
       } else if (learning_switch::is_detector_mode(mode)) {
         policies.push_back(learning_switch::make_detector_switch(mode, scales.td, detector_params_from(config_), params));
       } else {
@@ -903,7 +913,7 @@ class ExperimentRun {
       }
     }
     // The threshold baseline's absolute level; the detectors calibrate on the LLP.
-    const SwitchScales scales = learning_switch::is_detector_mode(mode)
+    const SwitchScales scales = learning_switch::is_detector_mode(mode) || mode == "success-threshold"
                                     ? switch_scales(agents, params, summary)
                                     : SwitchScales{0, 0, settings_.switch_.threshold};
     std::vector<LearningSwitch*> learned;

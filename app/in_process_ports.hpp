@@ -2,6 +2,7 @@
 // The episode driver's ports in one process: they call the LLP agents and learning switches
 // directly. This is the fast path that trains for tens of thousands of episodes.
 #include <functional>
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <span>
@@ -112,7 +113,10 @@ class InProcessSwitches final : public plant::SwitchPort {
   void decide(const plant::SwitchInput& in, std::span<double> rewards, std::span<plant::SwitchDecision> next) override {
     for (size_t s = 0; s < switches_.size(); ++s) {
       const facl::TdSummary td = team() ? learning_switch::combine_td(in.td, combine_) : in.td[s];
-      const auto step = switches_[s]->after_episode(td, in.period_ends);
+      // A team's episode succeeds when it succeeded for every agent.
+      const bool success = team() ? std::all_of(in.results.begin(), in.results.end(), [](const auto& r) { return r.success; })
+                                  : in.results[s].success;
+      const auto step = switches_[s]->after_episode({td, success}, in.period_ends);
       for (int a = 0; a < agents_; ++a)
         if (team() || static_cast<size_t>(a) == s) rewards[a] = step.reward;
       broadcast(s, step.next, next);

@@ -10,6 +10,7 @@ SwitchMode mode_of(const std::string& mode) {
   if (mode == "on") return SwitchMode::kOn;
   if (mode == "threshold") return SwitchMode::kThreshold;
   if (mode == "oracle") return SwitchMode::kOracle;
+  if (mode == "success-threshold") return SwitchMode::kSuccessThreshold;
   return SwitchMode::kDetector;  // the config allows nothing else (learning_switch::is_detector_mode)
 }
 
@@ -38,7 +39,10 @@ ExperimentSettings experiment_settings(const Config& c, const Experiment& experi
                                c.real("switch_train.validation_learning_cost"),
                                c.real("switch_train.validation_reaction_weight")};
   s.switch_.mode = mode_of(c.choice("switch.mode"));
-  s.switch_.scaled = c.choice("switch.input") == "scaled" || c.choice("switch.reward") != "td";
+  s.switch_.scaled = c.choice("switch.input") == "scaled" || c.choice("switch.reward") == "scaled" ||
+                     c.choice("switch.reward") == "anomaly";
+  s.switch_.success_window = static_cast<int>(c.integer("switch.success_window"));
+  s.switch_.success_margin = c.real("switch.success_margin");
   s.switch_.mu_range = c.real("switch.mu_range");
   s.switch_.sigma_max = c.real("switch.sigma_max");
   s.switch_.threshold = c.real("switch.threshold");

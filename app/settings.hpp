@@ -10,7 +10,7 @@
 
 namespace tdswitch::app {
 
-enum class SwitchMode { kLearned, kOff, kOn, kThreshold, kOracle, kDetector };
+enum class SwitchMode { kLearned, kOff, kOn, kThreshold, kOracle, kDetector, kSuccessThreshold };
 
 struct CalibrationSettings {
   bool calibrate = true;
@@ -44,6 +44,8 @@ struct ExperimentSettings {
     SwitchMode mode = SwitchMode::kLearned;
     bool scaled = false;  // input or reward in units of the calibrated spread: needs both modes' scales
     double mu_range = 0, sigma_max = 0, threshold = 0;  // uncalibrated input ranges; the threshold's level
+    int success_window = 0;  // success-threshold: its window, and its level below the greedy success
+    double success_margin = 0;
     CalibrationSettings calibration;
   } switch_;
   double territory_steer_max = 0;  // the scripted opponents' steering limit

@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
     if (plant.configure() == deploy::NodeResult::kInterrupted) throw app::Interrupted("interrupted");
     request.remote_agents = &plant.agents();
     request.remote_switches = &plant.switches();
-    request.on_episode = [&](std::span<const plant::EpisodeRecord> records) { plant.publish_results(records); };
+    request.on_episode = [&](std::span<const plant::EpisodeRecord>) { plant.after_episode(); };
 
     std::string failure;
     try {

@@ -28,8 +28,8 @@ class CheckpointedSwitch final : public learning_switch::SwitchPolicy {
   CheckpointedSwitch(learning_switch::SwitchPolicy& inner, app::NodeCheckpoints* checkpoints, int episode)
       : inner_(inner), checkpoints_(checkpoints), episode_(episode) {}
   learning_switch::Decision first_decision() override { return inner_.first_decision(); }
-  learning_switch::SwitchStep after_episode(const facl::TdSummary& td, bool period_ends) override {
-    const auto step = inner_.after_episode(td, period_ends);
+  learning_switch::SwitchStep after_episode(const learning_switch::EpisodeSummary& episode, bool period_ends) override {
+    const auto step = inner_.after_episode(episode, period_ends);
     ++episode_;
     if (checkpoints_) checkpoints_->episode_done(episode_, state());
     return step;

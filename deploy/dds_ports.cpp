@@ -75,7 +75,9 @@ PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, 
       command_topic_(make_topic<tdswitch_msg_AgentCommand>(participant, step_qos(options_), options_.period)),
       report_topic_(make_topic<tdswitch_msg_EpisodeReport>(participant)),
       decision_topic_(make_topic<tdswitch_msg_SwitchDecision>(participant)),
+      result_topic_(make_topic<tdswitch_msg_EpisodeResult>(participant)),
       start_writer_(make_writer(publisher_, start_topic_)),
+      result_writer_(make_writer(publisher_, result_topic_)),
       decision_reader_(subscriber_, decision_topic_, deep(TopicKind::kSwitchDecision, Pacing::kLockstep, {}, 8)),
       commands_(participant),
       reports_(participant),
@@ -493,6 +495,25 @@ void DdsSwitchPort::first_decisions(std::span<plant::SwitchDecision> next) {
 
 void DdsSwitchPort::decide(const plant::SwitchInput& input, std::span<double> rewards,
                            std::span<plant::SwitchDecision> next) {
+  link_.to_plant_thread();
+  const auto& o = link_.options_;
+  // The outcome first: a switch decides on it (and the monitor shows it).
+  for (size_t a = 0; a < o.agents.size(); ++a) {
+    const plant::AgentResult& r = input.results[a];
+    tdswitch_msg_EpisodeResult m{};
+    m.agent = const_cast<char*>(o.agents[a].c_str());
+    m.run = const_cast<char*>(o.run.c_str());
+    m.episode = input.episode;
+    m.outcome = const_cast<char*>(input.outcome);
+    m.success = r.success;
+    m.success_ratio = r.success_ratio;
+    m.episode_return = r.episode_return;
+    m.steps = input.steps;
+    m.learning_on = input.learning[a] != 0;
+    m.td_mean = input.td[a].mean;
+    m.td_std = input.td[a].std;
+    link_.result_writer_.write(m);
+  }
   wait_decisions(input.episode + 1, rewards, next);
 }
 

@@ -7,6 +7,8 @@
 //   DdsAgentPort::exchange        -> AgentObservation per agent, then waits for each agent's
 //                                    AgentCommand with the same run, episode and step
 //   DdsAgentPort::finish_episode  <- EpisodeReport per agent (TD mean, std, count)
+//   DdsSwitchPort::decide         -> EpisodeResult per agent (the outcome only the plant knows: the
+//                                    switches read it, and tdswitch-monitor)
 //   DdsSwitchPort::first_decisions / decide <- SwitchDecision per agent for the next episode
 //
 // Bad samples are dropped and counted per reason (DropCounters), never applied: a sample from a
@@ -131,7 +133,9 @@ class PlantLink final {
   runtime::Topic<tdswitch_msg_AgentCommand> command_topic_;
   runtime::Topic<tdswitch_msg_EpisodeReport> report_topic_;
   runtime::Topic<tdswitch_msg_SwitchDecision> decision_topic_;
+  runtime::Topic<tdswitch_msg_EpisodeResult> result_topic_;
   runtime::Writer<tdswitch_msg_EpisodeStart> start_writer_;
+  runtime::Writer<tdswitch_msg_EpisodeResult> result_writer_;
   // Per agent, in the game's order, in its partition (runtime::agent_partition_qos): its
   // observation writer, and its command and report readers. A controller thus receives only its own
   // agent's observations (one wake-up per step, not one per agent). A sample is taken only from its

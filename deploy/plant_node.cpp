@@ -12,18 +12,11 @@ using namespace tdswitch::runtime;
 
 struct PlantNode::Entities {
   Entities(const Participant& participant, DiscoveryBarrier& barrier, const PlantNodeOptions& o)
-      : link(participant, barrier, o.link),
-        result_publisher(participant, partition_qos(o.link.run)),
-        result_topic(make_topic<tdswitch_msg_EpisodeResult>(participant)),
-        result_writer(make_writer(result_publisher, result_topic)) {}
+      : link(participant, barrier, o.link) {}
   PlantLink link;
   std::unique_ptr<LoopStatsPublisher> stats;
   std::unique_ptr<DdsAgentPort> agents;
   std::unique_ptr<DdsSwitchPort> switches;
-  // EpisodeResult: the outcome and success ratio, which only the plant knows, for tdswitch-monitor.
-  Publisher result_publisher;
-  Topic<tdswitch_msg_EpisodeResult> result_topic;
-  Writer<tdswitch_msg_EpisodeResult> result_writer;
 };
 
 PlantNode::PlantNode(PlantNodeOptions options) : options_(std::move(options)) {}
@@ -63,27 +56,8 @@ const LoopRecorder& PlantNode::ticks() const { return entities_->link.ticks(); }
 
 void PlantNode::drive(const std::function<void()>& body) { entities_->agents->drive(body); }
 
-void PlantNode::publish_results(std::span<const plant::EpisodeRecord> records) {
+void PlantNode::after_episode() {
   entities_->stats->set_drops(loop_stats_drops(entities_->link.counters().drops));
-  const auto& names = options_.link.agents;
-  for (const auto& r : records) {
-    const std::string outcome(plant::outcome_name(r.outcome));
-    tdswitch_msg_EpisodeResult m{};
-    m.agent = const_cast<char*>(names[static_cast<std::size_t>(r.agent)].c_str());
-    m.run = const_cast<char*>(options_.link.run.c_str());
-    m.episode = r.episode;
-    m.outcome = const_cast<char*>(outcome.c_str());
-    m.success = r.success;
-    m.success_ratio = r.success_ratio;
-    m.episode_return = r.episode_return;
-    m.steps = r.steps;
-    m.learning_on = r.learning_on;
-    m.td_mean = r.td.mean;
-    m.td_std = r.td.std;
-    // For watchers only: a failed write must not end the run. Written even while no monitor is
-    // there: the topic is transient-local, so a monitor that joins later gets the last 64.
-    (void)entities_->result_writer.try_write(m);
-  }
 }
 
 void PlantNode::shutdown() {

@@ -5,7 +5,7 @@
 //   configure()  joins the run's partition, waits for every controller and switch of the run and
 //                until their endpoints match ours, then starts LoopStats
 //   agents(), switches()   the driver's ports over DDS (deploy/dds_ports)
-//   publish_results()      EpisodeResult per agent, for tdswitch-monitor (best effort)
+//   after_episode()        the drop counters into LoopStats (EpisodeResult is the switch port's)
 //   shutdown()   stops LoopStats
 //
 // configure() throws when a peer is missing (naming it) or does not match; a signal ends it with
@@ -41,7 +41,7 @@ class PlantNode final {
   NodeResult configure();
   plant::AgentPort& agents();
   plant::SwitchPort& switches();
-  void publish_results(std::span<const plant::EpisodeRecord> records);
+  void after_episode();
   // Runs `body` (the episode driver, playing through agents() and switches()): in lockstep with
   // listener delivery its steps are played on Cyclone's receive thread (DdsAgentPort::drive).
   void drive(const std::function<void()>& body);

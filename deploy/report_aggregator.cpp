@@ -5,12 +5,35 @@
 
 namespace tdswitch::deploy {
 
-ReportAggregator::ReportAggregator(std::vector<std::string> served, std::vector<std::string> known)
-    : served_(std::move(served)), known_(known.empty() ? served_ : std::move(known)) {}
+ReportAggregator::ReportAggregator(std::vector<std::string> served, std::vector<std::string> known, bool with_results)
+    : served_(std::move(served)),
+      known_(known.empty() ? served_ : std::move(known)),
+      with_results_(with_results),
+      success_(served_.size(), 1) {}
+
+template <class Slot>
+Slot* ReportAggregator::slot_of(std::map<int, std::vector<Slot>>& by_episode, const std::string& agent, int episode) {
+  if (episode >= next_ + kWindow) {
+    ++drops_.future;  // beyond any sample the plant can have asked for yet: refused, and kept nowhere
+    return nullptr;
+  }
+  if (episode < next_) {
+    ++drops_.stale;
+    return nullptr;
+  }
+  auto& slots = by_episode[episode];
+  slots.resize(served_.size());
+  const auto it = std::find(served_.begin(), served_.end(), agent);
+  Slot& mine = slots[static_cast<std::size_t>(it - served_.begin())];
+  if (mine) {
+    ++drops_.duplicate;
+    return nullptr;
+  }
+  return &mine;
+}
 
 bool ReportAggregator::add(const std::string& agent, int episode, const facl::TdSummary& td, std::int64_t steps) {
-  const auto it = std::find(served_.begin(), served_.end(), agent);
-  if (it == served_.end()) {
+  if (std::find(served_.begin(), served_.end(), agent) == served_.end()) {
     if (std::find(known_.begin(), known_.end(), agent) == known_.end()) ++drops_.unknown_agent;
     return false;  // another switch's agent
   }
@@ -19,30 +42,35 @@ bool ReportAggregator::add(const std::string& agent, int episode, const facl::Td
     ++drops_.invalid;  // never fed to the switch: a NaN would end it, an absurd value would steer it
     return false;
   }
-  if (episode >= next_ + kWindow) {
-    ++drops_.future;  // beyond any report the plant can have asked for yet: refused, and kept nowhere
+  auto* slot = slot_of(reports_, agent, episode);
+  if (slot == nullptr) return false;
+  *slot = td;
+  return true;
+}
+
+bool ReportAggregator::add_result(const std::string& agent, int episode, bool success) {
+  if (std::find(served_.begin(), served_.end(), agent) == served_.end()) {
+    if (std::find(known_.begin(), known_.end(), agent) == known_.end()) ++drops_.unknown_agent;
     return false;
   }
-  if (episode < next_) {
-    ++drops_.stale;
-    return false;
-  }
-  auto& slot = reports_[episode];
-  slot.resize(served_.size());
-  auto& mine = slot[static_cast<std::size_t>(it - served_.begin())];
-  if (mine) {
-    ++drops_.duplicate;
-    return false;
-  }
-  mine = td;
+  auto* slot = slot_of(results_, agent, episode);
+  if (slot == nullptr) return false;
+  *slot = success;
   return true;
 }
 
 std::optional<std::vector<facl::TdSummary>> ReportAggregator::take_complete() {
+  const auto all_in = [](const auto& slots) {
+    return std::all_of(slots.begin(), slots.end(), [](const auto& t) { return t.has_value(); });
+  };
   const auto it = reports_.find(next_);
-  if (it == reports_.end() ||
-      !std::all_of(it->second.begin(), it->second.end(), [](const auto& t) { return t.has_value(); }))
-    return std::nullopt;
+  if (it == reports_.end() || !all_in(it->second)) return std::nullopt;
+  if (with_results_) {
+    const auto r = results_.find(next_);
+    if (r == results_.end() || !all_in(r->second)) return std::nullopt;
+    for (std::size_t a = 0; a < served_.size(); ++a) success_[a] = *r->second[a] ? 1 : 0;
+    results_.erase(r);
+  }
   std::vector<facl::TdSummary> td;
   td.reserve(served_.size());
   for (const auto& t : it->second) td.push_back(*t);

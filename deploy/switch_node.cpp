@@ -1,5 +1,6 @@
 #include "deploy/switch_node.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -15,9 +16,12 @@ using namespace tdswitch::runtime;
 struct SwitchNode::Endpoints {
   Endpoints(const Participant& participant, const SwitchNodeOptions& o, const std::string& role)
       : publisher(participant, partition_qos(o.run)),
+        run_subscriber(participant, partition_qos(o.run)),
         report_topic(make_topic<tdswitch_msg_EpisodeReport>(participant)),
         decision_topic(make_topic<tdswitch_msg_SwitchDecision>(participant)),
+        result_topic(make_topic<tdswitch_msg_EpisodeResult>(participant)),
         decision_writer(make_writer(publisher, decision_topic)),
+        result_reader(make_reader(run_subscriber, result_topic)),
         waitset(participant),
         stats(participant, o.run, role, o.process, Pacing::kLockstep, {}) {
     for (const auto& agent : o.served) {
@@ -26,21 +30,28 @@ struct SwitchNode::Endpoints {
           make_reader(*subscribers.back(), report_topic)));
       waitset.attach(*report_readers.back(), 1);
     }
+    waitset.attach(result_reader, 1);
   }
   Publisher publisher;
+  Subscriber run_subscriber;
   Topic<tdswitch_msg_EpisodeReport> report_topic;
   Topic<tdswitch_msg_SwitchDecision> decision_topic;
+  Topic<tdswitch_msg_EpisodeResult> result_topic;
   // Per served agent (o.served's order): a subscriber in its partition and the reader of its reports.
   std::vector<std::unique_ptr<Subscriber>> subscribers;
   std::vector<std::unique_ptr<Reader<tdswitch_msg_EpisodeReport>>> report_readers;
   Writer<tdswitch_msg_SwitchDecision> decision_writer;
+  Reader<tdswitch_msg_EpisodeResult> result_reader;  // the plant's outcomes, every agent's
   WaitSet waitset;
   LoopStatsPublisher stats;
 };
 
 SwitchNode::SwitchNode(SwitchNodeOptions options, learning_switch::SwitchPolicy& policy,
                        const plant::EnvironmentSchedule& schedule)
-    : options_(std::move(options)), policy_(policy), schedule_(schedule), reports_(options_.served, options_.agents) {
+    : options_(std::move(options)),
+      policy_(policy),
+      schedule_(schedule),
+      reports_(options_.served, options_.agents, /*with_results=*/true) {
   if (options_.resume_after > 0) reports_.resume_after(options_.resume_after);
 }
 
@@ -100,13 +111,28 @@ NodeResult SwitchNode::run() {
           last_seen = std::chrono::steady_clock::now();
       });
     }
+    e.result_reader.take_each([&](const tdswitch_msg_EpisodeResult& r, const dds_sample_info_t& info) {
+      DropCounters& drops = reports_.drops();
+      if (!gate_->accept(e.result_reader.handle(), info.publication_handle, "plant", drops)) return;
+      if (r.run == nullptr || options_.run != r.run) {
+        ++drops.wrong_run;
+        return;
+      }
+      if (r.agent == nullptr) {
+        ++drops.unknown_agent;
+        return;
+      }
+      if (reports_.add_result(r.agent, r.episode, r.success)) last_seen = std::chrono::steady_clock::now();
+    });
     e.stats.set_drops(loop_stats_drops(reports_.drops()));
     while (reports_.next() <= options_.episodes) {
       const int episode = reports_.next();
       const auto td = reports_.take_complete();
       if (!td) break;
       const facl::TdSummary in = team ? learning_switch::combine_td(*td, options_.combine) : (*td)[0];
-      const auto step = policy_.after_episode(in, schedule_.changes_at(episode + 1));
+      const auto& success = reports_.success();
+      const bool all = std::all_of(success.begin(), success.end(), [](std::uint8_t s) { return s != 0; });
+      const auto step = policy_.after_episode({in, all}, schedule_.changes_at(episode + 1));
       publish(episode + 1, step.next, step.reward);
       e.stats.count_iteration();
     }

@@ -3,8 +3,9 @@
 //
 //   configure()  joins the run's partition, waits for the plant, makes the endpoints
 //   run()        publishes the decision for episode 1, then, each time every served agent's
-//                EpisodeReport of the next episode is in (ReportAggregator), the decision for the
-//                one after it with reward (18), until the last episode
+//                EpisodeReport (the controller's TD statistics) and EpisodeResult (the plant's
+//                outcome) of the next episode are in (ReportAggregator), the decision for the one
+//                after it with its reward, until the last episode
 //   shutdown()   lets the last decisions be acknowledged, stops LoopStats
 //
 // run() throws when the plant is lost or no report came for idle_timeout_s; a signal ends

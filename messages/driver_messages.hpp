@@ -43,10 +43,20 @@ struct SwitchDecision {
   double output = 0.0;  // the HLP actor's output u behind the decision (0 for fixed modes)
 };
 
+// One agent's episode as only the plant knows it: the game's outcome for that agent.
+struct AgentResult {
+  bool success = false;
+  double success_ratio = 0.0;  // over the driver's window (fewer episodes at the start)
+  double episode_return = 0.0;
+};
+
 struct SwitchInput {
   int episode = 0;
   std::span<const TdSummary> td;  // per agent, of this episode
   std::span<const std::uint8_t> learning;  // per agent: was the LLP learning in this episode
+  std::span<const AgentResult> results;  // per agent: the outcome (deployed, the plant publishes it)
+  const char* outcome = "";  // the episode's outcome name (plant::outcome_name)
+  int steps = 0;
   bool period_ends = false;  // the next episode starts a scheduled change
 };
 

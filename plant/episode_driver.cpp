@@ -12,6 +12,7 @@ EpisodeDriver::EpisodeDriver(Game& game, const EnvironmentSchedule& schedule, Ag
   actions_.resize(n);
   returns_.resize(n);
   learning_.resize(n);
+  results_.resize(n);
   decisions_.resize(n);
   switch_rewards_.resize(n);
   td_.resize(n);
@@ -78,11 +79,10 @@ std::span<const EpisodeRecord> EpisodeDriver::play_episode() {
   agent_steps_ += static_cast<std::int64_t>(step) * n;
   agents_.finish_episode(episode_, td_);
 
-  for (int a = 0; a < n; ++a) records_[a].hlp_output = decisions_[a].output;  // the decision behind this episode
-  switches_.decide({episode_, td_, learning_, schedule_.changes_at(episode_ + 1)}, switch_rewards_, decisions_);
-
+  // The records first: the switches see the episode's outcome.
   for (int a = 0; a < n; ++a) {
     const bool success = game_.succeeded(a, result.outcome);
+
     auto& window = recent_success_[a];
     window.push_back(success ? 1 : 0);
     success_count_[a] += success ? 1 : 0;
@@ -101,8 +101,13 @@ std::span<const EpisodeRecord> EpisodeDriver::play_episode() {
     r.success = success;
     r.success_ratio = static_cast<double>(success_count_[a]) / static_cast<double>(window.size());
     r.environment = &env;
-    r.hlp_reward = switch_rewards_[a];
+    r.hlp_output = decisions_[a].output;  // the decision behind this episode
+    results_[a] = {success, r.success_ratio, r.episode_return};
   }
+  const std::string_view outcome = outcome_name(result.outcome);  // names are literals: NUL-terminated
+  switches_.decide({episode_, td_, learning_, results_, outcome.data(), step, schedule_.changes_at(episode_ + 1)},
+                   switch_rewards_, decisions_);
+  for (int a = 0; a < n; ++a) records_[a].hlp_reward = switch_rewards_[a];
   return records_;
 }
 

@@ -66,6 +66,7 @@ class EpisodeDriver final {
   std::vector<double> actions_;
   std::vector<double> returns_;
   std::vector<std::uint8_t> learning_;
+  std::vector<msg::AgentResult> results_;
   std::vector<SwitchDecision> decisions_;
   std::vector<double> switch_rewards_;
   std::vector<facl::TdSummary> td_;

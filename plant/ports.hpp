@@ -12,6 +12,7 @@
 namespace tdswitch::plant {
 
 // The messages are the shared vocabulary (messages/driver_messages.hpp); the plant names them as its own.
+using msg::AgentResult;
 using msg::episode_over;
 using msg::EpisodeStart;
 using msg::StepMessage;

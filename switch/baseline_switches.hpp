@@ -3,8 +3,9 @@
 // (switch.mode=off|on), switch.mode=threshold: learning on while the filtered TD std of the last
 // episode exceeds a level (and, with min_on = K, for at least K episodes once on), and
 // switch.mode=oracle: learning on for the first min_on episodes after each scheduled change, a
-// reference that knows the schedule (no TD-based switch can). All report reward (18) for the
-// episodes they decided, for comparison.
+// reference that knows the schedule (no TD-based switch can), and switch.mode=success-threshold:
+// learning on while the success ratio of the last k episodes is below a level (calibrated from the
+// LLP's own greedy success). All report reward (18) for the episodes they decided, for comparison.
 #include <algorithm>
 #include <cmath>
 
@@ -16,8 +17,9 @@ class FixedSwitch final : public SwitchPolicy {
  public:
   FixedSwitch(bool learning_on, const SwitchParams& reward) : on_(learning_on), reward_(reward) {}
   Decision first_decision() override { return {on_, 0.0}; }
-  SwitchStep after_episode(const facl::TdSummary& td, bool) override {
-    return {switch_reward(td, on_, reward_), {on_, 0.0}};
+  SwitchStep after_episode(const EpisodeSummary& episode, bool) override {
+    const facl::TdSummary& td = episode.td;
+    return {switch_reward(episode, on_, reward_), {on_, 0.0}};
   }
 
  private:
@@ -32,7 +34,8 @@ class ThresholdSwitch final : public SwitchPolicy {
   ThresholdSwitch(double level, const SwitchParams& reward)
       : level_(level), reward_(reward), detector_(reward.filter, reward.baseline) {}
   Decision first_decision() override { return {false, 0.0}; }
-  SwitchStep after_episode(const facl::TdSummary& td, bool) override {
+  SwitchStep after_episode(const EpisodeSummary& episode, bool) override {
+    const facl::TdSummary& td = episode.td;
     const double lambda = started_ ? reward_.filter : 0.0;
     started_ = true;
     if (reward_.input == SwitchInputKind::kChange) {
@@ -41,7 +44,7 @@ class ThresholdSwitch final : public SwitchPolicy {
     } else {
       filtered_ = lambda * filtered_ + (1.0 - lambda) * td.std;
     }
-    const double reward = switch_reward(td, on_, reward_);
+    const double reward = switch_reward(episode, on_, reward_);
     if (held_ > 0) {
       --held_;
       on_ = true;
@@ -76,13 +79,43 @@ class ThresholdSwitch final : public SwitchPolicy {
   ChangeDetector detector_;
 };
 
+class SuccessThresholdSwitch final : public SwitchPolicy {
+ public:
+  // On iff the success ratio over the last `window` episodes is below `level` (off until the first
+  // episode has been played).
+  SuccessThresholdSwitch(double level, int window, const SwitchParams& reward)
+      : level_(level), reward_(reward), outcomes_(window) {}
+  Decision first_decision() override { return {false, 1.0}; }
+  SwitchStep after_episode(const EpisodeSummary& episode, bool) override {
+    const double reward = switch_reward(episode, on_, reward_);
+    outcomes_.add(episode.success);
+    on_ = outcomes_.success_ratio() < level_;
+    return {reward, {on_, outcomes_.success_ratio()}};
+  }
+  void save_state(facl::StateWriter& out) const override {
+    out.put(on_);
+    outcomes_.save_state(out);
+  }
+  void load_state(facl::StateReader& in) override {
+    on_ = in.get<bool>();
+    outcomes_.load_state(in);
+  }
+
+ private:
+  double level_;
+  SwitchParams reward_;
+  OutcomeWindow outcomes_;
+  bool on_ = false;
+};
+
 class OracleSwitch final : public SwitchPolicy {
  public:
   // On for the first reward.min_on episodes of every period after a scheduled change.
   explicit OracleSwitch(const SwitchParams& reward) : reward_(reward) {}
   Decision first_decision() override { return {false, 0.0}; }
-  SwitchStep after_episode(const facl::TdSummary& td, bool period_ends) override {
-    const double reward = switch_reward(td, on_, reward_);
+  SwitchStep after_episode(const EpisodeSummary& episode, bool period_ends) override {
+    const facl::TdSummary& td = episode.td;
+    const double reward = switch_reward(episode, on_, reward_);
     if (period_ends) left_ = reward_.min_on;
     on_ = left_ > 0;
     if (left_ > 0) --left_;

@@ -116,8 +116,9 @@ DetectorSwitch::DetectorSwitch(std::unique_ptr<DriftDetector> detector, double o
   if (!(scale > 0)) throw std::invalid_argument("DetectorSwitch: the scale must be > 0");
 }
 
-SwitchStep DetectorSwitch::after_episode(const facl::TdSummary& td, bool) {
-  const double reward = switch_reward(td, on_, reward_);
+SwitchStep DetectorSwitch::after_episode(const EpisodeSummary& episode, bool) {
+  const facl::TdSummary& td = episode.td;
+  const double reward = switch_reward(episode, on_, reward_);
   if (left_ > 0) {
     // A span episode: the detector does not see it. After the last one it restarts from scratch.
     if (--left_ == 0) detector_->reset();

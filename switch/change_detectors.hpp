@@ -179,7 +179,7 @@ class DetectorSwitch final : public SwitchPolicy {
   DetectorSwitch(std::unique_ptr<DriftDetector> detector, double offset, double scale, int span,
                  const SwitchParams& reward);
   Decision first_decision() override { return {false, 0.0}; }
-  SwitchStep after_episode(const facl::TdSummary& td, bool period_ends) override;
+  SwitchStep after_episode(const EpisodeSummary& episode, bool period_ends) override;
   const DriftDetector& detector() const { return *detector_; }
   void save_state(facl::StateWriter& out) const override {
     out.put(on_);

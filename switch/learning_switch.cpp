@@ -6,7 +6,12 @@
 
 namespace tdswitch::learning_switch {
 
-double switch_reward(const facl::TdSummary& td, bool learning_was_on, const SwitchParams& p) {
+double switch_reward(const EpisodeSummary& episode, bool learning_was_on, const SwitchParams& p) {
+  const facl::TdSummary& td = episode.td;
+  if (p.reward == SwitchRewardKind::kOutcome) {
+    if (episode.success) return 1.0 - (learning_was_on ? p.cost_on : 0.0);
+    return learning_was_on ? -p.cost_on : -p.failure_cost;
+  }
   if (p.reward != SwitchRewardKind::kTd) {
     const facl::TdSummary z = (learning_was_on ? p.scale_on : p.scale_off).standardise(td);
     const double m = z.mean / p.scaled_a;
@@ -60,7 +65,8 @@ LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params,
       params_(params),
       rng_(rng),
       training_(training),
-      detector_(params.filter, params.baseline) {
+      detector_(params.filter, params.baseline),
+      outcomes_(params.outcome_window) {
   if (policy_.rules().input_count() != 2)
     throw std::invalid_argument("learning switch: the rule base must have 2 inputs (TD mean, TD std)");
   if (!(params.a > 0.0) || !(params.d > 0.0))
@@ -75,6 +81,7 @@ LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params,
     throw std::invalid_argument("learning switch: explore_floor must be in [0, 0.5)");
   if (!(params.scaled_a > 0.0) || !(params.scaled_d > 0.0))
     throw std::invalid_argument("learning switch: scaled reward scales must be > 0");
+  if (!(params.failure_cost >= 0.0)) throw std::invalid_argument("learning switch: failure_cost must be >= 0");
   if (!(params.baseline > 0.0 && params.baseline < 1.0))
     throw std::invalid_argument("learning switch: baseline must be in (0, 1)");
 }
@@ -84,17 +91,22 @@ Decision LearningSwitch::first_decision() {
   filter_started_ = false;
   held_ = 0;
   detector_.reset();
+  outcomes_.clear();
   policy_.rules().fire(state_, firing_);
   return decide();
 }
 
-SwitchStep LearningSwitch::after_episode(const facl::TdSummary& td, bool period_ends) {
-  const double reward = switch_reward(td, learning_on_, params_);
+SwitchStep LearningSwitch::after_episode(const EpisodeSummary& episode, bool period_ends) {
+  const facl::TdSummary& td = episode.td;
+  const double reward = switch_reward(episode, learning_on_, params_);
   const double lambda = filter_started_ ? params_.filter : 0.0;
   filter_started_ = true;
   std::array<double, 2> next_state;
   if (params_.input == SwitchInputKind::kChange) {
     next_state = detector_.update(td);
+  } else if (params_.input == SwitchInputKind::kOutcome) {
+    outcomes_.add(episode.success);
+    next_state = {outcomes_.failure_ratio(), lambda * state_[1] + (1.0 - lambda) * td.std};
   } else {
     const facl::TdSummary x =
         params_.input == SwitchInputKind::kScaled ? (learning_on_ ? params_.scale_on : params_.scale_off).standardise(td) : td;
@@ -126,6 +138,7 @@ void LearningSwitch::save_state(facl::StateWriter& out) const {
   out.put(direction_);
   out.put(held_);
   detector_.save_state(out);
+  if (params_.input == SwitchInputKind::kOutcome) outcomes_.save_state(out);
 }
 
 void LearningSwitch::load_state(facl::StateReader& in) {
@@ -147,6 +160,7 @@ void LearningSwitch::load_state(facl::StateReader& in) {
   direction_ = in.get<double>();
   held_ = in.get<int>();
   detector_.load_state(in);
+  if (params_.input == SwitchInputKind::kOutcome) outcomes_.load_state(in);
   policy_.rules().fire(state_, firing_);  // firing_ is always that of state_
 }
 

@@ -9,7 +9,11 @@
 //           e+1 starts a scheduled change (the HLP's episode is one environment period).
 //   rule    paper:     k = [u + N(0, sigma) > 0],            actor direction u' - u
 //           bernoulli: k ~ Bernoulli(p_on = 1/(1 + e^-u)),   actor direction k - p_on
-//   input   kLevel: s_e as above; kChange: the z-scores of a ChangeDetector instead.
+//   input   kLevel: s_e as above; kChange: the z-scores of a ChangeDetector instead; kOutcome:
+//           s_e = (failure ratio over the last outcome_window episodes, filtered sigma_e).
+//   reward  kOutcome (instead of (18)): R_e = s - failure_cost (1 - s)(1 - k_e) - c_on k_e, with s = 1
+//           when episode e succeeded: a failure played with learning off is charged more than one
+//           played learning, and a success played learning pays c_on less than one played greedily.
 //   span    with min_on = K > 1, a decision "on" holds for K episodes: the K - 1 episodes after it are
 //           on whatever the actor says, and carry no actor update (the critic still learns from them).
 // Deployed (not training) it acts greedily: k = [u > 0] under both rules, and nothing is updated.
@@ -20,6 +24,7 @@
 #include "facl/normal.hpp"
 #include "facl/random.hpp"
 #include "facl/td_stats.hpp"
+#include "switch/outcome_window.hpp"
 #include "switch/switch_policy.hpp"
 
 namespace tdswitch::learning_switch {
@@ -28,14 +33,17 @@ enum class DecisionRule { kPaper, kBernoulli };
 
 // What the HLP sees of the TD statistics: their (filtered) level, how far they moved lately, or
 // their level in units of the LLP's own calibrated spread (scale-free across LLPs).
-enum class SwitchInputKind { kLevel, kChange, kScaled };
+// kOutcome: the failure ratio of the last episodes and the filtered TD std, which tells a loud LLP
+// that still succeeds from one that fails.
+enum class SwitchInputKind { kLevel, kChange, kScaled, kOutcome };
 
 // What reward (18) is computed on: the raw TD statistics (scales a, d), or the standardised ones of
 // TdCalibration (scales scaled_a, scaled_d, in units of the calibrated spread). kAnomaly is kScaled, except
 // that an episode played with learning on is not charged for its TD std: the std term's shortfall
 // 1 - exp(-z^2/d^2) is what learning is there to remove, so learning pays (net of cost_on) while the
 // statistics are anomalous and costs cost_on while they are normal.
-enum class SwitchRewardKind { kTd, kScaled, kAnomaly };
+// kOutcome pays for the episode's outcome instead of the TD statistics (see the header).
+enum class SwitchRewardKind { kTd, kScaled, kAnomaly, kOutcome };
 
 // The TD statistics of one LLP in the environment it was trained for, with learning off or on:
 // robust centre (median) and spread (1.4826 x MAD) of the per-episode TD mean and std, from
@@ -66,6 +74,8 @@ struct SwitchParams {
   double scaled_a = 3.0;  // reward kScaled: scale of the standardised TD mean
   double scaled_d = 3.0;  // reward kScaled: scale of the standardised TD std (above its centre)
   TdCalibration scale_off, scale_on;  // input or reward kScaled: the LLP's calibration per mode
+  int outcome_window = 10;  // input kOutcome: the failure ratio's window, in episodes
+  double failure_cost = 1.0;  // reward kOutcome: charge of a failed episode played with learning off
 };
 
 // Input kChange: for the TD mean and std each, z = (f - b) / s, with f the statistic through the
@@ -88,8 +98,8 @@ class ChangeDetector {
   std::array<double, 2> f_{}, b_{}, v_{};
 };
 
-// Reward (18) minus the learning cost.
-double switch_reward(const facl::TdSummary& td, bool learning_was_on, const SwitchParams& p);
+// Reward (18) minus the learning cost; with reward kOutcome, the outcome reward of the header.
+double switch_reward(const EpisodeSummary& episode, bool learning_was_on, const SwitchParams& p);
 
 class LearningSwitch final : public SwitchPolicy {
  public:
@@ -100,7 +110,7 @@ class LearningSwitch final : public SwitchPolicy {
   // The decision for the first episode, from the state (0, 0); `output` is the actor's u.
   Decision first_decision() override;
   // Episode e ended with `td`; `period_ends` when episode e+1 starts a scheduled change.
-  SwitchStep after_episode(const facl::TdSummary& td, bool period_ends) override;
+  SwitchStep after_episode(const EpisodeSummary& episode, bool period_ends) override;
   void save_state(facl::StateWriter& out) const override;
   void load_state(facl::StateReader& in) override;
 
@@ -135,6 +145,7 @@ class LearningSwitch final : public SwitchPolicy {
   double direction_ = 0.0;  // its actor direction
   int held_ = 0;  // episodes still to be played on because of min_on
   ChangeDetector detector_;
+  OutcomeWindow outcomes_;  // input kOutcome
 };
 
 }  // namespace tdswitch::learning_switch

@@ -4,6 +4,9 @@
 #   tdswitch run hallway-deploy --out out/paper --config app/configs/paper-switch.yaml
 # It learns nothing useful (README, "The learning switch"): on in 94-100 % of episodes.
 switch:
+  input: level
+  reward: td
+  cost_on: 0
   scope: agent
   rule: paper
   filter: 0

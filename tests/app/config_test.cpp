@@ -35,9 +35,11 @@ TEST(Config, DefaultsAreSpecsPerGame) {
   EXPECT_EQ(territory.integer("switch.min_on"), 100);
   EXPECT_DOUBLE_EQ(territory.real("switch.cost_on"), 1.5);
   EXPECT_DOUBLE_EQ(territory.real("switch.filter"), 0.95);
-  EXPECT_EQ(hallway.choice("switch.input"), "level");
+  EXPECT_EQ(hallway.choice("switch.input"), "outcome");  // the switch sees the outcome (docs/switch.md)
+  EXPECT_EQ(hallway.choice("switch.reward"), "outcome");
+  EXPECT_EQ(territory.choice("switch.reward"), "td");
   EXPECT_EQ(hallway.integer("switch.min_on"), 1);
-  EXPECT_DOUBLE_EQ(hallway.real("switch.cost_on"), 0.0);
+  EXPECT_DOUBLE_EQ(hallway.real("switch.cost_on"), 0.1);
   EXPECT_DOUBLE_EQ(hallway.real("switch.filter"), 0.5);
   EXPECT_THROW(Config("chess"), ConfigError);
 }

@@ -340,8 +340,9 @@ TEST(DdsSwitchPort, ADecisionSentBeforeTheEpisodeEndedIsNotApplied) {
   agents.exchange(message(1, observation, reward), actions);  // the early decision is dropped here
   const std::vector<facl::TdSummary> td(1);
   const std::vector<std::uint8_t> learning(1);
+  const std::vector<plant::AgentResult> results(1);
   std::vector<double> rewards(1);
-  switches.decide({1, td, learning, false}, rewards, next);
+  switches.decide({1, td, learning, results, "success", 1, false}, rewards, next);
   controller.join();
 
   EXPECT_FALSE(next[0].learning_on);
@@ -365,6 +366,7 @@ TEST(DdsPorts, APeerOwingItsReportOrDecisionIsNamed) {
   DdsSwitchPort switches(link);
   std::vector<facl::TdSummary> td(1);
   const std::vector<std::uint8_t> learning(1);
+  const std::vector<plant::AgentResult> results(1);
   std::vector<double> rewards(1);
   std::vector<plant::SwitchDecision> next(1);
   const auto error = [](const std::function<void()>& wait) {
@@ -378,12 +380,12 @@ TEST(DdsPorts, APeerOwingItsReportOrDecisionIsNamed) {
   const auto started = std::chrono::steady_clock::now();
   EXPECT_EQ(error([&] { agents.finish_episode(1, td); }), "no episode report from controller/a (run " + run + ", episode 1)");
   EXPECT_GE(std::chrono::steady_clock::now() - started, 500ms);
-  EXPECT_EQ(error([&] { switches.decide({1, td, learning, false}, rewards, next); }),
+  EXPECT_EQ(error([&] { switches.decide({1, td, learning, results, "success", 1, false}, rewards, next); }),
             "no switch decision from switch/a (run " + run + ", episode 2)");
 
   peer.reset();  // both of its participants leave
   EXPECT_EQ(error([&] { agents.finish_episode(2, td); }), "lost participant controller/a (run " + run + ", episode 2)");
-  EXPECT_EQ(error([&] { switches.decide({2, td, learning, false}, rewards, next); }),
+  EXPECT_EQ(error([&] { switches.decide({2, td, learning, results, "success", 1, false}, rewards, next); }),
             "lost participant switch/a (run " + run + ", episode 3)");
 }
 
@@ -541,7 +543,8 @@ TEST(DdsAgentPortListener, AWaitForDecisionsMovesTheDriverBackToThePlantsThread)
     after_step = thread_id();
     const std::vector<facl::TdSummary> td(1);
     const std::vector<std::uint8_t> learning(1);
-    switches.decide({1, td, learning, false}, rewards, next);
+    const std::vector<plant::AgentResult> results(1);
+    switches.decide({1, td, learning, results, "success", 1, false}, rewards, next);
     after_decisions = thread_id();
   });
   peers.join();

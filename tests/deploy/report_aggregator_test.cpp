@@ -74,5 +74,25 @@ TEST(ReportAggregator, RefusesInvalidStatisticsAndFarFutureEpisodes) {
   EXPECT_EQ((*td)[0].std, 0.2);
 }
 
+TEST(ReportAggregator, WithResultsAnEpisodeIsCompleteOnceEveryOutcomeIsInToo) {
+  ReportAggregator a({"diana", "sharon"}, {}, /*with_results=*/true);
+  EXPECT_TRUE(a.add("diana", 1, {1.0, 0.25, 12}, 100));
+  EXPECT_TRUE(a.add("sharon", 1, {2.0, 0.5, 10}, 100));
+  EXPECT_FALSE(a.take_complete()) << "no outcome yet";
+  EXPECT_TRUE(a.add_result("sharon", 1, false));
+  EXPECT_FALSE(a.take_complete());
+  EXPECT_TRUE(a.add_result("diana", 1, true));
+  EXPECT_FALSE(a.add_result("diana", 1, false)) << "a second outcome is a duplicate";
+  EXPECT_EQ(a.drops().duplicate, 1u);
+  ASSERT_TRUE(a.take_complete());
+  EXPECT_EQ(a.success(), (std::vector<std::uint8_t>{1, 0}));
+  EXPECT_FALSE(a.add_result("diana", 1, true)) << "episode 1 is decided";
+  EXPECT_EQ(a.drops().stale, 1u);
+  EXPECT_FALSE(a.add_result("diana", 1 + ReportAggregator::kWindow + 1, true));
+  EXPECT_EQ(a.drops().future, 1u);
+  EXPECT_FALSE(a.add_result("mallory", 2, true));
+  EXPECT_EQ(a.drops().unknown_agent, 1u);
+}
+
 }  // namespace
 }  // namespace tdswitch::deploy

@@ -232,9 +232,9 @@ TEST(DetectorSwitch, ModesAndTheirScales) {
   EXPECT_THROW(make_detector_switch("threshold", c, dp, reward_params()), std::invalid_argument);
   // scaled-threshold at k = 4: 0.12 is not above 4 x 0.03, 0.13 is.
   auto sw = make_detector_switch("scaled-threshold", c, dp, reward_params());
-  EXPECT_FALSE(sw->after_episode({0.0, 0.12, 10}, false).next.learning_on);
+  EXPECT_FALSE(sw->after_episode(facl::TdSummary{0.0, 0.12, 10}, false).next.learning_on);
   auto sw2 = make_detector_switch("scaled-threshold", c, dp, reward_params());
-  EXPECT_TRUE(sw2->after_episode({0.0, 0.13, 10}, false).next.learning_on);
+  EXPECT_TRUE(sw2->after_episode(facl::TdSummary{0.0, 0.13, 10}, false).next.learning_on);
 }
 
 TEST(DetectorSwitch, ScaledAdwinSeesTheStdInUnitsOfTheMedian) {
@@ -245,10 +245,10 @@ TEST(DetectorSwitch, ScaledAdwinSeesTheStdInUnitsOfTheMedian) {
     DetectorParams dp;
     dp.adwin_scaled = scaled;
     auto sw = make_detector_switch("adwin", c, dp, reward_params());
-    for (int e = 0; e < 200; ++e) ASSERT_FALSE(sw->after_episode({0.0, 0.03, 10}, false).next.learning_on);
+    for (int e = 0; e < 200; ++e) ASSERT_FALSE(sw->after_episode(facl::TdSummary{0.0, 0.03, 10}, false).next.learning_on);
     int alarm = 0;
     for (int e = 1; e <= 60 && !alarm; ++e)
-      if (sw->after_episode({0.0, 0.06, 10}, false).next.learning_on) alarm = e;
+      if (sw->after_episode(facl::TdSummary{0.0, 0.06, 10}, false).next.learning_on) alarm = e;
     if (scaled) {
       EXPECT_GT(alarm, 0);
       EXPECT_LE(alarm, 20);

@@ -48,15 +48,15 @@ TEST(SwitchReward, HandValues) {
   SwitchParams p;  // a = 0.01, d = 0.05
   p.cost_on = 0.1;
   // mu = a, sigma = d: e^-1 + e^-1 = 0.7357588823428847
-  EXPECT_NEAR(switch_reward({0.01, 0.05, 10}, false, p), 0.7357588823428847, 1e-15);
+  EXPECT_NEAR(switch_reward(facl::TdSummary{0.01, 0.05, 10}, false, p), 0.7357588823428847, 1e-15);
   // with learning on the cost is subtracted: 0.7357588823428847 - 0.1
-  EXPECT_NEAR(switch_reward({0.01, 0.05, 10}, true, p), 0.6357588823428847, 1e-15);
+  EXPECT_NEAR(switch_reward(facl::TdSummary{0.01, 0.05, 10}, true, p), 0.6357588823428847, 1e-15);
   // mu = -2a, sigma = d/2: e^-4 + e^-0.25 = 0.01831563888873418 + 0.7788007830714049
-  EXPECT_NEAR(switch_reward({-0.02, 0.025, 10}, false, p), 0.7971164219601391, 1e-15);
+  EXPECT_NEAR(switch_reward(facl::TdSummary{-0.02, 0.025, 10}, false, p), 0.7971164219601391, 1e-15);
   // a perfect episode: 1 + 1
-  EXPECT_DOUBLE_EQ(switch_reward({0.0, 0.0, 10}, false, p), 2.0);
+  EXPECT_DOUBLE_EQ(switch_reward(facl::TdSummary{0.0, 0.0, 10}, false, p), 2.0);
   p.cost_on = 0.0;
-  EXPECT_NEAR(switch_reward({-0.02, 0.025, 10}, true, p), 0.7971164219601391, 1e-15);
+  EXPECT_NEAR(switch_reward(facl::TdSummary{-0.02, 0.025, 10}, true, p), 0.7971164219601391, 1e-15);
 }
 
 // A seed whose first draw gives the wanted decision at u = 0 (the draw is replicated).
@@ -321,9 +321,9 @@ TEST(LearningSwitch, ChangeInputFeedsTheDetectorsZ) {
   p.baseline = 0.9;
   LearningSwitch sw(switch_rules(), p, facl::Rng(1), true);
   sw.first_decision();
-  sw.after_episode({1.0, 1.0, 10}, false);
+  sw.after_episode(facl::TdSummary{1.0, 1.0, 10}, false);
   EXPECT_EQ(sw.state()[0], 0.0);
-  sw.after_episode({3.0, 1.0, 10}, false);
+  sw.after_episode(facl::TdSummary{3.0, 1.0, 10}, false);
   EXPECT_NEAR(sw.state()[0], 0.4, 1e-15);
   EXPECT_EQ(sw.state()[1], 0.0);
 }
@@ -348,6 +348,63 @@ TEST(LearningSwitch, InvalidConfigurationThrows) {
   bad = p;
   bad.baseline = 1.0;
   EXPECT_THROW(LearningSwitch(switch_rules(), bad, facl::Rng(1), true), std::invalid_argument);
+}
+
+TEST(OutcomeWindow, FailureRatioOverTheLastK) {
+  OutcomeWindow w(3);
+  EXPECT_DOUBLE_EQ(w.failure_ratio(), 0.0);  // nothing seen: no failure
+  w.add(false);
+  EXPECT_DOUBLE_EQ(w.failure_ratio(), 1.0);
+  w.add(true);
+  w.add(true);
+  EXPECT_DOUBLE_EQ(w.failure_ratio(), 1.0 / 3);
+  w.add(true);  // the failure leaves the window
+  EXPECT_DOUBLE_EQ(w.failure_ratio(), 0.0);
+  w.add(false);
+  EXPECT_DOUBLE_EQ(w.success_ratio(), 2.0 / 3);
+  facl::StateWriter out;
+  w.save_state(out);
+  OutcomeWindow v(3);
+  facl::StateReader in(out.bytes(), "test");
+  v.load_state(in);
+  EXPECT_DOUBLE_EQ(v.failure_ratio(), 1.0 / 3);
+  v.add(false);
+  w.add(false);
+  EXPECT_DOUBLE_EQ(v.failure_ratio(), w.failure_ratio());
+  OutcomeWindow four(4);
+  facl::StateReader again(out.bytes(), "test");
+  EXPECT_THROW(four.load_state(again), facl::CheckpointError);
+}
+
+TEST(SwitchReward, OutcomeChargesAFailurePlayedGreedilyMoreThanOnePlayedLearning) {
+  SwitchParams p;
+  p.reward = SwitchRewardKind::kOutcome;
+  p.cost_on = 0.1;
+  p.failure_cost = 2.0;
+  const facl::TdSummary loud{-0.5, 3.0, 10};  // the TD statistics play no part
+  EXPECT_DOUBLE_EQ(switch_reward({loud, true}, false, p), 1.0);
+  EXPECT_DOUBLE_EQ(switch_reward({loud, true}, true, p), 0.9);
+  EXPECT_DOUBLE_EQ(switch_reward({loud, false}, false, p), -2.0);
+  EXPECT_DOUBLE_EQ(switch_reward({loud, false}, true, p), -0.1);
+}
+
+TEST(LearningSwitch, OutcomeInputIsTheFailureRatioAndTheFilteredStd) {
+  SwitchParams p;
+  p.input = SwitchInputKind::kOutcome;
+  p.outcome_window = 2;
+  p.filter = 0.5;
+  LearningSwitch sw(facl::RuleBase({facl::FuzzyPartition(0.0, 1.0, 3), facl::FuzzyPartition(0.0, 1.0, 3)}), p,
+                    facl::Rng(1), false);
+  sw.first_decision();
+  sw.after_episode({facl::TdSummary{0.0, 0.4, 10}, false}, false);
+  EXPECT_DOUBLE_EQ(sw.state()[0], 1.0);
+  EXPECT_DOUBLE_EQ(sw.state()[1], 0.4);  // the filter starts at the first episode
+  sw.after_episode({facl::TdSummary{0.0, 0.2, 10}, true}, false);
+  EXPECT_DOUBLE_EQ(sw.state()[0], 0.5);
+  EXPECT_DOUBLE_EQ(sw.state()[1], 0.3);
+  sw.after_episode({facl::TdSummary{0.0, 0.2, 10}, true}, false);
+  EXPECT_DOUBLE_EQ(sw.state()[0], 0.0);  // window of 2
+  EXPECT_DOUBLE_EQ(sw.state()[1], 0.25);
 }
 
 }  // namespace

@@ -1,0 +1,61 @@
+#pragma once
+// How a switch is judged where a user meets it: segment by segment (the episodes between two
+// environment changes), against `off` and `on` for the same LLP, seed and schedule. One definition,
+// used by `tdswitch evaluate` (one LLP and cross-LLP) and `tdswitch reproduce`.
+//
+//   tail       the team's success over the segment's last 100 episodes (fewer in a short segment)
+//   breaking   the `off` run succeeds less than 95 % of the segment
+//   reacted    learning goes on at most 20 episodes after the segment's first failure
+//   collapse   a tail more than 0.05 below both `off`'s and `on`'s
+//   shortfall  a tail more than 0.05 below the better of `off`'s and `on`'s
+//   stuck      a tail under 0.5, with learning off in each of the segment's last 20 episodes
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace tdswitch::app {
+
+struct EvaluationCriteria {
+  double breaking = 0.95;     // segment success of `off` below this: a breaking change
+  int reaction_episodes = 20;  // learning on within this many episodes of the first failure
+  double margin = 0.05;        // collapse and shortfall margins on the tail
+  double stuck_tail = 0.5;     // a stuck segment's tail is below this ...
+  int stuck_window = 20;       // ... with no learning in this many last episodes
+};
+inline constexpr EvaluationCriteria kCriteria{};
+
+// One segment of one run, in the team's view (the earliest first failure and first learning over
+// the agents, the worst tail).
+struct SegmentView {
+  int episode = 0;  // the change that starts it
+  double success = 1, tail = 1;
+  int late_learning = 0;  // learning episodes among its last stuck_window
+  std::optional<int> first_failure, first_learning;
+};
+// The segments of a run's summary.json ("changes").
+std::vector<SegmentView> segments_of(const nlohmann::json& summary);
+
+struct SegmentVerdict {
+  bool collapse = false, shortfall = false, stuck = false;
+};
+SegmentVerdict judge_segment(const SegmentView& mine, const SegmentView& off, const SegmentView& on,
+                             const EvaluationCriteria& c = kCriteria);
+
+// Counts over many segments of one group of runs.
+struct SegmentTally {
+  int segments = 0, collapses = 0, shortfalls = 0, stuck = 0;
+  int breaking_segments = 0, shortfalls_breaking = 0;  // shortfalls where `off` was broken
+  void add(const SegmentTally& o);
+  nlohmann::json to_json() const;
+};
+
+// Judges every segment of `mine` against `off` and `on` (runs of the same LLP, seed and schedule):
+// adds to `tally`, and appends each collapsed, stuck or short segment to `bad` (with `where`
+// merged into it).
+void judge_run(const std::vector<SegmentView>& mine, const std::vector<SegmentView>& off,
+               const std::vector<SegmentView>& on, const nlohmann::json& where, SegmentTally& tally,
+               nlohmann::json& bad, const EvaluationCriteria& c = kCriteria);
+
+}  // namespace tdswitch::app
