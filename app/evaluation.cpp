@@ -9,6 +9,7 @@
 #include "app/experiments.hpp"
 #include "app/parallel_runs.hpp"
 #include "app/run_output.hpp"
+#include "app/segment_judgement.hpp"
 #include "app/spread.hpp"
 
 namespace tdswitch::app {
@@ -17,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr int kReactionEpisodes = 20;
+constexpr int kReactionEpisodes = kCriteria.reaction_episodes;
 
 struct Job {
   std::string mode;
@@ -40,8 +41,12 @@ void run_evaluation(const EvaluationRequest& r) {
   if (wants_learned && r.hlps.empty()) throw ConfigError("evaluate: mode 'learned' needs at least one --hlp");
   prepare_output_folder(r.out);
 
+  // Every segment is judged against `off` and `on` of the same seed (app/segment_judgement.hpp).
+  std::vector<std::string> modes = r.modes;
+  for (const char* fixed : {"off", "on"})
+    if (std::find(modes.begin(), modes.end(), fixed) == modes.end()) modes.push_back(fixed);
   std::vector<Job> jobs;
-  for (const auto& mode : r.modes) {
+  for (const auto& mode : modes) {
     const size_t variants = mode == "learned" ? r.hlps.size() : 1;
     for (size_t h = 0; h < variants; ++h) {
       const std::string label = mode == "learned" && r.hlps.size() > 1 ? fmt::format("learned:{}", h + 1) : mode;
@@ -141,7 +146,7 @@ void run_evaluation(const EvaluationRequest& r) {
   for (const auto& run : table["runs"])
     if (run["mode"] == "off")
       for (size_t c = 0; c < run["changes"].size(); ++c)
-        breaking[{run["seed"].get<std::int64_t>(), c}] = run["changes"][c]["segment_success"].get<double>() < 0.95;
+        breaking[{run["seed"].get<std::int64_t>(), c}] = run["changes"][c]["segment_success"].get<double>() < kCriteria.breaking;
   for (const auto& label : labels) {
     int broken = 0, reacted = 0, segments = 0;
     double last100 = 0;
@@ -165,18 +170,46 @@ void run_evaluation(const EvaluationRequest& r) {
     m["reacted_within_20"] = reacted;
     m["last100_success_mean"] = segments ? last100 / segments : 0.0;
   }
+  // Segment by segment, against off and on of the same seed.
+  std::map<std::int64_t, std::vector<SegmentView>> off_segments, on_segments;
+  std::map<std::string, std::vector<SegmentView>> segments_by_out;
+  for (const auto& j : jobs) {
+    std::ifstream in(j.out / "summary.json");
+    auto segs = segments_of(json::parse(in));
+    if (j.label == "off") off_segments[j.seed] = segs;
+    if (j.label == "on") on_segments[j.seed] = segs;
+    segments_by_out[j.out.string()] = std::move(segs);
+  }
+  json bad = json::array();
+  std::map<std::string, SegmentTally> tallies;
+  for (const auto& j : jobs)
+    judge_run(segments_by_out[j.out.string()], off_segments[j.seed], on_segments[j.seed],
+              {{"mode", j.label}, {"seed", j.seed}}, tallies[j.label], bad);
+  for (const auto& label : labels) table["modes"][label]["segments"] = tallies[label].to_json();
+  table["bad_segments"] = bad;
   md += "\n| mode | runs | success mean (std, min-max) | learning episodes mean (std, min-max) | "
-        "learning on <= 20 episodes after the first failure | last 100 of each segment |\n|---|---|---|---|---|---|\n";
+        "learning on <= 20 episodes after the first failure | last 100 of each segment | segments: collapsed / short / "
+        "stuck |\n|---|---|---|---|---|---|---|\n";
   for (const auto& label : labels) {
     const auto& m = table["modes"][label];
-    md += fmt::format("| {} | {} | {:.3f} ({:.3f}, {:.3f}-{:.3f}) | {:.1f} ({:.1f}, {:.0f}-{:.0f}) | {}/{} | {:.3f} |\n", label,
+    const SegmentTally& g = tallies[label];
+    md += fmt::format("| {} | {} | {:.3f} ({:.3f}, {:.3f}-{:.3f}) | {:.1f} ({:.1f}, {:.0f}-{:.0f}) | {}/{} | {:.3f} | {} / {} / {} of {} |\n", label,
                       m["success"]["n"].get<int>(), m["success"]["mean"].get<double>(), m["success"]["std"].get<double>(),
                       m["success"]["min"].get<double>(), m["success"]["max"].get<double>(),
                       m["learning_episodes"]["mean"].get<double>(), m["learning_episodes"]["std"].get<double>(),
                       m["learning_episodes"]["min"].get<double>(), m["learning_episodes"]["max"].get<double>(),
                       m["reacted_within_20"].get<int>(), m["breaking_changes"].get<int>(),
-                      m["last100_success_mean"].get<double>());
+                      m["last100_success_mean"].get<double>(), g.collapses, g.shortfalls, g.stuck, g.segments);
   }
+  md += "\nA segment *collapses* when its last 100 episodes succeed more than 0.05 below both `off` and `on` of the same "
+        "seed, falls *short* when more than 0.05 below the better of them, and is *stuck* when under 0.5 with learning "
+        "off in each of its last 20 episodes.\n";
+  for (const auto& b : bad)
+    md += fmt::format("- {} seed {}, segment from episode {}: tail {:.2f} (off {:.2f}, on {:.2f}){}{}{}\n",
+                      b["mode"].get<std::string>(), b["seed"].get<std::int64_t>(), b["episode"].get<int>(),
+                      b["tail"].get<double>(), b["off_tail"].get<double>(), b["on_tail"].get<double>(),
+                      b["collapse"].get<bool>() ? ", collapse" : "", b["shortfall"].get<bool>() ? ", shortfall" : "",
+                      b["stuck"].get<bool>() ? ", stuck" : "");
   write_file_atomically(r.out / "evaluation.json", table.dump(2) + "\n");
   write_file_atomically(r.out / "evaluation.md", md);
   if (!r.quiet) fmt::print(stderr, "{}", md);

@@ -311,7 +311,7 @@ void run_reproduce(const ReproduceRequest& r) {
   const std::vector<std::int64_t> deploy_seeds =
       r.quick ? std::vector<std::int64_t>{11} : std::vector<std::int64_t>{11, 12, 13};
   const std::vector<std::string> hallway_modes{"learned",   "off",         "on",           "threshold",
-                                               "scaled-threshold", "cusum", "page-hinkley", "adwin"};
+                                               "scaled-threshold", "cusum", "page-hinkley", "adwin", "success-threshold"};
   const std::vector<std::string> hallway_schedules{"fig6", "hard", "random500", "every300"};
 
   auto request_for = [&](const std::string& game) {
@@ -521,11 +521,15 @@ void run_reproduce(const ReproduceRequest& r) {
           "The cross-LLP protocol (`tdswitch evaluate --pretrain-seeds`, `docs/results/cross-llp.md` for the "
           "definitions): a change is *breaking* when the `off` run of the same LLP and seed succeeds less than 95 % "
           "of its segment; *reacted* when learning goes on at most 20 episodes after the segment's first failure. "
+          "Each segment's last 100 episodes (its *tail*) are compared with `off` and `on` of the same LLP and seed: a "
+          "*collapse* is more than 0.05 below both, a *shortfall* more than 0.05 below the better, *stuck* under 0.5 "
+          "with learning off through its last 20 episodes (every such segment: `hallway/cross_evaluation.md`). "
           "Success and learning fraction are per run: mean (sd, min-max) over LLPs, switch seeds and deployment "
           "seeds. The full tables are in `hallway/cross_evaluation.md`.\n\n";
     const char* head =
         "| mode | runs | success | learning fraction (%) | reacted within 20 / breaking | never on / runs with a "
-        "breaking change | learning without a breaking change (%) |\n|---|---|---|---|---|---|---|\n";
+        "breaking change | learning without a breaking change (%) | segments: collapsed / short after a breaking "
+        "change / short elsewhere / stuck |\n|---|---|---|---|---|---|---|---|\n";
     std::vector<std::string> groups;  // the plan's order, not the JSON's
     for (const auto& m : hallway_modes) {
       if (cross["overall"].contains(m)) groups.push_back(m);
@@ -536,11 +540,15 @@ void run_reproduce(const ReproduceRequest& r) {
       for (const auto& mode : groups) {
         if (!table.contains(mode)) continue;
         const json& v = table[mode];
-        t += fmt::format("| {} | {} | {} | {} | {}/{} | {}/{} | {} |\n", mode, v["runs"].get<int>(),
-                         ms_json(v["success"]), ms_json(v["learning_fraction"], "{:.1f}", 100),
+        const json& g = v["segments"];
+        t += fmt::format("| {} | {} | {} | {} | {}/{} | {}/{} | {} | {} / {} of {} / {} / {} of {} |\n", mode,
+                         v["runs"].get<int>(), ms_json(v["success"]), ms_json(v["learning_fraction"], "{:.1f}", 100),
                          v["reacted_within_20"].get<int>(), v["breaking_changes"].get<int>(),
                          v["never_on_with_breaking_change"].get<int>(), v["runs_with_breaking_change"].get<int>(),
-                         ms_json(v["learning_fraction_without_breaking_change"], "{:.1f}", 100));
+                         ms_json(v["learning_fraction_without_breaking_change"], "{:.1f}", 100),
+                         g["collapses"].get<int>(), g["shortfalls_after_breaking_change"].get<int>(),
+                         g["breaking_segments"].get<int>(), g["shortfalls_elsewhere"].get<int>(), g["stuck"].get<int>(),
+                         g["segments"].get<int>());
       }
       return t + "\n";
     };

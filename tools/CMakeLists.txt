@@ -19,6 +19,12 @@ configure_file(plot_report.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-plot-re
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
                    GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 
+# tools/plot_segments.py: runs of one LLP and seed side by side (TD std, success, switch state), as
+# tdswitch-plot-segments.
+configure_file(plot_segments.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-plot-segments COPYONLY
+  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
+                   GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+
 if(TDSWITCH_BUILD_TESTS)
   # The top-level file calls enable_testing() only after this directory; enabling it here too
   # makes CMake write this directory's CTestTestfile (harmless if already enabled).
