@@ -16,7 +16,7 @@
 #   controller  publishes AgentCommand and EpisodeReport only in its agent's partition
 #               (tdswitch.*.agent.<agent>), LoopStats; subscribes EpisodeStart, AgentObservation,
 #               SwitchDecision
-#   switch      publishes SwitchDecision, LoopStats; subscribes EpisodeStart, EpisodeReport
+#   switch      publishes SwitchDecision, LoopStats; subscribes EpisodeStart, EpisodeReport, EpisodeResult
 #   launcher    publishes nothing; subscribes LoopStats (it only announces itself)
 #   monitor     publishes nothing; subscribes every topic (named one by one: a topic "*" is not
 #               matched by the access control plugin of Cyclone 0.10 at topic creation)
@@ -160,9 +160,9 @@ identity launcher "" "LoopStats"
 identity monitor "" "EpisodeStart AgentObservation AgentCommand EpisodeReport SwitchDecision LoopStats EpisodeResult"
 for a in $(echo "$AGENTS" | tr ',' ' '); do
   identity "controller-$a" "LoopStats" "EpisodeStart AgentObservation SwitchDecision" "AgentCommand EpisodeReport" "$a"
-  identity "switch-$a" "SwitchDecision LoopStats" "EpisodeStart EpisodeReport"
+  identity "switch-$a" "SwitchDecision LoopStats" "EpisodeStart EpisodeReport EpisodeResult"
 done
-identity switch-team "SwitchDecision LoopStats" "EpisodeStart EpisodeReport"
+identity switch-team "SwitchDecision LoopStats" "EpisodeStart EpisodeReport EpisodeResult"
 rm -f ca_cert.srl
 chmod 644 ca_cert.pem governance.xml governance.p7s
 echo "tdswitch-certs: CA and $(ls -d */ | wc -l) identities in $(pwd) (valid $DAYS days, until $NOT_AFTER UTC)"
