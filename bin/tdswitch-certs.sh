@@ -6,6 +6,8 @@
 #   DIR/governance.xml, governance.p7s     the domain's rules, signed by the CA
 #   DIR/<identity>/cert.pem, key.pem       one identity per role, signed by the CA
 #   DIR/<identity>/permissions.xml, .p7s   what that identity may publish and subscribe, signed
+#   DIR/discovery.key, <identity>/discovery.key  the deployment's discovery secret (64 hex digits):
+#                                          seals each participant's run id and role in SPDP
 # Identities: plant, launcher, monitor, controller-<agent> and switch-<agent> for every agent, and
 # switch-team. Agents (default): diana,sharon (hallway) and invader,defender (territory).
 # A role "controller/diana" uses DIR/controller-diana (runtime/security.hpp).
@@ -31,7 +33,7 @@ set -eu
 
 usage() { echo "usage: tdswitch-certs DIR [--days N] [--agents a,b,...] [--org NAME] [--keep-ca]" >&2; exit 2; }
 [ $# -ge 1 ] || usage
-case "$1" in -h|--help) sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; -*) usage ;; esac
+case "$1" in -h|--help) sed -n '2,29p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; -*) usage ;; esac
 DIR=$1; shift
 DAYS=365
 AGENTS=diana,sharon,invader,defender
@@ -67,6 +69,13 @@ if [ "$KEEP_CA" -eq 1 ]; then
 else
   ossl ecparam -name prime256v1 -genkey -noout -out ca_key.pem
   ossl req -new -x509 -key ca_key.pem -out ca_cert.pem -days "$DAYS" -subj "/C=NL/O=$ORG/CN=$ORG CA"
+fi
+
+# The discovery secret (runtime/sealed_identity.hpp). DDS Security leaves SPDP in clear, so each
+# participant's run id and role are sealed with it; certificates travel in clear and are no key.
+# One per deployment, copied into every identity folder; --keep-ca keeps it.
+if [ "$KEEP_CA" -eq 0 ] || [ ! -s discovery.key ]; then
+  ossl rand -hex 32 -out discovery.key
 fi
 
 NOT_BEFORE=$(date -u +%Y-%m-%dT%H:%M:%S)
@@ -127,6 +136,7 @@ identity() {
   ossl req -new -key "$id/key.pem" -out "$id/req.csr" -subj "/C=NL/O=$ORG/CN=$id"
   ossl x509 -req -in "$id/req.csr" -CA ca_cert.pem -CAkey ca_key.pem -CAcreateserial -days "$DAYS" -out "$id/cert.pem"
   rm -f "$id/req.csr"
+  cp discovery.key "$id/discovery.key"
   # Exactly as openssl prints it in RFC 2253: any other form fails participant creation.
   subject=$(openssl x509 -in "$id/cert.pem" -noout -subject -nameopt RFC2253 | sed 's/^subject=//')
   {

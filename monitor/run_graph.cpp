@@ -95,7 +95,8 @@ bool qos_compatible(const EndpointQos& offered, const EndpointQos& requested) {
 }
 
 RunGraph::RunGraph(const runtime::Participant& participant)
-    : participants_reader_(participant.handle(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr,
+    : secret_(participant.config().discovery),
+      participants_reader_(participant.handle(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr,
                            "the built-in DCPSParticipant topic"),
       publications_reader_(participant.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr,
                            "the built-in DCPSPublication topic"),
@@ -119,14 +120,11 @@ bool RunGraph::update() {
         ParticipantInfo& p = participants_[guid];
         p.guid = guid;
         p.alive = info.instance_state == DDS_IST_ALIVE;
-        void* data = nullptr;
-        size_t size = 0;
-        if (s.qos != nullptr && dds_qget_userdata(s.qos, &data, &size) && data != nullptr) {
-          if (auto id = runtime::parse_identity(std::string_view(static_cast<const char*>(data), size))) {
-            p.run = id->run;
-            p.role = id->role;
-          }
-          dds_free(data);
+        // Only an identity this monitor can verify: a plain one without --secure, a sealed one that
+        // opens with its deployment's secret under --secure (runtime/sealed_identity.hpp).
+        if (auto id = runtime::announced_identity(s, secret_)) {
+          p.run = id->run;
+          p.role = id->role;
         }
         if (auto v = property(s.qos, "__ProcessName"); !v.empty()) p.process = v;
         if (auto v = property(s.qos, "__Pid"); !v.empty()) p.pid = v;

@@ -1,7 +1,8 @@
 #pragma once
 // What a monitor knows of the runs in its domain, from the built-in discovery topics only (it never
 // needs a run's cooperation): DCPSParticipant gives each participant's identity "tdswitch:<run>:<role>"
-// (user data, discovery.hpp) and the process name, pid and host Cyclone puts in its QoS properties
+// (user data, discovery.hpp; sealed under --secure, so a monitor sees a secure run only with that
+// deployment's --secure folder, and a plain monitor no secure run) and the process name, pid and host Cyclone puts in its QoS properties
 // (__ProcessName, __Pid, __Hostname); DCPSPublication and DCPSSubscription give every writer and
 // reader with its topic, type, partitions and QoS. An endpoint belongs to run R when it is in the
 // partition "tdswitch.R". Matching is computed here the way DDS matches: same topic, opposite
@@ -83,6 +84,7 @@ class RunGraph final {
 
  private:
   Guid self_{};
+  runtime::DiscoverySecret secret_;  // the monitor's (--secure): which identities it can verify
   runtime::Reader<dds_builtintopic_participant_t> participants_reader_;
   runtime::Reader<dds_builtintopic_endpoint_t> publications_reader_;
   runtime::Reader<dds_builtintopic_endpoint_t> subscriptions_reader_;

@@ -2,10 +2,13 @@
 # discovery barrier, the fixed-rate loop, timing, CPU affinity, LoopStats. It knows nothing of games
 # or experiments. The only library that compiles the generated topic code (tdswitch_idl).
 find_package(Threads REQUIRED)
+# libcrypto: the sealed discovery identity under --secure (AES-256-GCM, HMAC-SHA256, the subject hash).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
-add_library(tdswitch_runtime dds.cpp qos.cpp config.cpp discovery.cpp fixed_rate_loop.cpp timing_series.cpp cpu_affinity.cpp security.cpp)
+add_library(tdswitch_runtime dds.cpp qos.cpp config.cpp discovery.cpp fixed_rate_loop.cpp timing_series.cpp cpu_affinity.cpp security.cpp
+  sealed_identity.cpp)
 tdswitch_folder_includes(tdswitch_runtime runtime PUBLIC)
 target_include_directories(tdswitch_runtime PUBLIC
   # The generated tdswitch.h, without linking tdswitch_idl (which would compile tdswitch.c again).
   $<TARGET_PROPERTY:tdswitch_idl,INTERFACE_INCLUDE_DIRECTORIES>)
-target_link_libraries(tdswitch_runtime PRIVATE tdswitch_idl PUBLIC CycloneDDS::ddsc Threads::Threads)
+target_link_libraries(tdswitch_runtime PRIVATE tdswitch_idl OpenSSL::Crypto PUBLIC CycloneDDS::ddsc Threads::Threads)

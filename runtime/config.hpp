@@ -17,6 +17,8 @@
 #include <string>
 #include <string_view>
 
+#include "runtime/sealed_identity.hpp"
+
 namespace tdswitch::runtime {
 
 // The loopback-only XML, applicable to any domain id.
@@ -30,6 +32,9 @@ struct DomainConfig {
   // Empty: no DDS Security. Else "<identity> of <folder>" (security.hpp: with_security adds the
   // Security fragment to `text`).
   std::string security = {};
+  // Under DDS Security: what seals this process's discovery identity and opens its peers'
+  // (sealed_identity.hpp); empty otherwise.
+  DiscoverySecret discovery = {};
   std::string describe() const;  // for messages: "embedded loopback config", "file /x.xml", ...
   bool operator==(const DomainConfig&) const = default;
 };

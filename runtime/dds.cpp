@@ -84,14 +84,27 @@ void Entity::reset() noexcept {
 Participant::Participant(const ParticipantOptions& options)
     : domain_(acquire_domain(options.domain, options.config ? *options.config : default_domain_config())),
       identity_(options.identity) {
+  const DiscoverySecret& secret = domain_->config().discovery;
+  const bool sealed = !identity_.empty() && !secret.empty();
   Qos qos;
-  if (!identity_.empty()) {
+  if (!identity_.empty() && !sealed) {
     dds_qset_userdata(qos.get(), identity_.data(), identity_.size());
     dds_qset_entity_name(qos.get(), identity_.c_str());
   }
-  entity_ = Entity(check(dds_create_participant(options.domain, qos.get(), nullptr),
-                         "creating a participant in domain " + std::to_string(options.domain) +
-                             (identity_.empty() ? std::string() : " as '" + identity_ + "'")));
+  const std::string what = "creating a participant in domain " + std::to_string(options.domain) +
+                           (identity_.empty() ? std::string() : " as '" + identity_ + "'");
+  entity_ = Entity(check(dds_create_participant(options.domain, qos.get(), nullptr), what));
+  if (sealed) {
+    // Under DDS Security the identity is sealed for this participant's GUID, which exists only now
+    // (the security plugin adjusts it to the certificate); until the QoS is set the participant
+    // announces no user data, and no entity name ever (it would carry the run id in clear).
+    dds_guid_t guid;
+    check(dds_get_guid(entity_.handle(), &guid), what);
+    const std::string user_data = seal_identity(identity_, guid, secret);
+    Qos update;
+    dds_qset_userdata(update.get(), user_data.data(), user_data.size());
+    check(dds_set_qos(entity_.handle(), update.get()), what + ": setting its sealed identity");
+  }
 }
 
 Publisher::Publisher(const Participant& participant, const Qos& qos)

@@ -59,6 +59,18 @@ std::optional<PeerIdentity> parse_identity(std::string_view user_data) {
   return id;
 }
 
+std::optional<PeerIdentity> announced_identity(const dds_builtintopic_participant_t& sample,
+                                               const DiscoverySecret& secret) {
+  void* data = nullptr;
+  size_t size = 0;
+  if (sample.qos == nullptr || !dds_qget_userdata(sample.qos, &data, &size) || data == nullptr) return std::nullopt;
+  const std::string user_data(static_cast<const char*>(data), size);
+  dds_free(data);
+  if (secret.empty()) return parse_identity(user_data);
+  const auto opened = open_identity(user_data, sample.key, secret);
+  return opened ? parse_identity(*opened) : std::nullopt;
+}
+
 ParticipantOptions participant_options(std::string_view run, std::string_view role, dds_domainid_t domain) {
   ParticipantOptions o;
   o.domain = domain;
@@ -78,6 +90,7 @@ DiscoveryTimeout::DiscoveryTimeout(const std::string& run, std::vector<std::stri
 
 DiscoveryBarrier::DiscoveryBarrier(const Participant& participant, std::string run)
     : run_(checked_run(std::move(run))),
+      secret_(participant.config().discovery),
       reader_(participant.handle(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, "the built-in DCPSParticipant topic"),
       waitset_(participant) {
   waitset_.attach(reader_, 0);
@@ -91,13 +104,7 @@ void DiscoveryBarrier::update() {
           keys_.erase(info.instance_handle);
           return;
         }
-        void* data = nullptr;
-        size_t size = 0;
-        std::optional<PeerIdentity> id;
-        if (sample.qos != nullptr && dds_qget_userdata(sample.qos, &data, &size) && data != nullptr) {
-          id = parse_identity(std::string_view(static_cast<const char*>(data), size));
-          dds_free(data);
-        }
+        std::optional<PeerIdentity> id = announced_identity(sample, secret_);
         if (id && id->run == run_) {
           roles_[info.instance_handle] = std::move(id->role);
           keys_[info.instance_handle] = sample.key;

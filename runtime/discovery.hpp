@@ -5,7 +5,8 @@
 // Naming scheme. Every participant of a run carries the identity
 //     tdswitch:<run>:<role>
 // as its USER_DATA QoS (what the barrier reads) and as its entity name (what tools such as ddsls
-// show). <run> is the run id (qos.hpp: 1-64 of [A-Za-z0-9._-]); <role> says what the process is,
+// show). Under --secure it carries it sealed instead, and no entity name (sealed_identity.hpp):
+// only participants of the same deployment read it, and the role is the certificate's. <run> is the run id (qos.hpp: 1-64 of [A-Za-z0-9._-]); <role> says what the process is,
 // 1-64 of [A-Za-z0-9._/-], one of
 //     plant | controller/<agent> | switch/<agent> | switch/team | monitor | launcher
 // (the scheme does not enforce the list: tools and tests may use other roles).
@@ -37,6 +38,11 @@ struct PeerIdentity {
 };
 // nullopt unless `user_data` is a well-formed identity.
 std::optional<PeerIdentity> parse_identity(std::string_view user_data);
+// The identity a DCPSParticipant sample announces, as a participant with `secret` may accept it:
+// with a secret (--secure) only a sealed identity that opens for the sample's GUID
+// (sealed_identity.hpp); without one only a plain identity. nullopt otherwise.
+std::optional<PeerIdentity> announced_identity(const dds_builtintopic_participant_t& sample,
+                                               const DiscoverySecret& secret);
 
 // A Participant announcing `role` in `run` (identity set, the default domain config).
 ParticipantOptions participant_options(std::string_view run, std::string_view role, dds_domainid_t domain = 0);
@@ -76,6 +82,7 @@ class DiscoveryBarrier final {
 
  private:
   std::string run_;
+  DiscoverySecret secret_;  // the participant's (--secure), else empty
   Reader<dds_builtintopic_participant_t> reader_;
   WaitSet waitset_;
   std::map<dds_instance_handle_t, std::string> roles_;  // alive participants of this run

@@ -81,6 +81,9 @@ DomainConfig with_security(DomainConfig base, const std::string& dir, std::strin
   const std::string xml = security_config_xml(dir, identity);
   base.text += ',';
   base.text += xml;
+  const fs::path own = fs::absolute(dir) / std::string(identity);
+  base.discovery = load_discovery_secret(checked_path(own / "discovery.key", "discovery secret"),
+                                         checked_path(own / "cert.pem", "identity certificate"));
   base.security = identity;
   base.security += " of ";
   base.security += fs::absolute(dir).string();

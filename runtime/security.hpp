@@ -24,7 +24,8 @@ std::string identity_name(std::string_view role);
 // file that is missing, or a path Cyclone's config list cannot carry.
 std::string security_config_xml(const std::string& dir, std::string_view identity);
 
-// `base` with DDS Security as `identity` of `dir` (config.security names it; describe() says it).
+// `base` with DDS Security as `identity` of `dir` (config.security names it; describe() says it),
+// and the discovery secret of `dir/<identity>/discovery.key` (config.discovery: sealed_identity.hpp).
 DomainConfig with_security(DomainConfig base, const std::string& dir, std::string_view identity);
 
 }  // namespace tdswitch::runtime

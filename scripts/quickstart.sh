@@ -11,7 +11,9 @@ case "$what" in main|test) ;; *) echo "usage: $0 main|test" >&2; exit 2 ;; esac
 
 packages=(cmake make g++ libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
           cyclonedds-dev cyclonedds-tools libboost-context-dev libfuzzylite-dev tmux rt-tests
-          libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib openssl iproute2)
+          libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib openssl libssl-dev iproute2)
+# The tests also capture the wire (deploy.wire).
+[ "$what" = test ] && packages+=(tshark)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -20,6 +22,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   echo "installing: ${missing[*]}"
   sudo=""; [ "$(id -u)" -eq 0 ] || sudo="sudo"
   export DEBIAN_FRONTEND=noninteractive
+  # tshark (the test deploy.wire) asks whether non-root users may capture: answer no, before apt-get.
+  if printf '%s\n' "${missing[@]}" | grep -qx tshark; then
+    echo "wireshark-common wireshark-common/install-setuid boolean false" | $sudo debconf-set-selections
+  fi
   $sudo apt-get install -y --no-install-recommends "${missing[@]}" \
     || { $sudo apt-get update && $sudo apt-get install -y --no-install-recommends "${missing[@]}"; }
 fi

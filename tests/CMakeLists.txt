@@ -114,6 +114,7 @@ if(TARGET tdswitch_runtime)
   tdswitch_runtime_test(runtime/qos_test.cpp)
   tdswitch_runtime_test(runtime/config_test.cpp)
   tdswitch_runtime_test(runtime/security_test.cpp)
+  tdswitch_runtime_test(runtime/sealed_identity_test.cpp)
   tdswitch_runtime_test(runtime/discovery_test.cpp)
   tdswitch_runtime_test(runtime/cpu_affinity_test.cpp)
   tdswitch_runtime_test(runtime/timing_series_test.cpp)
@@ -162,6 +163,10 @@ if(TARGET tdswitch_runtime)
   tdswitch_deploy_test(duplicate_role duplicate_role 90)
   # DDS Security (--secure; tdswitch-certs): equivalence, an unauthenticated probe, wrong permissions.
   tdswitch_deploy_test(secure secure 120)
+  # What crosses the wire: tshark on lo during a plain and a --secure launch (skipped, 77, only
+  # when tshark is missing or cannot capture; scripts/quickstart.sh test installs it).
+  tdswitch_deploy_test(wire wire 240)
+  set_tests_properties(deploy.wire PROPERTIES SKIP_RETURN_CODE 77)
   # Two network namespaces joined by a veth pair (root and `ip netns`; skipped otherwise), plain and
   # --secure: equivalence, loss, a cut link. They change the host's namespaces: one at a time.
   tdswitch_deploy_test(two_hosts two_hosts 240 plain)

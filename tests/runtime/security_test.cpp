@@ -46,7 +46,15 @@ TEST(Security, TheFragmentNamesThePluginsAndTheIdentitysFiles) {
   EXPECT_NE(xml.find("<Governance>file:" + (d / "governance.p7s").string()), std::string::npos);
   EXPECT_EQ(xml.find(','), std::string::npos);  // it follows the base config in Cyclone's comma list
 
+  // with_security also reads the discovery secret and the certificate's subject: real ones.
+  std::ofstream(d / "controller-diana/discovery.key") << std::string(64, 'a') << '\n';
+  const std::string cert = (d / "controller-diana/cert.pem").string();
+  ASSERT_EQ(std::system(("openssl req -x509 -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -days 1 "
+                         "-subj /CN=controller-diana -keyout /dev/null -out '" + cert + "' >/dev/null 2>&1").c_str()),
+            0);
   const DomainConfig c = with_security(resolve_domain_config({}, nullptr), d.string(), "controller-diana");
+  EXPECT_FALSE(c.discovery.empty());
+  EXPECT_EQ(common_name_of_subject(c.discovery.subject_der), "controller-diana");
   EXPECT_EQ(c.text, std::string(embedded_config_xml()) + "," + xml);
   EXPECT_NE(c.describe().find("with DDS Security as controller-diana of "), std::string::npos) << c.describe();
   EXPECT_EQ(c.describe().find("<"), std::string::npos) << c.describe();
