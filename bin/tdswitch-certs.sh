@@ -75,7 +75,7 @@ fi
 # participant's run id and role are sealed with it; certificates travel in clear and are no key.
 # One per deployment, copied into every identity folder; --keep-ca keeps it.
 if [ "$KEEP_CA" -eq 0 ] || [ ! -s discovery.key ]; then
-  ossl rand -hex 32 -out discovery.key
+  ossl rand -hex -out discovery.key 32
 fi
 
 NOT_BEFORE=$(date -u +%Y-%m-%dT%H:%M:%S)

@@ -40,8 +40,13 @@ stop_capture() {
   wait "$CAP_PID" 2>/dev/null || true
 }
 kill_ours_capture() { kill -0 "$1" 2>/dev/null && kill -9 "$1" 2>/dev/null || true; }
-# Frames of capture $1 that match the display filter $2.
-count() { timeout 120 tshark -r "$1" -Y "$2" -T fields -e frame.number 2>/dev/null | wc -l; }
+# Frames of capture $1 that match the display filter $2 (a filter tshark refuses fails the test).
+count() {
+  local n
+  n=$(timeout 120 tshark -r "$1" -Y "$2" -T fields -e frame.number 2> "$T/tshark.err" | wc -l) \
+    || fail "tshark -Y '$2': $(grep -v 'Running as user' "$T/tshark.err")"
+  echo "$n"
+}
 
 # Can tshark capture here at all? (Not root and no capture capability: skip, saying why.)
 if ! start_capture "$T/probe.pcapng" 91; then
@@ -56,7 +61,7 @@ timeout 30 "$TDSWITCH_BIN/tdswitch-certs" "$T/certs" >/dev/null || fail "tdswitc
 cmp -s "$T/certs/plant/discovery.key" "$T/certs/controller-diana/discovery.key" || fail "discovery.key differs between identities"
 args=(--pace lockstep --seed 7 --llp "$LLP" --hlp "$HLP" --quiet)
 USER_DATA='rtps.sm.id == 0x15 && (rtps.sm.wrEntityId.entityKind == 0x02 || rtps.sm.wrEntityId.entityKind == 0x03)'
-SEC='rtps.sm.id in {0x30 0x31 0x32 0x33 0x34}'
+SEC='rtps.sm.id in {0x30, 0x31, 0x32, 0x33, 0x34}'  # SEC_BODY, SEC_PREFIX, SEC_POSTFIX, SRTPS_PREFIX, SRTPS_POSTFIX
 
 # ---- plain ------------------------------------------------------------------------------------------
 plain_run="${RUN_PREFIX}-wireplain"
@@ -104,9 +109,16 @@ s_data=$(count "$T/secure.pcapng" "$USER_DATA")
 s_sec=$(count "$T/secure.pcapng" "$SEC")
 s_canary=$(count "$T/secure.pcapng" "frame contains \"$sec_run\"")
 s_sealed=$(count "$T/secure.pcapng" 'frame contains "tdswitch-sealed:1:"')
+# What DDS Security leaves in clear (docs/deploy.md lists it; counted, not checked): the
+# certificate's subject (identity token, certificates), the process names Cyclone announces, and the
+# permissions documents (they name the topics).
 s_cn=$(count "$T/secure.pcapng" 'frame contains "controller-diana"')
+s_proc=$(count "$T/secure.pcapng" 'frame contains "tdswitch-controller"')
+s_topic=$(count "$T/secure.pcapng" 'frame contains "tdswitch_AgentCommand"')
+s_agent=$(count "$T/secure.pcapng" 'frame contains "sharon"')
 echo "secure: $s_frames RTPS frames, $s_data with plaintext user DATA, $s_sec with SEC_*; run id in $s_canary frames;" \
-     "sealed identities in $s_sealed; the certificate name controller-diana in $s_cn (DDS Security sends it in clear)"
+     "sealed identities in $s_sealed; in clear (DDS Security): the certificate name controller-diana in $s_cn," \
+     "the process name tdswitch-controller in $s_proc, the topic name tdswitch_AgentCommand in $s_topic, sharon in $s_agent"
 [ "$s_frames" -gt 0 ] || fail "the secure capture holds no RTPS frame"
 [ "$s_data" -eq 0 ] || fail "$s_data plaintext user DATA submessages under --secure"
 [ "$s_sec" -gt 0 ] || fail "no SEC_* submessage under --secure"
