@@ -165,7 +165,7 @@ if(TARGET tdswitch_runtime)
   tdswitch_deploy_test(secure secure 120)
   # What crosses the wire: tshark on lo during a plain and a --secure launch (skipped, 77, only
   # when tshark is missing or cannot capture; scripts/quickstart.sh test installs it).
-  tdswitch_deploy_test(wire wire 240)
+  tdswitch_deploy_test(wire wire 300)
   set_tests_properties(deploy.wire PROPERTIES SKIP_RETURN_CODE 77)
   # Two network namespaces joined by a veth pair (root and `ip netns`; skipped otherwise), plain and
   # --secure: equivalence, loss, a cut link. They change the host's namespaces: one at a time.

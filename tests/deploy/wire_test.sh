@@ -7,7 +7,8 @@
 #   - secure: no user DATA in plaintext, SEC_* submessages (0x30-0x34), and no frame that carries
 #     the run id in clear (not SPDP, not the handshake, not a sample);
 # and while the secure run is live, tdswitch-monitor list with the deployment's folder lists it with
-# its roles, and without credentials sees no run.
+# its roles (not a participant whose certificate names another role than it claims), and without
+# credentials sees no run.
 # Exit 77 (skipped) only when tshark is missing or cannot capture on lo.
 source "$(dirname "$0")/common.sh"
 if ! command -v tshark >/dev/null; then
@@ -20,26 +21,28 @@ MON="$TDSWITCH_BIN/tdswitch-monitor"
 domain_ports() { local base=$((7400 + 250 * $1)); echo "$base-$((base + 249))"; }
 
 CAP_PID=
-start_capture() {  # $1: file, $2: domain; returns once tshark captures
+start_capture() {  # $1: file, $2: domain; 0 once tshark captures, 1 if it exited, 2 if silent for 20 s
   local err="$1.err"
   tshark -i lo -f "udp portrange $(domain_ports "$2")" -w "$1" -q > /dev/null 2> "$err" & CAP_PID=$!
   STARTED+=("$CAP_PID")
   local i
-  for i in $(seq 1 100); do  # 10 s at most
+  for i in $(seq 1 200); do
     grep -q "Capturing on" "$err" 2>/dev/null && return 0
-    kill -0 "$CAP_PID" 2>/dev/null || break
+    kill -0 "$CAP_PID" 2>/dev/null || return 1
     sleep 0.1
   done
-  return 1
+  return 2
 }
-stop_capture() {
+stop_capture() {  # SIGINT: tshark stops its dumpcap and closes the file; SIGKILL after 10 s
+  [ -n "$CAP_PID" ] || return 0
   kill -INT "$CAP_PID" 2>/dev/null || true
   local i
   for i in $(seq 1 100); do kill -0 "$CAP_PID" 2>/dev/null || break; sleep 0.1; done
-  kill_ours_capture "$CAP_PID"
+  kill -0 "$CAP_PID" 2>/dev/null && kill -9 "$CAP_PID" 2>/dev/null
   wait "$CAP_PID" 2>/dev/null || true
+  CAP_PID=
 }
-kill_ours_capture() { kill -0 "$1" 2>/dev/null && kill -9 "$1" 2>/dev/null || true; }
+trap 'stop_capture; cleanup' EXIT
 # Frames of capture $1 that match the display filter $2 (a filter tshark refuses fails the test).
 count() {
   local n
@@ -49,10 +52,15 @@ count() {
 }
 
 # Can tshark capture here at all? (Not root and no capture capability: skip, saying why.)
-if ! start_capture "$T/probe.pcapng" 91; then
-  echo "SKIP: tshark cannot capture on lo: $(head -n 3 "$T/probe.pcapng.err" | tr '\n' ' ')"
+set +e
+start_capture "$T/probe.pcapng" 91
+rc=$?
+set -e
+if [ $rc -eq 1 ]; then
+  echo "SKIP: tshark cannot capture on lo: $(grep -v 'Running as user' "$T/probe.pcapng.err" | head -n 3 | tr '\n' ' ')"
   exit 77
 fi
+[ $rc -eq 0 ] || fail "tshark started but did not capture within 20 s: $(cat "$T/probe.pcapng.err")"
 stop_capture
 
 make_policies hallway
@@ -86,22 +94,30 @@ echo "plain:  $p_frames RTPS frames, $p_data with user DATA, $p_sec with SEC_*; 
 # ---- secure -----------------------------------------------------------------------------------------
 sec_run="${RUN_PREFIX}-wiresecret"
 start_capture "$T/secure.pcapng" 92 || fail "tshark did not start: $(cat "$T/secure.pcapng.err")"
+# A participant with controller-diana's certificate that claims the role "probe": its sealed identity
+# opens, but its certificate names another role, so no node and no monitor counts it.
+timeout 60 "$PROBE" "$sec_run" 10 --domain 92 --secure "$T/certs" --identity controller-diana \
+  > "$T/probe.txt" 2> "$T/probe.err" & STARTED+=($!); probe=$!
 timeout 120 "$TDSWITCH_BIN/tdswitch-launch" hallway-deploy --out "$T/secure" --run "$sec_run" --domain 92 \
   --secure "$T/certs" --episodes 20 "${args[@]}" > "$T/secure.out" 2>&1 & STARTED+=($!); launch=$!
-# While it runs: the deployment's monitor lists it, with its roles ...
+# While it runs: a monitor without credentials sees no run at all (for 5 s) ...
+timeout 30 "$MON" --domain 92 --timeout 5 list > "$T/mon_anon.txt" 2> "$T/mon_anon.err" & STARTED+=($!); anon=$!
+# ... and the deployment's monitor lists it, with its roles.
 timeout 60 "$MON" --domain 92 --secure "$T/certs" --run "$sec_run" --timeout 30 list > "$T/mon_secure.txt" 2> "$T/mon_secure.err" \
   || fail "the secure monitor did not list the run: $(cat "$T/mon_secure.err")"
-# ... and a monitor without credentials sees no run at all.
 set +e
-timeout 30 "$MON" --domain 92 --timeout 3 list > "$T/mon_anon.txt" 2> "$T/mon_anon.err"
+wait "$anon"
 anon_rc=$?
 set -e
-kill -0 "$launch" 2>/dev/null || fail "the secure run ended before the unauthenticated monitor was done: the check proves nothing"
+kill -0 "$launch" 2>/dev/null || fail "the secure run ended before the monitors were done: the check proves nothing"
 wait "$launch" || { cat "$T/secure.out" >&2; tail -n 5 "$T"/secure/logs/*.log >&2; fail "secure tdswitch-launch failed"; }
 stop_capture
 for role in plant controller/diana controller/sharon switch/team launcher; do
   grep -q "^    $role " "$T/mon_secure.txt" || fail "the secure monitor does not list $role: $(cat "$T/mon_secure.txt")"
 done
+wait "$probe" || fail "the probe failed: $(cat "$T/probe.err")"
+grep -q "^    probe " "$T/mon_secure.txt" && fail "a role its certificate does not name was accepted: $(cat "$T/mon_secure.txt")"
+[ "$(grep -c "^    controller/diana " "$T/mon_secure.txt")" -eq 1 ] || fail "controller/diana listed other than once: $(cat "$T/mon_secure.txt")"
 [ "$anon_rc" -ne 0 ] || fail "an unauthenticated monitor lists a secure run: $(cat "$T/mon_anon.txt")"
 grep -q "no tdswitch run visible" "$T/mon_anon.err" || fail "unauthenticated monitor: $(cat "$T/mon_anon.err" "$T/mon_anon.txt")"
 s_frames=$(count "$T/secure.pcapng" rtps)
