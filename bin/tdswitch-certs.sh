@@ -33,7 +33,7 @@ set -eu
 
 usage() { echo "usage: tdswitch-certs DIR [--days N] [--agents a,b,...] [--org NAME] [--keep-ca]" >&2; exit 2; }
 [ $# -ge 1 ] || usage
-case "$1" in -h|--help) sed -n '2,29p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; -*) usage ;; esac
+case "$1" in -h|--help) sed -n '2,31p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; -*) usage ;; esac
 DIR=$1; shift
 DAYS=365
 AGENTS=diana,sharon,invader,defender
