@@ -27,7 +27,8 @@ facl::PolicyFile policy_file_of(const std::string& kind, const std::vector<std::
 // The reward scales, and the calibrated TD scales of both modes (used by input or reward "scaled").
 std::vector<std::pair<std::string, double>> hlp_meta(const SwitchParams& p) {
   // What the HLP's two inputs are (SwitchInputKind): a file trained on one kind is refused for another.
-  std::vector<std::pair<std::string, double>> meta{{"a", p.a}, {"d", p.d}, {"input", static_cast<double>(p.input)}};
+  std::vector<std::pair<std::string, double>> meta{
+      {"a", p.a}, {"d", p.d}, {"input", static_cast<double>(p.input)}, {"normal_failure", p.normal_failure}};
   for (const auto& [mode, t] : {std::pair{"off", &p.scale_off}, std::pair{"on", &p.scale_on}})
     for (const auto& [what, v] : {std::pair{"mean_median", t->mean_median}, std::pair{"mean_spread", t->mean_spread},
                                   std::pair{"std_median", t->std_median}, std::pair{"std_spread", t->std_spread}})
@@ -73,6 +74,8 @@ SwitchParams switch_params_from(const Config& c) {
                                  : learning_switch::SwitchInputKind::kLevel;
   p.outcome_window = static_cast<int>(c.integer("switch.outcome_window"));
   p.failure_cost = c.real("switch.failure_cost");
+  p.outcome_prior = c.real("switch.outcome_prior");
+  p.outcome_excess = c.flag("switch.outcome_excess");
   p.baseline = c.real("switch.baseline");
   const std::string& reward = c.choice("switch.reward");
   p.reward = reward == "scaled"    ? learning_switch::SwitchRewardKind::kScaled
@@ -178,6 +181,7 @@ std::vector<std::unique_ptr<LearningSwitch>> load_hlp(const fs::path& path, cons
     throw facl::PolicyFileError(fmt::format("policy file {}: holds '{}', expected '{}'", source, file.kind, kind));
   params.a = file.meta_value("a", source);
   params.d = file.meta_value("d", source);
+  if (has_meta(file, "normal_failure")) params.normal_failure = file.meta_value("normal_failure", source);
   // Files written before the input kind was recorded were all trained on kLevel or kChange inputs.
   const auto trained_input = has_meta(file, "input") ? static_cast<int>(file.meta_value("input", source)) : -1;
   const auto input = static_cast<int>(params.input);

@@ -88,7 +88,7 @@ std::string pct(int a, int b) { return b ? fmt::format("{}/{} ({:.0f} %)", a, b,
 std::string row(const std::string& head, const Tally& t) {
   const Spread s = spread(t.success), l = spread(t.learning), n = spread(t.learning_without_breaking);
   const SegmentTally& g = t.segments;
-  return fmt::format("| {} | {} | {:.3f} ({:.3f}-{:.3f}) | {:.2f} % | {} | {} | {} | {} | {} | {}/{} | {} |\n", head,
+  return fmt::format("| {} | {} | {:.3f} ({:.3f}-{:.3f}) | {:.2f} % | {} | {} | {} | {} | {} | {}/{} | {} | {} |\n", head,
                      t.success.size(), s.mean, s.min, s.max, 100 * l.mean, pct(t.reacted, t.breaking),
                      t.runs_with_breaking ? fmt::format("{}/{}", t.zero_with_breaking, t.runs_with_breaking) : "-",
                      n.n ? fmt::format("{:.2f} % ({} runs)", 100 * n.mean, n.n) : "-", g.segments, g.collapses,

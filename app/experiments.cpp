@@ -621,6 +621,7 @@ class ExperimentRun {
     params.d = sw.calibration.d * median;
     params.scale_off = cal.off;
     params.scale_on = cal.on;
+    params.normal_failure = 1.0 - cal.greedy_success;
     scales.mu_range = sw.calibration.mu_range * median;
     scales.sigma_max = sw.calibration.sigma_range * median;
     summary["calibration"].update({{"a", params.a}, {"d", params.d}, {"mu_range", scales.mu_range},

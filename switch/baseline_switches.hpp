@@ -18,7 +18,6 @@ class FixedSwitch final : public SwitchPolicy {
   FixedSwitch(bool learning_on, const SwitchParams& reward) : on_(learning_on), reward_(reward) {}
   Decision first_decision() override { return {on_, 0.0}; }
   SwitchStep after_episode(const EpisodeSummary& episode, bool) override {
-    const facl::TdSummary& td = episode.td;
     return {switch_reward(episode, on_, reward_), {on_, 0.0}};
   }
 
@@ -114,7 +113,6 @@ class OracleSwitch final : public SwitchPolicy {
   explicit OracleSwitch(const SwitchParams& reward) : reward_(reward) {}
   Decision first_decision() override { return {false, 0.0}; }
   SwitchStep after_episode(const EpisodeSummary& episode, bool period_ends) override {
-    const facl::TdSummary& td = episode.td;
     const double reward = switch_reward(episode, on_, reward_);
     if (period_ends) left_ = reward_.min_on;
     on_ = left_ > 0;

@@ -82,6 +82,13 @@ LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params,
   if (!(params.scaled_a > 0.0) || !(params.scaled_d > 0.0))
     throw std::invalid_argument("learning switch: scaled reward scales must be > 0");
   if (!(params.failure_cost >= 0.0)) throw std::invalid_argument("learning switch: failure_cost must be >= 0");
+  if (params.input == SwitchInputKind::kOutcome && params.outcome_prior != 0.0) {
+    // Rule l's failure-ratio MF is l mod K0 (the first input varies fastest).
+    const facl::FuzzyPartition& failure = policy_.rules().inputs()[0];
+    auto& w = policy_.actor();
+    for (Eigen::Index l = 0; l < w.size(); ++l)
+      w[l] = params.outcome_prior * (2.0 * failure.centre(static_cast<int>(l % failure.count())) - 1.0);
+  }
   if (!(params.baseline > 0.0 && params.baseline < 1.0))
     throw std::invalid_argument("learning switch: baseline must be in (0, 1)");
 }
@@ -106,7 +113,9 @@ SwitchStep LearningSwitch::after_episode(const EpisodeSummary& episode, bool per
     next_state = detector_.update(td);
   } else if (params_.input == SwitchInputKind::kOutcome) {
     outcomes_.add(episode.success);
-    next_state = {outcomes_.failure_ratio(), lambda * state_[1] + (1.0 - lambda) * td.std};
+    const double f = outcomes_.failure_ratio();
+    next_state = {params_.outcome_excess ? std::max(0.0, f - params_.normal_failure) : f,
+                  lambda * state_[1] + (1.0 - lambda) * td.std};
   } else {
     const facl::TdSummary x =
         params_.input == SwitchInputKind::kScaled ? (learning_on_ ? params_.scale_on : params_.scale_off).standardise(td) : td;

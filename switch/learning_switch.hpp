@@ -76,6 +76,15 @@ struct SwitchParams {
   TdCalibration scale_off, scale_on;  // input or reward kScaled: the LLP's calibration per mode
   int outcome_window = 10;  // input kOutcome: the failure ratio's window, in episodes
   double failure_cost = 1.0;  // reward kOutcome: charge of a failed episode played with learning off
+  // input kOutcome: the actor starts at u = prior x (2 f - 1) over the failure ratio f instead of 0,
+  // so that a rule training never reached decides "learn while failing" (0: start at zero, as the
+  // paper does).
+  double outcome_prior = 0.0;
+  // input kOutcome with outcome_excess: the failure ratio above the LLP's own calibrated greedy
+  // failure rate (normal_failure), clamped at 0, so that an LLP that fails now and then when fit
+  // does not look broken.
+  bool outcome_excess = false;
+  double normal_failure = 0.0;
 };
 
 // Input kChange: for the TD mean and std each, z = (f - b) / s, with f the statistic through the

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """tdswitch-plot-segments: several hallway runs of the same LLP and seed, episode by episode, in one
 figure: (a) TD std, (b) success (a 20-episode mean, and the success ratio of the last 100), (c) the
 switch state. Made to show a collapsed segment next to the run that does not collapse.

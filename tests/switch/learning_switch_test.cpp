@@ -407,5 +407,21 @@ TEST(LearningSwitch, OutcomeInputIsTheFailureRatioAndTheFilteredStd) {
   EXPECT_DOUBLE_EQ(sw.state()[1], 0.25);
 }
 
+TEST(LearningSwitch, OutcomePriorLearnsWhileFailingWhereTrainingNeverWent) {
+  SwitchParams p;
+  p.input = SwitchInputKind::kOutcome;
+  p.outcome_window = 1;
+  p.outcome_prior = 0.5;
+  LearningSwitch sw(facl::RuleBase({facl::FuzzyPartition(0.0, 1.0, 3), facl::FuzzyPartition(0.0, 1.0, 2)}), p,
+                    facl::Rng(1), false);
+  // Rules: failure MF fastest; centres 0, 0.5, 1 -> u = -0.5, 0, +0.5 whatever the std.
+  EXPECT_DOUBLE_EQ(sw.policy().actor()[0], -0.5);
+  EXPECT_DOUBLE_EQ(sw.policy().actor()[1], 0.0);
+  EXPECT_DOUBLE_EQ(sw.policy().actor()[5], 0.5);
+  EXPECT_FALSE(sw.first_decision().learning_on);  // state (0, 0): no failure yet
+  EXPECT_TRUE(sw.after_episode({facl::TdSummary{0.0, 0.9, 10}, false}, false).next.learning_on);
+  EXPECT_FALSE(sw.after_episode({facl::TdSummary{0.0, 0.9, 10}, true}, false).next.learning_on);
+}
+
 }  // namespace
 }  // namespace tdswitch::learning_switch
