@@ -14,6 +14,7 @@
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "app/cross_evaluation.hpp"
 #include "app/experiments.hpp"
@@ -42,7 +43,12 @@ double episode_cost(const std::string& experiment) {
 }
 constexpr int kSpikeEpisodes = 20;  // the TD-std spike: the largest td_std in this many episodes after a change
 constexpr double kFull = 1.0 - 1e-9;
-constexpr int kOracleSpan = 600;  // territory Fig. 7: the oracle's learning span after each change
+constexpr int kOracleSpan = 600;  // territory Fig. 7: the fixed oracle's learning span after each change
+// Territory Fig. 7, issue 24's criteria for the learned switch, per run: its defender |TD mean| at
+// most 1 % above the oracle's at the same learning budget, its TD std no higher than off's, and
+// learning in at most 65 % of the episodes.
+constexpr double kMatchedOracleMargin = 0.01;
+constexpr double kMaxLearningFraction = 0.65;
 
 // The quick budget (--quick): the same plan with shorter training, for CI.
 const std::vector<std::pair<std::string, std::string>> kQuickSets{
@@ -283,6 +289,22 @@ json territory_metrics(const fs::path& run) {
           {"invader_win_ratio", s["agents"]["invader"]["success_overall"].get<double>()}};
 }
 
+// The oracle at a learned run's own learning budget: learning in the first round(P x f) episodes of
+// every period of P episodes after a change, f the learned run's defender learning fraction after
+// the first change (the oracle's own fraction there is then span / P). It depends on the learned
+// run, so it is planned once that run is complete. A budget of 0 episodes is learning off.
+CrossEvaluationJob matched_oracle_job(const CrossEvaluationJob& learned, const fs::path& out) {
+  const double fraction = territory_metrics(learned.run.out)["learning_fraction"].get<double>();
+  const auto period = learned.run.config.integer("switch_train.change_every");
+  const auto span = static_cast<std::int64_t>(std::lround(static_cast<double>(period) * fraction));
+  CrossEvaluationJob k = learned;
+  k.run.out = out;
+  k.run.config.set("switch.mode", span > 0 ? "oracle" : "off", "reproduce");
+  if (span > 0) k.run.config.set("switch.min_on", std::to_string(span), "reproduce");
+  k.label = "oracle-matched";
+  return k;
+}
+
 void run_figures(const fs::path& out) {
   const fs::path self = fs::read_symlink("/proc/self/exe");
   const std::string tool = (self.parent_path() / "tdswitch-plot-report").string();
@@ -347,6 +369,7 @@ void run_reproduce(const ReproduceRequest& r) {
   // (the cross-LLP plan's switch training of the same LLP and seed).
   std::vector<CrossEvaluationJob> fig7;
   std::map<std::pair<std::int64_t, std::int64_t>, std::map<std::string, fs::path>> fig7_runs;  // (llp, seed) -> mode -> run
+  std::vector<std::pair<const CrossEvaluationJob*, fs::path>> fig7_matched;  // learned run -> its matched oracle's out
   for (const auto& j : tplan.train) {
     const std::int64_t llp = j.llp;
     fig7_runs[{llp, j.seed}]["learned"] = j.run.out;
@@ -362,6 +385,10 @@ void run_reproduce(const ReproduceRequest& r) {
       fig7_runs[{llp, j.seed}][mode] = k.run.out;
       fig7.push_back(std::move(k));
     }
+    // The oracle at this run's own learning budget (issue 24): planned once the learned run is done.
+    const fs::path matched = territory.out / "fig7" / fmt::format("llp{}-seed{}-oracle-matched", llp, j.seed);
+    fig7_runs[{llp, j.seed}]["oracle-matched"] = matched;
+    fig7_matched.emplace_back(&j, matched);
   }
 
   std::vector<Phase> phases(3);
@@ -377,15 +404,37 @@ void run_reproduce(const ReproduceRequest& r) {
   // Only what is left to do counts for the bar; the longest runs first keep both threads busy.
   double total = 0;
   int count = 0;
-  for (auto& p : phases) {
-    std::vector<CrossEvaluationJob> todo;
-    for (auto& j : p.jobs)
+  auto keep_todo = [](Phase& p, std::vector<CrossEvaluationJob> jobs) {
+    std::vector<CrossEvaluationJob> todo = std::move(p.jobs);
+    for (auto& j : jobs)
       if (run_is_complete(j.run)) ++p.reused;
       else todo.push_back(std::move(j));
     std::stable_sort(todo.begin(), todo.end(), [](const auto& a, const auto& b) { return cost(a) > cost(b); });
-    for (const auto& j : todo) total += cost(j);
-    count += static_cast<int>(todo.size());
     p.jobs = std::move(todo);
+  };
+  for (auto& p : phases) {
+    keep_todo(p, std::exchange(p.jobs, {}));
+    for (const auto& j : p.jobs) total += cost(j);
+    count += static_cast<int>(p.jobs.size());
+  }
+  // The territory's budget-matched oracles run with the deployments, once the switch training that
+  // sets their budget is done; the bar counts those whose learned run is not done yet as to do.
+  std::vector<std::pair<const CrossEvaluationJob*, fs::path>> matched_later;
+  {
+    std::vector<CrossEvaluationJob> now;
+    for (const auto& [learned, out] : fig7_matched)
+      if (run_is_complete(learned->run)) {
+        now.push_back(matched_oracle_job(*learned, out));
+      } else {
+        matched_later.emplace_back(learned, out);
+        total += cost(*learned);
+        ++count;
+      }
+    const std::size_t before = phases[2].jobs.size();
+    keep_todo(phases[2], std::move(now));
+    for (std::size_t i = before; i < phases[2].jobs.size(); ++i) ++count;
+    for (const auto& j : phases[2].jobs)
+      if (j.label == "oracle-matched") total += cost(j);
   }
   RunsProgress progress(total, count, r.quiet, "reproduce");
   const auto start = std::chrono::steady_clock::now();
@@ -396,6 +445,13 @@ void run_reproduce(const ReproduceRequest& r) {
   history["sessions"].push_back({{"jobs", r.jobs}, {"phases", json::array()}});
   for (auto& p : phases) {
     const auto t0 = std::chrono::steady_clock::now();
+    if (&p == &phases[2] && !matched_later.empty()) {
+      std::vector<CrossEvaluationJob> now;
+      for (const auto& [learned, out] : matched_later) now.push_back(matched_oracle_job(*learned, out));
+      const int reused = p.reused;
+      keep_todo(p, std::move(now));
+      for (int i = reused; i < p.reused; ++i) progress.finished(cost(*matched_later.front().first));  // done before
+    }
     run_in_parallel(
         p.jobs.size(), r.jobs, [&](std::size_t i) { run_unless_complete(p.jobs[i].run); },
         [&](std::size_t i) { return cost(p.jobs[i]); }, [&](std::size_t i) { return p.jobs[i].run.out.string(); },
@@ -690,60 +746,108 @@ void run_reproduce(const ReproduceRequest& r) {
   }
   // Territory Fig. 7.
   {
-    md += "## Territory: the Fig. 7 protocol\n\n`territory-switch-train --set switch.mode=learned|off|on|oracle` per "
-          "LLP and switch seed. The defender's mean per-episode |TD mean| and TD std, and the share of its episodes "
-          "with learning on, over the episodes after the first change. The oracle (analysis only) learns in the first 600 episodes after each "
-          "change. Issue 11's criteria per run: learned within 2 % of `on`'s |TD mean|, TD std no higher than `off`'s, "
-          "learning in at most 60 % of the episodes. Figure `fig7.png`.\n\n"
-          "| LLP | seed | learned: abs TD mean / TD std / learning | on | off | oracle | learned vs on | learned std <= off "
-          "| oracle vs on |\n|---|---|---|---|---|---|---|---|---|\n";
+    const auto period = territory.config.integer("switch_train.change_every");
+    const std::string input = territory.config.choice("switch.input"), reward = territory.config.choice("switch.reward");
+    const bool sees_outcome = input == "outcome" || reward == "outcome";
+    md += fmt::format(
+        "## Territory: the Fig. 7 protocol\n\n`territory-switch-train --set switch.mode=learned|off|on|oracle` per "
+        "LLP and switch seed. The defender's mean per-episode |TD mean| and TD std, and the share of its episodes "
+        "with learning on, over the episodes after the first change. Two oracles (analysis only) know the schedule: "
+        "*oracle 600* learns in the first {} episodes after each change; *matched oracle* learns in the first "
+        "round({} x f) episodes after each change, f the learned run's own learning fraction (its span is given), so "
+        "that both spend the same learning budget. Issue 24's criteria per run: (a) the learned switch's |TD mean| at "
+        "most {:.0f} % above the matched oracle's; (b) its TD std no higher than `off`'s; (c) learning in at most "
+        "{:.0f} % of the episodes. The switch receives each episode's success (the defender's: it won, or the time ran "
+        "out); with `switch.input={}`, `switch.reward={}` it {}. Figure `fig7.png`.\n\n"
+        "| LLP | seed | learned: abs TD mean / TD std / learning | off | on | oracle 600 | matched oracle: span / abs TD "
+        "mean / TD std | (a) learned vs matched oracle | (b) learned std - off | (c) learning <= {:.0f} % | all three |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n",
+        kOracleSpan, period, 100 * kMatchedOracleMargin, 100 * kMaxLearningFraction, input, reward,
+        sees_outcome ? "uses it" : "does not use it (its state and reward are the TD statistics only)",
+        100 * kMaxLearningFraction);
     json rows = json::array();
     std::map<std::string, std::vector<double>> m, sd, lf;
-    std::vector<double> vs_on;
-    int within2 = 0, std_ok = 0, learn_ok = 0, oracle_within2 = 0;
+    std::vector<double> vs_on, vs_matched;
+    int within2 = 0, std_ok = 0, learn_ok = 0, oracle_within2 = 0, matched_ok = 0, all_ok = 0;
     for (const auto& [key, runs] : fig7_runs) {
       json row{{"llp", key.first}, {"seed", key.second}};
       for (const auto& [mode, run] : runs) {
-        row[mode] = territory_metrics(run);
-        m[mode].push_back(row[mode]["abs_td_mean"].get<double>());
-        sd[mode].push_back(row[mode]["td_std"].get<double>());
-        lf[mode].push_back(row[mode]["learning_fraction"].get<double>());
+        const std::string name = mode == "oracle-matched" ? "oracle_matched" : mode;
+        row[name] = territory_metrics(run);
+        m[name].push_back(row[name]["abs_td_mean"].get<double>());
+        sd[name].push_back(row[name]["td_std"].get<double>());
+        lf[name].push_back(row[name]["learning_fraction"].get<double>());
       }
-      const double l = row["learned"]["abs_td_mean"].get<double>(), o = row["on"]["abs_td_mean"].get<double>();
+      const json &learned = row["learned"], &on = row["on"], &off = row["off"], &matched = row["oracle_matched"];
+      const double l = learned["abs_td_mean"].get<double>(), o = on["abs_td_mean"].get<double>();
       const double rel_on = o > 0 ? l / o - 1 : 0.0;
       vs_on.push_back(rel_on);
-      const bool ok_std = row["learned"]["td_std"].get<double>() <= row["off"]["td_std"].get<double>();
       within2 += rel_on <= 0.02;
-      std_ok += ok_std;
-      learn_ok += row["learned"]["learning_fraction"].get<double>() <= 0.6;
       row["learned_vs_on"] = rel_on;
       const double oracle = row["oracle"]["abs_td_mean"].get<double>(), oracle_vs_on = o > 0 ? oracle / o - 1 : 0.0;
       row["oracle_vs_on"] = oracle_vs_on;
       oracle_within2 += oracle_vs_on <= 0.02;
+      // Issue 24's criteria.
+      const double lfrac = learned["learning_fraction"].get<double>();
+      const auto span = std::lround(static_cast<double>(period) * lfrac);
+      const double mo = matched["abs_td_mean"].get<double>(), rel_matched = mo > 0 ? l / mo - 1 : 0.0;
+      const double std_minus_off = learned["td_std"].get<double>() - off["td_std"].get<double>();
+      const bool ok_a = rel_matched <= kMatchedOracleMargin, ok_b = std_minus_off <= 0, ok_c = lfrac <= kMaxLearningFraction;
+      vs_matched.push_back(rel_matched);
+      matched_ok += ok_a;
+      std_ok += ok_b;
+      learn_ok += ok_c;
+      all_ok += ok_a && ok_b && ok_c;
+      row["matched_oracle_span"] = span;
+      row["learned_vs_matched_oracle"] = rel_matched;
+      row["td_std_minus_off"] = std_minus_off;
+      row["criteria"] = {{"within_1_percent_of_matched_oracle", ok_a},
+                         {"std_at_most_off", ok_b},
+                         {"learning_at_most_65_percent", ok_c},
+                         {"all", ok_a && ok_b && ok_c}};
+      auto yn = [](bool b) { return b ? "yes" : "**no**"; };
       md += fmt::format(
-          "| {} | {} | {:.4f} / {:.4f} / {:.0f} % | {:.4f} / {:.4f} | {:.4f} / {:.4f} | {:.4f} / {:.4f} / {:.0f} % | {:+.1f} % "
-          "| {} | {:+.1f} % |\n",
-          key.first, key.second, l, row["learned"]["td_std"].get<double>(),
-          100 * row["learned"]["learning_fraction"].get<double>(), o, row["on"]["td_std"].get<double>(),
-          row["off"]["abs_td_mean"].get<double>(), row["off"]["td_std"].get<double>(), oracle,
-          row["oracle"]["td_std"].get<double>(), 100 * row["oracle"]["learning_fraction"].get<double>(), 100 * rel_on,
-          ok_std ? "yes" : "no", 100 * oracle_vs_on);
+          "| {} | {} | {:.4f} / {:.4f} / {:.1f} % | {:.4f} / {:.4f} | {:.4f} / {:.4f} | {:.4f} / {:.4f} | {} / {:.4f} / "
+          "{:.4f} | {:+.2f} % {} | {:+.4f} {} | {} | {} |\n",
+          key.first, key.second, l, learned["td_std"].get<double>(), 100 * lfrac, off["abs_td_mean"].get<double>(),
+          off["td_std"].get<double>(), o, on["td_std"].get<double>(), oracle, row["oracle"]["td_std"].get<double>(), span,
+          mo, matched["td_std"].get<double>(), 100 * rel_matched, yn(ok_a), std_minus_off, yn(ok_b),
+          ok_c ? std::string("yes") : fmt::format("**no** (+{:.1f} points)", 100 * (lfrac - kMaxLearningFraction)),
+          yn(ok_a && ok_b && ok_c));
       rows.push_back(row);
     }
     md += "\n| mode | abs TD mean | TD std | learning fraction |\n|---|---|---|---|\n";
     json modes;
-    for (const std::string mode : {"learned", "on", "off", "oracle"}) {
-      md += fmt::format("| {} | {} | {} | {} |\n", mode, ms(m[mode], "{:.4f}"), ms(sd[mode], "{:.4f}"), ms(lf[mode]));
+    for (const std::string mode : {"learned", "on", "off", "oracle", "oracle_matched"}) {
+      md += fmt::format("| {} | {} | {} | {} |\n", mode == "oracle_matched" ? "matched oracle" : mode == "oracle" ? "oracle 600" : mode,
+                        ms(m[mode], "{:.4f}"), ms(sd[mode], "{:.4f}"), ms(lf[mode]));
       modes[mode] = {{"abs_td_mean", spread_json(m[mode])}, {"td_std", spread_json(sd[mode])},
                      {"learning_fraction", spread_json(lf[mode])}};
     }
     const int n = static_cast<int>(rows.size());
-    md += fmt::format("\nCriteria met in {}/{} runs (within 2 % of on), {}/{} (std <= off), {}/{} (learning <= 60 %); "
-                      "learned against on: {:+.1f} % on average. The oracle is within 2 % of on in {}/{} runs.\n\n",
-                      within2, n, std_ok, n, learn_ok, n, 100 * spread(vs_on).mean, oracle_within2, n);
-    report["territory"]["fig7"] = {{"runs", rows}, {"modes", modes}, {"learned_vs_on", spread_json(vs_on)},
-                                   {"within_2_percent_of_on", within2}, {"std_at_most_off", std_ok},
-                                   {"learning_at_most_60_percent", learn_ok}, {"oracle_within_2_percent_of_on", oracle_within2}};
+    const Spread vm = spread(vs_matched);
+    md += fmt::format(
+        "\nIssue 24's criteria, seed by seed: (a) within {:.0f} % of the matched oracle in {}/{} runs (learned against "
+        "it: {:+.2f} % on average, {:+.2f} % to {:+.2f} %); (b) TD std <= off in {}/{}; (c) learning <= {:.0f} % in "
+        "{}/{}; all three in {}/{}. Issue 11's, for comparison: within 2 % of on in {}/{} (learned against on: {:+.1f} % "
+        "on average); the oracle 600 is within 2 % of on in {}/{}.\n\n",
+        100 * kMatchedOracleMargin, matched_ok, n, 100 * vm.mean, 100 * vm.min, 100 * vm.max, std_ok, n,
+        100 * kMaxLearningFraction, learn_ok, n, all_ok, n, within2, n, 100 * spread(vs_on).mean, oracle_within2, n);
+    report["territory"]["fig7"] = {{"runs", rows},
+                                   {"modes", modes},
+                                   {"switch_input", input},
+                                   {"switch_reward", reward},
+                                   {"switch_uses_outcome", sees_outcome},
+                                   {"learned_vs_matched_oracle", spread_json(vs_matched)},
+                                   {"criteria",
+                                    {{"runs", n},
+                                     {"within_1_percent_of_matched_oracle", matched_ok},
+                                     {"std_at_most_off", std_ok},
+                                     {"learning_at_most_65_percent", learn_ok},
+                                     {"all", all_ok}}},
+                                   {"learned_vs_on", spread_json(vs_on)},
+                                   {"within_2_percent_of_on", within2},
+                                   {"oracle_within_2_percent_of_on", oracle_within2}};
     if (!fig7_runs.empty()) {
       const auto& first = fig7_runs.begin()->second;
       report["figures"]["fig7"] = {{"learned", rel(first.at("learned"), r.out)}, {"off", rel(first.at("off"), r.out)},

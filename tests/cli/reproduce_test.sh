@@ -45,10 +45,17 @@ for mode in ["learned", "off", "on", "threshold", "scaled-threshold", "cusum", "
 assert h["pretrain"]["runs"][0]["curve"], "no greedy learning curve"
 assert h["per_change"]["fig6"] and h["per_change"]["hard"], "no per-change table"
 assert h["per_change"]["pooled"]["td_std_spike"]["n"] >= 1
-for mode in ["learned", "on", "off", "oracle"]:
+for mode in ["learned", "on", "off", "oracle", "oracle_matched"]:
     m = t["fig7"]["modes"][mode]["abs_td_mean"]
     assert m["n"] >= 1 and m["mean"] > 0, mode
-    assert mode == "oracle" or t["deploy"]["modes"][mode]["td_std"]["n"] >= 1, mode
+    assert mode.startswith("oracle") or t["deploy"]["modes"][mode]["td_std"]["n"] >= 1, mode
+# The matched oracle learns the learned run's own budget: round(1000 f) episodes after each change.
+for row in t["fig7"]["runs"]:
+    span = row["matched_oracle_span"]
+    assert span == round(1000 * row["learned"]["learning_fraction"]), row
+    assert abs(row["oracle_matched"]["learning_fraction"] - span / 1000) < 1e-9, row
+    assert set(row["criteria"]) == {"within_1_percent_of_matched_oracle", "std_at_most_off", "learning_at_most_65_percent", "all"}
+assert t["fig7"]["criteria"]["runs"] == len(t["fig7"]["runs"]) >= 1
 assert [p["phase"] for p in r["timing"]["phases"]] == ["pretraining", "switch training", "deployment"]
 PY
 # One cell, command by command: pretrain LLP 6 and deploy the threshold rule on `hard`, seed 11.
