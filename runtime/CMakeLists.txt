@@ -3,9 +3,13 @@
 # or experiments. The only library that compiles the generated topic code (tdswitch_idl).
 find_package(Threads REQUIRED)
 
-add_library(tdswitch_runtime dds.cpp qos.cpp config.cpp discovery.cpp fixed_rate_loop.cpp timing_series.cpp cpu_affinity.cpp security.cpp)
+# CPU pinning and scheduling alone, without DDS: also for the Fast DDS controller (deploy/fastdds).
+add_library(tdswitch_cpu cpu_affinity.cpp)
+tdswitch_folder_includes(tdswitch_cpu runtime PUBLIC)
+
+add_library(tdswitch_runtime dds.cpp qos.cpp config.cpp discovery.cpp fixed_rate_loop.cpp timing_series.cpp security.cpp)
 tdswitch_folder_includes(tdswitch_runtime runtime PUBLIC)
 target_include_directories(tdswitch_runtime PUBLIC
   # The generated tdswitch.h, without linking tdswitch_idl (which would compile tdswitch.c again).
   $<TARGET_PROPERTY:tdswitch_idl,INTERFACE_INCLUDE_DIRECTORIES>)
-target_link_libraries(tdswitch_runtime PRIVATE tdswitch_idl PUBLIC CycloneDDS::ddsc Threads::Threads)
+target_link_libraries(tdswitch_runtime PRIVATE tdswitch_idl PUBLIC tdswitch_cpu CycloneDDS::ddsc Threads::Threads)

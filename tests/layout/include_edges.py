@@ -37,6 +37,16 @@ NO_DDS = {"facl", "messages", "plant", "controllers", "switch"}
 GENERATED = {"tdswitch.h"}  # idlc's output (idl/), reached through tdswitch_runtime only
 DDS_USERS = {"runtime", "deploy", "monitor", "app", "bin", "bench"}
 
+# Two generated codes of idl/tdswitch.idl, both named tdswitch.h: idlc's (Cyclone, above) and
+# fastddsgen's (Fast DDS, deploy/fastdds/CMakeLists.txt), which only deploy/fastdds/ includes, as
+# "fastdds_types/...". The Fast DDS controller reaches no Cyclone: from its sources (FASTDDS_ROOTS),
+# following includes through the tree, no idlc tdswitch.h, no <dds/...>, and of runtime/ only the
+# DDS-free CPU pinning.
+FASTDDS_GENERATED_DIR = "fastdds_types/"
+FASTDDS_DIR = ("deploy", "fastdds")
+FASTDDS_ROOTS = ("deploy/fastdds", "bin/controller_fastdds_main.cpp")
+FASTDDS_RUNTIME_OK = {"runtime/cpu_affinity.hpp"}
+
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 SOURCES = (".cpp", ".hpp", ".h", ".cc")
 
@@ -69,6 +79,11 @@ def check(root):
                 continue
             kind, target = m.groups()
             where = f"{f.relative_to(root)}:{number}"
+            in_fastdds = f.relative_to(root).parts[:2] == FASTDDS_DIR
+            if target.startswith(FASTDDS_GENERATED_DIR) or (kind == "<" and target.split("/")[0] in ("fastdds", "fastrtps", "fastcdr")):
+                if not in_fastdds:
+                    errors.append(f'{where}: includes {target} (Fast DDS or its generated types): only deploy/fastdds/ may')
+                continue
             if kind == "<":
                 if folder in NO_DDS and (target.startswith("dds/") or target.startswith("ddsc/")):
                     errors.append(f'{where}: {folder}/ includes <{target}>: no DDS on the floors below deploy/')
@@ -86,6 +101,50 @@ def check(root):
                 allowed = ", ".join(sorted(ALLOWED[folder] | {folder}))
                 errors.append(f'{where}: {folder}/ includes "{target}": forbidden edge {folder} -> {dep} '
                               f'({folder}/ may include only {allowed})')
+    errors += check_fastdds(root)
+    return errors
+
+
+def resolve(root, f, target):
+    """The file a quoted include of the tree names, or None (a system or generated header)."""
+    for c in (f.parent / target, root / target, root / "bin" / target):
+        if c.is_file():
+            return c
+    return None
+
+
+def check_fastdds(root):
+    """What the Fast DDS controller's sources reach, transitively, through the tree's headers."""
+    errors = []
+    todo = []
+    for r in FASTDDS_ROOTS:
+        p = root / r
+        todo += sorted(x for x in p.rglob("*") if x.suffix in SOURCES) if p.is_dir() else ([p] if p.exists() else [])
+    seen = set()
+    while todo:
+        f = todo.pop()
+        if f in seen:
+            continue
+        seen.add(f)
+        for number, line in enumerate(f.read_text(errors="replace").splitlines(), 1):
+            m = INCLUDE.match(line)
+            if not m:
+                continue
+            kind, target = m.groups()
+            where = f"{f.relative_to(root)}:{number}"
+            if kind == "<":
+                if target.startswith("dds/") or target.startswith("ddsc/"):
+                    errors.append(f"{where}: <{target}> reached from the Fast DDS controller: no Cyclone there")
+                continue
+            if target in GENERATED:
+                errors.append(f'{where}: "{target}" (idlc\'s types) reached from the Fast DDS controller')
+                continue
+            if target.startswith("runtime/") and target not in FASTDDS_RUNTIME_OK:
+                errors.append(f'{where}: "{target}" reached from the Fast DDS controller: runtime/ is Cyclone\'s')
+                continue
+            nxt = resolve(root, f, target)
+            if nxt is not None:
+                todo.append(nxt)
     return errors
 
 

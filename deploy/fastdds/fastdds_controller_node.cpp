@@ -1,0 +1,550 @@
+#include "deploy/fastdds/fastdds_controller_node.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <map>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include <unistd.h>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+// fastddsgen's output of idl/tdswitch.idl (deploy/fastdds/CMakeLists.txt); never idlc's tdswitch.h.
+#include "fastdds_types/tdswitchPubSubTypes.h"
+
+namespace tdswitch::deploy::fastdds {
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+using eprosima::fastrtps::Duration_t;
+using eprosima::fastrtps::types::ReturnCode_t;
+namespace wire = ::tdswitch_wire::msg;  // fastddsgen's classes (the IDL's module, renamed for C++)
+
+namespace {
+
+std::atomic<bool> g_signalled{false};
+void on_signal(int) { g_signalled.store(true); }
+
+// docs/protocol.md, "Discovery": the topic names and the identity.
+constexpr const char* kEpisodeStart = "tdswitch_EpisodeStart";
+constexpr const char* kAgentObservation = "tdswitch_AgentObservation";
+constexpr const char* kAgentCommand = "tdswitch_AgentCommand";
+constexpr const char* kEpisodeReport = "tdswitch_EpisodeReport";
+constexpr const char* kLoopStats = "tdswitch_LoopStats";
+// The RTPS port mapping both vendors use: PB 7400, DG 250, PG 2, d1 10 (SPDP unicast). Cyclone's
+// embedded config lets participant indices 0..32 (MaxAutoParticipantIndex).
+constexpr int kMaxParticipantIndex = 32;
+constexpr std::chrono::milliseconds kMaxBlocking{100};
+
+Duration_t duration(std::chrono::nanoseconds d) {
+  if (d == std::chrono::nanoseconds::max()) return eprosima::fastrtps::c_TimeInfinite;
+  return Duration_t(static_cast<int32_t>(d.count() / 1000000000), static_cast<uint32_t>(d.count() % 1000000000));
+}
+
+// One topic's profile (docs/protocol.md, "QoS"; runtime/qos.cpp on the Cyclone side).
+struct Profile {
+  bool reliable = true;
+  bool transient_local = false;
+  int32_t depth = 1;
+  std::chrono::nanoseconds deadline = std::chrono::nanoseconds::max();
+};
+
+// Every policy that is announced in discovery, set explicitly: Fast DDS's defaults differ from
+// Cyclone's (a Fast DDS writer is transient-local by default, a reader best-effort).
+dds::DataWriterQos writer_qos(const Profile& p) {
+  dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = p.reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
+  q.reliability().max_blocking_time = duration(kMaxBlocking);
+  q.durability().kind = p.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = p.depth;
+  q.durability_service().history_kind = dds::KEEP_LAST_HISTORY_QOS;
+  q.durability_service().history_depth = p.depth;
+  q.durability_service().service_cleanup_delay = Duration_t(0, 0);
+  q.resource_limits().max_instances = 64;
+  q.resource_limits().max_samples_per_instance = std::max(p.depth, 1);
+  q.resource_limits().max_samples = 64 * std::max(p.depth, 1);
+  q.resource_limits().allocated_samples = std::max(p.depth, 1);
+  q.deadline().period = duration(p.deadline);
+  q.latency_budget().duration = Duration_t(0, 0);
+  q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
+  q.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
+  q.ownership().kind = dds::SHARED_OWNERSHIP_QOS;
+  q.destination_order().kind = dds::BY_RECEPTION_TIMESTAMP_DESTINATIONORDER_QOS;
+  q.lifespan().duration = eprosima::fastrtps::c_TimeInfinite;
+  q.transport_priority().value = 0;
+  q.writer_data_lifecycle().autodispose_unregistered_instances = true;
+  q.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
+  q.representation().m_value = {dds::XCDR_DATA_REPRESENTATION};  // XCDR1: what Cyclone writes for @final types
+  q.data_sharing().off();
+  return q;
+}
+
+dds::DataReaderQos reader_qos(const Profile& p) {
+  dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = p.reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
+  q.reliability().max_blocking_time = duration(kMaxBlocking);
+  q.durability().kind = p.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = p.depth;
+  q.resource_limits().max_instances = 64;
+  q.resource_limits().max_samples_per_instance = std::max(p.depth, 1);
+  q.resource_limits().max_samples = 64 * std::max(p.depth, 1);
+  q.resource_limits().allocated_samples = std::max(p.depth, 1);
+  q.deadline().period = duration(p.deadline);
+  q.latency_budget().duration = Duration_t(0, 0);
+  q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
+  q.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
+  q.ownership().kind = dds::SHARED_OWNERSHIP_QOS;
+  q.destination_order().kind = dds::BY_RECEPTION_TIMESTAMP_DESTINATIONORDER_QOS;
+  q.lifespan().duration = eprosima::fastrtps::c_TimeInfinite;
+  q.time_based_filter().minimum_separation = Duration_t(0, 0);
+  q.reader_data_lifecycle().autopurge_no_writer_samples_delay = eprosima::fastrtps::c_TimeInfinite;
+  q.reader_data_lifecycle().autopurge_disposed_samples_delay = eprosima::fastrtps::c_TimeInfinite;
+  q.type_consistency().representation.m_value = {dds::XCDR_DATA_REPRESENTATION};
+  q.type_consistency().type_consistency.m_force_type_validation = false;
+  q.data_sharing().off();
+  return q;
+}
+
+std::optional<std::pair<std::string, std::string>> parse_identity(const std::string& s) {
+  // tdswitch:<run>:<role>; neither run nor role holds ':'.
+  constexpr std::string_view kPrefix = "tdswitch:";
+  if (s.rfind(kPrefix, 0) != 0) return std::nullopt;
+  const auto colon = s.find(':', kPrefix.size());
+  if (colon == std::string::npos || colon == kPrefix.size() || colon + 1 == s.size()) return std::nullopt;
+  if (s.find(':', colon + 1) != std::string::npos) return std::nullopt;
+  return std::make_pair(s.substr(kPrefix.size(), colon - kPrefix.size()), s.substr(colon + 1));
+}
+
+std::string prefix_text(const rtps::GuidPrefix_t& p) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%02x%02x%02x%02x.%02x%02x%02x%02x.%02x%02x%02x%02x", p.value[0], p.value[1],
+                p.value[2], p.value[3], p.value[4], p.value[5], p.value[6], p.value[7], p.value[8], p.value[9],
+                p.value[10], p.value[11]);
+  return buf;
+}
+
+}  // namespace
+
+WrongQos parse_wrong_qos(const std::string& name) {
+  if (name.empty() || name == "none") return WrongQos::kNone;
+  if (name == "reliability") return WrongQos::kReliability;
+  if (name == "durability") return WrongQos::kDurability;
+  if (name == "partition") return WrongQos::kPartition;
+  if (name == "type") return WrongQos::kType;
+  if (name == "data_representation") return WrongQos::kDataRepresentation;
+  throw std::invalid_argument("--wrong-qos " + name +
+                              ": one of reliability, durability, partition, type, data_representation");
+}
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGINT, &sa, nullptr);
+  ::sigaction(SIGTERM, &sa, nullptr);
+}
+bool signalled() { return g_signalled.load(); }
+
+struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
+  Impl(FastDdsControllerNode& node) : node_(node), o_(node.options_) {}
+  ~Impl() override { destroy(); }
+
+  FastDdsControllerNode& node_;
+  const FastDdsControllerOptions& o_;
+  dds::DomainParticipant* participant = nullptr;
+  dds::Publisher* publisher = nullptr;
+  dds::Publisher* run_publisher = nullptr;
+  dds::Subscriber* subscriber = nullptr;
+  dds::Subscriber* agent_subscriber = nullptr;
+  dds::DataReader* start_reader = nullptr;
+  dds::DataReader* observation_reader = nullptr;
+  dds::DataWriter* command_writer = nullptr;
+  dds::DataWriter* report_writer = nullptr;
+  dds::DataWriter* stats_writer = nullptr;
+
+  // Discovery, from Fast DDS's discovery thread: the run's participants by GUID prefix.
+  std::mutex discovery_mutex;
+  std::map<rtps::GuidPrefix_t, std::string> roles;  // alive participants of this run
+  bool plant_lost = false;
+
+  // The node's state, under `mutex` (the listener's thread and run()'s).
+  std::mutex mutex;
+  std::chrono::steady_clock::time_point last_seen = std::chrono::steady_clock::now();
+  std::optional<rtps::GuidPrefix_t> plant;  // bound on the first sample from the role "plant"
+  std::optional<std::string> error;
+  bool done = false;
+  std::uint64_t iterations = 0;
+
+  wire::EpisodeStart start_sample;
+  wire::AgentObservation observation_sample;
+  wire::AgentCommand command_sample;
+  wire::EpisodeReport report_sample;
+
+  void on_participant_discovery(dds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
+    const std::string user(info.info.m_userData.begin(), info.info.m_userData.end());
+    std::lock_guard lock(discovery_mutex);
+    const auto& prefix = info.info.m_guid.guidPrefix;
+    if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
+        info.status == rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT) {
+      const auto id = parse_identity(user);
+      if (id && id->first == o_.run) roles[prefix] = id->second;
+    } else if (info.status == rtps::ParticipantDiscoveryInfo::REMOVED_PARTICIPANT ||
+               info.status == rtps::ParticipantDiscoveryInfo::DROPPED_PARTICIPANT) {
+      const auto it = roles.find(prefix);
+      if (it != roles.end()) {
+        if (it->second == "plant") plant_lost = true;
+        roles.erase(it);
+      }
+    }
+  }
+
+  std::vector<std::string> holders(const std::string& role) {
+    std::lock_guard lock(discovery_mutex);
+    std::vector<std::string> out;
+    for (const auto& [prefix, r] : roles)
+      if (r == role) out.push_back(prefix_text(prefix));
+    return out;
+  }
+
+  std::optional<std::string> role_of(const rtps::GuidPrefix_t& prefix) {
+    std::lock_guard lock(discovery_mutex);
+    const auto it = roles.find(prefix);
+    if (it == roles.end()) return std::nullopt;
+    return it->second;
+  }
+
+  // deploy/sender_gate's rule: only the participant that holds "plant", the first one seen.
+  bool from_plant(const dds::SampleInfo& info, DropCounters& drops) {
+    const rtps::GuidPrefix_t& prefix = info.sample_identity.writer_guid().guidPrefix;
+    if (plant && *plant == prefix) return true;
+    const auto role = role_of(prefix);
+    if (role && *role == "plant" && !plant) {
+      plant = prefix;
+      return true;
+    }
+    ++drops.foreign_writer;
+    drops.add_foreign_role(!role ? "(no role in this run)" : *role == "plant" ? "plant (a second participant)" : *role);
+    return false;
+  }
+
+  void create_participant() {
+    const std::string role = "controller/" + o_.agent;
+    const std::string identity = "tdswitch:" + o_.run + ":" + role;
+    dds::DomainParticipantQos pq = dds::PARTICIPANT_QOS_DEFAULT;
+    pq.name(identity);
+    pq.user_data().data_vec(std::vector<rtps::octet>(identity.begin(), identity.end()));
+    // Loopback only, UDPv4, no shared memory, no multicast (Cyclone's embedded config does the same).
+    pq.transport().use_builtin_transports = false;
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList.push_back("127.0.0.1");
+    pq.transport().user_transports.push_back(udp);
+    auto& builtin = pq.wire_protocol().builtin;
+    builtin.discovery_config.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE;
+    builtin.discovery_config.leaseDuration = Duration_t(2, 0);  // as Cyclone's embedded config
+    builtin.discovery_config.leaseDuration_announcementperiod = Duration_t(0, 250000000);
+    builtin.metatrafficMulticastLocatorList.clear();
+    builtin.metatrafficUnicastLocatorList.clear();
+    rtps::Locator_t any_port;  // null address and port: Fast DDS fills in the well-known unicast port
+    builtin.metatrafficUnicastLocatorList.push_back(any_port);
+    builtin.initialPeersList.clear();
+    for (int i = 0; i <= kMaxParticipantIndex; ++i) {
+      rtps::Locator_t peer;
+      rtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
+      peer.port = static_cast<uint32_t>(7400 + 250 * o_.domain + 10 + 2 * i);
+      builtin.initialPeersList.push_back(peer);
+    }
+    // Only the participant's discovery: data-available is set per reader.
+    participant = dds::DomainParticipantFactory::get_instance()->create_participant(
+        o_.domain, pq, this, dds::StatusMask::none() << dds::StatusMask::data_on_readers());
+    if (participant == nullptr) throw std::runtime_error("Fast DDS: cannot create the participant of " + identity);
+  }
+
+  // The types under their IDL names (or, for --wrong-qos type, AgentCommand under another name).
+  void register_types() {
+    const auto reg = [&](dds::TypeSupport type, const std::string& name) {
+      if (type.register_type(participant, name) != ReturnCode_t::RETCODE_OK)
+        throw std::runtime_error("Fast DDS: cannot register type " + name);
+    };
+    reg(dds::TypeSupport(new wire::EpisodeStartPubSubType()), "tdswitch::msg::EpisodeStart");
+    reg(dds::TypeSupport(new wire::AgentObservationPubSubType()), "tdswitch::msg::AgentObservation");
+    reg(dds::TypeSupport(new wire::AgentCommandPubSubType()),
+        o_.wrong == WrongQos::kType ? "tdswitch::msg::AgentCommandV2" : "tdswitch::msg::AgentCommand");
+    reg(dds::TypeSupport(new wire::EpisodeReportPubSubType()), "tdswitch::msg::EpisodeReport");
+    reg(dds::TypeSupport(new wire::LoopStatsPubSubType()), "tdswitch::msg::LoopStats");
+  }
+
+  dds::Topic* topic(const char* name, const std::string& type) {
+    dds::TopicQos tq = dds::TOPIC_QOS_DEFAULT;
+    dds::Topic* t = participant->create_topic(name, type, tq);
+    if (t == nullptr) throw std::runtime_error(std::string("Fast DDS: cannot create topic ") + name);
+    return t;
+  }
+
+  void create_endpoints() {
+    register_types();
+    const std::string run_partition = "tdswitch." + o_.run;
+    const std::string agent_partition = run_partition + ".agent." + o_.agent;
+    dds::PublisherQos pub = dds::PUBLISHER_QOS_DEFAULT;
+    pub.partition().push_back(
+        (o_.wrong == WrongQos::kPartition ? run_partition + ".agents." + o_.agent : agent_partition).c_str());
+    publisher = participant->create_publisher(pub);
+    dds::PublisherQos run_pub = dds::PUBLISHER_QOS_DEFAULT;
+    run_pub.partition().push_back(run_partition.c_str());
+    run_publisher = participant->create_publisher(run_pub);
+    dds::SubscriberQos sub = dds::SUBSCRIBER_QOS_DEFAULT;
+    sub.partition().push_back(run_partition.c_str());
+    subscriber = participant->create_subscriber(sub);
+    dds::SubscriberQos agent_sub = dds::SUBSCRIBER_QOS_DEFAULT;
+    agent_sub.partition().push_back(agent_partition.c_str());
+    agent_subscriber = participant->create_subscriber(agent_sub);
+    if (!publisher || !run_publisher || !subscriber || !agent_subscriber)
+      throw std::runtime_error("Fast DDS: cannot create the publishers and subscribers");
+
+    const auto step_deadline = o_.realtime && o_.deadline_qos ? o_.period : std::chrono::nanoseconds::max();
+    // Readers keep 8 (deploy/controller_node.cpp): a burst of foreign samples must not push out the plant's.
+    Profile start{.reliable = true, .transient_local = true, .depth = 8};
+    Profile observation{.reliable = true, .transient_local = false, .depth = 8, .deadline = step_deadline};
+    Profile command{.reliable = true, .transient_local = false, .depth = 1, .deadline = step_deadline};
+    Profile report{.reliable = true, .transient_local = true, .depth = 64};
+    Profile stats{.reliable = false, .transient_local = false, .depth = 1};
+    if (o_.wrong == WrongQos::kReliability) command.reliable = false;
+    if (o_.wrong == WrongQos::kDurability) report.transient_local = false;
+
+    start_reader = subscriber->create_datareader(topic(kEpisodeStart, "tdswitch::msg::EpisodeStart"), reader_qos(start),
+                                                 &reader_listener, dds::StatusMask::data_available());
+    dds::DataReaderQos oq = reader_qos(observation);
+    if (o_.wrong == WrongQos::kDataRepresentation) oq.type_consistency().representation.m_value = {dds::XCDR2_DATA_REPRESENTATION};
+    observation_reader = agent_subscriber->create_datareader(
+        topic(kAgentObservation, "tdswitch::msg::AgentObservation"), oq, &reader_listener, dds::StatusMask::data_available());
+    command_writer = publisher->create_datawriter(
+        topic(kAgentCommand, o_.wrong == WrongQos::kType ? "tdswitch::msg::AgentCommandV2" : "tdswitch::msg::AgentCommand"),
+        writer_qos(command));
+    report_writer = publisher->create_datawriter(topic(kEpisodeReport, "tdswitch::msg::EpisodeReport"), writer_qos(report));
+    stats_writer = run_publisher->create_datawriter(topic(kLoopStats, "tdswitch::msg::LoopStats"), writer_qos(stats));
+    if (!start_reader || !observation_reader || !command_writer || !report_writer || !stats_writer)
+      throw std::runtime_error("Fast DDS: cannot create the readers and writers");
+  }
+
+  struct ReaderListener final : dds::DataReaderListener {
+    Impl* impl = nullptr;
+    void on_data_available(dds::DataReader*) override { impl->process(); }
+  } reader_listener;
+
+  bool ready = false;  // set once run() starts: samples wait in the readers until then
+
+  void process() {
+    std::lock_guard lock(mutex);
+    if (!ready || done || error) return;
+    try {
+      take_all();
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+
+  void take_all() {
+    ControllerProtocol& protocol = node_.protocol_;
+    DropCounters& drops = protocol.drops();
+    dds::SampleInfo info;
+    while (start_reader->take_next_sample(&start_sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || !from_plant(info, drops)) continue;
+      if (start_sample.run() != o_.run) {
+        ++drops.wrong_run;
+        continue;
+      }
+      bool learning = false;
+      for (const auto& l : start_sample.learning())
+        if (l.agent() == o_.agent) learning = l.learning_on();
+      if (protocol.start(start_sample.episode(), learning)) last_seen = std::chrono::steady_clock::now();
+    }
+    if (const auto reply = protocol.replay_deferred()) act(*reply);
+    while (observation_reader->take_next_sample(&observation_sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || !from_plant(info, drops)) continue;
+      const auto& o = observation_sample;
+      if (o.agent() != o_.agent) {
+        ++drops.unknown_agent;
+        continue;
+      }
+      if (o.run() != o_.run) {
+        ++drops.wrong_run;
+        continue;
+      }
+      last_seen = std::chrono::steady_clock::now();
+      act(protocol.observe({o.episode(), o.step(), static_cast<msg::StepStatus>(o.status()),
+                            std::span<const double>(o.observation().data(), o.observation().size()), o.reward()}));
+      if (const auto reply = protocol.replay_deferred()) act(*reply);
+    }
+    if (const auto reply = protocol.replay_deferred()) act(*reply);
+    if (protocol.reported() >= o_.episodes) done = true;
+  }
+
+  void act(Reply reply) {
+    if (reply == Reply::kDrop || reply == Reply::kDeferred) return;
+    const ControllerProtocol& protocol = node_.protocol_;
+    const Command& c = protocol.command();
+    command_sample.agent(o_.agent);
+    command_sample.run(o_.run);
+    command_sample.episode(c.episode);
+    command_sample.step(c.step);
+    command_sample.action(c.action);
+    command_sample.td(c.td);
+    if (!command_writer->write(&command_sample)) throw std::runtime_error("Fast DDS: AgentCommand write failed");
+    if (reply == Reply::kResend) return;
+    ++iterations;
+    if (reply != Reply::kCommandAndReport) return;
+    const Report& r = protocol.report();
+    report_sample.agent(o_.agent);
+    report_sample.run(o_.run);
+    report_sample.episode(r.episode);
+    report_sample.td_mean(r.td.mean);
+    report_sample.td_std(r.td.std);
+    report_sample.td_count(static_cast<int64_t>(r.td.count));
+    report_sample.episode_return(0.0);
+    report_sample.steps(r.steps);
+    report_sample.outcome("");
+    report_sample.success(false);
+    report_sample.learning_on(r.learning_on);
+    if (!report_writer->write(&report_sample)) throw std::runtime_error("Fast DDS: EpisodeReport write failed");
+  }
+
+  void publish_stats() {
+    dds::PublicationMatchedStatus st;
+    stats_writer->get_publication_matched_status(st);
+    if (st.current_count <= 0) return;  // written only while watched, as LoopStatsPublisher does
+    wire::LoopStats s;
+    {
+      std::lock_guard lock(mutex);
+      const DropCounters& d = node_.protocol_.drops();
+      s.dropped().invalid(d.invalid);
+      s.dropped().wrong_run(d.wrong_run);
+      s.dropped().stale(d.stale);
+      s.dropped().future(d.future);
+      s.dropped().duplicate(d.duplicate);
+      s.dropped().unknown_agent(d.unknown_agent);
+      s.dropped().foreign_writer(d.foreign_writer);
+      s.iterations(iterations);
+    }
+    s.participant("controller/" + o_.agent);
+    s.run(o_.run);
+    s.process(o_.process);
+    s.pid(static_cast<int32_t>(::getpid()));
+    s.nominal_period_ns(o_.realtime ? o_.period.count() : 0);
+    stats_writer->write(&s);
+  }
+
+  void destroy() {
+    if (participant == nullptr) return;
+    participant->set_listener(nullptr);
+    participant->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+    participant = nullptr;
+  }
+};
+
+FastDdsControllerNode::FastDdsControllerNode(FastDdsControllerOptions options, controllers::LlpAgent& agent)
+    : options_(std::move(options)), protocol_(agent, options_.observation_size, options_.realtime) {}
+
+FastDdsControllerNode::~FastDdsControllerNode() = default;
+
+NodeResult FastDdsControllerNode::configure() {
+  impl_ = std::make_unique<Impl>(*this);
+  impl_->reader_listener.impl = impl_.get();
+  impl_->create_participant();
+  // The discovery barrier: the plant, and nobody else claiming this controller's role or the plant's.
+  const auto deadline = std::chrono::steady_clock::now() + options_.startup_timeout;
+  const std::string own = "controller/" + options_.agent;
+  while (impl_->holders("plant").empty()) {
+    if (signalled()) return NodeResult::kInterrupted;
+    if (std::chrono::steady_clock::now() > deadline)
+      throw std::runtime_error("discovery: run '" + options_.run + "': no participant for plant after " +
+                               std::to_string(std::chrono::duration<double>(options_.startup_timeout).count()).substr(0, 4) +
+                               " s");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // one SPDP round: a second claimant shows up
+  std::string twice;
+  if (impl_->holders("plant").size() > 1) twice = "plant";
+  if (impl_->holders(own).size() > 0) twice += (twice.empty() ? "" : ", ") + own;
+  if (!twice.empty())
+    throw std::runtime_error("more than one participant claims " + twice + " in run " + options_.run +
+                             ": refusing to bind its samples to either");
+  impl_->create_endpoints();
+  while (true) {
+    dds::PublicationMatchedStatus st;
+    impl_->command_writer->get_publication_matched_status(st);
+    if (st.current_count >= 1) break;
+    if (signalled()) return NodeResult::kInterrupted;
+    if (std::chrono::steady_clock::now() > deadline)
+      throw std::runtime_error("the plant of run " + options_.run + " did not subscribe to commands");
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return NodeResult::kDone;
+}
+
+NodeResult FastDdsControllerNode::run() {
+  Impl& e = *impl_;
+  {
+    std::lock_guard lock(e.mutex);
+    e.ready = true;
+    e.last_seen = std::chrono::steady_clock::now();
+  }
+  e.process();  // what arrived before
+  auto next_stats = std::chrono::steady_clock::now();
+  while (true) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    e.process();  // a sample whose listener call found the node not ready yet
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= next_stats) {
+      e.publish_stats();
+      next_stats = now + std::chrono::seconds(1);
+    }
+    std::unique_lock lock(e.mutex);
+    if (e.error) throw std::runtime_error(*e.error);
+    if (e.done) return NodeResult::kDone;
+    if (signalled()) {
+      std::fprintf(stderr, "%s: stopped by signal after episode %d\n", options_.process.c_str(), protocol_.reported());
+      return NodeResult::kInterrupted;
+    }
+    const auto seen = e.last_seen;
+    const int at = protocol_.started();
+    lock.unlock();
+    bool lost = false;
+    {
+      std::lock_guard d(e.discovery_mutex);
+      lost = e.plant_lost;
+    }
+    if (lost) throw std::runtime_error("lost participant plant (run " + options_.run + ", episode " + std::to_string(at) + ")");
+    if (now - seen > std::chrono::duration<double>(options_.idle_timeout_s))
+      throw std::runtime_error("no observation for " + std::to_string(options_.idle_timeout_s) + " s (run " + options_.run + ")");
+  }
+}
+
+void FastDdsControllerNode::shutdown() {
+  if (!impl_ || impl_->participant == nullptr) return;
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->ready = false;
+  }
+  impl_->command_writer->wait_for_acknowledgments(Duration_t(2, 0));
+  impl_->report_writer->wait_for_acknowledgments(Duration_t(2, 0));
+}
+
+}  // namespace tdswitch::deploy::fastdds
