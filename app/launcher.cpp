@@ -264,6 +264,9 @@ void LaunchOptions::add_to(CLI::App& cli) {
                  "context switch, across CPUs a wake-up of an idle one)");
   cli.add_option("--sched", sched, "the nodes' scheduling: batch, normal, or auto (default): SCHED_BATCH in lockstep")
       ->check(CLI::IsMember({"auto", "batch", "normal"}));
+  cli.add_option("--controller-exe", controller_exe,
+                 "AGENT=PATH: run this executable as AGENT's controller instead of tdswitch-controller, with the same "
+                 "flags (e.g. tdswitch-controller-fastdds; a bare name is looked up next to tdswitch-launch); repeatable");
   cli.add_flag("--quiet", quiet, "no progress lines");
   cli.add_flag("--force", force, "run into an --out that holds another run: its results are removed first");
 }
@@ -314,6 +317,20 @@ void launch(LaunchOptions options) {
   const auto names = setup.game->agent_names();
   const auto units = app::switch_units(config, names);
   const std::string& mode = config.choice("switch.mode");
+  // --controller-exe AGENT=PATH, checked before anything is trained or started.
+  std::map<std::string, std::string> controller_exe;
+  for (const auto& spec : options.controller_exe) {
+    const auto eq = spec.find('=');
+    const std::string agent = spec.substr(0, eq);
+    if (eq == std::string::npos || eq + 1 == spec.size() || std::find(names.begin(), names.end(), agent) == names.end())
+      throw std::invalid_argument("--controller-exe " + spec + ": give AGENT=PATH with AGENT one of the game's agents");
+    if (controller_exe.count(agent) != 0) throw std::invalid_argument("--controller-exe: agent " + agent + " given twice");
+    const fs::path exe = spec.substr(eq + 1);
+    const fs::path found = exe.has_parent_path() ? fs::absolute(exe) : fs::read_symlink("/proc/self/exe").parent_path() / exe;
+    if (::access(found.c_str(), X_OK) != 0)
+      throw std::invalid_argument("--controller-exe " + spec + ": " + found.string() + " is not an executable");
+    controller_exe[agent] = found.string();
+  }
 
   // --secure: every identity this launch needs must be there before anything is trained or started.
   std::string secure = deploy.secure;
@@ -458,7 +475,9 @@ void launch(LaunchOptions options) {
       children.push_back(c);
     };
     // Controllers and switches first: the plant starts the clock once they are there.
-    for (const auto& a : names) start("controller/" + a, "tdswitch-controller", {"--agent", a, "--llp", llp, "--out", out_dir.string()});
+    for (const auto& a : names)
+      start("controller/" + a, controller_exe.count(a) != 0 ? controller_exe.at(a) : "tdswitch-controller",
+            {"--agent", a, "--llp", llp, "--out", out_dir.string()});
     for (const auto& u : units) {
       std::vector<std::string> args{"--agent", u, "--out", out_dir.string()};
       if (mode == "learned") args.insert(args.end(), {"--hlp", hlp});

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <string>
+#include <vector>
 
 #include "app/node_options.hpp"
 
@@ -23,6 +24,9 @@ struct LaunchOptions {
   bool respawn = false;  // a node that dies: stop the others (they checkpoint), start all again from the checkpoint
   int max_respawns = 3;
   int checkpoint_every = 20;  // episodes, passed to every node
+  // --controller-exe AGENT=PATH: start this executable instead of tdswitch-controller for AGENT
+  // (e.g. tdswitch-controller-fastdds: a mixed-vendor run). It gets the same flags.
+  std::vector<std::string> controller_exe;
 
   void add_to(CLI::App& cli);
 };

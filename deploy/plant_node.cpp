@@ -1,7 +1,10 @@
 #include "deploy/plant_node.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
+
+#include "deploy/endpoint_audit.hpp"
 
 #include "runtime/loop_stats.hpp"
 #include "runtime/topics.hpp"
@@ -26,6 +29,53 @@ struct PlantNode::Entities {
   Writer<tdswitch_msg_EpisodeResult> result_writer;
 };
 
+namespace {
+
+// What the plant's endpoints need of each peer's (docs/protocol.md, "Topics and QoS").
+std::vector<ExpectedPeer> expected_peers(const PlantLinkOptions& o) {
+  std::vector<ExpectedPeer> x;
+  const std::string run_partition = partition_name(o.run);
+  for (const auto& a : o.agents) {
+    const std::string role = "controller/" + a, part = agent_partition_name(o.run, a);
+    x.push_back({"tdswitch_AgentCommand", "tdswitch::msg::AgentCommand", role, true, part, true, false});
+    x.push_back({"tdswitch_EpisodeReport", "tdswitch::msg::EpisodeReport", role, true, part, true, true});
+    x.push_back({"tdswitch_AgentObservation", "tdswitch::msg::AgentObservation", role, false, part, true, false});
+    x.push_back({"tdswitch_EpisodeStart", "tdswitch::msg::EpisodeStart", role, false, run_partition, true, true});
+  }
+  for (const auto& u : o.units) {
+    const std::string role = "switch/" + u;
+    x.push_back({"tdswitch_SwitchDecision", "tdswitch::msg::SwitchDecision", role, true, run_partition, true, true});
+    x.push_back({"tdswitch_EpisodeStart", "tdswitch::msg::EpisodeStart", role, false, run_partition, true, true, false});
+  }
+  return x;
+}
+
+std::string joined_lines(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines) s += "\n  " + l;
+  return s;
+}
+
+}  // namespace
+
+// Until every endpoint matched; a peer endpoint that cannot match is named at once (topic, peer,
+// policy: deploy/endpoint_audit), not after the start-up timeout.
+void PlantNode::wait_matched(PlantLink& link, std::chrono::nanoseconds timeout) {
+  const PlantLinkOptions& o = options_.link;
+  EndpointAudit audit(member_->participant, member_->barrier, "plant", expected_peers(o));
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  constexpr std::chrono::milliseconds kSlice{100};
+  for (;;) {
+    const auto left = end - std::chrono::steady_clock::now();
+    if (link.wait_matched(std::min<std::chrono::nanoseconds>(std::max<std::chrono::nanoseconds>(left, {}), kSlice))) return;
+    if (const auto bad = audit.mismatches(); !bad.empty())
+      throw std::runtime_error("run " + o.run + ": endpoints that cannot match:" + joined_lines(bad));
+    if (std::chrono::steady_clock::now() >= end)
+      throw std::runtime_error("the peers of run " + o.run + " were discovered but their endpoints did not match within " +
+                               std::to_string(options_.startup_timeout_s) + " s" + joined_lines(audit.missing()));
+  }
+}
+
 PlantNode::PlantNode(PlantNodeOptions options) : options_(std::move(options)) {}
 
 PlantNode::~PlantNode() = default;
@@ -45,9 +95,7 @@ NodeResult PlantNode::configure() {
   signals_.notify(link.reports_waitset());
   signals_.notify(link.decisions_waitset());
   signals_.notify(link.driver_waitset());
-  if (!link.wait_matched(startup_timeout))
-    throw std::runtime_error("the peers of run " + o.run + " were discovered but their endpoints did not match within " +
-                             std::to_string(options_.startup_timeout_s) + " s");
+  wait_matched(link, startup_timeout);
   entities_->stats = std::make_unique<LoopStatsPublisher>(member_->participant, o.run, "plant", options_.process, o.pacing,
                                                           o.period);
   entities_->agents = std::make_unique<DdsAgentPort>(link);

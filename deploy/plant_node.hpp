@@ -53,6 +53,7 @@ class PlantNode final {
 
  private:
   struct Entities;
+  void wait_matched(PlantLink& link, std::chrono::nanoseconds timeout);
   PlantNodeOptions options_;
   runtime::ShutdownOnSignal signals_;
   std::unique_ptr<RunMembership> member_;

@@ -66,6 +66,9 @@ Qos make_qos(const QosProfile& profile) {
                                 DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   dds_qset_deadline(qos.get(), to_dds_duration(profile.deadline));
   dds_qset_latency_budget(qos.get(), 0);
+  // Every type is @final: XCDR1, stated rather than left to each vendor's default (docs/protocol.md).
+  const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
+  dds_qset_data_representation(qos.get(), 1, &xcdr1);
   return qos;
 }
 

@@ -11,7 +11,8 @@ case "$what" in main|test) ;; *) echo "usage: $0 main|test" >&2; exit 2 ;; esac
 
 packages=(cmake make g++ libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
           cyclonedds-dev cyclonedds-tools libboost-context-dev libfuzzylite-dev tmux rt-tests
-          libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib openssl iproute2)
+          libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib openssl iproute2
+          fastddsgen libfastrtps-dev default-jre-headless)  # the Fast DDS controller (docs/protocol.md)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

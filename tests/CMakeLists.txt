@@ -112,6 +112,9 @@ if(TARGET tdswitch_runtime)
 
   tdswitch_runtime_test(runtime/dds_test.cpp)
   tdswitch_runtime_test(runtime/qos_test.cpp)
+  # docs/protocol.md's QoS tables against runtime/qos.
+  tdswitch_runtime_test(runtime/protocol_doc_test.cpp)
+  target_compile_definitions(runtime_protocol_doc_test PRIVATE TDSWITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   tdswitch_runtime_test(runtime/config_test.cpp)
   tdswitch_runtime_test(runtime/security_test.cpp)
   tdswitch_runtime_test(runtime/discovery_test.cpp)

@@ -1,6 +1,7 @@
 #include "deploy/fastdds/fastdds_controller_node.hpp"
 
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <map>
 #include <stdexcept>
@@ -79,7 +80,7 @@ dds::DataWriterQos writer_qos(const Profile& p) {
   q.durability_service().service_cleanup_delay = Duration_t(0, 0);
   q.resource_limits().max_instances = 64;
   q.resource_limits().max_samples_per_instance = std::max(p.depth, 1);
-  q.resource_limits().max_samples = 64 * std::max(p.depth, 1);
+  q.resource_limits().max_samples = 5000 * std::max(p.depth, 1);
   q.resource_limits().allocated_samples = std::max(p.depth, 1);
   q.deadline().period = duration(p.deadline);
   q.latency_budget().duration = Duration_t(0, 0);
@@ -93,6 +94,10 @@ dds::DataWriterQos writer_qos(const Profile& p) {
   q.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
   q.representation().m_value = {dds::XCDR_DATA_REPRESENTATION};  // XCDR1: what Cyclone writes for @final types
   q.data_sharing().off();
+  // A lost sample is repaired after the writer's next heartbeat: Fast DDS's default period is 3 s,
+  // longer than the plant's 2 s step timeout; Cyclone's own writers heartbeat every 100 ms.
+  q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100000000);
+  q.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 0);
   return q;
 }
 
@@ -105,7 +110,7 @@ dds::DataReaderQos reader_qos(const Profile& p) {
   q.history().depth = p.depth;
   q.resource_limits().max_instances = 64;
   q.resource_limits().max_samples_per_instance = std::max(p.depth, 1);
-  q.resource_limits().max_samples = 64 * std::max(p.depth, 1);
+  q.resource_limits().max_samples = 5000 * std::max(p.depth, 1);
   q.resource_limits().allocated_samples = std::max(p.depth, 1);
   q.deadline().period = duration(p.deadline);
   q.latency_budget().duration = Duration_t(0, 0);
@@ -120,6 +125,7 @@ dds::DataReaderQos reader_qos(const Profile& p) {
   q.type_consistency().representation.m_value = {dds::XCDR_DATA_REPRESENTATION};
   q.type_consistency().type_consistency.m_force_type_validation = false;
   q.data_sharing().off();
+  q.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 0);  // ACKNACK at once
   return q;
 }
 
@@ -271,9 +277,11 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
       peer.port = static_cast<uint32_t>(7400 + 250 * o_.domain + 10 + 2 * i);
       builtin.initialPeersList.push_back(peer);
     }
-    // Only the participant's discovery: data-available is set per reader.
-    participant = dds::DomainParticipantFactory::get_instance()->create_participant(
-        o_.domain, pq, this, dds::StatusMask::none() << dds::StatusMask::data_on_readers());
+    // Only the participant's discovery (not subject to the mask). No status: a participant (or
+    // subscriber) listener with data_on_readers would take the event from the readers' own
+    // on_data_available, and the samples would wait for run()'s 20 ms poll.
+    participant = dds::DomainParticipantFactory::get_instance()->create_participant(o_.domain, pq, this,
+                                                                                     dds::StatusMask::none());
     if (participant == nullptr) throw std::runtime_error("Fast DDS: cannot create the participant of " + identity);
   }
 
@@ -328,12 +336,13 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
     if (o_.wrong == WrongQos::kReliability) command.reliable = false;
     if (o_.wrong == WrongQos::kDurability) report.transient_local = false;
 
+    // The listeners are set in run(), once the node is ready.
     start_reader = subscriber->create_datareader(topic(kEpisodeStart, "tdswitch::msg::EpisodeStart"), reader_qos(start),
-                                                 &reader_listener, dds::StatusMask::data_available());
+                                                 nullptr, dds::StatusMask::none());
     dds::DataReaderQos oq = reader_qos(observation);
     if (o_.wrong == WrongQos::kDataRepresentation) oq.type_consistency().representation.m_value = {dds::XCDR2_DATA_REPRESENTATION};
     observation_reader = agent_subscriber->create_datareader(
-        topic(kAgentObservation, "tdswitch::msg::AgentObservation"), oq, &reader_listener, dds::StatusMask::data_available());
+        topic(kAgentObservation, "tdswitch::msg::AgentObservation"), oq, nullptr, dds::StatusMask::none());
     command_writer = publisher->create_datawriter(
         topic(kAgentCommand, o_.wrong == WrongQos::kType ? "tdswitch::msg::AgentCommandV2" : "tdswitch::msg::AgentCommand"),
         writer_qos(command));
@@ -348,6 +357,7 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
     void on_data_available(dds::DataReader*) override { impl->process(); }
   } reader_listener;
 
+  const bool debug = std::getenv("TDSWITCH_FASTDDS_DEBUG") != nullptr;  // every sample taken, on stderr
   bool ready = false;  // set once run() starts: samples wait in the readers until then
 
   void process() {
@@ -373,7 +383,9 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
       bool learning = false;
       for (const auto& l : start_sample.learning())
         if (l.agent() == o_.agent) learning = l.learning_on();
-      if (protocol.start(start_sample.episode(), learning)) last_seen = std::chrono::steady_clock::now();
+      const bool started = protocol.start(start_sample.episode(), learning);
+      if (started) last_seen = std::chrono::steady_clock::now();
+      if (debug) std::fprintf(stderr, "EpisodeStart %d learning %d: %s\n", start_sample.episode(), learning, started ? "started" : "refused");
     }
     if (const auto reply = protocol.replay_deferred()) act(*reply);
     while (observation_reader->take_next_sample(&observation_sample, &info) == ReturnCode_t::RETCODE_OK) {
@@ -388,6 +400,10 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
         continue;
       }
       last_seen = std::chrono::steady_clock::now();
+      if (debug)
+        std::fprintf(stderr, "%.6f observation %d/%d status %d\n",
+                     std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(),
+                     o.episode(), o.step(), static_cast<int>(o.status()));
       act(protocol.observe({o.episode(), o.step(), static_cast<msg::StepStatus>(o.status()),
                             std::span<const double>(o.observation().data(), o.observation().size()), o.reward()}));
       if (const auto reply = protocol.replay_deferred()) act(*reply);
@@ -507,10 +523,16 @@ NodeResult FastDdsControllerNode::run() {
     e.last_seen = std::chrono::steady_clock::now();
   }
   e.process();  // what arrived before
+  // From here on only the listener takes. Fast DDS 2.9 calls on_data_available holding the reader's
+  // lock, so a take from this thread (under the node's mutex) while the listener waits for that
+  // mutex deadlocks: seen here as a stall after a few hundred steps. A sample that arrives between
+  // the take above and the listener being set waits for the next one (the plant re-sends after
+  // 100 ms in lockstep; in real time the next tick brings one).
+  e.start_reader->set_listener(&e.reader_listener, dds::StatusMask::data_available());
+  e.observation_reader->set_listener(&e.reader_listener, dds::StatusMask::data_available());
   auto next_stats = std::chrono::steady_clock::now();
   while (true) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    e.process();  // a sample whose listener call found the node not ready yet
     const auto now = std::chrono::steady_clock::now();
     if (now >= next_stats) {
       e.publish_stats();
