@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   command.cli.add_option("--llp", llp, "pretrained LLP policy file")->required();
   command.cli.add_option("--policy-out", policy_out, "where to save the policy (instead of OUT/policies/...)");
   // Test aid: empty group name hides it from --help (docs/protocol.md, "What does not match").
-  command.cli.add_option("--wrong-qos", wrong_qos, "test aid: one of reliability, durability, partition, type, data_representation")
+  command.cli.add_option("--wrong-qos", wrong_qos, "test aid: one of reliability, durability, partition, type")
       ->group("");
 
   return command.run(argc, argv, [&] {

@@ -128,6 +128,12 @@ if(TARGET tdswitch_runtime)
   target_include_directories(dds_ports_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(dds_ports_test PRIVATE GTest::gtest_main tdswitch_deploy)
   gtest_discover_tests(dds_ports_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds TIMEOUT 60)
+  # What does not match, named: the plant's endpoint audit against Cyclone peers in this process.
+  add_executable(endpoint_audit_test deploy/endpoint_audit_test.cpp)
+  set_target_properties(endpoint_audit_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_include_directories(endpoint_audit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(endpoint_audit_test PRIVATE GTest::gtest_main tdswitch_deploy)
+  gtest_discover_tests(endpoint_audit_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds TIMEOUT 60)
   # The monitor's run graph from the built-in topics, against participants of the same process.
   add_executable(run_graph_test monitor/run_graph_test.cpp)
   set_target_properties(run_graph_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
@@ -157,6 +163,20 @@ if(TARGET tdswitch_runtime)
   # The plant's steps on its own thread (waitset) rather than on the receive thread (the default).
   tdswitch_deploy_test(equivalence_waitset equivalence 90 hallway 10 deploy.plant_delivery=waitset)
   tdswitch_deploy_test(isolation isolation 90)
+  # Mixed vendors (issue 25): tdswitch-controller-fastdds for the second agent, by the launcher and
+  # by hand (with tdswitch-monitor list); the five wrong settings named by the plant; the flags.
+  # Skipped (77) where Fast DDS is not installed.
+  tdswitch_deploy_test(mixed_vendor_hallway mixed_vendor 150 launch hallway 30)
+  tdswitch_deploy_test(mixed_vendor_territory mixed_vendor 150 launch territory 10)
+  tdswitch_deploy_test(mixed_vendor_by_hand mixed_vendor 150 by-hand hallway 10)
+  tdswitch_deploy_test(fastdds_flags fastdds_flags 60)
+  set_tests_properties(deploy.mixed_vendor_hallway deploy.mixed_vendor_territory deploy.mixed_vendor_by_hand
+                       deploy.fastdds_flags PROPERTIES SKIP_RETURN_CODE 77)
+  # (data representation: Fast DDS 2.9 announces none; endpoint_audit_test shows it with a Cyclone peer)
+  foreach(policy reliability durability partition type)
+    tdswitch_deploy_test(mismatch_${policy} mismatch 90 ${policy})
+    set_tests_properties(deploy.mismatch_${policy} PROPERTIES SKIP_RETURN_CODE 77)
+  endforeach()
   tdswitch_deploy_test(auto_prerequisites auto_prerequisites 90)
   tdswitch_deploy_test(controller_killed controller_killed 90)
   tdswitch_deploy_test(missing_participant missing_participant 60)

@@ -93,6 +93,8 @@ dds::DataWriterQos writer_qos(const Profile& p) {
   q.writer_data_lifecycle().autodispose_unregistered_instances = true;
   q.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
   q.representation().m_value = {dds::XCDR_DATA_REPRESENTATION};  // XCDR1: what Cyclone writes for @final types
+  // Fast DDS 2.9 does not announce it (no PID_DATA_REPRESENTATION on the wire), so peers assume
+  // the default, XCDR1, which is also what it writes.
   q.data_sharing().off();
   // A lost sample is repaired after the writer's next heartbeat: Fast DDS's default period is 3 s,
   // longer than the plant's 2 s step timeout; Cyclone's own writers heartbeat every 100 ms.
@@ -155,9 +157,14 @@ WrongQos parse_wrong_qos(const std::string& name) {
   if (name == "durability") return WrongQos::kDurability;
   if (name == "partition") return WrongQos::kPartition;
   if (name == "type") return WrongQos::kType;
-  if (name == "data_representation") return WrongQos::kDataRepresentation;
+  // Fast DDS 2.9 puts no PID_DATA_REPRESENTATION in its endpoint announcements (seen with tshark),
+  // whatever the QoS says, and always writes XCDR1: a wrong one cannot be shown from here
+  // (tests/deploy/endpoint_audit_test.cpp shows it with a Cyclone peer).
+  if (name == "data_representation")
+    throw std::invalid_argument("--wrong-qos data_representation: Fast DDS 2.9 announces no data representation, so "
+                                "a wrong one never reaches the wire (see docs/protocol.md, section 8)");
   throw std::invalid_argument("--wrong-qos " + name +
-                              ": one of reliability, durability, partition, type, data_representation");
+                              ": one of reliability, durability, partition, type");
 }
 
 void install_signal_handlers() {
@@ -339,13 +346,12 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
     // The listeners are set in run(), once the node is ready.
     start_reader = subscriber->create_datareader(topic(kEpisodeStart, "tdswitch::msg::EpisodeStart"), reader_qos(start),
                                                  nullptr, dds::StatusMask::none());
-    dds::DataReaderQos oq = reader_qos(observation);
-    if (o_.wrong == WrongQos::kDataRepresentation) oq.type_consistency().representation.m_value = {dds::XCDR2_DATA_REPRESENTATION};
+    const dds::DataReaderQos oq = reader_qos(observation);
     observation_reader = agent_subscriber->create_datareader(
         topic(kAgentObservation, "tdswitch::msg::AgentObservation"), oq, nullptr, dds::StatusMask::none());
+    const dds::DataWriterQos cq = writer_qos(command);
     command_writer = publisher->create_datawriter(
-        topic(kAgentCommand, o_.wrong == WrongQos::kType ? "tdswitch::msg::AgentCommandV2" : "tdswitch::msg::AgentCommand"),
-        writer_qos(command));
+        topic(kAgentCommand, o_.wrong == WrongQos::kType ? "tdswitch::msg::AgentCommandV2" : "tdswitch::msg::AgentCommand"), cq);
     report_writer = publisher->create_datawriter(topic(kEpisodeReport, "tdswitch::msg::EpisodeReport"), writer_qos(report));
     stats_writer = run_publisher->create_datawriter(topic(kLoopStats, "tdswitch::msg::LoopStats"), writer_qos(stats));
     if (!start_reader || !observation_reader || !command_writer || !report_writer || !stats_writer)

@@ -36,8 +36,9 @@
 
 namespace tdswitch::deploy::fastdds {
 
-enum class WrongQos { kNone, kReliability, kDurability, kPartition, kType, kDataRepresentation };
-// "reliability", "durability", "partition", "type", "data_representation"; std::invalid_argument otherwise.
+enum class WrongQos { kNone, kReliability, kDurability, kPartition, kType };
+// "reliability", "durability", "partition", "type"; std::invalid_argument otherwise, and for
+// "data_representation", which Fast DDS 2.9 cannot put on the wire (it announces none).
 WrongQos parse_wrong_qos(const std::string& name);
 
 struct FastDdsControllerOptions {

@@ -1,7 +1,9 @@
 # What does not match, named (issue 25, item 4): the Fast DDS controller of the second hallway agent
 # given one wrong setting on purpose (--wrong-qos POLICY, a test aid); the Cyclone plant must fail
 # well within its start-up timeout, naming the topic, the peer (controller/sharon) and the policy.
-#   $1: reliability | durability | partition | type | data_representation
+#   $1: reliability | durability | partition | type (the fifth, data representation, cannot be put on
+#   the wire by Fast DDS 2.9, which announces none: tests/deploy/endpoint_audit_test.cpp shows it
+#   with a Cyclone peer)
 # Skipped (77) where the Fast DDS controller is not built.
 source "$(dirname "$0")/common.sh"
 FASTDDS="$TDSWITCH_BIN/tdswitch-controller-fastdds"
@@ -12,7 +14,6 @@ case $policy in
   durability) topic=tdswitch_EpisodeReport words="durability: the writer offers volatile, the reader requests transient-local" ;;
   partition) topic=tdswitch_AgentCommand words="partition: it is in 'tdswitch.$RUN_PREFIX-mm.agents.sharon'" ;;
   type) topic=tdswitch_AgentCommand words="type: it has type 'tdswitch::msg::AgentCommandV2'" ;;
-  data_representation) topic=tdswitch_AgentObservation words="data representation: it accepts only XCDR2" ;;
   *) fail "unknown policy $policy" ;;
 esac
 STARTUP=20  # the start-up timeout: the mismatch must be named well before it ends
