@@ -264,6 +264,12 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
     dds::DomainParticipantQos pq = dds::PARTICIPANT_QOS_DEFAULT;
     pq.name(identity);
     pq.user_data().data_vec(std::vector<rtps::octet>(identity.begin(), identity.end()));
+    // The properties Cyclone announces of every participant, which tdswitch-monitor list shows.
+    char host[256] = {0};
+    ::gethostname(host, sizeof host - 1);
+    pq.properties().properties().emplace_back("__ProcessName", o_.process, true);
+    pq.properties().properties().emplace_back("__Pid", std::to_string(::getpid()), true);
+    pq.properties().properties().emplace_back("__Hostname", host, true);
     // Loopback only, UDPv4, no shared memory, no multicast (Cyclone's embedded config does the same).
     pq.transport().use_builtin_transports = false;
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
