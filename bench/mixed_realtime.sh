@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A 60 s real-time hallway run (0.01 s period) with the Fast DDS controller for sharon, beside the
-# same run all on Cyclone, each with `cyclictest -q -m -n -i 10000 -a 1 -D 60` running at the same
-# time as the machine's baseline (issue 25; a measurement, not a ctest test: 2.5 minutes).
+# same run all on Cyclone, each with `cyclictest -q -m -i 10000 -a 1 -D 60` running at the same
+# time as the machine's baseline (issue 25; a measurement, not a ctest test: 2.5 minutes a pair).
+# (The issue's `-n` is gone from cyclictest 2.40: clock_nanosleep is its default.)
 # Prints each run's deadline misses, missed periods, lateness and command round trip
 # (summary.json "realtime") and cyclictest's latency on CPU 1 (where the launch pins the nodes).
 # Usage: bench/mixed_realtime.sh [BUILD_DIR] [RUNS]
@@ -21,7 +22,7 @@ unset CYCLONEDDS_URI
 one() {  # $1: label; the rest: extra launch flags
   local label=$1 i=$2
   shift 2
-  cyclictest -q -m -n -i 10000 -a 1 -D 60 > "$T/ct-$label-$i.txt" 2>&1 &
+  cyclictest -q -m -i 10000 -a 1 -D 60 > "$T/ct-$label-$i.txt" 2>&1 &
   CT+=($!)
   local ct=$!
   timeout 200 "$BIN/tdswitch-launch" hallway-deploy --out "$T/$label-$i" --pace realtime --run "mrt$$-$label-$i" \

@@ -356,10 +356,20 @@ std::string DdsAgentPort::step_timeout_error(const plant::StepMessage& m) {
   const auto& o = link_.options_;
   const std::string who = joined(unique_roles(roles_, &pending_));
   const std::string lost = link_.lost_roles(roles_);
+  // A silent peer, named with its topic: matched but nothing valid came (a stall, or samples this
+  // side cannot take), or matched no more (docs/protocol.md, "What does not match").
+  std::string silent;
+  if (lost.empty())
+    for (size_t a = 0; a < pending_.size(); ++a)
+      if (pending_[a])
+        silent += std::string("; topic tdswitch_AgentCommand: ") +
+                  (link_.agent_readers_[a]->commands.matched_writers() > 0
+                       ? "the writer of " + roles_[a] + " is matched but sent nothing valid"
+                       : roles_[a] + " has no matched writer");
   return (lost.empty() ? "no valid command from " + who : "lost participant " + lost) + " within " +
          std::to_string(seconds(o.step_timeout)).substr(0, 4) + " s" +
          (lost.empty() ? ": participant lost or stalled" : "") + " (run " + o.run + ", episode " +
-         std::to_string(m.episode) + ", step " + std::to_string(m.step) + ")";
+         std::to_string(m.episode) + ", step " + std::to_string(m.step) + ")" + silent;
 }
 
 // ---- listener delivery --------------------------------------------------------------------------

@@ -366,27 +366,32 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
 
   struct ReaderListener final : dds::DataReaderListener {
     Impl* impl = nullptr;
-    void on_data_available(dds::DataReader*) override { impl->process(); }
+    void on_data_available(dds::DataReader* reader) override { impl->process(reader); }
   } reader_listener;
 
   const bool debug = std::getenv("TDSWITCH_FASTDDS_DEBUG") != nullptr;  // every sample taken, on stderr
   bool ready = false;  // set once run() starts: samples wait in the readers until then
 
-  void process() {
+  // Takes from `only` (the reader whose listener fired), or from both (nullptr: before the
+  // listeners are set). A listener never takes from the other reader: Fast DDS holds the firing
+  // reader's lock during the call, and the other reader's listener may hold that one's, waiting
+  // for `mutex`. An observation that comes before its EpisodeStart is kept by the protocol and
+  // answered when the start is taken (replay_deferred).
+  void process(dds::DataReader* only) {
     std::lock_guard lock(mutex);
     if (!ready || done || error) return;
     try {
-      take_all();
+      take(only == nullptr || only == start_reader, only == nullptr || only == observation_reader);
     } catch (const std::exception& e) {
       error = e.what();
     }
   }
 
-  void take_all() {
+  void take(bool starts, bool observations) {
     ControllerProtocol& protocol = node_.protocol_;
     DropCounters& drops = protocol.drops();
     dds::SampleInfo info;
-    while (start_reader->take_next_sample(&start_sample, &info) == ReturnCode_t::RETCODE_OK) {
+    while (starts && start_reader->take_next_sample(&start_sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || !from_plant(info, drops)) continue;
       if (start_sample.run() != o_.run) {
         ++drops.wrong_run;
@@ -400,7 +405,7 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
       if (debug) std::fprintf(stderr, "EpisodeStart %d learning %d: %s\n", start_sample.episode(), learning, started ? "started" : "refused");
     }
     if (const auto reply = protocol.replay_deferred()) act(*reply);
-    while (observation_reader->take_next_sample(&observation_sample, &info) == ReturnCode_t::RETCODE_OK) {
+    while (observations && observation_reader->take_next_sample(&observation_sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || !from_plant(info, drops)) continue;
       const auto& o = observation_sample;
       if (o.agent() != o_.agent) {
@@ -534,7 +539,7 @@ NodeResult FastDdsControllerNode::run() {
     e.ready = true;
     e.last_seen = std::chrono::steady_clock::now();
   }
-  e.process();  // what arrived before
+  e.process(nullptr);  // what arrived before
   // From here on only the listener takes. Fast DDS 2.9 calls on_data_available holding the reader's
   // lock, so a take from this thread (under the node's mutex) while the listener waits for that
   // mutex deadlocks: seen here as a stall after a few hundred steps. A sample that arrives between
