@@ -127,7 +127,8 @@ dds::DataReaderQos reader_qos(const Profile& p) {
   q.type_consistency().representation.m_value = {dds::XCDR_DATA_REPRESENTATION};
   q.type_consistency().type_consistency.m_force_type_validation = false;
   q.data_sharing().off();
-  q.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 0);  // ACKNACK at once
+  // heartbeatResponseDelay: Fast DDS's default (5 ms). 0, an ACKNACK for every heartbeat Cyclone
+  // piggybacks, was slower: 3.3-3.5k against 4.0-4.9k lockstep exchanges/s (hallway, 30 episodes).
   return q;
 }
 
