@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "deploy/endpoint_audit.hpp"
 #include "runtime/loop_stats.hpp"
 #include "runtime/topics.hpp"
 
@@ -73,8 +74,25 @@ NodeResult ControllerNode::configure() {
   endpoints_ = std::make_unique<Endpoints>(member_->participant, options_);
   gate_ = std::make_unique<SenderGate>(member_->barrier);
   signals_.notify(endpoints_->waitset);
-  if (!endpoints_->command_writer.wait_for_readers(1, options_.startup_timeout))
-    throw std::runtime_error("the plant of run " + options_.run + " did not subscribe to commands");
+  // Until the plant reads the commands; a plant endpoint that cannot match one of ours is named at
+  // once (deploy/endpoint_audit: topic, peer, policy), not after the start-up timeout.
+  const std::string run_partition = partition_name(options_.run), part = agent_partition_name(options_.run, options_.agent);
+  EndpointAudit audit(member_->participant, member_->barrier, role,
+                      {{"tdswitch_EpisodeStart", "tdswitch::msg::EpisodeStart", "plant", true, run_partition, true, true},
+                       {"tdswitch_AgentObservation", "tdswitch::msg::AgentObservation", "plant", true, part, true, false},
+                       {"tdswitch_AgentCommand", "tdswitch::msg::AgentCommand", "plant", false, part, true, false},
+                       {"tdswitch_EpisodeReport", "tdswitch::msg::EpisodeReport", "plant", false, part, true, true}});
+  const auto end = std::chrono::steady_clock::now() + options_.startup_timeout;
+  while (!endpoints_->command_writer.wait_for_readers(
+      1, std::clamp<std::chrono::nanoseconds>(end - std::chrono::steady_clock::now(), {}, std::chrono::milliseconds(100)))) {
+    if (const auto bad = audit.mismatches(); !bad.empty()) {
+      std::string lines;
+      for (const auto& l : bad) lines += "\n  " + l;
+      throw std::runtime_error("run " + options_.run + ": endpoints that cannot match:" + lines);
+    }
+    if (std::chrono::steady_clock::now() >= end)
+      throw std::runtime_error("the plant of run " + options_.run + " did not subscribe to commands");
+  }
   endpoints_->stats = std::make_unique<LoopStatsPublisher>(member_->participant, options_.run, role, options_.process,
                                                            options_.pacing, options_.period);
   return NodeResult::kDone;

@@ -100,5 +100,31 @@ TEST(EndpointAudit, NamesDataRepresentation) {
   expect_named(Wrong::kDataRepresentation, "tdswitch_AgentCommand", "data representation: it writes XCDR2, the reader accepts XCDR1");
 }
 
+// The other direction: this node writes, the peer's reader asks for more than it offers.
+TEST(EndpointAudit, NamesAPeerReaderThatAsksForMore) {
+  const std::string run = unique_run("reader");
+  Participant controller(participant_options(run, "controller/sharon"));
+  DiscoveryBarrier barrier(controller, run);
+  const std::string part = agent_partition_name(run, "sharon");
+  EndpointAudit audit(controller, barrier, "controller/sharon",
+                      {{"tdswitch_AgentCommand", "tdswitch::msg::AgentCommand", "plant", false, part, true, false}});
+  Participant plant(participant_options(run, "plant"));
+  Qos sub_qos;
+  dds_qset_partition1(sub_qos.get(), part.c_str());
+  Subscriber subscriber(plant, sub_qos);
+  QosProfile p = topic_profile(TopicKind::kAgentCommand);
+  p.transient_local = true;  // the commands are volatile
+  auto topic = make_topic<tdswitch_msg_AgentCommand>(plant);
+  Reader<tdswitch_msg_AgentCommand> reader(subscriber, topic, make_qos(p));
+  std::vector<std::string> found;
+  for (int i = 0; i < 100 && found.empty(); ++i) {
+    found = audit.mismatches();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0], "topic tdswitch_AgentCommand: the reader of plant does not match the controller/sharon's writer: "
+                      "durability: the writer offers volatile, the reader requests transient-local");
+}
+
 }  // namespace
 }  // namespace tdswitch::deploy
