@@ -11,9 +11,9 @@ FASTDDS="$TDSWITCH_BIN/tdswitch-controller-fastdds"
 mode=$1
 game=$2
 episodes=$3
-case $game in
-  hallway) first=diana second=sharon ;;
-  territory) first=invader second=defender ;;
+case $game in  # the agents, and the switch units (switch.scope: team in the hallway, agent in the territory)
+  hallway) first=diana second=sharon units=(team) ;;
+  territory) first=invader second=defender units=(invader defender) ;;
   *) fail "unknown game $game" ;;
 esac
 # No Cyclone in the Fast DDS controller.
@@ -40,8 +40,10 @@ case $mode in
     out="$T/hand"
     mkdir -p "$out"
     common=("$game-deploy" --run "$R" --episodes "$episodes" --seed 7 --startup-timeout 20)
-    "$TDSWITCH_BIN/tdswitch-switch" "${common[@]}" --agent team --hlp "$HLP" --out "$out" > "$T/switch.log" 2>&1 &
-    STARTED+=($!)
+    for u in "${units[@]}"; do
+      "$TDSWITCH_BIN/tdswitch-switch" "${common[@]}" --agent "$u" --hlp "$HLP" --out "$out" > "$T/switch-$u.log" 2>&1 &
+      STARTED+=($!)
+    done
     "$TDSWITCH_BIN/tdswitch-controller" "${common[@]}" --agent "$first" --llp "$LLP" --out "$out" > "$T/c1.log" 2>&1 &
     STARTED+=($!)
     c1=$!
