@@ -11,7 +11,8 @@ case "$what" in main|test) ;; *) echo "usage: $0 main|test" >&2; exit 2 ;; esac
 
 packages=(cmake make g++ libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
           cyclonedds-dev cyclonedds-tools libboost-context-dev libfuzzylite-dev tmux rt-tests
-          libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib openssl libssl-dev iproute2)
+          libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib openssl libssl-dev iproute2
+          fastddsgen libfastrtps-dev default-jre-headless)  # the Fast DDS controller (docs/protocol.md)
 # The tests also capture the wire (deploy.wire).
 [ "$what" = test ] && packages+=(tshark)
 missing=()
