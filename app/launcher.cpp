@@ -18,14 +18,18 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -39,6 +43,7 @@
 #include "app/experiments.hpp"
 #include "app/game_setup.hpp"
 #include "app/node_options.hpp"
+#include "app/progress.hpp"
 #include "app/run_output.hpp"
 #include "runtime/config.hpp"
 #include "runtime/cpu_affinity.hpp"
@@ -51,6 +56,59 @@ namespace fs = std::filesystem;
 namespace tdswitch::app {
 
 namespace {
+
+// The deployed phase's progress, read from the plant's OUT/episodes.csv (flushed after every
+// episode; a row per agent): the rows of the first agent are the episodes, their steps column the
+// plant's exchanges. Reads only what was appended since the last call, and only whole lines; a file
+// cut shorter (a resumed attempt) is read again from its start.
+class EpisodesCsvTail final {
+ public:
+  // Episodes up to `played_before` (a resumed attempt's checkpoint) count as done, not as exchanges.
+  EpisodesCsvTail(fs::path path, std::string first_agent, int played_before)
+      : path_(std::move(path)), agent_(std::move(first_agent)), played_before_(played_before) {}
+  void poll() {
+    std::error_code ec;
+    const auto size = fs::file_size(path_, ec);
+    if (ec) return;
+    if (size < offset_) offset_ = 0, episodes_ = 0, header_ = true;  // exchanges played stay played
+    if (size == offset_) return;
+    std::ifstream in(path_, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(offset_));
+    std::string line;
+    while (std::getline(in, line) && !in.eof()) {  // eof: a line not ended yet is read next time
+      offset_ += line.size() + 1;
+      if (header_) {
+        header_ = false;
+        continue;
+      }
+      // episode,agent,learning_on,td_mean,td_std,td_count,return,steps,...
+      std::vector<std::string_view> f;
+      std::string_view rest(line);
+      for (int i = 0; i < 8 && !rest.empty(); ++i) {
+        const auto comma = rest.find(',');
+        f.push_back(rest.substr(0, comma));
+        rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+      }
+      if (f.size() < 8 || f[1] != agent_) continue;
+      ++episodes_;
+      if (const int e = std::atoi(std::string(f[0]).c_str()); e > played_before_) {
+        exchanges_ += std::strtoull(std::string(f[7]).c_str(), nullptr, 10);
+        played_before_ = e;  // a row read again after a cut is not counted twice
+      }
+    }
+  }
+  int episodes() const { return episodes_; }
+  std::uint64_t exchanges() const { return exchanges_; }
+
+ private:
+  fs::path path_;
+  std::string agent_;
+  int played_before_;
+  std::uintmax_t offset_ = 0;
+  bool header_ = true;
+  int episodes_ = 0;
+  std::uint64_t exchanges_ = 0;
+};
 
 // How long the launcher listens for a live run with its id before it starts anything.
 constexpr std::chrono::milliseconds kLiveRunWindow{1000};
@@ -193,7 +251,8 @@ struct Children final {
 
 // The controllers' and switches' OUT/nodes/<role>.json into the plant's summary ("nodes"), so that
 // one file holds every node's drops. Best effort: a node that died wrote none.
-void merge_node_summaries(const fs::path& out_dir, const std::vector<Child>& children) {
+// Also the launcher's own: the CPUs its nodes ran on and, for --cpus auto in lockstep, why.
+void merge_node_summaries(const fs::path& out_dir, const std::vector<Child>& children, const nlohmann::json& launcher) {
   for (const char* name : {"summary.json", "summary.failed.json"}) {
     const fs::path path = out_dir / name;
     nlohmann::json summary;
@@ -214,6 +273,7 @@ void merge_node_summaries(const fs::path& out_dir, const std::vector<Child>& chi
       }
     }
     summary["nodes"] = std::move(nodes);
+    summary["launcher"] = launcher;
     write_file_atomically(path, summary.dump(2) + "\n");
   }
 }
@@ -238,6 +298,16 @@ void merge_policy_parts(const fs::path& policies, const std::string& prefix, con
   }
   facl::write_policy_file(policies / (prefix + ".tdp"), whole);
   for (const auto& p : parts) fs::remove(p);
+}
+
+// The deployed phase's wall time and plant exchanges per second, as the plant wrote them.
+void report_rate(const fs::path& out_dir, bool quiet) {
+  if (quiet) return;
+  std::ifstream in(out_dir / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in, nullptr, false);
+  if (s.is_discarded() || !s.contains("wall_time_s") || !s.contains("exchanges_per_s")) return;
+  std::fprintf(stderr, "tdswitch-launch: %d episodes in %.1f s, %.0f exchanges/s (summary.json: wall_time_s, exchanges_per_s)\n",
+               s.value("episodes", 0), s["wall_time_s"].get<double>(), s["exchanges_per_s"].get<double>());
 }
 
 }  // namespace
@@ -296,7 +366,22 @@ void launch(LaunchOptions options) {
     run = "r" + std::to_string(::getpid()) + "-" + std::to_string(t.tv_sec % 100000000);
   }
   runtime::validate_run_id(run);
-  if (cpus == "auto") cpus = std::to_string(runtime::allowed_cpus().back());
+  std::string placement_note;  // how auto chose, for the start-up line and summary.json
+  if (cpus == "auto") {
+    const auto allowed = runtime::allowed_cpus();
+    cpus = std::to_string(allowed.back());
+    // Real time keeps one CPU (a vCPU stall then shows as the plant's own lateness, not as a
+    // controller's miss). Lockstep takes whichever hand-off is faster here, measured now: 2 x 6
+    // slices of 25 ms, about 0.3 s.
+    if (pace == "lockstep" && allowed.size() > 1) {
+      const runtime::PlacementProbe p = runtime::probe_placement(allowed.back(), allowed, std::chrono::milliseconds(25), 6);
+      if (p.spread_per_s > p.pinned_per_s) cpus = "none";
+      placement_note = fmt::format("--cpus auto: {} (hand-offs/s: {:.0f} on CPU {}, {:.0f} not pinned)",
+                                   cpus == "none" ? "not pinned" : "CPU " + cpus, p.pinned_per_s, allowed.back(),
+                                   p.spread_per_s);
+      if (!quiet) std::fprintf(stderr, "tdswitch-launch: %s\n", placement_note.c_str());
+    }
+  }
   if (cpus != "none") {
     const auto list = runtime::parse_cpu_list(cpus);
     const auto allowed = runtime::allowed_cpus();
@@ -431,6 +516,9 @@ void launch(LaunchOptions options) {
   ::sigaction(SIGTERM, &sa, nullptr);
 
   const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
+  const int total_episodes = static_cast<int>(config.integer("deploy.episodes"));
+  std::optional<Progress> progress;  // from the first start of the nodes
+  std::uint64_t played_exchanges = 0;  // by the nodes of this launch, every attempt
   std::string failure;
   std::string failed_role;
   std::string log_suffix;
@@ -483,7 +571,20 @@ void launch(LaunchOptions options) {
     failed_role.clear();
     const size_t plant = children.size() - 1;
     bool forwarded = false;
+    EpisodesCsvTail tail(out_dir / "episodes.csv", names.front(), std::max(0, resume_from));
+    if (!progress) progress.emplace("deploy " + experiment, total_episodes, names, quiet, std::max(0, resume_from));
+    auto last_poll = std::chrono::steady_clock::now();
     while (any_running(children)) {
+      if (const auto now = std::chrono::steady_clock::now(); now - last_poll >= std::chrono::milliseconds(200)) {
+        last_poll = now;
+        const std::uint64_t before = tail.exchanges();
+        tail.poll();
+        if (tail.exchanges() != before) {
+          played_exchanges += tail.exchanges() - before;
+          progress->set_exchanges(played_exchanges);
+          progress->update(tail.episodes(), {});
+        }
+      }
       if (g_signal != 0 && !forwarded) {
         signal_all(children, SIGTERM);
         forwarded = true;
@@ -510,6 +611,13 @@ void launch(LaunchOptions options) {
           }
       }
     }
+    {
+      const std::uint64_t before = tail.exchanges();
+      tail.poll();
+      played_exchanges += tail.exchanges() - before;
+      progress->set_exchanges(played_exchanges);
+      progress->finish(tail.episodes(), {});  // ends the live line
+    }
     presence.reset();  // before any fork of the next attempt
     if (g_signal != 0 || failure.empty() || !options.respawn) break;
     const std::string own = error_line(out_dir / "logs" / (log_name(failed_role).substr(0, log_name(failed_role).size() - 4) + log_suffix + ".log"));
@@ -524,7 +632,7 @@ void launch(LaunchOptions options) {
                  e ? ("the checkpoint of episode " + std::to_string(*e)).c_str() : "the start (no common checkpoint)",
                  attempt + 1, options.max_respawns);
   }
-  merge_node_summaries(out_dir, children);
+  merge_node_summaries(out_dir, children, {{"cpus", cpus == "none" ? "not pinned" : cpus}, {"placement", placement_note}});
   if (g_signal == 0 && failure.empty()) {
     merge_policy_parts(out_dir / "policies", "llp", names);
     if (mode == "learned") merge_policy_parts(out_dir / "policies", "hlp", units);
@@ -533,7 +641,10 @@ void launch(LaunchOptions options) {
     finish.status = "interrupted";
     throw app::Interrupted("stopped by signal " + std::to_string(g_signal));
   }
-  if (failure.empty()) finish.status = "complete";
+  if (failure.empty()) {
+    finish.status = "complete";
+    report_rate(out_dir, quiet);
+  }
   if (!failure.empty()) {
     // The failed child's own words first; the plant's, when it is another node and named the loss.
     const auto log_of = [&](const std::string& role) {

@@ -7,9 +7,10 @@
 
 namespace tdswitch::app {
 
-Progress::Progress(std::string label, int total, std::vector<std::string> agent_names, bool quiet)
+Progress::Progress(std::string label, int total, std::vector<std::string> agent_names, bool quiet, int first)
     : label_(std::move(label)),
       total_(total),
+      first_(first),
       agent_names_(std::move(agent_names)),
       quiet_(quiet),
       live_(::isatty(STDERR_FILENO) != 0),
@@ -30,9 +31,10 @@ void Progress::finish(int done, std::span<const plant::EpisodeRecord> last) {
 
 void Progress::print(int done, std::span<const plant::EpisodeRecord> last, bool final) {
   const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-  const double rate = elapsed > 0 ? done / elapsed : 0.0;
-  std::string line = fmt::format("{}: episode {}/{} ({:.0f}%), {:.0f} episodes/s", label_, done, total_,
-                                 100.0 * done / total_, rate);
+  const double rate = elapsed > 0 ? (done - first_) / elapsed : 0.0;
+  std::string line = fmt::format("{}: episode {}/{} ({:.0f}%), ", label_, done, total_, 100.0 * done / total_);
+  if (exchanges_ > 0) line += fmt::format("{:.0f} exchanges/s", elapsed > 0 ? exchanges_ / elapsed : 0.0);
+  else line += fmt::format("{:.0f} episodes/s", rate);
   if (final) line += fmt::format(", done in {:.1f} s", elapsed);
   else if (rate > 0) line += fmt::format(", ETA {:.0f} s", (total_ - done) / rate);
   for (const auto& r : last) line += fmt::format(", {} {:.2f}", agent_names_[r.agent], r.success_ratio);

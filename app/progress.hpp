@@ -1,7 +1,10 @@
 #pragma once
 // Progress of a long run on stderr: episodes, rate, ETA and success ratios; a live line on a
-// terminal, a plain line every few seconds otherwise.
+// terminal, a plain line every few seconds otherwise. With exchanges (the deployed phase, whose
+// steps are DDS exchanges) the rate is exchanges/s. `first` is where a resumed run starts: rates
+// and the ETA count only what this process played.
 #include <chrono>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -12,8 +15,9 @@ namespace tdswitch::app {
 
 class Progress final {
  public:
-  Progress(std::string label, int total, std::vector<std::string> agent_names, bool quiet = false);
+  Progress(std::string label, int total, std::vector<std::string> agent_names, bool quiet = false, int first = 0);
   void update(int done, std::span<const plant::EpisodeRecord> last);
+  void set_exchanges(std::uint64_t exchanges) { exchanges_ = exchanges; }
   void finish(int done, std::span<const plant::EpisodeRecord> last);
 
  private:
@@ -21,6 +25,8 @@ class Progress final {
   using Clock = std::chrono::steady_clock;
   std::string label_;
   int total_;
+  int first_;
+  std::uint64_t exchanges_ = 0;
   std::vector<std::string> agent_names_;
   bool quiet_;
   bool live_;

@@ -33,6 +33,8 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tests" / "deploy"))
+import machine_baseline  # noqa: E402  (the timing tests' reading of cyclictest)
 # The nodes' embedded loopback config, for ddsperf (CYCLONE.md).
 LOOPBACK = ('<CycloneDDS><Domain Id="any"><General><Interfaces><NetworkInterface name="lo" priority="default" '
             'multicast="false"/></Interfaces><AllowMulticast>false</AllowMulticast><DontRoute>true</DontRoute>'
@@ -82,7 +84,7 @@ def facl(bin_dir, tmp, repetitions):
 def in_process(bin_dir, tmp, quick):
     r = {}
     for game, episodes in (("hallway", 5000 if quick else 20000), ("territory", 2000 if quick else 5000)):
-        out = tmp / ("pre-" + game)
+        out = tmp / ("inproc-" + game)  # not pre-GAME: policies() pretrains there, and a second run into it is refused
         run([str(bin_dir / "tdswitch"), "run", game + "-pretrain", "--out", str(out), "--episodes", str(episodes),
              "--quiet", "--set", "pretrain.checkpoint_every=0"], 900)
         s = json.loads((out / "summary.json").read_text())
@@ -161,7 +163,7 @@ def median(values):
     return v[len(v) // 2] if len(v) % 2 else (v[len(v) // 2 - 1] + v[len(v) // 2]) / 2
 
 
-def lockstep(bin_dir, tmp, llp, hlp, episodes, pairs):
+def lockstep(bin_dir, tmp, llp, hlp, episodes, pairs, quick=False):
     """Lockstep against ddsperf, alternated pair by pair (ddsperf listener, then the launch), the
     median ratio; then ddsperf's other modes and placements, the placements of the launch (the
     per-exchange breakdown) and --secure, once each in the same run."""
@@ -176,6 +178,8 @@ def lockstep(bin_dir, tmp, llp, hlp, episodes, pairs):
          "ddsperf_listener_round_trips_per_s": perf, "exchanges_per_s_runs": [o["exchanges_per_s"] for o in ours],
          "ratio_to_listener_pairs": ratios, "ratio_to_listener": median(ratios),
          "exchanges_per_s": best["exchanges_per_s"], "agent_steps_per_s": best["agent_steps_per_s"]}
+    if quick:
+        return r
     r["ddsperf_waitset_round_trips_per_s"] = ddsperf_round_trips("waitset")
     r["ddsperf_listener_pinned_round_trips_per_s"] = ddsperf_round_trips("listener", cpu)
     r["ddsperf_waitset_pinned_round_trips_per_s"] = ddsperf_round_trips("waitset", cpu)
@@ -207,30 +211,86 @@ def scaling(bin_dir, steps):
     return rows
 
 
-def cyclictest(period_us, seconds, cpu):
-    loops = int(seconds * 1e6 / period_us)
-    r = run(["cyclictest", "-q", "-t", "1", "-a", str(cpu), "-i", str(period_us), "-l", str(loops)], seconds + 30)
-    m = re.search(r"Min:\s*(\d+)\s+Act:\s*\d+\s+Avg:\s*(\d+)\s+Max:\s*(\d+)", r.stdout)
-    return {"min_us": int(m.group(1)), "avg_us": int(m.group(2)), "max_us": int(m.group(3))} if m else None
+def start_cyclictest(cpu, period_us, prefix):
+    """cyclictest for the whole of a run, on its CPU at its period (tests/deploy/machine_baseline.py
+    reads what it writes: every wake-up with its CLOCK_MONOTONIC time)."""
+    proc = subprocess.Popen(["cyclictest", "-q", "--default-system", "-a", str(cpu), "-i", str(period_us), "-D", "600",
+                             "--spike=1", "--spike-nodes=200000", "--json=%s.json" % prefix],
+                            stdout=open(prefix + ".txt", "w"), stderr=subprocess.DEVNULL, start_new_session=True)
+    proc.started = time.monotonic()
+    return proc
+
+
+def stop_cyclictest(proc, prefix):
+    time.sleep(max(0.0, proc.started + 3.0 - time.monotonic()))  # its SIGINT handler is set within the first seconds
+    proc.send_signal(2)
+    try:
+        proc.wait(20)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+        return None
+    b = machine_baseline.load(prefix + ".txt", prefix + ".json")
+    return {"wakeups": b.cycles, "median_us": b.percentile_ns(0.5) / 1e3, "p99_us": b.percentile_ns(0.99) / 1e3,
+            "max_us": b.sorted[-1] / 1e3}
 
 
 def realtime(bin_dir, tmp, game, llp, hlp, episodes, horizon, secure=False, tag=""):
+    """A real-time launch with cyclictest running alongside on the same CPU at the same period: the
+    plant's wake-up lateness and its command round trip against the machine's own wake-ups."""
     out = tmp / ("rt-" + game + ("-secure" if secure else "") + tag)
     env = {k: v for k, v in os.environ.items() if k != "CYCLONEDDS_URI"}
     extra = ["--secure", str(certs(bin_dir, tmp))] if secure else []
-    run([str(bin_dir / "tdswitch-launch"), game + "-deploy", "--out", str(out), "--pace", "realtime", "--episodes",
-         str(episodes), "--set", "%s.horizon=%s" % (game, horizon), "--llp", llp, "--hlp", hlp,
-         "--run", "rt%d%s%s%s" % (os.getpid(), game[0], "s" if secure else "", tag), "--quiet"] + extra, 600, env=env)
+    cpu = sorted(os.sched_getaffinity(0))[-1]  # a realtime launch's 'auto'
+    period_us = 10000 if game == "hallway" else 100000
+    prefix = str(tmp / ("cyc-" + out.name))
+    cyc = start_cyclictest(cpu, period_us, prefix) if shutil.which("cyclictest") else None
+    try:
+        time.sleep(1)
+        run([str(bin_dir / "tdswitch-launch"), game + "-deploy", "--out", str(out), "--pace", "realtime", "--episodes",
+             str(episodes), "--set", "%s.horizon=%s" % (game, horizon), "--llp", llp, "--hlp", hlp,
+             "--run", "rt%d%s%s%s" % (os.getpid(), game[0], "s" if secure else "", tag), "--quiet"] + extra, 600, env=env)
+    finally:
+        base = stop_cyclictest(cyc, prefix) if cyc else None
     r = json.loads((out / "summary.json").read_text())["realtime"]
     keep = ("period_s", "ticks", "deadline_misses", "missed_periods", "lateness_median_us", "lateness_p99_us",
             "lateness_max_us", "round_trip_median_us", "round_trip_p99_us", "round_trip_max_us", "cpus")
     result = {k: r[k] for k in keep}
-    seconds = r["ticks"] * r["period_s"]
-    if secure:
-        return result
-    result["cyclictest"] = cyclictest(int(r["period_s"] * 1e6), min(seconds, 20), r["cpus"].split(",")[0]) \
-        if shutil.which("cyclictest") and r["cpus"] != "not pinned" else None
+    result["cyclictest"] = base
+    if base:
+        result["lateness_p99_over_cyclictest_p99"] = r["lateness_p99_us"] / max(base["p99_us"], 1.0)
+        result["round_trip_median_minus_cyclictest_median_us"] = r["round_trip_median_us"] - base["median_us"]
+        result["round_trip_p99_over_cyclictest_p99"] = r["round_trip_p99_us"] / max(base["p99_us"], 1.0)
     return result
+
+
+def placements(bin_dir, tmp, llp, hlp, episodes, rounds):
+    """Lockstep hallway-deploy in the three placements --cpus can take, alternated round by round:
+    auto (its calibration included: the launch's wall clock, not the plant's), the last CPU, none."""
+    cpu = sorted(os.sched_getaffinity(0))[-1]
+    env = {k: v for k, v in os.environ.items() if k != "CYCLONEDDS_URI"}
+    rows = {"auto": [], "cpu%d" % cpu: [], "none": []}
+    picked = []
+    for i in range(rounds):
+        for name, cpus in (("auto", "auto"), ("cpu%d" % cpu, str(cpu)), ("none", "none")):
+            out = tmp / ("place-%s-%d" % (name, i))
+            t0 = time.monotonic()
+            p = run([str(bin_dir / "tdswitch-launch"), "hallway-deploy", "--out", str(out), "--episodes", str(episodes),
+                     "--pace", "lockstep", "--llp", llp, "--hlp", hlp, "--cpus", cpus,
+                     "--run", "pl%d%s%d" % (os.getpid(), name, i)], 600, env=env)
+            wall = time.monotonic() - t0
+            s = json.loads((out / "summary.json").read_text())
+            rows[name].append({"launch_wall_s": wall, "exchanges_per_s": s["exchanges_per_s"],
+                               "exchanges_per_launch_s": s["dds"]["steps"] / wall})
+            if name == "auto":
+                picked.append(s.get("launcher", {}).get("placement", ""))
+    r = {"episodes": episodes, "rounds": rounds, "cpu": cpu, "runs": rows, "auto_picked": picked}
+    for name, v in rows.items():
+        r[name + "_median_launch_wall_s"] = median([x["launch_wall_s"] for x in v])
+        r[name + "_median_exchanges_per_s"] = median([x["exchanges_per_s"] for x in v])
+    fastest = min(r[n + "_median_launch_wall_s"] for n in rows if n != "auto")
+    r["auto_over_faster_wall"] = r["auto_median_launch_wall_s"] / fastest
+    return r
 
 
 def fmt(v, unit=""):
@@ -241,8 +301,26 @@ def fmt(v, unit=""):
     return "%s%s" % (v, unit)
 
 
+def ratios(res):
+    """The figures a user can check on any host: each against its baseline of the same run."""
+    f, ls, rt = res["facl"], res["lockstep"], res["realtime"]
+    lines = ["fuzzylite / our sparse FACL inference, same 2401-rule system: %sx" % fmt(f.get("fuzzylite_over_sparse")),
+             "lockstep hallway-deploy exchanges/s / ddsperf listener round trips/s (same loopback config): %s" % fmt(
+                 ls["ratio_to_listener"])]
+    for game in ("hallway", "territory"):
+        r = rt[game]
+        if r.get("cyclictest"):
+            lines.append("real time %s (%d Hz): plant lateness p99 / cyclictest p99 (same CPU, period, run): %sx; "
+                         "round trip median - cyclictest median: %s us; round trip p99 / cyclictest p99: %sx" % (
+                             game, round(1 / r["period_s"]), fmt(r["lateness_p99_over_cyclictest_p99"]),
+                             fmt(r["round_trip_median_minus_cyclictest_median_us"]), fmt(r["round_trip_p99_over_cyclictest_p99"])))
+        else:
+            lines.append("real time %s: no cyclictest (apt-get install rt-tests)" % game)
+    return "\n".join(lines)
+
+
 def table(res):
-    f, ip, ls = res["facl"], res["in_process"], res["lockstep"]
+    f, ip, ls = res["facl"], res.get("in_process"), res["lockstep"]
     rows = [("FACL inference, 4 x 7 MFs, 2401 rules: sparse (ours)", fmt(f["sparse_ns"], " ns"), "baseline"),
             ("  dense reference (every rule)", fmt(f["dense_ns"], " ns"), fmt(f.get("dense_over_sparse"), "x slower")),
             ("  fuzzylite 6, same system", fmt(f["fuzzylite_ns"] and f["fuzzylite_ns"] / 1e3, " us"),
@@ -291,12 +369,23 @@ def table(res):
             rows.append(("  run %d: round trip median / p99 / max" % i, "%s / %s / %s us" % (
                 fmt(extra["round_trip_median_us"]), fmt(extra["round_trip_p99_us"]), fmt(extra["round_trip_max_us"])),
                 "%d deadline misses, %d missed periods%s" % (extra["deadline_misses"], extra["missed_periods"],
-                    "; cyclictest avg / max %d / %d us" % (extra["cyclictest"]["avg_us"], extra["cyclictest"]["max_us"])
+                    "; cyclictest median / p99 / max %.0f / %.0f / %.0f us" % (
+                        extra["cyclictest"]["median_us"], extra["cyclictest"]["p99_us"], extra["cyclictest"]["max_us"])
                     if extra.get("cyclictest") else "")))
         c = r.get("cyclictest")
         if c:
-            rows.append(("  cyclictest on the same CPU, same period: avg / max", "%d / %d us" % (c["avg_us"], c["max_us"]),
-                         "the machine's own wake-up latency"))
+            rows.append(("  cyclictest on the same CPU, same period, same run: median / p99 / max",
+                         "%.0f / %.0f / %.0f us" % (c["median_us"], c["p99_us"], c["max_us"]),
+                         "the machine's own wake-up latency; plant lateness p99 %s of it, round trip median %s us above its median" % (
+                             fmt(r["lateness_p99_over_cyclictest_p99"], "x"), fmt(r["round_trip_median_minus_cyclictest_median_us"]))))
+    pl = res.get("placements")
+    if pl:
+        for name in ("auto", "cpu%d" % pl["cpu"], "none"):
+            rows.append(("lockstep placement --cpus %s (%d episodes, median of %d alternated)" % (
+                name.replace("cpu", "") if name.startswith("cpu") else name, pl["episodes"], pl["rounds"]),
+                "%s s launch wall, %s exchanges/s" % (fmt(pl[name + "_median_launch_wall_s"]), fmt(pl[name + "_median_exchanges_per_s"])),
+                ("%s of the faster fixed placement's wall time; picked: %s" % (fmt(pl["auto_over_faster_wall"]), "; ".join(sorted(set(pl["auto_picked"])))))
+                if name == "auto" else ""))
     w0 = max(len(r[0]) for r in rows)
     w1 = max(len(r[1]) for r in rows)
     lines = ["| %-*s | %-*s | %s |" % (w0, "what", w1, "measured", "against"),
@@ -310,31 +399,42 @@ def table(res):
 
 
 def measure_the_rest(res, bin_dir, tmp, quick, hallway):
-    """Everything but real time: FACL, in-process, lockstep against ddsperf, scaling."""
+    """Everything but real time: FACL, in-process, lockstep against ddsperf, scaling, placements.
+    quick: only what the ratios need (FACL against fuzzylite, lockstep against ddsperf)."""
     print("bench: FACL inference and step ...", file=sys.stderr)
     res["facl"] = facl(bin_dir, tmp, 2 if quick else 5)
-    print("bench: in-process pretraining ...", file=sys.stderr)
-    res["in_process"] = in_process(bin_dir, tmp, quick)
+    if not quick:
+        print("bench: in-process pretraining ...", file=sys.stderr)
+        res["in_process"] = in_process(bin_dir, tmp, quick)
     print("bench: lockstep over DDS against ddsperf ...", file=sys.stderr)
-    res["lockstep"] = lockstep(bin_dir, tmp, *hallway, 10 if quick else 30, 1 if quick else 3)
+    res["lockstep"] = lockstep(bin_dir, tmp, *hallway, 10 if quick else 30, 1 if quick else 3, quick)
+    if quick:
+        return
     print("bench: lockstep scaling with the number of controllers ...", file=sys.stderr)
-    res["scaling"] = scaling(bin_dir, 2000 if quick else 20000)
+    res["scaling"] = scaling(bin_dir, 20000)
+    print("bench: lockstep placements (auto, the last CPU, none) ...", file=sys.stderr)
+    res["placements"] = placements(bin_dir, tmp, *hallway, 300, 3)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--build", default=str(ROOT / "build"))
-    ap.add_argument("--out", default=str(ROOT / "bench" / "results.json"))
-    ap.add_argument("--quick", action="store_true", help="fewer repetitions and episodes (a smoke run)")
+    ap.add_argument("--out", help="the results as JSON (default: bench/results.json; with --quick none)")
+    ap.add_argument("--quick", action="store_true",
+                    help="only the ratios to the baselines of the same run, in a few minutes (a smoke run)")
     ap.add_argument("--realtime-only", action="store_true",
                     help="measure only the real-time runs; the other sections are kept from --out")
     a = ap.parse_args()
+    if a.out is None and not a.quick:
+        a.out = str(ROOT / "bench" / "results.json")
     bin_dir = Path(a.build).resolve() / "bin"
     for exe in ("tdswitch", "tdswitch-launch", "tdswitch-certs", "facl_bench", "lockstep_scaling"):
         if not (bin_dir / exe).exists():
             sys.exit("bench: %s not found in %s (build first: cmake --build %s)" % (exe, bin_dir, a.build))
-    if not shutil.which("ddsperf"):
-        sys.exit("bench: ddsperf not found (apt-get install cyclonedds-tools)")
+    for tool, package in (("ddsperf", "cyclonedds-tools"), ("cyclictest", "rt-tests")):
+        if not shutil.which(tool):
+            sys.exit("bench: %s not found (apt-get install %s)" % (tool, package))
+    started = time.monotonic()
     res = {"machine": machine()}
     if a.realtime_only:
         kept = json.loads(Path(a.out).read_text())
@@ -346,17 +446,33 @@ def main():
         territory = policies(bin_dir, tmp, "territory")
         if not a.realtime_only:
             measure_the_rest(res, bin_dir, tmp, a.quick, hallway)
-        print("bench: real time ...", file=sys.stderr)
-        # The hallway's 100 Hz loop: 3 runs of 60 s (30 episodes of 2 s), each with cyclictest after it.
-        runs = [realtime(bin_dir, tmp, "hallway", *hallway, 5 if a.quick else 30, 2, tag=str(i))
-                for i in range(1 if a.quick else 3)]
-        res["realtime"] = {"hallway": runs[0], "hallway_runs": runs,
-                           "hallway_secure": realtime(bin_dir, tmp, "hallway", *hallway, 5 if a.quick else 10, 2, True),
-                           "territory": realtime(bin_dir, tmp, "territory", *territory, 1 if a.quick else 2, 10)}
-    res["table"] = table(res)
-    Path(a.out).write_text(json.dumps(res, indent=2) + "\n")
-    print(res["table"])
-    print("\nwritten: %s" % a.out)
+        print("bench: real time, cyclictest alongside ...", file=sys.stderr)
+        if a.quick:
+            res["realtime"] = {"hallway": realtime(bin_dir, tmp, "hallway", *hallway, 5, 2),
+                               "territory": realtime(bin_dir, tmp, "territory", *territory, 1, 10)}
+        else:
+            # The hallway's 100 Hz loop: 3 runs of 60 s (30 episodes of 2 s).
+            runs = [realtime(bin_dir, tmp, "hallway", *hallway, 30, 2, tag=str(i)) for i in range(3)]
+            res["realtime"] = {"hallway": runs[0], "hallway_runs": runs,
+                               "hallway_secure": realtime(bin_dir, tmp, "hallway", *hallway, 10, 2, True),
+                               "territory": realtime(bin_dir, tmp, "territory", *territory, 2, 10)}
+    res["ratios"] = ratios(res)
+    res["wall_time_s"] = round(time.monotonic() - started, 1)
+    if not a.quick:
+        res["table"] = table(res)
+        print(res["table"])
+        print()
+    print(res["ratios"])
+    m = res["machine"]
+    print("machine: %s, %d CPUs, load %.2f at start; bench took %.0f s" % (m["cpu"], m["cpus"], m["load_1min_at_start"],
+                                                                      res["wall_time_s"]))
+    if a.out:
+        Path(a.out).write_text(json.dumps(res, indent=2) + "\n")
+        print("written: %s" % a.out)
+    needed = [res["facl"].get("fuzzylite_over_sparse"), res["lockstep"].get("ratio_to_listener")] + [
+        res["realtime"][g].get("lateness_p99_over_cyclictest_p99") for g in ("hallway", "territory")]
+    if any(v is None for v in needed):
+        sys.exit("bench: a ratio is missing (see above)")
 
 
 if __name__ == "__main__":

@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
       std::ifstream in(summary_path);
       nlohmann::json summary = nlohmann::json::parse(in);
       summary = deploy::merge_plant_summary(std::move(summary), {node.run, node.domain, node.pace, {},
-                                                                 request.config.real(setup.name + ".dt"), {}, node.cpus, ""});
+                                                                 request.config.real(setup.name + ".dt"), {}, node.cpus, "", {}});
       app::write_file_atomically(summary_path, summary.dump(2) + "\n");
       return app::kExitOk;
     }
@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
     summary = deploy::merge_plant_summary(std::move(summary),
                                           {node.run, node.domain, node.pace, plant.counters(),
                                            request.config.real(setup.name + ".dt"), plant.ticks().snapshot(),
-                                           node.cpus, failure});
+                                           node.cpus, failure, plant.ticks().misses()});
     app::write_file_atomically(failure.empty() ? summary_path : std::filesystem::path(out) / "summary.failed.json",
                                summary.dump(2) + "\n");
     if (!failure.empty() && plant.interrupted()) throw app::Interrupted(failure);

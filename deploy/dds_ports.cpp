@@ -256,6 +256,7 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
     if (now > next_deadline_ns_ + period) {
       const std::int64_t skipped = (now - next_deadline_ns_) / period;
       __atomic_add_fetch(&c.missed_periods, static_cast<std::uint64_t>(skipped), __ATOMIC_RELAXED);
+      link_.ticks_.miss({runtime::LoopMiss::Kind::kPeriod, now, now - next_deadline_ns_});
       next_deadline_ns_ += skipped * period;
     }
     sleep_until_ns(next_deadline_ns_);
@@ -292,6 +293,7 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
     if (realtime) {
       const std::int64_t t = monotonic_now_ns();
       if (t >= deadline) {
+        link_.ticks_.miss({runtime::LoopMiss::Kind::kDeadline, deadline, deadline - sent});
         for (size_t a = 0; a < pending_.size(); ++a)
           if (pending_[a]) {
             actions[a] = held_[a];

@@ -13,6 +13,8 @@ nlohmann::json merge_plant_summary(nlohmann::json summary, const PlantSummaryInp
                     {"dropped_invalid", c.drops.invalid},
                     {"dropped", c.drops.to_json()},
                     {"resent_observations", c.resent}};
+  if (const auto w = summary.find("wall_time_s"); w != summary.end() && w->is_number() && w->get<double>() > 0)
+    summary["exchanges_per_s"] = static_cast<double>(c.steps) / w->get<double>();
   if (in.pace == "realtime") {
     const runtime::TickStatistics& t = in.ticks;
     const auto us = [](const runtime::LoopPercentiles& p) {
@@ -35,6 +37,12 @@ nlohmann::json merge_plant_summary(nlohmann::json summary, const PlantSummaryInp
                            {"round_trip_us", us(t.round_trip)},
                            {"percentiles_over_last_ticks", runtime::LoopRecorder::kDefaultWindow},
                            {"cpus", in.cpus.empty() ? "not pinned" : in.cpus}};
+    nlohmann::json misses = nlohmann::json::array();
+    for (const runtime::LoopMiss& m : in.misses)
+      misses.push_back({{"kind", m.kind == runtime::LoopMiss::Kind::kDeadline ? "deadline" : "period"},
+                        {"at_ns", m.at_ns},
+                        {"span_ns", m.span_ns}});
+    summary["realtime"]["misses"] = std::move(misses);
   }
   if (!in.error.empty()) summary["error"] = in.error;
   return summary;

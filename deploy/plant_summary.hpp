@@ -4,6 +4,7 @@
 // the counters and the error go into a fresh one (summary.failed.json), so that a failed run says
 // how far it came. Pure: no DDS, no files.
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -21,10 +22,13 @@ struct PlantSummaryInput {
   runtime::TickStatistics ticks;  // real time only
   std::string cpus;  // empty: not pinned
   std::string error;  // empty: the run completed
+  std::vector<runtime::LoopMiss> misses;  // real time: the first LoopRecorder::kMaxMisses, with times
 };
 
-// `summary`: the run's summary.json (ignored after a failure). Returns it with "dds", and
-// "realtime" when pace is realtime, and "error" after a failure.
+// `summary`: the run's summary.json (ignored after a failure). Returns it with "dds", with
+// "exchanges_per_s" (plant exchanges over the summary's wall_time_s), "realtime" when pace is
+// realtime (its "misses": kind, at_ns on CLOCK_MONOTONIC, span_ns; see runtime::LoopMiss), and
+// "error" after a failure.
 nlohmann::json merge_plant_summary(nlohmann::json summary, const PlantSummaryInput& in);
 
 }  // namespace tdswitch::deploy

@@ -44,7 +44,9 @@ LoopPercentiles TimingSeries::summarise(std::vector<std::int64_t>& scratch) cons
 
 LoopRecorder::LoopRecorder(std::size_t window)
     : period_(window), lateness_(window), exec_(window), round_trip_(window), copy_(window),
-      scratch_(copy_.window()) {}
+      scratch_(copy_.window()) {
+  misses_.reserve(kMaxMisses);
+}
 
 void LoopRecorder::tick(std::int64_t wakeup_ns, std::int64_t deadline_ns) noexcept {
   std::lock_guard lock(mutex_);
@@ -66,6 +68,16 @@ void LoopRecorder::ready(std::int64_t now_ns) noexcept {
   if (!awake_) return;
   exec_.add(now_ns - last_wakeup_ns_);
   awake_ = false;
+}
+
+void LoopRecorder::miss(LoopMiss m) noexcept {
+  std::lock_guard lock(mutex_);
+  if (misses_.size() < kMaxMisses) misses_.push_back(m);
+}
+
+std::vector<LoopMiss> LoopRecorder::misses() const {
+  std::lock_guard lock(mutex_);
+  return misses_;
 }
 
 TickStatistics LoopRecorder::snapshot() const {

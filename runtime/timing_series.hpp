@@ -41,6 +41,17 @@ class TimingSeries final {
   long double sum_ = 0.0L;
 };
 
+// One miss of the real-time loop, on CLOCK_MONOTONIC, so that a test can align it with
+// cyclictest's wake-ups (its --spike timestamps use the same clock).
+struct LoopMiss {
+  enum class Kind : std::uint8_t { kDeadline, kPeriod };
+  Kind kind = Kind::kDeadline;
+  std::int64_t at_ns = 0;  // deadline: the missed deadline; period: the late wake-up
+  // deadline: the time the commands had (deadline minus observations out); period: how late the
+  // plant was ready for its tick (one period or more)
+  std::int64_t span_ns = 0;
+};
+
 struct TickStatistics {
   std::uint64_t ticks = 0;
   LoopPercentiles period;      // wake-up minus the previous wake-up
@@ -52,6 +63,7 @@ struct TickStatistics {
 class LoopRecorder final {
  public:
   static constexpr std::size_t kDefaultWindow = 1 << 14;  // 164 s at 100 Hz, 27 min at 10 Hz
+  static constexpr std::size_t kMaxMisses = 1024;  // kept with their times; all are counted anyway
 
   explicit LoopRecorder(std::size_t window = kDefaultWindow);
 
@@ -61,6 +73,9 @@ class LoopRecorder final {
   void round_trip(std::int64_t sent_ns, std::int64_t done_ns) noexcept;
   // The plant is about to sleep until its next tick.
   void ready(std::int64_t now_ns) noexcept;
+  // A miss with its time; beyond kMaxMisses only counted (by the caller's counters).
+  void miss(LoopMiss m) noexcept;
+  std::vector<LoopMiss> misses() const;  // allocates: at the end of the run
 
   // Any thread. No allocation: LoopStats takes one every second, and the copies of the windows
   // it made per call (640 KiB) churned the heap of a long run (bench/soak.py).
@@ -69,6 +84,7 @@ class LoopRecorder final {
  private:
   mutable std::mutex mutex_;
   TimingSeries period_, lateness_, exec_, round_trip_;
+  std::vector<LoopMiss> misses_;  // reserved up front: no allocation on the hot path
   mutable std::mutex snapshot_mutex_;  // one snapshot at a time: it uses the two below
   mutable TimingSeries copy_;          // a series as of the snapshot
   mutable std::vector<std::int64_t> scratch_;

@@ -160,6 +160,8 @@ if(TARGET tdswitch_runtime)
   tdswitch_deploy_test(rogue rogue 90)
   tdswitch_deploy_test(rogue_realtime rogue_realtime 90)
   tdswitch_deploy_test(duplicate_role duplicate_role 90)
+  # tdswitch-launch's progress under a pseudo-terminal and without one (issue 23).
+  tdswitch_deploy_test(launch_progress launch_progress 200)
   # DDS Security (--secure; tdswitch-certs): equivalence, an unauthenticated probe, wrong permissions.
   tdswitch_deploy_test(secure secure 120)
   # Two network namespaces joined by a veth pair (root and `ip netns`; skipped otherwise), plain and

@@ -37,3 +37,25 @@ make_policies() {
 }
 
 rows() { wc -l < "$1"; }
+
+# The machine's own wake-ups during a timing run (tests/deploy/machine_baseline.py reads them):
+# cyclictest on CPU $1 at period $2 us for at most $3 s, into $4.txt (--spike=1: every wake-up with
+# its CLOCK_MONOTONIC time) and $4.json. setsid: a background job of a script ignores SIGINT, and
+# cyclictest prints its spikes only when it ends on one.
+start_cyclictest() {
+  command -v cyclictest > /dev/null || fail "cyclictest not found (apt-get install rt-tests)"
+  CYC_OUT=$4
+  setsid cyclictest -q --default-system -a "$1" -i "$2" -D "$3" --spike=1 --spike-nodes=200000 --json="$4.json" \
+    > "$4.txt" 2> "$4.err" &
+  CYCLICTEST=$!
+  STARTED+=($CYCLICTEST)
+  sleep 1  # its handlers are in place, and its first wake-ups come before the run's first tick
+}
+stop_cyclictest() {
+  local i
+  kill -INT "$CYCLICTEST" 2> /dev/null || true
+  for i in $(seq 100); do kill -0 "$CYCLICTEST" 2> /dev/null || break; sleep 0.1; done
+  kill -0 "$CYCLICTEST" 2> /dev/null && { kill -9 "$CYCLICTEST"; fail "cyclictest did not stop within 10 s"; }
+  wait "$CYCLICTEST" || fail "cyclictest failed: $(cat "$CYC_OUT.err")"
+}
+BASELINE_PY="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"

@@ -5,11 +5,10 @@ source "$(dirname "$0")/monitor_common.sh"
 pretrain territory
 launch_realtime territory ter 3
 
-timeout --foreground --preserve-status -s INT 9 "$MON" --run "$RUN" --timeout 10 hz AgentObservation > "$T/hz.out" || fail "hz failed (or not 0 on Ctrl-C)"
+measure_hz "$T/hz.out" 9 10 --run "$RUN" --timeout 10 hz AgentObservation
 cat "$T/hz.out"
-r=$(median_rate "$T/hz.out") || fail "territory: too few hz windows"
-python3 -c "import sys; r=float('$r'); sys.exit(0 if 9.5 <= r <= 10.5 else 1)" || fail "territory: $r Hz, not 10 +- 0.5"
-echo "OK: territory $r Hz"
+rate_ok "$T/hz.out" 10 0.5 || fail "territory: not 10 +- 0.5 Hz beyond what the machine explains"
+echo "OK: territory hz"
 
 timeout 20 "$MON" --run "$RUN" record AgentObservation EpisodeStart --out "$T/rec.csv" --count 12 || fail "record failed"
 python3 - "$T/rec.csv" "$RUN" <<'PY'

@@ -53,6 +53,29 @@ TEST(PlantSummary, RealTimeAddsTickStatisticsInMicroseconds) {
   EXPECT_EQ(s["realtime"]["cpus"], "not pinned");
 }
 
+TEST(PlantSummary, ExchangesPerSecondArePlantStepsOverTheWallTime) {
+  const auto s = merge_plant_summary(nlohmann::json{{"wall_time_s", 4.0}}, lockstep_input());
+  EXPECT_DOUBLE_EQ(s["exchanges_per_s"].get<double>(), 30.0);  // 120 steps in 4 s
+  EXPECT_FALSE(merge_plant_summary(nlohmann::json::object(), lockstep_input()).contains("exchanges_per_s"));
+}
+
+TEST(PlantSummary, RealTimeKeepsEachMissWithItsMonotonicTime) {
+  PlantSummaryInput in = lockstep_input();
+  in.pace = "realtime";
+  in.misses = {{runtime::LoopMiss::Kind::kDeadline, 5'000'000'000, 10'000'000},
+               {runtime::LoopMiss::Kind::kPeriod, 6'000'000'000, 23'000'000}};
+  const auto s = merge_plant_summary(nlohmann::json::object(), in);
+  const auto& m = s["realtime"]["misses"];
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_EQ(m[0]["kind"], "deadline");
+  EXPECT_EQ(m[0]["at_ns"], 5'000'000'000);
+  EXPECT_EQ(m[0]["span_ns"], 10'000'000);
+  EXPECT_EQ(m[1]["kind"], "period");
+  EXPECT_EQ(m[1]["span_ns"], 23'000'000);
+  in.misses.clear();
+  EXPECT_TRUE(merge_plant_summary(nlohmann::json::object(), in)["realtime"]["misses"].empty());
+}
+
 TEST(PlantSummary, AfterAFailureStartsFreshWithTheCountersAndTheError) {
   PlantSummaryInput in = lockstep_input();
   in.error = "lost participant controller/diana (run r1, episode 4)";

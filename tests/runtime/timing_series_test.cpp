@@ -49,6 +49,19 @@ TEST(LoopRecorder, PeriodLatenessExecAndRoundTripOfHandMadeTicks) {
   EXPECT_EQ(s.exec.median_ns, 17 * ms / 10);
 }
 
+TEST(LoopRecorder, KeepsTheFirstMissesWithTheirTimesAndNoMore) {
+  LoopRecorder r(16);
+  EXPECT_TRUE(r.misses().empty());
+  for (std::size_t i = 0; i < LoopRecorder::kMaxMisses + 5; ++i)
+    r.miss({i % 2 ? LoopMiss::Kind::kPeriod : LoopMiss::Kind::kDeadline, static_cast<std::int64_t>(i) * 1000, 7});
+  const auto m = r.misses();
+  ASSERT_EQ(m.size(), LoopRecorder::kMaxMisses);
+  EXPECT_EQ(m[0].kind, LoopMiss::Kind::kDeadline);
+  EXPECT_EQ(m[1].kind, LoopMiss::Kind::kPeriod);
+  EXPECT_EQ(m[1].at_ns, 1000);
+  EXPECT_EQ(m.back().at_ns, static_cast<std::int64_t>(LoopRecorder::kMaxMisses - 1) * 1000);
+}
+
 TEST(LoopRecorder, SnapshotsFromAnotherThreadWhileRecording) {
   LoopRecorder r(1024);
   std::atomic<bool> done{false};
