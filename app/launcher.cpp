@@ -58,8 +58,8 @@ namespace tdswitch::app {
 namespace {
 
 // The deployed phase's progress, read from the plant's OUT/episodes.csv (flushed after every
-// episode; a row per agent): the rows of the first agent are the episodes, their steps column the
-// plant's exchanges. Reads only what was appended since the last call, and only whole lines; a file
+// episode; a row per agent): the rows of the first agent are the episodes, their steps column (+1)
+// the plant's exchanges. Reads only what was appended since the last call, and only whole lines; a file
 // cut shorter (a resumed attempt) is read again from its start.
 class EpisodesCsvTail final {
  public:
@@ -92,7 +92,8 @@ class EpisodesCsvTail final {
       if (f.size() < 8 || f[1] != agent_) continue;
       ++episodes_;
       if (const int e = std::atoi(std::string(f[0]).c_str()); e > played_before_) {
-        exchanges_ += std::strtoull(std::string(f[7]).c_str(), nullptr, 10);
+        // steps + 1: the driver also exchanges the episode's first observation
+        exchanges_ += std::strtoull(std::string(f[7]).c_str(), nullptr, 10) + 1;
         played_before_ = e;  // a row read again after a cut is not counted twice
       }
     }

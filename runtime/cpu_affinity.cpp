@@ -113,6 +113,8 @@ PlacementProbe probe_placement(int cpu, const std::vector<int>& spread, std::chr
   const pid_t child = fork();
   if (child < 0) throw std::system_error(errno, std::generic_category(), "probe_placement: fork");
   if (child == 0) {  // echoes until its pipe closes; async-signal-safe calls only
+    close(there[1]);  // else its own copy keeps the pipe open after the parent closes it
+    close(back[0]);
     char b;
     while (read(there[0], &b, 1) == 1 && write(back[1], &b, 1) == 1) {
     }

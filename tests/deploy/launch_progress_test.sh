@@ -6,7 +6,7 @@
 source "$(dirname "$0")/common.sh"
 command -v script > /dev/null || fail "script not found (util-linux)"
 make_policies hallway
-episodes=400
+episodes=60  # about 20 s here: long enough for several live lines
 cmd="timeout 120 '$TDSWITCH_BIN/tdswitch-launch' hallway-deploy --out '$T/tty' --pace lockstep --run '$RUN_PREFIX-tty' --episodes $episodes --llp '$LLP' --hlp '$HLP'"
 timeout 130 script -qfc "$cmd" /dev/null < /dev/null > "$T/tty.out" 2>&1 &
 STARTED+=($!)
@@ -36,10 +36,10 @@ print("OK: %d live progress lines (first at episode %d of %d), final %s episodes
 PY
 # Not a terminal: plain lines, no carriage returns; the final rate line as well.
 timeout 120 "$TDSWITCH_BIN/tdswitch-launch" hallway-deploy --out "$T/plain" --pace lockstep --run "$RUN_PREFIX-plain" \
-  --episodes 50 --llp "$LLP" --hlp "$HLP" > "$T/plain.out" 2>&1 &
+  --episodes 10 --llp "$LLP" --hlp "$HLP" > "$T/plain.out" 2>&1 &
 STARTED+=($!)
 wait $! || { cat "$T/plain.out"; fail "the launch without a terminal failed"; }
 ! grep -q $'\r' "$T/plain.out" || fail "a carriage return without a terminal"
-grep -Eq "^deploy hallway-deploy: episode 50/50 \(100%\), [0-9]+ exchanges/s, done in" "$T/plain.out" || { cat "$T/plain.out"; fail "no plain final progress line"; }
-grep -Eq "^tdswitch-launch: 50 episodes in [0-9.]+ s, [0-9]+ exchanges/s" "$T/plain.out" || fail "no plain rate line"
+grep -Eq "^deploy hallway-deploy: episode 10/10 \(100%\), [0-9]+ exchanges/s, done in" "$T/plain.out" || { cat "$T/plain.out"; fail "no plain final progress line"; }
+grep -Eq "^tdswitch-launch: 10 episodes in [0-9.]+ s, [0-9]+ exchanges/s" "$T/plain.out" || fail "no plain rate line"
 echo "OK: launch progress"
