@@ -33,8 +33,10 @@ class Baseline:
                 self.wakeups.append((int(m.group(2)) * 1000, int(m.group(1)) * 1000))
         self.wakeups.sort()
         cycles = json.load(open(json_path))["thread"]["0"]["cycles"]
-        if cycles < len(self.wakeups):
+        # The last wake-up may be listed as a spike before the cycle count took it in.
+        if cycles + 2 < len(self.wakeups):
             raise ValueError("cyclictest: %d cycles but %d spikes" % (cycles, len(self.wakeups)))
+        cycles = max(cycles, len(self.wakeups))
         self.cycles = cycles
         lat = sorted([0] * (cycles - len(self.wakeups)) + [l for _, l in self.wakeups])
         if not lat:
