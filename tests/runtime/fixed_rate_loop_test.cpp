@@ -1,15 +1,28 @@
 // The fixed-rate loop: the average period over 2 s, an overrun skips (and counts) the periods it
 // overran instead of catching up in a burst, statistics are ordered, stop/validation/timer slack.
-// Timing tolerances are loose on purpose: a 2-core VM shared with builds (CYCLONE.md: lateness p99
-// 0.2-0.5 ms, max 2-3.6 ms at 100 Hz).
+// The average period is judged against the machine in the same run (issue 23): cyclictest runs on
+// the loop's CPU at its period meanwhile, and its worst wake-up widens the tolerance by what one such
+// wake-up at the first or last tick can shift an average over the run.
 #include "runtime/fixed_rate_loop.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sched.h>
+#include <signal.h>
 #include <sys/prctl.h>
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -17,6 +30,67 @@ namespace tdswitch::runtime {
 namespace {
 
 using namespace std::chrono_literals;
+
+// cyclictest on `cpu` at `period` from construction to stop(); this process pinned there too.
+class MachineBaseline {
+ public:
+  MachineBaseline(int cpu, std::chrono::milliseconds period) : started_(std::chrono::steady_clock::now()) {
+    sched_getaffinity(0, sizeof before_, &before_);
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    sched_setaffinity(0, sizeof one, &one);
+    char dir[] = "/tmp/tdswitch-cyclictest.XXXXXX";
+    if (mkdtemp(dir) == nullptr) return;
+    dir_ = dir;
+    const std::string json = "--json=" + dir_ + "/c.json", a = std::to_string(cpu),
+                      i = std::to_string(period.count() * 1000);
+    pid_ = fork();
+    if (pid_ == 0) {
+      setsid();
+      const int out = open("/dev/null", O_WRONLY);
+      dup2(out, 1);
+      dup2(out, 2);
+      execlp("cyclictest", "cyclictest", "-q", "--default-system", "-a", a.c_str(), "-i", i.c_str(), "-D", "60",
+             json.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::seconds(1));  // its first wake-ups before the loop's
+  }
+  ~MachineBaseline() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (!dir_.empty()) std::filesystem::remove_all(dir_);
+    sched_setaffinity(0, sizeof before_, &before_);
+  }
+  // Its worst wake-up latency in ns, or -1 when cyclictest is missing or failed.
+  std::int64_t stop_max_ns() {
+    if (pid_ <= 0) return -1;
+    // cyclictest takes SIGINT (and writes its JSON) only once set up: give it 3 s.
+    std::this_thread::sleep_until(started_ + std::chrono::milliseconds(3500));
+    kill(pid_, SIGINT);
+    int status = 0;
+    for (int i = 0; i < 100 && waitpid(pid_, &status, WNOHANG) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (kill(pid_, 0) == 0) return -1;  // the destructor kills it
+    pid_ = -1;
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+    std::ifstream in(dir_ + "/c.json");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::smatch m;
+    const std::string t = text.str();
+    if (!std::regex_search(t, m, std::regex("\"max\": *([0-9]+)"))) return -1;
+    return std::stoll(m[1]) * 1000;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point started_;
+  cpu_set_t before_;
+  std::string dir_;
+  pid_t pid_ = -1;
+};
 
 void print(const char* name, const LoopPercentiles& p) {
   std::printf("  %-9s min %8.3f  median %8.3f  p99 %8.3f  max %8.3f  mean %8.3f ms\n", name, p.min_ns / 1e6,
@@ -41,9 +115,17 @@ void expect_ordered(const LoopPercentiles& p, const char* what) {
 }
 
 // Runs a loop of `period` for 2 s; checks the average period (first to last wake-up) and the
-// statistics' mean within `tolerance`, as ros2_control's loop tests do.
+// statistics' mean within `tolerance`, as ros2_control's loop tests do, plus the machine's share:
+// cyclictest's worst wake-up in the same 2 s, on the same CPU at the same period, over the
+// iterations (a wake-up that late at the first or last tick moves the average by that much).
 void expect_average_period(std::chrono::milliseconds period, double tolerance_ms) {
   const int iterations = static_cast<int>(2000 / period.count()) + 1;
+  cpu_set_t allowed;
+  sched_getaffinity(0, sizeof allowed, &allowed);
+  int cpu = 0;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &allowed)) cpu = c;  // the last, as a real-time launch
+  MachineBaseline machine(cpu, period);
   std::vector<std::int64_t> wakeups;
   wakeups.reserve(static_cast<std::size_t>(iterations));
   FixedRateLoop loop;
@@ -53,7 +135,11 @@ void expect_average_period(std::chrono::milliseconds period, double tolerance_ms
     return wakeups.size() == static_cast<std::size_t>(iterations) ? LoopControl::kStop : LoopControl::kContinue;
   });
   const double nominal_ms = static_cast<double>(period.count());
-  std::printf("%.0f ms loop, 2 s:\n", nominal_ms);
+  const std::int64_t machine_max_ns = machine.stop_max_ns();
+  ASSERT_GE(machine_max_ns, 0) << "cyclictest did not run (apt-get install rt-tests)";
+  tolerance_ms += machine_max_ns / 1e6 / (iterations - 1);
+  std::printf("%.0f ms loop, 2 s; cyclictest alongside (same CPU, same period): worst wake-up %.3f ms, tolerance %.4f ms\n",
+              nominal_ms, machine_max_ns / 1e6, tolerance_ms);
   print(s);
   ASSERT_EQ(s.iterations, static_cast<std::uint64_t>(iterations));
   const double average_ms = (wakeups.back() - wakeups.front()) / 1e6 / (iterations - 1);
