@@ -13,7 +13,7 @@ STARTED+=($!)
 wait $! || { cat "$T/tty.out"; fail "the launch under a terminal failed"; }
 python3 - "$T/tty.out" "$T/tty/summary.json" "$episodes" <<'PY'
 import json, re, sys
-text = open(sys.argv[1], errors="replace").read()
+text = open(sys.argv[1], errors="replace", newline="").read()  # keep the carriage returns
 s = json.load(open(sys.argv[2]))
 total = int(sys.argv[3])
 # A live line: carriage return, clear line, then the deployed phase's progress.
