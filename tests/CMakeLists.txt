@@ -189,7 +189,7 @@ if(TARGET tdswitch_runtime)
                        PROPERTIES LABELS "dds;timing" RUN_SERIAL TRUE)
   # tdswitch-monitor against real-time launches (hz checks a rate: alone on the machine too).
   if(TARGET tdswitch-monitor)
-    tdswitch_deploy_test(monitor_hallway monitor_hallway 60)
+    tdswitch_deploy_test(monitor_hallway monitor_hallway 90)
     tdswitch_deploy_test(monitor_territory monitor_territory 60)
     tdswitch_deploy_test(monitor_dash monitor_dash 60)
     set_tests_properties(deploy.monitor_hallway deploy.monitor_territory deploy.monitor_dash PROPERTIES RUN_SERIAL TRUE)

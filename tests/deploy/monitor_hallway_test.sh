@@ -6,7 +6,7 @@
 # visible run are errors; a watch that outlives the run says so and exits 0.
 source "$(dirname "$0")/monitor_common.sh"
 pretrain hallway
-launch_realtime hallway hw 12 hallway.horizon=2 switch.scope=agent
+launch_realtime hallway hw 20 hallway.horizon=2 switch.scope=agent  # up to 40 s: the hz runs with cyclictest take about 15 s
 
 # No run visible (another domain): an error after the timeout, exit 1.
 set +e
@@ -69,7 +69,7 @@ timeout 60 "$MON" --run "$RUN" echo EpisodeStart > "$T/tail.out" 2> "$T/tail.err
 tail_pid=$!
 STARTED+=($tail_pid)
 wait "$LAUNCH" || { tail -n 5 "$OUT"/logs/*.log; fail "the launch failed with the monitor watching"; }
-wait "$tail_pid" || fail "echo did not exit 0 at the end of the run"
+wait "$tail_pid" || { cat "$T/tail.err"; fail "echo did not exit 0 at the end of the run"; }
 grep -q "run $RUN ended" "$T/tail.err" || { cat "$T/tail.err"; fail "no 'ended' message"; }
 [ "$(($(wc -l < "$OUT/episodes.csv")))" -ge 10 ] || fail "episodes.csv incomplete"
 echo "OK: monitor hallway"
