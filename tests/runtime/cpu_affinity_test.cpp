@@ -1,8 +1,10 @@
 #include "runtime/cpu_affinity.hpp"
 
 #include <gtest/gtest.h>
+#include <sched.h>
 
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 
 namespace tdswitch::runtime {
@@ -37,6 +39,18 @@ TEST(CpuAffinity, PinningNarrowsWhatThisAndLaterThreadsMayUse) {
     EXPECT_EQ(inherited, (std::vector<int>{before.back()}));
     EXPECT_THROW(pin_process_to({}), std::runtime_error);
   }).join();
+  EXPECT_EQ(allowed_cpus(), before);
+}
+
+// What --cpus auto decides by: both placements measured, the caller's affinity as before, and the
+// echo process reaped (a hang here was the pipe's write end left open in the child).
+TEST(CpuAffinity, ProbePlacementMeasuresBothPlacementsAndRestoresTheAffinity) {
+  const auto before = allowed_cpus();
+  const PlacementProbe p = probe_placement(before.back(), before, std::chrono::milliseconds(5), 2);
+  EXPECT_GT(p.pinned_per_s, 0.0);
+  EXPECT_GT(p.spread_per_s, 0.0);
+  EXPECT_EQ(allowed_cpus(), before);
+  EXPECT_THROW(probe_placement(CPU_SETSIZE - 1, before, std::chrono::milliseconds(5), 1), std::system_error);
   EXPECT_EQ(allowed_cpus(), before);
 }
 
