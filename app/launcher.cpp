@@ -111,6 +111,83 @@ class EpisodesCsvTail final {
   std::uint64_t exchanges_ = 0;
 };
 
+// --cpus auto in lockstep (issue 23): whether a hand-off between the nodes is cheaper as a context
+// switch on one CPU or as a wake-up of another depends on the host and on its load (here, 21 Dec:
+// 7,200 exchanges/s on one CPU against 2,100 not pinned under other builds, 7,200 against 9,000 on
+// a quieter day), and a small probe of its own (a pipe ping-pong) picked the wrong one. So the trial
+// measures the nodes themselves: it moves every thread of every node between the one CPU and all
+// allowed ones, in kWindows alternated windows of kEpisodes episodes each (the episode under way
+// at a move is not counted), and keeps the placement with the higher exchanges/s. About 3 x
+// kWindows episodes, at most half of them in the slower placement.
+class PlacementTrial final {
+ public:
+  static constexpr int kWindows = 4;
+  static constexpr int kEpisodes = 2;
+
+  PlacementTrial(int cpu, std::vector<int> all, std::vector<pid_t> nodes)
+      : cpu_(cpu), all_(std::move(all)), nodes_(std::move(nodes)) {}
+
+  bool decided() const { return decided_; }
+  bool pinned() const { return pinned_; }
+  const std::string& note() const { return note_; }
+
+  // After every read of the episodes: the exchanges and episodes done so far.
+  void observe(std::uint64_t exchanges, int episodes) {
+    if (decided_ || episodes == last_episodes_) return;
+    last_episodes_ = episodes;
+    const auto now = std::chrono::steady_clock::now();
+    if (window_start_episodes_ < 0) {  // the first episode end in this placement opens its window
+      window_start_episodes_ = episodes;
+      window_start_exchanges_ = exchanges;
+      window_start_ = now;
+      return;
+    }
+    if (episodes - window_start_episodes_ < kEpisodes) return;
+    const double seconds = std::chrono::duration<double>(now - window_start_).count();
+    const double rate = seconds > 0 ? (exchanges - window_start_exchanges_) / seconds : 0.0;
+    (window_ % 2 == 0 ? pinned_rates_ : spread_rates_).push_back(rate);
+    if (++window_ == kWindows) return decide(episodes);
+    move(window_ % 2 == 0);
+  }
+
+  // The run ended before the trial did: the nodes stayed where they were.
+  void unfinished() {
+    if (!decided_) note_ = "--cpus auto: CPU " + std::to_string(cpu_) + " (the run ended before both placements were measured)";
+  }
+
+ private:
+  static double mean(const std::vector<double>& v) {
+    double sum = 0;
+    for (const double x : v) sum += x;
+    return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+  }
+  void move(bool to_one_cpu) {
+    for (const pid_t pid : nodes_) (void)runtime::pin_threads_of(pid, to_one_cpu ? std::vector<int>{cpu_} : all_);
+    window_start_episodes_ = -1;  // the episode under way is not counted
+  }
+  void decide(int episodes) {
+    const double one = mean(pinned_rates_), spread = mean(spread_rates_);
+    pinned_ = one >= spread;
+    decided_ = true;
+    move(pinned_);
+    note_ = fmt::format("--cpus auto: {} (measured on episodes 1-{}: {:.0f} exchanges/s on CPU {}, {:.0f} not pinned)",
+                        pinned_ ? "CPU " + std::to_string(cpu_) : "not pinned", episodes, one, cpu_, spread);
+  }
+
+  int cpu_;
+  std::vector<int> all_;
+  std::vector<pid_t> nodes_;
+  int window_ = 0;  // even: on one CPU (where the nodes start), odd: not pinned
+  int last_episodes_ = 0;
+  int window_start_episodes_ = -1;
+  std::uint64_t window_start_exchanges_ = 0;
+  std::chrono::steady_clock::time_point window_start_;
+  std::vector<double> pinned_rates_, spread_rates_;
+  bool decided_ = false;
+  bool pinned_ = true;
+  std::string note_;
+};
+
 // How long the launcher listens for a live run with its id before it starts anything.
 constexpr std::chrono::milliseconds kLiveRunWindow{1000};
 
@@ -367,21 +444,15 @@ void launch(LaunchOptions options) {
     run = "r" + std::to_string(::getpid()) + "-" + std::to_string(t.tv_sec % 100000000);
   }
   runtime::validate_run_id(run);
-  std::string placement_note;  // how auto chose, for the start-up line and summary.json
+  std::string placement_note;  // how auto chose, for summary.json
+  std::vector<int> trial_cpus;  // --cpus auto in lockstep: the CPUs of the "not pinned" side of the trial
   if (cpus == "auto") {
     const auto allowed = runtime::allowed_cpus();
     cpus = std::to_string(allowed.back());
     // Real time keeps one CPU (a vCPU stall then shows as the plant's own lateness, not as a
-    // controller's miss). Lockstep takes whichever hand-off is faster here, measured now: 2 x 6
-    // slices of 25 ms, about 0.3 s.
-    if (pace == "lockstep" && allowed.size() > 1) {
-      const runtime::PlacementProbe p = runtime::probe_placement(allowed.back(), allowed, std::chrono::milliseconds(25), 6);
-      if (p.spread_per_s > p.pinned_per_s) cpus = "none";
-      placement_note = fmt::format("--cpus auto: {} (hand-offs/s: {:.0f} on CPU {}, {:.0f} not pinned)",
-                                   cpus == "none" ? "not pinned" : "CPU " + cpus, p.pinned_per_s, allowed.back(),
-                                   p.spread_per_s);
-      if (!quiet) std::fprintf(stderr, "tdswitch-launch: %s\n", placement_note.c_str());
-    }
+    // controller's miss). Lockstep starts there and tries both placements on the running nodes
+    // (PlacementTrial).
+    if (pace == "lockstep" && allowed.size() > 1) trial_cpus = allowed;
   }
   if (cpus != "none") {
     const auto list = runtime::parse_cpu_list(cpus);
@@ -520,6 +591,7 @@ void launch(LaunchOptions options) {
   const int total_episodes = static_cast<int>(config.integer("deploy.episodes"));
   std::optional<Progress> progress;  // from the first start of the nodes
   std::uint64_t played_exchanges = 0;  // by the nodes of this launch, every attempt
+  bool placement_decided = false;  // --cpus auto in lockstep: a respawn keeps what the trial found
   std::string failure;
   std::string failed_role;
   std::string log_suffix;
@@ -574,14 +646,31 @@ void launch(LaunchOptions options) {
     bool forwarded = false;
     EpisodesCsvTail tail(out_dir / "episodes.csv", names.front(), std::max(0, resume_from));
     if (!progress) progress.emplace("deploy " + experiment, total_episodes, names, quiet, std::max(0, resume_from));
+    std::optional<PlacementTrial> trial;
+    if (!trial_cpus.empty() && !placement_decided) {
+      std::vector<pid_t> nodes;
+      for (const auto& c : children) nodes.push_back(c.pid);
+      trial.emplace(std::stoi(cpus), trial_cpus, nodes);
+    }
     auto last_poll = std::chrono::steady_clock::now();
     while (any_running(children)) {
-      if (const auto now = std::chrono::steady_clock::now(); now - last_poll >= std::chrono::milliseconds(200)) {
+      // While the trial runs, every 10 ms: its windows are a few episodes of a fraction of a second.
+      const auto every = trial && !trial->decided() ? std::chrono::milliseconds(0) : std::chrono::milliseconds(200);
+      if (const auto now = std::chrono::steady_clock::now(); now - last_poll >= every) {
         last_poll = now;
         const std::uint64_t before = tail.exchanges();
         tail.poll();
         if (tail.exchanges() != before) {
           played_exchanges += tail.exchanges() - before;
+          if (trial && !trial->decided()) {
+            trial->observe(tail.exchanges(), tail.episodes());
+            if (trial->decided()) {
+              placement_decided = true;
+              placement_note = trial->note();
+              if (!trial->pinned()) cpus = "none";
+              if (!quiet) std::fprintf(stderr, "%stdswitch-launch: %s\n", ::isatty(STDERR_FILENO) ? "\r\033[K" : "", placement_note.c_str());
+            }
+          }
           progress->set_exchanges(played_exchanges);
           progress->update(tail.episodes(), {});
         }
@@ -618,6 +707,10 @@ void launch(LaunchOptions options) {
       played_exchanges += tail.exchanges() - before;
       progress->set_exchanges(played_exchanges);
       progress->finish(tail.episodes(), {});  // ends the live line
+      if (trial && !trial->decided()) {
+        trial->unfinished();
+        placement_note = trial->note();
+      }
     }
     presence.reset();  // before any fork of the next attempt
     if (g_signal != 0 || failure.empty() || !options.respawn) break;

@@ -1,15 +1,13 @@
 #include "runtime/cpu_affinity.hpp"
 
 #include <sched.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
-#include <system_error>
+#include <cstdlib>
+#include <filesystem>
 
 namespace tdswitch::runtime {
 namespace {
@@ -84,78 +82,22 @@ void pin_process_to(const std::vector<int>& cpus) {
                              " (this process may use " + format_cpu_list(allowed_cpus()) + ")");
 }
 
-namespace {
-
-cpu_set_t cpu_set_of(const std::vector<int>& cpus) {
+bool pin_threads_of(int pid, const std::vector<int>& cpus) {
   cpu_set_t set;
   CPU_ZERO(&set);
   for (const int c : cpus) CPU_SET(c, &set);
-  return set;
-}
-
-void set_affinity(pid_t pid, const cpu_set_t& set, const char* what) {
-  if (sched_setaffinity(pid, sizeof set, &set) != 0)
-    throw std::system_error(errno, std::generic_category(), std::string("probe_placement: sched_setaffinity (") + what + ")");
-}
-
-double median_of(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
-}
-
-}  // namespace
-
-PlacementProbe probe_placement(int cpu, const std::vector<int>& spread, std::chrono::milliseconds slice, int slices) {
-  int there[2], back[2];
-  if (pipe(there) != 0 || pipe(back) != 0) throw std::system_error(errno, std::generic_category(), "probe_placement: pipe");
-  cpu_set_t before;
-  sched_getaffinity(0, sizeof before, &before);
-  const pid_t child = fork();
-  if (child < 0) throw std::system_error(errno, std::generic_category(), "probe_placement: fork");
-  if (child == 0) {  // echoes until its pipe closes; async-signal-safe calls only
-    close(there[1]);  // else its own copy keeps the pipe open after the parent closes it
-    close(back[0]);
-    char b;
-    while (read(there[0], &b, 1) == 1 && write(back[1], &b, 1) == 1) {
-    }
-    _exit(0);
+  std::error_code ec;
+  const std::filesystem::path tasks = "/proc/" + std::to_string(pid) + "/task";
+  std::filesystem::directory_iterator it(tasks, ec);
+  if (ec) return false;
+  for (const auto& entry : it) {
+    const int tid = std::atoi(entry.path().filename().c_str());
+    // A thread that ended meanwhile is fine (ESRCH); any other refusal is not.
+    if (tid > 0 && sched_setaffinity(tid, sizeof set, &set) != 0 && errno != ESRCH)
+      throw std::runtime_error("cannot move thread " + std::to_string(tid) + " of process " + std::to_string(pid) +
+                               " to CPUs " + format_cpu_list(cpus) + ": " + std::strerror(errno));
   }
-  close(there[0]);
-  close(back[1]);
-  const auto cleanup = [&] {
-    close(there[1]);  // the child's read returns 0
-    close(back[0]);
-    int status = 0;
-    while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
-    }
-    sched_setaffinity(0, sizeof before, &before);
-  };
-  std::vector<double> pinned, free;
-  try {
-    const cpu_set_t one = cpu_set_of({cpu}), all = cpu_set_of(spread);
-    for (int i = 0; i < 2 * slices; ++i) {
-      const cpu_set_t& set = i % 2 == 0 ? one : all;
-      set_affinity(0, set, "this process");
-      set_affinity(child, set, "the echo process");
-      const auto start = std::chrono::steady_clock::now();
-      auto now = start;
-      long n = 0;
-      char b = 'x';
-      while (now - start < slice) {
-        if (write(there[1], &b, 1) != 1 || read(back[0], &b, 1) != 1)
-          throw std::system_error(errno, std::generic_category(), "probe_placement: the echo process");
-        ++n;
-        if (n % 64 == 0) now = std::chrono::steady_clock::now();
-      }
-      now = std::chrono::steady_clock::now();
-      (i % 2 == 0 ? pinned : free).push_back(n / std::chrono::duration<double>(now - start).count());
-    }
-  } catch (...) {
-    cleanup();
-    throw;
-  }
-  cleanup();
-  return {median_of(pinned), median_of(free)};
+  return true;
 }
 
 }  // namespace tdswitch::runtime

@@ -3,7 +3,6 @@
 // 10-20 ms while the other runs: a controller frozen on one vCPU then misses the plant's 10 ms
 // deadline. With the whole deployment on one CPU a stall freezes the plant too, so it shows as the
 // plant's own lateness, and two 60 s hallway runs had zero misses (README, "Real time").
-#include <chrono>
 #include <string>
 #include <vector>
 
@@ -27,18 +26,10 @@ void use_batch_scheduling();
 // std::runtime_error naming the CPUs when the kernel refuses (e.g. a CPU that is not online).
 void pin_process_to(const std::vector<int>& cpus);
 
-// What `--cpus auto` decides a lockstep placement by (issue 23): an exchange is a chain of
-// blocking hand-offs between processes, and whether those are cheaper as context switches on one
-// CPU or as wake-ups across CPUs depends on the host (pinned was faster on the host of round 3,
-// not pinned on this VM). So it is measured: round trips per second of one byte over a pipe pair
-// between this process and a forked child, both pinned to `cpu`, then both on `spread`, in
-// `slices` alternated slices of `slice` each (a noisy neighbour then hits both); the medians.
-// Fork before any DDS participant exists (a child must not inherit DDS threads). Restores this
-// process's affinity. Throws std::runtime_error naming the failed call.
-struct PlacementProbe {
-  double pinned_per_s = 0;
-  double spread_per_s = 0;
-};
-PlacementProbe probe_placement(int cpu, const std::vector<int>& spread, std::chrono::milliseconds slice, int slices);
+// Moves every thread of a running process `pid` to `cpus` (threads it creates later inherit from
+// their creator). For `--cpus auto` in lockstep, which tries both placements on the running nodes
+// (app/launcher.cpp). False when the process is gone; throws std::runtime_error naming the thread
+// when the kernel refuses.
+bool pin_threads_of(int pid, const std::vector<int>& cpus);
 
 }  // namespace tdswitch::runtime

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 #include <sched.h>
+#include <unistd.h>
 
 #include <stdexcept>
-#include <system_error>
+#include <atomic>
+#include <chrono>
 #include <thread>
 
 namespace tdswitch::runtime {
@@ -42,16 +44,24 @@ TEST(CpuAffinity, PinningNarrowsWhatThisAndLaterThreadsMayUse) {
   EXPECT_EQ(allowed_cpus(), before);
 }
 
-// What --cpus auto decides by: both placements measured, the caller's affinity as before, and the
-// echo process reaped (a hang here was the pipe's write end left open in the child).
-TEST(CpuAffinity, ProbePlacementMeasuresBothPlacementsAndRestoresTheAffinity) {
+// What --cpus auto moves the running nodes with: every thread of the process, the calling one too.
+TEST(CpuAffinity, PinThreadsOfMovesEveryThreadOfAProcess) {
   const auto before = allowed_cpus();
-  const PlacementProbe p = probe_placement(before.back(), before, std::chrono::milliseconds(5), 2);
-  EXPECT_GT(p.pinned_per_s, 0.0);
-  EXPECT_GT(p.spread_per_s, 0.0);
+  std::vector<int> other;
+  std::thread idle;
+  std::atomic<bool> stop{false};
+  idle = std::thread([&] {
+    while (!stop) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    other = allowed_cpus();
+  });
+  ASSERT_TRUE(pin_threads_of(getpid(), {before.back()}));
+  EXPECT_EQ(allowed_cpus(), (std::vector<int>{before.back()}));
+  stop = true;
+  idle.join();
+  EXPECT_EQ(other, (std::vector<int>{before.back()}));
+  ASSERT_TRUE(pin_threads_of(getpid(), before));
   EXPECT_EQ(allowed_cpus(), before);
-  EXPECT_THROW(probe_placement(CPU_SETSIZE - 1, before, std::chrono::milliseconds(5), 1), std::system_error);
-  EXPECT_EQ(allowed_cpus(), before);
+  EXPECT_FALSE(pin_threads_of(-1, before));
 }
 
 }  // namespace
