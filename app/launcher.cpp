@@ -117,12 +117,13 @@ class EpisodesCsvTail final {
 // a quieter day), and a small probe of its own (a pipe ping-pong) picked the wrong one. So the trial
 // measures the nodes themselves: it moves every thread of every node between the one CPU and all
 // allowed ones, in kWindows alternated windows of kEpisodes episodes each (the episode under way
-// at a move is not counted), and keeps the placement with the higher exchanges/s. About 3 x
-// kWindows episodes, at most half of them in the slower placement.
+// at a move is not counted), and keeps the one CPU unless not pinned was more than 10 % faster.
+// About 3 x kWindows episodes, at most half of them in the slower placement.
 class PlacementTrial final {
  public:
   static constexpr int kWindows = 4;
   static constexpr int kEpisodes = 2;
+  static constexpr double kSpreadMargin = 1.10;
 
   PlacementTrial(int cpu, std::vector<int> all, std::vector<pid_t> nodes)
       : cpu_(cpu), all_(std::move(all)), nodes_(std::move(nodes)) {}
@@ -167,7 +168,10 @@ class PlacementTrial final {
   }
   void decide(int episodes) {
     const double one = mean(pinned_rates_), spread = mean(spread_rates_);
-    pinned_ = one >= spread;
+    // Not pinned only when clearly faster: just after a move the threads still sit on the one CPU
+    // (the scheduler spreads them over time), so its windows read close to the pinned ones, and
+    // on 21 Dec two windows within 4 % led to a run at half the pinned speed.
+    pinned_ = spread < kSpreadMargin * one;
     decided_ = true;
     move(pinned_);
     note_ = fmt::format("--cpus auto: {} (measured on episodes 1-{}: {:.0f} exchanges/s on CPU {}, {:.0f} not pinned)",

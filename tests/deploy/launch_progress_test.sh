@@ -2,7 +2,9 @@
 # shows a live progress line (episodes done of all, exchanges/s, ETA) before the run ends, and at
 # the end the wall time and exchanges/s, which summary.json keeps as wall_time_s and
 # exchanges_per_s (the plant's exchanges over its wall time). Without a terminal the lines are
-# plain (no carriage return). In lockstep, --cpus auto says which placement it measured faster.
+# plain (no carriage return). In lockstep, --cpus auto tries both placements on the running nodes,
+# keeps not pinned only when more than 10 % faster, and says so (summary.json: launcher.cpus,
+# launcher.placement).
 source "$(dirname "$0")/common.sh"
 command -v script > /dev/null || fail "script not found (util-linux)"
 make_policies hallway
@@ -27,7 +29,11 @@ assert all(int(r) > 0 for _, _, r, _ in live), "a zero rate: %s" % live[:3]
 m = re.search(r"tdswitch-launch: (\d+) episodes in ([0-9.]+) s, (\d+) exchanges/s", text)
 assert m, "no final rate line:\n" + text[-2000:]
 assert int(m.group(1)) == total
-assert "--cpus auto: " in text and "hand-offs/s" in text, "auto did not say what it picked"
+picked = re.search(r"tdswitch-launch: --cpus auto: (CPU \d+|not pinned) \(measured on episodes 1-(\d+): (\d+) exchanges/s on CPU \d+, (\d+) not pinned\)", text)
+assert picked, "auto did not say what it measured and picked"
+want = "not pinned" if int(picked.group(4)) > 1.1 * int(picked.group(3)) else picked.group(1)  # kSpreadMargin
+assert picked.group(1) == want, "auto kept the slower placement: " + picked.group(0)
+assert s["launcher"]["placement"] in picked.group(0) and s["launcher"]["cpus"] == ("not pinned" if want == "not pinned" else want[4:])
 wall, rate = s["wall_time_s"], s["exchanges_per_s"]
 assert wall > 0 and abs(rate - s["dds"]["steps"] / wall) < 1e-6 * rate, (wall, rate, s["dds"]["steps"])
 assert abs(float(m.group(2)) - wall) < 0.06 and abs(int(m.group(3)) - rate) <= 1, (m.groups(), wall, rate)
