@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The benchmark suite (issue 7): one command, a table on stdout and bench/results.json.
 
-  python3 bench/run_bench.py [--build build] [--out bench/results.json] [--quick] [--realtime-only]
+  python3 bench/run_bench.py [--build build] [--out FILE] [--quick] [--realtime-only]
 
 Measured in one run on this machine, each against its baseline:
   1. one FACL inference of the 4-input, 7-MF, 2401-rule Takagi-Sugeno system: our sparse inference,
@@ -14,10 +14,14 @@ Measured in one run on this machine, each against its baseline:
      switches, datagrams) in three placements; the same launch with --secure (DDS Security:
      authentication, encryption, access control; identities from tdswitch-certs); and the synthetic
      lockstep with 1, 2, 4 and 8 controllers (lockstep_scaling);
-  4. real time: the plant's lateness and command round trip at 100 Hz (hallway) and 10 Hz
-     (territory), against cyclictest's wake-up latency at the same period on the same CPU, and the
-     hallway's command round trip again with --secure.
-Nothing here is a test: the numbers go to the README's performance section.
+  4. lockstep placements: 300-episode launches with --cpus auto (its trial included), the last
+     CPU and none, alternated, 3 rounds;
+  5. real time: the plant's lateness and command round trip at 100 Hz (hallway) and 10 Hz
+     (territory), against cyclictest's wake-up latency at the same period on the same CPU, run
+     alongside for the whole launch, and the hallway's command round trip again with --secure.
+--quick measures only the ratios (FACL against fuzzylite, lockstep against ddsperf, real time
+against cyclictest), in about 80 s; ctest runs it as bench.quick. Nothing here is judged: the
+numbers go to docs/results/speed.md and the README's performance line.
 """
 import argparse
 import json
