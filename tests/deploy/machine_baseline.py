@@ -2,9 +2,9 @@
 
 A timing test starts cyclictest on the deployment's CPU at the loop's period for the whole run:
 
-    cyclictest -q --default-system -n -a CPU -i PERIOD_US -D MAX_S --spike=1 --spike-nodes=N --json=J
+    cyclictest -q --default-system -a CPU -i PERIOD_US -D MAX_S --spike=1 --spike-nodes=N --json=J
 
-and stops it with SIGINT at the end. --spike=1 lists every wake-up later than 1 us as
+and stops it with SIGINT at the end (from a new session: see common.sh). --spike=1 lists every wake-up later than 1 us as
 "T: 0 Spike: LAT: TS: WAKEUP", LAT in us and WAKEUP in us of CLOCK_MONOTONIC (cyclictest's default
 clock); the plant's summary.json keeps its misses in ns of CLOCK_MONOTONIC too, so the two align
 with no offset to estimate. The json's cycle count covers the wake-ups of 1 us or less (latency 0
@@ -50,9 +50,6 @@ class Baseline:
     def explains(self, at_ns, late_ns, period_ns):
         """Whether a wake-up at least late_ns late happened within one period of at_ns."""
         return any(abs(t - at_ns) <= period_ns and l >= late_ns for t, l in self.wakeups)
-
-    def covers(self, start_ns, end_ns):
-        return bool(self.wakeups) and self.wakeups[0][0] <= start_ns and self.wakeups[-1][0] >= end_ns
 
     def lost_periods(self, start_ns, end_ns, period_ns):
         """The periods in [start, end] the machine itself lost: a wake-up L late covers L / period
