@@ -18,14 +18,18 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -39,6 +43,7 @@
 #include "app/experiments.hpp"
 #include "app/game_setup.hpp"
 #include "app/node_options.hpp"
+#include "app/progress.hpp"
 #include "app/run_output.hpp"
 #include "runtime/config.hpp"
 #include "runtime/cpu_affinity.hpp"
@@ -51,6 +56,141 @@ namespace fs = std::filesystem;
 namespace tdswitch::app {
 
 namespace {
+
+// The deployed phase's progress, read from the plant's OUT/episodes.csv (flushed after every
+// episode; a row per agent): the rows of the first agent are the episodes, their steps column (+1)
+// the plant's exchanges. Reads only what was appended since the last call, and only whole lines; a file
+// cut shorter (a resumed attempt) is read again from its start.
+class EpisodesCsvTail final {
+ public:
+  // Episodes up to `played_before` (a resumed attempt's checkpoint) count as done, not as exchanges.
+  EpisodesCsvTail(fs::path path, std::string first_agent, int played_before)
+      : path_(std::move(path)), agent_(std::move(first_agent)), played_before_(played_before) {}
+  void poll() {
+    std::error_code ec;
+    const auto size = fs::file_size(path_, ec);
+    if (ec) return;
+    if (size < offset_) offset_ = 0, episodes_ = 0, header_ = true;  // exchanges played stay played
+    if (size == offset_) return;
+    std::ifstream in(path_, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(offset_));
+    std::string line;
+    while (std::getline(in, line) && !in.eof()) {  // eof: a line not ended yet is read next time
+      offset_ += line.size() + 1;
+      if (header_) {
+        header_ = false;
+        continue;
+      }
+      // episode,agent,learning_on,td_mean,td_std,td_count,return,steps,...
+      std::vector<std::string_view> f;
+      std::string_view rest(line);
+      for (int i = 0; i < 8 && !rest.empty(); ++i) {
+        const auto comma = rest.find(',');
+        f.push_back(rest.substr(0, comma));
+        rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+      }
+      if (f.size() < 8 || f[1] != agent_) continue;
+      ++episodes_;
+      if (const int e = std::atoi(std::string(f[0]).c_str()); e > played_before_) {
+        // steps + 1: the driver also exchanges the episode's first observation
+        exchanges_ += std::strtoull(std::string(f[7]).c_str(), nullptr, 10) + 1;
+        played_before_ = e;  // a row read again after a cut is not counted twice
+      }
+    }
+  }
+  int episodes() const { return episodes_; }
+  std::uint64_t exchanges() const { return exchanges_; }
+
+ private:
+  fs::path path_;
+  std::string agent_;
+  int played_before_;
+  std::uintmax_t offset_ = 0;
+  bool header_ = true;
+  int episodes_ = 0;
+  std::uint64_t exchanges_ = 0;
+};
+
+// --cpus auto in lockstep (issue 23): whether a hand-off between the nodes is cheaper as a context
+// switch on one CPU or as a wake-up of another depends on the host and on its load (here, 21 Dec:
+// 7,200 exchanges/s on one CPU against 2,100 not pinned under other builds, 7,200 against 9,000 on
+// a quieter day), and a small probe of its own (a pipe ping-pong) picked the wrong one. So the trial
+// measures the nodes themselves: it moves every thread of every node between the one CPU and all
+// allowed ones, in kWindows alternated windows of kEpisodes episodes each (the episode under way
+// at a move is not counted), and keeps the one CPU unless not pinned was more than 10 % faster.
+// About 3 x kWindows episodes, at most half of them in the slower placement.
+class PlacementTrial final {
+ public:
+  static constexpr int kWindows = 4;
+  static constexpr int kEpisodes = 2;
+  static constexpr double kSpreadMargin = 1.10;
+
+  PlacementTrial(int cpu, std::vector<int> all, std::vector<pid_t> nodes)
+      : cpu_(cpu), all_(std::move(all)), nodes_(std::move(nodes)) {}
+
+  bool decided() const { return decided_; }
+  bool pinned() const { return pinned_; }
+  const std::string& note() const { return note_; }
+
+  // After every read of the episodes: the exchanges and episodes done so far.
+  void observe(std::uint64_t exchanges, int episodes) {
+    if (decided_ || episodes == last_episodes_) return;
+    last_episodes_ = episodes;
+    const auto now = std::chrono::steady_clock::now();
+    if (window_start_episodes_ < 0) {  // the first episode end in this placement opens its window
+      window_start_episodes_ = episodes;
+      window_start_exchanges_ = exchanges;
+      window_start_ = now;
+      return;
+    }
+    if (episodes - window_start_episodes_ < kEpisodes) return;
+    const double seconds = std::chrono::duration<double>(now - window_start_).count();
+    const double rate = seconds > 0 ? (exchanges - window_start_exchanges_) / seconds : 0.0;
+    (window_ % 2 == 0 ? pinned_rates_ : spread_rates_).push_back(rate);
+    if (++window_ == kWindows) return decide(episodes);
+    move(window_ % 2 == 0);
+  }
+
+  // The run ended before the trial did: the nodes stayed where they were.
+  void unfinished() {
+    if (!decided_) note_ = "--cpus auto: CPU " + std::to_string(cpu_) + " (the run ended before both placements were measured)";
+  }
+
+ private:
+  static double mean(const std::vector<double>& v) {
+    double sum = 0;
+    for (const double x : v) sum += x;
+    return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+  }
+  void move(bool to_one_cpu) {
+    for (const pid_t pid : nodes_) (void)runtime::pin_threads_of(pid, to_one_cpu ? std::vector<int>{cpu_} : all_);
+    window_start_episodes_ = -1;  // the episode under way is not counted
+  }
+  void decide(int episodes) {
+    const double one = mean(pinned_rates_), spread = mean(spread_rates_);
+    // Not pinned only when clearly faster: just after a move the threads still sit on the one CPU
+    // (the scheduler spreads them over time), so its windows read close to the pinned ones, and
+    // on 21 Dec two windows within 4 % led to a run at half the pinned speed.
+    pinned_ = spread < kSpreadMargin * one;
+    decided_ = true;
+    move(pinned_);
+    note_ = fmt::format("--cpus auto: {} (measured on episodes 1-{}: {:.0f} exchanges/s on CPU {}, {:.0f} not pinned)",
+                        pinned_ ? "CPU " + std::to_string(cpu_) : "not pinned", episodes, one, cpu_, spread);
+  }
+
+  int cpu_;
+  std::vector<int> all_;
+  std::vector<pid_t> nodes_;
+  int window_ = 0;  // even: on one CPU (where the nodes start), odd: not pinned
+  int last_episodes_ = 0;
+  int window_start_episodes_ = -1;
+  std::uint64_t window_start_exchanges_ = 0;
+  std::chrono::steady_clock::time_point window_start_;
+  std::vector<double> pinned_rates_, spread_rates_;
+  bool decided_ = false;
+  bool pinned_ = true;
+  std::string note_;
+};
 
 // How long the launcher listens for a live run with its id before it starts anything.
 constexpr std::chrono::milliseconds kLiveRunWindow{1000};
@@ -193,7 +333,8 @@ struct Children final {
 
 // The controllers' and switches' OUT/nodes/<role>.json into the plant's summary ("nodes"), so that
 // one file holds every node's drops. Best effort: a node that died wrote none.
-void merge_node_summaries(const fs::path& out_dir, const std::vector<Child>& children) {
+// Also the launcher's own: the CPUs its nodes ran on and, for --cpus auto in lockstep, why.
+void merge_node_summaries(const fs::path& out_dir, const std::vector<Child>& children, const nlohmann::json& launcher) {
   for (const char* name : {"summary.json", "summary.failed.json"}) {
     const fs::path path = out_dir / name;
     nlohmann::json summary;
@@ -214,6 +355,7 @@ void merge_node_summaries(const fs::path& out_dir, const std::vector<Child>& chi
       }
     }
     summary["nodes"] = std::move(nodes);
+    summary["launcher"] = launcher;
     write_file_atomically(path, summary.dump(2) + "\n");
   }
 }
@@ -238,6 +380,16 @@ void merge_policy_parts(const fs::path& policies, const std::string& prefix, con
   }
   facl::write_policy_file(policies / (prefix + ".tdp"), whole);
   for (const auto& p : parts) fs::remove(p);
+}
+
+// The deployed phase's wall time and plant exchanges per second, as the plant wrote them.
+void report_rate(const fs::path& out_dir, bool quiet) {
+  if (quiet) return;
+  std::ifstream in(out_dir / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in, nullptr, false);
+  if (s.is_discarded() || !s.contains("wall_time_s") || !s.contains("exchanges_per_s")) return;
+  std::fprintf(stderr, "tdswitch-launch: %d episodes in %.1f s, %.0f exchanges/s (summary.json: wall_time_s, exchanges_per_s)\n",
+               s.value("episodes", 0), s["wall_time_s"].get<double>(), s["exchanges_per_s"].get<double>());
 }
 
 }  // namespace
@@ -299,7 +451,16 @@ void launch(LaunchOptions options) {
     run = "r" + std::to_string(::getpid()) + "-" + std::to_string(t.tv_sec % 100000000);
   }
   runtime::validate_run_id(run);
-  if (cpus == "auto") cpus = std::to_string(runtime::allowed_cpus().back());
+  std::string placement_note;  // how auto chose, for summary.json
+  std::vector<int> trial_cpus;  // --cpus auto in lockstep: the CPUs of the "not pinned" side of the trial
+  if (cpus == "auto") {
+    const auto allowed = runtime::allowed_cpus();
+    cpus = std::to_string(allowed.back());
+    // Real time keeps one CPU (a vCPU stall then shows as the plant's own lateness, not as a
+    // controller's miss). Lockstep starts there and tries both placements on the running nodes
+    // (PlacementTrial).
+    if (pace == "lockstep" && allowed.size() > 1) trial_cpus = allowed;
+  }
   if (cpus != "none") {
     const auto list = runtime::parse_cpu_list(cpus);
     const auto allowed = runtime::allowed_cpus();
@@ -448,6 +609,10 @@ void launch(LaunchOptions options) {
   ::sigaction(SIGTERM, &sa, nullptr);
 
   const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
+  const int total_episodes = static_cast<int>(config.integer("deploy.episodes"));
+  std::optional<Progress> progress;  // from the first start of the nodes
+  std::uint64_t played_exchanges = 0;  // by the nodes of this launch, every attempt
+  bool placement_decided = false;  // --cpus auto in lockstep: a respawn keeps what the trial found
   std::string failure;
   std::string failed_role;
   std::string log_suffix;
@@ -502,7 +667,37 @@ void launch(LaunchOptions options) {
     failed_role.clear();
     const size_t plant = children.size() - 1;
     bool forwarded = false;
+    EpisodesCsvTail tail(out_dir / "episodes.csv", names.front(), std::max(0, resume_from));
+    if (!progress) progress.emplace("deploy " + experiment, total_episodes, names, quiet, std::max(0, resume_from));
+    std::optional<PlacementTrial> trial;
+    if (!trial_cpus.empty() && !placement_decided) {
+      std::vector<pid_t> nodes;
+      for (const auto& c : children) nodes.push_back(c.pid);
+      trial.emplace(std::stoi(cpus), trial_cpus, nodes);
+    }
+    auto last_poll = std::chrono::steady_clock::now();
     while (any_running(children)) {
+      // While the trial runs, every 10 ms: its windows are a few episodes of a fraction of a second.
+      const auto every = trial && !trial->decided() ? std::chrono::milliseconds(0) : std::chrono::milliseconds(200);
+      if (const auto now = std::chrono::steady_clock::now(); now - last_poll >= every) {
+        last_poll = now;
+        const std::uint64_t before = tail.exchanges();
+        tail.poll();
+        if (tail.exchanges() != before) {
+          played_exchanges += tail.exchanges() - before;
+          if (trial && !trial->decided()) {
+            trial->observe(tail.exchanges(), tail.episodes());
+            if (trial->decided()) {
+              placement_decided = true;
+              placement_note = trial->note();
+              if (!trial->pinned()) cpus = "none";
+              if (!quiet) std::fprintf(stderr, "%stdswitch-launch: %s\n", ::isatty(STDERR_FILENO) ? "\r\033[K" : "", placement_note.c_str());
+            }
+          }
+          progress->set_exchanges(played_exchanges);
+          progress->update(tail.episodes(), {});
+        }
+      }
       if (g_signal != 0 && !forwarded) {
         signal_all(children, SIGTERM);
         forwarded = true;
@@ -529,6 +724,17 @@ void launch(LaunchOptions options) {
           }
       }
     }
+    {
+      const std::uint64_t before = tail.exchanges();
+      tail.poll();
+      played_exchanges += tail.exchanges() - before;
+      progress->set_exchanges(played_exchanges);
+      progress->finish(tail.episodes(), {});  // ends the live line
+      if (trial && !trial->decided()) {
+        trial->unfinished();
+        placement_note = trial->note();
+      }
+    }
     presence.reset();  // before any fork of the next attempt
     if (g_signal != 0 || failure.empty() || !options.respawn) break;
     const std::string own = error_line(out_dir / "logs" / (log_name(failed_role).substr(0, log_name(failed_role).size() - 4) + log_suffix + ".log"));
@@ -543,7 +749,7 @@ void launch(LaunchOptions options) {
                  e ? ("the checkpoint of episode " + std::to_string(*e)).c_str() : "the start (no common checkpoint)",
                  attempt + 1, options.max_respawns);
   }
-  merge_node_summaries(out_dir, children);
+  merge_node_summaries(out_dir, children, {{"cpus", cpus == "none" ? "not pinned" : cpus}, {"placement", placement_note}});
   if (g_signal == 0 && failure.empty()) {
     merge_policy_parts(out_dir / "policies", "llp", names);
     if (mode == "learned") merge_policy_parts(out_dir / "policies", "hlp", units);
@@ -552,7 +758,10 @@ void launch(LaunchOptions options) {
     finish.status = "interrupted";
     throw app::Interrupted("stopped by signal " + std::to_string(g_signal));
   }
-  if (failure.empty()) finish.status = "complete";
+  if (failure.empty()) {
+    finish.status = "complete";
+    report_rate(out_dir, quiet);
+  }
   if (!failure.empty()) {
     // The failed child's own words first; the plant's, when it is another node and named the loss.
     const auto log_of = [&](const std::string& role) {

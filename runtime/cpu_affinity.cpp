@@ -6,6 +6,8 @@
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+#include <cstdlib>
+#include <filesystem>
 
 namespace tdswitch::runtime {
 namespace {
@@ -78,6 +80,24 @@ void pin_process_to(const std::vector<int>& cpus) {
     throw std::runtime_error("cannot pin to CPUs " + format_cpu_list(cpus) + ": " +
                              (cpus.empty() ? std::string("none given") : std::strerror(errno)) +
                              " (this process may use " + format_cpu_list(allowed_cpus()) + ")");
+}
+
+bool pin_threads_of(int pid, const std::vector<int>& cpus) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (const int c : cpus) CPU_SET(c, &set);
+  std::error_code ec;
+  const std::filesystem::path tasks = "/proc/" + std::to_string(pid) + "/task";
+  std::filesystem::directory_iterator it(tasks, ec);
+  if (ec) return false;
+  for (const auto& entry : it) {
+    const int tid = std::atoi(entry.path().filename().c_str());
+    // A thread that ended meanwhile is fine (ESRCH); any other refusal is not.
+    if (tid > 0 && sched_setaffinity(tid, sizeof set, &set) != 0 && errno != ESRCH)
+      throw std::runtime_error("cannot move thread " + std::to_string(tid) + " of process " + std::to_string(pid) +
+                               " to CPUs " + format_cpu_list(cpus) + ": " + std::strerror(errno));
+  }
+  return true;
 }
 
 }  // namespace tdswitch::runtime

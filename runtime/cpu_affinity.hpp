@@ -26,4 +26,10 @@ void use_batch_scheduling();
 // std::runtime_error naming the CPUs when the kernel refuses (e.g. a CPU that is not online).
 void pin_process_to(const std::vector<int>& cpus);
 
+// Moves every thread of a running process `pid` to `cpus` (threads it creates later inherit from
+// their creator). For `--cpus auto` in lockstep, which tries both placements on the running nodes
+// (app/launcher.cpp). False when the process is gone; throws std::runtime_error naming the thread
+// when the kernel refuses.
+bool pin_threads_of(int pid, const std::vector<int>& cpus);
+
 }  // namespace tdswitch::runtime

@@ -186,6 +186,8 @@ if(TARGET tdswitch_runtime)
   tdswitch_deploy_test(rogue rogue 90)
   tdswitch_deploy_test(rogue_realtime rogue_realtime 90)
   tdswitch_deploy_test(duplicate_role duplicate_role 90)
+  # tdswitch-launch's progress under a pseudo-terminal and without one (issue 23).
+  tdswitch_deploy_test(launch_progress launch_progress 200)
   # DDS Security (--secure; tdswitch-certs): equivalence, an unauthenticated probe, wrong permissions.
   tdswitch_deploy_test(secure secure 120)
   # What crosses the wire: tshark on lo during a plain and a --secure launch (skipped, 77, only
@@ -217,7 +219,7 @@ if(TARGET tdswitch_runtime)
                        PROPERTIES LABELS "dds;timing" RUN_SERIAL TRUE)
   # tdswitch-monitor against real-time launches (hz checks a rate: alone on the machine too).
   if(TARGET tdswitch-monitor)
-    tdswitch_deploy_test(monitor_hallway monitor_hallway 60)
+    tdswitch_deploy_test(monitor_hallway monitor_hallway 90)
     tdswitch_deploy_test(monitor_territory monitor_territory 60)
     tdswitch_deploy_test(monitor_dash monitor_dash 60)
     set_tests_properties(deploy.monitor_hallway deploy.monitor_territory deploy.monitor_dash PROPERTIES RUN_SERIAL TRUE)

@@ -1,8 +1,12 @@
 #include "runtime/cpu_affinity.hpp"
 
 #include <gtest/gtest.h>
+#include <sched.h>
+#include <unistd.h>
 
 #include <stdexcept>
+#include <atomic>
+#include <chrono>
 #include <thread>
 
 namespace tdswitch::runtime {
@@ -38,6 +42,26 @@ TEST(CpuAffinity, PinningNarrowsWhatThisAndLaterThreadsMayUse) {
     EXPECT_THROW(pin_process_to({}), std::runtime_error);
   }).join();
   EXPECT_EQ(allowed_cpus(), before);
+}
+
+// What --cpus auto moves the running nodes with: every thread of the process, the calling one too.
+TEST(CpuAffinity, PinThreadsOfMovesEveryThreadOfAProcess) {
+  const auto before = allowed_cpus();
+  std::vector<int> other;
+  std::thread idle;
+  std::atomic<bool> stop{false};
+  idle = std::thread([&] {
+    while (!stop) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    other = allowed_cpus();
+  });
+  ASSERT_TRUE(pin_threads_of(getpid(), {before.back()}));
+  EXPECT_EQ(allowed_cpus(), (std::vector<int>{before.back()}));
+  stop = true;
+  idle.join();
+  EXPECT_EQ(other, (std::vector<int>{before.back()}));
+  ASSERT_TRUE(pin_threads_of(getpid(), before));
+  EXPECT_EQ(allowed_cpus(), before);
+  EXPECT_FALSE(pin_threads_of(-1, before));
 }
 
 }  // namespace
