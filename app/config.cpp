@@ -244,8 +244,8 @@ const std::vector<KeySpec>& config_schema() {
                  "team switch input: the agents' TD statistics averaged, or those of the agent with the largest std"),
       real_key("switch.threshold", 0.12, 0, 1e6, "threshold baseline: learning on while the filtered TD std exceeds it"),
       // Tuned on the LLPs of pretraining seeds 1-5 for its own best success (docs/switch.md).
-      integer_key("switch.success_window", 20, 1, 100000, "success-threshold: episodes of the success ratio"),
-      real_key("switch.success_margin", 0.1, 0, 1,
+      integer_key("switch.success_window", 10, 1, 100000, "success-threshold: episodes of the success ratio"),
+      real_key("switch.success_margin", 0.2, 0, 1,
                "success-threshold: on while the success ratio is below the calibrated greedy success minus this"),
       // Change-detector baselines (SPEC section 4; laws in switch/change_detectors.hpp).
       integer_key("switch.detector_span", 20, 1, 1e9,
