@@ -126,7 +126,14 @@ std::vector<std::string> EndpointAudit::mismatches() {
         continue;
       }
       if (!partitions_meet(s.partitions, x.partition)) {
-        out.push_back(head + "partition: it is in " + list(s.partitions) + ", " + mine + " in '" + x.partition + "'");
+        // The plant has one endpoint per agent, each in that agent's partition: only when none of
+        // the peer's endpoints of this topic meets ours is the partition wrong.
+        const bool another_meets = std::any_of(seen_.begin(), seen_.end(), [&](const Seen& o) {
+          return &o != &s && o.writer == s.writer && o.topic == s.topic && o.type == s.type &&
+                 barrier_.role_of(o.participant, o.participant_key) == role && partitions_meet(o.partitions, x.partition);
+        });
+        if (!another_meets)
+          out.push_back(head + "partition: it is in " + list(s.partitions) + ", " + mine + " in '" + x.partition + "'");
         continue;
       }
       // The writer offers, the reader requests: reliable > best effort, transient-local > volatile.
@@ -158,7 +165,17 @@ std::vector<std::string> EndpointAudit::mismatches() {
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
+  const auto now = std::chrono::steady_clock::now();
+  std::map<std::string, std::chrono::steady_clock::time_point> still;
+  std::vector<std::string> settled;
+  for (auto& line : out) {
+    const auto it = first_seen_.find(line);
+    const auto since = it == first_seen_.end() ? now : it->second;
+    if (now - since >= kSettle) settled.push_back(line);
+    still.emplace(std::move(line), since);
+  }
+  first_seen_ = std::move(still);
+  return settled;
 }
 
 std::vector<std::string> EndpointAudit::missing() {

@@ -16,6 +16,8 @@
 // but not the peer; a partition or type mismatch raises no status at all (the endpoints simply
 // never match), hence the built-in topics. A peer that has no endpoint on the topic at all is
 // named by missing() (it matched nothing: silent).
+#include <chrono>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -45,8 +47,11 @@ class EndpointAudit final {
   EndpointAudit& operator=(const EndpointAudit&) = delete;
 
   // One line per peer endpoint that cannot match, naming the topic, the peer and the policy; empty
-  // when every endpoint seen so far matches. Reads what discovery brought since the last call.
+  // when every endpoint seen so far matches. Reads what discovery brought since the last call. A
+  // mismatch is reported once it has held for kSettle: discovery brings a peer's endpoints one by
+  // one, and the plant's endpoints of another agent's partition may come before this agent's.
   std::vector<std::string> mismatches();
+  static constexpr std::chrono::milliseconds kSettle{1000};
   // The expected peers (present in the run) with no endpoint at all on their topic.
   std::vector<std::string> missing();
 
@@ -60,6 +65,7 @@ class EndpointAudit final {
   dds_entity_t publications_ = 0;
   dds_entity_t subscriptions_ = 0;
   std::vector<Seen> seen_;
+  std::map<std::string, std::chrono::steady_clock::time_point> first_seen_;  // mismatch -> since when
 };
 
 }  // namespace tdswitch::deploy
