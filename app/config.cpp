@@ -348,6 +348,9 @@ const std::vector<KeySpec>& config_schema() {
                "validation score = success - this x fraction of episodes with learning on (+ the reaction term)"),
       real_key("switch_train.validation_reaction_weight", 0.1, 0, 1e6,
                "validation score + this x the share of screened breaking changes reacted to within 20 episodes"),
+      real_key("switch_train.validation_shortfall_weight", 0, 0, 1e6,
+               "validation score - this x the mean over the validation segments of how far the switch's tail "
+               "(success of the last 100 episodes) falls below the better of `off`'s and `on`'s on the same schedule"),
       territory(integer_key("deploy.episodes", 2000, 1, 1e9, "deploy episodes (hallway: paper; territory: the shifts schedule)"), "2500"),
       bool_key("deploy.deadline_qos", false,
                "real time: the DDS deadline QoS (= the period) on AgentObservation and AgentCommand; off, Cyclone "

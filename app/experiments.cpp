@@ -715,6 +715,7 @@ class ExperimentRun {
     const plant::EnvironmentSchedule validation_schedule =
         validating ? make_validation_schedule(pretrained, summary)
                   : plant::EnvironmentSchedule::fixed(setup_.nominal, {});
+    if (validating && validation.shortfall_weight > 0) reference_validation(pretrained, validation_schedule);
     std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> best;
     double best_score = -1e300;
     int best_episode = 0, best_candidate = 0;
@@ -747,9 +748,11 @@ class ExperimentRun {
           const auto& c = calibrations[0];  // the LLP validated with
           copy.set_calibration(c.a, c.d, c.off, c.on);
         });
-        const double score = v.success - validation.learning_cost * v.learning + validation.reaction_weight * v.reaction;
+        const double score = v.success - validation.learning_cost * v.learning +
+                             validation.reaction_weight * v.reaction - validation.shortfall_weight * v.shortfall;
         validations.push_back({{"candidate", k}, {"episode", e}, {"success", v.success},
-                               {"learning_fraction", v.learning}, {"reaction", v.reaction}, {"score", score}});
+                               {"learning_fraction", v.learning}, {"reaction", v.reaction},
+                               {"shortfall", v.shortfall}, {"collapses", v.collapses}, {"score", score}});
         if (score >= best_score) {
           best_score = score;
           best_episode = e;
@@ -840,13 +843,40 @@ class ExperimentRun {
   struct Validation {
     double success, learning;  // the team's success and learning fraction
     double reaction;  // breaking changes (screened) reacted to within kReactionEpisodes; 1 with none
+    double shortfall = 0;  // mean over segments of max(0, better of off's and on's tail - this tail)
+    int collapses = 0;     // segments whose tail is below both by more than kCriteria.margin
   };
+  // Plays the pretrained agents on the validation schedule with `switches`; the same plant stream
+  // for every switch, so that `off`, `on` and each checkpoint meet the same episodes.
+  History play_validation(const std::vector<controllers::LlpAgent>& pretrained,
+                          const plant::EnvironmentSchedule& schedule, InProcessSwitches& switches) {
+    auto agents = pretrained;
+    InProcessAgents port(agents, game_.observation_size());
+    plant::EpisodeDriver driver(game_, schedule, port, switches, facl::stream_seed(seed_, "validation/plant"));
+    History history(names_.size());
+    play(driver, settings_.switch_train.validation.episodes, nullptr, &history, nullptr);
+    return history;
+  }
+  std::vector<SegmentView> validation_segments(const plant::EnvironmentSchedule& schedule, const History& h) {
+    return segments_of({{"changes", change_summary(schedule, h, names_, settings_.switch_train.validation.episodes)}});
+  }
+  // The tails of `off` and `on` on the validation schedule, which a checkpoint's segments are judged
+  // against (switch_train.validation_shortfall_weight).
+  void reference_validation(const std::vector<controllers::LlpAgent>& pretrained,
+                            const plant::EnvironmentSchedule& schedule) {
+    const SwitchParams params = switch_params_from(config_);
+    for (const bool on : {false, true}) {
+      std::vector<std::unique_ptr<learning_switch::SwitchPolicy>> fixed;
+      for (size_t u = 0; u < switch_units(config_, names_).size(); ++u)
+        fixed.push_back(std::make_unique<learning_switch::FixedSwitch>(on, params));
+      InProcessSwitches switches(std::move(fixed), agent_count(), team_combine_from(config_));
+      (on ? validation_on_ : validation_off_) = validation_segments(schedule, play_validation(pretrained, schedule, switches));
+    }
+  }
   Validation validation_run(const std::vector<controllers::LlpAgent>& pretrained,
                                            const std::vector<LearningSwitch*>& learned,
                                            const plant::EnvironmentSchedule& schedule,
                                            const std::function<void(LearningSwitch&)>& prepare) {
-    auto agents = pretrained;
-    InProcessAgents port(agents, game_.observation_size());
     std::vector<std::unique_ptr<learning_switch::SwitchPolicy>> frozen;
     for (const auto* s : learned) {
       auto copy = std::make_unique<LearningSwitch>(*s);
@@ -856,10 +886,19 @@ class ExperimentRun {
     }
     InProcessSwitches switches(std::move(frozen), agent_count(), team_combine_from(config_));
     const int episodes = settings_.switch_train.validation.episodes;
-    plant::EpisodeDriver driver(game_, schedule, port, switches, facl::stream_seed(seed_, "validation/plant"));
-    History history(names_.size());
-    play(driver, episodes, nullptr, &history, nullptr);
+    const History history = play_validation(pretrained, schedule, switches);
     const json team = team_summary(history);
+    double shortfall = 0;
+    int collapses = 0;
+    if (!validation_off_.empty()) {
+      const auto mine = validation_segments(schedule, history);
+      const size_t n = std::min({mine.size(), validation_off_.size(), validation_on_.size()});
+      for (size_t i = 0; i < n; ++i) {
+        shortfall += std::max(0.0, std::max(validation_off_[i].tail, validation_on_[i].tail) - mine[i].tail);
+        collapses += judge_segment(mine[i], validation_off_[i], validation_on_[i]).collapse;
+      }
+      if (n > 0) shortfall /= static_cast<double>(n);
+    }
     // Reaction: in each breaking segment where the team fails, learning on at most
     // kReactionEpisodes episodes after the first failure.
     int broken = 0, reacted = 0;
@@ -885,7 +924,7 @@ class ExperimentRun {
     }
     return {team["success_overall"].get<double>(),
             static_cast<double>(team["learning_episodes"].get<int>()) / episodes,
-            broken ? static_cast<double>(reacted) / broken : 1.0};
+            broken ? static_cast<double>(reacted) / broken : 1.0, shortfall, collapses};
   }
 
   void deploy(json& summary) {
@@ -946,6 +985,7 @@ class ExperimentRun {
   std::vector<std::string> names_;
   std::vector<std::string> env_names_;
   std::function<void()> after_episode_done_;
+  std::vector<SegmentView> validation_off_, validation_on_;  // reference tails (reference_validation)
   std::vector<bool> validation_breaking_;  // per change of the screened validation schedule  // runs after the last episode, before the policies are saved
 };
 

@@ -37,7 +37,8 @@ ExperimentSettings experiment_settings(const Config& c, const Experiment& experi
                                c.flag("switch_train.validation_screen"),
                                integer("switch_train.screen_episodes"),
                                c.real("switch_train.validation_learning_cost"),
-                               c.real("switch_train.validation_reaction_weight")};
+                               c.real("switch_train.validation_reaction_weight"),
+                               c.real("switch_train.validation_shortfall_weight")};
   s.switch_.mode = mode_of(c.choice("switch.mode"));
   s.switch_.scaled = c.choice("switch.input") == "scaled" || c.choice("switch.reward") == "scaled" ||
                      c.choice("switch.reward") == "anomaly";
