@@ -74,6 +74,7 @@ SwitchParams switch_params_from(const Config& c) {
                                  : learning_switch::SwitchInputKind::kLevel;
   p.outcome_window = static_cast<int>(c.integer("switch.outcome_window"));
   p.failure_cost = c.real("switch.failure_cost");
+  p.learning_failure_cost = c.real("switch.learning_failure_cost");
   p.outcome_prior = c.real("switch.outcome_prior");
   p.outcome_excess = c.flag("switch.outcome_excess");
   p.baseline = c.real("switch.baseline");

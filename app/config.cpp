@@ -297,6 +297,8 @@ const std::vector<KeySpec>& config_schema() {
                  "greedily, -switch.cost_on for one played learning (hallway default)"), "td"),
       integer_key("switch.outcome_window", 10, 1, 100000, "switch.input=outcome: episodes of the failure ratio"),
       real_key("switch.failure_cost", 1, 0, 1e6, "switch.reward=outcome: charge of a failure played with learning off"),
+      real_key("switch.learning_failure_cost", 0, 0, 1e6,
+               "switch.reward=outcome: charge of a failure played learning, beside switch.cost_on"),
       bool_key("switch.outcome_excess", false,
                "switch.input=outcome: the failure ratio above the LLP's calibrated greedy failure rate (clamped at 0)"),
       real_key("switch.outcome_prior", 0, 0, 5,

@@ -10,7 +10,7 @@ double switch_reward(const EpisodeSummary& episode, bool learning_was_on, const 
   const facl::TdSummary& td = episode.td;
   if (p.reward == SwitchRewardKind::kOutcome) {
     if (episode.success) return 1.0 - (learning_was_on ? p.cost_on : 0.0);
-    return learning_was_on ? -p.cost_on : -p.failure_cost;
+    return learning_was_on ? -p.learning_failure_cost - p.cost_on : -p.failure_cost;
   }
   if (p.reward != SwitchRewardKind::kTd) {
     const facl::TdSummary z = (learning_was_on ? p.scale_on : p.scale_off).standardise(td);
@@ -82,6 +82,8 @@ LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params,
   if (!(params.scaled_a > 0.0) || !(params.scaled_d > 0.0))
     throw std::invalid_argument("learning switch: scaled reward scales must be > 0");
   if (!(params.failure_cost >= 0.0)) throw std::invalid_argument("learning switch: failure_cost must be >= 0");
+  if (!(params.learning_failure_cost >= 0.0))
+    throw std::invalid_argument("learning switch: learning_failure_cost must be >= 0");
   if (params.input == SwitchInputKind::kOutcome && params.outcome_prior != 0.0) {
     // Rule l's failure-ratio MF is l mod K0 (the first input varies fastest).
     const facl::FuzzyPartition& failure = policy_.rules().inputs()[0];

@@ -11,9 +11,10 @@
 //           bernoulli: k ~ Bernoulli(p_on = 1/(1 + e^-u)),   actor direction k - p_on
 //   input   kLevel: s_e as above; kChange: the z-scores of a ChangeDetector instead; kOutcome:
 //           s_e = (failure ratio over the last outcome_window episodes, filtered sigma_e).
-//   reward  kOutcome (instead of (18)): R_e = s - failure_cost (1 - s)(1 - k_e) - c_on k_e, with s = 1
-//           when episode e succeeded: a failure played with learning off is charged more than one
-//           played learning, and a success played learning pays c_on less than one played greedily.
+//   reward  kOutcome (instead of (18)): R_e = s - (1 - s)(failure_cost (1 - k_e) + learning_failure_cost k_e)
+//           - c_on k_e, with s = 1 when episode e succeeded: a success played learning pays c_on less
+//           than one played greedily; with learning_failure_cost below failure_cost, a failure played
+//           learning is charged less than one played with learning off.
 //   span    with min_on = K > 1, a decision "on" holds for K episodes: the K - 1 episodes after it are
 //           on whatever the actor says, and carry no actor update (the critic still learns from them).
 // Deployed (not training) it acts greedily: k = [u > 0] under both rules, and nothing is updated.
@@ -76,6 +77,9 @@ struct SwitchParams {
   TdCalibration scale_off, scale_on;  // input or reward kScaled: the LLP's calibration per mode
   int outcome_window = 10;  // input kOutcome: the failure ratio's window, in episodes
   double failure_cost = 1.0;  // reward kOutcome: charge of a failed episode played with learning off
+  // reward kOutcome: charge of a failed episode played learning, beside cost_on (0: a failure the
+  // switch is acting on costs only the learning; failure_cost: the outcome alone is paid for)
+  double learning_failure_cost = 0.0;
   // input kOutcome: the actor starts at u = prior x (2 f - 1) over the failure ratio f instead of 0,
   // so that a rule training never reached decides "learn while failing" (0: start at zero, as the
   // paper does).
