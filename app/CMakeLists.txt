@@ -6,8 +6,17 @@ add_custom_target(tdswitch_source_commit
   BYPRODUCTS ${TDSWITCH_COMMIT_CPP}
   COMMENT "source commit")
 
+# The YAML files of app/configs, compiled in (app/embedded_configs.hpp).
+file(GLOB TDSWITCH_CONFIG_YAMLS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/configs/*.yaml)
+set(TDSWITCH_CONFIGS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_configs_text.cpp)
+add_custom_command(OUTPUT ${TDSWITCH_CONFIGS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/configs -DOUT=${TDSWITCH_CONFIGS_CPP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_configs.cmake
+  DEPENDS ${TDSWITCH_CONFIG_YAMLS} ${PROJECT_SOURCE_DIR}/cmake/embed_configs.cmake
+  COMMENT "embedded app/configs")
+
 # In-process experiments, configuration, run outputs, evaluation.
-add_library(tdswitch_app ${TDSWITCH_COMMIT_CPP} config.cpp run_output.cpp progress.cpp experiments.cpp evaluation.cpp cross_evaluation.cpp parallel_runs.cpp settings.cpp
+add_library(tdswitch_app ${TDSWITCH_COMMIT_CPP} ${TDSWITCH_CONFIGS_CPP} embedded_configs.cpp config.cpp run_output.cpp progress.cpp experiments.cpp evaluation.cpp cross_evaluation.cpp parallel_runs.cpp settings.cpp
   game_setup.cpp components.cpp calibration.cpp checkpoints.cpp node_setup.cpp reproduce.cpp segment_judgement.cpp)
 tdswitch_folder_includes(tdswitch_app app PUBLIC)
 add_dependencies(tdswitch_app tdswitch_source_commit)
