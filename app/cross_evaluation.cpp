@@ -1,11 +1,13 @@
 #include "app/cross_evaluation.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <optional>
+#include <set>
 #include <sstream>
 
 #include "app/experiments.hpp"
@@ -103,6 +105,14 @@ const char* kHeader =
 
 std::string join(const std::vector<std::int64_t>& v) { return fmt::format("{}", fmt::join(v, ",")); }
 
+std::string variants_text(const std::vector<SwitchVariant>& variants) {
+  std::string text;
+  for (const auto& v : variants)
+    text += fmt::format(" `learned, {}` is a switch trained and deployed with `{}` on top of the configuration.", v.name,
+                        v.origin);
+  return text;
+}
+
 }  // namespace
 
 const std::vector<DeploymentSchedule>& deployment_schedules() {
@@ -118,7 +128,39 @@ const std::vector<DeploymentSchedule>& deployment_schedules() {
   return list;
 }
 
-CrossEvaluationPlan plan_cross_evaluation(const CrossEvaluationRequest& r) {
+namespace {
+
+// A variant's name names run folders.
+bool usable_name(const std::string& name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '-' || c == '_';
+  });
+}
+
+Config variant_config(const Config& base, const SwitchVariant& v) {
+  Config c = base;
+  c.load_yaml_text(v.overlay, v.origin);
+  return c;
+}
+
+void check_variants(const CrossEvaluationRequest& r, bool learned) {
+  if (!r.variants.empty() && !learned) throw ConfigError("evaluate: --variant needs mode 'learned'");
+  std::set<std::string> names;
+  for (const auto& v : r.variants) {
+    auto refuse = [&](const std::string& why) {
+      return ConfigError(fmt::format("evaluate: --variant '{}' ({}): {}", v.name, v.origin, why));
+    };
+    if (!usable_name(v.name)) throw refuse("the name must be letters, digits, '-' or '_' (it names run folders)");
+    if (!names.insert(v.name).second) throw refuse("that name is given twice");
+    try {
+      variant_config(r.config, v);
+    } catch (const ConfigError& e) {
+      throw refuse(e.what());
+    }
+  }
+}
+
+void check_request(const CrossEvaluationRequest& r) {
   if (r.pretrain_seeds.empty()) throw ConfigError("evaluate: --pretrain-seeds is empty");
   if (r.seeds.empty()) throw ConfigError("evaluate: --seeds is empty");
   if (r.schedules.empty()) throw ConfigError("evaluate: --schedules is empty");
@@ -126,97 +168,192 @@ CrossEvaluationPlan plan_cross_evaluation(const CrossEvaluationRequest& r) {
   const bool learned = std::find(r.modes.begin(), r.modes.end(), "learned") != r.modes.end();
   if (learned && r.switch_seeds.empty()) throw ConfigError("evaluate: mode 'learned' needs --switch-seeds");
   if (!r.train_llps.empty() && !learned) throw ConfigError("evaluate: --train-llps needs mode 'learned'");
+  check_variants(r, learned);
   for (const auto& m : r.modes) Config(r.config).set("switch.mode", m, "evaluate --modes");  // refuses a bad one
   for (const auto& s : r.schedules) schedule_named(s, r.game);
-  prepare_output_folder(r.out);
-  const std::string game = r.game;
-  auto base = [&](const std::string& experiment, std::int64_t seed, const fs::path& out) {
-    Job j;
-    j.run.experiment = game + "-" + experiment;
-    j.run.out = out;
-    j.run.config = r.config;
-    j.run.config.set("seed", std::to_string(seed), "evaluate");
-    j.run.quiet = true;
-    j.seed = seed;
-    return j;
-  };
-  auto llp_of = [&](std::int64_t p) { return r.out / "pretrain" / fmt::format("seed{}", p) / "policies" / "llp.tdp"; };
+}
 
-  // Phase 1: the LLPs; phase 2: the switches; phase 3: every deployment.
+Job base_job(const CrossEvaluationRequest& r, const Config& config, const std::string& experiment, std::int64_t seed,
+             const fs::path& out) {
+  Job j;
+  j.run.experiment = r.game + "-" + experiment;
+  j.run.out = out;
+  j.run.config = config;
+  j.run.config.set("seed", std::to_string(seed), "evaluate");
+  j.run.quiet = true;
+  j.seed = seed;
+  return j;
+}
+
+fs::path llp_of(const CrossEvaluationRequest& r, std::int64_t p) {
+  return r.out / "pretrain" / fmt::format("seed{}", p) / "policies" / "llp.tdp";
+}
+
+// Who a switch is for, as its folder says: "llp6", or "llps1-2-3" for the multi-LLP switch.
+std::string multi_name(const CrossEvaluationRequest& r) {
+  std::string multi = "llps" + join(r.train_llps);
+  std::replace(multi.begin(), multi.end(), ',', '-');
+  return multi;
+}
+fs::path switch_folder(const CrossEvaluationRequest& r, const std::string& who, std::int64_t seed,
+                       const std::string& variant) {
+  return r.out / "switch-train" / fmt::format("{}-seed{}{}", who, seed, variant.empty() ? "" : "-" + variant);
+}
+std::string learned_group(const std::string& variant) { return variant.empty() ? "learned" : "learned, " + variant; }
+
+// Switch training plays its candidates and their validations too.
+double switch_train_weight(const Config& c) {
+  const double every = static_cast<double>(c.integer("switch_train.validate_every"));
+  const double validation = every > 0 ? c.integer("switch_train.validation_episodes") / every : 0.0;
+  return static_cast<double>(c.integer("switch_train.episodes")) * c.integer("switch_train.candidates") *
+         (1.0 + validation);
+}
+
+// One switch training over `llps` (one LLP, or the multi-LLP switch's); `variant` null: the default.
+Job switch_train_job(const CrossEvaluationRequest& r, const std::string& who, const std::vector<std::int64_t>& llps,
+                     std::int64_t seed, const SwitchVariant* variant) {
+  const std::string name = variant ? variant->name : "";
+  Job j = base_job(r, variant ? variant_config(r.config, *variant) : r.config, "switch-train", seed,
+                   switch_folder(r, who, seed, name));
+  j.run.llp = llp_of(r, llps[0]);
+  for (size_t i = 1; i < llps.size(); ++i) j.run.more_llps.push_back(llp_of(r, llps[i]));
+  j.weight = switch_train_weight(j.run.config);
+  j.variant = name;
+  j.group = who == multi_name(r) ? "learned, multi-LLP" : learned_group(name);
+  return j;
+}
+
+std::vector<Job> plan_pretraining(const CrossEvaluationRequest& r) {
   std::vector<std::int64_t> llps = r.pretrain_seeds;
   for (auto p : r.train_llps)
     if (std::find(llps.begin(), llps.end(), p) == llps.end()) llps.push_back(p);
-  std::vector<Job> pretrain, train, deploy;
+  std::vector<Job> pretrain;
   for (auto p : llps) {
-    Job j = base("pretrain", p, r.out / "pretrain" / fmt::format("seed{}", p));
+    Job j = base_job(r, r.config, "pretrain", p, r.out / "pretrain" / fmt::format("seed{}", p));
     j.weight = static_cast<double>(j.run.config.integer("pretrain.episodes"));
     pretrain.push_back(std::move(j));
   }
-  // Switch training plays its candidates and their validations too.
-  auto switch_train_weight = [&](const Config& c) {
-    const double every = static_cast<double>(c.integer("switch_train.validate_every"));
-    const double validation = every > 0 ? c.integer("switch_train.validation_episodes") / every : 0.0;
-    return static_cast<double>(c.integer("switch_train.episodes")) * c.integer("switch_train.candidates") *
-           (1.0 + validation);
-  };
-  auto hlp_of = [&](const std::string& who, std::int64_t s) {
-    return r.out / "switch-train" / fmt::format("{}-seed{}", who, s) / "policies" / "hlp.tdp";
-  };
-  std::string multi = "llps" + join(r.train_llps);
-  std::replace(multi.begin(), multi.end(), ',', '-');
-  if (learned) {
-    for (auto s : r.switch_seeds) {
-      for (auto p : r.pretrain_seeds) {
-        Job j = base("switch-train", s, r.out / "switch-train" / fmt::format("llp{}-seed{}", p, s));
-        j.run.llp = llp_of(p);
-        j.llp = p;
-        j.weight = switch_train_weight(j.run.config);
-        train.push_back(std::move(j));
-      }
-      if (!r.train_llps.empty()) {
-        Job j = base("switch-train", s, r.out / "switch-train" / fmt::format("{}-seed{}", multi, s));
-        j.run.llp = llp_of(r.train_llps[0]);
-        for (size_t i = 1; i < r.train_llps.size(); ++i) j.run.more_llps.push_back(llp_of(r.train_llps[i]));
-        j.weight = switch_train_weight(j.run.config);
-        train.push_back(std::move(j));
-      }
+  return pretrain;
+}
+
+// The default switches first (per seed: one per LLP, then the multi-LLP one), then each variant's.
+std::vector<Job> plan_switch_training(const CrossEvaluationRequest& r) {
+  std::vector<Job> train;
+  auto per_llp = [&](std::int64_t s, const SwitchVariant* v) {
+    for (auto p : r.pretrain_seeds) {
+      train.push_back(switch_train_job(r, fmt::format("llp{}", p), {p}, s, v));
+      train.back().llp = p;
     }
+  };
+  for (auto s : r.switch_seeds) {
+    per_llp(s, nullptr);
+    if (!r.train_llps.empty()) train.push_back(switch_train_job(r, multi_name(r), r.train_llps, s, nullptr));
   }
-  for (auto p : r.pretrain_seeds) {
+  for (const auto& v : r.variants)
+    for (auto s : r.switch_seeds) per_llp(s, &v);
+  return train;
+}
+
+// One deployment of LLP `p` on schedule `sc` with seed `d`.
+Job deploy_job(const CrossEvaluationRequest& r, const Config& config, std::int64_t p, const DeploymentSchedule& sc,
+               std::int64_t d, const std::string& mode, const std::string& label) {
+  Job j = base_job(r, config, "deploy", d, r.out / "runs" / fmt::format("llp{}", p) / sc.name / fmt::format("{}-seed{}", label, d));
+  j.run.llp = llp_of(r, p);
+  j.run.config.set("switch.mode", mode, "evaluate");
+  j.run.config.set("env.schedule", sc.schedule, "evaluate");
+  if (sc.change_every > 0) j.run.config.set("env.change_every", std::to_string(sc.change_every), "evaluate");
+  j.run.config.set("env.seed", std::to_string(sc.env_seed), "evaluate");
+  j.run.config.set("deploy.episodes", std::to_string(sc.episodes), "evaluate");
+  j.weight = sc.episodes;
+  j.llp = p;
+  j.schedule = sc.name;
+  j.label = label;
+  j.group = mode;
+  return j;
+}
+
+// Every trained switch of LLP `p` deployed on `sc` with seed `d`: the default ones, the multi-LLP
+// ones, each variant's.
+void add_learned_deployments(const CrossEvaluationRequest& r, std::int64_t p, const DeploymentSchedule& sc,
+                             std::int64_t d, std::vector<Job>& deploy) {
+  auto add = [&](const Config& config, const std::string& label, const std::string& group, const fs::path& hlp,
+                 const std::string& variant) {
+    deploy.push_back(deploy_job(r, config, p, sc, d, "learned", label));
+    deploy.back().run.hlp = hlp;
+    deploy.back().group = group;
+    deploy.back().variant = variant;
+  };
+  const fs::path hlp = fs::path("policies") / "hlp.tdp";
+  const std::string llp = fmt::format("llp{}", p);
+  for (auto s : r.switch_seeds)
+    add(r.config, fmt::format("learned-st{}", s), "learned", switch_folder(r, llp, s, "") / hlp, "");
+  if (!r.train_llps.empty())
+    for (auto s : r.switch_seeds)
+      add(r.config, fmt::format("multi-st{}", s), "learned, multi-LLP", switch_folder(r, multi_name(r), s, "") / hlp, "");
+  for (const auto& v : r.variants) {
+    const Config config = variant_config(r.config, v);
+    for (auto s : r.switch_seeds)
+      add(config, fmt::format("learned-{}-st{}", v.name, s), learned_group(v.name), switch_folder(r, llp, s, v.name) / hlp,
+          v.name);
+  }
+}
+
+std::vector<Job> plan_deployments(const CrossEvaluationRequest& r) {
+  const auto has = [&](const char* m) { return std::find(r.modes.begin(), r.modes.end(), m) != r.modes.end(); };
+  std::vector<Job> deploy;
+  for (auto p : r.pretrain_seeds)
     for (const auto& name : r.schedules) {
-      const DeploymentSchedule& sc = schedule_named(name, game);
+      const DeploymentSchedule& sc = schedule_named(name, r.game);
       for (auto d : r.seeds) {
-        auto add = [&](const std::string& mode, const std::string& label, std::optional<fs::path> hlp) {
-          Job j = base("deploy", d, r.out / "runs" / fmt::format("llp{}", p) / name / fmt::format("{}-seed{}", label, d));
-          j.run.llp = llp_of(p);
-          j.run.hlp = std::move(hlp);
-          j.run.config.set("switch.mode", mode, "evaluate");
-          j.run.config.set("env.schedule", sc.schedule, "evaluate");
-          if (sc.change_every > 0) j.run.config.set("env.change_every", std::to_string(sc.change_every), "evaluate");
-          j.run.config.set("env.seed", std::to_string(sc.env_seed), "evaluate");
-          j.run.config.set("deploy.episodes", std::to_string(sc.episodes), "evaluate");
-          j.weight = sc.episodes;
-          j.llp = p;
-          j.schedule = name;
-          j.label = label;
-          deploy.push_back(std::move(j));
-        };
-        for (const auto& m : r.modes) {
-          if (m != "learned") {
-            add(m, m, std::nullopt);
-            continue;
-          }
-          for (auto s : r.switch_seeds) add("learned", fmt::format("learned-st{}", s), hlp_of(fmt::format("llp{}", p), s));
-          if (!r.train_llps.empty())
-            for (auto s : r.switch_seeds) add("learned", fmt::format("multi-st{}", s), hlp_of(multi, s));
-        }
+        for (const auto& m : r.modes)
+          if (m == "learned") add_learned_deployments(r, p, sc, d, deploy);
+          else deploy.push_back(deploy_job(r, r.config, p, sc, d, m, m));
         // The segment judgement compares every mode with `off` and `on` of the same LLP and seed.
-        if (std::find(r.modes.begin(), r.modes.end(), "off") == r.modes.end()) add("off", "off", std::nullopt);
-        if (std::find(r.modes.begin(), r.modes.end(), "on") == r.modes.end()) add("on", "on", std::nullopt);
+        if (!has("off")) deploy.push_back(deploy_job(r, r.config, p, sc, d, "off", "off"));
+        if (!has("on")) deploy.push_back(deploy_job(r, r.config, p, sc, d, "on", "on"));
       }
     }
+  return deploy;
+}
+
+}  // namespace
+
+json variants_json(const std::vector<SwitchVariant>& variants) {
+  json out = json::array();
+  for (const auto& v : variants) out.push_back({{"name", v.name}, {"config", v.origin}});
+  return out;
+}
+
+std::vector<SwitchVariant> read_switch_variants(const std::vector<std::string>& arguments, const Config& base) {
+  std::vector<SwitchVariant> variants;
+  for (const auto& a : arguments) {
+    auto refuse = [&](const std::string& why) { return ConfigError(fmt::format("evaluate: --variant '{}': {}", a, why)); };
+    const auto eq = a.find('=');
+    if (eq == std::string::npos) throw refuse("not of the form NAME=FILE");
+    SwitchVariant v{a.substr(0, eq), "", a.substr(eq + 1)};
+    if (v.name.empty()) throw refuse("the name before '=' is empty");
+    if (!usable_name(v.name)) throw refuse("the name must be letters, digits, '-' or '_' (it names run folders)");
+    for (const auto& o : variants)
+      if (o.name == v.name) throw refuse(fmt::format("the name '{}' is given twice", v.name));
+    std::ifstream in(v.origin);
+    if (v.origin.empty() || !fs::is_regular_file(v.origin) || !in)
+      throw refuse(fmt::format("cannot read file '{}'", v.origin));
+    v.overlay = read_text(v.origin);
+    try {
+      variant_config(base, v);
+    } catch (const ConfigError& e) {
+      throw refuse(e.what());
+    }
+    variants.push_back(std::move(v));
   }
-  return {std::move(pretrain), std::move(train), std::move(deploy)};
+  return variants;
+}
+
+CrossEvaluationPlan plan_cross_evaluation(const CrossEvaluationRequest& r) {
+  check_request(r);
+  prepare_output_folder(r.out);
+  // Every pretraining, then every switch training, then every deployment.
+  return {plan_pretraining(r), plan_switch_training(r), plan_deployments(r)};
 }
 
 void run_cross_evaluation(const CrossEvaluationRequest& r) {
@@ -249,17 +386,12 @@ json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluati
     if (j.label == "on") on[{j.llp, j.schedule, j.seed}] = segments_of(read_json(j.run.out / "summary.json"));
   }
   json bad_segments = json::array();
-  auto group_of = [](const std::string& label) {
-    if (label.rfind("learned-st", 0) == 0) return std::string("learned");
-    if (label.rfind("multi-st", 0) == 0) return std::string("learned, multi-LLP");
-    return label;
-  };
   std::vector<std::string> groups;
   std::map<std::tuple<std::int64_t, std::string, std::string>, Tally> tallies;  // llp, schedule, group
   std::map<std::pair<std::int64_t, std::string>, Tally> per_switch;  // llp, label (learned switches)
   json runs = json::array();
   for (const auto& j : deploy) {
-    const std::string g = group_of(j.label);
+    const std::string& g = j.group;
     if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
     const json s = read_json(j.run.out / "summary.json");
     const auto segs = segments_of(s);
@@ -287,7 +419,7 @@ json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluati
     }
     tallies[{j.llp, j.schedule, g}].add(t);
     if (g != j.label) per_switch[{j.llp, j.label}].add(t);
-    runs.push_back({{"llp", j.llp}, {"schedule", j.schedule}, {"label", j.label}, {"seed", j.seed},
+    runs.push_back({{"llp", j.llp}, {"schedule", j.schedule}, {"label", j.label}, {"group", g}, {"seed", j.seed},
                     {"success", t.success[0]}, {"learning_episodes", learning}, {"breaking_changes", t.breaking},
                     {"reacted", t.reacted}, {"segments", t.segments.to_json()},
                     {"out", j.run.out.lexically_relative(r.out).generic_string()}});
@@ -300,6 +432,7 @@ json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluati
            {"schedules", r.schedules},
            {"modes", r.modes},
            {"train_llps", r.train_llps},
+           {"variants", variants_json(r.variants)},
            {"wall_time_s", wall},
            {"runs", runs},
            {"bad_segments", bad_segments}};
@@ -313,7 +446,8 @@ json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluati
       "tail is under 0.5 with learning off in each of its last 20 episodes. Every such segment is listed at the end "
       "and in the JSON (`bad_segments`).\n\n",
       join(r.pretrain_seeds), join(r.switch_seeds), join(r.seeds), fmt::join(r.schedules, ", "),
-      r.train_llps.empty() ? "" : fmt::format(" The multi-LLP switch was trained over LLPs {}.", join(r.train_llps)),
+      (r.train_llps.empty() ? "" : fmt::format(" The multi-LLP switch was trained over LLPs {}.", join(r.train_llps))) +
+          variants_text(r.variants),
       kReactionEpisodes);
   md += "## Over every LLP, per schedule\n\n";
   for (const auto& sc : r.schedules) {

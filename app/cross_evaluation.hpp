@@ -2,7 +2,9 @@
 // `tdswitch evaluate --pretrain-seeds ...`: the cross-LLP protocol. For every pretraining seed it
 // pretrains an LLP, trains a learning switch for it per switch-training seed, and deploys every
 // switch mode on every schedule and deployment seed; optionally one switch trained over several
-// LLPs (--train-llps) is deployed with every LLP as well. Everything runs in one process on
+// LLPs (--train-llps) is deployed with every LLP as well, and so is each learned-switch variant
+// (--variant NAME=FILE: its own switch training and deployments with FILE on top of the config,
+// on the same LLPs, seeds and schedules, labelled `learned, NAME`). Everything runs in one process on
 // --jobs threads, and a run whose folder already holds its summary and the same configuration is
 // reused, so an interrupted evaluation resumes.
 //
@@ -24,6 +26,20 @@
 
 namespace tdswitch::app {
 
+// A learned switch reported beside the default one: `overlay` (YAML) is applied on top of the
+// request's config for its switch training and its deployments; the LLPs are the same runs.
+struct SwitchVariant {
+  std::string name;     // table label `learned, <name>`; run folders end in `-<name>`
+  std::string overlay;  // YAML text
+  std::string origin;   // where the YAML came from, for messages ("app/configs/td-switch.yaml")
+};
+// The variants of `--variant NAME=FILE` arguments, each FILE read and checked on top of `base`.
+// ConfigError naming the argument: no '=', an empty or unusable name, a name given twice, a file
+// that cannot be read or does not hold valid keys and values.
+std::vector<SwitchVariant> read_switch_variants(const std::vector<std::string>& arguments, const Config& base);
+// [{"name": ..., "config": origin}, ...], as the JSON results list them.
+nlohmann::json variants_json(const std::vector<SwitchVariant>& variants);
+
 struct CrossEvaluationRequest {
   std::filesystem::path out;
   std::string game = "hallway";
@@ -34,6 +50,7 @@ struct CrossEvaluationRequest {
   std::vector<std::string> schedules;  // names of deployment_schedules()
   std::vector<std::string> modes;  // switch.mode values; "learned" deploys each trained switch
   std::vector<std::int64_t> train_llps;  // pretraining seeds of one switch trained over all of them
+  std::vector<SwitchVariant> variants;  // with mode "learned" only
   int jobs = 2;
   bool quiet = false;
 };
@@ -53,6 +70,10 @@ struct CrossEvaluationJob {
   double weight = 1;  // episodes, for the progress bar's ETA
   std::int64_t llp = 0;  // pretraining seed (deployment runs, and switch training for one LLP)
   std::string schedule, label;  // deployment runs
+  // The table row a run counts in: its mode, "learned", "learned, multi-LLP" or "learned, <variant>"
+  // (switch training: the group of the switches it trains).
+  std::string group;
+  std::string variant;  // the SwitchVariant's name; empty for the default switch and the other modes
   std::int64_t seed = 0;
 };
 // The runs in the order they must be done: every pretraining before any switch training, every

@@ -67,6 +67,10 @@ int main(int argc, char** argv) {
                        "every300, random1000; territory: shifts, random500)")->delimiter(',');
   evaluate->add_option("--train-llps", cross.train_llps,
                        "cross-LLP: also train one switch over the LLPs of these pretraining seeds")->delimiter(',');
+  std::vector<std::string> eval_variants;
+  evaluate->add_option("--variant", eval_variants,
+                       "cross-LLP: also train and deploy a learned switch with FILE on top of the config, labelled "
+                       "'learned, NAME': --variant NAME=FILE (repeatable)");
   evaluate->add_option("--game", cross.game, "cross-LLP: hallway or territory")->check(CLI::IsMember({"hallway", "territory"}));
   evaluate->add_option("--hlp", eval_hlps, "trained HLP file; repeat for several switch-training seeds");
   evaluate->add_option("--seeds", eval.seeds, "deployment seeds, e.g. 1,2,3")->delimiter(',')->default_str("1,2,3");
@@ -124,6 +128,7 @@ int main(int argc, char** argv) {
       cross.config = Config(cross.game);
       if (!eval_config.empty()) cross.config.load_yaml_file(eval_config);
       for (const auto& s : eval_sets) cross.config.set_assignment(s);
+      cross.variants = read_switch_variants(eval_variants, cross.config);
       if (!eval.seeds.empty()) cross.seeds = eval.seeds;
       cross.modes = eval.modes.empty() ? std::vector<std::string>{"learned", "off", "on", "threshold"} : eval.modes;
       if (cross.schedules.empty())
@@ -136,6 +141,7 @@ int main(int argc, char** argv) {
     }
     if (evaluate->parsed()) {
       if (eval_llp.empty()) throw ConfigError("evaluate: --llp is required (or --pretrain-seeds for the cross-LLP protocol)");
+      if (!eval_variants.empty()) throw ConfigError("evaluate: --variant trains its own switches: give --pretrain-seeds");
       eval.out = eval_out;
       eval.llp = eval_llp;
       for (const auto& h : eval_hlps) eval.hlps.emplace_back(h);

@@ -69,6 +69,8 @@ tdswitch_unit_test(app/calibration_test.cpp LINKS tdswitch_app)
 tdswitch_unit_test(app/experiments_test.cpp LINKS tdswitch_app)
 tdswitch_unit_test(app/checkpoints_test.cpp LINKS tdswitch_app)
 tdswitch_unit_test(app/cli_test.cpp LINKS tdswitch_cli)
+tdswitch_unit_test(app/cross_evaluation_test.cpp LINKS tdswitch_app)
+target_compile_definitions(cross_evaluation_test PRIVATE TDSWITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 tdswitch_unit_test(plant/scripted_opponents_test.cpp)
 # The deployed nodes' protocols, without DDS (deploy/ is built only with TDSWITCH_WITH_DDS).
 if(TARGET tdswitch_deploy_protocol)

@@ -69,6 +69,20 @@ expect_error "step count overflow" "keys 'hallway.horizon' and 'hallway.dt'" "$T
 expect_error "empty --llp" "--llp: an empty path" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp ""
 expect_error "--llp a directory" "is a directory, not a policy file" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp "$WORK"
 expect_error "--llp a device" "is not a regular file" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp /dev/zero
+# --variant NAME=FILE (the cross-LLP protocol's learned-switch variants): the message names the argument.
+TD="$(dirname "$0")/../../app/configs/td-switch.yaml"
+ev=("$TDSWITCH" evaluate --out "$OUT" --pretrain-seeds 1 --quiet)
+expect_error "--variant without =" "--variant 'td': not of the form NAME=FILE" "${ev[@]}" --variant td
+expect_error "--variant empty name" "--variant '=$TD': the name before '=' is empty" "${ev[@]}" --variant "=$TD"
+expect_error "--variant name twice" "--variant 'td=$TD': the name 'td' is given twice" "${ev[@]}" --variant "td=$TD" --variant "td=$TD"
+expect_error "--variant missing file" "--variant 'td=$WORK/none.yaml': cannot read file '$WORK/none.yaml'" "${ev[@]}" --variant "td=$WORK/none.yaml"
+expect_error "--variant bad key" "--variant 'td=$WORK/bad-key.yaml': config: unknown key 'llp.betta'" \
+  "${ev[@]}" --variant "td=$WORK/bad-key.yaml"
+expect_error "--variant invalid YAML" "--variant 'td=$WORK/bad.yaml': config ($WORK/bad.yaml): not valid YAML" \
+  "${ev[@]}" --variant "td=$WORK/bad.yaml"
+expect_error "--variant without learned" "--variant needs mode 'learned'" "${ev[@]}" --variant "td=$TD" --modes off,on
+expect_error "--variant without --pretrain-seeds" "--variant trains its own switches" \
+  "$TDSWITCH" evaluate --out "$OUT" --llp "$GOOD" --variant "td=$TD"
 [ ! -e "$OUT" ] || fail "a refused run created its output folder"
 
 # Nothing already written is lost: the good policy file is untouched by all of the above.
