@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "app/cross_evaluation.hpp"
+#include "app/embedded_configs.hpp"
 #include "app/experiments.hpp"
 #include "app/parallel_runs.hpp"
 #include "app/run_output.hpp"
@@ -58,6 +59,23 @@ const std::vector<std::pair<std::string, std::string>> kQuickSets{
     {"switch_train.screen_episodes", "10"}, {"switch.calibration_episodes", "50"}};
 const std::vector<std::pair<std::string, std::string>> kQuickHallwaySets{{"pretrain.checkpoint_every", "1000"},
                                                                          {"switch_train.validate_every", "2000"}};
+
+// The learned switches reported beside the hallway's default one (issue 24): the same LLPs, seeds,
+// schedules and budget, with the config files of app/configs on top. Embedded: found from any
+// working directory.
+std::vector<SwitchVariant> hallway_variants() {
+  std::vector<SwitchVariant> variants;
+  for (const auto& [name, file] : {std::pair{"TD-only", "td-switch.yaml"}, {"paper", "paper-switch.yaml"}})
+    variants.push_back({name, embedded_config(file), std::string("app/configs/") + file});
+  return variants;
+}
+std::string variants_note(const std::vector<SwitchVariant>& variants) {
+  std::string note;
+  for (const auto& v : variants)
+    note += fmt::format(" `learned, {}`: switches trained and deployed with `{}` on top of the default configuration "
+                        "(same LLPs, seeds, schedules and budget).", v.name, v.origin);
+  return note;
+}
 
 std::string quick_sets() {
   std::string s;
@@ -267,6 +285,67 @@ const char* paper_fig6(int change) {
   }
 }
 
+// ---- Hallway switch training (Figs. 4/5) ---------------------------------------------------
+
+// A row of the switch-training table: the LLP(s) a switch is for ("llp6", "llps1-2-3"), and the variant.
+std::string switch_row(const CrossEvaluationJob& j) {
+  const std::string who = j.run.out.filename().string();
+  const std::string llps = j.group == "learned, multi-LLP" ? who.substr(0, who.rfind("-seed")) : fmt::format("llp{}", j.llp);
+  return j.variant.empty() ? llps : llps + ", " + j.variant;
+}
+
+// The switch-training runs of one table row.
+struct TrainingRow {
+  std::vector<double> learning, success, kept;
+  std::string cells() const {
+    return fmt::format("{} | {} | {} | {}", learning.size(), ms(learning), ms(success), ms(kept));
+  }
+};
+
+std::string switch_training_section(const CrossEvaluationPlan& plan, const fs::path& out, json& report) {
+  json runs = json::array();
+  std::map<std::string, TrainingRow> rows;  // per LLP(s) and variant
+  std::map<std::string, TrainingRow> pooled;  // over the plan's LLPs, per variant ("": the default switch)
+  std::vector<std::string> order, variants;
+  for (const auto& j : plan.train) {
+    const json s = read_json(j.run.out / "summary.json");
+    const double lf = s["team"]["learning_episodes"].get<double>() / s["team"]["episodes"].get<double>();
+    const double su = s["team"]["success_overall"].get<double>();
+    json entry{{"run", j.run.out.filename().string()}, {"group", j.group}, {"learning_fraction", lf}, {"success", su}};
+    const std::string row = switch_row(j);
+    std::vector<TrainingRow*> into{&rows[row]};
+    if (std::find(order.begin(), order.end(), row) == order.end()) order.push_back(row);
+    if (j.group != "learned, multi-LLP") {
+      into.push_back(&pooled[j.variant]);
+      if (std::find(variants.begin(), variants.end(), j.variant) == variants.end()) variants.push_back(j.variant);
+    }
+    for (TrainingRow* t : into) {
+      t->learning.push_back(lf);
+      t->success.push_back(su);
+      if (s.contains("validation")) t->kept.push_back(s["validation"]["kept_score"].get<double>());
+    }
+    if (s.contains("validation")) entry["kept_score"] = s["validation"]["kept_score"];
+    runs.push_back(entry);
+  }
+  std::string md =
+      "## Hallway: switch training (Figs. 4 and 5)\n\n`hallway-switch-train` per LLP and switch seed, default "
+      "pipeline and each variant (`learned, NAME` in the deployment tables): learning fraction and success over the "
+      "training run, and the kept checkpoint's validation score. Figures `fig4.png` (the whole run of the first LLP's "
+      "first default switch) and `fig5.png` (episodes 4,500-10,000 of it).\n\n| switches for | runs | learning "
+      "fraction | success | kept validation score |\n|---|---|---|---|---|\n";
+  for (const auto& row : order) md += fmt::format("| {} | {} |\n", row, rows[row].cells());
+  json& section = report["hallway"]["switch_train"];
+  section = {{"runs", runs}, {"learning_fraction", spread_json(pooled[""].learning)},
+             {"success", spread_json(pooled[""].success)}, {"variants", json::object()}};
+  for (const auto& v : variants) {
+    md += fmt::format("| every LLP of the plan{} | {} |\n", v.empty() ? "" : ", " + v, pooled[v].cells());
+    if (!v.empty())
+      section["variants"][v] = {{"learning_fraction", spread_json(pooled[v].learning)}, {"success", spread_json(pooled[v].success)}};
+  }
+  if (!plan.train.empty()) report["figures"]["fig4"] = {{"run", rel(plan.train.front().run.out, out)}, {"agent", "sharon"}};
+  return md + "\n";
+}
+
 // ---- The territory's Fig. 7 metrics ---------------------------------------------------------
 
 json territory_metrics(const fs::path& run) {
@@ -359,6 +438,7 @@ void run_reproduce(const ReproduceRequest& r) {
   hallway.schedules = hallway_schedules;
   hallway.modes = hallway_modes;
   if (multi) hallway.train_llps = {1, 2, 3};
+  hallway.variants = hallway_variants();
   CrossEvaluationRequest territory = request_for("territory");
   territory.schedules = {"shifts"};
   territory.modes = {"learned", "off", "on"};
@@ -474,6 +554,7 @@ void run_reproduce(const ReproduceRequest& r) {
                     {"hallway_schedules", hallway_schedules},
                     {"hallway_modes", hallway_modes},
                     {"multi_llp_train_llps", hallway.train_llps},
+                    {"hallway_variants", variants_json(hallway.variants)},
                     {"quick", r.quick},
                     {"quick_sets", quick_sets_json(r.quick)}};
   std::string md = "# Reproduction: every experiment of SPEC section 5\n\n";
@@ -527,47 +608,7 @@ void run_reproduce(const ReproduceRequest& r) {
                                      {"greedy_evaluation", spread_json(greedy)}};
   }
   // Hallway switch training (Figs. 4/5).
-  {
-    json rows = json::array();
-    std::map<std::string, std::vector<double>> learn, succ, score;
-    md += "## Hallway: switch training (Figs. 4 and 5)\n\n`hallway-switch-train` per LLP and switch seed, default "
-          "pipeline: learning fraction and success over the training run, and the kept checkpoint's validation "
-          "score. Figures `fig4.png` (the whole run of the first LLP's first switch) and `fig5.png` (episodes "
-          "4,500-10,000 of it).\n\n| switches for | runs | learning fraction | success | kept validation score |\n"
-          "|---|---|---|---|---|\n";
-    std::vector<std::string> order;
-    for (const auto& j : hplan.train) {
-      const json s = read_json(j.run.out / "summary.json");
-      const std::string who = j.run.out.filename().string();
-      const std::string group = who.substr(0, who.rfind("-seed"));
-      if (std::find(order.begin(), order.end(), group) == order.end()) order.push_back(group);
-      const double lf = s["team"]["learning_episodes"].get<double>() / s["team"]["episodes"].get<double>();
-      const double su = s["team"]["success_overall"].get<double>();
-      learn[group].push_back(lf);
-      succ[group].push_back(su);
-      json row{{"run", who}, {"learning_fraction", lf}, {"success", su}};
-      if (s.contains("validation")) {
-        row["kept_score"] = s["validation"]["kept_score"];
-        score[group].push_back(s["validation"]["kept_score"].get<double>());
-      }
-      rows.push_back(row);
-    }
-    std::vector<double> all_l, all_s, all_k;
-    for (const auto& g : order) {
-      md += fmt::format("| {} | {} | {} | {} | {} |\n", g, learn[g].size(), ms(learn[g]), ms(succ[g]), ms(score[g]));
-      if (g.find('-') == std::string::npos) {
-        all_l.insert(all_l.end(), learn[g].begin(), learn[g].end());
-        all_s.insert(all_s.end(), succ[g].begin(), succ[g].end());
-        all_k.insert(all_k.end(), score[g].begin(), score[g].end());
-      }
-    }
-    md += fmt::format("| every LLP of the plan | {} | {} | {} | {} |\n\n", all_l.size(), ms(all_l), ms(all_s), ms(all_k));
-    report["hallway"]["switch_train"] = {{"runs", rows},
-                                         {"learning_fraction", spread_json(all_l)},
-                                         {"success", spread_json(all_s)}};
-    if (!hplan.train.empty())
-      report["figures"]["fig4"] = {{"run", rel(hplan.train.front().run.out, r.out)}, {"agent", "sharon"}};
-  }
+  md += switch_training_section(hplan, r.out, report);
   // Hallway deployment: the cross-LLP tables.
   {
     json cross = score_cross_evaluation(hallway, hplan, run_seconds);
@@ -581,7 +622,7 @@ void run_reproduce(const ReproduceRequest& r) {
           "*collapse* is more than 0.05 below both, a *shortfall* more than 0.05 below the better, *stuck* under 0.5 "
           "with learning off through its last 20 episodes (every such segment: `hallway/cross_evaluation.md`). "
           "Success and learning fraction are per run: mean (sd, min-max) over LLPs, switch seeds and deployment "
-          "seeds. The full tables are in `hallway/cross_evaluation.md`.\n\n";
+          "seeds. The full tables are in `hallway/cross_evaluation.md`." + variants_note(hallway.variants) + "\n\n";
     const char* head =
         "| mode | runs | success | learning fraction (%) | reacted within 20 / breaking | never on / runs with a "
         "breaking change | learning without a breaking change (%) | segments: collapsed / short after a breaking "
@@ -589,7 +630,9 @@ void run_reproduce(const ReproduceRequest& r) {
     std::vector<std::string> groups;  // the plan's order, not the JSON's
     for (const auto& m : hallway_modes) {
       if (cross["overall"].contains(m)) groups.push_back(m);
-      if (m == "learned" && cross["overall"].contains("learned, multi-LLP")) groups.push_back("learned, multi-LLP");
+      if (m != "learned") continue;
+      if (cross["overall"].contains("learned, multi-LLP")) groups.push_back("learned, multi-LLP");
+      for (const auto& v : hallway.variants) groups.push_back("learned, " + v.name);
     }
     auto rows = [&](const json& table) {
       std::string t = head;
@@ -618,7 +661,7 @@ void run_reproduce(const ReproduceRequest& r) {
       for (const auto& g : groups) {
         const json& v = cross["per_llp"][std::to_string(p)][g];
         md += fmt::format(" {:.3f}", v["success"]["mean"].get<double>());
-        if (g == "learned") md += fmt::format(", reacted {}/{}", v["reacted_within_20"].get<int>(), v["breaking_changes"].get<int>());
+        if (g.rfind("learned", 0) == 0) md += fmt::format(", reacted {}/{}", v["reacted_within_20"].get<int>(), v["breaking_changes"].get<int>());
         md += " |";
       }
       md += "\n";
@@ -652,7 +695,7 @@ void run_reproduce(const ReproduceRequest& r) {
       std::vector<ChangeStats> stats;
       json env = json::array();
       for (const auto& j : hplan.deploy) {
-        if (j.schedule != sc || j.label.rfind("learned-st", 0) != 0) continue;
+        if (j.schedule != sc || j.group != "learned") continue;
         const json s = read_json(j.run.out / "summary.json");
         const Series series = read_series(j.run.out / "episodes.csv");
         if (stats.empty()) {
@@ -866,7 +909,7 @@ void run_reproduce(const ReproduceRequest& r) {
     std::vector<std::string> order;
     json rows = json::array();
     for (const auto& j : tplan.deploy) {
-      const std::string g = j.label.rfind("learned-st", 0) == 0 ? "learned" : j.label;
+      const std::string& g = j.group;
       if (std::find(order.begin(), order.end(), g) == order.end()) order.push_back(g);
       json t = territory_metrics(j.run.out);
       m[g].push_back(t["abs_td_mean"].get<double>());

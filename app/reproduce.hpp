@@ -5,7 +5,9 @@
 // The plan, for N pretraining seeds per game (6 .. 5+N):
 //   hallway    the cross-LLP protocol (app/cross_evaluation): pretraining, 3 switch-training seeds
 //              per LLP, deployment on fig6, hard, random500 and every300 with 3 deployment seeds for
-//              every switch mode and detector; optionally a switch trained over LLPs 1-3
+//              every switch mode and detector; optionally a switch trained over LLPs 1-3; and two
+//              learned-switch variants on the same LLPs and seeds, `learned, TD-only`
+//              (app/configs/td-switch.yaml) and `learned, paper` (app/configs/paper-switch.yaml)
 //   territory  the same protocol on `shifts` (territory-deploy) with learned, off and on, and the
 //              Fig. 7 protocol: territory-switch-train with switch.mode learned, off and on per LLP
 //              and switch-training seed

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # `tdswitch reproduce --quick`: the whole plan of both games on a reduced budget.
 # - every section of report.md is there, every number of report.json is finite, the figures exist;
+# - the learned-switch variants `learned, TD-only` and `learned, paper` are trained on the same LLP
+#   with their overlays and judged beside `learned`;
 # - one table cell (LLP 6, hard, threshold, seed 11) equals the same runs made command by command;
 # - a reproduction killed (SIGKILL) at a random moment and restarted writes the same report.json
 #   (timing aside) and report.md (its timing section aside) as the uninterrupted one.
@@ -25,6 +27,18 @@ for section in "## Hallway: pretraining" "## Hallway: switch training" "### fig6
                "## Wall time and machine"; do
   grep -qF -- "$section" "$WORK/a/report.md" || fail "report.md has no '$section'"
 done
+# The variants' rows: in each hallway deployment table (4 schedules and over every schedule) and
+# as columns of the per-LLP table.
+for name in "learned, TD-only" "learned, paper"; do
+  [ "$(grep -c "^| $name |" "$WORK/a/report.md")" -eq 5 ] || fail "report.md lacks '$name' in a hallway deployment table"
+  grep -q "^| LLP | learned |.* $name |" "$WORK/a/report.md" || fail "the per-LLP table has no '$name' column"
+done
+grep -qF "| llp6, TD-only |" "$WORK/a/report.md" || fail "report.md lacks the TD-only switch training"
+# The variant's overlay reached its runs (app/configs, embedded), the default's did not.
+input_of() { sed -n '/^switch:/,/^[a-z]/s/^  input: //p' "$WORK/a/hallway/$1/config.yaml"; }
+[ "$(input_of switch-train/llp6-seed1)" = outcome ] || fail "the default switch training is not switch.input=outcome"
+[ "$(input_of switch-train/llp6-seed1-TD-only)" = level ] || fail "the TD-only switch training is not switch.input=level"
+[ "$(input_of runs/llp6/hard/learned-paper-st1-seed11)" = level ] || fail "the paper switch's deployment lacks its overlay"
 grep -q "nan\|inf" "$WORK/a/report.md" && fail "report.md has a nan or inf: $(grep -n 'nan\|inf' "$WORK/a/report.md" | head -3)"
 python3 - "$WORK/a/report.json" <<'PY' || fail "report.json: a missing or non-finite number"
 import json, math, sys
@@ -38,10 +52,20 @@ def walk(v, path):
         for i, x in enumerate(v): walk(x, f"{path}[{i}]")
 walk(r, "report")
 h, t = r["hallway"], r["territory"]
-for mode in ["learned", "off", "on", "threshold", "scaled-threshold", "cusum", "page-hinkley", "adwin"]:
+for mode in ["learned", "learned, TD-only", "learned, paper", "off", "on", "threshold", "scaled-threshold", "cusum",
+             "page-hinkley", "adwin"]:
     for sc in ["fig6", "hard", "random500", "every300"]:
         s = h["deploy"]["schedules_summary"][sc][mode]["success"]
         assert s["n"] >= 1 and math.isfinite(s["mean"]), (sc, mode)
+# The learned-switch variants: their own switch training on the one LLP, judged like `learned`.
+assert [v["name"] for v in r["plan"]["hallway_variants"]] == ["TD-only", "paper"]
+assert len(h["pretrain"]["runs"]) == 1, "a variant pretrained its own LLP"
+assert sorted(x["run"] for x in h["switch_train"]["runs"]) == ["llp6-seed1", "llp6-seed1-TD-only", "llp6-seed1-paper"]
+for v in ["TD-only", "paper"]:
+    assert h["switch_train"]["variants"][v]["success"]["n"] == 1, v
+    assert h["deploy"]["per_llp"]["6"]["learned, " + v]["runs"] == 4, v
+    assert h["deploy"]["overall"]["learned, " + v]["segments"]["segments"] >= 4, v
+assert all(b["label"] in {x["label"] for x in h["deploy"]["runs"]} for b in h["deploy"]["bad_segments"])
 assert h["pretrain"]["runs"][0]["curve"], "no greedy learning curve"
 assert h["per_change"]["fig6"] and h["per_change"]["hard"], "no per-change table"
 assert h["per_change"]["pooled"]["td_std_spike"]["n"] >= 1
