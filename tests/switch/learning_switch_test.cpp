@@ -388,6 +388,22 @@ TEST(SwitchReward, OutcomeChargesAFailurePlayedGreedilyMoreThanOnePlayedLearning
   EXPECT_DOUBLE_EQ(switch_reward({loud, false}, true, p), -0.1);
 }
 
+TEST(SwitchReward, OutcomeChargesAFailurePlayedLearningItsOwnCostBesideTheLearning) {
+  SwitchParams p;
+  p.reward = SwitchRewardKind::kOutcome;
+  p.cost_on = 0.1;
+  p.failure_cost = 1.0;
+  p.learning_failure_cost = 0.75;
+  const facl::TdSummary quiet{0.0, 0.01, 10};
+  EXPECT_DOUBLE_EQ(switch_reward({quiet, false}, true, p), -0.85);
+  EXPECT_DOUBLE_EQ(switch_reward({quiet, false}, false, p), -1.0);
+  EXPECT_DOUBLE_EQ(switch_reward({quiet, true}, true, p), 0.9);  // a success is not charged for it
+  p.learning_failure_cost = -0.5;
+  EXPECT_THROW(LearningSwitch(facl::RuleBase({facl::FuzzyPartition(0.0, 1.0, 3), facl::FuzzyPartition(0.0, 1.0, 3)}),
+                              p, facl::Rng(1), false),
+               std::invalid_argument);
+}
+
 TEST(LearningSwitch, OutcomeInputIsTheFailureRatioAndTheFilteredStd) {
   SwitchParams p;
   p.input = SwitchInputKind::kOutcome;
