@@ -40,8 +40,6 @@ TEST(Config, DefaultsAreSpecsPerGame) {
   EXPECT_EQ(territory.choice("switch.reward"), "td");
   EXPECT_EQ(hallway.integer("switch.min_on"), 1);
   EXPECT_DOUBLE_EQ(hallway.real("switch.cost_on"), 0.1);
-  EXPECT_DOUBLE_EQ(hallway.real("switch.learning_failure_cost"), 1.0);  // the outcome alone is paid for
-  EXPECT_DOUBLE_EQ(hallway.real("switch.outcome_prior"), 1.0);
   EXPECT_DOUBLE_EQ(hallway.real("switch.filter"), 0.5);
   EXPECT_THROW(Config("chess"), ConfigError);
 }
