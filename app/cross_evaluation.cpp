@@ -239,6 +239,8 @@ std::vector<Job> plan_pretraining(const CrossEvaluationRequest& r) {
 // The default switches first (per seed: one per LLP, then the multi-LLP one), then each variant's.
 std::vector<Job> plan_switch_training(const CrossEvaluationRequest& r) {
   std::vector<Job> train;
+  // Only mode `learned` deploys a trained switch; the others need none.
+  if (std::find(r.modes.begin(), r.modes.end(), "learned") == r.modes.end()) return train;
   auto per_llp = [&](std::int64_t s, const SwitchVariant* v) {
     for (auto p : r.pretrain_seeds) {
       train.push_back(switch_train_job(r, fmt::format("llp{}", p), {p}, s, v));

@@ -55,6 +55,17 @@ TEST(CrossEvaluationVariants, SwitchTrainingHasTheOverlayTheDefaultHasNot) {
   EXPECT_EQ(def.group, "learned");
 }
 
+TEST(CrossEvaluationPlan, NoSwitchTrainingWithoutModeLearned) {
+  TempDir dir("cross-plan");
+  CrossEvaluationRequest r = request(dir.path);
+  r.variants.clear();
+  r.modes = {"oracle", "off", "on"};
+  const CrossEvaluationPlan plan = plan_cross_evaluation(r);
+  EXPECT_TRUE(plan.train.empty());
+  EXPECT_EQ(plan.pretrain.size(), 2u);
+  EXPECT_EQ(plan.deploy.size(), 2u * 2u * 3u);  // LLPs x schedules x modes, one deployment seed
+}
+
 TEST(CrossEvaluationVariants, PretrainingIsNotDuplicated) {
   TempDir dir("cross-plan");
   const CrossEvaluationPlan plan = plan_cross_evaluation(request(dir.path));
