@@ -984,9 +984,9 @@ class ExperimentRun {
   plant::Game& game_;
   std::vector<std::string> names_;
   std::vector<std::string> env_names_;
-  std::function<void()> after_episode_done_;
+  std::function<void()> after_episode_done_;  // runs after the last episode, before the policies are saved
   std::vector<SegmentView> validation_off_, validation_on_;  // reference tails (reference_validation)
-  std::vector<bool> validation_breaking_;  // per change of the screened validation schedule  // runs after the last episode, before the policies are saved
+  std::vector<bool> validation_breaking_;  // per change of the screened validation schedule
 };
 
 }  // namespace
