@@ -77,6 +77,14 @@ SwitchParams switch_params_from(const Config& c) {
   p.learning_failure_cost = c.real("switch.learning_failure_cost");
   p.outcome_prior = c.real("switch.outcome_prior");
   p.outcome_excess = c.flag("switch.outcome_excess");
+  const std::string& guard = c.choice("switch.guard");
+  p.guard = guard == "floor"         ? learning_switch::SwitchGuard::kFloor
+            : guard == "floor-quiet" ? learning_switch::SwitchGuard::kFloorQuiet
+            : guard == "floor-hold"  ? learning_switch::SwitchGuard::kFloorHold
+            : guard == "floor-veto"  ? learning_switch::SwitchGuard::kFloorVeto
+                                     : learning_switch::SwitchGuard::kNone;
+  p.guard_window = static_cast<int>(c.integer("switch.success_window"));
+  p.guard_margin = c.real("switch.success_margin");
   p.baseline = c.real("switch.baseline");
   const std::string& reward = c.choice("switch.reward");
   p.reward = reward == "scaled"    ? learning_switch::SwitchRewardKind::kScaled

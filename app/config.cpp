@@ -299,6 +299,13 @@ const std::vector<KeySpec>& config_schema() {
       real_key("switch.failure_cost", 1, 0, 1e6, "switch.reward=outcome: charge of a failure played with learning off"),
       real_key("switch.learning_failure_cost", 0, 0, 1e6,
                "switch.reward=outcome: charge of a failure played learning, beside switch.cost_on"),
+      choice_key("switch.guard", "none", {"none", "floor", "floor-quiet", "floor-hold", "floor-veto"},
+                 "learned switch: none: the HLP decides every episode; floor: learning is on while the "
+                 "success-threshold rule (switch.success_window, switch.success_margin) says so, the HLP "
+                 "decides elsewhere; floor-quiet: floor, and learning is off while none of the last "
+                 "switch.success_window episodes failed; floor-hold: learning starts only by the floor, and once the "
+                 "floor lets go the HLP decides whether it goes on (off is then off until the floor fires again); "
+                 "floor-veto: learning is off outside the floor, and the HLP decides inside it"),
       bool_key("switch.outcome_excess", false,
                "switch.input=outcome: the failure ratio above the LLP's calibrated greedy failure rate (clamped at 0)"),
       real_key("switch.outcome_prior", 0, 0, 5,

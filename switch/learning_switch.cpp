@@ -66,7 +66,8 @@ LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params,
       rng_(rng),
       training_(training),
       detector_(params.filter, params.baseline),
-      outcomes_(params.outcome_window) {
+      outcomes_(params.outcome_window),
+      guarded_(params.guard_window) {
   if (policy_.rules().input_count() != 2)
     throw std::invalid_argument("learning switch: the rule base must have 2 inputs (TD mean, TD std)");
   if (!(params.a > 0.0) || !(params.d > 0.0))
@@ -91,6 +92,7 @@ LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params,
     for (Eigen::Index l = 0; l < w.size(); ++l)
       w[l] = params.outcome_prior * (2.0 * failure.centre(static_cast<int>(l % failure.count())) - 1.0);
   }
+  if (params.guard_window < 1) throw std::invalid_argument("learning switch: the guard's window must be >= 1");
   if (!(params.baseline > 0.0 && params.baseline < 1.0))
     throw std::invalid_argument("learning switch: baseline must be in (0, 1)");
 }
@@ -101,6 +103,8 @@ Decision LearningSwitch::first_decision() {
   held_ = 0;
   detector_.reset();
   outcomes_.clear();
+  guarded_.clear();
+  engaged_ = false;
   policy_.rules().fire(state_, firing_);
   return decide();
 }
@@ -110,6 +114,7 @@ SwitchStep LearningSwitch::after_episode(const EpisodeSummary& episode, bool per
   const double reward = switch_reward(episode, learning_on_, params_);
   const double lambda = filter_started_ ? params_.filter : 0.0;
   filter_started_ = true;
+  guarded_.add(episode.success);
   std::array<double, 2> next_state;
   if (params_.input == SwitchInputKind::kChange) {
     next_state = detector_.update(td);
@@ -150,6 +155,10 @@ void LearningSwitch::save_state(facl::StateWriter& out) const {
   out.put(held_);
   detector_.save_state(out);
   if (params_.input == SwitchInputKind::kOutcome) outcomes_.save_state(out);
+  if (params_.guard != SwitchGuard::kNone) {
+    guarded_.save_state(out);
+    out.put(engaged_);
+  }
 }
 
 void LearningSwitch::load_state(facl::StateReader& in) {
@@ -172,6 +181,10 @@ void LearningSwitch::load_state(facl::StateReader& in) {
   held_ = in.get<int>();
   detector_.load_state(in);
   if (params_.input == SwitchInputKind::kOutcome) outcomes_.load_state(in);
+  if (params_.guard != SwitchGuard::kNone) {
+    guarded_.load_state(in);
+    engaged_ = in.get<bool>();
+  }
   policy_.rules().fire(state_, firing_);  // firing_ is always that of state_
 }
 
@@ -182,6 +195,20 @@ Decision LearningSwitch::decide() {
     learning_on_ = true;
     direction_ = 0.0;
     return {true, u};
+  }
+  if (params_.guard != SwitchGuard::kNone) {
+    const double success = guarded_.size() > 0 ? guarded_.success_ratio() : 1.0;
+    const bool floor = success < 1.0 - params_.normal_failure - params_.guard_margin;
+    const bool quiet = (params_.guard == SwitchGuard::kFloorQuiet && success == 1.0) ||
+                       (params_.guard == SwitchGuard::kFloorHold && !engaged_) ||
+                       (params_.guard == SwitchGuard::kFloorVeto && !floor);
+    if (floor) engaged_ = true;
+    if ((floor && params_.guard != SwitchGuard::kFloorVeto) || quiet) {
+      learning_on_ = floor;
+      direction_ = 0.0;
+      if (learning_on_) held_ = params_.min_on - 1;
+      return {learning_on_, u};
+    }
   }
   if (!training_) {
     learning_on_ = u > 0.0;
@@ -196,6 +223,7 @@ Decision LearningSwitch::decide() {
     direction_ = (learning_on_ ? 1.0 : 0.0) - p_on;
   }
   if (learning_on_) held_ = params_.min_on - 1;
+  else engaged_ = false;
   return {learning_on_, u};
 }
 

@@ -46,6 +46,23 @@ enum class SwitchInputKind { kLevel, kChange, kScaled, kOutcome };
 // kOutcome pays for the episode's outcome instead of the TD statistics (see the header).
 enum class SwitchRewardKind { kTd, kScaled, kAnomaly, kOutcome };
 
+// Where the outcome overrides the HLP (a shield around the learned decision; "window" and "level"
+// are those of the success-threshold yardstick: its k, and the LLP's calibrated greedy success minus
+// its margin):
+//   kNone   the HLP decides every episode;
+//   kFloor  learning is on while the success ratio of the last window episodes is below the level,
+//           as the yardstick would have it; the HLP decides elsewhere;
+//   kFloorQuiet  kFloor, and learning is off while none of those episodes failed: the HLP decides
+//           only where the outcome is ambiguous (some failures, not enough for the floor).
+//   kFloorHold  learning starts only by the floor; once the floor lets go, the HLP decides whether
+//           it goes on (and off is then off until the floor fires again): the HLP learns how long
+//           to keep learning, the one thing the rule decides blindly.
+//   kFloorVeto  learning is off wherever the floor is not; inside it the HLP decides (it may veto the
+//           rule's learning where learning has not paid).
+// A decision the guard takes carries no actor update (the critic still learns from it), as in a
+// min_on span.
+enum class SwitchGuard { kNone, kFloor, kFloorQuiet, kFloorHold, kFloorVeto };
+
 // The TD statistics of one LLP in the environment it was trained for, with learning off or on:
 // robust centre (median) and spread (1.4826 x MAD) of the per-episode TD mean and std, from
 // calibration episodes (calibrate_td in change_detectors.hpp). Standardising by the scale of the episode's own mode removes both the
@@ -89,6 +106,9 @@ struct SwitchParams {
   // does not look broken.
   bool outcome_excess = false;
   double normal_failure = 0.0;
+  SwitchGuard guard = SwitchGuard::kNone;
+  int guard_window = 10;  // the guard's k (switch.success_window)
+  double guard_margin = 0.2;  // its level: 1 - normal_failure - this (switch.success_margin)
 };
 
 // Input kChange: for the TD mean and std each, z = (f - b) / s, with f the statistic through the
@@ -159,6 +179,8 @@ class LearningSwitch final : public SwitchPolicy {
   int held_ = 0;  // episodes still to be played on because of min_on
   ChangeDetector detector_;
   OutcomeWindow outcomes_;  // input kOutcome
+  OutcomeWindow guarded_;  // the guard's window
+  bool engaged_ = false;  // guard kFloorHold: learning went on by the floor and has not gone off since
 };
 
 }  // namespace tdswitch::learning_switch

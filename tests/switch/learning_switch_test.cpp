@@ -439,5 +439,71 @@ TEST(LearningSwitch, OutcomePriorLearnsWhileFailingWhereTrainingNeverWent) {
   EXPECT_FALSE(sw.after_episode({facl::TdSummary{0.0, 0.9, 10}, true}, false).next.learning_on);
 }
 
+// switch.guard: the success-threshold rule as a floor under the HLP; floor-quiet: also off while
+// nothing failed; floor-hold: the HLP only says how long learning goes on after the floor; floor-veto:
+// the HLP only says whether the floor's learning happens. A guarded decision moves no actor weight.
+TEST(LearningSwitch, GuardOverridesTheHlpWhereTheOutcomeIsClear) {
+  SwitchParams p = params(DecisionRule::kBernoulli);
+  p.guard = SwitchGuard::kFloorQuiet;
+  p.guard_window = 4;
+  p.normal_failure = 0.05;
+  p.guard_margin = 0.2;  // floor: success ratio below 0.75, i.e. 2 or more failures in 4
+  LearningSwitch sw(switch_rules(), p, facl::Rng(1), false);
+  sw.policy().actor().setConstant(1.0);  // the HLP alone would learn everywhere
+  EXPECT_FALSE(sw.first_decision().learning_on);  // nothing failed yet: quiet, whatever the HLP says
+  for (int e = 0; e < 4; ++e)
+    EXPECT_FALSE(sw.after_episode({kTd1, true}, false).next.learning_on);
+  EXPECT_TRUE(sw.after_episode({kTd1, false}, false).next.learning_on);   // 1 failure in 4: the HLP, on
+  sw.policy().actor().setConstant(-1.0);  // the HLP now says off everywhere
+  EXPECT_FALSE(sw.after_episode({kTd1, true}, false).next.learning_on);   // 1 in 4: the HLP, off
+  EXPECT_TRUE(sw.after_episode({kTd1, false}, false).next.learning_on);   // 2 in 4 (0.5 < 0.75): floor
+  EXPECT_TRUE(sw.after_episode({kTd1, true}, false).next.learning_on);    // still 2 in the last 4
+  sw.policy().actor().setConstant(1.0);
+  EXPECT_TRUE(sw.after_episode({kTd1, true}, false).next.learning_on);    // 1 in 4: the HLP, on
+  EXPECT_TRUE(sw.after_episode({kTd1, true}, false).next.learning_on);    // 1 in 4
+  EXPECT_FALSE(sw.after_episode({kTd1, true}, false).next.learning_on);   // 0 in 4: quiet
+
+  p.guard = SwitchGuard::kFloor;  // no quiet zone: the HLP decides while nothing fails
+  LearningSwitch floor(switch_rules(), p, facl::Rng(1), false);
+  floor.policy().actor().setConstant(1.0);
+  floor.first_decision();
+  EXPECT_TRUE(floor.after_episode({kTd1, true}, false).next.learning_on);
+
+  p.guard = SwitchGuard::kFloorHold;  // learning starts by the floor only; the HLP says how long it goes on
+  LearningSwitch hold(switch_rules(), p, facl::Rng(1), false);
+  hold.policy().actor().setConstant(1.0);
+  EXPECT_FALSE(hold.first_decision().learning_on);
+  for (int e = 0; e < 3; ++e) hold.after_episode({kTd1, true}, false);
+  EXPECT_FALSE(hold.after_episode({kTd1, false}, false).next.learning_on);  // 1 in 4: not engaged, off
+  EXPECT_TRUE(hold.after_episode({kTd1, false}, false).next.learning_on);   // 2 in 4: floor
+  EXPECT_TRUE(hold.after_episode({kTd1, true}, false).next.learning_on);    // 2 in 4: floor
+  EXPECT_TRUE(hold.after_episode({kTd1, true}, false).next.learning_on);    // 2 in 4: floor
+  EXPECT_TRUE(hold.after_episode({kTd1, true}, false).next.learning_on);    // 1 in 4: the HLP goes on
+  hold.policy().actor().setConstant(-1.0);
+  EXPECT_FALSE(hold.after_episode({kTd1, true}, false).next.learning_on);   // 0 in 4: the HLP stops
+  hold.policy().actor().setConstant(1.0);
+  EXPECT_FALSE(hold.after_episode({kTd1, false}, false).next.learning_on);  // 1 in 4: off stays off
+
+  p.guard = SwitchGuard::kFloorVeto;  // off outside the floor; inside it the HLP may veto the learning
+  LearningSwitch veto(switch_rules(), p, facl::Rng(1), false);
+  veto.policy().actor().setConstant(1.0);
+  EXPECT_FALSE(veto.first_decision().learning_on);
+  for (int e = 0; e < 3; ++e) veto.after_episode({kTd1, true}, false);
+  EXPECT_FALSE(veto.after_episode({kTd1, false}, false).next.learning_on);  // 1 in 4: outside the floor
+  EXPECT_TRUE(veto.after_episode({kTd1, false}, false).next.learning_on);   // 2 in 4: the HLP, on
+  veto.policy().actor().setConstant(-1.0);
+  EXPECT_FALSE(veto.after_episode({kTd1, false}, false).next.learning_on);  // 3 in 4: the HLP vetoes
+
+  p.guard = SwitchGuard::kFloorQuiet;  // in training, the guard's decisions carry no actor update
+  LearningSwitch trained(switch_rules(), p, facl::Rng(1), true);
+  trained.first_decision();
+  for (int e = 0; e < 4; ++e) trained.after_episode({kTd1, false}, false);  // every one failed: floor
+  const Eigen::VectorXd actor = trained.policy().actor();
+  const Eigen::VectorXd critic = trained.policy().critic();
+  EXPECT_TRUE(trained.after_episode({kTd2, false}, false).next.learning_on);
+  EXPECT_EQ(trained.policy().actor(), actor);
+  EXPECT_NE(trained.policy().critic(), critic);
+}
+
 }  // namespace
 }  // namespace tdswitch::learning_switch
