@@ -505,5 +505,31 @@ TEST(LearningSwitch, GuardOverridesTheHlpWhereTheOutcomeIsClear) {
   EXPECT_NE(trained.policy().critic(), critic);
 }
 
+// A checkpoint between episodes keeps the guard's window and floor-hold's engagement: the restored
+// switch decides as the original does.
+TEST(LearningSwitch, GuardStateSurvivesACheckpoint) {
+  SwitchParams p = params(DecisionRule::kBernoulli);
+  p.guard = SwitchGuard::kFloorHold;
+  p.guard_window = 4;
+  p.normal_failure = 0.05;
+  p.guard_margin = 0.2;  // floor: 2 or more failures in 4
+  LearningSwitch a(switch_rules(), p, facl::Rng(3), true);
+  a.policy().actor().setConstant(5.0);  // p_on 0.993: on wherever the HLP decides
+  a.first_decision();
+  for (const bool success : {true, false, false, true, true})  // the floor fired; now the HLP holds it
+    a.after_episode({kTd1, success}, false);
+  facl::StateWriter out;
+  a.save_state(out);
+  LearningSwitch b(switch_rules(), p, facl::Rng(99), true);
+  facl::StateReader in(out.bytes(), "test");
+  b.load_state(in);
+  EXPECT_TRUE(b.after_episode({kTd2, true}, false).next.learning_on);  // 1 in 4, still engaged: the HLP
+  EXPECT_TRUE(a.after_episode({kTd2, true}, false).next.learning_on);
+  for (const bool success : {true, true, false, true, false, false, true, true, true, true})
+    EXPECT_EQ(a.after_episode({kTd2, success}, false).next.learning_on,
+              b.after_episode({kTd2, success}, false).next.learning_on);
+  EXPECT_EQ(a.policy().actor(), b.policy().actor());
+}
+
 }  // namespace
 }  // namespace tdswitch::learning_switch
