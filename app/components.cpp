@@ -42,6 +42,7 @@ const char* input_name(int kind) {
     case learning_switch::SwitchInputKind::kChange: return "change";
     case learning_switch::SwitchInputKind::kScaled: return "scaled";
     case learning_switch::SwitchInputKind::kOutcome: return "outcome";
+    case learning_switch::SwitchInputKind::kOutcomeSpan: return "outcome-span";
   }
   return "unknown";
 }
@@ -71,8 +72,10 @@ SwitchParams switch_params_from(const Config& c) {
   const std::string& input = c.choice("switch.input");
   p.input = input == "change"    ? learning_switch::SwitchInputKind::kChange
             : input == "outcome" ? learning_switch::SwitchInputKind::kOutcome
+            : input == "outcome-span" ? learning_switch::SwitchInputKind::kOutcomeSpan
                                  : learning_switch::SwitchInputKind::kLevel;
   p.outcome_window = static_cast<int>(c.integer("switch.outcome_window"));
+  p.span_window = 5 * p.outcome_window;  // how long learning has been on, over several failure windows
   p.failure_cost = c.real("switch.failure_cost");
   p.learning_failure_cost = c.real("switch.learning_failure_cost");
   p.outcome_prior = c.real("switch.outcome_prior");
@@ -123,6 +126,8 @@ std::vector<facl::FuzzyPartition> switch_inputs_from(const Config& c, double mu_
   }
   if (c.choice("switch.input") == "outcome")  // the failure ratio, the filtered TD std
     return {facl::FuzzyPartition(0.0, 1.0, k), facl::FuzzyPartition(0.0, sigma_max, k)};
+  if (c.choice("switch.input") == "outcome-span")  // the failure ratio, the share played learning
+    return {facl::FuzzyPartition(0.0, 1.0, k), facl::FuzzyPartition(0.0, 1.0, k)};
   return {facl::FuzzyPartition(-mu_range, mu_range, k), facl::FuzzyPartition(0.0, sigma_max, k)};
 }
 

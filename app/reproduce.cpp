@@ -791,7 +791,7 @@ void run_reproduce(const ReproduceRequest& r) {
   {
     const auto period = territory.config.integer("switch_train.change_every");
     const std::string input = territory.config.choice("switch.input"), reward = territory.config.choice("switch.reward");
-    const bool sees_outcome = input == "outcome" || reward == "outcome";
+    const bool sees_outcome = input == "outcome" || input == "outcome-span" || reward == "outcome";
     md += fmt::format(
         "## Territory: the Fig. 7 protocol\n\n`territory-switch-train --set switch.mode=learned|off|on|oracle` per "
         "LLP and switch seed. The defender's mean per-episode |TD mean| and TD std, and the share of its episodes "

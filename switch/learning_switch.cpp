@@ -67,7 +67,8 @@ LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params,
       training_(training),
       detector_(params.filter, params.baseline),
       outcomes_(params.outcome_window),
-      guarded_(params.guard_window) {
+      guarded_(params.guard_window),
+      learned_(params.span_window) {
   if (policy_.rules().input_count() != 2)
     throw std::invalid_argument("learning switch: the rule base must have 2 inputs (TD mean, TD std)");
   if (!(params.a > 0.0) || !(params.d > 0.0))
@@ -85,7 +86,8 @@ LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params,
   if (!(params.failure_cost >= 0.0)) throw std::invalid_argument("learning switch: failure_cost must be >= 0");
   if (!(params.learning_failure_cost >= 0.0))
     throw std::invalid_argument("learning switch: learning_failure_cost must be >= 0");
-  if (params.input == SwitchInputKind::kOutcome && params.outcome_prior != 0.0) {
+  if ((params.input == SwitchInputKind::kOutcome || params.input == SwitchInputKind::kOutcomeSpan) &&
+      params.outcome_prior != 0.0) {
     // Rule l's failure-ratio MF is l mod K0 (the first input varies fastest).
     const facl::FuzzyPartition& failure = policy_.rules().inputs()[0];
     auto& w = policy_.actor();
@@ -104,6 +106,7 @@ Decision LearningSwitch::first_decision() {
   detector_.reset();
   outcomes_.clear();
   guarded_.clear();
+  learned_.clear();
   engaged_ = false;
   policy_.rules().fire(state_, firing_);
   return decide();
@@ -118,11 +121,13 @@ SwitchStep LearningSwitch::after_episode(const EpisodeSummary& episode, bool per
   std::array<double, 2> next_state;
   if (params_.input == SwitchInputKind::kChange) {
     next_state = detector_.update(td);
-  } else if (params_.input == SwitchInputKind::kOutcome) {
+  } else if (params_.input == SwitchInputKind::kOutcome || params_.input == SwitchInputKind::kOutcomeSpan) {
     outcomes_.add(episode.success);
     const double f = outcomes_.failure_ratio();
+    learned_.add(!learning_on_);
     next_state = {params_.outcome_excess ? std::max(0.0, f - params_.normal_failure) : f,
-                  lambda * state_[1] + (1.0 - lambda) * td.std};
+                  params_.input == SwitchInputKind::kOutcomeSpan ? learned_.failure_ratio()
+                                                                 : lambda * state_[1] + (1.0 - lambda) * td.std};
   } else {
     const facl::TdSummary x =
         params_.input == SwitchInputKind::kScaled ? (learning_on_ ? params_.scale_on : params_.scale_off).standardise(td) : td;
@@ -154,7 +159,9 @@ void LearningSwitch::save_state(facl::StateWriter& out) const {
   out.put(direction_);
   out.put(held_);
   detector_.save_state(out);
-  if (params_.input == SwitchInputKind::kOutcome) outcomes_.save_state(out);
+  if (params_.input == SwitchInputKind::kOutcome || params_.input == SwitchInputKind::kOutcomeSpan)
+    outcomes_.save_state(out);
+  if (params_.input == SwitchInputKind::kOutcomeSpan) learned_.save_state(out);
   if (params_.guard != SwitchGuard::kNone) {
     guarded_.save_state(out);
     out.put(engaged_);
@@ -180,7 +187,9 @@ void LearningSwitch::load_state(facl::StateReader& in) {
   direction_ = in.get<double>();
   held_ = in.get<int>();
   detector_.load_state(in);
-  if (params_.input == SwitchInputKind::kOutcome) outcomes_.load_state(in);
+  if (params_.input == SwitchInputKind::kOutcome || params_.input == SwitchInputKind::kOutcomeSpan)
+    outcomes_.load_state(in);
+  if (params_.input == SwitchInputKind::kOutcomeSpan) learned_.load_state(in);
   if (params_.guard != SwitchGuard::kNone) {
     guarded_.load_state(in);
     engaged_ = in.get<bool>();

@@ -36,7 +36,11 @@ enum class DecisionRule { kPaper, kBernoulli };
 // their level in units of the LLP's own calibrated spread (scale-free across LLPs).
 // kOutcome: the failure ratio of the last episodes and the filtered TD std, which tells a loud LLP
 // that still succeeds from one that fails.
-enum class SwitchInputKind { kLevel, kChange, kScaled, kOutcome };
+// kOutcomeSpan: the failure ratio and the share of the last span_window episodes played learning
+// (the config sets 5 x outcome_window),
+// which tells a switch that has been learning for a while with the failures still there (learning
+// does not help this LLP) from one that has just started.
+enum class SwitchInputKind { kLevel, kChange, kScaled, kOutcome, kOutcomeSpan };
 
 // What reward (18) is computed on: the raw TD statistics (scales a, d), or the standardised ones of
 // TdCalibration (scales scaled_a, scaled_d, in units of the calibrated spread). kAnomaly is kScaled, except
@@ -93,6 +97,7 @@ struct SwitchParams {
   double scaled_d = 3.0;  // reward kScaled: scale of the standardised TD std (above its centre)
   TdCalibration scale_off, scale_on;  // input or reward kScaled: the LLP's calibration per mode
   int outcome_window = 10;  // input kOutcome: the failure ratio's window, in episodes
+  int span_window = 50;  // input kOutcomeSpan: the learning share's window, in episodes
   double failure_cost = 1.0;  // reward kOutcome: charge of a failed episode played with learning off
   // reward kOutcome: charge of a failed episode played learning, beside cost_on (0: a failure the
   // switch is acting on costs only the learning; failure_cost: the outcome alone is paid for)
@@ -180,6 +185,7 @@ class LearningSwitch final : public SwitchPolicy {
   ChangeDetector detector_;
   OutcomeWindow outcomes_;  // input kOutcome
   OutcomeWindow guarded_;  // the guard's window
+  OutcomeWindow learned_;  // input kOutcomeSpan: a "failure" here is an episode played learning
   bool engaged_ = false;  // guard kFloorHold: learning went on by the floor and has not gone off since
 };
 

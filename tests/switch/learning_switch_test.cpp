@@ -423,6 +423,31 @@ TEST(LearningSwitch, OutcomeInputIsTheFailureRatioAndTheFilteredStd) {
   EXPECT_DOUBLE_EQ(sw.state()[1], 0.25);
 }
 
+// switch.input=outcome-span: the failure ratio and the share of the last span_window episodes that
+// were played learning (deployed greedy, so the decisions follow the actor's sign).
+TEST(LearningSwitch, OutcomeSpanInputIsTheFailureRatioAndTheShareLearned) {
+  SwitchParams p;
+  p.input = SwitchInputKind::kOutcomeSpan;
+  p.outcome_window = 2;
+  p.span_window = 4;
+  LearningSwitch sw(facl::RuleBase({facl::FuzzyPartition(0.0, 1.0, 3), facl::FuzzyPartition(0.0, 1.0, 3)}), p,
+                    facl::Rng(1), false);
+  sw.policy().actor().setConstant(1.0);  // on everywhere
+  EXPECT_TRUE(sw.first_decision().learning_on);
+  sw.after_episode({facl::TdSummary{0.0, 0.4, 10}, false}, false);  // played learning
+  EXPECT_DOUBLE_EQ(sw.state()[0], 1.0);
+  EXPECT_DOUBLE_EQ(sw.state()[1], 1.0);
+  sw.policy().actor().setConstant(-1.0);  // off from the third episode on
+  sw.after_episode({facl::TdSummary{0.0, 0.4, 10}, true}, false);  // played learning
+  EXPECT_DOUBLE_EQ(sw.state()[0], 0.5);
+  EXPECT_DOUBLE_EQ(sw.state()[1], 1.0);
+  sw.after_episode({facl::TdSummary{0.0, 0.4, 10}, true}, false);  // played greedily
+  EXPECT_DOUBLE_EQ(sw.state()[1], 2.0 / 3);
+  for (int e = 0; e < 3; ++e) sw.after_episode({facl::TdSummary{0.0, 0.4, 10}, true}, false);
+  EXPECT_DOUBLE_EQ(sw.state()[1], 0.0);  // the two learning episodes have left the window of 4
+  EXPECT_DOUBLE_EQ(sw.state()[0], 0.0);
+}
+
 TEST(LearningSwitch, OutcomePriorLearnsWhileFailingWhereTrainingNeverWent) {
   SwitchParams p;
   p.input = SwitchInputKind::kOutcome;
