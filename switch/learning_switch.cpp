@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace tdswitch::learning_switch {
@@ -86,8 +87,7 @@ LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params,
   if (!(params.failure_cost >= 0.0)) throw std::invalid_argument("learning switch: failure_cost must be >= 0");
   if (!(params.learning_failure_cost >= 0.0))
     throw std::invalid_argument("learning switch: learning_failure_cost must be >= 0");
-  if ((params.input == SwitchInputKind::kOutcome || params.input == SwitchInputKind::kOutcomeSpan) &&
-      params.outcome_prior != 0.0) {
+  if (sees_outcome(params.input) && params.outcome_prior != 0.0) {
     // Rule l's failure-ratio MF is l mod K0 (the first input varies fastest).
     const facl::FuzzyPartition& failure = policy_.rules().inputs()[0];
     auto& w = policy_.actor();
@@ -117,17 +117,19 @@ SwitchStep LearningSwitch::after_episode(const EpisodeSummary& episode, bool per
   const double reward = switch_reward(episode, learning_on_, params_);
   const double lambda = filter_started_ ? params_.filter : 0.0;
   filter_started_ = true;
-  guarded_.add(episode.success);
+  if (params_.guard != SwitchGuard::kNone) guarded_.add(episode.success);
   std::array<double, 2> next_state;
   if (params_.input == SwitchInputKind::kChange) {
     next_state = detector_.update(td);
-  } else if (params_.input == SwitchInputKind::kOutcome || params_.input == SwitchInputKind::kOutcomeSpan) {
+  } else if (sees_outcome(params_.input)) {
     outcomes_.add(episode.success);
     const double f = outcomes_.failure_ratio();
-    learned_.add(!learning_on_);
-    next_state = {params_.outcome_excess ? std::max(0.0, f - params_.normal_failure) : f,
-                  params_.input == SwitchInputKind::kOutcomeSpan ? learned_.failure_ratio()
-                                                                 : lambda * state_[1] + (1.0 - lambda) * td.std};
+    double second = lambda * state_[1] + (1.0 - lambda) * td.std;
+    if (params_.input == SwitchInputKind::kOutcomeSpan) {
+      learned_.add(!learning_on_);
+      second = learned_.failure_ratio();
+    }
+    next_state = {params_.outcome_excess ? std::max(0.0, f - params_.normal_failure) : f, second};
   } else {
     const facl::TdSummary x =
         params_.input == SwitchInputKind::kScaled ? (learning_on_ ? params_.scale_on : params_.scale_off).standardise(td) : td;
@@ -159,8 +161,7 @@ void LearningSwitch::save_state(facl::StateWriter& out) const {
   out.put(direction_);
   out.put(held_);
   detector_.save_state(out);
-  if (params_.input == SwitchInputKind::kOutcome || params_.input == SwitchInputKind::kOutcomeSpan)
-    outcomes_.save_state(out);
+  if (sees_outcome(params_.input)) outcomes_.save_state(out);
   if (params_.input == SwitchInputKind::kOutcomeSpan) learned_.save_state(out);
   if (params_.guard != SwitchGuard::kNone) {
     guarded_.save_state(out);
@@ -187,14 +188,38 @@ void LearningSwitch::load_state(facl::StateReader& in) {
   direction_ = in.get<double>();
   held_ = in.get<int>();
   detector_.load_state(in);
-  if (params_.input == SwitchInputKind::kOutcome || params_.input == SwitchInputKind::kOutcomeSpan)
-    outcomes_.load_state(in);
+  if (sees_outcome(params_.input)) outcomes_.load_state(in);
   if (params_.input == SwitchInputKind::kOutcomeSpan) learned_.load_state(in);
   if (params_.guard != SwitchGuard::kNone) {
     guarded_.load_state(in);
     engaged_ = in.get<bool>();
   }
   policy_.rules().fire(state_, firing_);  // firing_ is always that of state_
+}
+
+std::optional<bool> LearningSwitch::guard_decision() {
+  if (params_.guard == SwitchGuard::kNone) return std::nullopt;
+  const double success = guarded_.success_ratio();  // 1 before the first episode
+  const bool floor = success < 1.0 - params_.normal_failure - params_.guard_margin;
+  if (floor) engaged_ = true;
+  switch (params_.guard) {
+    case SwitchGuard::kNone: break;
+    case SwitchGuard::kFloor:
+      if (floor) return true;
+      break;
+    case SwitchGuard::kFloorQuiet:
+      if (floor) return true;
+      if (success == 1.0) return false;
+      break;
+    case SwitchGuard::kFloorHold:
+      if (floor) return true;
+      if (!engaged_) return false;
+      break;
+    case SwitchGuard::kFloorVeto:
+      if (!floor) return false;
+      break;
+  }
+  return std::nullopt;
 }
 
 Decision LearningSwitch::decide() {
@@ -205,19 +230,11 @@ Decision LearningSwitch::decide() {
     direction_ = 0.0;
     return {true, u};
   }
-  if (params_.guard != SwitchGuard::kNone) {
-    const double success = guarded_.size() > 0 ? guarded_.success_ratio() : 1.0;
-    const bool floor = success < 1.0 - params_.normal_failure - params_.guard_margin;
-    const bool quiet = (params_.guard == SwitchGuard::kFloorQuiet && success == 1.0) ||
-                       (params_.guard == SwitchGuard::kFloorHold && !engaged_) ||
-                       (params_.guard == SwitchGuard::kFloorVeto && !floor);
-    if (floor) engaged_ = true;
-    if ((floor && params_.guard != SwitchGuard::kFloorVeto) || quiet) {
-      learning_on_ = floor;
-      direction_ = 0.0;
-      if (learning_on_) held_ = params_.min_on - 1;
-      return {learning_on_, u};
-    }
+  if (const std::optional<bool> forced = guard_decision()) {
+    learning_on_ = *forced;
+    direction_ = 0.0;
+    if (learning_on_) held_ = params_.min_on - 1;
+    return {learning_on_, u};
   }
   if (!training_) {
     learning_on_ = u > 0.0;

@@ -19,6 +19,7 @@
 //           on whatever the actor says, and carry no actor update (the critic still learns from them).
 // Deployed (not training) it acts greedily: k = [u > 0] under both rules, and nothing is updated.
 #include <array>
+#include <optional>
 #include <random>
 
 #include "facl/actor_critic.hpp"
@@ -37,10 +38,11 @@ enum class DecisionRule { kPaper, kBernoulli };
 // kOutcome: the failure ratio of the last episodes and the filtered TD std, which tells a loud LLP
 // that still succeeds from one that fails.
 // kOutcomeSpan: the failure ratio and the share of the last span_window episodes played learning
-// (the config sets 5 x outcome_window),
-// which tells a switch that has been learning for a while with the failures still there (learning
+// (the config sets 5 x outcome_window), which tells a switch that has been learning for a while with the failures still there (learning
 // does not help this LLP) from one that has just started.
 enum class SwitchInputKind { kLevel, kChange, kScaled, kOutcome, kOutcomeSpan };
+// The inputs whose first component is the failure ratio of the last outcome_window episodes.
+constexpr bool sees_outcome(SwitchInputKind k) { return k == SwitchInputKind::kOutcome || k == SwitchInputKind::kOutcomeSpan; }
 
 // What reward (18) is computed on: the raw TD statistics (scales a, d), or the standardised ones of
 // TdCalibration (scales scaled_a, scaled_d, in units of the calibrated spread). kAnomaly is kScaled, except
@@ -169,6 +171,8 @@ class LearningSwitch final : public SwitchPolicy {
 
  private:
   Decision decide();
+  // What switch.guard decides for the next episode (on or off), or nothing where the HLP decides.
+  std::optional<bool> guard_decision();
 
   facl::ActorCritic policy_;
   SwitchParams params_;
