@@ -461,6 +461,10 @@ class ExperimentRun {
     summary["agent_steps"] = played.agent_steps;
     summary["agent_steps_per_s"] = played.wall_seconds > 0 ? played.agent_steps / played.wall_seconds : 0.0;
     summary["agents"] = agents_summary(history, names_);
+    if (agents)
+      for (size_t a = 0; a < agents->size(); ++a)
+        if (const auto& r = (*agents)[a].review(); r.enabled())
+          summary["agents"][names_[a]]["learning_spans_reviewed"] = {{"kept", r.kept()}, {"undone", r.undone()}};
     summary["team"] = team_summary(history);
     summary["changes"] = change_summary(schedule, history, names_, episodes());
     if (agents) facl::write_policy_file(request_.out / "policies" / "llp.tdp", llp_file(*agents, names_, setup_.llp_kind()));
@@ -478,10 +482,12 @@ class ExperimentRun {
   int agent_count() const { return static_cast<int>(names_.size()); }
 
   // Greedy success ratio of the agents' current weights: learning off, `episodes` episodes in `env`,
-  // start positions from their own stream, so that training is not disturbed.
-  double greedy_success(std::vector<controllers::LlpAgent>& agents, const plant::Environment& env, int episodes,
+  // start positions from their own stream, played by copies so that training is not disturbed (the
+  // agents' span reviews never see these episodes).
+  double greedy_success(const std::vector<controllers::LlpAgent>& agents, const plant::Environment& env, int episodes,
                         const std::string& stream) {
-    InProcessAgents port(agents, game_.observation_size());
+    std::vector<controllers::LlpAgent> copies = agents;
+    InProcessAgents port(copies, game_.observation_size());
     InProcessSwitches off = fixed_switches(agent_count(), false, switch_params_from(config_));
     const auto fixed = plant::EnvironmentSchedule::fixed(env, {});
     plant::EpisodeDriver driver(game_, fixed, port, off, facl::stream_seed(seed_, stream));
@@ -520,10 +526,8 @@ class ExperimentRun {
     };
     after_episode_done_ = [&] {
       if (best.empty()) return;
-      for (size_t a = 0; a < agents.size(); ++a) {
-        agents[a].policy().actor() = best[a].policy().actor();
-        agents[a].policy().critic() = best[a].policy().critic();
-      }
+      for (size_t a = 0; a < agents.size(); ++a)
+        agents[a].reset_weights(best[a].policy().actor(), best[a].policy().critic());
     };
     Extra extra;  // the best greedy policy so far, and the validations behind it
     extra.save = [&](facl::Checkpoint& c) {
@@ -726,10 +730,8 @@ class ExperimentRun {
       auto trained = pretrained;
       if (k > 0) {  // the pretrained weights, with this candidate's own exploration streams
         trained = make_agents(setup_, names_, seed);
-        for (size_t a = 0; a < trained.size(); ++a) {
-          trained[a].policy().actor() = pretrained[a].policy().actor();
-          trained[a].policy().critic() = pretrained[a].policy().critic();
-        }
+        for (size_t a = 0; a < trained.size(); ++a)
+          trained[a].reset_weights(pretrained[a].policy().actor(), pretrained[a].policy().critic());
       }
       std::vector<std::unique_ptr<LearningSwitch>> hlps;
       for (const auto& u : units)

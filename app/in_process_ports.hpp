@@ -33,10 +33,8 @@ class InProcessAgents final : public plant::AgentPort {
   void start_episode(const plant::EpisodeStart& start) override {
     if (start.environment_changed && !reset_sets_.empty()) {
       const size_t set = ++changes_ % reset_sets_.size();
-      for (size_t a = 0; a < agents_.size(); ++a) {
-        agents_[a].policy().actor() = reset_sets_[set][a].first;
-        agents_[a].policy().critic() = reset_sets_[set][a].second;
-      }
+      for (size_t a = 0; a < agents_.size(); ++a)
+        agents_[a].reset_weights(reset_sets_[set][a].first, reset_sets_[set][a].second);
       if (on_reset_) on_reset_(set);
     }
     for (size_t a = 0; a < agents_.size(); ++a) agents_[a].start_episode(start.learning[a] != 0);

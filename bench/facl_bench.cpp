@@ -114,7 +114,7 @@ void run_steps(benchmark::State& state, facl::RuleBase rules, const controllers:
     benchmark::DoNotOptimize(agent.observe(obs[i++ & mask], 0.01, msg::StepStatus::kRunning));
 }
 
-const controllers::LlpParams kHallwayLlp{{0.5, 0.3, 0.995}, 0.9, -2, 2};
+const controllers::LlpParams kHallwayLlp{{0.5, 0.3, 0.995}, 0.9, -2, 2, {}};
 
 // One full FACL step of a learning LLP agent: fuzzify the next state, V_t and V_t+1, the TD (7),
 // critic (8) and actor (4) updates, then the next action with exploration noise.
@@ -152,7 +152,7 @@ void BM_FaclStepLearningTerritory(benchmark::State& state) {
   std::uniform_real_distribution<double> angle(-pi, pi), distance(0, 14.142);
   std::vector<std::array<double, 4>> obs(1024);
   for (auto& o : obs) o = {angle(rng), distance(rng), angle(rng), distance(rng)};
-  run_steps(state, std::move(rules), {{0.1, 0.05, 0.7}, 0.5, -pi / 4, pi / 4}, true, obs);
+  run_steps(state, std::move(rules), {{0.1, 0.05, 0.7}, 0.5, -pi / 4, pi / 4, {}}, true, obs);
 }
 BENCHMARK(BM_FaclStepLearningTerritory);
 

@@ -112,6 +112,7 @@ int main(int argc, char** argv) {
     if (const auto exit_code = bin::run_node(controller, summary)) return *exit_code;
     std::filesystem::create_directories(policy_path.parent_path().empty() ? "." : policy_path.parent_path());
     facl::write_policy_file(policy_path, app::llp_file(agents, {served.agent}, setup.llp_kind()));
+    bin::print_span_review(command.tool, agents[0]);
     if (const auto dropped = controller.protocol().drops().total(); dropped > 0)
       std::fprintf(stderr, "%s: dropped %llu samples (%s)\n", command.tool, static_cast<unsigned long long>(dropped),
                    controller.protocol().drops().to_json().dump().c_str());

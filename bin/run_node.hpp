@@ -2,9 +2,11 @@
 // A node's life in its main: configure, run, and its status in OUT/nodes/<role>.json
 // (failed / interrupted / complete) whichever way run() ends. kExitSignal when a signal ended it,
 // nullopt when it completed (the caller then saves what it learned).
+#include <cstdio>
 #include <optional>
 
 #include "app/cli.hpp"
+#include "controllers/llp_agent.hpp"
 #include "deploy/node_result.hpp"
 
 namespace tdswitch::bin {
@@ -26,6 +28,13 @@ std::optional<int> run_node(Node& node, const Summary& summary) {
   node.shutdown();
   summary("complete");
   return std::nullopt;
+}
+
+// A controller's last word on its LLP's learning spans, when the span review is on.
+inline void print_span_review(const char* tool, const controllers::LlpAgent& agent) {
+  if (const auto& r = agent.review(); r.enabled())
+    std::fprintf(stderr, "%s: learning spans reviewed: %lld kept, %lld undone\n", tool, static_cast<long long>(r.kept()),
+                 static_cast<long long>(r.undone()));
 }
 
 }  // namespace tdswitch::bin

@@ -19,12 +19,27 @@ LlpAgent::LlpAgent(facl::RuleBase rules, const LlpParams& params, facl::Rng rng)
       sigma_(params.sigma),
       action_min_(params.action_min),
       action_max_(params.action_max),
-      rng_(rng) {
+      rng_(rng),
+      review_(params.review) {
   if (!(params.sigma >= 0.0)) throw std::invalid_argument("LLP: exploration sigma must be >= 0");
 }
 
 void LlpAgent::start_episode(bool learning) {
+  switch (review_.start(learning)) {
+    case SpanReview::Verdict::kSnapshot:
+      span_actor_ = policy_.actor();
+      span_critic_ = policy_.critic();
+      break;
+    case SpanReview::Verdict::kUndo:
+      policy_.actor() = span_actor_;
+      policy_.critic() = span_critic_;
+      break;
+    case SpanReview::Verdict::kNone:
+    case SpanReview::Verdict::kKeep:
+      break;
+  }
   learning_ = learning;
+  return_ = 0.0;
   td_.clear();
 }
 
@@ -38,7 +53,11 @@ double LlpAgent::observe(std::span<const double> observation, double reward, msg
     last_td_ = delta;
     td_.add(delta);
     if (learning_) policy_.update(now, delta, executed_ - greedy_);
-    if (msg::episode_over(status)) return 0.0;
+    return_ += reward;
+    if (msg::episode_over(status)) {
+      review_.finish(learning_, return_);
+      return 0.0;
+    }
   }
   now_ = next;
   greedy_ = policy_.action(firing_[now_]);
@@ -48,14 +67,30 @@ double LlpAgent::observe(std::span<const double> observation, double reward, msg
   return executed_;
 }
 
+void LlpAgent::reset_weights(const Eigen::VectorXd& actor, const Eigen::VectorXd& critic) {
+  policy_.actor() = actor;
+  policy_.critic() = critic;
+  review_.forget();
+}
+
 void LlpAgent::save_state(facl::StateWriter& out) const {
   policy_.save_weights(out);
   out.put_rng(rng_);
+  review_.save_state(out);
+  if (review_.pending()) {
+    out.put_vector(span_actor_);
+    out.put_vector(span_critic_);
+  }
 }
 
 void LlpAgent::load_state(facl::StateReader& in) {
   policy_.load_weights(in);
   in.get_rng(rng_);
+  review_.load_state(in);
+  if (review_.pending()) {
+    span_actor_ = in.get_vector(policy_.actor().size());
+    span_critic_ = in.get_vector(policy_.critic().size());
+  }
 }
 
 }  // namespace tdswitch::controllers

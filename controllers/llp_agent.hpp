@@ -9,6 +9,7 @@
 #include <random>
 #include <span>
 
+#include "controllers/span_review.hpp"
 #include "facl/actor_critic.hpp"
 #include "facl/checkpoint.hpp"
 #include "facl/normal.hpp"
@@ -23,12 +24,14 @@ struct LlpParams {
   double sigma = 0.9;  // exploration noise
   double action_min = -1.0;
   double action_max = 1.0;
+  SpanReviewParams review;  // undo a learning span that lowered the greedy return (off by default)
 };
 
 class LlpAgent final {
  public:
   LlpAgent(facl::RuleBase rules, const LlpParams& params, facl::Rng rng);
 
+  // Before each episode; with the span review on, this is where a failed span is undone.
   void start_episode(bool learning);
   // One step of the control loop: `observation` was reached with `reward` (ignored when `status`
   // is kFirst). Computes the TD of that transition, learns if on, and returns the next action
@@ -39,12 +42,17 @@ class LlpAgent final {
   bool learning() const { return learning_; }
   double action_min() const { return action_min_; }  // the actor's weights stay within [min, max]
   double action_max() const { return action_max_; }
+  const SpanReview& review() const { return review_; }
+
+  // Weights from outside (switch training's reset to the pretrained LLP): the span review starts over.
+  void reset_weights(const Eigen::VectorXd& actor, const Eigen::VectorXd& critic);
 
   facl::ActorCritic& policy() { return policy_; }
   const facl::ActorCritic& policy() const { return policy_; }
 
-  // Between episodes: the actor, the critic and the exploration stream are all that carries over
-  // (the TD statistics and the firing buffers restart with every episode).
+  // Between episodes: the actor, the critic, the exploration stream and the span review (with the
+  // weights it may restore) are all that carries over (the TD statistics and the firing buffers
+  // restart with every episode).
   void save_state(facl::StateWriter& out) const;
   void load_state(facl::StateReader& in);
 
@@ -62,6 +70,10 @@ class LlpAgent final {
   double executed_ = 0.0;  // u' at that state
   double last_td_ = 0.0;
   facl::TdStats td_;
+  double return_ = 0.0;  // of the episode in play
+  SpanReview review_;
+  Eigen::VectorXd span_actor_;  // the weights when the span under review began
+  Eigen::VectorXd span_critic_;
 };
 
 }  // namespace tdswitch::controllers

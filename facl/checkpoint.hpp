@@ -21,7 +21,7 @@
 
 namespace tdswitch::facl {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: the LLP span review
 
 class CheckpointError : public std::runtime_error {
  public:

@@ -1,0 +1,91 @@
+#include "controllers/span_review.hpp"
+
+#include <numeric>
+#include <stdexcept>
+#include <vector>
+
+namespace tdswitch::controllers {
+
+SpanReview::SpanReview(const SpanReviewParams& params) : params_(params) {
+  if (params.before < 1) throw std::invalid_argument("LLP span review: 'before' must be >= 1 episode");
+  if (params.after < 0) throw std::invalid_argument("LLP span review: 'after' must be >= 0 episodes");
+  if (!(params.margin >= 0.0)) throw std::invalid_argument("LLP span review: the margin must be >= 0");
+}
+
+double SpanReview::mean(const std::deque<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+SpanReview::Verdict SpanReview::start(bool learning) {
+  if (!enabled()) return Verdict::kNone;
+  if (learning) {
+    if (pending_) {  // learning again before the verdict: one longer span
+      after_sum_ = 0.0;
+      after_count_ = 0;
+      return Verdict::kNone;
+    }
+    if (static_cast<int>(recent_.size()) < params_.before) return Verdict::kNone;
+    pending_ = true;
+    at_start_ = recent_;
+    after_sum_ = 0.0;
+    after_count_ = 0;
+    return Verdict::kSnapshot;
+  }
+  if (!pending_ || after_count_ < params_.after) return Verdict::kNone;
+  pending_ = false;
+  if (after_sum_ / after_count_ < mean(at_start_) - params_.margin) {
+    recent_ = at_start_;  // the returns of the weights restored
+    ++undone_;
+    return Verdict::kUndo;
+  }
+  ++kept_;
+  return Verdict::kKeep;
+}
+
+void SpanReview::finish(bool learned, double episode_return) {
+  if (!enabled() || learned) return;
+  recent_.push_back(episode_return);
+  if (static_cast<int>(recent_.size()) > params_.before) recent_.pop_front();
+  if (pending_) {
+    after_sum_ += episode_return;
+    ++after_count_;
+  }
+}
+
+void SpanReview::forget() {
+  recent_.clear();
+  at_start_.clear();
+  pending_ = false;
+  after_sum_ = 0.0;
+  after_count_ = 0;
+}
+
+void SpanReview::save_state(facl::StateWriter& out) const {
+  out.put_doubles(std::vector<double>(recent_.begin(), recent_.end()));
+  out.put_doubles(std::vector<double>(at_start_.begin(), at_start_.end()));
+  out.put<std::uint8_t>(pending_ ? 1 : 0);
+  out.put(after_sum_);
+  out.put<std::int32_t>(after_count_);
+  out.put(kept_);
+  out.put(undone_);
+}
+
+void SpanReview::load_state(facl::StateReader& in) {
+  auto ring = [&](const char* what, int keeps) {
+    const std::vector<double> v = in.get_doubles();
+    if (static_cast<int>(v.size()) > keeps) in.fail(std::string("span review: more ") + what + " returns than it keeps");
+    return std::deque<double>(v.begin(), v.end());
+  };
+  recent_ = ring("recent", params_.before);
+  at_start_ = ring("span-start", params_.before);
+  pending_ = in.get<std::uint8_t>() != 0;
+  after_sum_ = in.get<double>();
+  after_count_ = in.get<std::int32_t>();
+  kept_ = in.get<std::int64_t>();
+  undone_ = in.get<std::int64_t>();
+  if (after_count_ < 0 || kept_ < 0 || undone_ < 0) in.fail("span review: a negative count");
+  if (pending_ && static_cast<int>(at_start_.size()) != params_.before)
+    in.fail("span review: a pending span without its level");
+}
+
+}  // namespace tdswitch::controllers

@@ -1,0 +1,66 @@
+#pragma once
+// Undoes a learning span that left the LLP worse than it was before the span.
+//
+// Whatever switch decides when the LLP learns, it cannot see in advance whether a span of learning
+// will help: on some LLPs learning where the agent still succeeds breaks it (issue 24's collapses).
+// The review judges each span afterwards, on the agent's own greedy return: the mean over the
+// `after` greedy episodes that follow the span against the mean over the `before` greedy episodes
+// that preceded it. A span whose after-mean falls more than `margin` below the before-mean is
+// undone: the agent goes back to the weights it had when the span began. Learning again before the
+// verdict makes one longer span. A span with fewer than `before` greedy episodes behind it is not
+// reviewed (there is no level to hold). `after` = 0 keeps every span.
+//
+// Only greedy episodes judge: a learning episode's return says as much about its exploration noise
+// as about the weights (holding a span's learning episodes to the level too, tried, undid spans
+// that were adapting, over and over: docs/results/outcome-switch.md, fourth round).
+//
+// Pure bookkeeping on returns: the agent owns the weights and acts on the verdicts.
+#include <cstdint>
+#include <deque>
+
+#include "facl/checkpoint.hpp"
+
+namespace tdswitch::controllers {
+
+struct SpanReviewParams {
+  int before = 10;      // greedy episodes before a span: the level it must hold
+  int after = 0;        // greedy episodes after it that judge it; 0: no review
+  double margin = 1.5;  // return units the after-mean may fall below the before-mean
+};
+
+class SpanReview final {
+ public:
+  enum class Verdict { kNone, kSnapshot, kKeep, kUndo };
+
+  explicit SpanReview(const SpanReviewParams& params);
+
+  bool enabled() const { return params_.after > 0; }
+  // At the start of every episode, whether the agent learns in it. kSnapshot: a reviewed span
+  // begins, save the weights; kUndo: the last span failed its review, restore them.
+  Verdict start(bool learning);
+  // At the end of every episode: whether the agent learned in it, and its return.
+  void finish(bool learned, double episode_return);
+  // New weights from outside (a reset): the level and any pending span no longer apply.
+  void forget();
+
+  std::int64_t kept() const { return kept_; }
+  std::int64_t undone() const { return undone_; }
+  bool pending() const { return pending_; }
+
+  void save_state(facl::StateWriter& out) const;
+  void load_state(facl::StateReader& in);
+
+ private:
+  static double mean(const std::deque<double>& v);
+
+  SpanReviewParams params_;
+  std::deque<double> recent_;    // the last `before` greedy returns
+  std::deque<double> at_start_;  // recent_ when the pending span began: restored with the weights
+  bool pending_ = false;         // a span began and has no verdict yet
+  double after_sum_ = 0.0;
+  int after_count_ = 0;
+  std::int64_t kept_ = 0;
+  std::int64_t undone_ = 0;
+};
+
+}  // namespace tdswitch::controllers

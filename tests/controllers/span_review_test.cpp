@@ -1,0 +1,146 @@
+// SpanReview and the LLP agent's use of it: a learning span that lowers the greedy return is undone
+// (the weights of its start come back, exactly), one that holds the level is kept, a span restarted
+// before its verdict is one span, and the review's state survives a checkpoint.
+#include "controllers/span_review.hpp"
+
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "controllers/llp_agent.hpp"
+
+namespace tdswitch::controllers {
+namespace {
+
+using Verdict = SpanReview::Verdict;
+
+// Plays `returns` greedy episodes.
+void greedy(SpanReview& r, const std::vector<double>& returns) {
+  for (double g : returns) {
+    EXPECT_EQ(r.start(false), Verdict::kNone);
+    r.finish(false, g);
+  }
+}
+
+TEST(SpanReview, UndoesASpanWhoseAfterMeanFallsBelowTheLevelByMoreThanTheMargin) {
+  SpanReview r({3, 2, 1.0});
+  greedy(r, {9, 15, 15, 15});  // the level: the last 3, 15
+  EXPECT_EQ(r.start(true), Verdict::kSnapshot);
+  r.finish(true, 0);  // learning episodes are not judged
+  EXPECT_EQ(r.start(false), Verdict::kNone);
+  r.finish(false, 15);
+  EXPECT_EQ(r.start(false), Verdict::kNone);
+  r.finish(false, 12.9);  // after-mean 13.95 < 15 - 1
+  EXPECT_EQ(r.start(false), Verdict::kUndo);
+  EXPECT_EQ(r.undone(), 1);
+  EXPECT_FALSE(r.pending());
+  // The level of the weights restored is theirs (15), not the undone span's.
+  r.finish(false, 15);
+  EXPECT_EQ(r.start(true), Verdict::kSnapshot);
+  r.finish(true, 0);
+  greedy(r, {14.5});
+  EXPECT_EQ(r.start(false), Verdict::kNone);
+  r.finish(false, 14.1);  // after-mean 14.3 >= 14: kept
+  EXPECT_EQ(r.start(false), Verdict::kKeep);
+  EXPECT_EQ(r.kept(), 1);
+}
+
+TEST(SpanReview, LearningAgainBeforeTheVerdictIsOneSpanJudgedAfterItsEnd) {
+  SpanReview r({2, 2, 0.0});
+  greedy(r, {3, 3});
+  EXPECT_EQ(r.start(true), Verdict::kSnapshot);
+  r.finish(true, 0);
+  EXPECT_EQ(r.start(false), Verdict::kNone);
+  r.finish(false, 0);                         // one greedy episode, then learning again
+  EXPECT_EQ(r.start(true), Verdict::kNone);  // no new snapshot: the first span's weights stay
+  r.finish(true, 0);
+  greedy(r, {4});
+  EXPECT_EQ(r.start(false), Verdict::kNone);
+  r.finish(false, 4);  // two greedy episodes after the end: 4 >= 3
+  EXPECT_EQ(r.start(false), Verdict::kKeep);
+}
+
+TEST(SpanReview, NoReviewWithoutALevelOrWhenOff) {
+  SpanReview r({3, 2, 1.0});
+  greedy(r, {15, 15});                       // two of the three episodes the level needs
+  EXPECT_EQ(r.start(true), Verdict::kNone);  // not reviewed
+  r.finish(true, 0);
+  EXPECT_FALSE(r.pending());
+  SpanReview off({3, 0, 1.0});
+  EXPECT_FALSE(off.enabled());
+  greedy(off, {15, 15, 15});
+  EXPECT_EQ(off.start(true), Verdict::kNone);
+  EXPECT_THROW(SpanReview({0, 2, 1.0}), std::invalid_argument);
+  EXPECT_THROW(SpanReview({3, -1, 1.0}), std::invalid_argument);
+  EXPECT_THROW(SpanReview({3, 2, -1.0}), std::invalid_argument);
+}
+
+// One input, 2 MFs on [0, 1]. An episode: first observation at 0, a terminal one at 1 with `reward`.
+LlpAgent two_rule_agent(int after) {
+  LlpParams p;
+  p.learning = {0.5, 0.5, 0.9};
+  p.sigma = 0.3;
+  p.action_min = -1.0;
+  p.action_max = 1.0;
+  p.review = {2, after, 0.5};
+  return LlpAgent(facl::RuleBase({facl::FuzzyPartition(0.0, 1.0, 2)}), p, facl::Rng(3));
+}
+
+void play(LlpAgent& a, bool learning, double reward) {
+  a.start_episode(learning);
+  const double first[] = {0.0}, last[] = {1.0};
+  a.observe(first, 0.0, msg::StepStatus::kFirst);
+  a.observe(last, reward, msg::StepStatus::kTerminal);
+}
+
+TEST(SpanReview, TheAgentRestoresTheWeightsOfTheSpansStartExactly) {
+  LlpAgent a = two_rule_agent(2);
+  play(a, false, 1.0);
+  play(a, false, 1.0);  // level 1
+  const Eigen::VectorXd actor = a.policy().actor(), critic = a.policy().critic();
+  play(a, true, 5.0);
+  play(a, true, 5.0);
+  ASSERT_NE(a.policy().critic(), critic);  // the span learned
+  const Eigen::VectorXd learned_critic = a.policy().critic();
+  play(a, false, 0.0);
+  play(a, false, 0.0);  // after-mean 0 < 1 - 0.5
+  a.start_episode(false);
+  EXPECT_EQ(a.review().undone(), 1);
+  EXPECT_EQ(a.policy().actor(), actor);
+  EXPECT_EQ(a.policy().critic(), critic);
+
+  // The same span judged on better returns is kept, weights and all.
+  LlpAgent b = two_rule_agent(2);
+  play(b, false, 1.0);
+  play(b, false, 1.0);
+  play(b, true, 5.0);
+  play(b, true, 5.0);
+  play(b, false, 1.0);
+  play(b, false, 0.6);  // 0.8 >= 0.5
+  b.start_episode(false);
+  EXPECT_EQ(b.review().kept(), 1);
+  EXPECT_EQ(b.policy().critic(), learned_critic);
+}
+
+TEST(SpanReview, APendingSpanSurvivesACheckpoint) {
+  LlpAgent a = two_rule_agent(2), resumed = two_rule_agent(2);
+  play(a, false, 1.0);
+  play(a, false, 1.0);
+  const Eigen::VectorXd critic = a.policy().critic();
+  play(a, true, 5.0);
+  play(a, false, 0.0);  // pending: one of the two greedy episodes after the span
+  facl::StateWriter w;
+  a.save_state(w);
+  facl::StateReader in(w.bytes(), "test");
+  resumed.load_state(in);
+  in.expect_end();
+  for (LlpAgent* x : {&a, &resumed}) {
+    play(*x, false, 0.0);
+    x->start_episode(false);
+    EXPECT_EQ(x->review().undone(), 1);
+    EXPECT_EQ(x->policy().critic(), critic);
+  }
+}
+
+}  // namespace
+}  // namespace tdswitch::controllers
