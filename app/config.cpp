@@ -201,6 +201,7 @@ const std::vector<KeySpec>& config_schema() {
       integer_key("llp.review_after", 0, 0, 1e6, "greedy episodes after a learning span that judge it; 0: no review"),
       integer_key("llp.review_before", 10, 1, 1e6, "greedy episodes before a span: the mean return it must hold"),
       real_key("llp.review_margin", 1.5, 0, kBig, "a span is undone when its after-mean return is this far below"),
+      bool_key("llp.review_during", false, "also undo a span that goes on, when its last learning returns fall below its first"),
       // The territory (SPEC section 3).
       real_key("territory.field", 10, 0, 1000, "the field is [0, field]^2", true),
       real_key("territory.dt", 0.1, 0, 1, "integration step, s (paper)", true),

@@ -10,9 +10,12 @@
 // verdict makes one longer span. A span with fewer than `before` greedy episodes behind it is not
 // reviewed (there is no level to hold). `after` = 0 keeps every span.
 //
-// Only greedy episodes judge: a learning episode's return says as much about its exploration noise
-// as about the weights (holding a span's learning episodes to the level too, tried, undid spans
-// that were adapting, over and over: docs/results/outcome-switch.md, fourth round).
+// A learning episode's return says as much about its exploration noise as about the weights, so it
+// is never held to the greedy level (tried: spans that were adapting were undone over and over,
+// docs/results/outcome-switch.md, fourth round). With `during`, a span that goes on is compared with
+// itself instead: the mean return of its last `after` learning episodes against that of its first
+// `after`, both exploring. Fallen by more than `margin`, the weights of the span's start come back
+// and learning goes on from them (a span that never ends can otherwise never be judged).
 //
 // Pure bookkeeping on returns: the agent owns the weights and acts on the verdicts.
 #include <cstdint>
@@ -26,6 +29,7 @@ struct SpanReviewParams {
   int before = 10;      // greedy episodes before a span: the level it must hold
   int after = 0;        // greedy episodes after it that judge it; 0: no review
   double margin = 1.5;  // return units the after-mean may fall below the before-mean
+  bool during = false;  // also judge a span that goes on: its last learning episodes against its first
 };
 
 class SpanReview final {
@@ -56,6 +60,8 @@ class SpanReview final {
   SpanReviewParams params_;
   std::deque<double> recent_;    // the last `before` greedy returns
   std::deque<double> at_start_;  // recent_ when the pending span began: restored with the weights
+  std::deque<double> first_learning_;  // `during`: the pending span's first `after` learning returns ...
+  std::deque<double> last_learning_;   // ... and its last `after` after those
   bool pending_ = false;         // a span began and has no verdict yet
   double after_sum_ = 0.0;
   int after_count_ = 0;

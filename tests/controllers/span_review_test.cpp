@@ -60,6 +60,35 @@ TEST(SpanReview, LearningAgainBeforeTheVerdictIsOneSpanJudgedAfterItsEnd) {
   EXPECT_EQ(r.start(false), Verdict::kKeep);
 }
 
+TEST(SpanReview, DuringASpanItsLastLearningEpisodesAreHeldToItsFirst) {
+  SpanReview r({2, 2, 1.0, true});
+  greedy(r, {15, 15});
+  EXPECT_EQ(r.start(true), Verdict::kSnapshot);
+  // Learning episodes explore: far below the greedy level 15, and that alone undoes nothing.
+  for (double g : {8.0, 6.0, 7.5, 7.0}) {
+    r.finish(true, g);
+    EXPECT_EQ(r.start(true), Verdict::kNone);  // first 7, then last 7.25: not below 7 - 1
+  }
+  r.finish(true, 5.0);                       // last two 7, 5 -> 6, not below 6
+  EXPECT_EQ(r.start(true), Verdict::kNone);
+  r.finish(true, 4.9);                       // last two 5, 4.9 -> 4.95 < 6
+  EXPECT_EQ(r.start(true), Verdict::kUndo);  // back to the start; the span goes on
+  EXPECT_TRUE(r.pending());
+  EXPECT_EQ(r.undone(), 1);
+  for (double g : {2.0, 2.0, 2.0}) {  // measured afresh: its first two are now 2, 2
+    r.finish(true, g);
+    EXPECT_EQ(r.start(true), Verdict::kNone);
+  }
+  // Without `during`, the same episodes undo nothing while the span lasts.
+  SpanReview plain({2, 2, 1.0, false});
+  greedy(plain, {15, 15});
+  EXPECT_EQ(plain.start(true), Verdict::kSnapshot);
+  for (double g : {8.0, 6.0, 7.5, 7.0, 5.0, 4.9}) {
+    plain.finish(true, g);
+    EXPECT_EQ(plain.start(true), Verdict::kNone);
+  }
+}
+
 TEST(SpanReview, NoReviewWithoutALevelOrWhenOff) {
   SpanReview r({3, 2, 1.0});
   greedy(r, {15, 15});                       // two of the three episodes the level needs
