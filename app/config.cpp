@@ -198,10 +198,12 @@ const std::vector<KeySpec>& config_schema() {
       territory(real_key("llp.sigma", 0.9, 0, 100, "LLP exploration noise (paper; territory 0.5)"), "0.5"),
       territory(real_key("llp.gamma", 0.995, 0, 1, "LLP discount (paper; territory 0.7)"), "0.7"),
       // The span review (controllers/span_review.hpp; ours): undo a learning span that lowered the return.
-      integer_key("llp.review_after", 0, 0, 1e6, "greedy episodes after a learning span that judge it; 0: no review"),
+      territory(integer_key("llp.review_after", 20, 0, 1e6,
+                            "greedy episodes after a learning span that judge it; 0: no review (territory 0)"),
+                "0"),
       integer_key("llp.review_before", 10, 1, 1e6, "greedy episodes before a span: the mean return it must hold"),
       real_key("llp.review_margin", 1.5, 0, kBig, "a span is undone when its after-mean return is this far below"),
-      bool_key("llp.review_during", false, "also undo a span that goes on, when its last learning returns fall below its first"),
+      bool_key("llp.review_during", true, "also undo a span that goes on, when its last learning returns fall below its first"),
       // The territory (SPEC section 3).
       real_key("territory.field", 10, 0, 1000, "the field is [0, field]^2", true),
       real_key("territory.dt", 0.1, 0, 1, "integration step, s (paper)", true),

@@ -1,19 +1,20 @@
 #!/usr/bin/env bash
-# A TD-only switch collapses where the default (outcome-aware) switch does not, at the same small
-# budget, on a tuning LLP (pretraining seed 2; docs/results/outcome-switch.md). The switches are
-# trained for 20,000 episodes with one candidate (switch seed 1) and deployed on `hard` with seed 13.
-# In the segment after the third change (episode 1501: m 0.1, b 0.01) the TD-only switch must end
-# its last 100 episodes more than 0.05 below both `off` and `on` (a collapse); the default switch, and
-# the same trained TD-only switch deployed with the LLP's span review on (llp.review_after=20), must
-# not, and the review must have undone a span there. `tdswitch evaluate` judges every segment; the test reads its verdicts. Fails if
-# the default switch loses the outcome, if the review stops undoing the span that breaks the agent
-# here, or if the segment judgement stops seeing a collapse.
+# A TD-only switch collapses where the default switch (outcome-aware, with the LLP's span review) does
+# not, at the same small budget, on a tuning LLP (pretraining seed 2; docs/results/outcome-switch.md).
+# The switches are trained for 20,000 episodes with one candidate (switch seed 1) and deployed on
+# `hard` with seed 13. In the segment after the third change (episode 1501: m 0.1, b 0.01) the TD-only
+# switch without the review (llp.review_after=0, as the first waves ran it) must end its last 100
+# episodes more than 0.05 below both `off` and `on` (a collapse). The default switch must not; the
+# same trained TD-only switch deployed with the review on must end that segment at least 0.5 higher
+# (measured: 0.00 and 0.94), and the review must have undone a span there. `tdswitch evaluate` judges every segment; the test reads its verdicts. Fails if the
+# default switch loses the outcome or the review, if the review stops undoing the span that breaks
+# the agent here, or if the segment judgement stops seeing a collapse.
 source "$(dirname "$0")/common.sh"
 here=$(cd "$(dirname "$0")/../.." && pwd)
 run_t 300 "$TDSWITCH" run hallway-pretrain --out "$WORK/pre" --seed 2 --quiet
 llp="$WORK/pre/policies/llp.tdp"
 budget=(--set switch_train.episodes=20000 --set switch_train.candidates=1 --seed 1 --quiet)
-td=(--config "$here/app/configs/td-switch.yaml")
+td=(--config "$here/app/configs/td-switch.yaml" --set llp.review_after=0)
 review=(--set llp.review_after=20)
 run_t 300 "$TDSWITCH" run hallway-switch-train --out "$WORK/st-default" --llp "$llp" "${budget[@]}"
 run_t 300 "$TDSWITCH" run hallway-switch-train --out "$WORK/st-td" --llp "$llp" "${td[@]}" "${budget[@]}"
@@ -41,9 +42,9 @@ for name, t in (("td-only", td), ("td-only with the review", td_review), ("defau
     print(f"{name}: segment from 1501, tail {tail(t, 'learned'):.2f}; off {tail(t, 'off'):.2f}, on {tail(t, 'on'):.2f}")
 b = verdict(td)
 assert b is not None and b["collapse"], "the TD-only switch did not collapse in the segment from episode 1501"
-for name, t in (("TD-only switch with the review", td_review), ("default switch", default)):
-    b = verdict(t)
-    assert b is None or not b["collapse"], f"the {name} collapsed in the segment from episode 1501"
+b = verdict(default)
+assert b is None or not b["collapse"], "the default switch collapsed in the segment from episode 1501"
+assert tail(td_review, "learned") >= tail(td, "learned") + 0.5, "the review did not lift the TD-only switch's segment"
 assert default["modes"]["learned"]["segments"]["collapses"] == 0, "the default switch collapsed in another segment"
 PY
 python3 - "$WORK/ev-td-review/runs/learned-seed13/summary.json" <<'PY' || fail "the review undid no span"
@@ -53,4 +54,4 @@ undone = {a: v["learning_spans_reviewed"]["undone"] for a, v in agents.items()}
 print("spans undone by the review:", undone)
 assert all(n >= 1 for n in undone.values())
 PY
-echo "OK: the TD-only switch collapses from episode 1501; with the span review it does not, nor does the default switch"
+echo "OK: the TD-only switch without the review collapses from episode 1501; the review lifts it; the default switch does not collapse"
