@@ -23,9 +23,10 @@ SpanReview::Verdict SpanReview::start(bool learning) {
       after_sum_ = 0.0;
       after_count_ = 0;
       if (!params_.during || static_cast<int>(last_learning_.size()) < params_.after ||
-          mean(last_learning_) >= mean(first_learning_) - params_.margin)
+          mean(last_learning_) >= first_sum_ / first_count_ - params_.margin)
         return Verdict::kNone;
-      first_learning_.clear();  // back to the span's start; the span goes on from there
+      first_sum_ = 0.0;  // back to the span's start; the span goes on from there
+      first_count_ = 0;
       last_learning_.clear();
       recent_ = at_start_;
       ++undone_;
@@ -34,7 +35,8 @@ SpanReview::Verdict SpanReview::start(bool learning) {
     if (static_cast<int>(recent_.size()) < params_.before) return Verdict::kNone;
     pending_ = true;
     at_start_ = recent_;
-    first_learning_.clear();
+    first_sum_ = 0.0;
+    first_count_ = 0;
     last_learning_.clear();
     after_sum_ = 0.0;
     after_count_ = 0;
@@ -55,8 +57,9 @@ void SpanReview::finish(bool learned, double episode_return) {
   if (!enabled()) return;
   if (learned) {
     if (!pending_ || !params_.during) return;
-    if (static_cast<int>(first_learning_.size()) < params_.after) {
-      first_learning_.push_back(episode_return);
+    if (first_count_ < params_.after) {
+      first_sum_ += episode_return;
+      ++first_count_;
     } else {
       last_learning_.push_back(episode_return);
       if (static_cast<int>(last_learning_.size()) > params_.after) last_learning_.pop_front();
@@ -74,7 +77,8 @@ void SpanReview::finish(bool learned, double episode_return) {
 void SpanReview::forget() {
   recent_.clear();
   at_start_.clear();
-  first_learning_.clear();
+  first_sum_ = 0.0;
+  first_count_ = 0;
   last_learning_.clear();
   pending_ = false;
   after_sum_ = 0.0;
@@ -84,7 +88,8 @@ void SpanReview::forget() {
 void SpanReview::save_state(facl::StateWriter& out) const {
   out.put_doubles(std::vector<double>(recent_.begin(), recent_.end()));
   out.put_doubles(std::vector<double>(at_start_.begin(), at_start_.end()));
-  out.put_doubles(std::vector<double>(first_learning_.begin(), first_learning_.end()));
+  out.put(first_sum_);
+  out.put<std::int32_t>(first_count_);
   out.put_doubles(std::vector<double>(last_learning_.begin(), last_learning_.end()));
   out.put<std::uint8_t>(pending_ ? 1 : 0);
   out.put(after_sum_);
@@ -101,7 +106,9 @@ void SpanReview::load_state(facl::StateReader& in) {
   };
   recent_ = ring("recent", params_.before);
   at_start_ = ring("span-start", params_.before);
-  first_learning_ = ring("first learning", params_.after);
+  first_sum_ = in.get<double>();
+  first_count_ = in.get<std::int32_t>();
+  if (first_count_ < 0 || first_count_ > params_.after) in.fail("span review: a bad count of first learning returns");
   last_learning_ = ring("last learning", params_.after);
   pending_ = in.get<std::uint8_t>() != 0;
   after_sum_ = in.get<double>();

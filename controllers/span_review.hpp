@@ -60,8 +60,9 @@ class SpanReview final {
   SpanReviewParams params_;
   std::deque<double> recent_;    // the last `before` greedy returns
   std::deque<double> at_start_;  // recent_ when the pending span began: restored with the weights
-  std::deque<double> first_learning_;  // `during`: the pending span's first `after` learning returns ...
-  std::deque<double> last_learning_;   // ... and its last `after` after those
+  double first_sum_ = 0.0;  // `during`: the sum of the pending span's first `after` learning returns ...
+  int first_count_ = 0;
+  std::deque<double> last_learning_;  // ... and its last `after` after those
   bool pending_ = false;         // a span began and has no verdict yet
   double after_sum_ = 0.0;
   int after_count_ = 0;
