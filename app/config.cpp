@@ -204,6 +204,8 @@ const std::vector<KeySpec>& config_schema() {
       integer_key("llp.review_before", 10, 1, 1e6, "greedy episodes before a span: the mean return it must hold"),
       real_key("llp.review_margin", 1.5, 0, kBig, "a span is undone when its after-mean return is this far below"),
       bool_key("llp.review_during", true, "also undo a span that goes on, when its last learning returns fall below its first"),
+      bool_key("llp.review_restart", false,
+               "a reviewed span learns from the deployed LLP's weights, not the current ones (undone: back to these)"),
       // The territory (SPEC section 3).
       real_key("territory.field", 10, 0, 1000, "the field is [0, field]^2", true),
       real_key("territory.dt", 0.1, 0, 1, "integration step, s (paper)", true),

@@ -25,10 +25,18 @@ LlpAgent::LlpAgent(facl::RuleBase rules, const LlpParams& params, facl::Rng rng)
 }
 
 void LlpAgent::start_episode(bool learning) {
+  if (review_.restarts() && anchor_actor_.size() == 0) {
+    anchor_actor_ = policy_.actor();
+    anchor_critic_ = policy_.critic();
+  }
   switch (review_.start(learning)) {
     case SpanReview::Verdict::kSnapshot:
       span_actor_ = policy_.actor();
       span_critic_ = policy_.critic();
+      if (review_.restarts()) {
+        policy_.actor() = anchor_actor_;
+        policy_.critic() = anchor_critic_;
+      }
       break;
     case SpanReview::Verdict::kUndo:
       policy_.actor() = span_actor_;
@@ -71,6 +79,10 @@ void LlpAgent::reset_weights(const Eigen::VectorXd& actor, const Eigen::VectorXd
   policy_.actor() = actor;
   policy_.critic() = critic;
   review_.forget();
+  if (review_.restarts()) {
+    anchor_actor_ = actor;
+    anchor_critic_ = critic;
+  }
 }
 
 void LlpAgent::save_state(facl::StateWriter& out) const {
@@ -81,6 +93,13 @@ void LlpAgent::save_state(facl::StateWriter& out) const {
     out.put_vector(span_actor_);
     out.put_vector(span_critic_);
   }
+  if (review_.restarts()) {
+    out.put<std::uint8_t>(anchor_actor_.size() ? 1 : 0);
+    if (anchor_actor_.size()) {
+      out.put_vector(anchor_actor_);
+      out.put_vector(anchor_critic_);
+    }
+  }
 }
 
 void LlpAgent::load_state(facl::StateReader& in) {
@@ -90,6 +109,14 @@ void LlpAgent::load_state(facl::StateReader& in) {
   if (review_.pending()) {
     span_actor_ = in.get_vector(policy_.actor().size());
     span_critic_ = in.get_vector(policy_.critic().size());
+  }
+  if (review_.restarts()) {
+    anchor_actor_.resize(0);
+    anchor_critic_.resize(0);
+    if (in.get<std::uint8_t>() != 0) {
+      anchor_actor_ = in.get_vector(policy_.actor().size());
+      anchor_critic_ = in.get_vector(policy_.critic().size());
+    }
   }
 }
 

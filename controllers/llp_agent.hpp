@@ -74,6 +74,8 @@ class LlpAgent final {
   SpanReview review_;
   Eigen::VectorXd span_actor_;  // the weights when the span under review began
   Eigen::VectorXd span_critic_;
+  Eigen::VectorXd anchor_actor_;  // review.restart: the weights of the first episode (or of the last
+  Eigen::VectorXd anchor_critic_;  // reset), from which every reviewed span learns
 };
 
 }  // namespace tdswitch::controllers

@@ -1,5 +1,6 @@
 #include "controllers/span_review.hpp"
 
+#include <algorithm>
 #include <numeric>
 #include <stdexcept>
 #include <vector>
@@ -16,15 +17,30 @@ double SpanReview::mean(const std::deque<double>& v) {
   return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
+double SpanReview::median(const std::deque<double>& v) {
+  std::vector<double> x(v.begin(), v.end());
+  const auto mid = x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2);
+  std::nth_element(x.begin(), mid, x.end());
+  if (x.size() % 2 == 1) return *mid;
+  return 0.5 * (*mid + *std::max_element(x.begin(), mid));
+}
+
+bool SpanReview::undo_while_learning() {
+  if (params_.restart && !restart_checked_ && first_count_ == params_.after) {
+    restart_checked_ = true;  // the first weights' own learning episodes, judged once, against the level
+    return first_sum_ / first_count_ < median(at_start_) - params_.margin;
+  }
+  return params_.during && static_cast<int>(last_learning_.size()) == params_.after &&
+         mean(last_learning_) < first_sum_ / first_count_ - params_.margin;
+}
+
 SpanReview::Verdict SpanReview::start(bool learning) {
   if (!enabled()) return Verdict::kNone;
   if (learning) {
     if (pending_) {  // learning again before the verdict: one longer span
       after_sum_ = 0.0;
       after_count_ = 0;
-      if (!params_.during || static_cast<int>(last_learning_.size()) < params_.after ||
-          mean(last_learning_) >= first_sum_ / first_count_ - params_.margin)
-        return Verdict::kNone;
+      if (!undo_while_learning()) return Verdict::kNone;
       first_sum_ = 0.0;  // back to the span's start; the span goes on from there
       first_count_ = 0;
       last_learning_.clear();
@@ -34,6 +50,7 @@ SpanReview::Verdict SpanReview::start(bool learning) {
     }
     if (static_cast<int>(recent_.size()) < params_.before) return Verdict::kNone;
     pending_ = true;
+    restart_checked_ = false;
     at_start_ = recent_;
     first_sum_ = 0.0;
     first_count_ = 0;
@@ -56,11 +73,11 @@ SpanReview::Verdict SpanReview::start(bool learning) {
 void SpanReview::finish(bool learned, double episode_return) {
   if (!enabled()) return;
   if (learned) {
-    if (!pending_ || !params_.during) return;
+    if (!pending_ || !(params_.during || params_.restart)) return;
     if (first_count_ < params_.after) {
       first_sum_ += episode_return;
       ++first_count_;
-    } else {
+    } else if (params_.during) {
       last_learning_.push_back(episode_return);
       if (static_cast<int>(last_learning_.size()) > params_.after) last_learning_.pop_front();
     }
@@ -81,6 +98,7 @@ void SpanReview::forget() {
   first_count_ = 0;
   last_learning_.clear();
   pending_ = false;
+  restart_checked_ = false;
   after_sum_ = 0.0;
   after_count_ = 0;
 }
@@ -92,6 +110,7 @@ void SpanReview::save_state(facl::StateWriter& out) const {
   out.put<std::int32_t>(first_count_);
   out.put_doubles(std::vector<double>(last_learning_.begin(), last_learning_.end()));
   out.put<std::uint8_t>(pending_ ? 1 : 0);
+  out.put<std::uint8_t>(restart_checked_ ? 1 : 0);
   out.put(after_sum_);
   out.put<std::int32_t>(after_count_);
   out.put(kept_);
@@ -111,6 +130,7 @@ void SpanReview::load_state(facl::StateReader& in) {
   if (first_count_ < 0 || first_count_ > params_.after) in.fail("span review: a bad count of first learning returns");
   last_learning_ = ring("last learning", params_.after);
   pending_ = in.get<std::uint8_t>() != 0;
+  restart_checked_ = in.get<std::uint8_t>() != 0;
   after_sum_ = in.get<double>();
   after_count_ = in.get<std::int32_t>();
   kept_ = in.get<std::int64_t>();

@@ -17,6 +17,13 @@
 // `after`, both exploring. Fallen by more than `margin`, the weights of the span's start come back
 // and learning goes on from them (a span that never ends can otherwise never be judged).
 //
+// With `restart`, a span does not go on from the current weights but from the agent's first ones
+// (the deployed LLP): weights that drifted through many small spans are not carried into the next.
+// Where the first weights fail, the span's first `after` learning episodes show it: if their mean
+// falls more than `margin` below the level (here the median of the `before` greedy returns, which
+// a failure or two that started the span does not drag down), the span goes back to the weights it
+// began with and learns on from those, as without `restart` (judged once per span).
+//
 // Pure bookkeeping on returns: the agent owns the weights and acts on the verdicts.
 #include <cstdint>
 #include <deque>
@@ -30,6 +37,7 @@ struct SpanReviewParams {
   int after = 0;        // greedy episodes after it that judge it; 0: no review
   double margin = 1.5;  // return units the after-mean may fall below the before-mean
   bool during = false;  // also judge a span that goes on: its last learning episodes against its first
+  bool restart = false;  // spans learn from the agent's first weights; their first learning episodes must hold the level
 };
 
 class SpanReview final {
@@ -39,6 +47,7 @@ class SpanReview final {
   explicit SpanReview(const SpanReviewParams& params);
 
   bool enabled() const { return params_.after > 0; }
+  bool restarts() const { return enabled() && params_.restart; }  // spans learn from the first weights
   // At the start of every episode, whether the agent learns in it. kSnapshot: a reviewed span
   // begins, save the weights; kUndo: the last span failed its review, restore them.
   Verdict start(bool learning);
@@ -56,6 +65,8 @@ class SpanReview final {
 
  private:
   static double mean(const std::deque<double>& v);
+  static double median(const std::deque<double>& v);
+  bool undo_while_learning();  // a pending span that goes on: back to its start weights now?
 
   SpanReviewParams params_;
   std::deque<double> recent_;    // the last `before` greedy returns
@@ -64,6 +75,7 @@ class SpanReview final {
   int first_count_ = 0;
   std::deque<double> last_learning_;  // ... and its last `after` after those
   bool pending_ = false;         // a span began and has no verdict yet
+  bool restart_checked_ = false;  // `restart`: the pending span's first learning episodes were judged
   double after_sum_ = 0.0;
   int after_count_ = 0;
   std::int64_t kept_ = 0;

@@ -105,13 +105,13 @@ TEST(SpanReview, NoReviewWithoutALevelOrWhenOff) {
 }
 
 // One input, 2 MFs on [0, 1]. An episode: first observation at 0, a terminal one at 1 with `reward`.
-LlpAgent two_rule_agent(int after) {
+LlpAgent two_rule_agent(int after, bool restart_from_anchor = false) {
   LlpParams p;
   p.learning = {0.5, 0.5, 0.9};
   p.sigma = 0.3;
   p.action_min = -1.0;
   p.action_max = 1.0;
-  p.review = {2, after, 0.5};
+  p.review = {2, after, 0.5, false, restart_from_anchor};
   return LlpAgent(facl::RuleBase({facl::FuzzyPartition(0.0, 1.0, 2)}), p, facl::Rng(3));
 }
 
@@ -149,6 +149,72 @@ TEST(SpanReview, TheAgentRestoresTheWeightsOfTheSpansStartExactly) {
   b.start_episode(false);
   EXPECT_EQ(b.review().kept(), 1);
   EXPECT_EQ(b.policy().critic(), learned_critic);
+}
+
+TEST(SpanReview, ARestartedSpanLearnsFromTheAnchorAndIsUndoneToTheWeightsBeforeIt) {
+  LlpAgent a = two_rule_agent(2, true);
+  const Eigen::VectorXd anchor = a.policy().critic();
+  play(a, false, 1.0);
+  play(a, true, 5.0);  // not reviewed (the level needs two greedy episodes): learns from the current weights
+  const Eigen::VectorXd drifted = a.policy().critic();
+  ASSERT_NE(drifted, anchor);
+  play(a, false, 1.0);
+  play(a, false, 1.0);  // level 1, with the drifted weights
+  a.start_episode(true);  // a reviewed span: back to the anchor before it learns
+  EXPECT_EQ(a.policy().critic(), anchor);
+  const double first[] = {0.0}, last[] = {1.0};
+  a.observe(first, 0.0, msg::StepStatus::kFirst);
+  a.observe(last, 5.0, msg::StepStatus::kTerminal);
+  play(a, false, 0.0);
+  play(a, false, 0.0);  // after-mean 0 < 1 - 0.5: undone, to the weights the span began with
+  a.start_episode(false);
+  EXPECT_EQ(a.review().undone(), 1);
+  EXPECT_EQ(a.policy().critic(), drifted);
+
+  // The anchor is part of the checkpoint: a resumed agent restarts from the same weights.
+  LlpAgent b = two_rule_agent(2, true), resumed = two_rule_agent(2, true);
+  play(b, false, 1.0);
+  const Eigen::VectorXd b_anchor = b.policy().critic();
+  play(b, true, 5.0);
+  facl::StateWriter w;
+  b.save_state(w);
+  resumed.reset_weights(Eigen::VectorXd::Zero(b.policy().actor().size()), Eigen::VectorXd::Zero(b_anchor.size()));
+  facl::StateReader in(w.bytes(), "test");
+  resumed.load_state(in);
+  in.expect_end();
+  for (LlpAgent* x : {&b, &resumed}) {
+    play(*x, false, 1.0);
+    play(*x, false, 1.0);
+    x->start_episode(true);
+    EXPECT_EQ(x->policy().critic(), b_anchor);
+  }
+}
+
+TEST(SpanReview, ARestartedSpanWhoseFirstLearningEpisodesFallBelowTheLevelGoesOnFromItsStartWeights) {
+  for (const double first_returns : {0.0, 1.0}) {
+    LlpAgent a = two_rule_agent(2, true);
+    play(a, false, 1.0);
+    play(a, true, 5.0);  // not reviewed: drifts from the anchor
+    const Eigen::VectorXd drifted = a.policy().critic();
+    play(a, false, 1.0);
+    play(a, false, 1.0);  // level 1
+    play(a, true, first_returns);  // from the anchor
+    play(a, true, first_returns);
+    a.start_episode(true);
+    if (first_returns == 0.0) {  // 0 < 1 - 0.5: back to the drifted weights, learning goes on
+      EXPECT_EQ(a.review().undone(), 1);
+      EXPECT_EQ(a.policy().critic(), drifted);
+    } else {  // 1 >= 0.5: the anchor's span goes on
+      EXPECT_EQ(a.review().undone(), 0);
+      EXPECT_NE(a.policy().critic(), drifted);
+    }
+    const double first[] = {0.0}, last[] = {1.0};
+    a.observe(first, 0.0, msg::StepStatus::kFirst);
+    a.observe(last, 0.0, msg::StepStatus::kTerminal);
+    for (int i = 0; i < 3; ++i) play(a, true, 0.0);
+    a.start_episode(true);  // judged once per span: the same returns again undo nothing more
+    EXPECT_EQ(a.review().undone(), first_returns == 0.0 ? 1 : 0);
+  }
 }
 
 TEST(SpanReview, APendingSpanSurvivesACheckpoint) {
