@@ -24,23 +24,32 @@ LlpAgent::LlpAgent(facl::RuleBase rules, const LlpParams& params, facl::Rng rng)
   if (!(params.sigma >= 0.0)) throw std::invalid_argument("LLP: exploration sigma must be >= 0");
 }
 
+void LlpAgent::use(const Weights& w) {
+  policy_.actor() = w.actor;
+  policy_.critic() = w.critic;
+}
+
+void LlpAgent::put(facl::StateWriter& out, const Weights& w) const {
+  out.put_vector(w.actor);
+  out.put_vector(w.critic);
+}
+
+LlpAgent::Weights LlpAgent::get(facl::StateReader& in) const {
+  Weights w;
+  w.actor = in.get_vector(policy_.actor().size());
+  w.critic = in.get_vector(policy_.critic().size());
+  return w;
+}
+
 void LlpAgent::start_episode(bool learning) {
-  if (review_.restarts() && anchor_actor_.size() == 0) {
-    anchor_actor_ = policy_.actor();
-    anchor_critic_ = policy_.critic();
-  }
+  if (review_.restarts() && anchor_.actor.size() == 0) anchor_ = weights();
   switch (review_.start(learning)) {
     case SpanReview::Verdict::kSnapshot:
-      span_actor_ = policy_.actor();
-      span_critic_ = policy_.critic();
-      if (review_.restarts()) {
-        policy_.actor() = anchor_actor_;
-        policy_.critic() = anchor_critic_;
-      }
+      span_start_ = weights();
+      if (review_.restarts()) use(anchor_);
       break;
     case SpanReview::Verdict::kUndo:
-      policy_.actor() = span_actor_;
-      policy_.critic() = span_critic_;
+      use(span_start_);
       break;
     case SpanReview::Verdict::kNone:
     case SpanReview::Verdict::kKeep:
@@ -76,29 +85,19 @@ double LlpAgent::observe(std::span<const double> observation, double reward, msg
 }
 
 void LlpAgent::reset_weights(const Eigen::VectorXd& actor, const Eigen::VectorXd& critic) {
-  policy_.actor() = actor;
-  policy_.critic() = critic;
+  use({actor, critic});
   review_.forget();
-  if (review_.restarts()) {
-    anchor_actor_ = actor;
-    anchor_critic_ = critic;
-  }
+  if (review_.restarts()) anchor_ = weights();
 }
 
 void LlpAgent::save_state(facl::StateWriter& out) const {
   policy_.save_weights(out);
   out.put_rng(rng_);
   review_.save_state(out);
-  if (review_.pending()) {
-    out.put_vector(span_actor_);
-    out.put_vector(span_critic_);
-  }
+  if (review_.pending()) put(out, span_start_);
   if (review_.restarts()) {
-    out.put<std::uint8_t>(anchor_actor_.size() ? 1 : 0);
-    if (anchor_actor_.size()) {
-      out.put_vector(anchor_actor_);
-      out.put_vector(anchor_critic_);
-    }
+    out.put<std::uint8_t>(anchor_.actor.size() ? 1 : 0);
+    if (anchor_.actor.size()) put(out, anchor_);
   }
 }
 
@@ -106,18 +105,8 @@ void LlpAgent::load_state(facl::StateReader& in) {
   policy_.load_weights(in);
   in.get_rng(rng_);
   review_.load_state(in);
-  if (review_.pending()) {
-    span_actor_ = in.get_vector(policy_.actor().size());
-    span_critic_ = in.get_vector(policy_.critic().size());
-  }
-  if (review_.restarts()) {
-    anchor_actor_.resize(0);
-    anchor_critic_.resize(0);
-    if (in.get<std::uint8_t>() != 0) {
-      anchor_actor_ = in.get_vector(policy_.actor().size());
-      anchor_critic_ = in.get_vector(policy_.critic().size());
-    }
-  }
+  if (review_.pending()) span_start_ = get(in);
+  if (review_.restarts()) anchor_ = in.get<std::uint8_t>() != 0 ? get(in) : Weights{};
 }
 
 }  // namespace tdswitch::controllers

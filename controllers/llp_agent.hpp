@@ -71,11 +71,16 @@ class LlpAgent final {
   double last_td_ = 0.0;
   facl::TdStats td_;
   double return_ = 0.0;  // of the episode in play
+  struct Weights {
+    Eigen::VectorXd actor, critic;
+  };
+  Weights weights() const { return {policy_.actor(), policy_.critic()}; }
+  void use(const Weights& w);
+  void put(facl::StateWriter& out, const Weights& w) const;
+  Weights get(facl::StateReader& in) const;
   SpanReview review_;
-  Eigen::VectorXd span_actor_;  // the weights when the span under review began
-  Eigen::VectorXd span_critic_;
-  Eigen::VectorXd anchor_actor_;  // review.restart: the weights of the first episode (or of the last
-  Eigen::VectorXd anchor_critic_;  // reset), from which every reviewed span learns
+  Weights span_start_;  // the weights when the span under review began
+  Weights anchor_;  // review.restart: those of the first episode (or of the last reset); spans learn from them
 };
 
 }  // namespace tdswitch::controllers
