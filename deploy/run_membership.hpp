@@ -22,10 +22,25 @@ struct RunMembership {
   // std::runtime_error naming the role when two participants claim one of `peers` or this node's
   // own role: samples are bound to the first participant of a role (SenderGate), so a claimant that
   // is there before the genuine node must stop the run rather than be bound.
+  //
+  // "There before" is seen only through discovery, in no fixed order: the peers may all be found
+  // before a claimant that was there first. So the check goes on until kClaimSettle after this
+  // participant was created, by which time every participant that was already there has announced
+  // itself several times (SPDP every 250 ms in the embedded config).
   bool wait_for(runtime::ShutdownOnSignal& signals, std::span<const std::string> peers,
                 std::chrono::nanoseconds timeout) {
     signals.notify(barrier.waitset());
     if (!barrier.wait_for(peers, timeout)) return false;
+    for (;;) {
+      refuse_claimed_twice(peers);
+      const auto left = created_ + kClaimSettle - std::chrono::steady_clock::now();
+      if (left <= std::chrono::nanoseconds::zero()) return true;
+      if (barrier.waitset().wait(left).shutdown) return false;
+    }
+  }
+
+  // Throws (as wait_for) if two participants now claim this node's role or one of `peers`.
+  void refuse_claimed_twice(std::span<const std::string> peers) {
     barrier.update();
     std::string twice;
     for (const auto& r : barrier.duplicated_roles())
@@ -33,12 +48,18 @@ struct RunMembership {
     if (!twice.empty())
       throw std::runtime_error("more than one participant claims " + twice + " in run " + barrier.run() +
                                ": refusing to bind its samples to either");
-    return true;
   }
+
+  // 4 SPDP intervals of the embedded config: a host stall of a few hundred ms (seen on CI VMs)
+  // still leaves an announcement inside it.
+  static constexpr std::chrono::seconds kClaimSettle{1};
 
   std::string role;
   runtime::Participant participant;
   runtime::DiscoveryBarrier barrier;
+
+ private:
+  std::chrono::steady_clock::time_point created_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace tdswitch::deploy

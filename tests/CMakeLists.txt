@@ -134,6 +134,12 @@ if(TARGET tdswitch_runtime)
   target_link_libraries(dds_ports_test PRIVATE GTest::gtest_main tdswitch_deploy)
   gtest_discover_tests(dds_ports_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds TIMEOUT 60)
   # What does not match, named: the plant's endpoint audit against Cyclone peers in this process.
+  add_executable(run_membership_test deploy/run_membership_test.cpp)
+  set_target_properties(run_membership_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_include_directories(run_membership_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(run_membership_test PRIVATE GTest::gtest_main tdswitch_deploy)
+  gtest_discover_tests(run_membership_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds TIMEOUT 60)
+
   add_executable(endpoint_audit_test deploy/endpoint_audit_test.cpp)
   set_target_properties(endpoint_audit_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_include_directories(endpoint_audit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

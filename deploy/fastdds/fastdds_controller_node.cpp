@@ -513,7 +513,8 @@ NodeResult FastDdsControllerNode::configure() {
                                " s");
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // one SPDP round: a second claimant shows up
+  // As RunMembership::kClaimSettle: a claimant that was there first has announced itself by then.
+  std::this_thread::sleep_for(std::chrono::seconds(1));
   std::string twice;
   if (impl_->holders("plant").size() > 1) twice = "plant";
   if (impl_->holders(own).size() > 0) twice += (twice.empty() ? "" : ", ") + own;
