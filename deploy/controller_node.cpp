@@ -93,7 +93,7 @@ NodeResult ControllerNode::configure() {
     if (std::chrono::steady_clock::now() >= end)
       throw std::runtime_error("the plant of run " + options_.run + " did not subscribe to commands");
   }
-  member_->refuse_claimed_twice(peers);  // a claimant found while the endpoints matched
+  if (!member_->settle_claims(peers)) return NodeResult::kInterrupted;
   endpoints_->stats = std::make_unique<LoopStatsPublisher>(member_->participant, options_.run, role, options_.process,
                                                            options_.pacing, options_.period);
   return NodeResult::kDone;

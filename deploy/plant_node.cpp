@@ -89,7 +89,7 @@ NodeResult PlantNode::configure() {
   signals_.notify(link.decisions_waitset());
   signals_.notify(link.driver_waitset());
   wait_matched(link, startup_timeout);
-  member_->refuse_claimed_twice(roles);  // a claimant found while the endpoints matched
+  if (!member_->settle_claims(roles)) return NodeResult::kInterrupted;
   entities_->stats = std::make_unique<LoopStatsPublisher>(member_->participant, o.run, "plant", options_.process, o.pacing,
                                                           o.period);
   entities_->agents = std::make_unique<DdsAgentPort>(link);

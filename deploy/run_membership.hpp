@@ -22,15 +22,21 @@ struct RunMembership {
   // std::runtime_error naming the role when two participants claim one of `peers` or this node's
   // own role: samples are bound to the first participant of a role (SenderGate), so a claimant that
   // is there before the genuine node must stop the run rather than be bound.
-  //
-  // "There before" is seen only through discovery, in no fixed order: the peers may all be found
-  // before a claimant that was there first. So the check goes on until kClaimSettle after this
-  // participant was created, by which time every participant that was already there has announced
-  // itself several times (SPDP every 250 ms in the embedded config).
   bool wait_for(runtime::ShutdownOnSignal& signals, std::span<const std::string> peers,
                 std::chrono::nanoseconds timeout) {
     signals.notify(barrier.waitset());
     if (!barrier.wait_for(peers, timeout)) return false;
+    refuse_claimed_twice(peers);
+    return true;
+  }
+
+  // "There before" is seen only through discovery, in no fixed order: the peers may all be found
+  // before a claimant that was there first. So a node looks again until kClaimSettle after its
+  // participant was created, by which time every participant that was already there has announced
+  // itself several times (SPDP every 250 ms in the embedded config). Called once the endpoints are
+  // made and matched (nothing is bound before the first sample), so that the wait overlaps theirs.
+  // False when a signal came first.
+  bool settle_claims(std::span<const std::string> peers) {
     for (;;) {
       refuse_claimed_twice(peers);
       const auto left = created_ + kClaimSettle - std::chrono::steady_clock::now();

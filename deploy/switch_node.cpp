@@ -65,6 +65,7 @@ NodeResult SwitchNode::configure() {
   endpoints_ = std::make_unique<Endpoints>(member_->participant, options_, role);
   gate_ = std::make_unique<SenderGate>(member_->barrier);
   signals_.notify(endpoints_->waitset);
+  if (!member_->settle_claims(peers)) return NodeResult::kInterrupted;
   return NodeResult::kDone;
 }
 

@@ -1,5 +1,6 @@
 // RunMembership: a role claimed twice is refused also when the peers are discovered before the
-// claimant (discovery has no order), as long as the claimant shows up within kClaimSettle.
+// claimant (discovery has no order), as long as the claimant shows up within kClaimSettle of the
+// node's start (settle_claims).
 #include "deploy/run_membership.hpp"
 
 #include <gtest/gtest.h>
@@ -30,8 +31,9 @@ TEST(RunMembership, AClaimantFoundAfterThePeersIsStillRefused) {
   });
   const std::vector<std::string> peers{"plant"};
   try {
-    member.wait_for(signals, peers, 5s);
-    ADD_FAILURE() << "wait_for returned with controller/diana claimed twice";
+    ASSERT_TRUE(member.wait_for(signals, peers, 5s));  // the plant is there, the claimant not yet
+    member.settle_claims(peers);
+    ADD_FAILURE() << "settle_claims returned with controller/diana claimed twice";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("more than one participant claims controller/diana"), std::string::npos)
         << e.what();
@@ -47,6 +49,7 @@ TEST(RunMembership, WithoutAClaimantTheWaitEndsAfterTheSettle) {
   RunMembership member(run, "controller/diana", 0);
   const std::vector<std::string> peers{"plant"};
   EXPECT_TRUE(member.wait_for(signals, peers, 5s));
+  EXPECT_TRUE(member.settle_claims(peers));
   EXPECT_GE(std::chrono::steady_clock::now() - start, RunMembership::kClaimSettle);
   EXPECT_NO_THROW(member.refuse_claimed_twice(peers));
   runtime::Participant claimant(runtime::participant_options(run, "plant"));
