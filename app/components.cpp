@@ -43,7 +43,6 @@ const char* input_name(int kind) {
     case learning_switch::SwitchInputKind::kScaled: return "scaled";
     case learning_switch::SwitchInputKind::kOutcome: return "outcome";
     case learning_switch::SwitchInputKind::kOutcomeSpan: return "outcome-span";
-    case learning_switch::SwitchInputKind::kChangeRearm: return "change-rearm";
   }
   return "unknown";
 }
@@ -72,7 +71,6 @@ SwitchParams switch_params_from(const Config& c) {
   p.min_on = static_cast<int>(c.integer("switch.min_on"));
   const std::string& input = c.choice("switch.input");
   p.input = input == "change"    ? learning_switch::SwitchInputKind::kChange
-            : input == "change-rearm" ? learning_switch::SwitchInputKind::kChangeRearm
             : input == "outcome" ? learning_switch::SwitchInputKind::kOutcome
             : input == "outcome-span" ? learning_switch::SwitchInputKind::kOutcomeSpan
                                  : learning_switch::SwitchInputKind::kLevel;
@@ -122,7 +120,7 @@ std::vector<facl::FuzzyPartition> switch_inputs_from(const Config& c, double mu_
     const double r = c.real("switch.scaled_range");
     return {facl::FuzzyPartition(-r, r, k), facl::FuzzyPartition(-r, r, k)};
   }
-  if (c.choice("switch.input") == "change" || c.choice("switch.input") == "change-rearm") {
+  if (c.choice("switch.input") == "change") {
     const double r = c.real("switch.change_range");
     return {facl::FuzzyPartition(-r, r, k), facl::FuzzyPartition(-r, r, k)};
   }
@@ -202,7 +200,7 @@ std::vector<std::unique_ptr<LearningSwitch>> load_hlp(const fs::path& path, cons
   const auto trained_input = has_meta(file, "input") ? static_cast<int>(file.meta_value("input", source)) : -1;
   const auto input = static_cast<int>(params.input);
   const bool td_only = params.input == learning_switch::SwitchInputKind::kLevel ||
-                       params.input == learning_switch::SwitchInputKind::kChange;  // not kChangeRearm: newer
+                       params.input == learning_switch::SwitchInputKind::kChange;
   if (trained_input >= 0 ? trained_input != input : !td_only)
     throw facl::PolicyFileError(fmt::format("policy file {}: the HLP was trained with switch.input={}, this run has "
                                             "switch.input={} (give the same switch.input, e.g. --config "

@@ -291,10 +291,9 @@ const std::vector<KeySpec>& config_schema() {
                   "learned and threshold switches: once learning is switched on it stays on for at least this "
                   "many episodes (a learning span; 1 = decide every episode; territory: 100); oracle: the span "
                   "after each change"), "100"),
-      territory(choice_key("switch.input", "outcome", {"level", "change", "change-rearm", "scaled", "outcome", "outcome-span"},
+      territory(choice_key("switch.input", "outcome", {"level", "change", "scaled", "outcome", "outcome-span"},
                  "what the HLP (and threshold) sees: level: the filtered TD mean and std; change: their z-scores "
-                 "(switch.filter-filtered minus a switch.baseline-filtered baseline, over its spread; territory); change-rearm: "
-                 "change, restarted on the first episode played greedily after learning; scaled: the "
+                 "(switch.filter-filtered minus a switch.baseline-filtered baseline, over its spread; territory); scaled: the "
                  "filtered TD mean and std in units of the LLP's calibrated spread, per mode (learning on or off); "
                  "outcome: the failure ratio of the last switch.outcome_window episodes and the filtered TD std "
                  "(hallway default; app/configs/td-switch.yaml restores level); outcome-span: the failure ratio and "

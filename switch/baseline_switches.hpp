@@ -29,8 +29,7 @@ class FixedSwitch final : public SwitchPolicy {
 class ThresholdSwitch final : public SwitchPolicy {
  public:
   // On iff f_e > level, f_e the TD std through the exponential filter of `reward.filter`; with
-  // input kChange, f_e the larger |z| of a ChangeDetector (kChangeRearm: restarted on the first
-  // episode played with learning off after learning).
+  // input kChange, f_e the larger |z| of a ChangeDetector.
   ThresholdSwitch(double level, const SwitchParams& reward)
       : level_(level), reward_(reward), detector_(reward.filter, reward.baseline) {}
   Decision first_decision() override { return {false, 0.0}; }
@@ -38,9 +37,7 @@ class ThresholdSwitch final : public SwitchPolicy {
     const facl::TdSummary& td = episode.td;
     const double lambda = started_ ? reward_.filter : 0.0;
     started_ = true;
-    if (sees_change(reward_.input)) {
-      if (reward_.input == SwitchInputKind::kChangeRearm && was_on_ && !on_) detector_.reset();
-      was_on_ = on_;
+    if (reward_.input == SwitchInputKind::kChange) {
       const auto z = detector_.update(td);
       filtered_ = std::max(std::abs(z[0]), std::abs(z[1]));
     } else {
@@ -62,7 +59,6 @@ class ThresholdSwitch final : public SwitchPolicy {
     out.put(held_);
     out.put(filtered_);
     detector_.save_state(out);
-    if (reward_.input == SwitchInputKind::kChangeRearm) out.put(was_on_);
   }
   void load_state(facl::StateReader& in) override {
     started_ = in.get<bool>();
@@ -70,7 +66,6 @@ class ThresholdSwitch final : public SwitchPolicy {
     held_ = in.get<int>();
     filtered_ = in.get<double>();
     detector_.load_state(in);
-    if (reward_.input == SwitchInputKind::kChangeRearm) was_on_ = in.get<bool>();
   }
 
  private:
@@ -81,7 +76,6 @@ class ThresholdSwitch final : public SwitchPolicy {
   int held_ = 0;
   double filtered_ = 0.0;
   ChangeDetector detector_;
-  bool was_on_ = false;  // input kChangeRearm: on_ of the episode before the one just played
 };
 
 class SuccessThresholdSwitch final : public SwitchPolicy {

@@ -108,7 +108,6 @@ Decision LearningSwitch::first_decision() {
   guarded_.clear();
   learned_.clear();
   engaged_ = false;
-  was_learning_ = false;
   policy_.rules().fire(state_, firing_);
   return decide();
 }
@@ -120,8 +119,7 @@ SwitchStep LearningSwitch::after_episode(const EpisodeSummary& episode, bool per
   filter_started_ = true;
   if (params_.guard != SwitchGuard::kNone) guarded_.add(episode.success);
   std::array<double, 2> next_state;
-  if (sees_change(params_.input)) {
-    if (params_.input == SwitchInputKind::kChangeRearm && was_learning_ && !learning_on_) detector_.reset();
+  if (params_.input == SwitchInputKind::kChange) {
     next_state = detector_.update(td);
   } else if (sees_outcome(params_.input)) {
     outcomes_.add(episode.success);
@@ -137,7 +135,6 @@ SwitchStep LearningSwitch::after_episode(const EpisodeSummary& episode, bool per
         params_.input == SwitchInputKind::kScaled ? (learning_on_ ? params_.scale_on : params_.scale_off).standardise(td) : td;
     next_state = {lambda * state_[0] + (1.0 - lambda) * x.mean, lambda * state_[1] + (1.0 - lambda) * x.std};
   }
-  was_learning_ = learning_on_;
   facl::Firing next;
   policy_.rules().fire(next_state, next);
   if (training_) {
@@ -166,7 +163,6 @@ void LearningSwitch::save_state(facl::StateWriter& out) const {
   detector_.save_state(out);
   if (sees_outcome(params_.input)) outcomes_.save_state(out);
   if (params_.input == SwitchInputKind::kOutcomeSpan) learned_.save_state(out);
-  if (params_.input == SwitchInputKind::kChangeRearm) out.put(was_learning_);
   if (params_.guard != SwitchGuard::kNone) {
     guarded_.save_state(out);
     out.put(engaged_);
@@ -194,7 +190,6 @@ void LearningSwitch::load_state(facl::StateReader& in) {
   detector_.load_state(in);
   if (sees_outcome(params_.input)) outcomes_.load_state(in);
   if (params_.input == SwitchInputKind::kOutcomeSpan) learned_.load_state(in);
-  if (params_.input == SwitchInputKind::kChangeRearm) was_learning_ = in.get<bool>();
   if (params_.guard != SwitchGuard::kNone) {
     guarded_.load_state(in);
     engaged_ = in.get<bool>();

@@ -9,8 +9,7 @@
 //           e+1 starts a scheduled change (the HLP's episode is one environment period).
 //   rule    paper:     k = [u + N(0, sigma) > 0],            actor direction u' - u
 //           bernoulli: k ~ Bernoulli(p_on = 1/(1 + e^-u)),   actor direction k - p_on
-//   input   kLevel: s_e as above; kChange: the z-scores of a ChangeDetector instead (kChangeRearm:
-//           restarted when learning stops); kOutcome:
+//   input   kLevel: s_e as above; kChange: the z-scores of a ChangeDetector instead; kOutcome:
 //           s_e = (failure ratio over the last outcome_window episodes, filtered sigma_e).
 //   reward  kOutcome (instead of (18)): R_e = s - (1 - s)(failure_cost (1 - k_e) + learning_failure_cost k_e)
 //           - c_on k_e, with s = 1 when episode e succeeded: a success played learning pays c_on less
@@ -41,11 +40,7 @@ enum class DecisionRule { kPaper, kBernoulli };
 // kOutcomeSpan: the failure ratio and the share of the last span_window episodes played learning
 // (the config sets 5 x outcome_window), which tells a switch that has been learning for a while with the failures still there (learning
 // does not help this LLP) from one that has just started.
-// kChangeRearm: kChange, with the detector started afresh on the first episode played greedily
-// after learning: once learning has stopped, z measures the move from the adapted LLP's own level,
-// so a change that learning has already answered stops looking like one (and re-triggering it).
-enum class SwitchInputKind { kLevel, kChange, kScaled, kOutcome, kOutcomeSpan, kChangeRearm };
-constexpr bool sees_change(SwitchInputKind k) { return k == SwitchInputKind::kChange || k == SwitchInputKind::kChangeRearm; }
+enum class SwitchInputKind { kLevel, kChange, kScaled, kOutcome, kOutcomeSpan };
 // The inputs whose first component is the failure ratio of the last outcome_window episodes.
 constexpr bool sees_outcome(SwitchInputKind k) { return k == SwitchInputKind::kOutcome || k == SwitchInputKind::kOutcomeSpan; }
 
@@ -196,7 +191,6 @@ class LearningSwitch final : public SwitchPolicy {
   OutcomeWindow guarded_;  // the guard's window
   OutcomeWindow learned_;  // input kOutcomeSpan: a "failure" here is an episode played learning
   bool engaged_ = false;  // guard kFloorHold: learning went on by the floor and has not gone off since
-  bool was_learning_ = false;  // input kChangeRearm: k of the episode before the one just played
 };
 
 }  // namespace tdswitch::learning_switch

@@ -93,54 +93,6 @@ TEST(ThresholdSwitch, ChangeInputComparesTheLargerZ) {
   EXPECT_TRUE(s.next.learning_on);
 }
 
-// change-rearm: a jump of the TD mean turns learning on for a span of 2 (z 0.4, then 0.23 and 0.08
-// while the mean is back); the first episode played with learning off restarts the detector, so
-// from there its z-scores and decisions are those of a fresh switch fed the same episodes. Without
-// the rearm (change) they still carry the jump.
-TEST(ThresholdSwitch, ChangeRearmRestartsTheDetectorOnTheFirstGreedyEpisodeAfterLearning) {
-  auto params = [](SwitchInputKind input) {
-    SwitchParams p = reward_params();
-    p.input = input;
-    p.filter = 0.5;
-    p.baseline = 0.9;
-    p.min_on = 2;
-    return p;
-  };
-  const std::vector<double> span{1.0, 3.0, 1.0, 1.0}, after{1.0, 1.5, 2.5, 2.0, 2.2};
-  auto play = [](ThresholdSwitch& sw, const std::vector<double>& means) {
-    std::vector<Decision> out;
-    for (const double m : means) out.push_back(sw.after_episode(facl::TdSummary{m, 0.1, 20}, false).next);
-    return out;
-  };
-  ThresholdSwitch rearm(0.3, params(SwitchInputKind::kChangeRearm)), plain(0.3, params(SwitchInputKind::kChange)),
-      fresh(0.3, params(SwitchInputKind::kChange));
-  rearm.first_decision();
-  plain.first_decision();
-  fresh.first_decision();
-  const auto rearm_span = play(rearm, span), plain_span = play(plain, span);
-  for (const auto* d : {&rearm_span, &plain_span}) {
-    EXPECT_FALSE((*d)[0].learning_on);
-    EXPECT_TRUE((*d)[1].learning_on);   // z 0.4
-    EXPECT_TRUE((*d)[2].learning_on);   // held
-    EXPECT_FALSE((*d)[3].learning_on);  // z 0.08: episode 5 is played greedily
-  }
-  const auto rearmed = play(rearm, after), carried = play(plain, after), expected = play(fresh, after);
-  bool differs = false;
-  for (std::size_t e = 0; e < after.size(); ++e) {
-    EXPECT_EQ(rearmed[e].output, expected[e].output) << e;  // the same arithmetic: bit for bit
-    EXPECT_EQ(rearmed[e].learning_on, expected[e].learning_on) << e;
-    differs = differs || carried[e].output != expected[e].output;
-  }
-  EXPECT_TRUE(differs) << "without the rearm the detector should still carry the jump";
-  // The rearm's state survives a checkpoint: a copy restored mid-way decides as the original.
-  facl::StateWriter out;
-  rearm.save_state(out);
-  ThresholdSwitch restored(0.3, params(SwitchInputKind::kChangeRearm));
-  facl::StateReader in(out.bytes(), "test");
-  restored.load_state(in);
-  EXPECT_EQ(play(restored, span)[3].output, play(rearm, span)[3].output);
-}
-
 TEST(OracleSwitch, OnForTheFirstMinOnEpisodesAfterEachChange) {
   SwitchParams p = reward_params();
   p.min_on = 2;
