@@ -206,6 +206,9 @@ const std::vector<KeySpec>& config_schema() {
       bool_key("llp.review_during", true, "also undo a span that goes on, when its last learning returns fall below its first"),
       bool_key("llp.review_restart", false,
                "a reviewed span learns from the deployed LLP's weights, not the current ones (undone: back to these)"),
+      bool_key("llp.review_fallback", false,
+               "a reviewed span whose first llp.review_after learning returns fall below the median greedy level "
+               "learns on from the deployed LLP's weights (llp.review_restart overrides it)"),
       // The territory (SPEC section 3).
       real_key("territory.field", 10, 0, 1000, "the field is [0, field]^2", true),
       real_key("territory.dt", 0.1, 0, 1, "integration step, s (paper)", true),

@@ -25,7 +25,8 @@ controllers::LlpParams llp_params(const Config& c, double action_max) {
   p.action_min = -action_max;
   p.action_max = action_max;
   p.review = {static_cast<int>(c.integer("llp.review_before")), static_cast<int>(c.integer("llp.review_after")),
-              c.real("llp.review_margin"), c.flag("llp.review_during"), c.flag("llp.review_restart")};
+              c.real("llp.review_margin"), c.flag("llp.review_during"), c.flag("llp.review_restart"),
+              c.flag("llp.review_fallback")};
   return p;
 }
 

@@ -42,7 +42,7 @@ LlpAgent::Weights LlpAgent::get(facl::StateReader& in) const {
 }
 
 void LlpAgent::start_episode(bool learning) {
-  if (review_.restarts() && anchor_.actor.size() == 0) anchor_ = weights();
+  if (review_.keeps_first() && anchor_.actor.size() == 0) anchor_ = weights();
   switch (review_.start(learning)) {
     case SpanReview::Verdict::kSnapshot:
       span_start_ = weights();
@@ -50,6 +50,9 @@ void LlpAgent::start_episode(bool learning) {
       break;
     case SpanReview::Verdict::kUndo:
       use(span_start_);
+      break;
+    case SpanReview::Verdict::kToFirst:
+      use(anchor_);
       break;
     case SpanReview::Verdict::kNone:
     case SpanReview::Verdict::kKeep:
@@ -87,7 +90,7 @@ double LlpAgent::observe(std::span<const double> observation, double reward, msg
 void LlpAgent::reset_weights(const Eigen::VectorXd& actor, const Eigen::VectorXd& critic) {
   use({actor, critic});
   review_.forget();
-  if (review_.restarts()) anchor_ = weights();
+  if (review_.keeps_first()) anchor_ = weights();
 }
 
 void LlpAgent::save_state(facl::StateWriter& out) const {
@@ -95,7 +98,7 @@ void LlpAgent::save_state(facl::StateWriter& out) const {
   out.put_rng(rng_);
   review_.save_state(out);
   if (review_.pending()) put(out, span_start_);
-  if (review_.restarts()) {
+  if (review_.keeps_first()) {
     out.put<std::uint8_t>(anchor_.actor.size() ? 1 : 0);
     if (anchor_.actor.size()) put(out, anchor_);
   }
@@ -106,7 +109,7 @@ void LlpAgent::load_state(facl::StateReader& in) {
   in.get_rng(rng_);
   review_.load_state(in);
   if (review_.pending()) span_start_ = get(in);
-  if (review_.restarts()) anchor_ = in.get<std::uint8_t>() != 0 ? get(in) : Weights{};
+  if (review_.keeps_first()) anchor_ = in.get<std::uint8_t>() != 0 ? get(in) : Weights{};
 }
 
 }  // namespace tdswitch::controllers

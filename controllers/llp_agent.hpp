@@ -80,7 +80,7 @@ class LlpAgent final {
   Weights get(facl::StateReader& in) const;
   SpanReview review_;
   Weights span_start_;  // the weights when the span under review began
-  Weights anchor_;  // review.restart: those of the first episode (or of the last reset); spans learn from them
+  Weights anchor_;  // review.restart / fallback: those of the first episode (or of the last reset)
 };
 
 }  // namespace tdswitch::controllers

@@ -25,11 +25,13 @@ double SpanReview::median(const std::deque<double>& v) {
   return 0.5 * (*mid + *std::max_element(x.begin(), mid));
 }
 
-bool SpanReview::undo_while_learning() {
-  if (params_.restart && !restart_checked_ && first_count_ == params_.after) {
-    restart_checked_ = true;  // the first weights' own learning episodes, judged once, against the level
-    return first_sum_ / first_count_ < median(at_start_) - params_.margin;
-  }
+bool SpanReview::first_episodes_fail() {
+  if (!(params_.restart || params_.fallback) || restart_checked_ || first_count_ != params_.after) return false;
+  restart_checked_ = true;  // the span's own first learning episodes, judged once, against the level
+  return first_sum_ / first_count_ < median(at_start_) - params_.margin;
+}
+
+bool SpanReview::last_episodes_fail() {
   return params_.during && static_cast<int>(last_learning_.size()) == params_.after &&
          mean(last_learning_) < first_sum_ / first_count_ - params_.margin;
 }
@@ -40,13 +42,15 @@ SpanReview::Verdict SpanReview::start(bool learning) {
     if (pending_) {  // learning again before the verdict: one longer span
       after_sum_ = 0.0;
       after_count_ = 0;
-      if (!undo_while_learning()) return Verdict::kNone;
-      first_sum_ = 0.0;  // back to the span's start; the span goes on from there
+      // (the last learning episodes are kept only after the first `after`: never both at once)
+      const bool first_fail = first_episodes_fail();
+      if (!first_fail && !last_episodes_fail()) return Verdict::kNone;
+      first_sum_ = 0.0;  // back to the span's start (or the first weights); the span goes on from there
       first_count_ = 0;
       last_learning_.clear();
       recent_ = at_start_;
       ++undone_;
-      return Verdict::kUndo;
+      return first_fail && params_.fallback && !params_.restart ? Verdict::kToFirst : Verdict::kUndo;
     }
     if (static_cast<int>(recent_.size()) < params_.before) return Verdict::kNone;
     pending_ = true;
@@ -73,7 +77,7 @@ SpanReview::Verdict SpanReview::start(bool learning) {
 void SpanReview::finish(bool learned, double episode_return) {
   if (!enabled()) return;
   if (learned) {
-    if (!pending_ || !(params_.during || params_.restart)) return;
+    if (!pending_ || !(params_.during || params_.restart || params_.fallback)) return;
     if (first_count_ < params_.after) {
       first_sum_ += episode_return;
       ++first_count_;

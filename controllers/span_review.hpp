@@ -24,6 +24,10 @@
 // a failure or two that started the span does not drag down), the span goes back to the weights it
 // began with and learns on from those, as without `restart` (judged once per span).
 //
+// With `fallback` (an option), a span goes on from the current weights (adaptation carries
+// over), and the same check of its first `after` learning episodes sends it to the first weights
+// instead. `restart` overrides it.
+//
 // Pure bookkeeping on returns: the agent owns the weights and acts on the verdicts.
 #include <cstdint>
 #include <deque>
@@ -38,18 +42,21 @@ struct SpanReviewParams {
   double margin = 1.5;  // return units the after-mean may fall below the before-mean
   bool during = false;  // also judge a span that goes on: its last learning episodes against its first
   bool restart = false;  // spans learn from the agent's first weights; their first learning episodes must hold the level
+  bool fallback = false;  // spans learn from the current weights; if their first learning episodes fall below the level, from the first weights
 };
 
 class SpanReview final {
  public:
-  enum class Verdict { kNone, kSnapshot, kKeep, kUndo };
+  enum class Verdict { kNone, kSnapshot, kKeep, kUndo, kToFirst };
 
   explicit SpanReview(const SpanReviewParams& params);
 
   bool enabled() const { return params_.after > 0; }
   bool restarts() const { return enabled() && params_.restart; }  // spans learn from the first weights
+  bool keeps_first() const { return enabled() && (params_.restart || params_.fallback); }  // the agent keeps them
   // At the start of every episode, whether the agent learns in it. kSnapshot: a reviewed span
-  // begins, save the weights; kUndo: the last span failed its review, restore them.
+  // begins, save the weights; kUndo: the last span failed its review, restore them; kToFirst
+  // (`fallback`): the span's first learning episodes fell below the level, go on from the first weights.
   Verdict start(bool learning);
   // At the end of every episode: whether the agent learned in it, and its return.
   void finish(bool learned, double episode_return);
@@ -66,7 +73,8 @@ class SpanReview final {
  private:
   static double mean(const std::deque<double>& v);
   static double median(const std::deque<double>& v);
-  bool undo_while_learning();  // a pending span that goes on: back to its start weights now?
+  bool first_episodes_fail();  // `restart`/`fallback`: the span's first learning episodes, judged once
+  bool last_episodes_fail();   // `during`: its last learning episodes against its first
 
   SpanReviewParams params_;
   std::deque<double> recent_;    // the last `before` greedy returns

@@ -217,6 +217,48 @@ TEST(SpanReview, ARestartedSpanWhoseFirstLearningEpisodesFallBelowTheLevelGoesOn
   }
 }
 
+// `fallback`: a span goes on from the current (drifted) weights; if its first two learning returns
+// fall below the level, it goes on from the first weights instead (once per span); otherwise it keeps
+// what it learned.
+TEST(SpanReview, AFallbackSpanWhoseFirstLearningEpisodesFallBelowTheLevelGoesOnFromTheFirstWeights) {
+  for (const double first_returns : {0.0, 1.0}) {
+    LlpParams p;
+    p.learning = {0.5, 0.5, 0.9};
+    p.sigma = 0.3;
+    p.action_min = -1.0;
+    p.action_max = 1.0;
+    p.review = {2, 2, 0.5, false, false, true};
+    LlpAgent a(facl::RuleBase({facl::FuzzyPartition(0.0, 1.0, 2)}), p, facl::Rng(3));
+    const Eigen::VectorXd anchor = a.policy().critic();
+    play(a, false, 1.0);
+    play(a, true, 5.0);  // not reviewed: drifts
+    const Eigen::VectorXd drifted = a.policy().critic();
+    ASSERT_NE(drifted, anchor);
+    play(a, false, 1.0);
+    play(a, false, 1.0);  // level 1
+    a.start_episode(true);  // a reviewed span: from the drifted weights
+    EXPECT_EQ(a.policy().critic(), drifted);
+    const double first[] = {0.0}, last[] = {1.0};
+    a.observe(first, 0.0, msg::StepStatus::kFirst);
+    a.observe(last, first_returns, msg::StepStatus::kTerminal);
+    play(a, true, first_returns);
+    a.start_episode(true);
+    if (first_returns == 0.0) {  // 0 < 1 - 0.5: on from the first weights
+      EXPECT_EQ(a.review().undone(), 1);
+      EXPECT_EQ(a.policy().critic(), anchor);
+    } else {  // 1 >= 0.5: the span goes on from what it learned
+      EXPECT_EQ(a.review().undone(), 0);
+      EXPECT_NE(a.policy().critic(), anchor);
+      EXPECT_NE(a.policy().critic(), drifted);
+    }
+    a.observe(first, 0.0, msg::StepStatus::kFirst);
+    a.observe(last, 0.0, msg::StepStatus::kTerminal);
+    for (int i = 0; i < 3; ++i) play(a, true, 0.0);
+    a.start_episode(true);  // judged once per span
+    EXPECT_EQ(a.review().undone(), first_returns == 0.0 ? 1 : 0);
+  }
+}
+
 TEST(SpanReview, APendingSpanSurvivesACheckpoint) {
   LlpAgent a = two_rule_agent(2), resumed = two_rule_agent(2);
   play(a, false, 1.0);
