@@ -26,8 +26,8 @@ double SpanReview::median(const std::deque<double>& v) {
 }
 
 bool SpanReview::first_episodes_fail() {
-  if (!(params_.restart || params_.fallback) || restart_checked_ || first_count_ != params_.after) return false;
-  restart_checked_ = true;  // the span's own first learning episodes, judged once, against the level
+  if (!(params_.restart || params_.fallback) || first_checked_ || first_count_ != params_.after) return false;
+  first_checked_ = true;  // the span's own first learning episodes, judged once, against the level
   return first_sum_ / first_count_ < median(at_start_) - params_.margin;
 }
 
@@ -54,7 +54,7 @@ SpanReview::Verdict SpanReview::start(bool learning) {
     }
     if (static_cast<int>(recent_.size()) < params_.before) return Verdict::kNone;
     pending_ = true;
-    restart_checked_ = false;
+    first_checked_ = false;
     at_start_ = recent_;
     first_sum_ = 0.0;
     first_count_ = 0;
@@ -102,7 +102,7 @@ void SpanReview::forget() {
   first_count_ = 0;
   last_learning_.clear();
   pending_ = false;
-  restart_checked_ = false;
+  first_checked_ = false;
   after_sum_ = 0.0;
   after_count_ = 0;
 }
@@ -114,7 +114,7 @@ void SpanReview::save_state(facl::StateWriter& out) const {
   out.put<std::int32_t>(first_count_);
   out.put_doubles(std::vector<double>(last_learning_.begin(), last_learning_.end()));
   out.put<std::uint8_t>(pending_ ? 1 : 0);
-  out.put<std::uint8_t>(restart_checked_ ? 1 : 0);
+  out.put<std::uint8_t>(first_checked_ ? 1 : 0);
   out.put(after_sum_);
   out.put<std::int32_t>(after_count_);
   out.put(kept_);
@@ -134,7 +134,7 @@ void SpanReview::load_state(facl::StateReader& in) {
   if (first_count_ < 0 || first_count_ > params_.after) in.fail("span review: a bad count of first learning returns");
   last_learning_ = ring("last learning", params_.after);
   pending_ = in.get<std::uint8_t>() != 0;
-  restart_checked_ = in.get<std::uint8_t>() != 0;
+  first_checked_ = in.get<std::uint8_t>() != 0;
   after_sum_ = in.get<double>();
   after_count_ = in.get<std::int32_t>();
   kept_ = in.get<std::int64_t>();

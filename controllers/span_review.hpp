@@ -83,7 +83,7 @@ class SpanReview final {
   int first_count_ = 0;
   std::deque<double> last_learning_;  // ... and its last `after` after those
   bool pending_ = false;         // a span began and has no verdict yet
-  bool restart_checked_ = false;  // `restart`: the pending span's first learning episodes were judged
+  bool first_checked_ = false;  // `restart`/`fallback`: the pending span's first learning episodes were judged
   double after_sum_ = 0.0;
   int after_count_ = 0;
   std::int64_t kept_ = 0;

@@ -105,13 +105,13 @@ TEST(SpanReview, NoReviewWithoutALevelOrWhenOff) {
 }
 
 // One input, 2 MFs on [0, 1]. An episode: first observation at 0, a terminal one at 1 with `reward`.
-LlpAgent two_rule_agent(int after, bool restart_from_anchor = false) {
+LlpAgent two_rule_agent(int after, bool restart_from_anchor = false, bool fallback = false) {
   LlpParams p;
   p.learning = {0.5, 0.5, 0.9};
   p.sigma = 0.3;
   p.action_min = -1.0;
   p.action_max = 1.0;
-  p.review = {2, after, 0.5, false, restart_from_anchor};
+  p.review = {2, after, 0.5, false, restart_from_anchor, fallback};
   return LlpAgent(facl::RuleBase({facl::FuzzyPartition(0.0, 1.0, 2)}), p, facl::Rng(3));
 }
 
@@ -222,13 +222,7 @@ TEST(SpanReview, ARestartedSpanWhoseFirstLearningEpisodesFallBelowTheLevelGoesOn
 // what it learned.
 TEST(SpanReview, AFallbackSpanWhoseFirstLearningEpisodesFallBelowTheLevelGoesOnFromTheFirstWeights) {
   for (const double first_returns : {0.0, 1.0}) {
-    LlpParams p;
-    p.learning = {0.5, 0.5, 0.9};
-    p.sigma = 0.3;
-    p.action_min = -1.0;
-    p.action_max = 1.0;
-    p.review = {2, 2, 0.5, false, false, true};
-    LlpAgent a(facl::RuleBase({facl::FuzzyPartition(0.0, 1.0, 2)}), p, facl::Rng(3));
+    LlpAgent a = two_rule_agent(2, false, true);
     const Eigen::VectorXd anchor = a.policy().critic();
     play(a, false, 1.0);
     play(a, true, 5.0);  // not reviewed: drifts

@@ -30,15 +30,18 @@ TEST(RunMembership, AClaimantFoundAfterThePeersIsStillRefused) {
     claimant.emplace(runtime::participant_options(run, "controller/diana"));
   });
   const std::vector<std::string> peers{"plant"};
+  bool found_plant = false;
+  std::string refused;
   try {
-    ASSERT_TRUE(member.wait_for(signals, peers, 5s));  // the plant is there, the claimant not yet
+    found_plant = member.wait_for(signals, peers, 5s);  // the plant is there, the claimant not yet
     member.settle_claims(peers);
-    ADD_FAILURE() << "settle_claims returned with controller/diana claimed twice";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("more than one participant claims controller/diana"), std::string::npos)
-        << e.what();
+    refused = e.what();
   }
   late.join();
+  EXPECT_TRUE(found_plant);
+  EXPECT_NE(refused.find("more than one participant claims controller/diana"), std::string::npos)
+      << "settle_claims did not refuse controller/diana claimed twice: '" << refused << "'";
 }
 
 TEST(RunMembership, WithoutAClaimantTheWaitEndsAfterTheSettle) {
