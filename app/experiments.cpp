@@ -276,7 +276,8 @@ class ExperimentRun {
         config_(r.config),
         settings_(experiment_settings(config_, kind_)),
         seed_(settings_.seed),
-        setup_(make_game_setup(game_name(kind_.game), config_)),
+        setup_(make_game_setup(game_name(kind_.game), config_,
+                               kind_.stage == Stage::kDeploy ? LearningPhase::kDeployment : LearningPhase::kTraining)),
         game_(*setup_.game),
         names_(game_.agent_names()),
         env_names_(setup_.env_names()) {}

@@ -128,10 +128,12 @@ std::vector<std::string> GameSetup::env_names() const {
   return names;
 }
 
-GameSetup make_game_setup(const std::string& game, const Config& config) {
-  if (game == "hallway") return hallway(config);
-  if (game == "territory") return territory(config);
-  throw std::invalid_argument("unknown game '" + game + "'");
+GameSetup make_game_setup(const std::string& game, const Config& config, LearningPhase phase) {
+  if (game != "hallway" && game != "territory") throw std::invalid_argument("unknown game '" + game + "'");
+  GameSetup s = game == "hallway" ? hallway(config) : territory(config);
+  const double deployed = config.real("llp.deploy_sigma");
+  if (phase == LearningPhase::kDeployment && deployed >= 0.0) s.llp.sigma = deployed;
+  return s;
 }
 
 plant::EnvironmentSchedule make_schedule(const GameSetup& setup, const Config& c,

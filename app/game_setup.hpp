@@ -28,8 +28,13 @@ struct GameSetup {
   std::vector<std::string> env_names() const;
 };
 
+// Where the LLP will learn: in pretraining and switch training it explores with llp.sigma; deployed
+// (*-deploy runs, their calibration and the deployed controllers) with llp.deploy_sigma.
+enum class LearningPhase { kTraining, kDeployment };
+
 // Throws ConfigError for values that are valid alone but not together.
-GameSetup make_game_setup(const std::string& game, const Config& config);
+GameSetup make_game_setup(const std::string& game, const Config& config,
+                          LearningPhase phase = LearningPhase::kTraining);
 
 // env.schedule resolved for `game`: `experiment_default` when it is "default"; throws ConfigError
 // for a schedule of the other game.

@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
     validate_name("agent", served.agent);
     if (!node.cpus.empty()) runtime::pin_process_to(runtime::parse_cpu_list(node.cpus));
     if (node.sched == "batch" || (node.sched == "auto" && !node.realtime())) runtime::use_batch_scheduling();
-    const app::GameSetup setup = app::make_game_setup(config.game(), config);
+    const app::GameSetup setup = app::make_game_setup(config.game(), config, app::LearningPhase::kDeployment);
     app::require_agent(setup, served.agent);
     if (served.out.empty() && policy_out.empty()) throw std::invalid_argument("give --out or --policy-out");
     const std::filesystem::path policy_path =

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
 
   return command.run(argc, argv, [&] {
     const app::Config config = node.make_config("controller/" + served.agent);
-    const app::GameSetup setup = app::make_game_setup(config.game(), config);
+    const app::GameSetup setup = app::make_game_setup(config.game(), config, app::LearningPhase::kDeployment);
     app::require_agent(setup, served.agent);
     if (served.out.empty() && policy_out.empty()) throw std::invalid_argument("give --out or --policy-out");
     const std::filesystem::path policy_path =

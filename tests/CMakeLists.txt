@@ -173,6 +173,8 @@ if(TARGET tdswitch_runtime)
   tdswitch_deploy_test(equivalence_agent_switches equivalence 90 hallway 10 switch.scope=agent switch.mode=threshold)
   # The plant's steps on its own thread (waitset) rather than on the receive thread (the default).
   tdswitch_deploy_test(equivalence_waitset equivalence 90 hallway 10 deploy.plant_delivery=waitset)
+  # The deployed controllers learn with llp.deploy_sigma, as the in-process deploy run does.
+  tdswitch_deploy_test(equivalence_deploy_sigma equivalence 90 hallway 10 switch.mode=on llp.deploy_sigma=0.6)
   tdswitch_deploy_test(isolation isolation 90)
   # Mixed vendors (issue 25): tdswitch-controller-fastdds for the second agent, by the launcher and
   # by hand (with tdswitch-monitor list); the five wrong settings named by the plant; the flags.

@@ -141,6 +141,34 @@ TEST(Experiments, DeployEveryModeWritesItsRun) {
   }
 }
 
+// llp.deploy_sigma is the noise of the LLP's learning in deployment only: a deploy run that learns
+// changes with it (and equals the default when it is llp.sigma); pretraining does not see it.
+TEST(Experiments, TheDeployedLearningNoiseAppliesToDeployRunsOnly) {
+  TempDir t;
+  const fs::path llp = pretrained(t.path);
+  auto deploy = [&](const std::string& name, const char* sigma) {
+    RunRequest r = request("hallway-deploy", t.path / name);
+    r.llp = llp;
+    r.config.set("deploy.episodes", "40", "test");
+    r.config.set("switch.mode", "on", "test");
+    if (sigma) r.config.set("llp.deploy_sigma", sigma, "test");
+    run_experiment(r);
+    return bytes(t.path / name / "episodes.csv");
+  };
+  const std::string by_default = deploy("default", nullptr);
+  EXPECT_EQ(deploy("as-llp-sigma", "0.9"), by_default);
+  EXPECT_NE(deploy("less-noise", "0.6"), by_default);
+
+  RunRequest r = request("hallway-pretrain", t.path / "pre-deploy-sigma");
+  r.config.set("pretrain.episodes", "300", "test");
+  r.config.set("pretrain.checkpoint_every", "100", "test");
+  r.config.set("pretrain.checkpoint_episodes", "10", "test");
+  r.config.set("pretrain.eval_episodes", "5", "test");
+  r.config.set("llp.deploy_sigma", "0.2", "test");
+  run_experiment(r);
+  EXPECT_EQ(bytes(t.path / "pre-deploy-sigma" / "episodes.csv"), bytes(t.path / "pre" / "episodes.csv"));
+}
+
 TEST(Experiments, AnLlpWhoseActorLeavesTheActionRangeIsRefused) {
   TempDir t;
   const fs::path llp = pretrained(t.path);
