@@ -196,9 +196,13 @@ const std::vector<KeySpec>& config_schema() {
       territory(real_key("llp.alpha", 0.5, 0, 10, "LLP critic rate (paper; territory 0.1)"), "0.1"),
       territory(real_key("llp.beta", 0.3, 0, 10, "LLP actor rate (paper; territory 0.05)"), "0.05"),
       territory(real_key("llp.sigma", 0.9, 0, 100, "LLP exploration noise (paper; territory 0.5)"), "0.5"),
-      real_key("llp.deploy_sigma", -1, -1, 100,
-               "LLP exploration noise while it learns deployed (*-deploy runs and the deployed controllers); "
-               "pretraining and switch training use llp.sigma; negative: llp.sigma"),
+      territory(real_key("llp.deploy_sigma", 0.6, -1, 100,
+                         "LLP exploration noise while it learns deployed (*-deploy runs and the deployed controllers); "
+                         "pretraining and switch training use llp.sigma; negative: llp.sigma (territory -1)"),
+                "-1"),
+      bool_key("llp.deploy_fallback", true,
+               "llp.review_fallback while the LLP learns deployed only (*-deploy runs and the deployed controllers; "
+               "switch training's LLP then learns without it)"),
       territory(real_key("llp.gamma", 0.995, 0, 1, "LLP discount (paper; territory 0.7)"), "0.7"),
       // The span review (controllers/span_review.hpp; ours): undo a learning span that lowered the return.
       territory(integer_key("llp.review_after", 20, 0, 1e6,

@@ -29,7 +29,8 @@ struct GameSetup {
 };
 
 // Where the LLP will learn: in pretraining and switch training it explores with llp.sigma; deployed
-// (*-deploy runs, their calibration and the deployed controllers) with llp.deploy_sigma.
+// (*-deploy runs, their calibration and the deployed controllers) with llp.deploy_sigma, and with
+// llp.deploy_fallback its span review falls back to the deployed weights.
 enum class LearningPhase { kTraining, kDeployment };
 
 // Throws ConfigError for values that are valid alone but not together.

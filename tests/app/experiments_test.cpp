@@ -1,6 +1,7 @@
 // The in-process experiments on tiny budgets: what each writes, the checkpoint and candidate
 // selection, the screened validation schedule, determinism, and the refusals.
 #include "app/experiments.hpp"
+#include "app/game_setup.hpp"
 
 #include "facl/policy_file.hpp"
 
@@ -142,7 +143,7 @@ TEST(Experiments, DeployEveryModeWritesItsRun) {
 }
 
 // llp.deploy_sigma is the noise of the LLP's learning in deployment only: a deploy run that learns
-// changes with it (and equals the default when it is llp.sigma); pretraining does not see it.
+// changes with it (the hallway default is 0.6; -1 is llp.sigma, 0.9); pretraining does not see it.
 TEST(Experiments, TheDeployedLearningNoiseAppliesToDeployRunsOnly) {
   TempDir t;
   const fs::path llp = pretrained(t.path);
@@ -156,8 +157,10 @@ TEST(Experiments, TheDeployedLearningNoiseAppliesToDeployRunsOnly) {
     return bytes(t.path / name / "episodes.csv");
   };
   const std::string by_default = deploy("default", nullptr);
-  EXPECT_EQ(deploy("as-llp-sigma", "0.9"), by_default);
-  EXPECT_NE(deploy("less-noise", "0.6"), by_default);
+  EXPECT_EQ(deploy("less-noise", "0.6"), by_default);
+  const std::string as_llp_sigma = deploy("as-llp-sigma", "-1");
+  EXPECT_EQ(deploy("paper-noise", "0.9"), as_llp_sigma);
+  EXPECT_NE(as_llp_sigma, by_default);
 
   RunRequest r = request("hallway-pretrain", t.path / "pre-deploy-sigma");
   r.config.set("pretrain.episodes", "300", "test");
@@ -167,6 +170,22 @@ TEST(Experiments, TheDeployedLearningNoiseAppliesToDeployRunsOnly) {
   r.config.set("llp.deploy_sigma", "0.2", "test");
   run_experiment(r);
   EXPECT_EQ(bytes(t.path / "pre-deploy-sigma" / "episodes.csv"), bytes(t.path / "pre" / "episodes.csv"));
+}
+
+TEST(Experiments, TheDeployedLearningSettingsAreThoseOfTheDeploymentPhaseOnly) {
+  Config c{"hallway"};
+  const GameSetup training = make_game_setup("hallway", c), deployed = make_game_setup("hallway", c, LearningPhase::kDeployment);
+  EXPECT_DOUBLE_EQ(training.llp.sigma, 0.9);
+  EXPECT_FALSE(training.llp.review.fallback);
+  EXPECT_DOUBLE_EQ(deployed.llp.sigma, 0.6);
+  EXPECT_TRUE(deployed.llp.review.fallback);
+  c.set("llp.deploy_fallback", "false", "test");
+  c.set("llp.deploy_sigma", "-1", "test");
+  const GameSetup as_trained = make_game_setup("hallway", c, LearningPhase::kDeployment);
+  EXPECT_DOUBLE_EQ(as_trained.llp.sigma, 0.9);
+  EXPECT_FALSE(as_trained.llp.review.fallback);
+  c.set("llp.review_fallback", "true", "test");  // everywhere
+  EXPECT_TRUE(make_game_setup("hallway", c).llp.review.fallback);
 }
 
 TEST(Experiments, AnLlpWhoseActorLeavesTheActionRangeIsRefused) {
