@@ -131,8 +131,8 @@ std::vector<std::string> GameSetup::env_names() const {
 GameSetup make_game_setup(const std::string& game, const Config& config, LearningPhase phase) {
   if (game != "hallway" && game != "territory") throw std::invalid_argument("unknown game '" + game + "'");
   GameSetup s = game == "hallway" ? hallway(config) : territory(config);
-  const double deployed = config.real("llp.deploy_sigma");
   if (phase == LearningPhase::kDeployment) {
+    const double deployed = config.real("llp.deploy_sigma");
     if (deployed >= 0.0) s.llp.sigma = deployed;
     if (config.flag("llp.deploy_fallback")) s.llp.review.fallback = true;
   }

@@ -33,14 +33,19 @@ json read_json(const fs::path& p) {
 
 RunRequest request(const std::string& experiment, const fs::path& out) { return testing::quiet_request(experiment, out); }
 
-// A pretrained hallway LLP of 300 episodes, shared by the tests below.
-fs::path pretrained(const fs::path& dir) {
-  RunRequest r = request("hallway-pretrain", dir / "pre");
+// A hallway pretraining of 300 episodes into `out`.
+RunRequest small_pretraining(const fs::path& out) {
+  RunRequest r = request("hallway-pretrain", out);
   r.config.set("pretrain.episodes", "300", "test");
   r.config.set("pretrain.checkpoint_every", "100", "test");
   r.config.set("pretrain.checkpoint_episodes", "10", "test");
   r.config.set("pretrain.eval_episodes", "5", "test");
-  run_experiment(r);
+  return r;
+}
+
+// A pretrained hallway LLP of 300 episodes, shared by the tests below.
+fs::path pretrained(const fs::path& dir) {
+  run_experiment(small_pretraining(dir / "pre"));
   return dir / "pre" / "policies" / "llp.tdp";
 }
 
@@ -162,11 +167,7 @@ TEST(Experiments, TheDeployedLearningNoiseAppliesToDeployRunsOnly) {
   EXPECT_EQ(deploy("paper-noise", "0.9"), as_llp_sigma);
   EXPECT_NE(as_llp_sigma, by_default);
 
-  RunRequest r = request("hallway-pretrain", t.path / "pre-deploy-sigma");
-  r.config.set("pretrain.episodes", "300", "test");
-  r.config.set("pretrain.checkpoint_every", "100", "test");
-  r.config.set("pretrain.checkpoint_episodes", "10", "test");
-  r.config.set("pretrain.eval_episodes", "5", "test");
+  RunRequest r = small_pretraining(t.path / "pre-deploy-sigma");
   r.config.set("llp.deploy_sigma", "0.2", "test");
   run_experiment(r);
   EXPECT_EQ(bytes(t.path / "pre-deploy-sigma" / "episodes.csv"), bytes(t.path / "pre" / "episodes.csv"));
