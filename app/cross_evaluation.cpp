@@ -496,16 +496,17 @@ json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluati
   if (bad_segments.empty()) md += "None.\n";
   else
     md += "| LLP | schedule | run | seed | segment (first episode) | tail | off | on | off's segment success | verdict | "
-          "learning in its last 20 |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "learning in its last 20 | its tail: greedy and learning episodes apart |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& b : bad_segments) {
     std::string verdict;
     for (const char* what : {"collapse", "shortfall", "stuck"})
       if (b[what].get<bool>()) verdict += (verdict.empty() ? "" : ", ") + std::string(what);
-    md += fmt::format("| {} | {} | {} | {} | {} ({}) | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {} | {} |\n", b["llp"].get<std::int64_t>(),
+    md += fmt::format("| {} | {} | {} | {} | {} ({}) | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {} | {} | {} |\n", b["llp"].get<std::int64_t>(),
                       b["schedule"].get<std::string>(), b["label"].get<std::string>(), b["seed"].get<std::int64_t>(),
                       b["segment"].get<int>(), b["episode"].get<int>(), b["tail"].get<double>(), b["off_tail"].get<double>(),
                       b["on_tail"].get<double>(), b["off_segment_success"].get<double>(), verdict,
-                      b["learning_in_last20"].get<int>());
+                      b["learning_in_last20"].get<int>(), tail_split_text(b));
   }
   md += fmt::format("\nWall time {:.0f} s ({} runs, {} threads).\n", wall, count, r.jobs);
   write_file_atomically(r.out / "cross_evaluation.json", out.dump(2) + "\n");

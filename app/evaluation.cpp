@@ -205,11 +205,11 @@ void run_evaluation(const EvaluationRequest& r) {
         "seed, falls *short* when more than 0.05 below the better of them, and is *stuck* when under 0.5 with learning "
         "off in each of its last 20 episodes.\n";
   for (const auto& b : bad)
-    md += fmt::format("- {} seed {}, segment from episode {}: tail {:.2f} (off {:.2f}, on {:.2f}){}{}{}\n",
+    md += fmt::format("- {} seed {}, segment from episode {}: tail {:.2f} (off {:.2f}, on {:.2f}){}{}{}; tail: {}\n",
                       b["mode"].get<std::string>(), b["seed"].get<std::int64_t>(), b["episode"].get<int>(),
                       b["tail"].get<double>(), b["off_tail"].get<double>(), b["on_tail"].get<double>(),
                       b["collapse"].get<bool>() ? ", collapse" : "", b["shortfall"].get<bool>() ? ", shortfall" : "",
-                      b["stuck"].get<bool>() ? ", stuck" : "");
+                      b["stuck"].get<bool>() ? ", stuck" : "", tail_split_text(b));
   write_file_atomically(r.out / "evaluation.json", table.dump(2) + "\n");
   write_file_atomically(r.out / "evaluation.md", md);
   if (!r.quiet) fmt::print(stderr, "{}", md);

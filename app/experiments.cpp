@@ -201,10 +201,23 @@ json change_summary(const plant::EnvironmentSchedule& schedule, const History& h
       agent["episodes_until_learning_on"] = first_learning ? json(*first_learning - begin) : json(nullptr);
       agent["learning_episodes"] = learning_episodes;
       agent["segment_success"] = static_cast<double>(successes) / (end - begin + 1);
-      int tail = 0;
+      // The tail, and its greedy and learning episodes apart: a learning episode explores, so a tail
+      // can fail where the policy itself still succeeds.
+      int tail = 0, tail_learning = 0, tail_learning_successes = 0;
       const int tail_begin = std::max(begin, end - plant::kSuccessWindow + 1);
-      for (int e = tail_begin; e <= end; ++e) tail += h.success[a][static_cast<size_t>(e - 1)];
-      agent["last100_success"] = static_cast<double>(tail) / (end - tail_begin + 1);
+      for (int e = tail_begin; e <= end; ++e) {
+        const size_t i = static_cast<size_t>(e - 1);
+        tail += h.success[a][i];
+        tail_learning += h.learning[a][i];
+        tail_learning_successes += h.learning[a][i] && h.success[a][i];
+      }
+      const int tail_episodes = end - tail_begin + 1, tail_greedy = tail_episodes - tail_learning;
+      agent["last100_success"] = static_cast<double>(tail) / tail_episodes;
+      agent["last100_learning_episodes"] = tail_learning;
+      agent["last100_greedy_success"] =
+          tail_greedy > 0 ? json(static_cast<double>(tail - tail_learning_successes) / tail_greedy) : json(nullptr);
+      agent["last100_learning_success"] =
+          tail_learning > 0 ? json(static_cast<double>(tail_learning_successes) / tail_learning) : json(nullptr);
       // A switch is *stuck* in a failing segment that it leaves with learning off (app/segment_judgement).
       int late_learning = 0;
       for (int e = std::max(begin, end - kStuckWindow + 1); e <= end; ++e) late_learning += h.learning[a][static_cast<size_t>(e - 1)];

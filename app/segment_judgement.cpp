@@ -2,9 +2,15 @@
 
 #include <algorithm>
 
+#include <fmt/format.h>
+
 namespace tdswitch::app {
 
 using nlohmann::json;
+
+namespace {
+json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+}  // namespace
 
 std::vector<SegmentView> segments_of(const json& summary) {
   std::vector<SegmentView> out;
@@ -15,6 +21,14 @@ std::vector<SegmentView> segments_of(const json& summary) {
     for (const auto& [name, a] : c["agents"].items()) {
       const double success = a["segment_success"].get<double>(), tail = a["last100_success"].get<double>();
       s.success = first ? success : std::min(s.success, success);
+      if (first || tail < s.tail) {
+        s.tail_learning = a.value("last100_learning_episodes", 0);
+        auto rate = [&a](const char* key) {
+          return a.contains(key) && a[key].is_number() ? std::optional<double>(a[key].get<double>()) : std::nullopt;
+        };
+        s.tail_greedy_success = rate("last100_greedy_success");
+        s.tail_learning_success = rate("last100_learning_success");
+      }
       s.tail = first ? tail : std::min(s.tail, tail);
       first = false;
       s.late_learning = std::max(s.late_learning, a.value("last20_learning_episodes", 0));
@@ -75,9 +89,19 @@ void judge_run(const std::vector<SegmentView>& mine, const std::vector<SegmentVi
     entry.update({{"segment", i}, {"episode", mine[i].episode}, {"tail", mine[i].tail}, {"off_tail", off[i].tail},
                   {"on_tail", on[i].tail}, {"off_segment_success", off[i].success}, {"breaking", breaking},
                   {"collapse", v.collapse}, {"shortfall", v.shortfall}, {"stuck", v.stuck},
-                  {"learning_in_last20", mine[i].late_learning}});
+                  {"learning_in_last20", mine[i].late_learning}, {"tail_learning_episodes", mine[i].tail_learning},
+                  {"tail_greedy_success", optional_json(mine[i].tail_greedy_success)},
+                  {"tail_learning_success", optional_json(mine[i].tail_learning_success)}});
     bad.push_back(std::move(entry));
   }
+}
+
+std::string tail_split_text(const json& b) {
+  auto rate = [&b](const char* key) {
+    return b.contains(key) && b[key].is_number() ? fmt::format("{:.2f}", b[key].get<double>()) : std::string("-");
+  };
+  return fmt::format("{} learning episodes; greedy {}, learning {}", b.value("tail_learning_episodes", 0),
+                     rate("tail_greedy_success"), rate("tail_learning_success"));
 }
 
 }  // namespace tdswitch::app

@@ -33,6 +33,11 @@ struct SegmentView {
   double success = 1, tail = 1;
   int late_learning = 0;  // learning episodes among its last stuck_window
   std::optional<int> first_failure, first_learning;
+  // The tail of the agent with the worst one, split: its learning episodes, and the success of its
+  // greedy and of its learning episodes (none when there are no such episodes, or in a summary
+  // written before these fields).
+  int tail_learning = 0;
+  std::optional<double> tail_greedy_success, tail_learning_success;
 };
 // The segments of a run's summary.json ("changes").
 std::vector<SegmentView> segments_of(const nlohmann::json& summary);
@@ -57,5 +62,9 @@ struct SegmentTally {
 void judge_run(const std::vector<SegmentView>& mine, const std::vector<SegmentView>& off,
                const std::vector<SegmentView>& on, const nlohmann::json& where, SegmentTally& tally,
                nlohmann::json& bad, const EvaluationCriteria& c = kCriteria);
+
+// A bad segment's tail split, for a table: "31 learning episodes; greedy 0.96, learning 0.74" (a part
+// with no episode, or a summary without the split, shows "-").
+std::string tail_split_text(const nlohmann::json& bad_segment);
 
 }  // namespace tdswitch::app

@@ -2,12 +2,17 @@
 // selection, the screened validation schedule, determinism, and the refusals.
 #include "app/experiments.hpp"
 #include "app/game_setup.hpp"
+#include "app/segment_judgement.hpp"
 
 #include "facl/policy_file.hpp"
 
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -145,6 +150,83 @@ TEST(Experiments, DeployEveryModeWritesItsRun) {
       EXPECT_TRUE(s.contains("calibration")) << mode << ": the detectors calibrate on the LLP";
     }
   }
+}
+
+// Each segment's tail is split into its greedy and learning episodes, as episodes.csv has them:
+// oracle 10 learns in the first 10 episodes of each 40-episode segment, so each tail is 10 learning
+// and 30 greedy episodes.
+TEST(Experiments, EachSegmentTailIsSplitIntoGreedyAndLearningEpisodes) {
+  TempDir t;
+  RunRequest r = request("hallway-deploy", t.path / "oracle");
+  r.llp = pretrained(t.path);
+  r.config.set("deploy.episodes", "120", "test");
+  r.config.set("env.schedule", "random", "test");
+  r.config.set("env.change_every", "40", "test");
+  r.config.set("switch.mode", "oracle", "test");
+  r.config.set("switch.min_on", "10", "test");
+  r.config.set("hallway.tolerance", "2", "test");  // so that this short-trained LLP succeeds now and then
+  run_experiment(r);
+  const json s = read_json(t.path / "oracle" / "summary.json");
+  // episode -> (learning, success) of one agent, from episodes.csv
+  std::ifstream csv(t.path / "oracle" / "episodes.csv");
+  std::string line, agent;
+  std::getline(csv, line);
+  std::map<int, std::pair<int, int>> rows;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    if (agent.empty()) agent = f[1];
+    if (f[1] == agent) rows[std::stoi(f[0])] = {std::stoi(f[2]), std::stoi(f[9])};
+  }
+  ASSERT_EQ(rows.size(), 120u);
+  ASSERT_EQ(s["changes"].size(), 2u);  // at 41 and 81
+  int successes = 0;
+  for (const auto& c : s["changes"]) {
+    const json& a = c["agents"][agent];
+    int learning = 0, learning_successes = 0, greedy_successes = 0;
+    for (int e = c["episode"].get<int>(); e <= c["segment_end"].get<int>(); ++e) {
+      learning += rows[e].first;
+      (rows[e].first ? learning_successes : greedy_successes) += rows[e].second;
+    }
+    successes += learning_successes + greedy_successes;
+    EXPECT_EQ(learning, 10);
+    EXPECT_EQ(a["last100_learning_episodes"], learning);
+    EXPECT_DOUBLE_EQ(a["last100_learning_success"].get<double>(), learning_successes / 10.0);
+    EXPECT_DOUBLE_EQ(a["last100_greedy_success"].get<double>(), greedy_successes / 30.0);
+  }
+  EXPECT_GT(successes, 0) << "the check above needs successes to tell the two parts apart";
+  // The team's view: the split of the worst tail; a summary from before the split has none.
+  json summary{{"changes",
+                {{{"episode", 41},
+                  {"agents",
+                   {{"a", {{"segment_success", 0.9}, {"last100_success", 0.9}, {"first_failure", 45}, {"first_learning", nullptr},
+                           {"last100_learning_episodes", 0}, {"last100_greedy_success", 0.9}, {"last100_learning_success", nullptr}}},
+                    {"b", {{"segment_success", 0.8}, {"last100_success", 0.5}, {"first_failure", 42}, {"first_learning", 43},
+                           {"last100_learning_episodes", 20}, {"last100_greedy_success", 0.6}, {"last100_learning_success", 0.1}}}}}},
+                 {{"episode", 81},
+                  {"agents", {{"a", {{"segment_success", 1.0}, {"last100_success", 1.0}, {"first_failure", nullptr},
+                                     {"first_learning", nullptr}}}}}}}}};
+  const auto segments = segments_of(summary);
+  ASSERT_EQ(segments.size(), 2u);
+  EXPECT_DOUBLE_EQ(segments[0].tail, 0.5);
+  EXPECT_EQ(segments[0].tail_learning, 20);
+  EXPECT_DOUBLE_EQ(segments[0].tail_greedy_success.value(), 0.6);
+  EXPECT_DOUBLE_EQ(segments[0].tail_learning_success.value(), 0.1);
+  EXPECT_EQ(segments[0].first_failure, 42);
+  EXPECT_EQ(segments[1].tail_learning, 0);
+  EXPECT_FALSE(segments[1].tail_greedy_success.has_value());
+  EXPECT_FALSE(segments[1].tail_learning_success.has_value());
+  // A collapse below both off and on, and its table text.
+  SegmentView off = segments[1], on = segments[1];
+  off.tail = 0.9;
+  json bad = json::array();
+  SegmentTally tally;
+  judge_run({segments[0]}, {off}, {on}, {{"mode", "x"}}, tally, bad);
+  ASSERT_EQ(bad.size(), 1u);
+  EXPECT_TRUE(bad[0]["collapse"].get<bool>());
+  EXPECT_EQ(tail_split_text(bad[0]), "20 learning episodes; greedy 0.60, learning 0.10");
+  EXPECT_EQ(tail_split_text(json{{"tail", 0.2}}), "0 learning episodes; greedy -, learning -");
 }
 
 // llp.deploy_sigma is the noise of the LLP's learning in deployment only: a deploy run that learns
