@@ -97,6 +97,10 @@ void judge_run(const std::vector<SegmentView>& mine, const std::vector<SegmentVi
 }
 
 std::string tail_split_text(const json& b) {
+  auto known = [&b](const char* key) { return b.contains(key) && b[key].is_number(); };
+  // A tail has at least one episode, so one of the two rates is known unless the run's summary
+  // predates the split.
+  if (!known("tail_greedy_success") && !known("tail_learning_success")) return "-";
   auto rate = [&b](const char* key) {
     return b.contains(key) && b[key].is_number() ? fmt::format("{:.2f}", b[key].get<double>()) : std::string("-");
   };

@@ -64,7 +64,7 @@ void judge_run(const std::vector<SegmentView>& mine, const std::vector<SegmentVi
                nlohmann::json& bad, const EvaluationCriteria& c = kCriteria);
 
 // A bad segment's tail split, for a table: "31 learning episodes; greedy 0.96, learning 0.74" (a part
-// with no episode, or a summary without the split, shows "-").
+// with no episode shows "-"; a run whose summary predates the split, "-" alone).
 std::string tail_split_text(const nlohmann::json& bad_segment);
 
 }  // namespace tdswitch::app

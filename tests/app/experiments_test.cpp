@@ -226,7 +226,10 @@ TEST(Experiments, EachSegmentTailIsSplitIntoGreedyAndLearningEpisodes) {
   ASSERT_EQ(bad.size(), 1u);
   EXPECT_TRUE(bad[0]["collapse"].get<bool>());
   EXPECT_EQ(tail_split_text(bad[0]), "20 learning episodes; greedy 0.60, learning 0.10");
-  EXPECT_EQ(tail_split_text(json{{"tail", 0.2}}), "0 learning episodes; greedy -, learning -");
+  EXPECT_EQ(tail_split_text(json{{"tail", 0.2}, {"tail_learning_episodes", 100}, {"tail_greedy_success", nullptr},
+                                 {"tail_learning_success", 0.2}}),
+            "100 learning episodes; greedy -, learning 0.20");
+  EXPECT_EQ(tail_split_text(json{{"tail", 0.2}}), "-");  // a summary from before the split
 }
 
 // llp.deploy_sigma is the noise of the LLP's learning in deployment only: a deploy run that learns
