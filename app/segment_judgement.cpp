@@ -10,6 +10,10 @@ using nlohmann::json;
 
 namespace {
 json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+// j[key] when it is a number; none when it is missing or null.
+std::optional<double> number_at(const json& j, const char* key) {
+  return j.contains(key) && j[key].is_number() ? std::optional<double>(j[key].get<double>()) : std::nullopt;
+}
 }  // namespace
 
 std::vector<SegmentView> segments_of(const json& summary) {
@@ -23,11 +27,8 @@ std::vector<SegmentView> segments_of(const json& summary) {
       s.success = first ? success : std::min(s.success, success);
       if (first || tail < s.tail) {
         s.tail_learning = a.value("last100_learning_episodes", 0);
-        auto rate = [&a](const char* key) {
-          return a.contains(key) && a[key].is_number() ? std::optional<double>(a[key].get<double>()) : std::nullopt;
-        };
-        s.tail_greedy_success = rate("last100_greedy_success");
-        s.tail_learning_success = rate("last100_learning_success");
+        s.tail_greedy_success = number_at(a, "last100_greedy_success");
+        s.tail_learning_success = number_at(a, "last100_learning_success");
       }
       s.tail = first ? tail : std::min(s.tail, tail);
       first = false;
@@ -97,15 +98,13 @@ void judge_run(const std::vector<SegmentView>& mine, const std::vector<SegmentVi
 }
 
 std::string tail_split_text(const json& b) {
-  auto known = [&b](const char* key) { return b.contains(key) && b[key].is_number(); };
+  const auto greedy = number_at(b, "tail_greedy_success"), learning = number_at(b, "tail_learning_success");
   // A tail has at least one episode, so one of the two rates is known unless the run's summary
   // predates the split.
-  if (!known("tail_greedy_success") && !known("tail_learning_success")) return "-";
-  auto rate = [&b](const char* key) {
-    return b.contains(key) && b[key].is_number() ? fmt::format("{:.2f}", b[key].get<double>()) : std::string("-");
-  };
-  return fmt::format("{} learning episodes; greedy {}, learning {}", b.value("tail_learning_episodes", 0),
-                     rate("tail_greedy_success"), rate("tail_learning_success"));
+  if (!greedy && !learning) return "-";
+  auto text = [](const std::optional<double>& v) { return v ? fmt::format("{:.2f}", *v) : std::string("-"); };
+  return fmt::format("{} learning episodes; greedy {}, learning {}", b.value("tail_learning_episodes", 0), text(greedy),
+                     text(learning));
 }
 
 }  // namespace tdswitch::app
