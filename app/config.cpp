@@ -216,6 +216,14 @@ const std::vector<KeySpec>& config_schema() {
       bool_key("llp.review_fallback", false,
                "a reviewed span whose first llp.review_after learning returns fall below the median greedy level "
                "learns on from the deployed LLP's weights (llp.review_restart overrides it)"),
+      integer_key("llp.review_probe_every", 0, 0, 1e6,
+                  "a span that goes on is judged by greedy probes: every this-many-th episode it would learn, it plays "
+                  "its current weights and then its start weights greedily, and goes back to its start when the "
+                  "current ones fall llp.review_margin below (replaces llp.review_during's check); 0: no probes"),
+      integer_key("llp.review_probe_pairs", 3, 1, 1e6, "probe pairs whose mean returns judge a span"),
+      integer_key("llp.deploy_review_probe_every", -1, -1, 1e6,
+                  "llp.review_probe_every while the LLP learns deployed (*-deploy runs and the deployed controllers); "
+                  "-1: llp.review_probe_every (measured with 5: docs/results/outcome-switch.md, ninth round)"),
       // The territory (SPEC section 3).
       real_key("territory.field", 10, 0, 1000, "the field is [0, field]^2", true),
       real_key("territory.dt", 0.1, 0, 1, "integration step, s (paper)", true),

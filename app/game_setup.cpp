@@ -26,7 +26,8 @@ controllers::LlpParams llp_params(const Config& c, double action_max) {
   p.action_max = action_max;
   p.review = {static_cast<int>(c.integer("llp.review_before")), static_cast<int>(c.integer("llp.review_after")),
               c.real("llp.review_margin"), c.flag("llp.review_during"), c.flag("llp.review_restart"),
-              c.flag("llp.review_fallback")};
+              c.flag("llp.review_fallback"), static_cast<int>(c.integer("llp.review_probe_every")),
+              static_cast<int>(c.integer("llp.review_probe_pairs"))};
   return p;
 }
 
@@ -135,6 +136,8 @@ GameSetup make_game_setup(const std::string& game, const Config& config, Learnin
     const double deployed = config.real("llp.deploy_sigma");
     if (deployed >= 0.0) s.llp.sigma = deployed;
     if (config.flag("llp.deploy_fallback")) s.llp.review.fallback = true;
+    const auto probes = config.integer("llp.deploy_review_probe_every");
+    if (probes >= 0) s.llp.review.probe_every = static_cast<int>(probes);
   }
   return s;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 namespace tdswitch::controllers {
 namespace {
@@ -43,7 +44,16 @@ LlpAgent::Weights LlpAgent::get(facl::StateReader& in) const {
 
 void LlpAgent::start_episode(bool learning) {
   if (review_.keeps_first() && anchor_.actor.size() == 0) anchor_ = weights();
+  bool probe = false;
   switch (review_.start(learning)) {
+    case SpanReview::Verdict::kProbeCurrent:
+      probe = true;
+      break;
+    case SpanReview::Verdict::kProbeStart:  // played with the span's start weights; ours come back after it
+      probe = true;
+      after_probe_ = weights();
+      use(span_start_);
+      break;
     case SpanReview::Verdict::kSnapshot:
       span_start_ = weights();
       if (review_.restarts()) use(anchor_);
@@ -58,7 +68,7 @@ void LlpAgent::start_episode(bool learning) {
     case SpanReview::Verdict::kKeep:
       break;
   }
-  learning_ = learning;
+  learning_ = learning && !probe;
   return_ = 0.0;
   td_.clear();
 }
@@ -76,6 +86,7 @@ double LlpAgent::observe(std::span<const double> observation, double reward, msg
     return_ += reward;
     if (msg::episode_over(status)) {
       review_.finish(learning_, return_);
+      if (after_probe_.actor.size() != 0) use(std::exchange(after_probe_, Weights{}));
       return 0.0;
     }
   }
@@ -89,6 +100,7 @@ double LlpAgent::observe(std::span<const double> observation, double reward, msg
 
 void LlpAgent::reset_weights(const Eigen::VectorXd& actor, const Eigen::VectorXd& critic) {
   use({actor, critic});
+  after_probe_ = Weights{};
   review_.forget();
   if (review_.keeps_first()) anchor_ = weights();
 }

@@ -28,6 +28,15 @@
 // over), and the same check of its first `after` learning episodes sends it to the first weights
 // instead. `restart` overrides it.
 //
+// With `probe_every` (> 0), a span that goes on is judged by greedy probes instead of its learning
+// returns: after every `probe_every` - 1 episodes it learned (counted from its start, or from its
+// return to its start), the next is played greedily with the current weights and the one after it
+// greedily with the span's start weights, both in the environment of the moment, neither learning. Once `probe_pairs` pairs are in, a mean return of
+// the current weights more than `margin` below that of the start weights undoes the span (it goes on
+// from its start). Learning returns held to each other mostly measure exploration, and in an
+// environment where exploring fails they undo spans that were adapting; the probes compare weights
+// with weights.
+//
 // Pure bookkeeping on returns: the agent owns the weights and acts on the verdicts.
 #include <cstdint>
 #include <deque>
@@ -43,11 +52,13 @@ struct SpanReviewParams {
   bool during = false;  // also judge a span that goes on: its last learning episodes against its first
   bool restart = false;  // spans learn from the agent's first weights; their first learning episodes must hold the level
   bool fallback = false;  // spans learn from the current weights; if their first learning episodes fall below the level, from the first weights
+  int probe_every = 0;  // during a span, a pair of greedy probes after every probe_every - 1 learning episodes; 0: none
+  int probe_pairs = 3;  // pairs that judge the span
 };
 
 class SpanReview final {
  public:
-  enum class Verdict { kNone, kSnapshot, kKeep, kUndo, kToFirst };
+  enum class Verdict { kNone, kSnapshot, kKeep, kUndo, kToFirst, kProbeCurrent, kProbeStart };
 
   explicit SpanReview(const SpanReviewParams& params);
 
@@ -57,8 +68,11 @@ class SpanReview final {
   // At the start of every episode, whether the agent learns in it. kSnapshot: a reviewed span
   // begins, save the weights; kUndo: the last span failed its review, restore them; kToFirst
   // (`fallback`): the span's first learning episodes fell below the level, go on from the first weights.
+  // kProbeCurrent / kProbeStart (`probe_every`): play this episode greedily, without learning, with
+  // the current weights / with the span's start weights (and come back to the current ones after it).
   Verdict start(bool learning);
-  // At the end of every episode: whether the agent learned in it, and its return.
+  // At the end of every episode: whether the agent learned in it, and its return (a probe is told
+  // apart by the review itself).
   void finish(bool learned, double episode_return);
   // New weights from outside (a reset): the level and any pending span no longer apply.
   void forget();
@@ -75,6 +89,8 @@ class SpanReview final {
   static double median(const std::deque<double>& v);
   bool first_episodes_fail();  // `restart`/`fallback`: the span's first learning episodes, judged once
   bool last_episodes_fail();   // `during`: its last learning episodes against its first
+  bool probes_fail() const;    // `probe_every`: the current weights' probes against the start weights'
+  void clear_span_measures();  // the measures of the pending span, at its start and when it goes back to it
 
   SpanReviewParams params_;
   std::deque<double> recent_;    // the last `before` greedy returns
@@ -82,6 +98,10 @@ class SpanReview final {
   double first_sum_ = 0.0;  // `during`: the sum of the pending span's first `after` learning returns ...
   int first_count_ = 0;
   std::deque<double> last_learning_;  // ... and its last `after` after those
+  enum class Probe : std::uint8_t { kNone, kCurrent, kCurrentDone, kStart };
+  Probe probe_ = Probe::kNone;     // where the pending span is in a pair of probes
+  int since_probe_ = 0;            // learning episodes of the pending span since its start, return or last pair
+  std::deque<double> probe_current_, probe_start_;  // the last `probe_pairs` probe returns of each
   bool pending_ = false;         // a span began and has no verdict yet
   bool first_checked_ = false;  // `restart`/`fallback`: the pending span's first learning episodes were judged
   double after_sum_ = 0.0;

@@ -263,15 +263,27 @@ TEST(Experiments, TheDeployedLearningSettingsAreThoseOfTheDeploymentPhaseOnly) {
   const GameSetup training = make_game_setup("hallway", c), deployed = make_game_setup("hallway", c, LearningPhase::kDeployment);
   EXPECT_DOUBLE_EQ(training.llp.sigma, 0.9);
   EXPECT_FALSE(training.llp.review.fallback);
+  EXPECT_EQ(training.llp.review.probe_every, 0);
   EXPECT_DOUBLE_EQ(deployed.llp.sigma, 0.6);
   EXPECT_TRUE(deployed.llp.review.fallback);
+  EXPECT_EQ(deployed.llp.review.probe_every, 0);  // probes are an option (not the default)
+  EXPECT_EQ(deployed.llp.review.probe_pairs, 3);
   c.set("llp.deploy_fallback", "false", "test");
   c.set("llp.deploy_sigma", "-1", "test");
+  c.set("llp.deploy_review_probe_every", "5", "test");
+  EXPECT_EQ(make_game_setup("hallway", c, LearningPhase::kDeployment).llp.review.probe_every, 5);
+  EXPECT_EQ(make_game_setup("hallway", c).llp.review.probe_every, 0);
+  c.set("llp.deploy_review_probe_every", "-1", "test");
   const GameSetup as_trained = make_game_setup("hallway", c, LearningPhase::kDeployment);
   EXPECT_DOUBLE_EQ(as_trained.llp.sigma, 0.9);
   EXPECT_FALSE(as_trained.llp.review.fallback);
+  EXPECT_EQ(as_trained.llp.review.probe_every, 0);
   c.set("llp.review_fallback", "true", "test");  // everywhere
+  c.set("llp.review_probe_every", "4", "test");
   EXPECT_TRUE(make_game_setup("hallway", c).llp.review.fallback);
+  EXPECT_EQ(make_game_setup("hallway", c).llp.review.probe_every, 4);
+  EXPECT_EQ(make_game_setup("hallway", c, LearningPhase::kDeployment).llp.review.probe_every, 4);
+  EXPECT_EQ(make_game_setup("territory", Config{"territory"}, LearningPhase::kDeployment).llp.review.probe_every, 0);
 }
 
 TEST(Experiments, AnLlpWhoseActorLeavesTheActionRangeIsRefused) {
