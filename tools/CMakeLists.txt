@@ -25,6 +25,12 @@ configure_file(plot_segments.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-plot-
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
                    GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 
+# tools/paired_bootstrap.py: how large a difference between two modes of an evaluation is, as
+# tdswitch-bootstrap.
+configure_file(paired_bootstrap.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-bootstrap COPYONLY
+  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
+                   GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+
 if(TDSWITCH_BUILD_TESTS)
   # The top-level file calls enable_testing() only after this directory; enabling it here too
   # makes CMake write this directory's CTestTestfile (harmless if already enabled).
@@ -34,4 +40,7 @@ if(TDSWITCH_BUILD_TESTS)
   add_test(NAME plot_fig7 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_fig7.sh
            ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-plot-fig7)
   set_tests_properties(plot_fig7 PROPERTIES LABELS "unit" TIMEOUT 60)
+  add_test(NAME paired_bootstrap COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_paired_bootstrap.sh
+           ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-bootstrap)
+  set_tests_properties(paired_bootstrap PROPERTIES LABELS "unit" TIMEOUT 60)
 endif()
