@@ -93,13 +93,15 @@ std::string row(const std::string& head, const Tally& t) {
   return fmt::format("| {} | {} | {:.3f} ({:.3f}-{:.3f}) | {:.2f} % | {} | {} | {} | {} | {} | {}/{} | {} | {} |\n", head,
                      t.success.size(), s.mean, s.min, s.max, 100 * l.mean, pct(t.reacted, t.breaking),
                      t.runs_with_breaking ? fmt::format("{}/{}", t.zero_with_breaking, t.runs_with_breaking) : "-",
-                     n.n ? fmt::format("{:.2f} % ({} runs)", 100 * n.mean, n.n) : "-", g.segments, g.collapses,
+                     n.n ? fmt::format("{:.2f} % ({} runs)", 100 * n.mean, n.n) : "-", g.segments,
+                     collapses_text(g.to_json()),
                      g.shortfalls_breaking, g.breaking_segments, g.shortfalls - g.shortfalls_breaking, g.stuck);
 }
 
 const char* kHeader =
     "| {} | runs | success mean (min-max) | learning fraction | reacted within 20 episodes / breaking changes | "
-    "never on / runs with a breaking change | learning fraction without a breaking change | segments | collapses | "
+    "never on / runs with a breaking change | learning fraction without a breaking change | segments | "
+    "collapses (summed depth below the worse of off and on, worst tail) | "
     "shortfalls / segments after a breaking change | shortfalls elsewhere | stuck |\n"
     "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 

@@ -188,8 +188,8 @@ void run_evaluation(const EvaluationRequest& r) {
   for (const auto& label : labels) table["modes"][label]["segments"] = tallies[label].to_json();
   table["bad_segments"] = bad;
   md += "\n| mode | runs | success mean (std, min-max) | learning episodes mean (std, min-max) | "
-        "learning on <= 20 episodes after the first failure | last 100 of each segment | segments: collapsed / short / "
-        "stuck |\n|---|---|---|---|---|---|---|\n";
+        "learning on <= 20 episodes after the first failure | last 100 of each segment | segments: collapsed (summed "
+        "depth, worst tail) / short / stuck |\n|---|---|---|---|---|---|---|\n";
   for (const auto& label : labels) {
     const auto& m = table["modes"][label];
     const SegmentTally& g = tallies[label];
@@ -199,11 +199,13 @@ void run_evaluation(const EvaluationRequest& r) {
                       m["learning_episodes"]["mean"].get<double>(), m["learning_episodes"]["std"].get<double>(),
                       m["learning_episodes"]["min"].get<double>(), m["learning_episodes"]["max"].get<double>(),
                       m["reacted_within_20"].get<int>(), m["breaking_changes"].get<int>(),
-                      m["last100_success_mean"].get<double>(), g.collapses, g.shortfalls, g.stuck, g.segments);
+                      m["last100_success_mean"].get<double>(), collapses_text(g.to_json()), g.shortfalls, g.stuck,
+                      g.segments);
   }
   md += "\nA segment *collapses* when its last 100 episodes succeed more than 0.05 below both `off` and `on` of the same "
         "seed, falls *short* when more than 0.05 below the better of them, and is *stuck* when under 0.5 with learning "
-        "off in each of its last 20 episodes.\n";
+        "off in each of its last 20 episodes. A collapse's *depth* is how far below the worse of `off` and `on` it "
+        "ends.\n";
   for (const auto& b : bad)
     md += fmt::format("- {} seed {}, segment from episode {}: tail {:.2f} (off {:.2f}, on {:.2f}){}{}{}; tail: {}\n",
                       b["mode"].get<std::string>(), b["seed"].get<std::int64_t>(), b["episode"].get<int>(),

@@ -21,6 +21,7 @@
 #include "app/experiments.hpp"
 #include "app/parallel_runs.hpp"
 #include "app/run_output.hpp"
+#include "app/segment_judgement.hpp"
 #include "app/source_commit.hpp"
 #include "app/spread.hpp"
 
@@ -625,7 +626,7 @@ void run_reproduce(const ReproduceRequest& r) {
           "seeds. The full tables are in `hallway/cross_evaluation.md`." + variants_note(hallway.variants) + "\n\n";
     const char* head =
         "| mode | runs | success | learning fraction (%) | reacted within 20 / breaking | never on / runs with a "
-        "breaking change | learning without a breaking change (%) | segments: collapsed / short after a breaking "
+        "breaking change | learning without a breaking change (%) | segments: collapsed (summed depth, worst tail) / short after a breaking "
         "change / short elsewhere / stuck |\n|---|---|---|---|---|---|---|---|\n";
     std::vector<std::string> groups;  // the plan's order, not the JSON's
     for (const auto& m : hallway_modes) {
@@ -645,7 +646,7 @@ void run_reproduce(const ReproduceRequest& r) {
                          v["reacted_within_20"].get<int>(), v["breaking_changes"].get<int>(),
                          v["never_on_with_breaking_change"].get<int>(), v["runs_with_breaking_change"].get<int>(),
                          ms_json(v["learning_fraction_without_breaking_change"], "{:.1f}", 100),
-                         g["collapses"].get<int>(), g["shortfalls_after_breaking_change"].get<int>(),
+                         collapses_text(g), g["shortfalls_after_breaking_change"].get<int>(),
                          g["breaking_segments"].get<int>(), g["shortfalls_elsewhere"].get<int>(), g["stuck"].get<int>(),
                          g["segments"].get<int>());
       }

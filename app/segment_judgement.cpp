@@ -60,6 +60,9 @@ void SegmentTally::add(const SegmentTally& o) {
   stuck += o.stuck;
   breaking_segments += o.breaking_segments;
   shortfalls_breaking += o.shortfalls_breaking;
+  collapse_depth += o.collapse_depth;
+  if (o.worst_collapse_tail && (!worst_collapse_tail || *o.worst_collapse_tail < *worst_collapse_tail))
+    worst_collapse_tail = o.worst_collapse_tail;
 }
 
 json SegmentTally::to_json() const {
@@ -69,7 +72,9 @@ json SegmentTally::to_json() const {
           {"stuck", stuck},
           {"breaking_segments", breaking_segments},
           {"shortfalls_after_breaking_change", shortfalls_breaking},
-          {"shortfalls_elsewhere", shortfalls - shortfalls_breaking}};
+          {"shortfalls_elsewhere", shortfalls - shortfalls_breaking},
+          {"collapse_depth", collapse_depth},
+          {"worst_collapse_tail", optional_json(worst_collapse_tail)}};
 }
 
 void judge_run(const std::vector<SegmentView>& mine, const std::vector<SegmentView>& off,
@@ -85,6 +90,10 @@ void judge_run(const std::vector<SegmentView>& mine, const std::vector<SegmentVi
     tally.shortfalls += v.shortfall;
     tally.shortfalls_breaking += v.shortfall && breaking;
     tally.stuck += v.stuck;
+    if (v.collapse) {
+      tally.collapse_depth += std::min(off[i].tail, on[i].tail) - mine[i].tail;
+      if (!tally.worst_collapse_tail || mine[i].tail < *tally.worst_collapse_tail) tally.worst_collapse_tail = mine[i].tail;
+    }
     if (!v.collapse && !v.shortfall && !v.stuck) continue;
     json entry = where;
     entry.update({{"segment", i}, {"episode", mine[i].episode}, {"tail", mine[i].tail}, {"off_tail", off[i].tail},
@@ -95,6 +104,13 @@ void judge_run(const std::vector<SegmentView>& mine, const std::vector<SegmentVi
                   {"tail_learning_success", optional_json(mine[i].tail_learning_success)}});
     bad.push_back(std::move(entry));
   }
+}
+
+std::string collapses_text(const json& g) {
+  const int n = g.value("collapses", 0);
+  const auto depth = number_at(g, "collapse_depth"), worst = number_at(g, "worst_collapse_tail");
+  if (n == 0 || !depth || !worst) return std::to_string(n);
+  return fmt::format("{} (depth {:.2f}, worst {:.2f})", n, *depth, *worst);
 }
 
 std::string tail_split_text(const json& b) {

@@ -48,10 +48,13 @@ struct SegmentVerdict {
 SegmentVerdict judge_segment(const SegmentView& mine, const SegmentView& off, const SegmentView& on,
                              const EvaluationCriteria& c = kCriteria);
 
-// Counts over many segments of one group of runs.
+// Counts over many segments of one group of runs. A collapse's depth is how far its tail falls below
+// the worse of `off`'s and `on`'s: a count says how often, the depth how badly.
 struct SegmentTally {
   int segments = 0, collapses = 0, shortfalls = 0, stuck = 0;
   int breaking_segments = 0, shortfalls_breaking = 0;  // shortfalls where `off` was broken
+  double collapse_depth = 0.0;                // summed over the collapses
+  std::optional<double> worst_collapse_tail;  // the lowest tail of a collapse
   void add(const SegmentTally& o);
   nlohmann::json to_json() const;
 };
@@ -62,6 +65,10 @@ struct SegmentTally {
 void judge_run(const std::vector<SegmentView>& mine, const std::vector<SegmentView>& off,
                const std::vector<SegmentView>& on, const nlohmann::json& where, SegmentTally& tally,
                nlohmann::json& bad, const EvaluationCriteria& c = kCriteria);
+
+// A tally's collapses, for a table: "4 (depth 0.30, worst 0.67)", or "0"; from its to_json() (a
+// report written before the depth shows the count alone).
+std::string collapses_text(const nlohmann::json& tally);
 
 // A bad segment's tail split, for a table: "31 learning episodes; greedy 0.96, learning 0.74" (a part
 // with no episode shows "-"; a run whose summary predates the split, "-" alone).

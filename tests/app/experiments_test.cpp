@@ -232,6 +232,39 @@ TEST(Experiments, EachSegmentTailIsSplitIntoGreedyAndLearningEpisodes) {
   EXPECT_EQ(tail_split_text(json{{"tail", 0.2}}), "-");  // a summary from before the split
 }
 
+// A collapse's depth is how far its tail falls below the worse of off's and on's; a tally sums the
+// depths and keeps the worst tail, shortfalls and good segments add no depth, and merged tallies
+// add up.
+TEST(Experiments, CollapsesAreCountedWithTheirDepthAndWorstTail) {
+  auto view = [](double tail) {
+    SegmentView v;
+    v.tail = tail;
+    v.success = tail;
+    return v;
+  };
+  //                 collapse (0.9/0.8 -> 0.5)  shortfall only (0.9/0.6 -> 0.7)  fine  collapse (1.0/0.95 -> 0.85)
+  const std::vector<SegmentView> mine{view(0.5), view(0.7), view(0.95), view(0.85)};
+  const std::vector<SegmentView> off{view(0.9), view(0.9), view(0.95), view(1.0)};
+  const std::vector<SegmentView> on{view(0.8), view(0.6), view(0.95), view(0.95)};
+  json bad = json::array();
+  SegmentTally tally;
+  judge_run(mine, off, on, {{"mode", "x"}}, tally, bad);
+  EXPECT_EQ(tally.collapses, 2);
+  EXPECT_EQ(tally.shortfalls, 3);
+  EXPECT_NEAR(tally.collapse_depth, 0.3 + 0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(tally.worst_collapse_tail.value(), 0.5);
+  EXPECT_EQ(collapses_text(tally.to_json()), "2 (depth 0.40, worst 0.50)");
+  SegmentTally none, sum;
+  judge_run({view(1.0)}, {view(1.0)}, {view(1.0)}, {{"mode", "x"}}, none, bad);
+  EXPECT_EQ(collapses_text(none.to_json()), "0");
+  EXPECT_TRUE(none.to_json()["worst_collapse_tail"].is_null());
+  sum.add(none);
+  sum.add(tally);
+  sum.add(tally);
+  EXPECT_EQ(collapses_text(sum.to_json()), "4 (depth 0.80, worst 0.50)");
+  EXPECT_EQ(collapses_text(json{{"collapses", 3}}), "3");  // a report from before the depth
+}
+
 // llp.deploy_sigma is the noise of the LLP's learning in deployment only: a deploy run that learns
 // changes with it (the hallway default is 0.6; -1 is llp.sigma, 0.9); pretraining does not see it.
 TEST(Experiments, TheDeployedLearningNoiseAppliesToDeployRunsOnly) {
