@@ -31,6 +31,18 @@ if [ ${#missing[@]} -gt 0 ]; then
     || { $sudo apt-get update && $sudo apt-get install -y --no-install-recommends "${missing[@]}"; }
 fi
 
+# A full disk fails the build or the tests far from the cause ("No space left on device" in a test
+# log): say so up front. Measured on a clean clone: the build takes about 0.1 GB and the tests add
+# about 0.2 GB at their peak; 1 GB leaves room.
+need_mb=1024
+for dir in . "${TMPDIR:-/tmp}"; do
+  free_mb=$(df -Pm "$dir" | awk 'NR == 2 {print $4}')
+  if [ "${free_mb:-0}" -lt "$need_mb" ]; then
+    echo "quickstart: only ${free_mb:-0} MB free on the file system of $dir; the build and the tests need about $need_mb MB" >&2
+    exit 1
+  fi
+done
+
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$jobs"
