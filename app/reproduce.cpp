@@ -626,8 +626,8 @@ void run_reproduce(const ReproduceRequest& r) {
           "seeds. The full tables are in `hallway/cross_evaluation.md`." + variants_note(hallway.variants) + "\n\n";
     const char* head =
         "| mode | runs | success | learning fraction (%) | reacted within 20 / breaking | never on / runs with a "
-        "breaking change | learning without a breaking change (%) | segments: collapsed (summed depth, worst tail) / short after a breaking "
-        "change / short elsewhere / stuck |\n|---|---|---|---|---|---|---|---|\n";
+        "breaking change | learning without a breaking change (%) | segments: collapsed (summed depth, worst tail) / "
+        "short after a breaking change / short elsewhere / stuck |\n|---|---|---|---|---|---|---|---|\n";
     std::vector<std::string> groups;  // the plan's order, not the JSON's
     for (const auto& m : hallway_modes) {
       if (cross["overall"].contains(m)) groups.push_back(m);

@@ -44,7 +44,7 @@ void SpanReview::clear_span_measures() {
   first_count_ = 0;
   last_learning_.clear();
   probe_ = Probe::kNone;
-  since_probe_ = 0;
+  since_probe_ = 1;  // where the span (re)starts, its first episode learns
   probe_current_.clear();
   probe_start_.clear();
 }
@@ -74,7 +74,6 @@ SpanReview::Verdict SpanReview::start(bool learning) {
         return Verdict::kProbeCurrent;
       }
       clear_span_measures();  // back to the span's start (or the first weights); the span goes on from there
-      since_probe_ = 1;       // this episode learns
       recent_ = at_start_;
       ++undone_;
       return first_fail && params_.fallback && !params_.restart ? Verdict::kToFirst : Verdict::kUndo;
@@ -84,7 +83,6 @@ SpanReview::Verdict SpanReview::start(bool learning) {
     first_checked_ = false;
     at_start_ = recent_;
     clear_span_measures();
-    since_probe_ = 1;  // this episode learns
     after_sum_ = 0.0;
     after_count_ = 0;
     return Verdict::kSnapshot;

@@ -110,12 +110,28 @@ TEST_P(ResumedDeploy, EqualsAnUninterruptedOne) {
 
   RunRequest twin = request("hallway-deploy", t.path / "twin");
   twin.config.set("deploy.episodes", "30", "test");
-  twin.config.set("switch.mode", GetParam(), "test");
+  const std::string mode = GetParam();
+  // oracle-probes: learning spans of 3 after each change, each one with a pair of the span review's
+  // greedy probes (after every learning episode, with a level of 3 greedy episodes).
+  const bool probes = mode == "oracle-probes";
+  twin.config.set("switch.mode", probes ? "oracle" : mode, "test");
+  if (probes) {
+    twin.config.set("switch.min_on", "3", "test");
+    twin.config.set("llp.review_before", "3", "test");
+    twin.config.set("llp.deploy_review_probe_every", "2", "test");
+  }
   twin.config.set("env.schedule", "random", "test");
   twin.config.set("env.change_every", "7", "test");
   twin.llp = st.llp;
-  if (std::string(GetParam()) == "learned") twin.hlp = t.path / "st" / "policies" / "hlp.tdp";
+  if (mode == "learned") twin.hlp = t.path / "st" / "policies" / "hlp.tdp";
   run_experiment(twin);
+  if (probes) {  // the probes played here: the run is not the one without them
+    RunRequest plain = twin;
+    plain.out = t.path / "plain";
+    plain.config.set("llp.deploy_review_probe_every", "0", "test");
+    run_experiment(plain);
+    ASSERT_NE(bytes(plain.out / "episodes.csv"), bytes(twin.out / "episodes.csv"));
+  }
   RunRequest cut = twin;
   cut.out = t.path / "cut";
   cut.checkpoint_cadence.every_seconds = 0.0;  // after every episode
@@ -131,7 +147,8 @@ TEST_P(ResumedDeploy, EqualsAnUninterruptedOne) {
   expect_same_outputs(twin.out, cut.out);
 }
 
-INSTANTIATE_TEST_SUITE_P(Modes, ResumedDeploy, ::testing::Values("learned", "cusum", "threshold", "adwin"));
+INSTANTIATE_TEST_SUITE_P(Modes, ResumedDeploy,
+                         ::testing::Values("learned", "oracle-probes", "cusum", "threshold", "adwin"));
 
 TEST(Checkpoints, ResumeRefusesAnotherConfigNoCheckpointsAndSwitchTraining) {
   TempDir t;

@@ -178,6 +178,15 @@ LlpAgent two_rule_agent(int after, bool restart_from_anchor = false, bool fallba
   return LlpAgent(facl::RuleBase({facl::FuzzyPartition(0.0, 1.0, 2)}), p, facl::Rng(3));
 }
 
+// `resumed` takes `a`'s checkpoint, which must be read to its end.
+void resume_from(const LlpAgent& a, LlpAgent& resumed) {
+  facl::StateWriter w;
+  a.save_state(w);
+  facl::StateReader in(w.bytes(), "test");
+  resumed.load_state(in);
+  in.expect_end();
+}
+
 void play(LlpAgent& a, bool learning, double reward) {
   a.start_episode(learning);
   const double first[] = {0.0}, last[] = {1.0};
@@ -239,12 +248,8 @@ TEST(SpanReview, ARestartedSpanLearnsFromTheAnchorAndIsUndoneToTheWeightsBeforeI
   play(b, false, 1.0);
   const Eigen::VectorXd b_anchor = b.policy().critic();
   play(b, true, 5.0);
-  facl::StateWriter w;
-  b.save_state(w);
   resumed.reset_weights(Eigen::VectorXd::Zero(b.policy().actor().size()), Eigen::VectorXd::Zero(b_anchor.size()));
-  facl::StateReader in(w.bytes(), "test");
-  resumed.load_state(in);
-  in.expect_end();
+  resume_from(b, resumed);
   for (LlpAgent* x : {&b, &resumed}) {
     play(*x, false, 1.0);
     play(*x, false, 1.0);
@@ -364,11 +369,7 @@ TEST(SpanReview, APairOfProbesSurvivesACheckpoint) {
   const Eigen::VectorXd start_critic = a.policy().critic();
   play(a, true, 5.0);
   play(a, true, 0.0);  // the current weights' probe
-  facl::StateWriter w;
-  a.save_state(w);
-  facl::StateReader in(w.bytes(), "test");
-  resumed.load_state(in);
-  in.expect_end();
+  resume_from(a, resumed);
   for (LlpAgent* x : {&a, &resumed}) {
     x->start_episode(true);
     EXPECT_FALSE(x->learning());
@@ -383,11 +384,7 @@ TEST(SpanReview, APendingSpanSurvivesACheckpoint) {
   const Eigen::VectorXd critic = a.policy().critic();
   play(a, true, 5.0);
   play(a, false, 0.0);  // pending: one of the two greedy episodes after the span
-  facl::StateWriter w;
-  a.save_state(w);
-  facl::StateReader in(w.bytes(), "test");
-  resumed.load_state(in);
-  in.expect_end();
+  resume_from(a, resumed);
   for (LlpAgent* x : {&a, &resumed}) {
     play(*x, false, 0.0);
     x->start_episode(false);
