@@ -44,7 +44,8 @@ function(tdswitch_folder_includes target folder scope)
 endfunction()
 
 # Floors, bottom up (DESIGN.md, Layout; docs/architecture.md): facl and runtime; the domain
-# (messages, plant, controllers, switch); deploy and monitor; app; the executables in bin/.
+# (messages, plant, controllers, switch); deploy and monitor; assembly; experiments; studies and
+# launch; the executables in bin/.
 add_subdirectory(facl)
 if(TDSWITCH_WITH_DDS)
   find_package(CycloneDDS REQUIRED)
@@ -60,7 +61,10 @@ if(TARGET tdswitch_runtime)
   add_subdirectory(deploy)
   add_subdirectory(monitor)
 endif()
-add_subdirectory(app)
+add_subdirectory(assembly)
+add_subdirectory(experiments)
+add_subdirectory(studies)
+add_subdirectory(launch)
 add_subdirectory(bin)
 add_subdirectory(tools)
 

@@ -14,7 +14,7 @@
 
 #include <memory>
 
-#include "app/fll_export.hpp"
+#include "facl/fll_export.hpp"
 #endif
 #include "controllers/llp_agent.hpp"
 #include "facl/random.hpp"

@@ -1,5 +1,5 @@
 // tdswitch-controller-fastdds --agent NAME: tdswitch-controller's LLP behind eProsima Fast DDS 2.9
-// instead of Cyclone DDS (deploy/fastdds). The same flags as tdswitch-controller (app/node_flags);
+// instead of Cyclone DDS (deploy/fastdds). The same flags as tdswitch-controller (launch/node_flags);
 // those it cannot honour it refuses by name, exit 2: --secure (no DDS Security here) and
 // --dds-config (a Cyclone XML file). Its transport is configured as docs/protocol.md says: UDPv4 on
 // 127.0.0.1, the domain's standard RTPS ports. It links no Cyclone (ldd shows no libddsc).
@@ -9,13 +9,13 @@
 #include <filesystem>
 #include <optional>
 
-#include "app/checkpoints.hpp"
-#include "app/cli.hpp"
-#include "app/components.hpp"
-#include "app/game_setup.hpp"
-#include "app/node_flags.hpp"
-#include "app/node_setup.hpp"
-#include "app/run_output.hpp"
+#include "experiments/checkpoints.hpp"
+#include "assembly/cli.hpp"
+#include "assembly/components.hpp"
+#include "assembly/game_setup.hpp"
+#include "launch/node_flags.hpp"
+#include "launch/node_setup.hpp"
+#include "experiments/run_output.hpp"
 #include "deploy/fastdds/fastdds_controller_node.hpp"
 #include "run_node.hpp"
 #include "runtime/cpu_affinity.hpp"

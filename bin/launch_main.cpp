@@ -1,7 +1,7 @@
 // tdswitch-launch NAME [the options of tdswitch run] --pace lockstep|realtime [--run ID]
-//   [--domain N] [--dds-config FILE]: a deployed run's nodes as child processes (app/launcher).
-#include "app/cli.hpp"
-#include "app/launcher.hpp"
+//   [--domain N] [--dds-config FILE]: a deployed run's nodes as child processes (launch/launcher).
+#include "assembly/cli.hpp"
+#include "launch/launcher.hpp"
 
 int main(int argc, char** argv) {
   CLI::App cli{"tdswitch-launch: a deployed run: one plant, one controller per agent and the switches, over DDS"};

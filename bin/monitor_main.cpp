@@ -2,7 +2,7 @@
 // as `ros2 topic` does for ROS 2 (monitor/commands.hpp; docs/monitor.md).
 #include <CLI/CLI.hpp>
 
-#include "app/cli.hpp"
+#include "assembly/cli.hpp"
 #include "monitor/commands.hpp"
 
 using namespace tdswitch::monitor;

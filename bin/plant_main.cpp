@@ -4,12 +4,12 @@
 // in summary.json (deploy/plant_summary). Waits for controller/<agent> and switch/<unit> of its run.
 #include <fstream>
 
-#include "app/cli.hpp"
-#include "app/components.hpp"
-#include "app/experiments.hpp"
-#include "app/node_options.hpp"
-#include "app/node_setup.hpp"
-#include "app/run_output.hpp"
+#include "assembly/cli.hpp"
+#include "assembly/components.hpp"
+#include "experiments/experiments.hpp"
+#include "launch/node_options.hpp"
+#include "launch/node_setup.hpp"
+#include "experiments/run_output.hpp"
 #include "deploy/plant_node.hpp"
 #include "deploy/plant_summary.hpp"
 

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <optional>
 
-#include "app/cli.hpp"
+#include "assembly/cli.hpp"
 #include "controllers/llp_agent.hpp"
 #include "deploy/node_result.hpp"
 

@@ -7,13 +7,13 @@
 #include <filesystem>
 #include <optional>
 
-#include "app/checkpoints.hpp"
-#include "app/cli.hpp"
-#include "app/components.hpp"
-#include "app/game_setup.hpp"
-#include "app/node_options.hpp"
-#include "app/node_setup.hpp"
-#include "app/run_output.hpp"
+#include "experiments/checkpoints.hpp"
+#include "assembly/cli.hpp"
+#include "assembly/components.hpp"
+#include "assembly/game_setup.hpp"
+#include "launch/node_options.hpp"
+#include "launch/node_setup.hpp"
+#include "experiments/run_output.hpp"
 #include "run_node.hpp"
 #include "deploy/switch_node.hpp"
 

@@ -10,14 +10,14 @@
 #include <csignal>
 #include <signal.h>
 
-#include "app/cli.hpp"
-#include "app/config.hpp"
-#include "app/cross_evaluation.hpp"
-#include "app/evaluation.hpp"
-#include "app/experiments.hpp"
-#include "app/fll_export.hpp"
-#include "app/reproduce.hpp"
-#include "app/run_output.hpp"
+#include "assembly/cli.hpp"
+#include "assembly/config.hpp"
+#include "studies/cross_evaluation.hpp"
+#include "studies/evaluation.hpp"
+#include "experiments/experiments.hpp"
+#include "facl/fll_export.hpp"
+#include "studies/reproduce.hpp"
+#include "experiments/run_output.hpp"
 #include "facl/policy_file.hpp"
 
 int main(int argc, char** argv) {

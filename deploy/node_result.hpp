@@ -1,6 +1,6 @@
 #pragma once
 // How a node's configure() or run() ended, when it did not throw: the executable turns
-// kInterrupted into exit code 130 (app/cli.hpp).
+// kInterrupted into exit code 130 (assembly/cli.hpp).
 #include <cstdint>
 
 namespace tdswitch::deploy {

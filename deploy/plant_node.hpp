@@ -1,5 +1,5 @@
 #pragma once
-// tdswitch-plant's node: the DDS side of the plant. The episode driver itself runs in app/
+// tdswitch-plant's node: the DDS side of the plant. The episode driver itself runs in experiments/
 // (run_experiment, as `tdswitch run` does) with this node's ports.
 //
 //   configure()  joins the run's partition, waits for every controller and switch of the run and

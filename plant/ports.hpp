@@ -1,6 +1,6 @@
 #pragma once
 // The ports through which the episode driver (Algorithm 1) talks to the agents' controllers and to
-// the learning switches. In one process they call the components directly (app/in_process_ports);
+// the learning switches. In one process they call the components directly (experiments/in_process_ports);
 // deployed they publish and wait on DDS topics. The driver cannot tell the difference, which is what
 // makes an in-process run and a lockstep DDS run byte-identical.
 #include <span>

@@ -28,7 +28,7 @@ void pin_process_to(const std::vector<int>& cpus);
 
 // Moves every thread of a running process `pid` to `cpus` (threads it creates later inherit from
 // their creator). For `--cpus auto` in lockstep, which tries both placements on the running nodes
-// (app/launcher.cpp). False when the process is gone; throws std::runtime_error naming the thread
+// (launch/launcher.cpp). False when the process is gone; throws std::runtime_error naming the thread
 // when the kernel refuses.
 bool pin_threads_of(int pid, const std::vector<int>& cpus);
 

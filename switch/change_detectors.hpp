@@ -208,7 +208,7 @@ struct DetectorParams {
   int span = 20;
   double scaled_threshold = 4.0;  // k of the scaled threshold, in units of std_median
   double filter = 0.0;            // the scaled threshold's exponential filter lambda
-  double cusum_k = 2.0, cusum_h = 50.0;  // the config defaults (app/config.cpp says why)
+  double cusum_k = 2.0, cusum_h = 50.0;  // the config defaults (assembly/config.cpp says why)
   double ph_delta = 0.5, ph_lambda = 50.0;
   double adwin_delta = 0.002;
   bool adwin_scaled = false;  // ADWIN on sigma_e / std_median instead of the raw sigma_e

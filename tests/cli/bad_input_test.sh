@@ -70,7 +70,7 @@ expect_error "empty --llp" "--llp: an empty path" "$TDSWITCH" run hallway-deploy
 expect_error "--llp a directory" "is a directory, not a policy file" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp "$WORK"
 expect_error "--llp a device" "is not a regular file" "$TDSWITCH" run hallway-deploy --out "$OUT" --llp /dev/zero
 # --variant NAME=FILE (the cross-LLP protocol's learned-switch variants): the message names the argument.
-TD="$(dirname "$0")/../../app/configs/td-switch.yaml"
+TD="$(dirname "$0")/../../configs/td-switch.yaml"
 ev=("$TDSWITCH" evaluate --out "$OUT" --pretrain-seeds 1 --quiet)
 expect_error "--variant without =" "--variant 'td': not of the form NAME=FILE" "${ev[@]}" --variant td
 expect_error "--variant empty name" "--variant '=$TD': the name before '=' is empty" "${ev[@]}" --variant "=$TD"

@@ -34,7 +34,7 @@ for name in "learned, TD-only" "learned, paper"; do
   grep -q "^| LLP | learned |.* $name |" "$WORK/a/report.md" || fail "the per-LLP table has no '$name' column"
 done
 grep -qF "| llp6, TD-only |" "$WORK/a/report.md" || fail "report.md lacks the TD-only switch training"
-# The variant's overlay reached its runs (app/configs, embedded), the default's did not.
+# The variant's overlay reached its runs (configs, embedded), the default's did not.
 input_of() { sed -n '/^switch:/,/^[a-z]/s/^  input: //p' "$WORK/a/hallway/$1/config.yaml"; }
 [ "$(input_of switch-train/llp6-seed1)" = outcome ] || fail "the default switch training is not switch.input=outcome"
 [ "$(input_of switch-train/llp6-seed1-TD-only)" = level ] || fail "the TD-only switch training is not switch.input=level"

@@ -14,7 +14,7 @@ here=$(cd "$(dirname "$0")/../.." && pwd)
 run_t 300 "$TDSWITCH" run hallway-pretrain --out "$WORK/pre" --seed 2 --quiet
 llp="$WORK/pre/policies/llp.tdp"
 budget=(--set switch_train.episodes=20000 --set switch_train.candidates=1 --seed 1 --quiet)
-td=(--config "$here/app/configs/td-switch.yaml" --set llp.review_after=0 --set llp.deploy_fallback=false
+td=(--config "$here/configs/td-switch.yaml" --set llp.review_after=0 --set llp.deploy_fallback=false
   --set llp.deploy_sigma=-1)
 review=(--set llp.review_after=20)
 run_t 300 "$TDSWITCH" run hallway-switch-train --out "$WORK/st-default" --llp "$llp" "${budget[@]}"

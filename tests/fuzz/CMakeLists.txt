@@ -21,8 +21,8 @@ function(tdswitch_fuzz_target name source)
   target_link_libraries(${exe} PRIVATE ${ARG_LINKS})
 endfunction()
 
-tdswitch_fuzz_target(config_yaml app/config_yaml_fuzz.cpp LINKS tdswitch_app)
-tdswitch_fuzz_target(config_set app/config_set_fuzz.cpp LINKS tdswitch_app)
+tdswitch_fuzz_target(config_yaml assembly/config_yaml_fuzz.cpp LINKS tdswitch_assembly)
+tdswitch_fuzz_target(config_set assembly/config_set_fuzz.cpp LINKS tdswitch_assembly)
 tdswitch_fuzz_target(policy_file facl/policy_file_fuzz.cpp LINKS tdswitch_facl)
 # The deployed nodes' protocols without DDS (deploy/ is configured only with TDSWITCH_WITH_DDS): the
 # controller's, the switch's, and the plant's checks of the samples it takes.

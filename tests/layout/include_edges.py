@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The floors of DESIGN.md (Layout) as include edges between folders, checked over the sources.
+"""The floors of docs/architecture.md as include edges between folders, checked over the sources.
 
 A folder includes only from its own floor or below (docs/architecture.md has the picture). The build
 already refuses most forbidden includes (each target exports only its own folder), but a target
@@ -15,8 +15,11 @@ import sys
 #   floor 1  facl, runtime                        (independent of each other)
 #   floor 2  messages, plant, controllers, switch (the domain; messages is their shared vocabulary)
 #   floor 3  deploy, monitor                      (the DDS side; monitor reads only)
-#   floor 4  app                                  (settings, experiments, CLI layer, launcher)
-#   floor 5  bin                                  (every executable's main)
+#   floor 4  assembly                             (config, settings, the game and components it builds)
+#   floor 5  experiments                          (the three protocols in one process, run outputs)
+#   floor 6  studies, launch                      (many runs and their verdicts; a deployed run's nodes)
+#   floor 7  bin                                  (every executable's main)
+# assembly, experiments and studies stand on the domain only: `tdswitch` links no DDS.
 FLOOR_1 = {"facl", "runtime"}
 DOMAIN = {"messages", "plant", "controllers", "switch"}
 ALLOWED = {
@@ -28,14 +31,17 @@ ALLOWED = {
     "switch": {"messages", "facl"},
     "deploy": FLOOR_1 | DOMAIN,
     "monitor": {"runtime", "messages", "facl"},
-    "app": FLOOR_1 | DOMAIN | {"deploy", "monitor"},
-    "bin": FLOOR_1 | DOMAIN | {"deploy", "monitor", "app"},
-    "bench": FLOOR_1 | DOMAIN | {"deploy", "monitor", "app"},
+    "assembly": {"facl"} | DOMAIN,
+    "experiments": {"facl", "assembly"} | DOMAIN,
+    "studies": {"facl", "assembly", "experiments"} | DOMAIN,
+    "launch": FLOOR_1 | DOMAIN | {"deploy", "monitor", "assembly", "experiments"},
+    "bin": FLOOR_1 | DOMAIN | {"deploy", "monitor", "assembly", "experiments", "studies", "launch"},
+    "bench": FLOOR_1 | DOMAIN | {"deploy", "monitor", "assembly", "experiments", "studies", "launch"},
 }
-# Floors 1 and 2 without the middleware: no DDS header, no generated topic type.
-NO_DDS = {"facl", "messages", "plant", "controllers", "switch"}
+# The floors without the middleware: no DDS header, no generated topic type.
+NO_DDS = {"facl", "messages", "plant", "controllers", "switch", "assembly", "experiments", "studies"}
 GENERATED = {"tdswitch.h"}  # idlc's output (idl/), reached through tdswitch_runtime only
-DDS_USERS = {"runtime", "deploy", "monitor", "app", "bin", "bench"}
+DDS_USERS = {"runtime", "deploy", "monitor", "launch", "bin", "bench"}
 
 # Two generated codes of idl/tdswitch.idl, both named tdswitch.h: idlc's (Cyclone, above) and
 # fastddsgen's (Fast DDS, deploy/fastdds/CMakeLists.txt), which only deploy/fastdds/ includes, as
@@ -86,7 +92,7 @@ def check(root):
                 continue
             if kind == "<":
                 if folder in NO_DDS and (target.startswith("dds/") or target.startswith("ddsc/")):
-                    errors.append(f'{where}: {folder}/ includes <{target}>: no DDS on the floors below deploy/')
+                    errors.append(f'{where}: {folder}/ includes <{target}>: no DDS on this floor (tests/layout/include_edges.py, NO_DDS)')
                 continue
             if (f.parent / target).exists() or (f.parts[len(root.parts)] == "tests" and (root / "tests" / target).exists()):
                 continue  # beside the file, or a test helper under tests/

@@ -1,7 +1,7 @@
 # The learning switch exactly as the paper and SPEC section 4 write it: one switch per agent, the
 # sign of the explored output decides, gamma 1, reward (18) with SPEC's measured scales, no filter,
 # no calibration, switch training with a change every 1000 episodes and no LLP reset.
-#   tdswitch run hallway-deploy --out out/paper --config app/configs/paper-switch.yaml
+#   tdswitch run hallway-deploy --out out/paper --config configs/paper-switch.yaml
 # It learns nothing useful (README, "The learning switch"): on in 94-100 % of episodes.
 switch:
   scope: agent

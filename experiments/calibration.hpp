@@ -1,0 +1,33 @@
+#pragma once
+// What the TD statistics of a pretrained LLP look like in the environment it was trained for
+// (SPEC section 4, "Calibration"): the median per-episode TD std, which scales reward (18) and the
+// HLP's level inputs, and the robust centre and spread of the statistics a switch unit sees, with
+// learning off and with learning on, which make the scaled input, the scaled reward and the change
+// detectors independent of the LLP's TD scale.
+//
+// It is a function of the LLP and the configuration alone: the episodes are played on copies of
+// the agents (neither their weights nor their random streams move), from a fixed stream. So a
+// switch trained with one LLP and deployed with another (or in another process) sees the same
+// calibration of the LLP it actually runs with.
+#include <vector>
+
+#include "assembly/config.hpp"
+#include "assembly/game_setup.hpp"
+#include "controllers/llp_agent.hpp"
+#include "switch/learning_switch.hpp"
+
+namespace tdswitch::app {
+
+struct LlpCalibration {
+  int episodes = 0;
+  double median_td_std = 0.0;  // over every agent's episodes, learning off
+  learning_switch::TdCalibration off, on;  // of what each switch unit sees (switch.scope, switch.team_combine)
+  double greedy_success = 0.0;  // the share of greedy episodes each switch unit saw succeed (team: every agent)
+};
+
+// Plays switch.calibration_episodes episodes greedily and as many learning, in setup.nominal.
+// Throws RunError when the median TD std is 0 (nothing to scale by).
+LlpCalibration calibrate_llp(const GameSetup& setup, const std::vector<controllers::LlpAgent>& agents,
+                             const Config& config);
+
+}  // namespace tdswitch::app

@@ -1,0 +1,4 @@
+# Many runs and their verdicts: evaluate (one LLP), cross-evaluation (many), reproduce, parallel runs.
+add_library(tdswitch_studies evaluation.cpp cross_evaluation.cpp parallel_runs.cpp reproduce.cpp)
+tdswitch_folder_includes(tdswitch_studies studies PUBLIC)
+target_link_libraries(tdswitch_studies PUBLIC tdswitch_experiments PRIVATE fmt::fmt)

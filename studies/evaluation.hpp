@@ -1,0 +1,28 @@
+#pragma once
+// `tdswitch evaluate`: hallway-deploy for several seeds and switch modes on one schedule, in
+// parallel, summarised in one table (OUT/evaluation.md, OUT/evaluation.json): per mode and seed the
+// overall success and learning episodes, and per change the first failure, the first learning
+// episode, the learning episodes and the episode the success ratio was back at 0.95; means and
+// spread over seeds. The learned mode runs once per given HLP (one per switch-training seed).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "assembly/config.hpp"
+
+namespace tdswitch::app {
+
+struct EvaluationRequest {
+  std::filesystem::path out;
+  Config config;  // applies to every run; switch.mode is set per mode
+  std::filesystem::path llp;
+  std::vector<std::filesystem::path> hlps;  // the learned mode is evaluated for each
+  std::vector<std::int64_t> seeds;  // deployment seeds
+  std::vector<std::string> modes;  // learned, off, on, threshold
+  int jobs = 2;
+  bool quiet = false;
+};
+
+void run_evaluation(const EvaluationRequest& request);
+
+}  // namespace tdswitch::app
