@@ -13,8 +13,8 @@ packages=(cmake make g++ libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-jso
           cyclonedds-dev cyclonedds-tools libboost-context-dev libfuzzylite-dev tmux rt-tests
           libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib openssl libssl-dev iproute2
           fastddsgen libfastrtps-dev default-jre-headless)  # the Fast DDS controller (docs/protocol.md)
-# The tests also capture the wire (deploy.wire).
-[ "$what" = test ] && packages+=(tshark)
+# The tests also capture the wire (deploy.wire) and count function lengths (layout.function_lengths).
+[ "$what" = test ] && packages+=(tshark universal-ctags)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
