@@ -251,3 +251,7 @@ tdswitch_cli_test(fll_export 120)
 if(TARGET fll_check)
   set_property(TEST cli.fll_export APPEND PROPERTY ENVIRONMENT "FLL_CHECK=$<TARGET_FILE:fll_check>")
 endif()
+
+# `tdswitch` links no DDS (the floors assembly, experiments, studies stand on the domain only).
+add_test(NAME layout.no_dds_link COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layout/no_dds_link.sh $<TARGET_FILE:tdswitch>)
+set_tests_properties(layout.no_dds_link PROPERTIES LABELS unit TIMEOUT 60)
