@@ -152,6 +152,20 @@ if(TARGET tdswitch_runtime)
   target_link_libraries(run_graph_test PRIVATE GTest::gtest_main tdswitch_monitor)
   gtest_discover_tests(run_graph_test DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds TIMEOUT 60)
 
+  # The node classes, the sender gate and the monitor's commands against fake peers in this process,
+  # each test on a run (partition) of its own (label dds, as dds_ports_test).
+  function(tdswitch_dds_unit_test source library)
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(${name} ${source})
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} PRIVATE GTest::gtest_main ${library})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds TIMEOUT 60)
+  endfunction()
+  tdswitch_dds_unit_test(deploy/sender_gate_test.cpp tdswitch_deploy)
+  # The plant's driver fiber: no DDS, a unit test of the deploy library.
+  tdswitch_unit_test(deploy/driver_fiber_test.cpp LINKS tdswitch_deploy)
+
   # Deployed runs (tdswitch-launch, the nodes, a rogue publisher): bash scripts, label "dds", each
   # with its own run ids and temporary folder, killing what it started by pid.
   add_executable(rogue_publisher deploy/rogue_publisher.cpp)
