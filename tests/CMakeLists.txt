@@ -163,6 +163,10 @@ if(TARGET tdswitch_runtime)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds TIMEOUT 60)
   endfunction()
   tdswitch_dds_unit_test(deploy/sender_gate_test.cpp tdswitch_deploy)
+  tdswitch_dds_unit_test(deploy/controller_node_test.cpp tdswitch_deploy)
+  tdswitch_dds_unit_test(deploy/switch_node_test.cpp tdswitch_deploy)
+  tdswitch_dds_unit_test(deploy/plant_node_test.cpp tdswitch_deploy)
+  tdswitch_dds_unit_test(monitor/commands_test.cpp tdswitch_monitor)
   # The plant's driver fiber: no DDS, a unit test of the deploy library.
   tdswitch_unit_test(deploy/driver_fiber_test.cpp LINKS tdswitch_deploy)
 
