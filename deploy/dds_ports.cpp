@@ -241,72 +241,74 @@ void DdsAgentPort::publish_observations(const plant::StepMessage& m, bool only_p
   }
 }
 
+// One step of the driver: in real time, wait for the step's period; send the observations; wait
+// for every command (lockstep: until the step timeout; real time: until the deadline, holding the
+// last action of a late controller). Hot path: no allocation, no copy of the step.
 void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actions) {
-  const auto& o = link_.options_;
   auto& c = link_.counters_;
   // The clock starts once every controller answered the run's first observation (a lockstep
   // handshake: the first sample after matching may take a while, and it is not a deadline miss).
-  const bool realtime = o.pacing == Pacing::kRealtime && c.steps > 0;
+  const bool realtime = link_.options_.pacing == Pacing::kRealtime && c.steps > 0;
   __atomic_add_fetch(&c.steps, 1, __ATOMIC_RELAXED);  // LoopStats reads it from its thread
-  std::int64_t deadline = 0;
-  if (realtime) {
-    // Absolute deadlines; an overrun skips the periods it covered instead of catching up.
-    const std::int64_t period = o.period.count();
-    const std::int64_t now = monotonic_now_ns();
-    link_.ticks_.ready(now);
-    if (next_deadline_ns_ == 0) next_deadline_ns_ = now;
-    if (now > next_deadline_ns_ + period) {
-      const std::int64_t skipped = (now - next_deadline_ns_) / period;
-      __atomic_add_fetch(&c.missed_periods, static_cast<std::uint64_t>(skipped), __ATOMIC_RELAXED);
-      link_.ticks_.miss({runtime::LoopMiss::Kind::kPeriod, now, now - next_deadline_ns_});
-      next_deadline_ns_ += skipped * period;
-    }
-    sleep_until_ns(next_deadline_ns_);
-    const std::int64_t wakeup = monotonic_now_ns();
-    link_.ticks_.tick(wakeup, next_deadline_ns_);
-    // The command is due one period after its observation went out: a controller always has a
-    // whole period. A late wake-up of the plant itself shows as lateness (and, beyond a period, as
-    // missed periods), not as the controller's miss.
-    deadline = wakeup + period;
-    next_deadline_ns_ += period;
-  }
+  const std::int64_t deadline = realtime ? wait_for_period() : 0;
   link_.drop_early();
   last_step_ = m.step;
   std::fill(pending_.begin(), pending_.end(), 1);
   left_ = pending_.size();
   if (link_.fiber_ != nullptr) {
-    // Listener delivery: the commands are taken by on_commands (or by run_fiber, if they were in
-    // before the fiber suspended), which resumes the fiber once all are.
-    message_ = &m;
-    actions_ = actions;
+    exchange_on_fiber(m, actions);
+    return;
+  }
+  if (!realtime) {
     publish_observations(m, false);
-    link_.fiber_->suspend(DriverFiber::Request::kCommands);
-    if (!failure_.empty()) throw std::runtime_error(failure_);
+    await_commands(m, actions);
     return;
   }
   // Before the write: on one CPU a controller may answer before the write returns.
-  const std::int64_t sent = realtime ? monotonic_now_ns() : 0;
+  const std::int64_t sent = monotonic_now_ns();
   publish_observations(m, false);
+  await_commands_until(m, actions, deadline, sent);
+  note_round_trip(m, sent);
+}
 
+std::int64_t DdsAgentPort::wait_for_period() {
+  // Absolute deadlines; an overrun skips the periods it covered instead of catching up.
+  const std::int64_t period = link_.options_.period.count();
+  const std::int64_t now = monotonic_now_ns();
+  link_.ticks_.ready(now);
+  if (next_deadline_ns_ == 0) next_deadline_ns_ = now;
+  if (now > next_deadline_ns_ + period) {
+    const std::int64_t skipped = (now - next_deadline_ns_) / period;
+    __atomic_add_fetch(&link_.counters_.missed_periods, static_cast<std::uint64_t>(skipped), __ATOMIC_RELAXED);
+    link_.ticks_.miss({runtime::LoopMiss::Kind::kPeriod, now, now - next_deadline_ns_});
+    next_deadline_ns_ += skipped * period;
+  }
+  sleep_until_ns(next_deadline_ns_);
+  const std::int64_t wakeup = monotonic_now_ns();
+  link_.ticks_.tick(wakeup, next_deadline_ns_);
+  next_deadline_ns_ += period;
+  // The command is due one period after its observation went out: a controller always has a
+  // whole period. A late wake-up of the plant itself shows as lateness (and, beyond a period, as
+  // missed periods), not as the controller's miss.
+  return wakeup + period;
+}
+
+void DdsAgentPort::exchange_on_fiber(const plant::StepMessage& m, std::span<double> actions) {
+  // Listener delivery: the commands are taken by on_commands (or by run_fiber, if they were in
+  // before the fiber suspended), which resumes the fiber once all are.
+  message_ = &m;
+  actions_ = actions;
+  publish_observations(m, false);
+  link_.fiber_->suspend(DriverFiber::Request::kCommands);
+  if (!failure_.empty()) throw std::runtime_error(failure_);
+}
+
+void DdsAgentPort::await_commands(const plant::StepMessage& m, std::span<double> actions) {
+  const auto& o = link_.options_;
   const auto start = std::chrono::steady_clock::now();
   auto last_send = start;
   while (!take_commands(m, actions)) {
     const auto now = std::chrono::steady_clock::now();
-    if (realtime) {
-      const std::int64_t t = monotonic_now_ns();
-      if (t >= deadline) {
-        link_.ticks_.miss({runtime::LoopMiss::Kind::kDeadline, deadline, deadline - sent});
-        for (size_t a = 0; a < pending_.size(); ++a)
-          if (pending_[a]) {
-            actions[a] = held_[a];
-            if (__atomic_add_fetch(&c.deadline_misses, 1, __ATOMIC_RELAXED) <= 10 && std::getenv("TDSWITCH_DEBUG_MISSES"))
-              std::fprintf(stderr, "deadline miss: %s episode %d step %d\n", o.agents[a].c_str(), m.episode, m.step);
-          }
-        break;
-      }
-      if (link_.commands_.wait(nanoseconds(deadline - t)).shutdown) throw std::runtime_error("interrupted");
-      continue;
-    }
     const nanoseconds waited = now - start;
     if (waited >= o.step_timeout) throw std::runtime_error(step_timeout_error(m));
     if (now - last_send >= kResendAfter) {
@@ -315,21 +317,46 @@ void DdsAgentPort::exchange(const plant::StepMessage& m, std::span<double> actio
         throw std::runtime_error("lost participant " + lost + " (run " + o.run + ", episode " +
                                  std::to_string(m.episode) + ", step " + std::to_string(m.step) + ")");
       publish_observations(m, true);
-      ++c.resent;
+      ++link_.counters_.resent;
       last_send = now;
     }
     const auto w = link_.commands_.wait(std::min(kResendAfter, o.step_timeout - waited));
     if (w.shutdown) throw std::runtime_error("interrupted");
   }
-  if (realtime) {
-    const std::int64_t done = monotonic_now_ns();
-    link_.ticks_.round_trip(sent, done);
-    if (done - sent > 2'000'000 && std::getenv("TDSWITCH_DEBUG_MISSES"))
-      std::fprintf(stderr, "slow round trip: %.2f ms, episode %d step %d\n", (done - sent) / 1e6, m.episode, m.step);
-    // After the round trip, outside what it measures; not after an episode's last step, whose
-    // answer may be a node's last word (it ends once it has reported the run's last episode).
-    if (!msg::episode_over(m.status)) link_.check_tick(m.episode, m.step);
+}
+
+void DdsAgentPort::await_commands_until(const plant::StepMessage& m, std::span<double> actions, std::int64_t deadline,
+                                        std::int64_t sent) {
+  while (!take_commands(m, actions)) {
+    const std::int64_t t = monotonic_now_ns();
+    if (t >= deadline) {
+      link_.ticks_.miss({runtime::LoopMiss::Kind::kDeadline, deadline, deadline - sent});
+      hold_missing_commands(m, actions);
+      return;
+    }
+    if (link_.commands_.wait(nanoseconds(deadline - t)).shutdown) throw std::runtime_error("interrupted");
   }
+}
+
+void DdsAgentPort::hold_missing_commands(const plant::StepMessage& m, std::span<double> actions) {
+  auto& c = link_.counters_;
+  for (size_t a = 0; a < pending_.size(); ++a)
+    if (pending_[a]) {
+      actions[a] = held_[a];
+      if (__atomic_add_fetch(&c.deadline_misses, 1, __ATOMIC_RELAXED) <= 10 && std::getenv("TDSWITCH_DEBUG_MISSES"))
+        std::fprintf(stderr, "deadline miss: %s episode %d step %d\n", link_.options_.agents[a].c_str(), m.episode,
+                     m.step);
+    }
+}
+
+void DdsAgentPort::note_round_trip(const plant::StepMessage& m, std::int64_t sent) {
+  const std::int64_t done = monotonic_now_ns();
+  link_.ticks_.round_trip(sent, done);
+  if (done - sent > 2'000'000 && std::getenv("TDSWITCH_DEBUG_MISSES"))
+    std::fprintf(stderr, "slow round trip: %.2f ms, episode %d step %d\n", (done - sent) / 1e6, m.episode, m.step);
+  // After the round trip, outside what it measures; not after an episode's last step, whose
+  // answer may be a node's last word (it ends once it has reported the run's last episode).
+  if (!msg::episode_over(m.status)) link_.check_tick(m.episode, m.step);
 }
 
 bool DdsAgentPort::take_commands(const plant::StepMessage& m, std::span<double> actions) {

@@ -178,6 +178,16 @@ class DdsAgentPort final : public plant::AgentPort {
 
  private:
   void publish_observations(const plant::StepMessage& m, bool only_pending);
+  // The steps of exchange(). Real time: sleeps to the step's period, returns the commands' deadline.
+  std::int64_t wait_for_period();
+  void exchange_on_fiber(const plant::StepMessage& m, std::span<double> actions);  // listener delivery
+  // Lockstep: until every command is in (resending to the pending ones), or the step timeout throws.
+  void await_commands(const plant::StepMessage& m, std::span<double> actions);
+  // Real time: until every command is in, or the deadline, where each missing one holds its last action.
+  void await_commands_until(const plant::StepMessage& m, std::span<double> actions, std::int64_t deadline,
+                            std::int64_t sent);
+  void hold_missing_commands(const plant::StepMessage& m, std::span<double> actions);
+  void note_round_trip(const plant::StepMessage& m, std::int64_t sent);  // and checks the tick
   // Takes and validates the step's commands into `actions`; true once every agent's is in.
   bool take_commands(const plant::StepMessage& m, std::span<double> actions);
   // The lockstep step timeout's error, naming who did not answer (or who discovery lost).

@@ -17,6 +17,7 @@
 #include "experiments/in_process_ports.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/run_output.hpp"
+#include "experiments/run_summary.hpp"
 #include "assembly/settings.hpp"
 #include "controllers/llp_agent.hpp"
 #include "facl/policy_file.hpp"
@@ -39,14 +40,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using learning_switch::LearningSwitch;
 using learning_switch::SwitchParams;
-
-constexpr double kRecovered = 0.95;
-// The evaluation's criteria (experiments/segment_judgement.hpp): a breaking change, a reaction, a stuck segment.
-constexpr double kBreakingSuccess = kCriteria.breaking;
-constexpr int kReactionEpisodes = kCriteria.reaction_episodes;
-constexpr int kStuckWindow = kCriteria.stuck_window;
-
-// ---- Building the components from the configuration -------------------------------------------
 
 // ---- Playing episodes and summarising them ------------------------------------------------------
 
@@ -170,86 +163,80 @@ Played play(plant::EpisodeDriver& driver, int episodes, EpisodeCsv* csv, History
           driver.agent_steps() - steps_before};
 }
 
-json change_summary(const plant::EnvironmentSchedule& schedule, const History& h, const std::vector<std::string>& names,
-                    int episodes) {
-  json changes = json::array();
+// One agent's view of the segment [begin, end] (1-based episodes).
+AgentChangeSummary agent_change_summary(const History& h, size_t a, int begin, int end) {
+  AgentChangeSummary s;
+  std::optional<int> dipped;
+  int successes = 0;
+  for (int e = begin; e <= end; ++e) {
+    const size_t i = static_cast<size_t>(e - 1);
+    if (!h.success[a][i] && !s.first_failure) s.first_failure = e;
+    if (h.learning[a][i]) {
+      ++s.learning_episodes;
+      if (!s.first_learning) s.first_learning = e;
+    }
+    successes += h.success[a][i];
+    if (h.success_ratio[a][i] < kCriteria.recovered && !dipped) dipped = e;
+    if (dipped && !s.recovered_episode && h.success_ratio[a][i] >= kCriteria.recovered) s.recovered_episode = e;
+  }
+  if (s.first_learning) s.episodes_until_learning_on = *s.first_learning - begin;
+  s.segment_success = static_cast<double>(successes) / (end - begin + 1);
+  // The tail, and its greedy and learning episodes apart: a learning episode explores, so a tail
+  // can fail where the policy itself still succeeds.
+  int tail = 0, tail_learning_successes = 0;
+  const int tail_begin = std::max(begin, end - kCriteria.tail_episodes + 1);
+  for (int e = tail_begin; e <= end; ++e) {
+    const size_t i = static_cast<size_t>(e - 1);
+    tail += h.success[a][i];
+    s.last100_learning_episodes += h.learning[a][i];
+    tail_learning_successes += h.learning[a][i] && h.success[a][i];
+  }
+  const int tail_episodes = end - tail_begin + 1, tail_greedy = tail_episodes - s.last100_learning_episodes;
+  s.last100_success = static_cast<double>(tail) / tail_episodes;
+  if (tail_greedy > 0) s.last100_greedy_success = static_cast<double>(tail - tail_learning_successes) / tail_greedy;
+  if (s.last100_learning_episodes > 0)
+    s.last100_learning_success = static_cast<double>(tail_learning_successes) / s.last100_learning_episodes;
+  // A switch is *stuck* in a failing segment that it leaves with learning off (experiments/segment_judgement).
+  for (int e = std::max(begin, end - kCriteria.stuck_window + 1); e <= end; ++e)
+    s.last20_learning_episodes += h.learning[a][static_cast<size_t>(e - 1)];
+  // Back at the recovered level: the ratio over the last 100 episodes, after it first fell below
+  // it in this segment; the change episode itself when it never fell.
+  if (!dipped) s.recovered_episode = begin;
+  if (s.recovered_episode) s.episodes_until_recovered = *s.recovered_episode - begin;
+  return s;
+}
+
+std::vector<ChangeSummary> change_summary(const plant::EnvironmentSchedule& schedule, const History& h,
+                                          const std::vector<std::string>& names, int episodes) {
+  std::vector<ChangeSummary> changes;
   const auto& list = schedule.changes();
   for (size_t c = 0; c < list.size(); ++c) {
     const int begin = list[c].episode;  // 1-based
     if (begin > episodes) break;
     const int end = c + 1 < list.size() ? std::min(list[c + 1].episode - 1, episodes) : episodes;
-    json entry{{"episode", begin}, {"segment_end", end}};
-    for (const auto& [k, v] : schedule.at(begin).values()) entry["environment"][k] = v;
-    for (size_t a = 0; a < names.size(); ++a) {
-      json agent;
-      std::optional<int> first_failure, first_learning, dipped, recovered;
-      int learning_episodes = 0, successes = 0;
-      for (int e = begin; e <= end; ++e) {
-        const size_t i = static_cast<size_t>(e - 1);
-        if (!h.success[a][i] && !first_failure) first_failure = e;
-        if (h.learning[a][i]) {
-          ++learning_episodes;
-          if (!first_learning) first_learning = e;
-        }
-        successes += h.success[a][i];
-        if (h.success_ratio[a][i] < kRecovered && !dipped) dipped = e;
-        if (dipped && !recovered && h.success_ratio[a][i] >= kRecovered) recovered = e;
-      }
-      auto opt = [](std::optional<int> v) { return v ? json(*v) : json(nullptr); };
-      agent["first_failure"] = opt(first_failure);
-      agent["first_learning"] = opt(first_learning);
-      agent["episodes_until_learning_on"] = first_learning ? json(*first_learning - begin) : json(nullptr);
-      agent["learning_episodes"] = learning_episodes;
-      agent["segment_success"] = static_cast<double>(successes) / (end - begin + 1);
-      // The tail, and its greedy and learning episodes apart: a learning episode explores, so a tail
-      // can fail where the policy itself still succeeds.
-      int tail = 0, tail_learning = 0, tail_learning_successes = 0;
-      const int tail_begin = std::max(begin, end - plant::kSuccessWindow + 1);
-      for (int e = tail_begin; e <= end; ++e) {
-        const size_t i = static_cast<size_t>(e - 1);
-        tail += h.success[a][i];
-        tail_learning += h.learning[a][i];
-        tail_learning_successes += h.learning[a][i] && h.success[a][i];
-      }
-      const int tail_episodes = end - tail_begin + 1, tail_greedy = tail_episodes - tail_learning;
-      agent["last100_success"] = static_cast<double>(tail) / tail_episodes;
-      agent["last100_learning_episodes"] = tail_learning;
-      agent["last100_greedy_success"] =
-          tail_greedy > 0 ? json(static_cast<double>(tail - tail_learning_successes) / tail_greedy) : json(nullptr);
-      agent["last100_learning_success"] =
-          tail_learning > 0 ? json(static_cast<double>(tail_learning_successes) / tail_learning) : json(nullptr);
-      // A switch is *stuck* in a failing segment that it leaves with learning off (experiments/segment_judgement).
-      int late_learning = 0;
-      for (int e = std::max(begin, end - kStuckWindow + 1); e <= end; ++e) late_learning += h.learning[a][static_cast<size_t>(e - 1)];
-      agent["last20_learning_episodes"] = late_learning;
-      // Back at 0.95: the ratio over the last 100 episodes, after it first fell below 0.95 in this
-      // segment; the change episode itself when it never fell.
-      const std::optional<int> back = dipped ? recovered : std::optional<int>(begin);
-      agent["recovered_episode"] = opt(back);
-      agent["episodes_until_recovered"] = back ? json(*back - begin) : json(nullptr);
-      entry["agents"][names[a]] = agent;
-    }
-    changes.push_back(entry);
+    ChangeSummary entry{begin, end, {}, {}};
+    for (const auto& [k, v] : schedule.at(begin).values()) entry.environment[k] = v;
+    for (size_t a = 0; a < names.size(); ++a) entry.agents[names[a]] = agent_change_summary(h, a, begin, end);
+    changes.push_back(std::move(entry));
   }
   return changes;
 }
 
-json agents_summary(const History& h, const std::vector<std::string>& names) {
-  json agents;
+std::map<std::string, AgentSummary> agents_summary(const History& h, const std::vector<std::string>& names) {
+  std::map<std::string, AgentSummary> agents;
   for (size_t a = 0; a < names.size(); ++a) {
     const auto& l = h.learning[a];
     const auto& s = h.success[a];
     const double n = static_cast<double>(s.size());
-    agents[names[a]] = {{"episodes", s.size()},
-                        {"learning_episodes", std::count(l.begin(), l.end(), 1)},
-                        {"success_overall", n > 0 ? std::count(s.begin(), s.end(), 1) / n : 0.0},
-                        {"final_success_ratio", h.success_ratio[a].empty() ? 0.0 : h.success_ratio[a].back()}};
+    agents[names[a]] = {static_cast<int>(s.size()), static_cast<int>(std::count(l.begin(), l.end(), 1)),
+                        n > 0 ? std::count(s.begin(), s.end(), 1) / n : 0.0,
+                        h.success_ratio[a].empty() ? 0.0 : h.success_ratio[a].back(), std::nullopt};
   }
   return agents;
 }
 
 // The team's view: a success when every agent succeeded, a learning episode when any agent learned.
-json team_summary(const History& h) {
+TeamSummary team_summary(const History& h) {
   const size_t episodes = h.success.empty() ? 0 : h.success[0].size();
   int learning = 0, success = 0;
   for (size_t e = 0; e < episodes; ++e) {
@@ -261,8 +248,7 @@ json team_summary(const History& h) {
     learning += any;
     success += all;
   }
-  return {{"episodes", episodes}, {"learning_episodes", learning},
-          {"success_overall", episodes ? static_cast<double>(success) / episodes : 0.0}};
+  return {static_cast<int>(episodes), learning, episodes ? static_cast<double>(success) / episodes : 0.0};
 }
 
 void run_plot(const fs::path& out) {
@@ -324,13 +310,15 @@ class ExperimentRun {
       prepare_output_folder(request_.out);
       prepare_output_folder(request_.out / "policies");
       write_file_atomically(request_.out / "config.yaml", config_.to_yaml());
-      json summary{{"experiment", name}, {"seed", seed_}};
+      RunSummary summary;
+      summary.experiment = name;
+      summary.seed = seed_;
       switch (kind_.stage) {
         case Stage::kPretrain: pretrain(summary); break;
         case Stage::kSwitchTrain: switch_train(summary); break;
         case Stage::kDeploy: deploy(summary); break;
       }
-      write_file_atomically(request_.out / "summary.json", summary.dump(2) + "\n");
+      write_run_summary(request_.out / "summary.json", summary);
       if (request_.plot) run_plot(request_.out);
     } catch (const RunInterrupted&) {
       if (record) record->finish("interrupted");
@@ -357,7 +345,7 @@ class ExperimentRun {
   int episodes() const { return settings_.episodes; }
 
   // The LLP given with --llp, or one pretrained now into OUT/pretrain with the auto budget.
-  fs::path pretrained_llp(json& summary) {
+  fs::path pretrained_llp(RunSummary& summary) {
     if (request_.llp) return *request_.llp;
     RunRequest sub = request_;
     sub.claim_output = false;  // a part of this run
@@ -372,11 +360,11 @@ class ExperimentRun {
     if (!request_.quiet) fmt::print(stderr, "no --llp given: pretraining one ({} episodes) in {}\n",
                                     settings_.auto_pretrain_episodes, sub.out.string());
     ExperimentRun(sub).run();
-    summary["prerequisites"]["pretrain"] = sub.out.string();
+    summary.sections["prerequisites"]["pretrain"] = sub.out.string();
     return sub.out / "policies" / "llp.tdp";
   }
 
-  fs::path trained_hlp(json& summary, const fs::path& llp) {
+  fs::path trained_hlp(RunSummary& summary, const fs::path& llp) {
     if (request_.hlp) return *request_.hlp;
     RunRequest sub = request_;
     sub.claim_output = false;  // a part of this run
@@ -392,7 +380,7 @@ class ExperimentRun {
     if (!request_.quiet) fmt::print(stderr, "no --hlp given: training one ({} episodes) in {}\n",
                                     settings_.auto_switch_train_episodes, sub.out.string());
     ExperimentRun(sub).run();
-    summary["prerequisites"]["switch_train"] = sub.out.string();
+    summary.sections["prerequisites"]["switch_train"] = sub.out.string();
     return sub.out / "policies" / "hlp.tdp";
   }
 
@@ -418,7 +406,7 @@ class ExperimentRun {
   // Plays `episodes` in `schedule` with the given switch port; writes CSV and summary. Resumed, it
   // first loads the driver, history, agents and `extra` from the checkpoint and cuts the CSV there.
   void play_main(std::vector<controllers::LlpAgent>* agents, plant::AgentPort& agent_port, plant::SwitchPort& switches,
-                 const plant::EnvironmentSchedule& schedule, json& summary,
+                 const plant::EnvironmentSchedule& schedule, RunSummary& summary,
                  const std::function<void(int)>& after_episode = {}, const Extra& extra = {}) {
     plant::EpisodeDriver driver(game_, schedule, agent_port, switches, facl::stream_seed(seed_, "plant"));
     History history(names_.size());
@@ -470,17 +458,17 @@ class ExperimentRun {
     const Played played = play(driver, episodes(), &csv, &history, &progress, after_episode, request_.on_episode,
                                checkpoints ? &*checkpoints : nullptr);
     if (after_episode_done_) after_episode_done_();
-    summary["episodes"] = episodes();
-    summary["wall_time_s"] = played.wall_seconds;
-    summary["agent_steps"] = played.agent_steps;
-    summary["agent_steps_per_s"] = played.wall_seconds > 0 ? played.agent_steps / played.wall_seconds : 0.0;
-    summary["agents"] = agents_summary(history, names_);
+    summary.episodes = episodes();
+    summary.wall_time_s = played.wall_seconds;
+    summary.agent_steps = played.agent_steps;
+    summary.agent_steps_per_s = played.wall_seconds > 0 ? played.agent_steps / played.wall_seconds : 0.0;
+    summary.agents = agents_summary(history, names_);
     if (agents)
       for (size_t a = 0; a < agents->size(); ++a)
         if (const auto& r = (*agents)[a].review(); r.enabled())
-          summary["agents"][names_[a]]["learning_spans_reviewed"] = {{"kept", r.kept()}, {"undone", r.undone()}};
-    summary["team"] = team_summary(history);
-    summary["changes"] = change_summary(schedule, history, names_, episodes());
+          summary.agents[names_[a]].learning_spans_reviewed = ReviewSummary{r.kept(), r.undone()};
+    summary.team = team_summary(history);
+    summary.changes = change_summary(schedule, history, names_, episodes());
     if (agents) facl::write_policy_file(request_.out / "policies" / "llp.tdp", llp_file(*agents, names_, setup_.llp_kind()));
   }
 
@@ -515,7 +503,7 @@ class ExperimentRun {
   // (success can fall from 1.0 to 0.1 within a few thousand episodes), so every
   // pretrain.checkpoint_every episodes the greedy policy is validated and the best one is kept;
   // the final evaluation plays fresh episodes with the kept policy.
-  void pretrain(json& summary) {
+  void pretrain(RunSummary& summary) {
     auto agents = make_agents(setup_, names_, seed_);
     if (request_.llp) load_llp(agents, names_, *request_.llp, setup_.llp_kind());
     InProcessAgents agent_port(agents, game_.observation_size());
@@ -568,16 +556,16 @@ class ExperimentRun {
     play_main(&agents, agent_port, always_on, schedule, summary, checkpoint, extra);
     after_episode_done_ = {};
     if (every > 0)
-      summary["checkpoints"] = {{"every", every}, {"validation_episodes", validation}, {"kept_episode", best_episode},
+      summary.sections["checkpoints"] = {{"every", every}, {"validation_episodes", validation}, {"kept_episode", best_episode},
                                 {"kept_greedy_success", best_success}, {"list", checkpoints}};
 
     const int eval = settings_.pretrain.eval_episodes;
     if (eval > 0 && !setup_.cooperative) {
-      summary["scripted_evaluation"] = scripted_evaluation(agents, eval);
+      summary.sections["scripted_evaluation"] = scripted_evaluation(agents, eval);
       return;
     }
     if (eval > 0)
-      summary["greedy_evaluation"] = {
+      summary.sections["greedy_evaluation"] = {
           {"episodes", eval},
           {"success_ratio", greedy_success(agents, schedule.at(episodes()), eval, "plant/evaluation")}};
   }
@@ -624,7 +612,7 @@ class ExperimentRun {
     learning_switch::TdCalibration td{};
     double success_level = 0;  // success-threshold: the calibrated greedy success minus the margin
   };
-  SwitchScales switch_scales(std::vector<controllers::LlpAgent>& agents, SwitchParams& params, json& summary) {
+  SwitchScales switch_scales(std::vector<controllers::LlpAgent>& agents, SwitchParams& params, RunSummary& summary) {
     const auto& sw = settings_.switch_;
     SwitchScales scales{sw.mu_range, sw.sigma_max, sw.threshold};
     const bool detector = sw.mode == SwitchMode::kDetector || sw.mode == SwitchMode::kSuccessThreshold;
@@ -632,7 +620,7 @@ class ExperimentRun {
     const LlpCalibration cal = calibrate_llp(setup_, agents, config_);
     scales.td = cal.off;
     scales.success_level = cal.greedy_success - sw.success_margin;
-    summary["calibration"] = calibration_json(cal);
+    summary.sections["calibration"] = calibration_json(cal);
     if (!sw.calibration.calibrate) return scales;  // the detectors' calibration only
     const double median = cal.median_td_std;
     params.a = sw.calibration.a * median;
@@ -642,7 +630,7 @@ class ExperimentRun {
     params.normal_failure = 1.0 - cal.greedy_success;
     scales.mu_range = sw.calibration.mu_range * median;
     scales.sigma_max = sw.calibration.sigma_range * median;
-    summary["calibration"].update({{"a", params.a}, {"d", params.d}, {"mu_range", scales.mu_range},
+    summary.sections["calibration"].update({{"a", params.a}, {"d", params.d}, {"mu_range", scales.mu_range},
                                    {"sigma_max", scales.sigma_max}});
     return scales;
   }
@@ -683,141 +671,181 @@ class ExperimentRun {
     return InProcessSwitches(std::move(policies), agent_count(), team_combine_from(config_));
   }
 
-  void switch_train(json& summary) {
+  // Switch training over several LLPs: at each change the next LLP plays, and every switch takes
+  // that LLP's calibration (so the scaled input and reward stay in the units of the LLP in play).
+  struct Calibrated {
+    double a, d;
+    learning_switch::TdCalibration off, on;
+  };
+  struct TrainingLlps {
+    std::vector<InProcessAgents::Weights> weights;  // per LLP: its agents' weights
+    std::vector<Calibrated> calibrations;           // per LLP; the first one is also validated with
+  };
+  // The best validated switch over every candidate and checkpoint, and every validation.
+  struct BestSwitch {
+    std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> weights;  // per unit: actor, critic
+    double score = -1e300;
+    int episode = 0, candidate = 0;
+    json validations = json::array();
+  };
+  // What every candidate of one switch training shares.
+  struct SwitchTraining {
+    std::vector<controllers::LlpAgent> pretrained;
+    TrainingLlps llps;
+    SwitchParams params;
+    SwitchScales scales;
+    std::vector<facl::FuzzyPartition> inputs;
+    bool validating = false;
+    plant::EnvironmentSchedule validation_schedule;
+    BestSwitch best;
+  };
+
+  void switch_train(RunSummary& summary) {
     const fs::path llp = pretrained_llp(summary);
     auto agents = make_agents(setup_, names_, seed_);
     load_llp(agents, names_, llp, setup_.llp_kind());
     SwitchParams params = switch_params_from(config_);
     const SwitchScales scales = switch_scales(agents, params, summary);
-    const auto inputs = switch_inputs_from(config_, scales.mu_range, scales.sigma_max);
-    // Switch training over several LLPs: at each change the next LLP plays, and every switch takes
-    // that LLP's calibration (so the scaled input and reward stay in the units of the LLP in play).
-    std::vector<InProcessAgents::Weights> sets(1);
-    for (auto& a : agents) sets[0].emplace_back(a.policy().actor(), a.policy().critic());
-    struct Calibrated {
-      double a, d;
-      learning_switch::TdCalibration off, on;
-    };
-    std::vector<Calibrated> calibrations{{params.a, params.d, params.scale_off, params.scale_on}};
-    if (!request_.more_llps.empty()) {
-      if (!settings_.switch_train.reset_llp || !settings_.switch_.calibration.calibrate)
-        throw ConfigError("config: switch training over several --llp needs switch_train.reset_llp=true and "
-                          "switch.calibrate=true");
-      json list = json::array({llp.string()});
-      for (const auto& path : request_.more_llps) {
-        auto other = make_agents(setup_, names_, seed_);
-        load_llp(other, names_, path, setup_.llp_kind());
-        sets.emplace_back();
-        for (auto& a : other) sets.back().emplace_back(a.policy().actor(), a.policy().critic());
-        const LlpCalibration cal = calibrate_llp(setup_, other, config_);
-        calibrations.push_back({settings_.switch_.calibration.a * cal.median_td_std,
-                                settings_.switch_.calibration.d * cal.median_td_std, cal.off, cal.on});
-        list.push_back(path.string());
-      }
-      summary["llps"] = list;
-    }
-    const std::string& mode = config_.choice("switch.mode");
-    const auto units = switch_units(config_, names_);
-
     // Validation: every switch_train.validate_every episodes the frozen switch is deployed with the
     // (first) pretrained LLP on a validation schedule of its own; the best one is kept. With
     // switch_train.candidates = K > 1, K switches are trained from independent streams (the first one
     // is the run's own, which writes episodes.csv) and the best checkpoint of all of them is kept:
-    // switch training is noisy, and some seeds settle on "never learn".
-    const ValidationSettings& validation = settings_.switch_train.validation;
-    const int every = validation.every;
+    // switch training is noisy, and some seeds settle on "never learn". With validate_every = 0 each
+    // candidate is validated once, at its end, to choose among them.
     const int candidates = settings_.switch_train.candidates;
-    // With validate_every = 0 each candidate is validated once, at its end, to choose among them.
-    const bool validating = every > 0 || candidates > 1;
-    const auto pretrained = agents;
-    const plant::EnvironmentSchedule validation_schedule =
-        validating ? make_validation_schedule(pretrained, summary)
-                  : plant::EnvironmentSchedule::fixed(setup_.nominal, {});
-    if (validating && validation.shortfall_weight > 0) reference_validation(pretrained, validation_schedule);
-    std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> best;
-    double best_score = -1e300;
-    int best_episode = 0, best_candidate = 0;
-    json validations = json::array();
+    const bool validating = settings_.switch_train.validation.every > 0 || candidates > 1;
+    SwitchTraining t{agents,
+                     training_llps(agents, llp, params, summary),
+                     params,
+                     scales,
+                     switch_inputs_from(config_, scales.mu_range, scales.sigma_max),
+                     validating,
+                     validating ? make_validation_schedule(agents, summary)
+                                : plant::EnvironmentSchedule::fixed(setup_.nominal, {}),
+                     {}};
+    if (validating && settings_.switch_train.validation.shortfall_weight > 0)
+      reference_validation(t.pretrained, t.validation_schedule);
     std::vector<std::unique_ptr<LearningSwitch>> kept;  // the last candidate's switches, to be saved
-    for (int k = 0; k < candidates; ++k) {
-      const std::uint64_t seed = k == 0 ? seed_ : facl::stream_seed(seed_, fmt::format("candidate/{}", k));
-      auto trained = pretrained;
-      if (k > 0) {  // the pretrained weights, with this candidate's own exploration streams
-        trained = make_agents(setup_, names_, seed);
-        for (size_t a = 0; a < trained.size(); ++a)
-          trained[a].reset_weights(pretrained[a].policy().actor(), pretrained[a].policy().critic());
-      }
-      std::vector<std::unique_ptr<LearningSwitch>> hlps;
-      for (const auto& u : units)
-        hlps.push_back(std::make_unique<LearningSwitch>(facl::RuleBase(inputs), params, facl::make_rng(seed, "hlp/" + u), true));
-      std::vector<LearningSwitch*> learned;
-      InProcessSwitches switches = make_switches(mode, std::move(hlps), params, scales, learned);
-      InProcessAgents agent_port(trained, game_.observation_size());
-      if (settings_.switch_train.reset_llp)
-        agent_port.reset_at_changes(sets, [&](size_t set) {
-          for (auto* s : learned) s->set_calibration(calibrations[set].a, calibrations[set].d, calibrations[set].off,
-                                                      calibrations[set].on);
-        });
-      auto validate = [&](int e) {
-        if (!validating || learned.empty() || !((every > 0 && e % every == 0) || e == episodes())) return;
-        const Validation v = validation_run(pretrained, learned, validation_schedule, [&](LearningSwitch& copy) {
-          const auto& c = calibrations[0];  // the LLP validated with
-          copy.set_calibration(c.a, c.d, c.off, c.on);
-        });
-        const double score = v.success - validation.learning_cost * v.learning +
-                             validation.reaction_weight * v.reaction - validation.shortfall_weight * v.shortfall;
-        validations.push_back({{"candidate", k}, {"episode", e}, {"success", v.success},
-                               {"learning_fraction", v.learning}, {"reaction", v.reaction},
-                               {"shortfall", v.shortfall}, {"collapses", v.collapses}, {"score", score}});
-        if (score >= best_score) {
-          best_score = score;
-          best_episode = e;
-          best_candidate = k;
-          best.clear();
-          for (const auto* s : learned) best.emplace_back(s->policy().actor(), s->policy().critic());
-        }
-      };
-      if (k == 0) {
-        play_main(&trained, agent_port, switches, main_schedule(), summary, validate);
-      } else {
-        Config other = config_;
-        other.set("seed", std::to_string(seed % 9000000000000000000ULL), "switch_train.candidates");
-        const auto schedule = make_schedule(setup_, other, "random", episodes(), settings_.switch_train.change_every);
-        plant::EpisodeDriver driver(game_, schedule, agent_port, switches, facl::stream_seed(seed, "plant"));
-        Progress progress(fmt::format("{} (candidate {})", request_.experiment, k + 1), episodes(), names_,
-                          request_.quiet);
-        play(driver, episodes(), nullptr, nullptr, &progress, validate);
-      }
-      // Keep the switches of the last candidate to hold the best weights (their other state is
-      // the same for every candidate).
-      kept.clear();
-      for (auto* s : learned) kept.push_back(std::make_unique<LearningSwitch>(*s));
-    }
+    for (int k = 0; k < candidates; ++k) kept = train_candidate(k, t, summary);
     std::vector<LearningSwitch*> learned;
-    for (auto& s : kept) learned.push_back(s.get());
-    if (!best.empty()) {
-      for (size_t u = 0; u < learned.size(); ++u) {
-        learned[u]->policy().actor() = best[u].first;
-        learned[u]->policy().critic() = best[u].second;
-        const auto& c = calibrations[0];
-        learned[u]->set_calibration(c.a, c.d, c.off, c.on);
-      }
-      summary["validation"] = {{"every", every},           {"candidates", candidates},
-                               {"kept_candidate", best_candidate}, {"kept_episode", best_episode},
-                               {"kept_score", best_score}, {"list", validations}};
-    }
+    for (auto& sw : kept) learned.push_back(sw.get());
+    if (!t.best.weights.empty()) keep_best_switch(t, learned, summary);
     if (!learned.empty())
       facl::write_policy_file(request_.out / "policies" / "hlp.tdp", hlp_file(learned, switch_units(config_, names_), params, setup_.hlp_kind()));
+  }
+
+  // The weights and calibration of the pretrained LLP `llp` (`agents`), then of every other --llp.
+  TrainingLlps training_llps(const std::vector<controllers::LlpAgent>& agents, const fs::path& llp,
+                             const SwitchParams& params, RunSummary& summary) {
+    TrainingLlps llps{std::vector<InProcessAgents::Weights>(1), {{params.a, params.d, params.scale_off, params.scale_on}}};
+    for (const auto& a : agents) llps.weights[0].emplace_back(a.policy().actor(), a.policy().critic());
+    if (request_.more_llps.empty()) return llps;
+    if (!settings_.switch_train.reset_llp || !settings_.switch_.calibration.calibrate)
+      throw ConfigError("config: switch training over several --llp needs switch_train.reset_llp=true and "
+                        "switch.calibrate=true");
+    json list = json::array({llp.string()});
+    for (const auto& path : request_.more_llps) {
+      auto other = make_agents(setup_, names_, seed_);
+      load_llp(other, names_, path, setup_.llp_kind());
+      llps.weights.emplace_back();
+      for (auto& a : other) llps.weights.back().emplace_back(a.policy().actor(), a.policy().critic());
+      const LlpCalibration cal = calibrate_llp(setup_, other, config_);
+      llps.calibrations.push_back({settings_.switch_.calibration.a * cal.median_td_std,
+                                   settings_.switch_.calibration.d * cal.median_td_std, cal.off, cal.on});
+      list.push_back(path.string());
+    }
+    summary.sections["llps"] = list;
+    return llps;
+  }
+
+  // Trains candidate k (0: the run's own, on the main schedule; others: from their own streams and
+  // schedule), validating it on the way; returns copies of its switches.
+  std::vector<std::unique_ptr<LearningSwitch>> train_candidate(int k, SwitchTraining& t, RunSummary& summary) {
+    const std::uint64_t seed = k == 0 ? seed_ : facl::stream_seed(seed_, fmt::format("candidate/{}", k));
+    auto trained = t.pretrained;
+    if (k > 0) {  // the pretrained weights, with this candidate's own exploration streams
+      trained = make_agents(setup_, names_, seed);
+      for (size_t a = 0; a < trained.size(); ++a)
+        trained[a].reset_weights(t.pretrained[a].policy().actor(), t.pretrained[a].policy().critic());
+    }
+    std::vector<std::unique_ptr<LearningSwitch>> hlps;
+    for (const auto& u : switch_units(config_, names_))
+      hlps.push_back(std::make_unique<LearningSwitch>(facl::RuleBase(t.inputs), t.params, facl::make_rng(seed, "hlp/" + u), true));
+    std::vector<LearningSwitch*> learned;
+    InProcessSwitches switches = make_switches(config_.choice("switch.mode"), std::move(hlps), t.params, t.scales, learned);
+    InProcessAgents agent_port(trained, game_.observation_size());
+    if (settings_.switch_train.reset_llp)
+      agent_port.reset_at_changes(t.llps.weights, [&](size_t set) {
+        const Calibrated& c = t.llps.calibrations[set];
+        for (auto* sw : learned) sw->set_calibration(c.a, c.d, c.off, c.on);
+      });
+    const int every = settings_.switch_train.validation.every;
+    auto validate = [&](int e) {
+      if (t.validating && !learned.empty() && ((every > 0 && e % every == 0) || e == episodes()))
+        validate_checkpoint(k, e, learned, t);
+    };
+    if (k == 0) {
+      play_main(&trained, agent_port, switches, main_schedule(), summary, validate);
+    } else {
+      Config other = config_;
+      other.set("seed", std::to_string(seed % 9000000000000000000ULL), "switch_train.candidates");
+      const auto schedule = make_schedule(setup_, other, "random", episodes(), settings_.switch_train.change_every);
+      plant::EpisodeDriver driver(game_, schedule, agent_port, switches, facl::stream_seed(seed, "plant"));
+      Progress progress(fmt::format("{} (candidate {})", request_.experiment, k + 1), episodes(), names_, request_.quiet);
+      play(driver, episodes(), nullptr, nullptr, &progress, validate);
+    }
+    // The switches of the last candidate hold the best weights in the end (their other state is
+    // the same for every candidate).
+    std::vector<std::unique_ptr<LearningSwitch>> copies;
+    for (auto* sw : learned) copies.push_back(std::make_unique<LearningSwitch>(*sw));
+    return copies;
+  }
+
+  // Deploys the frozen switches of candidate k after episode e on the validation schedule; keeps
+  // their weights when they score best so far.
+  void validate_checkpoint(int k, int e, const std::vector<LearningSwitch*>& learned, SwitchTraining& t) {
+    const ValidationSettings& validation = settings_.switch_train.validation;
+    const Validation v = validation_run(t.pretrained, learned, t.validation_schedule, [&](LearningSwitch& copy) {
+      const Calibrated& c = t.llps.calibrations[0];  // the LLP validated with
+      copy.set_calibration(c.a, c.d, c.off, c.on);
+    });
+    const double score = v.success - validation.learning_cost * v.learning + validation.reaction_weight * v.reaction -
+                         validation.shortfall_weight * v.shortfall;
+    t.best.validations.push_back({{"candidate", k}, {"episode", e}, {"success", v.success},
+                                  {"learning_fraction", v.learning}, {"reaction", v.reaction},
+                                  {"shortfall", v.shortfall}, {"collapses", v.collapses}, {"score", score}});
+    if (!(score >= t.best.score)) return;  // ties go to the later checkpoint
+    t.best.score = score;
+    t.best.episode = e;
+    t.best.candidate = k;
+    t.best.weights.clear();
+    for (const auto* sw : learned) t.best.weights.emplace_back(sw->policy().actor(), sw->policy().critic());
+  }
+
+  // Puts the best validated weights, with the first LLP's calibration, into `learned`.
+  void keep_best_switch(const SwitchTraining& t, const std::vector<LearningSwitch*>& learned, RunSummary& summary) {
+    const Calibrated& c = t.llps.calibrations[0];
+    for (size_t u = 0; u < learned.size(); ++u) {
+      learned[u]->policy().actor() = t.best.weights[u].first;
+      learned[u]->policy().critic() = t.best.weights[u].second;
+      learned[u]->set_calibration(c.a, c.d, c.off, c.on);
+    }
+    summary.sections["validation"] = {{"every", settings_.switch_train.validation.every},
+                                      {"candidates", settings_.switch_train.candidates},
+                                      {"kept_candidate", t.best.candidate},
+                                      {"kept_episode", t.best.episode},
+                                      {"kept_score", t.best.score},
+                                      {"list", t.best.validations}};
   }
 
   // The validation schedule: random changes every switch_train.validation_change_every episodes,
   // or with switch_train.validation_screen, changes screened against the pretrained LLP. Random
   // changes rarely break a policy, so scores on them tie near 1 and cannot rank switches; a screened
-  // schedule alternates environments that break the LLP (greedy success below 0.95 over
+  // schedule alternates environments that break the LLP (greedy success below EvaluationCriteria::breaking over
   // switch_train.screen_episodes) with ones that do not, starting from the nominal one, so that a
   // switch scores by reacting to breaking changes and by staying off through the others.
   plant::EnvironmentSchedule make_validation_schedule(const std::vector<controllers::LlpAgent>& pretrained,
-                                                      json& summary) {
+                                                      RunSummary& summary) {
     const ValidationSettings& validation = settings_.switch_train.validation;
     const int episodes = validation.episodes;
     const int every = validation.change_every;
@@ -838,7 +866,7 @@ class ExperimentRun {
       auto agents = pretrained;
       const double success = greedy_success(agents, drawn.at(c.episode), screen, "validation/screen_plant");
       ++screened;
-      auto& list = success < kBreakingSuccess ? breaking : fine;
+      auto& list = success < kCriteria.breaking ? breaking : fine;
       if (static_cast<int>(list.size()) < (&list == &breaking ? wanted_breaking : wanted_fine)) list.push_back(c);
     }
     std::vector<plant::EnvChange> schedule;
@@ -850,7 +878,7 @@ class ExperimentRun {
       schedule.push_back({1 + k * every, (*from)[i++].set});
       validation_breaking_.push_back(from == &breaking);
     }
-    summary["validation_screen"] = {{"screened", screened}, {"breaking", b}, {"not_breaking", f}};
+    summary.sections["validation_screen"] = {{"screened", screened}, {"breaking", b}, {"not_breaking", f}};
     return plant::EnvironmentSchedule::fixed(setup_.nominal, std::move(schedule));
   }
 
@@ -858,7 +886,7 @@ class ExperimentRun {
   // schedule; returns the team's success and the fraction of episodes with learning on.
   struct Validation {
     double success, learning;  // the team's success and learning fraction
-    double reaction;  // breaking changes (screened) reacted to within kReactionEpisodes; 1 with none
+    double reaction;  // breaking changes (screened) reacted to within kCriteria.reaction_episodes; 1 with none
     double shortfall = 0;  // mean over segments of max(0, better of off's and on's tail - this tail)
     int collapses = 0;     // segments whose tail is below both by more than kCriteria.margin
   };
@@ -874,7 +902,7 @@ class ExperimentRun {
     return history;
   }
   std::vector<SegmentView> validation_segments(const plant::EnvironmentSchedule& schedule, const History& h) {
-    return segments_of({{"changes", change_summary(schedule, h, names_, settings_.switch_train.validation.episodes)}});
+    return segments_of(change_summary(schedule, h, names_, settings_.switch_train.validation.episodes));
   }
   // The tails of `off` and `on` on the validation schedule, which a checkpoint's segments are judged
   // against (switch_train.validation_shortfall_weight).
@@ -903,7 +931,7 @@ class ExperimentRun {
     InProcessSwitches switches(std::move(frozen), agent_count(), team_combine_from(config_));
     const int episodes = settings_.switch_train.validation.episodes;
     const History history = play_validation(pretrained, schedule, switches);
-    const json team = team_summary(history);
+    const TeamSummary team = team_summary(history);
     double shortfall = 0;
     int collapses = 0;
     if (!validation_off_.empty()) {
@@ -916,7 +944,7 @@ class ExperimentRun {
       if (n > 0) shortfall /= static_cast<double>(n);
     }
     // Reaction: in each breaking segment where the team fails, learning on at most
-    // kReactionEpisodes episodes after the first failure.
+    // kCriteria.reaction_episodes episodes after the first failure.
     int broken = 0, reacted = 0;
     const auto& changes = schedule.changes();
     for (size_t c = 0; c < changes.size() && c < validation_breaking_.size(); ++c) {
@@ -936,14 +964,13 @@ class ExperimentRun {
       }
       if (!failure) continue;
       ++broken;
-      reacted += learning && *learning - *failure <= kReactionEpisodes;
+      reacted += learning && *learning - *failure <= kCriteria.reaction_episodes;
     }
-    return {team["success_overall"].get<double>(),
-            static_cast<double>(team["learning_episodes"].get<int>()) / episodes,
+    return {team.success_overall, static_cast<double>(team.learning_episodes) / episodes,
             broken ? static_cast<double>(reacted) / broken : 1.0, shortfall, collapses};
   }
 
-  void deploy(json& summary) {
+  void deploy(RunSummary& summary) {
     if (request_.remote_agents && request_.remote_switches) {
       const auto schedule = main_schedule();
       play_main(nullptr, *request_.remote_agents, *request_.remote_switches, schedule, summary);
@@ -965,7 +992,7 @@ class ExperimentRun {
         for (auto& h : hlps) h->set_calibration(params.a, params.d, cal.off, cal.on);
         params.scale_off = cal.off;
         params.scale_on = cal.on;
-        summary["calibration"] = calibration_json(cal);
+        summary.sections["calibration"] = calibration_json(cal);
       }
     }
     // The threshold baseline's absolute level; the detectors calibrate on the LLP.

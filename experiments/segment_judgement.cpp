@@ -16,28 +16,24 @@ std::optional<double> number_at(const json& j, const char* key) {
 }
 }  // namespace
 
-std::vector<SegmentView> segments_of(const json& summary) {
+std::vector<SegmentView> segments_of(const std::vector<ChangeSummary>& changes) {
   std::vector<SegmentView> out;
-  for (const auto& c : summary["changes"]) {
+  for (const auto& c : changes) {
     SegmentView s;
-    s.episode = c["episode"].get<int>();
+    s.episode = c.episode;
     bool first = true;
-    for (const auto& [name, a] : c["agents"].items()) {
-      const double success = a["segment_success"].get<double>(), tail = a["last100_success"].get<double>();
-      s.success = first ? success : std::min(s.success, success);
-      if (first || tail < s.tail) {
-        s.tail_learning = a.value("last100_learning_episodes", 0);
-        s.tail_greedy_success = number_at(a, "last100_greedy_success");
-        s.tail_learning_success = number_at(a, "last100_learning_success");
+    for (const auto& [name, a] : c.agents) {
+      s.success = first ? a.segment_success : std::min(s.success, a.segment_success);
+      if (first || a.last100_success < s.tail) {
+        s.tail_learning = a.last100_learning_episodes;
+        s.tail_greedy_success = a.last100_greedy_success;
+        s.tail_learning_success = a.last100_learning_success;
       }
-      s.tail = first ? tail : std::min(s.tail, tail);
+      s.tail = first ? a.last100_success : std::min(s.tail, a.last100_success);
       first = false;
-      s.late_learning = std::max(s.late_learning, a.value("last20_learning_episodes", 0));
-      for (auto [key, slot] : {std::pair{"first_failure", &s.first_failure}, std::pair{"first_learning", &s.first_learning}})
-        if (!a[key].is_null()) {
-          const int v = a[key].get<int>();
-          if (!*slot || v < **slot) *slot = v;
-        }
+      s.late_learning = std::max(s.late_learning, a.last20_learning_episodes);
+      for (auto [v, slot] : {std::pair{a.first_failure, &s.first_failure}, std::pair{a.first_learning, &s.first_learning}})
+        if (v && (!*slot || *v < **slot)) *slot = v;
     }
     out.push_back(s);
   }

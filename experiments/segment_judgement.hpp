@@ -15,11 +15,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "experiments/run_summary.hpp"
+
 namespace tdswitch::app {
 
 struct EvaluationCriteria {
   double breaking = 0.95;     // segment success of `off` below this: a breaking change
+  double recovered = 0.95;    // a run's success ratio back at this after a dip: recovered (summary.json)
   int reaction_episodes = 20;  // learning on within this many episodes of the first failure
+  int tail_episodes = 100;     // a segment's tail: its last this many episodes (fewer in a short one)
   double margin = 0.05;        // collapse and shortfall margins on the tail
   double stuck_tail = 0.5;     // a stuck segment's tail is below this ...
   int stuck_window = 20;       // ... with no learning in this many last episodes
@@ -40,7 +44,8 @@ struct SegmentView {
   std::optional<double> tail_greedy_success, tail_learning_success;
 };
 // The segments of a run's summary.json ("changes").
-std::vector<SegmentView> segments_of(const nlohmann::json& summary);
+std::vector<SegmentView> segments_of(const std::vector<ChangeSummary>& changes);
+inline std::vector<SegmentView> segments_of(const RunSummary& summary) { return segments_of(summary.changes); }
 
 struct SegmentVerdict {
   bool collapse = false, shortfall = false, stuck = false;

@@ -13,6 +13,7 @@
 #include "experiments/experiments.hpp"
 #include "studies/parallel_runs.hpp"
 #include "experiments/run_output.hpp"
+#include "experiments/run_summary.hpp"
 #include "experiments/segment_judgement.hpp"
 #include "studies/spread.hpp"
 
@@ -21,9 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-constexpr int kReactionEpisodes = kCriteria.reaction_episodes;
-constexpr double kBreaking = kCriteria.breaking;
 
 using Job = CrossEvaluationJob;
 
@@ -48,11 +46,6 @@ const DeploymentSchedule& schedule_named(const std::string& name, const std::str
   for (const auto& s : deployment_schedules())
     if (s.game == game) known += (known.empty() ? "" : ", ") + s.name;
   throw ConfigError(fmt::format("evaluate: --schedules: '{}' is not a {} schedule ({})", name, game, known));
-}
-
-json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return json::parse(in);
 }
 
 // What one group of runs (an LLP, a schedule, a label) scores.
@@ -98,12 +91,16 @@ std::string row(const std::string& head, const Tally& t) {
                      g.shortfalls_breaking, g.breaking_segments, g.shortfalls - g.shortfalls_breaking, g.stuck);
 }
 
-const char* kHeader =
-    "| {} | runs | success mean (min-max) | learning fraction | reacted within 20 episodes / breaking changes | "
-    "never on / runs with a breaking change | learning fraction without a breaking change | segments | "
-    "collapses (summed depth below the worse of off and on, worst tail) | "
-    "shortfalls / segments after a breaking change | shortfalls elsewhere | stuck |\n"
-    "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+// The head of every group table.
+std::string table_header() {
+  return fmt::format(
+      "| {{}} | runs | success mean (min-max) | learning fraction | reacted within {} episodes / breaking changes | "
+      "never on / runs with a breaking change | learning fraction without a breaking change | segments | "
+      "collapses (summed depth below the worse of off and on, worst tail) | "
+      "shortfalls / segments after a breaking change | shortfalls elsewhere | stuck |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+      kCriteria.reaction_episodes);
+}
 
 std::string join(const std::vector<std::int64_t>& v) { return fmt::format("{}", fmt::join(v, ",")); }
 
@@ -113,6 +110,165 @@ std::string variants_text(const std::vector<SwitchVariant>& variants) {
     text += fmt::format(" `learned, {}` is a switch trained and deployed with `{}` on top of the configuration.", v.name,
                         v.origin);
   return text;
+}
+
+
+// ---- Scoring --------------------------------------------------------------------------------------
+
+// What the deployments score, per group and per learned switch, and the runs' own lines.
+struct Scores {
+  std::vector<std::string> groups;  // in the order of the plan
+  std::map<std::tuple<std::int64_t, std::string, std::string>, Tally> tallies;  // llp, schedule, group
+  std::map<std::pair<std::int64_t, std::string>, Tally> per_switch;  // llp, label (learned switches)
+  json runs = json::array(), bad_segments = json::array();
+};
+
+using RunKey = std::tuple<std::int64_t, std::string, std::int64_t>;  // llp, schedule, seed
+
+// One deployment against `off` and `on` of the same LLP, schedule and seed: its segments, its
+// reactions to the breaking changes (those where `off` fails), its learning.
+Tally score_run(const Job& j, const RunSummary& s, const std::vector<SegmentView>& off,
+                const std::vector<SegmentView>& on, json& bad_segments) {
+  const auto segs = segments_of(s);
+  Tally t;
+  judge_run(segs, off, on, {{"llp", j.llp}, {"schedule", j.schedule}, {"label", j.label}, {"seed", j.seed}}, t.segments,
+            bad_segments);
+  const double episodes = s.team.episodes;
+  const int learning = s.team.learning_episodes;
+  t.success.push_back(s.team.success_overall);
+  t.learning.push_back(learning / episodes);
+  bool any_breaking = false;
+  for (size_t c = 0; c < segs.size() && c < off.size(); ++c) {
+    if (!(off[c].success < kCriteria.breaking)) continue;
+    any_breaking = true;
+    if (!segs[c].first_failure) continue;
+    ++t.breaking;
+    if (segs[c].first_learning && *segs[c].first_learning - *segs[c].first_failure <= kCriteria.reaction_episodes)
+      ++t.reacted;
+  }
+  if (any_breaking) {
+    ++t.runs_with_breaking;
+    t.zero_with_breaking += learning == 0;
+  } else {
+    t.learning_without_breaking.push_back(learning / episodes);
+  }
+  return t;
+}
+
+Scores score_deployments(const std::vector<Job>& deploy, const fs::path& out) {
+  std::map<RunKey, std::vector<SegmentView>> off, on;
+  for (const auto& j : deploy) {
+    if (j.label == "off") off[{j.llp, j.schedule, j.seed}] = segments_of(read_run_summary(j.run.out / "summary.json"));
+    if (j.label == "on") on[{j.llp, j.schedule, j.seed}] = segments_of(read_run_summary(j.run.out / "summary.json"));
+  }
+  Scores scores;
+  for (const auto& j : deploy) {
+    const std::string& g = j.group;
+    if (std::find(scores.groups.begin(), scores.groups.end(), g) == scores.groups.end()) scores.groups.push_back(g);
+    const RunSummary s = read_run_summary(j.run.out / "summary.json");
+    const Tally t = score_run(j, s, off.at({j.llp, j.schedule, j.seed}), on.at({j.llp, j.schedule, j.seed}),
+                              scores.bad_segments);
+    scores.tallies[{j.llp, j.schedule, g}].add(t);
+    if (g != j.label) scores.per_switch[{j.llp, j.label}].add(t);
+    scores.runs.push_back({{"llp", j.llp}, {"schedule", j.schedule}, {"label", j.label}, {"group", g}, {"seed", j.seed},
+                           {"success", t.success[0]}, {"learning_episodes", s.team.learning_episodes},
+                           {"breaking_changes", t.breaking}, {"reacted", t.reacted}, {"segments", t.segments.to_json()},
+                           {"out", j.run.out.lexically_relative(out).generic_string()}});
+  }
+  return scores;
+}
+
+// ---- The report -----------------------------------------------------------------------------------
+
+std::string introduction_md(const CrossEvaluationRequest& r) {
+  const EvaluationCriteria& k = kCriteria;
+  return fmt::format("# Cross-LLP evaluation: {}\n\n", r.game) +
+         fmt::format(
+             "Pretraining seeds {}; switch-training seeds {}; deployment seeds {}; schedules {}.{} A change is *breaking* "
+             "when the `off` run of the same LLP and seed succeeds less than {:.0f} % of its segment; it is *reacted to* "
+             "when learning goes on at most {} episodes after the segment's first failure. Segment by segment, the *tail* "
+             "is the success over a segment's last {} episodes; against `off` and `on` of the same LLP and seed, a "
+             "*collapse* is a tail more than {} below both, a *shortfall* more than {} below the better, and a segment "
+             "is *stuck* when its tail is under {} with learning off in each of its last {} episodes. Every such segment "
+             "is listed at the end and in the JSON (`bad_segments`).\n\n",
+             join(r.pretrain_seeds), join(r.switch_seeds), join(r.seeds), fmt::join(r.schedules, ", "),
+             (r.train_llps.empty() ? "" : fmt::format(" The multi-LLP switch was trained over LLPs {}.", join(r.train_llps))) +
+                 variants_text(r.variants),
+             100 * k.breaking, k.reaction_episodes, k.tail_episodes, k.margin, k.margin, k.stuck_tail, k.stuck_window);
+}
+
+// The tables of the groups, pooled per schedule, over everything, per LLP, per LLP and schedule,
+// and per trained switch; each table's rows also go into `out`.
+std::string grouped_tables_md(const CrossEvaluationRequest& r, const Scores& scores, json& out) {
+  const std::string header = table_header();
+  auto tally = [&](std::int64_t p, const std::string& sc, const std::string& g) {
+    const auto it = scores.tallies.find({p, sc, g});
+    return it == scores.tallies.end() ? Tally{} : it->second;
+  };
+  std::string md = "## Over every LLP, per schedule\n\n";
+  for (const auto& sc : r.schedules) {
+    md += fmt::format("### {}\n\n", sc) + fmt::format(fmt::runtime(header), "mode");
+    for (const auto& g : scores.groups) {
+      Tally all;
+      for (auto p : r.pretrain_seeds) all.add(tally(p, sc, g));
+      md += row(g, all);
+      out["schedules_summary"][sc][g] = all.to_json();
+    }
+    md += "\n";
+  }
+  md += "## Over everything\n\n" + fmt::format(fmt::runtime(header), "mode");
+  for (const auto& g : scores.groups) {
+    Tally all;
+    for (auto p : r.pretrain_seeds)
+      for (const auto& sc : r.schedules) all.add(tally(p, sc, g));
+    md += row(g, all);
+    out["overall"][g] = all.to_json();
+  }
+  md += "\n## Per LLP (pooled over schedules)\n\n" + fmt::format(fmt::runtime(header), "LLP / mode");
+  for (auto p : r.pretrain_seeds)
+    for (const auto& g : scores.groups) {
+      Tally all;
+      for (const auto& sc : r.schedules) all.add(tally(p, sc, g));
+      md += row(fmt::format("{} / {}", p, g), all);
+      out["per_llp"][std::to_string(p)][g] = all.to_json();
+    }
+  md += "\n## Per LLP and schedule\n\n" + fmt::format(fmt::runtime(header), "LLP / schedule / mode");
+  for (auto p : r.pretrain_seeds)
+    for (const auto& sc : r.schedules)
+      for (const auto& g : scores.groups) {
+        md += row(fmt::format("{} / {} / {}", p, sc, g), tally(p, sc, g));
+        out["per_llp_schedule"][std::to_string(p)][sc][g] = tally(p, sc, g).to_json();
+      }
+  if (!scores.per_switch.empty()) {
+    md += "\n## Per trained switch (pooled over schedules)\n\n" + fmt::format(fmt::runtime(header), "LLP / switch");
+    for (const auto& [key, t] : scores.per_switch) {
+      md += row(fmt::format("{} / {}", key.first, key.second), t);
+      out["per_switch"][std::to_string(key.first)][key.second] = t.to_json();
+    }
+  }
+  return md;
+}
+
+std::string bad_segments_md(const json& bad_segments) {
+  std::string md = "\n## Collapsed, stuck and short segments\n\n";
+  if (bad_segments.empty()) md += "None.\n";
+  else
+    md += fmt::format(
+        "| LLP | schedule | run | seed | segment (first episode) | tail | off | on | off's segment success | verdict | "
+        "learning in its last {} | its tail: greedy and learning episodes apart |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        kCriteria.stuck_window);
+  for (const auto& b : bad_segments) {
+    std::string verdict;
+    for (const char* what : {"collapse", "shortfall", "stuck"})
+      if (b[what].get<bool>()) verdict += (verdict.empty() ? "" : ", ") + std::string(what);
+    md += fmt::format("| {} | {} | {} | {} | {} ({}) | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {} | {} | {} |\n", b["llp"].get<std::int64_t>(),
+                      b["schedule"].get<std::string>(), b["label"].get<std::string>(), b["seed"].get<std::int64_t>(),
+                      b["segment"].get<int>(), b["episode"].get<int>(), b["tail"].get<double>(), b["off_tail"].get<double>(),
+                      b["on_tail"].get<double>(), b["off_segment_success"].get<double>(), verdict,
+                      b["learning_in_last20"].get<int>(), tail_split_text(b));
+  }
+  return md;
 }
 
 }  // namespace
@@ -380,56 +536,9 @@ void run_cross_evaluation(const CrossEvaluationRequest& r) {
 }
 
 json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluationPlan& plan, double wall) {
-  const std::string game = r.game;
-  const auto& deploy = plan.deploy;
   const int count = static_cast<int>(plan.pretrain.size() + plan.train.size() + plan.deploy.size());
-  // Score every run against the `off` run of the same LLP, schedule and seed.
-  std::map<std::tuple<std::int64_t, std::string, std::int64_t>, std::vector<SegmentView>> off, on;
-  for (const auto& j : deploy) {
-    if (j.label == "off") off[{j.llp, j.schedule, j.seed}] = segments_of(read_json(j.run.out / "summary.json"));
-    if (j.label == "on") on[{j.llp, j.schedule, j.seed}] = segments_of(read_json(j.run.out / "summary.json"));
-  }
-  json bad_segments = json::array();
-  std::vector<std::string> groups;
-  std::map<std::tuple<std::int64_t, std::string, std::string>, Tally> tallies;  // llp, schedule, group
-  std::map<std::pair<std::int64_t, std::string>, Tally> per_switch;  // llp, label (learned switches)
-  json runs = json::array();
-  for (const auto& j : deploy) {
-    const std::string& g = j.group;
-    if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
-    const json s = read_json(j.run.out / "summary.json");
-    const auto segs = segments_of(s);
-    const auto& ref = off.at({j.llp, j.schedule, j.seed});
-    Tally t;
-    judge_run(segs, ref, on.at({j.llp, j.schedule, j.seed}),
-              {{"llp", j.llp}, {"schedule", j.schedule}, {"label", j.label}, {"seed", j.seed}}, t.segments, bad_segments);
-    const double episodes = s["team"]["episodes"].get<double>();
-    const int learning = s["team"]["learning_episodes"].get<int>();
-    t.success.push_back(s["team"]["success_overall"].get<double>());
-    t.learning.push_back(learning / episodes);
-    bool any_breaking = false;
-    for (size_t c = 0; c < segs.size() && c < ref.size(); ++c) {
-      if (!(ref[c].success < kBreaking)) continue;
-      any_breaking = true;
-      if (!segs[c].first_failure) continue;
-      ++t.breaking;
-      if (segs[c].first_learning && *segs[c].first_learning - *segs[c].first_failure <= kReactionEpisodes) ++t.reacted;
-    }
-    if (any_breaking) {
-      ++t.runs_with_breaking;
-      t.zero_with_breaking += learning == 0;
-    } else {
-      t.learning_without_breaking.push_back(learning / episodes);
-    }
-    tallies[{j.llp, j.schedule, g}].add(t);
-    if (g != j.label) per_switch[{j.llp, j.label}].add(t);
-    runs.push_back({{"llp", j.llp}, {"schedule", j.schedule}, {"label", j.label}, {"group", g}, {"seed", j.seed},
-                    {"success", t.success[0]}, {"learning_episodes", learning}, {"breaking_changes", t.breaking},
-                    {"reacted", t.reacted}, {"segments", t.segments.to_json()},
-                    {"out", j.run.out.lexically_relative(r.out).generic_string()}});
-  }
-
-  json out{{"game", game},
+  const Scores scores = score_deployments(plan.deploy, r.out);
+  json out{{"game", r.game},
            {"pretrain_seeds", r.pretrain_seeds},
            {"switch_seeds", r.switch_seeds},
            {"seeds", r.seeds},
@@ -438,78 +547,11 @@ json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluati
            {"train_llps", r.train_llps},
            {"variants", variants_json(r.variants)},
            {"wall_time_s", wall},
-           {"runs", runs},
-           {"bad_segments", bad_segments}};
-  std::string md = fmt::format("# Cross-LLP evaluation: {}\n\n", game);
-  md += fmt::format(
-      "Pretraining seeds {}; switch-training seeds {}; deployment seeds {}; schedules {}.{} A change is *breaking* "
-      "when the `off` run of the same LLP and seed succeeds less than 95 % of its segment; it is *reacted to* when "
-      "learning goes on at most {} episodes after the segment's first failure. Segment by segment, the *tail* is the "
-      "success over a segment's last 100 episodes; against `off` and `on` of the same LLP and seed, a *collapse* is a "
-      "tail more than 0.05 below both, a *shortfall* more than 0.05 below the better, and a segment is *stuck* when its "
-      "tail is under 0.5 with learning off in each of its last 20 episodes. Every such segment is listed at the end "
-      "and in the JSON (`bad_segments`).\n\n",
-      join(r.pretrain_seeds), join(r.switch_seeds), join(r.seeds), fmt::join(r.schedules, ", "),
-      (r.train_llps.empty() ? "" : fmt::format(" The multi-LLP switch was trained over LLPs {}.", join(r.train_llps))) +
-          variants_text(r.variants),
-      kReactionEpisodes);
-  md += "## Over every LLP, per schedule\n\n";
-  for (const auto& sc : r.schedules) {
-    md += fmt::format("### {}\n\n", sc) + fmt::format(fmt::runtime(kHeader), "mode");
-    for (const auto& g : groups) {
-      Tally all;
-      for (auto p : r.pretrain_seeds) all.add(tallies[{p, sc, g}]);
-      md += row(g, all);
-      out["schedules_summary"][sc][g] = all.to_json();
-    }
-    md += "\n";
-  }
-  md += "## Over everything\n\n" + fmt::format(fmt::runtime(kHeader), "mode");
-  for (const auto& g : groups) {
-    Tally all;
-    for (auto p : r.pretrain_seeds)
-      for (const auto& sc : r.schedules) all.add(tallies[{p, sc, g}]);
-    md += row(g, all);
-    out["overall"][g] = all.to_json();
-  }
-  md += "\n## Per LLP (pooled over schedules)\n\n" + fmt::format(fmt::runtime(kHeader), "LLP / mode");
-  for (auto p : r.pretrain_seeds)
-    for (const auto& g : groups) {
-      Tally all;
-      for (const auto& sc : r.schedules) all.add(tallies[{p, sc, g}]);
-      md += row(fmt::format("{} / {}", p, g), all);
-      out["per_llp"][std::to_string(p)][g] = all.to_json();
-    }
-  md += "\n## Per LLP and schedule\n\n" + fmt::format(fmt::runtime(kHeader), "LLP / schedule / mode");
-  for (auto p : r.pretrain_seeds)
-    for (const auto& sc : r.schedules)
-      for (const auto& g : groups) {
-        md += row(fmt::format("{} / {} / {}", p, sc, g), tallies[{p, sc, g}]);
-        out["per_llp_schedule"][std::to_string(p)][sc][g] = tallies[{p, sc, g}].to_json();
-      }
-  if (!per_switch.empty()) {
-    md += "\n## Per trained switch (pooled over schedules)\n\n" + fmt::format(fmt::runtime(kHeader), "LLP / switch");
-    for (const auto& [key, t] : per_switch) {
-      md += row(fmt::format("{} / {}", key.first, key.second), t);
-      out["per_switch"][std::to_string(key.first)][key.second] = t.to_json();
-    }
-  }
-  md += "\n## Collapsed, stuck and short segments\n\n";
-  if (bad_segments.empty()) md += "None.\n";
-  else
-    md += "| LLP | schedule | run | seed | segment (first episode) | tail | off | on | off's segment success | verdict | "
-          "learning in its last 20 | its tail: greedy and learning episodes apart |\n"
-          "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& b : bad_segments) {
-    std::string verdict;
-    for (const char* what : {"collapse", "shortfall", "stuck"})
-      if (b[what].get<bool>()) verdict += (verdict.empty() ? "" : ", ") + std::string(what);
-    md += fmt::format("| {} | {} | {} | {} | {} ({}) | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {} | {} | {} |\n", b["llp"].get<std::int64_t>(),
-                      b["schedule"].get<std::string>(), b["label"].get<std::string>(), b["seed"].get<std::int64_t>(),
-                      b["segment"].get<int>(), b["episode"].get<int>(), b["tail"].get<double>(), b["off_tail"].get<double>(),
-                      b["on_tail"].get<double>(), b["off_segment_success"].get<double>(), verdict,
-                      b["learning_in_last20"].get<int>(), tail_split_text(b));
-  }
+           {"runs", scores.runs},
+           {"bad_segments", scores.bad_segments}};
+  std::string md = introduction_md(r);
+  md += grouped_tables_md(r, scores, out);
+  md += bad_segments_md(scores.bad_segments);
   md += fmt::format("\nWall time {:.0f} s ({} runs, {} threads).\n", wall, count, r.jobs);
   write_file_atomically(r.out / "cross_evaluation.json", out.dump(2) + "\n");
   write_file_atomically(r.out / "cross_evaluation.md", md);
