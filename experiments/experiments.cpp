@@ -199,8 +199,8 @@ AgentChangeSummary agent_change_summary(const History& h, size_t a, int begin, i
   // A switch is *stuck* in a failing segment that it leaves with learning off (experiments/segment_judgement).
   for (int e = std::max(begin, end - kCriteria.stuck_window + 1); e <= end; ++e)
     s.last20_learning_episodes += h.learning[a][static_cast<size_t>(e - 1)];
-  // Back at the recovered level: the ratio over the last 100 episodes, after it first fell below
-  // it in this segment; the change episode itself when it never fell.
+  // Back at the recovered level: the success ratio (plant::kSuccessWindow episodes), after it first
+  // fell below that level in this segment; the change episode itself when it never fell.
   if (!dipped) s.recovered_episode = begin;
   if (s.recovered_episode) s.episodes_until_recovered = *s.recovered_episode - begin;
   return s;

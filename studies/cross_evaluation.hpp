@@ -8,10 +8,12 @@
 // --jobs threads, and a run whose folder already holds its summary and the same configuration is
 // reused, so an interrupted evaluation resumes.
 //
-// Definitions (for each LLP and deployment seed, against the `off` run of the same pair):
-//   breaking change   a change whose segment succeeds less than 95 % of the time with learning off
-//   reacted           the run's first learning episode in that segment comes at most 20 episodes
-//                     after its first failure there (segments where it never fails do not count)
+// Definitions (for each LLP and deployment seed, against the `off` run of the same pair; the numbers
+// are EvaluationCriteria's, experiments/segment_judgement.hpp):
+//   breaking change   a change whose segment succeeds less than `breaking` of the time with learning off
+//   reacted           the run's first learning episode in that segment comes at most
+//                     `reaction_episodes` after its first failure there (segments where it never
+//                     fails do not count)
 //   learning fraction the team's learning episodes over all episodes
 // Results: OUT/cross_evaluation.md and .json; the runs in OUT/pretrain, OUT/switch-train, OUT/runs.
 #include <cstdint>

@@ -2,8 +2,9 @@
 // `tdswitch evaluate`: hallway-deploy for several seeds and switch modes on one schedule, in
 // parallel, summarised in one table (OUT/evaluation.md, OUT/evaluation.json): per mode and seed the
 // overall success and learning episodes, and per change the first failure, the first learning
-// episode, the learning episodes and the episode the success ratio was back at 0.95; means and
-// spread over seeds. The learned mode runs once per given HLP (one per switch-training seed).
+// episode, the learning episodes and the episode the success ratio was back at the recovered level
+// (EvaluationCriteria, experiments/segment_judgement.hpp); means and spread over seeds. The
+// learned mode runs once per given HLP (one per switch-training seed).
 #include <filesystem>
 #include <string>
 #include <vector>

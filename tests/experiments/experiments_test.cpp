@@ -196,18 +196,15 @@ TEST(Experiments, EachSegmentTailIsSplitIntoGreedyAndLearningEpisodes) {
     EXPECT_DOUBLE_EQ(a["last100_greedy_success"].get<double>(), greedy_successes / 30.0);
   }
   EXPECT_GT(successes, 0) << "the check above needs successes to tell the two parts apart";
-  // The team's view: the split of the worst tail; a summary from before the split has none.
-  json summary{{"changes",
-                {{{"episode", 41},
-                  {"agents",
-                   {{"a", {{"segment_success", 0.9}, {"last100_success", 0.9}, {"first_failure", 45}, {"first_learning", nullptr},
-                           {"last100_learning_episodes", 0}, {"last100_greedy_success", 0.9}, {"last100_learning_success", nullptr}}},
-                    {"b", {{"segment_success", 0.8}, {"last100_success", 0.5}, {"first_failure", 42}, {"first_learning", 43},
-                           {"last100_learning_episodes", 20}, {"last100_greedy_success", 0.6}, {"last100_learning_success", 0.1}}}}}},
-                 {{"episode", 81},
-                  {"agents", {{"a", {{"segment_success", 1.0}, {"last100_success", 1.0}, {"first_failure", nullptr},
-                                     {"first_learning", nullptr}}}}}}}}};
-  const auto segments = segments_of(summary);
+  // The team's view: the split of the worst tail; a summary from before the split has none (it
+  // reads as no learning episode and no rates, as from_json fills them in).
+  AgentChangeSummary a, b, later;
+  a.segment_success = 0.9, a.last100_success = 0.9, a.first_failure = 45, a.last100_greedy_success = 0.9;
+  b.segment_success = 0.8, b.last100_success = 0.5, b.first_failure = 42, b.first_learning = 43;
+  b.last100_learning_episodes = 20, b.last100_greedy_success = 0.6, b.last100_learning_success = 0.1;
+  later.segment_success = 1.0, later.last100_success = 1.0;
+  const std::vector<ChangeSummary> changes{{41, 80, {}, {{"a", a}, {"b", b}}}, {81, 120, {}, {{"a", later}}}};
+  const auto segments = segments_of(changes);
   ASSERT_EQ(segments.size(), 2u);
   EXPECT_DOUBLE_EQ(segments[0].tail, 0.5);
   EXPECT_EQ(segments[0].tail_learning, 20);
