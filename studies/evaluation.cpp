@@ -1,10 +1,9 @@
 #include "studies/evaluation.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "experiments/experiments.hpp"
 #include "studies/parallel_runs.hpp"
