@@ -1,4 +1,5 @@
 # Many runs and their verdicts: evaluate (one LLP), cross-evaluation (many), reproduce, parallel runs.
-add_library(tdswitch_studies evaluation.cpp cross_evaluation.cpp parallel_runs.cpp reproduce.cpp)
+add_library(tdswitch_studies evaluation.cpp cross_evaluation.cpp parallel_runs.cpp reproduce.cpp reproduce_plan.cpp
+            reproduce_metrics.cpp reproduce_report.cpp reproduce_report_hallway.cpp)
 tdswitch_folder_includes(tdswitch_studies studies PUBLIC)
 target_link_libraries(tdswitch_studies PUBLIC tdswitch_experiments PRIVATE fmt::fmt)

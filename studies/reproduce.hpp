@@ -1,5 +1,5 @@
 #pragma once
-// `tdswitch reproduce --out DIR`: every experiment of SPEC section 5 for both games, as one plan on
+// `tdswitch reproduce --out DIR`: every experiment of docs/design.md 5 for both games, as one plan on
 // --jobs threads with one progress bar, and one report of them (docs/results/reproduce.md).
 //
 // The plan, for N pretraining seeds per game (6 .. 5+N):
@@ -14,6 +14,10 @@
 // Phases run in order (pretraining, switch training, deployment), each run at most once: a run
 // whose folder holds its completion marker for the same request is reused (studies/parallel_runs), so
 // an interrupted reproduction resumes, and its report equals an uninterrupted one's.
+//
+// The plan is studies/reproduce_plan (built from the request, runs nothing), the executor is here,
+// and the report is one function per section (studies/reproduce_report; the paper's values are in
+// studies/paper_reference.hpp).
 //
 // Output: DIR/report.md, DIR/report.json (everything but the "timing" object is a function of the
 // runs), DIR/figures/*.png (drawn by tdswitch-plot-report, next to this executable), and the runs
