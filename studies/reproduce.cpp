@@ -171,8 +171,6 @@ void write_report(const fs::path& out, const ReproduceReport& report) {
 
 void run_reproduce(const ReproduceRequest& r) {
   const ReproducePlan plan = plan_reproduce(r);
-  prepare_output_folder(plan.out);
-  prepare_output_folder(plan.hallway.out);
   const ExecutionRecord execution = execute_reproduce_plan(plan, r.quiet);
   ReproduceReport report = make_reproduce_report(plan, execution);
   write_report(plan.out, report);

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "assembly/embedded_configs.hpp"
+#include "experiments/run_output.hpp"
 #include "studies/reproduce_metrics.hpp"
 
 namespace tdswitch::app {
@@ -82,6 +83,7 @@ void plan_fig7(ReproducePlan& plan) {
 ReproducePlan plan_reproduce(const ReproduceRequest& r) {
   if (r.seeds < 1) throw ConfigError("reproduce: --seeds must be at least 1");
   if (r.jobs < 1) throw ConfigError("reproduce: --jobs must be at least 1");
+  prepare_output_folder(r.out);  // before the game folders, so that its own error names it
   ReproducePlan plan;
   plan.out = r.out;
   plan.quick = r.quick;

@@ -47,8 +47,9 @@ struct ReproducePlan {
   std::map<std::pair<std::int64_t, std::int64_t>, std::map<std::string, std::filesystem::path>> fig7_runs;
 };
 
-// Checks the request (ConfigError: --seeds or --jobs below 1, or a bad cross-LLP request) and
-// lists its runs; creates no folder.
+// Checks the request (ConfigError: --seeds or --jobs below 1, or a bad cross-LLP request), makes
+// the output folder and its game folders OUT/hallway and OUT/territory (RunError when it cannot),
+// and lists the runs; runs nothing.
 ReproducePlan plan_reproduce(const ReproduceRequest& request);
 
 // The --quick budget as the report's text lists it, and per game as `--set` arguments (empty lists

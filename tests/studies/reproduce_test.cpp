@@ -42,7 +42,12 @@ TEST(ReproducePlan, QuickHasOneSeedOfEachKindAndTheShortBudget) {
   EXPECT_EQ(plan.territory.config.integer("switch_train.change_every"), 1000);
   EXPECT_EQ(plan.hallway_runs.pretrain.size(), 1u);  // the variants share the one LLP
   EXPECT_EQ(plan.hallway_runs.train.size(), 3u);     // default, TD-only, paper
-  EXPECT_FALSE(std::filesystem::exists(dir.path)) << "planning created a folder";
+  std::set<std::string> made;  // the game folders, empty: planning runs nothing
+  for (const auto& e : std::filesystem::directory_iterator(dir.path)) {
+    made.insert(e.path().filename().string());
+    EXPECT_TRUE(std::filesystem::is_empty(e.path())) << e.path();
+  }
+  EXPECT_EQ(made, (std::set<std::string>{"hallway", "territory"}));
 }
 
 TEST(ReproducePlan, DefaultHasTheDocumentedSeedsAndTheMultiLlpSwitch) {
@@ -84,7 +89,9 @@ TEST(ReproducePlan, Fig7HasOffOnAndTheOracleBesideEachTerritorySwitchTraining) {
     modes.insert(j.run.config.choice("switch.mode"));
     EXPECT_EQ(j.run.llp, train[0].run.llp);  // the learned switch's LLP
     EXPECT_EQ(j.run.out.parent_path(), dir.path / "territory" / "fig7");
-    if (j.label == "oracle") EXPECT_EQ(j.run.config.integer("switch.min_on"), kFig7OracleSpan);
+    if (j.label == "oracle") {
+      EXPECT_EQ(j.run.config.integer("switch.min_on"), kFig7OracleSpan);
+    }
   }
   EXPECT_EQ(modes, (std::set<std::string>{"off", "on", "oracle"}));
   ASSERT_EQ(plan.fig7_matched.size(), 1u);
