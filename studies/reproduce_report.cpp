@@ -2,7 +2,9 @@
 // protocol, deployment), the figures and the timing; the hallway's are in reproduce_report_hallway.cpp.
 #include "studies/reproduce_report.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <thread>

@@ -14,7 +14,6 @@
 namespace tdswitch::app {
 namespace {
 
-namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace report_format;
 

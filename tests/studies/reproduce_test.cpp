@@ -66,6 +66,22 @@ TEST(ReproducePlan, DefaultHasTheDocumentedSeedsAndTheMultiLlpSwitch) {
   EXPECT_EQ(single.command, "tdswitch reproduce --seeds 5 --no-multi-llp");
 }
 
+TEST(ReproducePlan, QuickSetsPerGameAsTheCommandLineTakesThem) {
+  const json sets = quick_sets_json(true);
+  const auto has = [&](const char* game, const std::string& set) {
+    const auto& list = sets[game];
+    return std::find(list.begin(), list.end(), set) != list.end();
+  };
+  EXPECT_TRUE(has("hallway", "pretrain.episodes=3000"));
+  EXPECT_TRUE(has("territory", "pretrain.episodes=3000"));
+  EXPECT_TRUE(has("hallway", "pretrain.checkpoint_every=1000"));
+  EXPECT_FALSE(has("territory", "pretrain.checkpoint_every=1000"));  // the hallway's only
+  EXPECT_TRUE(has("territory", "switch_train.change_every=1000"));
+  EXPECT_FALSE(has("hallway", "switch_train.change_every=1000"));
+  EXPECT_EQ(sets["hallway"].size(), 10u);
+  EXPECT_EQ(sets["territory"].size(), 9u);
+}
+
 TEST(ReproducePlan, HallwayHasEveryScheduleModeAndBothVariants) {
   TempDir dir("reproduce-plan");
   const ReproducePlan plan = plan_for(dir.path, true);
