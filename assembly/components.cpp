@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fmt/format.h>
 
+#include "assembly/parameters.hpp"
 #include "facl/random.hpp"
 
 namespace tdswitch::app {
@@ -54,80 +55,46 @@ bool has_meta(const facl::PolicyFile& f, const std::string& key) {
 }  // namespace
 
 SwitchParams switch_params_from(const Config& c) {
-  SwitchParams p;
-  const double clip = c.real("switch.weight_clip");
-  p.learning = {c.real("switch.alpha"), c.real("switch.beta"), c.real("switch.gamma")};
-  if (clip > 0) {
-    p.learning.weight_min = -clip;
-    p.learning.weight_max = clip;
+  const Parameters x = read_parameters(c);
+  SwitchParams p = x.switch_.params;
+  if (x.switch_.weight_clip > 0) {
+    p.learning.weight_min = -x.switch_.weight_clip;
+    p.learning.weight_max = x.switch_.weight_clip;
   }
-  p.rule = c.choice("switch.rule") == "paper" ? learning_switch::DecisionRule::kPaper
-                                               : learning_switch::DecisionRule::kBernoulli;
-  p.sigma = c.real("switch.sigma");
-  p.a = c.real("switch.a");
-  p.d = c.real("switch.d");
-  p.cost_on = c.real("switch.cost_on");
-  p.filter = c.real("switch.filter");
-  p.min_on = static_cast<int>(c.integer("switch.min_on"));
-  const std::string& input = c.choice("switch.input");
-  p.input = input == "change"    ? learning_switch::SwitchInputKind::kChange
-            : input == "outcome" ? learning_switch::SwitchInputKind::kOutcome
-            : input == "outcome-span" ? learning_switch::SwitchInputKind::kOutcomeSpan
-                                 : learning_switch::SwitchInputKind::kLevel;
-  p.outcome_window = static_cast<int>(c.integer("switch.outcome_window"));
+  // switch.input=scaled has always reached the switch as kLevel (with the inputs' ranges of
+  // switch.scaled_range); kept so that no run changes.
+  p.input = x.switch_.input == learning_switch::SwitchInputKind::kScaled ? learning_switch::SwitchInputKind::kLevel
+                                                                         : x.switch_.input;
   p.span_window = 5 * p.outcome_window;  // how long learning has been on, over several failure windows
-  p.failure_cost = c.real("switch.failure_cost");
-  p.learning_failure_cost = c.real("switch.learning_failure_cost");
-  p.outcome_prior = c.real("switch.outcome_prior");
-  p.outcome_excess = c.flag("switch.outcome_excess");
-  const std::string& guard = c.choice("switch.guard");
-  p.guard = guard == "floor"         ? learning_switch::SwitchGuard::kFloor
-            : guard == "floor-quiet" ? learning_switch::SwitchGuard::kFloorQuiet
-            : guard == "floor-hold"  ? learning_switch::SwitchGuard::kFloorHold
-            : guard == "floor-veto"  ? learning_switch::SwitchGuard::kFloorVeto
-                                     : learning_switch::SwitchGuard::kNone;
-  p.guard_window = static_cast<int>(c.integer("switch.success_window"));
-  p.guard_margin = c.real("switch.success_margin");
-  p.baseline = c.real("switch.baseline");
-  const std::string& reward = c.choice("switch.reward");
-  p.reward = reward == "scaled"    ? learning_switch::SwitchRewardKind::kScaled
-             : reward == "anomaly" ? learning_switch::SwitchRewardKind::kAnomaly
-             : reward == "outcome" ? learning_switch::SwitchRewardKind::kOutcome
-                                   : learning_switch::SwitchRewardKind::kTd;
-  p.explore_floor = c.real("switch.explore_floor");
-  p.scaled_a = c.real("switch.scaled_a");
-  p.scaled_d = c.real("switch.scaled_d");
   return p;
 }
 
 learning_switch::DetectorParams detector_params_from(const Config& c) {
-  learning_switch::DetectorParams p;
-  p.span = static_cast<int>(c.integer("switch.detector_span"));
-  p.scaled_threshold = c.real("switch.scaled_threshold");
-  p.filter = c.real("switch.filter");
-  p.cusum_k = c.real("switch.cusum_k");
-  p.cusum_h = c.real("switch.cusum_h");
-  p.ph_delta = c.real("switch.ph_delta");
-  p.ph_lambda = c.real("switch.ph_lambda");
-  p.adwin_delta = c.real("switch.adwin_delta");
-  p.adwin_scaled = c.flag("switch.adwin_scaled");
+  const Parameters x = read_parameters(c);
+  learning_switch::DetectorParams p = x.switch_.detectors;
+  p.filter = x.switch_.params.filter;  // switch.filter also filters the scaled threshold's TD std
   return p;
 }
 
 std::vector<facl::FuzzyPartition> switch_inputs_from(const Config& c, double mu_range, double sigma_max) {
-  const int k = static_cast<int>(c.integer("switch.mfs"));
-  if (c.choice("switch.input") == "scaled") {
-    const double r = c.real("switch.scaled_range");
-    return {facl::FuzzyPartition(-r, r, k), facl::FuzzyPartition(-r, r, k)};
+  using learning_switch::SwitchInputKind;
+  const Parameters x = read_parameters(c);
+  const int k = x.switch_.mfs;
+  switch (x.switch_.input) {
+    case SwitchInputKind::kScaled: {
+      const double r = x.switch_.scaled_range;
+      return {facl::FuzzyPartition(-r, r, k), facl::FuzzyPartition(-r, r, k)};
+    }
+    case SwitchInputKind::kChange: {
+      const double r = x.switch_.change_range;
+      return {facl::FuzzyPartition(-r, r, k), facl::FuzzyPartition(-r, r, k)};
+    }
+    case SwitchInputKind::kOutcome:  // the failure ratio, the filtered TD std
+      return {facl::FuzzyPartition(0.0, 1.0, k), facl::FuzzyPartition(0.0, sigma_max, k)};
+    case SwitchInputKind::kOutcomeSpan:  // the failure ratio, the share played learning
+      return {facl::FuzzyPartition(0.0, 1.0, k), facl::FuzzyPartition(0.0, 1.0, k)};
+    case SwitchInputKind::kLevel: break;
   }
-  if (c.choice("switch.input") == "change") {
-    const double r = c.real("switch.change_range");
-    return {facl::FuzzyPartition(-r, r, k), facl::FuzzyPartition(-r, r, k)};
-  }
-  if (c.choice("switch.input") == "outcome")  // the failure ratio, the filtered TD std
-    return {facl::FuzzyPartition(0.0, 1.0, k), facl::FuzzyPartition(0.0, sigma_max, k)};
-  if (c.choice("switch.input") == "outcome-span")  // the failure ratio, the share played learning
-    return {facl::FuzzyPartition(0.0, 1.0, k), facl::FuzzyPartition(0.0, 1.0, k)};
   return {facl::FuzzyPartition(-mu_range, mu_range, k), facl::FuzzyPartition(0.0, sigma_max, k)};
 }
 
@@ -170,12 +137,11 @@ facl::PolicyFile llp_file(const std::vector<controllers::LlpAgent>& agents, cons
 
 // The switches of a run: one per agent, or one "team" switch (switch.scope).
 std::vector<std::string> switch_units(const Config& c, const std::vector<std::string>& agents) {
-  return c.choice("switch.scope") == "team" ? std::vector<std::string>{"team"} : agents;
+  return read_parameters(c).switch_.scope == SwitchScope::kTeam ? std::vector<std::string>{"team"} : agents;
 }
 
 learning_switch::TeamCombine team_combine_from(const Config& c) {
-  return c.choice("switch.team_combine") == "worst" ? learning_switch::TeamCombine::kWorst
-                                                    : learning_switch::TeamCombine::kMean;
+  return read_parameters(c).switch_.team_combine;
 }
 
 facl::PolicyFile hlp_file(const std::vector<LearningSwitch*>& switches, const std::vector<std::string>& units,

@@ -1,9 +1,10 @@
 #pragma once
-// The experiments' own settings (SPEC section 5 and the switch-training protocol), read from the
-// configuration once, by key, in one place: the experiments use these fields, not key strings. Every
-// value was validated when it was set (assembly/config); what holds only between keys is checked here.
-// The games' settings are plant::HallwayParams / TerritoryParams (assembly/game_setup), the switch's
-// learning_switch::SwitchParams and DetectorParams (assembly/components), the nodes' DeployOptions.
+// The experiments' own settings (SPEC section 5 and the switch-training protocol), filled from the
+// configuration by its one description of the keys (assembly/parameters): the experiments use these
+// fields, not key strings. Every value was validated when it was set (assembly/config); what holds
+// only between keys is checked here. The games' settings are plant::HallwayParams / TerritoryParams
+// (assembly/game_setup), the switch's learning_switch::SwitchParams and DetectorParams
+// (assembly/components), the nodes' DeployOptions.
 #include <cstdint>
 
 #include "assembly/config.hpp"
