@@ -2,7 +2,8 @@
 // The run configuration: a flat set of dotted keys ("llp.alpha"), each with a type, an allowed range
 // or set of choices, an embedded default (SPEC's values) and a one-line description. A YAML file
 // (nested maps) and --set key=value override the defaults; every value is validated when it is
-// set, and a bad one is refused with the key, the value and what is allowed.
+// set, and a bad one is refused with the key, the value and what is allowed. The keys are described
+// once, beside the fields they fill, in assembly/parameters.cpp.
 #include <cstdint>
 #include <filesystem>
 #include <map>

@@ -29,8 +29,9 @@ enum class SwitchScope { kAgent, kTeam };
 // one (a horizon in seconds becomes max_steps, masses become the nominal environment, ...).
 struct Parameters {
   // seed, env.change_every, pretrain.*, switch_train.*, auto.*, and of switch.*: mode, the
-  // uncalibrated ranges, threshold and calibration. Its `episodes` and `territory_steer_max`
-  // depend on the experiment and on territory.steer_max: experiment_settings() sets them.
+  // uncalibrated ranges, threshold and calibration. experiment_settings() sets the rest from other
+  // keys: episodes (the experiment's), scaled, success_* (the guard's, in switch_.params) and
+  // territory_steer_max.
   ExperimentSettings experiment;
   struct {
     int pretrain = 0, switch_train = 0, deploy = 0;
