@@ -38,6 +38,12 @@ void SchemaBuilder::real(const std::string& name, double&, const RealKey& k, con
   add(std::move(s));
 }
 
+void SchemaBuilder::check_fits(const std::string& name, const IntKey& k, double lowest, double highest) {
+  if (k.lo < lowest || k.hi > highest)
+    throw std::logic_error(fmt::format("config description: key '{}': its range [{}, {}] does not fit its field",
+                                       name, k.lo, k.hi));
+}
+
 void SchemaBuilder::add_integer(const std::string& name, const IntKey& k, const std::string& doc) {
   check_in_range(name, static_cast<double>(k.def), k.lo, k.hi, false);
   KeySpec s = spec(name, KeyType::kInt, std::to_string(k.def), doc);

@@ -5,6 +5,7 @@
 // call; the parameter structs' own member initializers are their defaults outside a run (tests,
 // benches) and are not read here.
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -52,8 +53,11 @@ struct NameKey {
 // stops the first run, not a later --set.
 class SchemaBuilder final {
  public:
+  // Also refuses a range the field cannot hold: reading would wrap the value silently.
   template <class Int>
   void integer(const std::string& name, Int& /*field*/, const IntKey& k, const std::string& doc) {
+    check_fits(name, k, static_cast<double>(std::numeric_limits<Int>::lowest()),
+               static_cast<double>(std::numeric_limits<Int>::max()));
     add_integer(name, k, doc);
   }
   void real(const std::string& name, double& /*field*/, const RealKey& k, const std::string& doc);
@@ -71,6 +75,7 @@ class SchemaBuilder final {
   std::vector<KeySpec> take() { return std::move(keys_); }
 
  private:
+  static void check_fits(const std::string& name, const IntKey& k, double lowest, double highest);
   void add_integer(const std::string& name, const IntKey& k, const std::string& doc);
   void add_choice(const std::string& name, const NameKey& k, const std::string& doc);
   void add(KeySpec spec);

@@ -219,6 +219,9 @@ TEST(Parameters, BrokenDescriptionsAreRefused) {
   EXPECT_THROW(SchemaBuilder().choice("k", name, {.def = "c", .names = {"a", "b"}}, "doc"), std::logic_error);
   EXPECT_THROW(SchemaBuilder().choice("k", rule, ChoiceKey<DecisionRule>{.def = "paper", .names = {{"bernoulli",
                    DecisionRule::kBernoulli}}}, "doc"), std::logic_error);
+  std::uint64_t count = 0;  // a negative value would wrap
+  EXPECT_THROW(SchemaBuilder().integer("k", count, {.def = 0, .lo = -1, .hi = 10}, "doc"), std::logic_error);
+  EXPECT_THROW(SchemaBuilder().integer("k", integer, {.def = 0, .lo = 0, .hi = 1e10}, "doc"), std::logic_error);
   SchemaBuilder twice;
   twice.real("k", real, {.def = 1, .lo = 0, .hi = 10}, "doc");
   EXPECT_THROW(twice.flag("k", flag, {.def = true}, "doc"), std::logic_error);
