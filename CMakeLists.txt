@@ -51,8 +51,8 @@ if(TDSWITCH_WITH_DDS)
   find_package(CycloneDDS REQUIRED)
   find_package(Boost 1.74 REQUIRED COMPONENTS context)  # deploy/driver_fiber: the plant's steps on the receive thread
   add_subdirectory(idl)
-  add_subdirectory(runtime)
 endif()
+add_subdirectory(runtime)  # without DDS: CPU pinning and the stop signal only
 add_subdirectory(messages)
 add_subdirectory(plant)
 add_subdirectory(controllers)

@@ -1,14 +1,14 @@
 # Every executable's main: parse, wire, run (the logic lives in the libraries below).
 add_executable(tdswitch tdswitch_main.cpp)
-target_link_libraries(tdswitch PRIVATE tdswitch_studies tdswitch_cli tdswitch_fll_export fmt::fmt)
+target_link_libraries(tdswitch PRIVATE tdswitch_commands tdswitch_stop_signal)
 
 if(TARGET tdswitch_deploy)
   add_executable(tdswitch-plant plant_main.cpp)
-  target_link_libraries(tdswitch-plant PRIVATE tdswitch_deploy tdswitch_node_setup tdswitch_experiments)
+  target_link_libraries(tdswitch-plant PRIVATE tdswitch_plant_app)
   add_executable(tdswitch-controller controller_main.cpp)
-  target_link_libraries(tdswitch-controller PRIVATE tdswitch_deploy tdswitch_node_setup tdswitch_experiments)
+  target_link_libraries(tdswitch-controller PRIVATE tdswitch_node_apps tdswitch_deploy)
   add_executable(tdswitch-switch switch_main.cpp)
-  target_link_libraries(tdswitch-switch PRIVATE tdswitch_deploy tdswitch_node_setup tdswitch_experiments)
+  target_link_libraries(tdswitch-switch PRIVATE tdswitch_node_apps tdswitch_deploy)
   # tdswitch-launch: starts a deployed run's nodes as child processes (also trains the prerequisites
   # in-process, hence tdswitch_experiments).
   add_executable(tdswitch-launch launch_main.cpp)
@@ -18,7 +18,7 @@ endif()
 # The same controller over Fast DDS (deploy/fastdds), where Fast DDS is installed: no Cyclone in it.
 if(TARGET tdswitch_deploy_fastdds)
   add_executable(tdswitch-controller-fastdds controller_fastdds_main.cpp)
-  target_link_libraries(tdswitch-controller-fastdds PRIVATE tdswitch_deploy_fastdds tdswitch_node_setup tdswitch_experiments tdswitch_cpu)
+  target_link_libraries(tdswitch-controller-fastdds PRIVATE tdswitch_deploy_fastdds tdswitch_node_apps tdswitch_stop_signal)
 endif()
 if(TARGET tdswitch_monitor)
   add_executable(tdswitch-monitor monitor_main.cpp)

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "deploy/endpoint_audit.hpp"
+#include "messages/role.hpp"
 #include "runtime/loop_stats.hpp"
 #include "runtime/topics.hpp"
 
@@ -62,12 +63,14 @@ struct ControllerNode::Endpoints {
 };
 
 ControllerNode::ControllerNode(ControllerNodeOptions options, controllers::LlpAgent& agent)
-    : options_(std::move(options)), protocol_(agent, options_.observation_size, options_.pacing == Pacing::kRealtime) {}
+    : options_(std::move(options)),
+      protocol_(agent, options_.observation_size, options_.pacing == Pacing::kRealtime),
+      signals_(options_.stop) {}
 
 ControllerNode::~ControllerNode() = default;
 
 NodeResult ControllerNode::configure() {
-  const std::string role = "controller/" + options_.agent;
+  const std::string role = msg::Role::controller(options_.agent).to_string();
   member_ = std::make_unique<RunMembership>(options_.run, role, options_.domain);
   const std::vector<std::string> peers{"plant"};
   if (!member_->wait_for(signals_, peers, options_.startup_timeout)) return NodeResult::kInterrupted;

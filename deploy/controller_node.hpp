@@ -37,6 +37,7 @@ struct ControllerNodeOptions {
   int episodes = 0;
   int observation_size = 0;
   bool deadline_qos = false;  // real time: the DDS deadline QoS on the step path (runtime::step_qos_pacing)
+  runtime::StopToken stop;  // the process's stop request: ends configure() and run()
 };
 
 class ControllerNode final {

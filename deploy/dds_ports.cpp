@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "deploy/plant_checks.hpp"
+#include "messages/role.hpp"
 #include "runtime/fixed_rate_loop.hpp"
 
 namespace tdswitch::deploy {
@@ -86,12 +87,12 @@ PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, 
       driver_(participant),
       gate_(barrier) {
   for (const auto& a : options_.agents) {
-    controller_roles_.push_back("controller/" + a);
+    controller_roles_.push_back(msg::Role::controller(a).to_string());
     const bool team = options_.units.size() == 1 && options_.units[0] == "team";
-    switch_roles_.push_back("switch/" + (team ? std::string("team") : a));
+    switch_roles_.push_back(msg::Role::switch_unit(team ? std::string("team") : a).to_string());
   }
-  for (const auto& a : options_.agents) peer_roles_.push_back("controller/" + a);
-  for (const auto& u : options_.units) peer_roles_.push_back("switch/" + u);
+  for (const auto& a : options_.agents) peer_roles_.push_back(msg::Role::controller(a).to_string());
+  for (const auto& u : options_.units) peer_roles_.push_back(msg::Role::switch_unit(u).to_string());
   for (const auto& agent : options_.agents) {
     agent_readers_.push_back(
         std::make_unique<AgentReaders>(participant, options_, agent, observation_topic_, command_topic_, report_topic_));
@@ -199,7 +200,7 @@ void PlantLink::await_all(runtime::WaitSet& waitset, nanoseconds timeout, int ep
 
 DdsAgentPort::DdsAgentPort(PlantLink& link)
     : link_(link), pending_(link.options_.agents.size()), held_(link.options_.agents.size(), 0.0) {
-  for (const auto& a : link.options_.agents) roles_.push_back("controller/" + a);
+  for (const auto& a : link.options_.agents) roles_.push_back(msg::Role::controller(a).to_string());
 }
 
 void DdsAgentPort::start_episode(const plant::EpisodeStart& start) {

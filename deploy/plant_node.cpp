@@ -6,6 +6,7 @@
 
 #include "deploy/endpoint_audit.hpp"
 
+#include "messages/role.hpp"
 #include "runtime/loop_stats.hpp"
 #include "runtime/topics.hpp"
 
@@ -29,14 +30,14 @@ std::vector<ExpectedPeer> expected_peers(const PlantLinkOptions& o) {
   std::vector<ExpectedPeer> x;
   const std::string run_partition = partition_name(o.run);
   for (const auto& a : o.agents) {
-    const std::string role = "controller/" + a, part = agent_partition_name(o.run, a);
+    const std::string role = msg::Role::controller(a).to_string(), part = agent_partition_name(o.run, a);
     x.push_back({"tdswitch_AgentCommand", "tdswitch::msg::AgentCommand", role, true, part, true, false});
     x.push_back({"tdswitch_EpisodeReport", "tdswitch::msg::EpisodeReport", role, true, part, true, true});
     x.push_back({"tdswitch_AgentObservation", "tdswitch::msg::AgentObservation", role, false, part, true, false});
     x.push_back({"tdswitch_EpisodeStart", "tdswitch::msg::EpisodeStart", role, false, run_partition, true, true});
   }
   for (const auto& u : o.units) {
-    const std::string role = "switch/" + u;
+    const std::string role = msg::Role::switch_unit(u).to_string();
     x.push_back({"tdswitch_SwitchDecision", "tdswitch::msg::SwitchDecision", role, true, run_partition, true, true});
     x.push_back({"tdswitch_EpisodeStart", "tdswitch::msg::EpisodeStart", role, false, run_partition, true, true, false});
   }
@@ -69,7 +70,7 @@ void PlantNode::wait_matched(PlantLink& link, std::chrono::nanoseconds timeout) 
   }
 }
 
-PlantNode::PlantNode(PlantNodeOptions options) : options_(std::move(options)) {}
+PlantNode::PlantNode(PlantNodeOptions options) : options_(std::move(options)), signals_(options_.stop) {}
 
 PlantNode::~PlantNode() = default;
 
@@ -79,8 +80,8 @@ NodeResult PlantNode::configure() {
       std::chrono::nanoseconds(static_cast<std::int64_t>(options_.startup_timeout_s * 1e9));
   member_ = std::make_unique<RunMembership>(o.run, "plant", options_.domain);
   std::vector<std::string> roles;
-  for (const auto& a : o.agents) roles.push_back("controller/" + a);
-  for (const auto& u : o.units) roles.push_back("switch/" + u);
+  for (const auto& a : o.agents) roles.push_back(msg::Role::controller(a).to_string());
+  for (const auto& u : o.units) roles.push_back(msg::Role::switch_unit(u).to_string());
   if (!member_->wait_for(signals_, roles, startup_timeout)) return NodeResult::kInterrupted;
   entities_ = std::make_unique<Entities>(member_->participant, member_->barrier, options_);
   PlantLink& link = entities_->link;

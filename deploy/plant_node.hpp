@@ -29,6 +29,7 @@ struct PlantNodeOptions {
   int domain = 0;
   std::string process = "tdswitch-plant";
   double startup_timeout_s = 10.0;
+  runtime::StopToken stop;  // the process's stop request: ends configure() and the driver's waits
 };
 
 class PlantNode final {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "messages/role.hpp"
 #include "runtime/loop_stats.hpp"
 #include "runtime/topics.hpp"
 
@@ -51,14 +52,15 @@ SwitchNode::SwitchNode(SwitchNodeOptions options, learning_switch::SwitchPolicy&
     : options_(std::move(options)),
       policy_(policy),
       schedule_(schedule),
-      reports_(options_.served, options_.agents, /*with_results=*/true) {
+      reports_(options_.served, options_.agents, /*with_results=*/true),
+      signals_(options_.stop) {
   if (options_.resume_after > 0) reports_.resume_after(options_.resume_after);
 }
 
 SwitchNode::~SwitchNode() = default;
 
 NodeResult SwitchNode::configure() {
-  const std::string role = "switch/" + options_.unit;
+  const std::string role = msg::Role::switch_unit(options_.unit).to_string();
   member_ = std::make_unique<RunMembership>(options_.run, role, options_.domain);
   const std::vector<std::string> peers{"plant"};
   if (!member_->wait_for(signals_, peers, options_.startup_timeout)) return NodeResult::kInterrupted;

@@ -41,6 +41,7 @@ struct SwitchNodeOptions {
   // > 0: resumed from the checkpoint of this episode; the plant holds the decision for the next
   // one already (its own checkpoint), so none is published before the next reports.
   int resume_after = 0;
+  runtime::StopToken stop;  // the process's stop request: ends configure() and run()
 };
 
 class SwitchNode final {

@@ -77,7 +77,7 @@ class RunRecord final {
 // into OUT/summary.json ("nodes").
 std::filesystem::path node_summary_path(const std::filesystem::path& out, const std::string& role);
 void write_node_summary(const std::filesystem::path& out, const std::string& role, const std::string& run,
-                        const std::string& status, const nlohmann::json& dropped);
+                        const std::string& status, const nlohmann::json& dropped, const std::string& error = "");
 
 class EpisodeCsv final {
  public:

@@ -1,10 +1,19 @@
-# A deployed run's nodes: their flags and setup (no DDS; the Fast DDS controller uses them too), and
-# tdswitch-launch's supervision of the nodes, the one part of this floor with Cyclone DDS.
+# A deployed run's nodes: their flags and setup (no DDS; the Fast DDS controller uses them too), the
+# role applications of tdswitch-plant, -controller and -switch, and tdswitch-launch's supervision
+# of the nodes.
 add_library(tdswitch_node_setup node_setup.cpp)
 tdswitch_folder_includes(tdswitch_node_setup launch PUBLIC)
-target_link_libraries(tdswitch_node_setup PUBLIC tdswitch_cli)
+target_link_libraries(tdswitch_node_setup PUBLIC tdswitch_cli tdswitch_cpu)
+
+if(TARGET tdswitch_deploy_protocol)
+  # The controller's and the switch's applications: no DDS (their node comes from a factory).
+  add_library(tdswitch_node_apps node_app.cpp controller_app.cpp switch_app.cpp)
+  target_link_libraries(tdswitch_node_apps PUBLIC tdswitch_node_setup tdswitch_experiments tdswitch_deploy_protocol)
+endif()
 
 if(TARGET tdswitch_runtime)
+  add_library(tdswitch_plant_app plant_app.cpp)
+  target_link_libraries(tdswitch_plant_app PUBLIC tdswitch_node_setup tdswitch_experiments tdswitch_deploy)
   add_library(tdswitch_launch launcher.cpp)
   target_link_libraries(tdswitch_launch PUBLIC tdswitch_node_setup tdswitch_experiments tdswitch_runtime)
 endif()

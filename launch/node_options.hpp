@@ -1,14 +1,15 @@
 #pragma once
-// The flags of a deployed run (launch/node_flags.hpp), applied to Cyclone DDS: the pacing as the
-// runtime's, and make_config (CPU pinning, scheduling, the DDS config, --secure). Header-only, for
-// the executables of a deployed run (it needs the DDS runtime, which assembly/, experiments/ and studies/ do not link: `tdswitch`
-// builds without DDS).
+// The flags of a deployed run (launch/node_flags.hpp) for Cyclone DDS: the pacing as the runtime's,
+// the config (make_config) and the DDS config of the node's role (domain_config: --dds-config and
+// --secure), which its main sets as the process's default (runtime::set_default_domain_config).
+// Header-only, for the executables of a deployed run (it needs the DDS runtime, which assembly/,
+// experiments/ and studies/ do not link: `tdswitch` builds without DDS).
 #include <chrono>
 #include <string>
 
 #include "launch/node_flags.hpp"
+#include "messages/role.hpp"
 #include "runtime/config.hpp"
-#include "runtime/cpu_affinity.hpp"
 #include "runtime/qos.hpp"
 #include "runtime/security.hpp"
 
@@ -21,19 +22,19 @@ struct DeployOptions : DeployFlags {
 struct NodeOptions final : NodeFlags {
   runtime::Pacing pacing() const { return realtime() ? runtime::Pacing::kRealtime : runtime::Pacing::kLockstep; }
 
-  // Validates the experiment, run id and config; pins the CPUs and applies --dds-config and, with
-  // --secure, the identity of `role` ("plant", "controller/diana", "switch/team"). Throws with a
-  // clear message.
-  Config make_config(const std::string& role) const {
+  // The experiment's config, with the experiment and the run id checked; nothing else. Throws with
+  // a clear message.
+  Config make_config() const {
     Config c = assemble("a deployed node");
     runtime::validate_run_id(run);
-    // Before the first participant: Cyclone's threads inherit the affinity.
-    if (!cpus.empty()) runtime::pin_process_to(runtime::parse_cpu_list(cpus));
-    if (sched == "batch" || (sched == "auto" && pacing() == runtime::Pacing::kLockstep)) runtime::use_batch_scheduling();
-    runtime::DomainConfig dds = runtime::resolve_domain_config(dds_config);
-    if (!secure.empty()) dds = runtime::with_security(std::move(dds), secure, runtime::identity_name(role));
-    runtime::set_default_domain_config(std::move(dds));
     return c;
+  }
+
+  // --dds-config (default: the embedded loopback) and, with --secure, the identity of `role`.
+  runtime::DomainConfig domain_config(const msg::Role& role) const {
+    runtime::DomainConfig dds = runtime::resolve_domain_config(dds_config);
+    if (!secure.empty()) dds = runtime::with_security(std::move(dds), secure, runtime::identity_name(role.to_string()));
+    return dds;
   }
 };
 

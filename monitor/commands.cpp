@@ -52,7 +52,7 @@ std::string join(const std::vector<std::string>& items) {
 class Session final {
  public:
   explicit Session(const CommonOptions& o)
-      : options_(o), participant_(participant_options(o)), graph_(participant_), waitset_(participant_) {
+      : options_(o), signals_(o.stop), participant_(participant_options(o)), graph_(participant_), waitset_(participant_) {
     dds_attach_t token = 1;
     for (const dds_entity_t c : graph_.conditions()) waitset_.attach(c, token++);
     signals_.notify(waitset_);

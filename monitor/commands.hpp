@@ -6,9 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "runtime/stop_signal.hpp"
+
 namespace tdswitch::monitor {
 
 struct CommonOptions {
+  runtime::StopToken stop;  // the process's stop request (Ctrl-C): ends every wait
   int domain = 0;
   std::string run;          // empty: the one run visible
   double timeout_s = 5.0;   // for a run to become visible

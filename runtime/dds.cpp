@@ -1,10 +1,5 @@
 #include "runtime/dds.hpp"
 
-#include <fcntl.h>
-#include <pthread.h>
-#include <signal.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <cerrno>
 #include <stdexcept>
@@ -257,94 +252,17 @@ bool WaitSet::shutdown_requested() const {
 
 // ---- signals ------------------------------------------------------------------------------------
 
-namespace {
-
-std::atomic<bool> g_installed{false};
-std::atomic<int> g_signal{0};
-std::atomic<int> g_pipe_write{-1};
-struct sigaction g_old_int;
-struct sigaction g_old_term;
-
-constexpr char kSignalled = 'S';
-constexpr char kQuit = 'Q';
-
-extern "C" void on_shutdown_signal(int sig) {
-  // Async-signal-safe only: atomics (lock-free) and write(2).
-  const int saved_errno = errno;
-  g_signal.store(sig);
-  const int fd = g_pipe_write.load();
-  if (fd >= 0) {
-    const ssize_t w = ::write(fd, &kSignalled, 1);
-    (void)w;  // a full pipe already holds a wake-up
-  }
-  errno = saved_errno;
-}
-
-}  // namespace
-
-ShutdownOnSignal::ShutdownOnSignal() {
-  if (g_installed.exchange(true)) throw std::logic_error("ShutdownOnSignal: one is installed already");
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) {
-    g_installed = false;
-    throw std::runtime_error("ShutdownOnSignal: pipe2 failed");
-  }
-  pipe_read_ = fds[0];
-  pipe_write_ = fds[1];
-  (void)::fcntl(pipe_write_, F_SETFL, O_NONBLOCK);  // the handler must never block
-  g_signal = 0;
-  g_pipe_write = pipe_write_;
-  watcher_ = std::thread([this] { watch(); });
-
-  struct sigaction sa {};
-  sa.sa_handler = on_shutdown_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND | SA_RESTART;
-  if (::sigaction(SIGINT, &sa, &g_old_int) != 0 || ::sigaction(SIGTERM, &sa, &g_old_term) != 0) {
-    teardown();
-    throw std::runtime_error("ShutdownOnSignal: sigaction failed");
-  }
-}
-
-ShutdownOnSignal::~ShutdownOnSignal() { teardown(); }
-
-void ShutdownOnSignal::teardown() noexcept {
-  if (pipe_write_ < 0) return;
-  (void)::sigaction(SIGINT, &g_old_int, nullptr);
-  (void)::sigaction(SIGTERM, &g_old_term, nullptr);
-  g_pipe_write = -1;
-  const ssize_t w = ::write(pipe_write_, &kQuit, 1);
-  (void)w;
-  if (watcher_.joinable()) watcher_.join();
-  ::close(pipe_read_);
-  ::close(pipe_write_);
-  pipe_read_ = pipe_write_ = -1;
-  g_installed = false;
-}
+ShutdownOnSignal::ShutdownOnSignal(StopToken stop) : stop_(stop), on_stop_(stop_, [this] { set_guards(); }) {}
 
 void ShutdownOnSignal::notify(const WaitSet& waitset) {
   const std::lock_guard lock(mutex_);
   guards_.push_back(waitset.shutdown_guard());
-  if (g_signal.load() != 0) (void)dds_set_guardcondition(waitset.shutdown_guard(), true);
+  if (stop_.stop_requested()) (void)dds_set_guardcondition(waitset.shutdown_guard(), true);
 }
 
-int ShutdownOnSignal::signal_number() const noexcept { return g_signal.load(); }
-
-void ShutdownOnSignal::watch() {
-  // The handler runs in some other thread; this one only turns the pipe's bytes into DDS calls.
-  sigset_t block;
-  sigemptyset(&block);
-  sigaddset(&block, SIGINT);
-  sigaddset(&block, SIGTERM);
-  (void)pthread_sigmask(SIG_BLOCK, &block, nullptr);
-  for (;;) {
-    char byte = 0;
-    const ssize_t n = ::read(pipe_read_, &byte, 1);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0 || byte == kQuit) return;
-    const std::lock_guard lock(mutex_);
-    for (const dds_entity_t guard : guards_) (void)dds_set_guardcondition(guard, true);  // gone: skipped
-  }
+void ShutdownOnSignal::set_guards() {
+  const std::lock_guard lock(mutex_);
+  for (const dds_entity_t guard : guards_) (void)dds_set_guardcondition(guard, true);  // gone: skipped
 }
 
 // ---- Listener ------------------------------------------------------------------------------------

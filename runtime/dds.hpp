@@ -1,7 +1,7 @@
 #pragma once
 // Move-only RAII owners of Cyclone DDS C entities: Participant, Publisher, Subscriber, Topic<T>,
 // Writer<T>, Reader<T>, GuardCondition, WaitSet; plus Qos (copyable owner of a dds_qos_t) and
-// Listener (data-available callbacks, RAII), ShutdownOnSignal (SIGINT/SIGTERM -> the waitsets' shutdown guards, as Cyclone's pong example does).
+// Listener (data-available callbacks, RAII), ShutdownOnSignal (the stop signal -> the waitsets' shutdown guards, as Cyclone's pong example does).
 //
 // Error policy: every dds_* result is checked and a failure throws std::runtime_error
 //   "dds: <what was being done>: <dds_strretcode(-rc)>".
@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "runtime/config.hpp"
+#include "runtime/stop_signal.hpp"
 
 namespace tdswitch::runtime {
 
@@ -330,30 +331,27 @@ class Listener final {
   std::string error_;
 };
 
-// Routes SIGINT and SIGTERM to the shutdown guards of waitsets. The handler is async-signal-safe: it
-// records the signal and writes a byte to a pipe; a watcher thread sets the guards (dds_* calls take
-// locks, which a signal handler must not). The handlers are one-shot (SA_RESETHAND): a second
-// Ctrl-C ends a process that does not stop. At most one instance at a time (process-wide).
+// Routes the process's stop request (runtime/stop_signal: SIGINT, SIGTERM) to the shutdown guards
+// of waitsets. The guards are set on the stop signal's watcher thread (dds_* calls take locks,
+// which a signal handler must not). With a default StopToken the guards are never set.
 class ShutdownOnSignal final {
  public:
-  ShutdownOnSignal();   // installs the handlers, starts the watcher; std::logic_error if one exists
-  ~ShutdownOnSignal();  // restores the previous handlers
+  explicit ShutdownOnSignal(StopToken stop);
   ShutdownOnSignal(const ShutdownOnSignal&) = delete;
   ShutdownOnSignal& operator=(const ShutdownOnSignal&) = delete;
 
-  // Sets `waitset`'s shutdown guard on a signal (at once if one arrived already). The waitset may
-  // go before this object: a deleted guard is skipped.
+  // Sets `waitset`'s shutdown guard on a stop (at once if one was requested already). The waitset
+  // may go before this object: a deleted guard is skipped.
   void notify(const WaitSet& waitset);
-  int signal_number() const noexcept;  // the signal received, 0 while none
+  int signal_number() const noexcept { return stop_.signal_number(); }  // the signal received, 0 while none
+  const StopToken& token() const noexcept { return stop_; }
 
  private:
-  void watch();
-  void teardown() noexcept;
-  int pipe_read_ = -1;
-  int pipe_write_ = -1;
+  void set_guards();
+  StopToken stop_;
   std::mutex mutex_;
   std::vector<dds_entity_t> guards_;
-  std::thread watcher_;
+  StopCallback on_stop_;  // last: unregistered before the guards go
 };
 
 // ---- template implementations --------------------------------------------------------------------

@@ -2,3 +2,6 @@
 add_library(tdswitch_studies evaluation.cpp cross_evaluation.cpp parallel_runs.cpp reproduce.cpp)
 tdswitch_folder_includes(tdswitch_studies studies PUBLIC)
 target_link_libraries(tdswitch_studies PUBLIC tdswitch_experiments PRIVATE fmt::fmt)
+# The subcommands of `tdswitch` (bin/tdswitch_main.cpp).
+add_library(tdswitch_commands tdswitch_commands.cpp)
+target_link_libraries(tdswitch_commands PUBLIC tdswitch_studies tdswitch_cli PRIVATE tdswitch_fll_export)

@@ -45,6 +45,16 @@ tdswitch_unit_test(switch/baseline_switches_test.cpp)
 tdswitch_unit_test(switch/team_test.cpp)
 tdswitch_unit_test(switch/change_detectors_test.cpp)
 tdswitch_unit_test(switch/scaled_switch_test.cpp)
+tdswitch_unit_test(runtime/stop_signal_test.cpp LINKS tdswitch_stop_signal)
+tdswitch_unit_test(messages/role_test.cpp)
+# The role applications of tdswitch-controller, -switch and -plant against fake nodes and peers.
+if(TARGET tdswitch_node_apps)
+  tdswitch_unit_test(launch/controller_app_test.cpp LINKS tdswitch_node_apps)
+  tdswitch_unit_test(launch/switch_app_test.cpp LINKS tdswitch_node_apps)
+endif()
+if(TARGET tdswitch_plant_app)
+  tdswitch_unit_test(launch/plant_app_test.cpp LINKS tdswitch_plant_app)
+endif()
 
 # CLI tests: whole runs of the tdswitch command (bash scripts, each with its own temporary folder and
 # a timeout on every command).

@@ -1,6 +1,5 @@
 #include "deploy/fastdds/fastdds_controller_node.hpp"
 
-#include <csignal>
 #include <cstdlib>
 #include <cstdio>
 #include <map>
@@ -28,6 +27,7 @@
 
 // fastddsgen's output of idl/tdswitch.idl (deploy/fastdds/CMakeLists.txt); never idlc's tdswitch.h.
 #include "fastdds_types/tdswitchPubSubTypes.h"
+#include "messages/role.hpp"
 
 namespace tdswitch::deploy::fastdds {
 
@@ -38,9 +38,6 @@ using eprosima::fastrtps::types::ReturnCode_t;
 namespace wire = ::tdswitch_wire::msg;  // fastddsgen's classes (the IDL's module, renamed for C++)
 
 namespace {
-
-std::atomic<bool> g_signalled{false};
-void on_signal(int) { g_signalled.store(true); }
 
 // docs/protocol.md, "Discovery": the topic names and the identity.
 constexpr const char* kEpisodeStart = "tdswitch_EpisodeStart";
@@ -168,14 +165,21 @@ WrongQos parse_wrong_qos(const std::string& name) {
                               ": one of reliability, durability, partition, type");
 }
 
-void install_signal_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  ::sigaction(SIGINT, &sa, nullptr);
-  ::sigaction(SIGTERM, &sa, nullptr);
+void validate_name(const std::string& what, const std::string& value) {
+  bool ok = !value.empty() && value.size() <= 64;
+  for (const char c : value)
+    ok = ok && ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-');
+  if (!ok) throw std::invalid_argument(what + " '" + value + "': must be 1-64 characters of A-Z a-z 0-9 . _ -");
 }
-bool signalled() { return g_signalled.load(); }
+
+void refuse_cyclone_only_flags(const std::string& secure, const std::string& dds_config) {
+  if (!secure.empty())
+    throw std::invalid_argument("--secure: tdswitch-controller-fastdds has no DDS Security; use tdswitch-controller");
+  if (!dds_config.empty())
+    throw std::invalid_argument("--dds-config " + dds_config +
+                                ": a Cyclone DDS XML file; tdswitch-controller-fastdds configures Fast DDS itself "
+                                "(UDPv4 on 127.0.0.1, docs/protocol.md)");
+}
 
 struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
   Impl(FastDdsControllerNode& node) : node_(node), o_(node.options_) {}
@@ -260,7 +264,7 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
   }
 
   void create_participant() {
-    const std::string role = "controller/" + o_.agent;
+    const std::string role = msg::Role::controller(o_.agent).to_string();
     const std::string identity = "tdswitch:" + o_.run + ":" + role;
     dds::DomainParticipantQos pq = dds::PARTICIPANT_QOS_DEFAULT;
     pq.name(identity);
@@ -476,7 +480,7 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
       s.dropped().foreign_writer(d.foreign_writer);
       s.iterations(iterations);
     }
-    s.participant("controller/" + o_.agent);
+    s.participant(msg::Role::controller(o_.agent).to_string());
     s.run(o_.run);
     s.process(o_.process);
     s.pid(static_cast<int32_t>(::getpid()));
@@ -504,9 +508,9 @@ NodeResult FastDdsControllerNode::configure() {
   impl_->create_participant();
   // The discovery barrier: the plant, and nobody else claiming this controller's role or the plant's.
   const auto deadline = std::chrono::steady_clock::now() + options_.startup_timeout;
-  const std::string own = "controller/" + options_.agent;
+  const std::string own = msg::Role::controller(options_.agent).to_string();
   while (impl_->holders("plant").empty()) {
-    if (signalled()) return NodeResult::kInterrupted;
+    if (options_.stop.stop_requested()) return NodeResult::kInterrupted;
     if (std::chrono::steady_clock::now() > deadline)
       throw std::runtime_error("discovery: run '" + options_.run + "': no participant for plant after " +
                                std::to_string(std::chrono::duration<double>(options_.startup_timeout).count()).substr(0, 4) +
@@ -526,7 +530,7 @@ NodeResult FastDdsControllerNode::configure() {
     dds::PublicationMatchedStatus st;
     impl_->command_writer->get_publication_matched_status(st);
     if (st.current_count >= 1) break;
-    if (signalled()) return NodeResult::kInterrupted;
+    if (options_.stop.stop_requested()) return NodeResult::kInterrupted;
     if (std::chrono::steady_clock::now() > deadline)
       throw std::runtime_error("the plant of run " + options_.run + " did not subscribe to commands");
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -560,7 +564,7 @@ NodeResult FastDdsControllerNode::run() {
     std::unique_lock lock(e.mutex);
     if (e.error) throw std::runtime_error(*e.error);
     if (e.done) return NodeResult::kDone;
-    if (signalled()) {
+    if (options_.stop.stop_requested()) {
       std::fprintf(stderr, "%s: stopped by signal after episode %d\n", options_.process.c_str(), protocol_.reported());
       return NodeResult::kInterrupted;
     }

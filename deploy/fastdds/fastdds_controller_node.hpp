@@ -33,6 +33,7 @@
 #include "controllers/llp_agent.hpp"
 #include "deploy/controller_protocol.hpp"
 #include "deploy/node_result.hpp"
+#include "runtime/stop_signal.hpp"
 
 namespace tdswitch::deploy::fastdds {
 
@@ -40,6 +41,13 @@ enum class WrongQos { kNone, kReliability, kDurability, kPartition, kType };
 // "reliability", "durability", "partition", "type"; std::invalid_argument otherwise, and for
 // "data_representation", which Fast DDS 2.9 cannot put on the wire (it announces none).
 WrongQos parse_wrong_qos(const std::string& name);
+
+// runtime::validate_run_id's rule (docs/protocol.md, "Partitions"), without linking Cyclone:
+// std::invalid_argument naming `what` unless `value` is 1-64 of A-Z a-z 0-9 . _ -.
+void validate_name(const std::string& what, const std::string& value);
+// --secure and --dds-config, which only the Cyclone controller honours: std::invalid_argument
+// naming the one given.
+void refuse_cyclone_only_flags(const std::string& secure, const std::string& dds_config);
 
 struct FastDdsControllerOptions {
   std::string run;
@@ -54,6 +62,7 @@ struct FastDdsControllerOptions {
   int observation_size = 0;
   bool deadline_qos = false;  // real time: the deadline QoS = period on AgentObservation/AgentCommand
   WrongQos wrong = WrongQos::kNone;
+  runtime::StopToken stop;  // the process's stop request, which the node's waits poll (every 50 ms at most)
 };
 
 class FastDdsControllerNode final {
@@ -77,9 +86,5 @@ class FastDdsControllerNode final {
   ControllerProtocol protocol_;
   std::unique_ptr<Impl> impl_;
 };
-
-// SIGINT/SIGTERM set a flag the node's waits poll (every 50 ms at most).
-void install_signal_handlers();
-bool signalled();
 
 }  // namespace tdswitch::deploy::fastdds

@@ -45,7 +45,8 @@ int main(int argc, char** argv) {
   try {
     const std::string run = argv[1];
     const std::string agent = argv[2];
-    ShutdownOnSignal signals;
+    StopSignal stop;
+    ShutdownOnSignal signals(stop.token());
     Participant participant(participant_options(run, "observer", 0));
     Subscriber subscriber(participant, watch_all_partitions_qos(run));  // LoopStats, and AGENT's observations
     auto obs_topic = make_topic<tdswitch_msg_AgentObservation>(participant);

@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
     // The nodes' step-path QoS: no deadline QoS unless a run sets deploy.deadline_qos.
     const Pacing pacing = step_qos_pacing(period_s > 0 ? Pacing::kRealtime : Pacing::kLockstep, false);
     const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(period_s * 1e9));
-    ShutdownOnSignal signals;
+    StopSignal stop;
+    ShutdownOnSignal signals(stop.token());
     const dds_domainid_t domain = argc >= 5 ? static_cast<dds_domainid_t>(std::stoul(argv[4])) : 0;
     Participant participant(participant_options(run, role, domain));
     Publisher publisher(participant, partition_qos(run));

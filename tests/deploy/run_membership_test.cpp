@@ -22,7 +22,7 @@ using namespace std::chrono_literals;
 TEST(RunMembership, AClaimantFoundAfterThePeersIsStillRefused) {
   const std::string run = runtime::testing::unique_run_id();
   runtime::Participant plant(runtime::participant_options(run, "plant"));
-  runtime::ShutdownOnSignal signals;
+  runtime::ShutdownOnSignal signals{runtime::StopToken{}};  // no stop in this test
   RunMembership member(run, "controller/diana", 0);
   std::optional<runtime::Participant> claimant;
   std::thread late([&] {
@@ -47,7 +47,7 @@ TEST(RunMembership, AClaimantFoundAfterThePeersIsStillRefused) {
 TEST(RunMembership, WithoutAClaimantTheWaitEndsAfterTheSettle) {
   const std::string run = runtime::testing::unique_run_id();
   runtime::Participant plant(runtime::participant_options(run, "plant"));
-  runtime::ShutdownOnSignal signals;
+  runtime::ShutdownOnSignal signals{runtime::StopToken{}};  // no stop in this test
   const auto start = std::chrono::steady_clock::now();
   RunMembership member(run, "controller/diana", 0);
   const std::vector<std::string> peers{"plant"};

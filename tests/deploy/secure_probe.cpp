@@ -210,7 +210,8 @@ int main(int argc, char** argv) {
       probes.emplace_back("EpisodeResult", std::make_unique<ProbeOf<tdswitch_msg_EpisodeResult>>(
                                                participant, publisher, subscriber, writes("EpisodeResult"), r, "EpisodeResult"));
     }
-    ShutdownOnSignal signals;
+    StopSignal stop;
+    ShutdownOnSignal signals(stop.token());
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     while (std::chrono::steady_clock::now() < end && signals.signal_number() == 0) {
       for (auto& [name, p] : probes) p->tick();

@@ -51,7 +51,7 @@ DDS_USERS = {"runtime", "deploy", "monitor", "launch", "bin", "bench"}
 FASTDDS_GENERATED_DIR = "fastdds_types/"
 FASTDDS_DIR = ("deploy", "fastdds")
 FASTDDS_ROOTS = ("deploy/fastdds", "bin/controller_fastdds_main.cpp")
-FASTDDS_RUNTIME_OK = {"runtime/cpu_affinity.hpp"}
+FASTDDS_RUNTIME_OK = {"runtime/cpu_affinity.hpp", "runtime/stop_signal.hpp"}
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 SOURCES = (".cpp", ".hpp", ".h", ".cc")

@@ -364,18 +364,23 @@ TEST(DdsWaitSet, GuardConditionTokenIsReported) {
 TEST(DdsSignals, SigtermSetsTheShutdownGuard) {
   Participant p;
   WaitSet waitset(p);
-  {
-    ShutdownOnSignal signals;
-    EXPECT_THROW(ShutdownOnSignal(), std::logic_error);  // one per process
-    signals.notify(waitset);
-    ASSERT_EQ(::raise(SIGTERM), 0);
-    const WaitResult r = waitset.wait(10s);
-    EXPECT_TRUE(r.shutdown);
-    EXPECT_EQ(signals.signal_number(), SIGTERM);
-  }
-  struct sigaction now {};
-  ASSERT_EQ(::sigaction(SIGTERM, nullptr, &now), 0);
-  EXPECT_EQ(now.sa_handler, SIG_DFL);  // restored
+  StopSignal stop;
+  ShutdownOnSignal signals(stop.token());
+  signals.notify(waitset);
+  ASSERT_EQ(::raise(SIGTERM), 0);
+  const WaitResult r = waitset.wait(10s);
+  EXPECT_TRUE(r.shutdown);
+  EXPECT_EQ(signals.signal_number(), SIGTERM);
+}
+
+TEST(DdsSignals, AWaitsetNotifiedAfterTheStopIsShutAtOnce) {
+  Participant p;
+  WaitSet waitset(p);
+  StopSignal stop;
+  ASSERT_EQ(::raise(SIGINT), 0);
+  ShutdownOnSignal signals(stop.token());
+  signals.notify(waitset);
+  EXPECT_TRUE(waitset.wait(10s).shutdown);
 }
 
 TEST(DdsErrors, FailuresNameWhatWasBeingDoneAndTheReturnCode) {

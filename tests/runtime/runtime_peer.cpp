@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
   }
   try {
     const std::string run = argv[1];
-    ShutdownOnSignal signals;
+    StopSignal stop;
+    ShutdownOnSignal signals(stop.token());
     const dds_domainid_t domain = argc == 5 ? static_cast<dds_domainid_t>(std::stoul(argv[4])) : 0;
     Participant participant(participant_options(run, argv[2], domain));
     Publisher publisher(participant, partition_qos(run));

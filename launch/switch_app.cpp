@@ -1,0 +1,86 @@
+#include "launch/switch_app.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "assembly/components.hpp"
+#include "assembly/game_setup.hpp"
+#include "experiments/run_output.hpp"
+#include "facl/policy_file.hpp"
+#include "launch/node_setup.hpp"
+
+namespace tdswitch::app {
+
+namespace {
+
+// The switch policy, counting its episodes: after each decision its state goes to the learner's
+// checkpoints (the node calls after_episode once per episode, in order).
+class CheckpointedSwitch final : public learning_switch::SwitchPolicy {
+ public:
+  CheckpointedSwitch(learning_switch::SwitchPolicy& inner, LearnerNode& learner, int episode)
+      : inner_(inner), learner_(learner), episode_(episode) {}
+  learning_switch::Decision first_decision() override { return inner_.first_decision(); }
+  learning_switch::SwitchStep after_episode(const learning_switch::EpisodeSummary& episode, bool period_ends) override {
+    const auto step = inner_.after_episode(episode, period_ends);
+    learner_.episode_done(++episode_);
+    return step;
+  }
+
+ private:
+  learning_switch::SwitchPolicy& inner_;
+  LearnerNode& learner_;
+  int episode_;
+};
+
+}  // namespace
+
+SwitchApp::SwitchApp(const NodeFlags& flags, const AgentNodeOptions& served, std::string hlp, const Config& config)
+    : flags_(flags), served_(served), hlp_(std::move(hlp)), config_(config) {}
+
+int SwitchApp::run(const SwitchNodeFactory& make_node) {
+  const GameSetup setup = make_game_setup(config_.game(), config_);
+  const auto& names = setup.game->agent_names();
+  require_switch_unit(config_, names, served_.agent);
+  const int episodes = static_cast<int>(config_.integer("deploy.episodes"));
+  SwitchPolicyFor policy = make_switch_policy(config_, setup, served_.agent, hlp_);
+  const auto schedule = make_schedule(setup, config_, setup.deploy_schedule, episodes,
+                                      static_cast<int>(config_.integer("env.change_every")));
+  const auto save_policy = [&] {
+    if (policy.learned == nullptr || served_.out.empty()) return;  // only a learned switch has a policy file
+    const std::filesystem::path dir = std::filesystem::path(served_.out) / "policies";
+    std::filesystem::create_directories(dir);
+    facl::write_policy_file(dir / ("hlp_" + served_.agent + ".tdp"),
+                            hlp_file({policy.learned}, {served_.agent}, policy.params, setup.hlp_kind()));
+  };
+  LearnerNode learner({.role = msg::Role::switch_unit(served_.agent),
+                       .run = flags_.run,
+                       .experiment = flags_.experiment,
+                       .out = served_.out,
+                       .config_hash = config_hash(config_.to_yaml()),
+                       .checkpoint_every = flags_.checkpoint_every,
+                       .resume_from = flags_.resume_from,
+                       .episodes = episodes},
+                      {.save_state =
+                           [&] {
+                             facl::StateWriter w;
+                             policy.policy->save_state(w);
+                             return w.bytes();
+                           },
+                       .load_state = [&](facl::StateReader& in) { policy.policy->load_state(in); },
+                       .save_policy = save_policy});
+  learner.start();
+  if (learner.nothing_to_play()) return learner.finish_without_node();
+
+  const int resume_after = std::max(0, flags_.resume_from);
+  CheckpointedSwitch checkpointed(*policy.policy, learner, resume_after);
+  const auto node = make_node({.policy = checkpointed,
+                               .schedule = schedule,
+                               .served = served_.agent == "team" ? names : std::vector<std::string>{served_.agent},
+                               .agents = names,
+                               .episodes = episodes,
+                               .combine = team_combine_from(config_),
+                               .resume_after = resume_after});
+  return learner.run(*node);
+}
+
+}  // namespace tdswitch::app

@@ -1,0 +1,48 @@
+#pragma once
+// tdswitch-switch's application: the switch of one agent (or, with switch.scope=team, of the
+// team), switch.mode's SwitchPolicy built as in-process (app::make_switch_policy: "learned" loads
+// --hlp, rng stream "hlp/<unit>"), behind the node its factory makes (deploy's SwitchNode; a fake in
+// tests). Whether the next episode starts a scheduled change it computes from the same schedule as
+// the plant. Resumes, checkpoints and summarises as launch/node_app says; a learned switch saves
+// OUT/policies/hlp_<unit>.tdp after the last episode.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "assembly/config.hpp"
+#include "launch/node_app.hpp"
+#include "launch/node_flags.hpp"
+#include "plant/environment.hpp"
+#include "switch/switch_policy.hpp"
+#include "switch/team.hpp"
+
+namespace tdswitch::app {
+
+// What the switch's node is made from.
+struct SwitchNodeSpec {
+  learning_switch::SwitchPolicy& policy;  // checkpoints its state after every episode
+  const plant::EnvironmentSchedule& schedule;
+  std::vector<std::string> served;  // the agents it decides for
+  std::vector<std::string> agents;  // every agent of the game
+  int episodes = 0;
+  learning_switch::TeamCombine combine{};
+  int resume_after = 0;  // > 0: resumed from this episode's checkpoint
+};
+using SwitchNodeFactory = std::function<std::unique_ptr<DeployedNode>(const SwitchNodeSpec&)>;
+
+class SwitchApp final {
+ public:
+  // `config`: the run's, from NodeOptions::make_config. `hlp`: the trained HLP (switch.mode=learned).
+  SwitchApp(const NodeFlags& flags, const AgentNodeOptions& served, std::string hlp, const Config& config);
+  // The process's exit code: kExitOk, or kExitSignal when stopped; rethrows the node's error.
+  int run(const SwitchNodeFactory& make_node);
+
+ private:
+  const NodeFlags& flags_;
+  const AgentNodeOptions& served_;
+  std::string hlp_;
+  const Config& config_;
+};
+
+}  // namespace tdswitch::app

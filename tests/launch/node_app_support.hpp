@@ -1,0 +1,48 @@
+#pragma once
+// What the role applications' tests share: a short hallway-deploy run's flags and config, and a
+// pretrained-LLP file (fresh agents: the tests check the sequence, not what is learned).
+#include <filesystem>
+#include <string>
+
+#include "experiments/test_support.hpp"
+
+#include "assembly/components.hpp"
+#include "assembly/game_setup.hpp"
+#include "facl/policy_file.hpp"
+#include "launch/node_flags.hpp"
+
+namespace tdswitch::app::testing {
+
+inline constexpr int kEpisodes = 4;
+
+// hallway-deploy of kEpisodes episodes, run "unit", a checkpoint after every episode.
+inline NodeFlags deploy_flags() {
+  NodeFlags flags;
+  flags.experiment = "hallway-deploy";
+  flags.run = "unit";
+  flags.checkpoint_every = 1;
+  flags.config.sets = {"deploy.episodes=" + std::to_string(kEpisodes)};
+  return flags;
+}
+
+inline std::string first_agent(const Config& config) {
+  return make_game_setup(config.game(), config).game->agent_names().at(0);
+}
+
+// An LLP file for every agent of the game, from freshly made agents.
+inline std::filesystem::path write_llp(const Config& config, const std::filesystem::path& dir) {
+  const GameSetup setup = make_game_setup(config.game(), config, LearningPhase::kDeployment);
+  const auto& names = setup.game->agent_names();
+  const auto agents = make_agents(setup, names, static_cast<std::uint64_t>(config.integer("seed")));
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "llp.tdp";
+  facl::write_policy_file(path, llp_file(agents, names, setup.llp_kind()));
+  return path;
+}
+
+// OUT/nodes/<role>.json.
+inline nlohmann::json node_summary(const std::filesystem::path& out, const std::string& file_name) {
+  return nlohmann::json::parse(bytes(out / "nodes" / (file_name + ".json")));
+}
+
+}  // namespace tdswitch::app::testing
