@@ -8,6 +8,7 @@
 
 #include "assembly/components.hpp"
 #include "assembly/game_setup.hpp"
+#include "experiments/run_output.hpp"
 #include "facl/policy_file.hpp"
 #include "launch/node_flags.hpp"
 

@@ -40,10 +40,17 @@ class FailingAgents final : public plant::AgentPort {
   int started_ = 0;
 };
 
+// What a test learns of its peers, which the application destroys before it returns.
+struct Seen {
+  int episodes = 0;
+  bool shut_down = false;
+};
+
 class InProcessPeers final : public PlantPeers {
  public:
-  InProcessPeers(const Config& config, const PlantPeersSpec& spec, int fail_at, bool signalled)
-      : setup_(make_game_setup(config.game(), config, LearningPhase::kDeployment)),
+  InProcessPeers(const Config& config, const PlantPeersSpec& spec, int fail_at, bool signalled, Seen& seen)
+      : seen_(seen),
+        setup_(make_game_setup(config.game(), config, LearningPhase::kDeployment)),
         llps_(make_agents(setup_, spec.link.agents, 1)),
         agents_(llps_, spec.link.observation_size),
         failing_(agents_, fail_at),
@@ -52,15 +59,12 @@ class InProcessPeers final : public PlantPeers {
   deploy::NodeResult configure() override { return deploy::NodeResult::kDone; }
   plant::AgentPort& agents() override { return failing_; }
   plant::SwitchPort& switches() override { return switches_; }
-  void after_episode() override { ++episodes; }
+  void after_episode() override { ++seen_.episodes; }
   void drive(const std::function<void()>& body) override { body(); }
-  void shutdown() override { shut_down = true; }
+  void shutdown() override { seen_.shut_down = true; }
   bool interrupted() const override { return signalled_; }
   const deploy::PortCounters& counters() const override { return counters_; }
   const runtime::LoopRecorder& ticks() const override { return ticks_; }
-  int episodes = 0;
-  bool shut_down = false;
-
  private:
   static std::vector<std::unique_ptr<learning_switch::SwitchPolicy>> fixed_off(const Config& config, size_t units) {
     std::vector<std::unique_ptr<learning_switch::SwitchPolicy>> s;
@@ -68,6 +72,7 @@ class InProcessPeers final : public PlantPeers {
       s.push_back(std::make_unique<learning_switch::FixedSwitch>(false, switch_params_from(config)));
     return s;
   }
+  Seen& seen_;
   GameSetup setup_;
   std::vector<controllers::LlpAgent> llps_;
   InProcessAgents agents_;
@@ -87,16 +92,14 @@ struct PlantAppTest : ::testing::Test {
   }();
   Config config = node.assemble("test");
   PlantFlags flags{.out = (dir.path / "out").string(), .step_timeout_s = 2, .episode_timeout_s = 5, .quiet = true};
-  InProcessPeers* peers = nullptr;
+  Seen seen;
   int made = 0;
 
   int run(int fail_at = -1, bool signalled = false) {
     PlantApp app(node, flags, config);
     return app.run([&](const PlantPeersSpec& spec) -> std::unique_ptr<PlantPeers> {
       ++made;
-      auto p = std::make_unique<InProcessPeers>(config, spec, fail_at, signalled);
-      peers = p.get();
-      return p;
+      return std::make_unique<InProcessPeers>(config, spec, fail_at, signalled, seen);
     });
   }
   nlohmann::json json(const std::string& name) const {
@@ -106,8 +109,8 @@ struct PlantAppTest : ::testing::Test {
 
 TEST_F(PlantAppTest, ACompletedRunWritesItsEpisodesAndTheTransportsSummary) {
   EXPECT_EQ(run(), kExitOk);
-  EXPECT_EQ(peers->episodes, kEpisodes);
-  EXPECT_TRUE(peers->shut_down);
+  EXPECT_EQ(seen.episodes, kEpisodes);
+  EXPECT_TRUE(seen.shut_down);
   EXPECT_TRUE(fs::exists(fs::path(flags.out) / "episodes.csv"));
   EXPECT_EQ(json("summary.json")["dds"]["run"], "unit");
   EXPECT_FALSE(fs::exists(fs::path(flags.out) / "summary.failed.json"));
@@ -115,7 +118,7 @@ TEST_F(PlantAppTest, ACompletedRunWritesItsEpisodesAndTheTransportsSummary) {
 
 TEST_F(PlantAppTest, AStoppedRunWritesTheFailedSummaryAndThrowsInterrupted) {
   EXPECT_THROW(run(2, true), Interrupted);
-  EXPECT_TRUE(peers->shut_down);
+  EXPECT_TRUE(seen.shut_down);
   EXPECT_EQ(json("summary.failed.json")["error"], "stopped while waiting for the commands");
 }
 

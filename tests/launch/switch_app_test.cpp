@@ -52,7 +52,8 @@ struct SwitchAppTest : ::testing::Test {
     return f;
   }();
   Config config = flags.assemble("test");
-  AgentNodeOptions served{.agent = testing::first_agent(config), .out = (dir.path / "out").string(), .idle_timeout_s = 60};
+  // hallway's switch.scope is team: one switch decides for both agents.
+  AgentNodeOptions served{.agent = "team", .out = (dir.path / "out").string(), .idle_timeout_s = 60};
   int made = 0;
   int resume_after = -99;
 
@@ -61,7 +62,7 @@ struct SwitchAppTest : ::testing::Test {
     return app.run([&](const SwitchNodeSpec& spec) -> std::unique_ptr<DeployedNode> {
       ++made;
       resume_after = spec.resume_after;
-      EXPECT_EQ(spec.served, std::vector<std::string>{served.agent});
+      EXPECT_EQ(spec.served, make_game_setup(config.game(), config).game->agent_names());
       EXPECT_EQ(spec.episodes, kEpisodes);
       return std::make_unique<FakeSwitch>(spec, last, end);
     });
