@@ -61,7 +61,10 @@ TEST(StopSignal, ACallbackMadeAfterTheStopRunsAtOnce) {
 }
 
 TEST(StopSignal, ANewOneStartsWithoutAStop) {
-  { StopSignal first; ASSERT_EQ(::raise(SIGTERM), 0); }
+  {
+    StopSignal first;
+    ASSERT_EQ(::raise(SIGTERM), 0);
+  }
   StopSignal second;
   EXPECT_FALSE(second.token().stop_requested());
 }
