@@ -145,11 +145,12 @@ std::filesystem::path node_summary_path(const std::filesystem::path& out, const 
 }
 
 void write_node_summary(const std::filesystem::path& out, const std::string& role, const std::string& run,
-                        const std::string& status, const nlohmann::json& dropped) {
+                        const std::string& status, const nlohmann::json& dropped, const std::string& error) {
   const auto path = node_summary_path(out, role);
   std::error_code ec;
   std::filesystem::create_directories(path.parent_path(), ec);
-  const nlohmann::json j{{"role", role}, {"run", run}, {"status", status}, {"dropped", dropped}};
+  nlohmann::json j{{"role", role}, {"run", run}, {"status", status}, {"dropped", dropped}};
+  if (!error.empty()) j["error"] = error;
   write_file_atomically(path, j.dump(2) + "\n");
 }
 

@@ -73,11 +73,12 @@ class RunRecord final {
 };
 
 // A deployed controller's or switch's own summary, OUT/nodes/<role>.json ("/" as "-"): role, run,
-// status (complete, failed, interrupted) and "dropped" (per reason). tdswitch-launch merges them
-// into OUT/summary.json ("nodes").
+// status (complete, failed, interrupted), "dropped" (per reason) and, when `error` is not empty,
+// "error": the node's own words on why it failed, which tdswitch-launch names in its error
+// (launch/launch_status.hpp reads it back). tdswitch-launch merges them into OUT/summary.json ("nodes").
 std::filesystem::path node_summary_path(const std::filesystem::path& out, const std::string& role);
 void write_node_summary(const std::filesystem::path& out, const std::string& role, const std::string& run,
-                        const std::string& status, const nlohmann::json& dropped);
+                        const std::string& status, const nlohmann::json& dropped, const std::string& error = "");
 
 class EpisodeCsv final {
  public:

@@ -4,7 +4,13 @@ add_library(tdswitch_node_setup node_setup.cpp)
 tdswitch_folder_includes(tdswitch_node_setup launch PUBLIC)
 target_link_libraries(tdswitch_node_setup PUBLIC tdswitch_cli)
 
+# The supervision of child processes and their status files: no DDS, no configuration.
+add_library(tdswitch_launch_supervisor launch_supervisor.cpp launch_status.cpp)
+tdswitch_folder_includes(tdswitch_launch_supervisor launch PUBLIC)
+target_link_libraries(tdswitch_launch_supervisor PUBLIC nlohmann_json::nlohmann_json)
+
 if(TARGET tdswitch_runtime)
-  add_library(tdswitch_launch launcher.cpp)
-  target_link_libraries(tdswitch_launch PUBLIC tdswitch_node_setup tdswitch_experiments tdswitch_runtime)
+  add_library(tdswitch_launch launcher.cpp launch_plan.cpp launch_watch.cpp)
+  target_link_libraries(tdswitch_launch PUBLIC tdswitch_node_setup tdswitch_launch_supervisor tdswitch_experiments
+                                               tdswitch_runtime)
 endif()

@@ -83,6 +83,13 @@ endif()
 if(TARGET tdswitch_monitor_rate)
   tdswitch_unit_test(monitor/rate_test.cpp LINKS tdswitch_monitor_rate)
 endif()
+# tdswitch-launch's supervision, with `sh -c` commands as children, and the nodes' status files;
+# the plan of a launch's nodes (their argv) needs the launcher's library, hence DDS to build.
+tdswitch_unit_test(launch/launcher_supervisor_test.cpp LINKS tdswitch_launch_supervisor)
+tdswitch_unit_test(launch/launcher_status_test.cpp LINKS tdswitch_launch_supervisor tdswitch_experiments)
+if(TARGET tdswitch_launch)
+  tdswitch_unit_test(launch/launcher_plan_test.cpp LINKS tdswitch_launch)
+endif()
 
 # DDS runtime tests (runtime/): labelled "dds", the loop-timing ones also "timing" (run serially, so
 # that no other test competes for the 2 cores). Each test uses its own run id, hence partition, and
