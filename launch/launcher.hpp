@@ -32,7 +32,8 @@ struct LaunchOptions {
 };
 
 // Trains what is missing in-process, starts the nodes, waits for them. Throws Interrupted on a
-// signal, std::runtime_error naming the child that failed, std::invalid_argument for bad options.
+// signal, std::invalid_argument for bad options, std::runtime_error naming the child that failed
+// with what it said in its status file (or how it died, when it wrote none) and its log.
 void launch(LaunchOptions options);
 
 }  // namespace tdswitch::app
