@@ -43,7 +43,7 @@ function(tdswitch_folder_includes target folder scope)
   target_include_directories(${target} ${scope} ${root})
 endfunction()
 
-# Floors, bottom up (DESIGN.md, Layout; docs/architecture.md): facl and runtime; the domain
+# Floors, bottom up (docs/architecture.md, The floors): facl and runtime; the domain
 # (messages, plant, controllers, switch); deploy and monitor; assembly; experiments; studies and
 # launch; the executables in bin/.
 add_subdirectory(facl)

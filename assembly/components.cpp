@@ -149,7 +149,7 @@ void load_llp(std::vector<controllers::LlpAgent>& agents, const std::vector<std:
       const auto& e = file.entry(names[a] + "/" + part, source);
       facl::check_entry_shape(e, agents[a].policy().rules().inputs(), source);
       const bool actor = std::string(part) == "actor";
-      if (actor) {  // the actor's weights are clipped to the action range while learning (SPEC section 1)
+      if (actor) {  // the actor's weights are clipped to the action range while learning (docs/design.md 1.3)
         const double lo = agents[a].action_min(), hi = agents[a].action_max();
         for (Eigen::Index l = 0; l < e.params.size(); ++l)
           if (e.params[l] < lo || e.params[l] > hi)

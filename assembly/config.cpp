@@ -176,7 +176,7 @@ void load_node(Config& config, const YAML::Node& node, const std::string& prefix
 const std::vector<KeySpec>& config_schema() {
   static const std::vector<KeySpec> schema = {
       integer_key("seed", 1, 0, 9.0e18, "run seed: every generator is derived from it"),
-      // The hallway (SPEC section 2).
+      // The hallway (docs/design.md 2).
       real_key("hallway.length", 15, 1, 1000, "hallway length, m (paper)", true),
       real_key("hallway.dt", 0.01, 0, 1, "integration step, s (paper)", true),
       real_key("hallway.horizon", 30, 0, 1e6, "episode horizon, s (paper)", true),
@@ -192,7 +192,7 @@ const std::vector<KeySpec>& config_schema() {
       real_key("hallway.velocity_min", -1, -1000, 0, "LLP velocity inputs range from velocity_min ..."),
       real_key("hallway.velocity_max", 3, 0, 1000, "... to velocity_max, m/s", true),
       real_key("hallway.partner_range", 5, 0, 1000, "partner distance input range [-r, r], m", true),
-      // The LLP (SPEC section 2, paper).
+      // The LLP (docs/design.md 2.4, paper).
       territory(real_key("llp.alpha", 0.5, 0, 10, "LLP critic rate (paper; territory 0.1)"), "0.1"),
       territory(real_key("llp.beta", 0.3, 0, 10, "LLP actor rate (paper; territory 0.05)"), "0.05"),
       territory(real_key("llp.sigma", 0.9, 0, 100, "LLP exploration noise (paper; territory 0.5)"), "0.5"),
@@ -224,7 +224,7 @@ const std::vector<KeySpec>& config_schema() {
       integer_key("llp.deploy_review_probe_every", -1, -1, 1e6,
                   "llp.review_probe_every while the LLP learns deployed (*-deploy runs and the deployed controllers); "
                   "-1: llp.review_probe_every (measured with 5: docs/results/outcome-switch.md, ninth round)"),
-      // The territory (SPEC section 3).
+      // The territory (docs/design.md 3).
       real_key("territory.field", 10, 0, 1000, "the field is [0, field]^2", true),
       real_key("territory.dt", 0.1, 0, 1, "integration step, s (paper)", true),
       real_key("territory.horizon", 100, 0, 1e6, "episode horizon, s (paper)", true),
@@ -239,7 +239,7 @@ const std::vector<KeySpec>& config_schema() {
       real_key("territory.l_invader", 1, 0.25, 1.5, "default invader L of (11) (paper range 0.25-1.5)"),
       real_key("territory.l_defender", 1, 0.25, 1.5, "default defender L"),
       integer_key("territory.mfs", 11, 2, 51, "membership functions per LLP input (paper: 11, 14641 rules)"),
-      // Environment schedule (SPEC section 5).
+      // Environment schedule (docs/design.md 5.2).
       choice_key("env.schedule", "default", {"default", "fixed", "fig6", "hard", "shifts", "random"},
                  "default: fixed for pretrain, random for switch-train, hard (hallway) or shifts (territory) for deploy"),
       integer_key("env.change_every", 1000, 1, 1e9, "random schedule: episodes between changes (deploy; see switch_train.change_every)"),
@@ -252,7 +252,7 @@ const std::vector<KeySpec>& config_schema() {
       real_key("env.l_min", 0.25, 0.25, 1.5, "random territory schedule: L range ... (paper)"),
       real_key("env.l_max", 1.5, 0.25, 1.5, "..."),
       integer_key("env.seed", 0, 0, 9.0e18, "random schedule seed; 0 = derived from the run seed"),
-      // The learning switch (SPEC section 4).
+      // The learning switch (docs/design.md 4).
       choice_key("switch.mode", "learned",
                  {"learned", "off", "on", "threshold", "oracle", "scaled-threshold", "cusum", "page-hinkley", "adwin",
                   "success-threshold"},
@@ -274,7 +274,7 @@ const std::vector<KeySpec>& config_schema() {
       integer_key("switch.success_window", 10, 1, 100000, "success-threshold: episodes of the success ratio"),
       real_key("switch.success_margin", 0.2, 0, 1,
                "success-threshold: on while the success ratio is below the calibrated greedy success minus this"),
-      // Change-detector baselines (SPEC section 4; laws in switch/change_detectors.hpp).
+      // Change-detector baselines (docs/design.md 4.7; laws in switch/change_detectors.hpp).
       integer_key("switch.detector_span", 20, 1, 1e9,
                   "change detectors: learning episodes after an alarm; the detector is frozen during them "
                   "and restarts from scratch after"),
@@ -347,7 +347,7 @@ const std::vector<KeySpec>& config_schema() {
       real_key("switch.change_range", 1, 0, 1e6, "switch.input=change: HLP inputs range over [-r, r]", true),
       territory(real_key("switch.gamma", 0.9, 0, 1, "HLP discount (paper: 1; territory 0.995)"), "0.995"),
       territory(real_key("switch.alpha", 0.1, 0, 10, "HLP critic rate (territory, paper: 1.0)"), "1"),
-      territory(real_key("switch.beta", 0.3, 0, 10, "HLP actor rate (SPEC: 0.05; territory, paper: 0.5)"), "0.5"),
+      territory(real_key("switch.beta", 0.3, 0, 10, "HLP actor rate (first 0.05; territory, paper: 0.5)"), "0.5"),
       real_key("switch.sigma", 0.5, 0, 100, "HLP exploration noise of the paper rule (paper)"),
       real_key("switch.weight_clip", 5, 0, 1e6, "HLP actor weights clipped to [-c, c]; 0 = no clip"),
       bool_key("switch.calibrate", true, "set the HLP input ranges and a, d from greedy episodes of the LLP"),
@@ -356,7 +356,7 @@ const std::vector<KeySpec>& config_schema() {
       real_key("switch.calibration_mu_range", 2, 0, 1e6, "calibrated mu_range = this x median TD std", true),
       real_key("switch.calibration_a", 1, 0, 1e6, "calibrated a = this x median TD std", true),
       real_key("switch.calibration_d", 3, 0, 1e6, "calibrated d = this x median TD std", true),
-      // Experiments (SPEC section 5).
+      // Experiments (docs/design.md 5).
       integer_key("pretrain.episodes", 50000, 1, 1e9, "pretrain episodes (paper)"),
       integer_key("pretrain.eval_episodes", 200, 0, 1e9, "greedy evaluation episodes after pretraining"),
       territory(integer_key("pretrain.checkpoint_every", 2500, 0, 1e9,

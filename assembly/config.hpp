@@ -1,6 +1,6 @@
 #pragma once
 // The run configuration: a flat set of dotted keys ("llp.alpha"), each with a type, an allowed range
-// or set of choices, an embedded default (SPEC's values) and a one-line description. A YAML file
+// or set of choices, an embedded default (docs/design.md's values) and a one-line description. A YAML file
 // (nested maps) and --set key=value override the defaults; every value is validated when it is
 // set, and a bad one is refused with the key, the value and what is allowed.
 #include <cstdint>
@@ -38,7 +38,7 @@ class Config final {
  public:
   using Value = std::variant<std::int64_t, double, bool, std::string>;
 
-  // The embedded defaults of `game` ("hallway" or "territory"): SPEC's values for that game.
+  // The embedded defaults of `game` ("hallway" or "territory"): the values of docs/design.md for that game.
   explicit Config(const std::string& game = "hallway");
   const std::string& game() const { return game_; }
 
@@ -66,7 +66,7 @@ class Config final {
 };
 
 enum class Game { kHallway, kTerritory };
-enum class Stage { kPretrain, kSwitchTrain, kDeploy };  // SPEC section 5
+enum class Stage { kPretrain, kSwitchTrain, kDeploy };  // docs/design.md 5
 
 // An experiment's name, "<game>-<stage>": "hallway-pretrain", "territory-switch-train", ...
 struct Experiment {

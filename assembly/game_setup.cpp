@@ -151,7 +151,7 @@ plant::EnvironmentSchedule make_schedule(const GameSetup& setup, const Config& c
     throw ConfigError(fmt::format("config: key 'env.schedule': '{}' is a schedule of the {}, not of the {}", name,
                                   hallway_only ? "hallway" : "territory", setup.name));
   if (name == "fixed") return plant::EnvironmentSchedule::fixed(setup.nominal, {});
-  // SPEC section 5.
+  // docs/design.md 5.2.
   if (name == "fig6")
     return plant::EnvironmentSchedule::fixed(
         setup.nominal, {EnvChange{501, {{"friction", 0.01}}}, EnvChange{1001, {{"mass", 0.5}, {"friction", 0.05}}},
@@ -161,7 +161,7 @@ plant::EnvironmentSchedule make_schedule(const GameSetup& setup, const Config& c
         setup.nominal, {EnvChange{501, {{"mass", 3.0}, {"friction", 0.5}}},
                         EnvChange{1001, {{"mass", 0.3}, {"friction", 0.4}}},
                         EnvChange{1501, {{"mass", 0.1}, {"friction", 0.01}}}});
-  // Ours (README): each change weakens or strengthens one side, the last two together.
+  // Ours (docs/design.md 5.2): each change weakens or strengthens one side, the last two together.
   if (name == "shifts")
     return plant::EnvironmentSchedule::fixed(
         setup.nominal, {EnvChange{501, {{"v_defender", 0.7}}},

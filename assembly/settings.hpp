@@ -1,5 +1,5 @@
 #pragma once
-// The experiments' own settings (SPEC section 5 and the switch-training protocol), read from the
+// The experiments' own settings (docs/design.md 5 and the switch-training protocol), read from the
 // configuration once, by key, in one place: the experiments use these fields, not key strings. Every
 // value was validated when it was set (assembly/config); what holds only between keys is checked here.
 // The games' settings are plant::HallwayParams / TerritoryParams (assembly/game_setup), the switch's

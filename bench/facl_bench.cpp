@@ -1,6 +1,6 @@
 // Google Benchmark of the FACL hot path with the hallway's shape: 4 inputs x 7 membership functions
 // (2401 rules, 16 firing). The dense evaluation over all 2401 rules is the baseline the sparse
-// inference is measured against in the same run (SPEC section 1: evaluating every rule is a defect).
+// inference is measured against in the same run (docs/design.md 1.2: evaluating every rule is a defect).
 // With fuzzylite (TDSWITCH_WITH_FUZZYLITE), BM_FuzzyliteInference evaluates the same system, exported
 // by `tdswitch export --fll`'s writer, on the same inputs: the general-purpose engine for comparison.
 #include <benchmark/benchmark.h>

@@ -39,7 +39,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests" / "deploy"))
 import machine_baseline  # noqa: E402  (the timing tests' reading of cyclictest)
-# The nodes' embedded loopback config, for ddsperf (CYCLONE.md).
+# The nodes' embedded loopback config, for ddsperf (docs/middleware-notes.md 3).
 LOOPBACK = ('<CycloneDDS><Domain Id="any"><General><Interfaces><NetworkInterface name="lo" priority="default" '
             'multicast="false"/></Interfaces><AllowMulticast>false</AllowMulticast><DontRoute>true</DontRoute>'
             '</General><Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>32'

@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
 
   ReproduceRequest repro;
   std::string repro_out;
-  auto* reproduce = cli.add_subcommand("reproduce", "every experiment of SPEC section 5 for both games, one report");
+  auto* reproduce = cli.add_subcommand("reproduce", "every experiment of docs/design.md 5 for both games, one report");
   reproduce->add_option("--out", repro_out, "output folder: report.md, report.json, figures/, the runs")->required();
   reproduce->add_option("--seeds", repro.seeds, "pretraining seeds per game (6 .. 5+N)")->default_val(5);
   reproduce->add_option("--jobs", repro.jobs, "runs in parallel")->default_val(2);

@@ -1,5 +1,5 @@
 # The TD-only learned switch: the hallway default before the switch could see the outcome. Its state
-# is the filtered TD mean and std (SPEC section 4, "level"), its reward (18) with the calibrated a, d,
+# is the filtered TD mean and std (docs/design.md 4.2, "level"), its reward (18) with the calibrated a, d,
 # no learning cost; everything else as the embedded defaults (team switch, Bernoulli rule, filter
 # 0.5, gamma 0.9, 3 validated candidates; docs/switch.md).
 #   tdswitch run hallway-switch-train --out out/st-td --llp LLP --config configs/td-switch.yaml

@@ -1,6 +1,6 @@
 #pragma once
 // The lower-level policy (LLP) of one agent: a FACL actor-critic over the agent's observation,
-// plus the TD statistics of the current episode (SPEC sections 1 and 4).
+// plus the TD statistics of the current episode (docs/design.md 1 and 4).
 //
 // While learning, the executed action is u' = clip(u + N(0, sigma), u_min, u_max) and both the
 // actor (4) and critic (8) are updated with it; with learning off the action is the greedy clip(u),

@@ -101,7 +101,7 @@ PlantLink::PlantLink(const Participant& participant, DiscoveryBarrier& barrier, 
   decisions_.attach(decision_reader_, 1);
   driver_.attach(wake_plant_, 1);
   if (options_.pacing == Pacing::kRealtime) {
-    // Tight timer wake-ups (CYCLONE.md). mlockall was tried and made p99 lateness worse here.
+    // Tight timer wake-ups (docs/middleware-notes.md 4). mlockall was tried and made p99 lateness worse here.
     ::prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   }
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The episode driver's ports over DDS (DESIGN.md, "One episode driver, two transports"): the plant
+// The episode driver's ports over DDS (docs/design.md 8.1, one episode driver, two transports): the plant
 // runs the same EpisodeDriver as `tdswitch run`, and these ports publish its messages and wait for
 // the controllers' and switches' answers.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Why a receiver dropped a sample, one counter per reason (DESIGN.md, "Failure behaviour": a bad
+// Why a receiver dropped a sample, one counter per reason (docs/design.md 8.4, failure behaviour: a bad
 // sample is dropped and counted, never applied). Every node keeps one and writes it into its
 // summary ("dropped"). Plain counters: no DDS.
 #include <algorithm>

@@ -1,6 +1,6 @@
 #pragma once
 // What the TD statistics of a pretrained LLP look like in the environment it was trained for
-// (SPEC section 4, "Calibration"): the median per-episode TD std, which scales reward (18) and the
+// (docs/design.md 4.5): the median per-episode TD std, which scales reward (18) and the
 // HLP's level inputs, and the robust centre and spread of the statistics a switch unit sees, with
 // learning off and with learning on, which make the scaled input, the scaled reward and the change
 // detectors independent of the LLP's TD scale.

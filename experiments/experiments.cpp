@@ -614,7 +614,7 @@ class ExperimentRun {
     return out;
   }
 
-  // The switch's scales from greedy episodes of the LLP in the nominal environment (SPEC section 4):
+  // The switch's scales from greedy episodes of the LLP in the nominal environment (docs/design.md 4.5):
   // the HLP's input ranges and the reward scales a and d, each a configured multiple of the median
   // TD std seen. (The threshold baseline keeps its absolute switch.threshold.) The same episodes give
   // the change detectors' TdCalibration, from the statistic each switch unit sees (with scope team,

@@ -1,5 +1,5 @@
 #pragma once
-// The in-process experiments of SPEC section 5: hallway-pretrain, hallway-switch-train,
+// The in-process experiments of docs/design.md 5: hallway-pretrain, hallway-switch-train,
 // hallway-deploy. Each writes OUT/episodes.csv, OUT/summary.json, OUT/config.yaml, OUT/policies/.
 #include <filesystem>
 #include <functional>

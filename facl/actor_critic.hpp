@@ -1,5 +1,5 @@
 #pragma once
-// Fuzzy Actor-Critic Learning (FACL), SPEC section 1: a Takagi-Sugeno actor w and critic z over one
+// Fuzzy Actor-Critic Learning (FACL), docs/design.md 1: a Takagi-Sugeno actor w and critic z over one
 // shared rule base.
 //
 //   actor  (1)     u = sum_l phi_l w_l
@@ -9,7 +9,7 @@
 //   actor  (4)     w_l += beta delta phi_t,l d, then w_l clipped to [w_min, w_max]
 //
 // `d` is the direction of the executed action: u' - u for the continuous actor (4), k - p_on for the
-// Bernoulli switch (SPEC section 4). Exploration is the caller's: it owns the random generator.
+// Bernoulli switch (docs/design.md 4.4). Exploration is the caller's: it owns the random generator.
 #include <Eigen/Core>
 
 #include "facl/rule_base.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // Export of one fuzzy system of a policy file (an actor or a critic) to fuzzylite's FLL language
 // (fuzzylite 6), so that fuzzylite evaluates the same Takagi-Sugeno inference as RuleBase::fire +
-// evaluate (SPEC section 1, (1) and (3)):
+// evaluate (docs/design.md 1.2-1.3, (1) and (3)):
 //
 //   InputVariable x<i>: range [lo_i, hi_i], lock-range true (our partition clamps the input), terms
 //     m0 = Ramp(c_1, c_0)                      left shoulder: 1 at and below lo

@@ -1,6 +1,6 @@
 #pragma once
 // A fuzzy partition of one input: K evenly spaced triangular membership functions over [lo, hi]
-// (SPEC section 1). Centres c_k = lo + k (hi - lo)/(K - 1), half-width one spacing. The input is
+// (docs/design.md 1.1). Centres c_k = lo + k (hi - lo)/(K - 1), half-width one spacing. The input is
 // clamped to the range first, so the end triangles act as shoulders. The memberships of one input
 // sum to 1 and at most two adjacent ones are non-zero.
 #include <cstdint>

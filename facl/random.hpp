@@ -1,6 +1,6 @@
 #pragma once
 // Seeding: every component owns a std::mt19937_64 seeded from the run seed and a stream name, so
-// that runs are reproducible bit for bit and components never share a generator (SPEC section 1).
+// that runs are reproducible bit for bit and components never share a generator (docs/design.md 1.6).
 #include <cstdint>
 #include <random>
 #include <string_view>

@@ -1,7 +1,7 @@
 #pragma once
 // The antecedents of a Takagi-Sugeno system: one fuzzy partition per input, one rule per
 // combination of membership functions (L = prod K_i), rule index mixed-radix with the first input
-// fastest (SPEC section 1).
+// fastest (docs/design.md 1.2).
 //
 // Firing strength (3): phi_l = prod_i mu_i(x_i) / sum_l prod_i mu_i(x_i). With these partitions the
 // memberships of each input sum to 1, so the denominator is 1 and at most 2^n rules fire: `fire`

@@ -1,5 +1,5 @@
 #pragma once
-// Cooperative game: the continuous hallway (paper III-B, SPEC section 2).
+// Cooperative game: the continuous hallway (paper III-B, docs/design.md 2).
 //
 // Two agents on x in [0, length], each pushed by its own force F (the action, clipped to
 // [-force_max, force_max]) through m x'' + b x' = F (9), integrated semi-implicitly:

@@ -1,5 +1,5 @@
 #pragma once
-// Scripted opponents for the territory game (SPEC section 3, 6): fixed policies to evaluate a
+// Scripted opponents for the territory game (docs/design.md 3.7, 6.5): fixed policies to evaluate a
 // learned agent against. Each maps its own agent's 4-value observation (TerritoryGame layout:
 // angle to the goal, distance to the goal, angle to the opponent, distance to the opponent) to a
 // steering angle. Angles are positive to the left and positive steering turns left, so a positive

@@ -1,5 +1,5 @@
 #pragma once
-// Competitive game: guarding a territory (paper III-C, SPEC section 3).
+// Competitive game: guarding a territory (paper III-C, docs/design.md 3).
 //
 // Two car-like agents, the invader (agent 0) and the defender (agent 1), on the square field
 // [0, field_size]^2, and a fixed circular target (the territory) of centre g. Each agent steers with
@@ -68,7 +68,7 @@ class TerritoryGame final : public Game {
   int max_steps() const override { return params_.max_steps; }
   // v_invader, v_defender in [0.6, 1.4]; l_invader, l_defender in [0.25, 1.5].
   std::vector<ParameterRange> environment_ranges() const override;
-  // v = L = 1 for both agents (SPEC section 3, default environment).
+  // v = L = 1 for both agents (docs/design.md 3.6, nominal environment).
   static Environment nominal_environment();
 
   // Reads v_* and l_* from `env` (std::out_of_range if missing, std::invalid_argument if a speed is

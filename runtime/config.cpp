@@ -13,7 +13,7 @@
 namespace tdswitch::runtime {
 namespace {
 
-// Checked on this machine with Cyclone 0.10.2 (CYCLONE.md). Receive sockets still bind 0.0.0.0 (no
+// Checked on this machine with Cyclone 0.10.2 (docs/middleware-notes.md 3). Receive sockets still bind 0.0.0.0 (no
 // 0.10 option changes that), but only 127.0.0.1 is advertised and nothing is sent elsewhere.
 constexpr std::string_view kLoopbackXml =
     R"(<CycloneDDS xmlns="https://cdds.io/config"><Domain Id="any">)"
@@ -24,7 +24,7 @@ constexpr std::string_view kLoopbackXml =
     R"(<Discovery><ParticipantIndex>auto</ParticipantIndex>)"
     R"(<MaxAutoParticipantIndex>32</MaxAutoParticipantIndex>)"
     R"(<Peers><Peer address="127.0.0.1"/></Peers>)"
-    // A killed peer is noticed when its lease expires: 2 s rather than the default 10 s (DESIGN.md).
+    // A killed peer is noticed when its lease expires: 2 s rather than the default 10 s (docs/design.md 8.4).
     // With that lease Cyclone announces a participant every 1.6 s, and an idle one (a switch within
     // an episode) renews its lease by little else: a stall of the host of about 1 s could expire
     // it. Announced every 250 ms, a stall shorter than 1.75 s is ridden through.

@@ -2,7 +2,7 @@
 // The Cyclone DDS configuration a tdswitch process runs with, and the process-wide domains made
 // from it.
 //
-// Default: the embedded loopback-only config (CYCLONE.md): interface `lo`, no multicast, unicast
+// Default: the embedded loopback-only config (docs/middleware-notes.md 3): interface `lo`, no multicast, unicast
 // discovery to the peer 127.0.0.1, up to 33 participant indices per host (a run has 2N+2 participants
 // and tests run several at once). So a user, a test or CI never depends on the environment.
 // Overrides, strongest first: an explicit file (a `--dds-config FILE` flag), then the environment

@@ -153,7 +153,7 @@ class Topic final {
 };
 
 // ---- matched-endpoint waits (set-up time; the reliable handshake must be over before the first
-// exchange, or a keep-last reader can miss the first samples: CYCLONE.md) ------------------------
+// exchange, or a keep-last reader can miss the first samples: docs/middleware-notes.md 5) ------------------------
 
 std::uint32_t matched_readers(dds_entity_t writer);
 std::uint32_t matched_writers(dds_entity_t reader);
@@ -304,7 +304,7 @@ class WaitSet final {
 };
 
 // A data-available listener on readers: `on_data` runs on Cyclone's receive thread, one thread
-// hand-off less per sample than a waitset (CYCLONE.md: 19k against 12k lockstep steps/s). An
+// hand-off less per sample than a waitset (docs/middleware-notes.md 4: 19k against 12k lockstep steps/s). An
 // exception from `on_data` must not unwind into Cyclone: the first one is kept for the owner's
 // thread (error()). Not movable, since Cyclone holds its address. detach_all(), and the destructor,
 // unset it from every reader; dds_set_listener waits for a callback in progress to return.

@@ -1,5 +1,5 @@
 #pragma once
-// Who is there: the discovery barrier of a run (DESIGN.md, "Failure behaviour": a participant
+// Who is there: the discovery barrier of a run (docs/design.md 8.4, failure behaviour: a participant
 // missing at start-up is named after a timeout).
 //
 // Naming scheme. Every participant of a run carries the identity
@@ -14,7 +14,7 @@
 // The barrier reads the built-in DCPSParticipant topic: every participant of the domain, this
 // process's included, unpartitioned. It keeps those whose user data is an identity of its run and
 // forgets those that go away (a clean exit is seen at once; a killed process when its lease
-// expires, 10 s by default: CYCLONE.md).
+// expires, 10 s by default: docs/middleware-notes.md 5).
 #include <chrono>
 #include <map>
 #include <optional>

@@ -1,5 +1,5 @@
 #pragma once
-// A fixed-rate loop on absolute deadlines (DESIGN.md, "Pacing", real-time):
+// A fixed-rate loop on absolute deadlines (docs/design.md 8.3, real time):
 //
 //   deadline[0]   = start + period
 //   deadline[k+1] = deadline[k] + (1 + skipped[k]) * period,
@@ -9,7 +9,7 @@
 // errors do not accumulate. An iteration that overruns one or more later deadlines skips them: they
 // are counted as missed periods and never caught up in a burst of short periods (ros2_control does
 // the same). While running, the thread's timer slack is 1 ns (prctl(PR_SET_TIMERSLACK, 1): measured
-// here to tighten wake-ups, CYCLONE.md); the previous slack is restored afterwards.
+// here to tighten wake-ups, docs/middleware-notes.md 4); the previous slack is restored afterwards.
 //
 // Statistics per iteration: period (wake-up minus the previous wake-up), lateness (wake-up minus its
 // deadline) and execution time (callback return minus wake-up). min, max and mean cover the whole

@@ -1,5 +1,5 @@
 #pragma once
-// LoopStats, about 1 Hz, best effort (DESIGN.md's table): a background thread of each node
+// LoopStats, about 1 Hz, best effort (docs/design.md 8.2): a background thread of each node
 // publishes its iteration count, deadline misses and, for the real-time plant, the period, lateness
 // and execution-time percentiles of its ticks (LoopRecorder::snapshot). The counters are read
 // without locks (relaxed atomics); the hot path pays only the recorder's uncontended mutex.

@@ -1,5 +1,5 @@
 #pragma once
-// The QoS of the tdswitch topics, exactly as DESIGN.md's table gives them:
+// The QoS of the tdswitch topics, exactly as docs/design.md 8.2 gives them:
 //
 //   topic             reliability  durability       history       deadline
 //   EpisodeStart      reliable     transient-local  keep-last 1   -
@@ -13,7 +13,7 @@
 // The same profile serves the topic, its writers and its readers, so offered and requested QoS
 // always match. Transient-local profiles also set durability_service.history to the same keep-last
 // depth: that, not the history, is what a Cyclone writer keeps for late joiners. Every profile sets
-// latency_budget 0: a budget > 0 makes a Cyclone writer batch asynchronously (CYCLONE.md). Reliable
+// latency_budget 0: a budget > 0 makes a Cyclone writer batch asynchronously (docs/middleware-notes.md 5). Reliable
 // writers block at most 100 ms on full resources (keep-last writers in practice never do).
 //
 // Isolation: every publisher and subscriber of a run is in the partition "tdswitch.<run id>", so

@@ -1,7 +1,7 @@
 #pragma once
 // DDS Security for a tdswitch process (`--secure DIR`): authentication, encryption and access
 // control with the DDS Security plugins of Debian's Cyclone (libddsc0debian), named by absolute path
-// in the config's Domain/Security (they are not on the loader path; CYCLONE.md).
+// in the config's Domain/Security (they are not on the loader path; docs/middleware-notes.md 6).
 //
 // DIR is what `tdswitch-certs DIR` makes: ca_cert.pem, governance.p7s, and one folder per identity
 // with cert.pem, key.pem, permissions.p7s. A role "controller/diana" uses DIR/controller-diana.

@@ -1,5 +1,5 @@
 #pragma once
-// Change-detector baselines (SPEC section 4, "Detector baselines"): the yardsticks for any learned
+// Change-detector baselines (docs/design.md 4.7): the yardsticks for any learned
 // switch. Each detector watches one scalar per episode (the TD std, raw or standardised by the LLP's
 // calibration) and raises an alarm; DetectorSwitch turns learning on for a span when it does.
 //
@@ -7,7 +7,7 @@
 // TD statistics the switch unit sees; their robust location and spread standardise the stream,
 //   z_e = (sigma_e - std_median) / std_spread,
 // so that one setting of k, h, delta, lambda serves every LLP (TD scales differ 8x across LLPs,
-// SPEC section 6).
+// docs/design.md 6.6).
 //
 // Detectors (x_e the scalar of episode e, all state restarted by reset()):
 //   ScaledThresholdDetector  x = sigma_e. f_e = lambda f_e-1 + (1 - lambda) x_e (f_1 = x_1);

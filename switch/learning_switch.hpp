@@ -1,5 +1,5 @@
 #pragma once
-// The learning switch (higher-level policy, HLP) of SPEC section 4: FACL over the TD statistics
+// The learning switch (higher-level policy, HLP) of docs/design.md 4: FACL over the TD statistics
 // of the LLP's last episode, deciding whether the LLP learns in the next one.
 //
 //   state   s_e = (mu_e, sigma_e): mean (16) and std (17) of episode e's TDs, optionally smoothed

@@ -1,7 +1,7 @@
 #pragma once
 // switch.scope=team: one switch decides for every agent of a team, from their TD statistics
-// combined (SPEC section 4). Per-agent switches can settle in an asymmetric equilibrium (one never
-// learns while its partner does, and the team fails: SPEC section 6); a shared one cannot.
+// combined (docs/design.md 4.1). Per-agent switches can settle in an asymmetric equilibrium (one never
+// learns while its partner does, and the team fails: docs/design.md 6.4); a shared one cannot.
 #include <span>
 
 #include "facl/td_stats.hpp"

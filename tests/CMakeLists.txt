@@ -3,7 +3,7 @@
 # A test links only the library of its folder (tests/plant/x_test.cpp: tdswitch_plant).
 include(GoogleTest)
 
-# The floors as include edges between folders (DESIGN.md, Layout): fails on a forbidden include.
+# The floors as include edges between folders (docs/architecture.md, The floors): fails on a forbidden include.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME layout.include_edges
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/include_edges.py ${PROJECT_SOURCE_DIR})

@@ -1,4 +1,4 @@
-// LlpAgent (SPEC sections 1 and 4): greedy clipped action and frozen parameters with learning off
+// LlpAgent (docs/design.md 1 and 4): greedy clipped action and frozen parameters with learning off
 // (TD still recorded), exploration and updates with learning on, terminal vs timeout TDs, determinism.
 #include "controllers/llp_agent.hpp"
 

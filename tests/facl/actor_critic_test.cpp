@@ -1,4 +1,4 @@
-// ActorCritic (SPEC section 1): TD (7), critic (8), actor (4) with the weight clip; hand-computed on
+// ActorCritic (docs/design.md 1.3-1.4): TD (7), critic (8), actor (4) with the weight clip; hand-computed on
 // a tiny system, and sparse == dense on random systems.
 #include "facl/actor_critic.hpp"
 

@@ -1,5 +1,5 @@
 #pragma once
-// Dense reference inference, for tests only: the textbook form of SPEC section 1 that evaluates
+// Dense reference inference, for tests only: the textbook form of docs/design.md 1.2 that evaluates
 // ALL L rules, so that the sparse hot path (RuleBase::fire, evaluate, ActorCritic::update) can be
 // checked against it. Deliberately naive and independent of the sparse code: memberships come from
 // FuzzyPartition::membership (the reference definition), the rule index is decoded mixed-radix with

@@ -1,4 +1,4 @@
-// FuzzyPartition (SPEC section 1): K evenly spaced triangles over [lo, hi], input clamped first.
+// FuzzyPartition (docs/design.md 1.1): K evenly spaced triangles over [lo, hi], input clamped first.
 #include "facl/fuzzy_partition.hpp"
 
 #include <cmath>
@@ -125,7 +125,7 @@ TEST(FuzzyPartition, FuzzifyAgreesWithMembershipOnRandomInputs) {
   }
 }
 
-// SPEC section 1: "at most two adjacent [memberships] are non-zero". fuzzify() satisfies this by
+// docs/design.md 1.1: no more than two neighbouring memberships are non-zero. fuzzify() satisfies this by
 // construction; the reference membership() must too, or the dense reference fires rules that the
 // sparse path (correctly) never lists.
 // LIBRARY BUG (facl/fuzzy_partition.cpp, FuzzyPartition::membership): at an interior centre of a

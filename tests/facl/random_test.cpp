@@ -1,4 +1,4 @@
-// Seeding (SPEC section 1): one generator per component, derived from the run seed and a stream name.
+// Seeding (docs/design.md 1.6): one generator per component, derived from the run seed and a stream name.
 #include "facl/random.hpp"
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// RuleBase (SPEC section 1): sparse firing of the <= 2^n rules against the dense reference that
+// RuleBase (docs/design.md 1.2): sparse firing of the <= 2^n rules against the dense reference that
 // evaluates all L rules with equation (3), normalising sum included.
 #include "facl/rule_base.hpp"
 

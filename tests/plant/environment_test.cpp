@@ -1,4 +1,4 @@
-// Environment and its schedule of changes: fixed lists (SPEC section 5, fig6) and seeded random
+// Environment and its schedule of changes: fixed lists (docs/design.md 5.2, fig6) and seeded random
 // changes every N episodes.
 #include "plant/environment.hpp"
 

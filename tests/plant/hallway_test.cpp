@@ -1,4 +1,4 @@
-// The continuous hallway (SPEC section 2): dynamics (9) against the exact solution, the wall,
+// The continuous hallway (docs/design.md 2): dynamics (9) against the exact solution, the wall,
 // reward (10), terminal rewards, timeout and the observation layout (4).
 #include "plant/hallway.hpp"
 

@@ -1,4 +1,4 @@
-// Guarding a territory (SPEC section 3): kinematics (11) against the closed form (straight line,
+// Guarding a territory (docs/design.md 3): kinematics (11) against the closed form (straight line,
 // circle, first order in dt), angle wrapping, rewards (12),(13) with the 2 dt normaliser, the end of
 // an episode (capture, goal, both, timeout), the field's edges, the start distribution, the
 // environment and the validation of the parameters.

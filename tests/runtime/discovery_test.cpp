@@ -130,7 +130,7 @@ TEST(DiscoveryBarrier, SeesAPeerProcessComeAndGo) {
     barrier.update();
   }
   EXPECT_FALSE(barrier.present("controller/peer"));
-  EXPECT_LT(std::chrono::steady_clock::now() - start, 2s);  // DESIGN.md: a lost participant within about 2 s
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 2s);  // docs/design.md 8.4: a lost participant within about 2 s
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The QoS profiles have DESIGN.md's settings, read back from real entities (dds_get_qos,
+// The QoS profiles have the settings of docs/design.md 8.2, read back from real entities (dds_get_qos,
 // dds_qget_*), and the partition "tdswitch.<run>" isolates runs.
 #include "runtime/qos.hpp"
 
@@ -27,7 +27,7 @@ struct Expected {
   bool deadline_is_period_when_realtime;
 };
 
-// DESIGN.md, "Topics and QoS".
+// docs/design.md 8.2.
 const std::vector<Expected> kTable = {
     {TopicKind::kEpisodeStart, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, 1, false},
     {TopicKind::kAgentObservation, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_VOLATILE, 1, true},

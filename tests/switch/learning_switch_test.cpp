@@ -1,4 +1,4 @@
-// The learning switch (HLP, SPEC section 4): reward (18), one FACL update per LLP episode under the
+// The learning switch (HLP, docs/design.md 4): reward (18), one FACL update per LLP episode under the
 // paper and the Bernoulli decision rules, terminal period ends, greedy deployment, the TD filter.
 #include "switch/learning_switch.hpp"
 
