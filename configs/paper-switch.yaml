@@ -2,7 +2,7 @@
 # sign of the explored output decides, gamma 1, reward (18) with the hand-set scales, no filter,
 # no calibration, switch training with a change every 1000 episodes and no LLP reset.
 #   tdswitch run hallway-deploy --out out/paper --config configs/paper-switch.yaml
-# It learns nothing useful (README, "The learning switch"): on in 94-100 % of episodes.
+# It learns nothing useful (docs/results/hallway.md): on in 94-100 % of episodes.
 switch:
   input: level
   reward: td

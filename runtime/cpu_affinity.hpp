@@ -2,7 +2,7 @@
 // CPU affinity of a deployed node (`--cpus`). On this project's 2-vCPU VMs a vCPU can stall for
 // 10-20 ms while the other runs: a controller frozen on one vCPU then misses the plant's 10 ms
 // deadline. With the whole deployment on one CPU a stall freezes the plant too, so it shows as the
-// plant's own lateness, and two 60 s hallway runs had zero misses (README, "Real time").
+// plant's own lateness, and two 60 s hallway runs had zero misses (docs/results/speed.md, "Real time").
 #include <string>
 #include <vector>
 

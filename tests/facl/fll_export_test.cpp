@@ -174,7 +174,7 @@ TEST_F(FllExportTest, RulesThatDoNotFireAreLeftOut) {
 
 // At fuzzylite's default macheps (1e-6) the agreement is only to about 1e-6: a rule firing below
 // 1e-6 is dropped, and an input within 1e-6 of a vertex is taken as on it. This is why the exact
-// tests above set macheps to 0, and what README tells users of the export.
+// tests above set macheps to 0, and what docs/fll-export.md tells users of the export.
 TEST_F(FllExportTest, DefaultMachepsAgreesOnlyToAboutAMillionth) {
   auto entry = random_entry("a/actor", hallway_inputs(), 9);
   entry.params[1] = entry.params[0] + 1.0;  // so that dropping rule 1 shows
