@@ -5,6 +5,8 @@
 #      folder beside the clone that held them.
 #   2. The README stays a user's page: under 200 lines.
 #   3. Every relative link of the README and of docs/**/*.md reaches a file or folder that exists.
+#   4. Every section cited as "docs/design.md 4.6" (or docs/middleware-notes.md 5) is a heading
+#      there ("## 4. ..." or "### 4.6 ...").
 # Usage: self_contained.sh ROOT (a git work tree). Exit 0 when all hold, 1 listing what failed.
 set -u
 root=${1:?usage: self_contained.sh ROOT}
@@ -40,5 +42,16 @@ while IFS= read -r file; do
     fi
   done < <(grep -oE '\]\([^) ]+\)' "$root/$file" | sed -E 's/^\]\((.*)\)$/\1/')
 done < <(git -C "$root" ls-files -- README.md 'docs/*.md')
+
+# Citations by section number: both ends of a range such as 1.2-1.3 must exist.
+for doc in design middleware-notes; do
+  while IFS= read -r number; do
+    if ! grep -qE "^##+ ${number//./\\.}[. ]" "$root/docs/$doc.md"; then
+      echo "self_contained: 'docs/$doc.md $number' is cited, but docs/$doc.md has no section $number"
+      fail=1
+    fi
+  done < <(git -C "$root" grep -ohE "docs/$doc\.md\`? [0-9]+(\.[0-9]+)?(-[0-9]+(\.[0-9]+)?)?" |
+           sed -E 's/^[^ ]+ //' | tr '-' '\n' | sort -u)
+done
 
 exit $fail
