@@ -347,7 +347,7 @@ const std::vector<KeySpec>& config_schema() {
       real_key("switch.change_range", 1, 0, 1e6, "switch.input=change: HLP inputs range over [-r, r]", true),
       territory(real_key("switch.gamma", 0.9, 0, 1, "HLP discount (paper: 1; territory 0.995)"), "0.995"),
       territory(real_key("switch.alpha", 0.1, 0, 10, "HLP critic rate (territory, paper: 1.0)"), "1"),
-      territory(real_key("switch.beta", 0.3, 0, 10, "HLP actor rate (first 0.05; territory, paper: 0.5)"), "0.5"),
+      territory(real_key("switch.beta", 0.3, 0, 10, "HLP actor rate (0.05 at first; territory, paper: 0.5)"), "0.5"),
       real_key("switch.sigma", 0.5, 0, 100, "HLP exploration noise of the paper rule (paper)"),
       real_key("switch.weight_clip", 5, 0, 1e6, "HLP actor weights clipped to [-c, c]; 0 = no clip"),
       bool_key("switch.calibrate", true, "set the HLP input ranges and a, d from greedy episodes of the LLP"),

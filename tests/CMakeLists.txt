@@ -9,7 +9,7 @@ add_test(NAME layout.include_edges
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/include_edges.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(layout.include_edges PROPERTIES LABELS unit TIMEOUT 60)
 # The repository stands on its own: no citation of files outside it, a README under 200 lines,
-# and no broken relative link in the README or docs/.
+# no broken relative link in the README or docs/, and every cited section of docs/design.md exists.
 add_test(NAME layout.self_contained
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/self_contained.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layout.self_contained PROPERTIES LABELS unit TIMEOUT 60)
