@@ -13,7 +13,7 @@ using learning_switch::TeamCombine;
 
 constexpr double kBig = 1e9;
 
-// The hallway (SPEC section 2).
+// The hallway (docs/design.md 2).
 template <class V>
 void describe_hallway(V& v, Parameters& x) {
   auto& h = x.hallway;
@@ -44,7 +44,7 @@ void describe_hallway(V& v, Parameters& x) {
          "partner distance input range [-r, r], m");
 }
 
-// The LLP (SPEC section 2, paper).
+// The LLP (docs/design.md 2.4, paper).
 template <class V>
 void describe_llp(V& v, Parameters& x) {
   auto& p = x.llp.params;
@@ -87,7 +87,7 @@ void describe_llp(V& v, Parameters& x) {
             "-1: llp.review_probe_every (measured with 5: docs/results/outcome-switch.md, ninth round)");
 }
 
-// The territory (SPEC section 3).
+// The territory (docs/design.md 3).
 template <class V>
 void describe_territory(V& v, Parameters& x) {
   auto& t = x.territory;
@@ -116,7 +116,7 @@ void describe_territory(V& v, Parameters& x) {
             "membership functions per LLP input (paper: 11, 14641 rules)");
 }
 
-// Environment schedule (SPEC section 5).
+// Environment schedule (docs/design.md 5.2).
 template <class V>
 void describe_env(V& v, Parameters& x) {
   auto& e = x.env;
@@ -139,7 +139,7 @@ void describe_env(V& v, Parameters& x) {
             "random schedule seed; 0 = derived from the run seed");
 }
 
-// The learning switch (SPEC section 4): its modes and baselines.
+// The learning switch (docs/design.md 4): its modes and baselines.
 template <class V>
 void describe_switch_modes(V& v, Parameters& x) {
   using M = SwitchMode;
@@ -177,7 +177,7 @@ void describe_switch_modes(V& v, Parameters& x) {
          "success-threshold: on while the success ratio is below the calibrated greedy success minus this");
 }
 
-// Change-detector baselines (SPEC section 4; laws in switch/change_detectors.hpp).
+// Change-detector baselines (docs/design.md 4.7; laws in switch/change_detectors.hpp).
 template <class V>
 void describe_switch_detectors(V& v, Parameters& x) {
   auto& d = x.switch_.detectors;
@@ -204,7 +204,7 @@ void describe_switch_detectors(V& v, Parameters& x) {
          "bound's 2/3 term assumes values in [0, 1]; raw TD stds of ~0.03 make ADWIN slow)");
 }
 
-// The HLP: its decision rule, inputs and reward (SPEC section 4).
+// The HLP: its decision rule, inputs and reward (docs/design.md 4).
 template <class V>
 void describe_switch_hlp(V& v, Parameters& x) {
   auto& s = x.switch_;
@@ -305,7 +305,7 @@ void describe_switch_learning(V& v, Parameters& x) {
   v.real("switch.alpha", learning.alpha, {.def = 0.1, .lo = 0, .hi = 10, .territory = 1},
          "HLP critic rate (territory, paper: 1.0)");
   v.real("switch.beta", learning.beta, {.def = 0.3, .lo = 0, .hi = 10, .territory = 0.5},
-         "HLP actor rate (SPEC: 0.05; territory, paper: 0.5)");
+         "HLP actor rate (0.05 at first; territory, paper: 0.5)");
   v.real("switch.sigma", s.params.sigma, {.def = 0.5, .lo = 0, .hi = 100}, "HLP exploration noise of the paper rule (paper)");
   v.real("switch.weight_clip", s.weight_clip, {.def = 5, .lo = 0, .hi = 1e6},
          "HLP actor weights clipped to [-c, c]; 0 = no clip");
@@ -323,7 +323,7 @@ void describe_switch_learning(V& v, Parameters& x) {
          "calibrated d = this x median TD std");
 }
 
-// Experiments (SPEC section 5): pretraining and switch training.
+// Experiments (docs/design.md 5): pretraining and switch training.
 template <class V>
 void describe_training(V& v, Parameters& x) {
   auto& pre = x.experiment.pretrain;

@@ -148,7 +148,7 @@ std::string paper_comparison(const ChangeStats& pooled) {
   md += fmt::format(
       "**Where ours differ.** Our TD-std spike after a change is {:.3f} on average ({:.3f}-{:.3f}), {:.1f} times the "
       "level before the change ({:.3f}). The paper reports one spike to {} (Fig. 5) and a std settling near {} "
-      "after a large change (Fig. 6): its TD scale is about ten times ours, which the prototype of docs/design.md 6 "
+      "after a large change (Fig. 6): its TD scale is about ten times ours, which the prototype of docs/design.md 6.2 "
       "found too (it never saw {}). The TD scale follows the reward scale and the critic's inputs, which the paper "
       "does not fully give, so only the rise relative to the level before a change compares. ",
       spike.mean, spike.min, spike.max, before.mean > 0 ? spike.mean / before.mean : 0.0, before.mean, p.td_std_spike,

@@ -144,7 +144,7 @@ int EvaluateCommand::one_llp() {
 // ---- reproduce, config, export --------------------------------------------------------------------
 
 ReproduceCommand::ReproduceCommand(CLI::App& cli) {
-  command_ = cli.add_subcommand("reproduce", "every experiment of SPEC section 5 for both games, one report");
+  command_ = cli.add_subcommand("reproduce", "every experiment of docs/design.md 5 for both games, one report");
   CLI::App& c = *command_;
   c.add_option("--out", out_, "output folder: report.md, report.json, figures/, the runs")->required();
   c.add_option("--seeds", request_.seeds, "pretraining seeds per game (6 .. 5+N)")->default_val(5);

@@ -3,11 +3,16 @@
 # A test links only the library of its folder (tests/plant/x_test.cpp: tdswitch_plant).
 include(GoogleTest)
 
-# The floors as include edges between folders (DESIGN.md, Layout): fails on a forbidden include.
+# The floors as include edges between folders (docs/architecture.md, The floors): fails on a forbidden include.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME layout.include_edges
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/include_edges.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(layout.include_edges PROPERTIES LABELS unit TIMEOUT 60)
+# The repository stands on its own: no citation of files outside it, a README under 200 lines,
+# no broken relative link in the README or docs/, and every cited section of docs/design.md exists.
+add_test(NAME layout.self_contained
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/self_contained.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layout.self_contained PROPERTIES LABELS unit TIMEOUT 60)
 
 # LINKS names the libraries when the folder's default (tdswitch_<folder>) is more than the unit needs.
 function(tdswitch_unit_test source)
