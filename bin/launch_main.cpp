@@ -1,14 +1,21 @@
 // tdswitch-launch NAME [the options of tdswitch run] --pace lockstep|realtime [--run ID]
 //   [--domain N] [--dds-config FILE]: a deployed run's nodes as child processes (launch/launcher).
 #include "assembly/cli.hpp"
+#include "experiments/run_output.hpp"
 #include "launch/launcher.hpp"
+#include "runtime/stop_signal.hpp"
 
 int main(int argc, char** argv) {
   CLI::App cli{"tdswitch-launch: a deployed run: one plant, one controller per agent and the switches, over DDS"};
   tdswitch::app::LaunchOptions options;
   options.add_to(cli);
   return tdswitch::app::run_tool("tdswitch-launch", cli, argc, argv, [&] {
-    tdswitch::app::launch(options);
+    // SIGINT/SIGTERM: the launcher stops its children (they checkpoint) and exits 130. The
+    // prerequisites it trains in-process see the stop through stop_signal(), as `tdswitch run` does.
+    tdswitch::runtime::StopSignal stop;
+    const tdswitch::runtime::StopToken token = stop.token();
+    tdswitch::runtime::StopCallback forward(token, [token] { tdswitch::app::stop_signal().store(token.signal_number()); });
+    tdswitch::app::launch(options, token);
     return tdswitch::app::kExitOk;
   });
 }

@@ -63,17 +63,6 @@ namespace {
 // How long the launcher listens for a live run with its id before it starts anything.
 constexpr std::chrono::milliseconds kLiveRunWindow{1000};
 
-volatile sig_atomic_t g_signal = 0;
-void on_signal(int s) { g_signal = s; }
-
-void install_signal_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  ::sigaction(SIGINT, &sa, nullptr);
-  ::sigaction(SIGTERM, &sa, nullptr);
-}
-
 // ---- The checks of a request: everything is refused before anything is trained or started.
 
 void check_folder_options(const LaunchOptions& options) {
@@ -312,7 +301,7 @@ void write_pids(const fs::path& out_dir, const Supervisor& supervisor) {
   for (const auto& c : supervisor.children()) pids << c.spec.role << ' ' << c.pid << '\n';
 }
 
-AttemptEnd run_attempt(Deployment& d, WatchState& watched, int attempt, int resume_from) {
+AttemptEnd run_attempt(Deployment& d, WatchState& watched, int attempt, int resume_from, const runtime::StopToken& stop) {
   // A respawned attempt runs under a run id of its own (the dead node's participant may linger in
   // discovery until its lease ends, and would claim its role twice).
   const std::string run = attempt == 0 ? d.run : d.run.substr(0, 58) + "-r" + std::to_string(attempt);  // ids: <= 64
@@ -332,17 +321,17 @@ AttemptEnd run_attempt(Deployment& d, WatchState& watched, int attempt, int resu
   for (const auto& c : supervisor.children()) pids.push_back(c.pid);
   AttemptWatch watch(d, watched, pids, resume_from);
   const std::size_t plant = supervisor.children().size() - 1;  // the plan starts it last
-  const auto failed = supervisor.supervise(plant, {[&] { watch.poll(); }, [] { return g_signal != 0; }});
+  const auto failed = supervisor.supervise(plant, {[&] { watch.poll(); }, [&] { return stop.stop_requested(); }});
   watch.finish();
   if (!failed) return {};
   return {failure_message(supervisor, *failed, plant), supervisor.describe_end(*failed)};
 }
 
 // Each respawn starts from the newest episode every node has a checkpoint of.
-AttemptEnd run_attempts(Deployment& d, WatchState& watched, int resume_from) {
+AttemptEnd run_attempts(Deployment& d, WatchState& watched, int resume_from, const runtime::StopToken& stop) {
   for (int attempt = 0;; ++attempt) {
-    AttemptEnd end = run_attempt(d, watched, attempt, resume_from);
-    if (g_signal != 0 || end.failure.empty() || !d.respawn) return end;
+    AttemptEnd end = run_attempt(d, watched, attempt, resume_from, stop);
+    if (stop.stop_requested() || end.failure.empty() || !d.respawn) return end;
     if (attempt >= d.max_respawns) {
       end.failure = "gave up after " + std::to_string(d.max_respawns) + " respawns; the last failure: " + end.failure;
       return end;
@@ -420,16 +409,17 @@ void report_rate(const fs::path& out_dir, bool quiet) {
 
 // Merges what the nodes wrote and sets the run's `status` for run.json, or throws: Interrupted
 // after a signal, std::runtime_error naming the failed node.
-void conclude(const Deployment& d, const WatchState& watched, const AttemptEnd& end, const char*& status) {
+void conclude(const Deployment& d, const WatchState& watched, const AttemptEnd& end, const runtime::StopToken& stop,
+              const char*& status) {
   merge_node_summaries(d.out_dir, node_roles(d),
                        {{"cpus", d.cpus == "none" ? "not pinned" : d.cpus}, {"placement", watched.placement_note}});
-  if (g_signal == 0 && end.failure.empty()) {
+  if (!stop.stop_requested() && end.failure.empty()) {
     merge_policy_parts(d.out_dir / "policies", "llp", d.names);
     if (d.mode == "learned") merge_policy_parts(d.out_dir / "policies", "hlp", d.units);
   }
-  if (g_signal != 0) {
+  if (stop.stop_requested()) {
     status = "interrupted";
-    throw Interrupted("stopped by signal " + std::to_string(g_signal));
+    throw Interrupted("stopped by signal " + std::to_string(stop.signal_number()));
   }
   if (!end.failure.empty()) throw std::runtime_error(end.failure);
   status = "complete";
@@ -479,7 +469,7 @@ void LaunchOptions::add_to(CLI::App& cli) {
   cli.add_flag("--force", force, "run into an --out that holds another run: its results are removed first");
 }
 
-void launch(LaunchOptions options) {
+void launch(LaunchOptions options, const runtime::StopToken& stop) {
   Deployment d = resolve(options);
   int resume_from = -1;
   if (d.resuming) {
@@ -498,10 +488,9 @@ void launch(LaunchOptions options) {
   prepare_output_folder(d.out_dir / "logs");
   train_prerequisites(d);
   write_file_atomically(d.out_dir / "config.yaml", d.config.to_yaml());
-  install_signal_handlers();
   WatchState watched;
-  const AttemptEnd end = run_attempts(d, watched, resume_from);
-  conclude(d, watched, end, finish.status);
+  const AttemptEnd end = run_attempts(d, watched, resume_from, stop);
+  conclude(d, watched, end, stop, finish.status);
 }
 
 }  // namespace tdswitch::app

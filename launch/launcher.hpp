@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "launch/node_options.hpp"
+#include "runtime/stop_signal.hpp"
 
 namespace tdswitch::app {
 
@@ -31,9 +32,10 @@ struct LaunchOptions {
   void add_to(CLI::App& cli);
 };
 
-// Trains what is missing in-process, starts the nodes, waits for them. Throws Interrupted on a
-// signal, std::invalid_argument for bad options, std::runtime_error naming the child that failed
-// with what it said in its status file (or how it died, when it wrote none) and its log.
-void launch(LaunchOptions options);
+// Trains what is missing in-process, starts the nodes, waits for them. A stop (`stop`, from the
+// main's StopSignal) is forwarded to every child as SIGTERM, then Interrupted is thrown. Throws
+// std::invalid_argument for bad options, std::runtime_error naming the child that failed with what
+// it said in its status file (or how it died, when it wrote none) and its log.
+void launch(LaunchOptions options, const runtime::StopToken& stop);
 
 }  // namespace tdswitch::app

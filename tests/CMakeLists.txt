@@ -13,6 +13,10 @@ set_tests_properties(layout.include_edges PROPERTIES LABELS unit TIMEOUT 60)
 add_test(NAME layout.self_contained
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/self_contained.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layout.self_contained PROPERTIES LABELS unit TIMEOUT 60)
+# No production function over 80 lines, lambdas counted in their enclosing function (universal-ctags).
+add_test(NAME layout.function_lengths
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/function_lengths.sh ${PROJECT_SOURCE_DIR} 80)
+set_tests_properties(layout.function_lengths PROPERTIES LABELS unit TIMEOUT 60)
 
 # LINKS names the libraries when the folder's default (tdswitch_<folder>) is more than the unit needs.
 function(tdswitch_unit_test source)
