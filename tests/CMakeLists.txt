@@ -17,6 +17,9 @@ set_tests_properties(layout.self_contained PROPERTIES LABELS unit TIMEOUT 60)
 add_test(NAME layout.function_lengths
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/function_lengths.sh ${PROJECT_SOURCE_DIR} 80)
 set_tests_properties(layout.function_lengths PROPERTIES LABELS unit TIMEOUT 60)
+# No floor holds more than 25 % of the production lines.
+add_test(NAME layout.floor_sizes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/floor_sizes.sh ${PROJECT_SOURCE_DIR} 25)
+set_tests_properties(layout.floor_sizes PROPERTIES LABELS unit TIMEOUT 60)
 
 # LINKS names the libraries when the folder's default (tdswitch_<folder>) is more than the unit needs.
 function(tdswitch_unit_test source)
