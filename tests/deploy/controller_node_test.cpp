@@ -151,6 +151,7 @@ class FakePlant final {
 
 ControllerNodeOptions options(const std::string& run, int episodes = 1) {
   ControllerNodeOptions o;
+  o.stop = deploy::testing::g_test_stop;
   o.run = run;
   o.agent = "a";
   o.process = "controller_node_test";
@@ -192,8 +193,9 @@ TEST(ControllerNode, ConfigureNamesTheMissingPlantAfterTheStartupTimeout) {
 }
 
 TEST(ControllerNode, ASignalWhileWaitingForThePlantEndsConfigureWithInterrupted) {
+  deploy::testing::InstalledStop stop;  // before the node: its options take the token
   controllers::LlpAgent agent = tiny_agent();
-  ControllerNode node(options(unique_run_id()), agent);  // installs the signal handlers
+  ControllerNode node(options(unique_run_id()), agent);
   Background<NodeResult> configure([&] { return node.configure(); });
   std::this_thread::sleep_for(300ms);
   ASSERT_EQ(::raise(SIGINT), 0);
@@ -276,6 +278,7 @@ TEST(ControllerNode, DropsAndCountsObservationsWithAWrongFieldOrSenderWithoutAns
 }
 
 TEST(ControllerNode, ASignalDuringTheRunEndsItWithInterrupted) {
+  deploy::testing::InstalledStop stop;  // before the node: its options take the token
   Rig rig(5);
   rig.configure();
   Background<NodeResult> run([&] { return rig.node.run(); });

@@ -12,8 +12,18 @@
 #include <string>
 
 #include "runtime/dds.hpp"
+#include "runtime/stop_signal.hpp"
 
 namespace tdswitch::deploy::testing {
+
+// The stop token the tests' node options carry: one that never stops, unless a test installs the
+// process's stop signal as a main does (InstalledStop), for the nodes it makes while it lives.
+inline runtime::StopToken g_test_stop;
+struct InstalledStop {
+  runtime::StopSignal signal;
+  InstalledStop() { g_test_stop = signal.token(); }
+  ~InstalledStop() { g_test_stop = {}; }
+};
 
 // What a node call returned, or the message of what it threw.
 template <class Result>

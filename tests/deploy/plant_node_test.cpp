@@ -96,6 +96,7 @@ class FakePeers final {
 
 PlantNodeOptions options(const std::string& run, double startup_timeout_s = 10.0) {
   PlantNodeOptions o;
+  o.stop = deploy::testing::g_test_stop;
   o.link.run = run;
   o.link.agents = {"a"};
   o.link.units = {"a"};
@@ -192,6 +193,7 @@ TEST(PlantNode, ItsPortsCountWhatTheyDrop) {
 }
 
 TEST(PlantNode, ASignalEndsAPortsWaitForCommands) {
+  deploy::testing::InstalledStop stop;  // before the node: its options take the token
   const std::string run = unique_run_id();
   FakePeers peers(run);
   PlantNode node(options(run));  // the step timeout is 10 s
@@ -217,6 +219,7 @@ TEST(PlantNode, ASignalEndsAPortsWaitForCommands) {
 }
 
 TEST(PlantNode, ASignalWhileWaitingForThePeersEndsConfigureWithInterrupted) {
+  deploy::testing::InstalledStop stop;  // before the node: its options take the token
   PlantNode node(options(unique_run_id()));
   std::thread signal([] {
     std::this_thread::sleep_for(300ms);

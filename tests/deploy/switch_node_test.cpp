@@ -127,6 +127,7 @@ class FakeController final {
 
 SwitchNodeOptions options(const std::string& run) {
   SwitchNodeOptions o;
+  o.stop = deploy::testing::g_test_stop;
   o.run = run;
   o.unit = "a";
   o.served = {"a"};
@@ -243,6 +244,7 @@ TEST(SwitchNode, DropsAndCountsSamplesWithAWrongFieldOrSenderWithoutDecidingOnTh
 }
 
 TEST(SwitchNode, ASignalDuringTheRunEndsItWithInterrupted) {
+  deploy::testing::InstalledStop stop;  // before the node: its options take the token
   Rig rig;
   rig.configure();
   Background<NodeResult> run([&] { return rig.node.run(); });
