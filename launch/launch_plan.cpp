@@ -3,14 +3,15 @@
 #include <algorithm>
 
 #include "experiments/run_output.hpp"
+#include "messages/role.hpp"
 
 namespace tdswitch::app {
 
 std::vector<std::string> node_roles(const Deployment& d) {
   std::vector<std::string> roles;
-  for (const auto& a : d.names) roles.push_back("controller/" + a);
-  for (const auto& u : d.units) roles.push_back("switch/" + u);
-  roles.push_back("plant");
+  for (const auto& a : d.names) roles.push_back(msg::Role::controller(a).to_string());
+  for (const auto& u : d.units) roles.push_back(msg::Role::switch_unit(u).to_string());
+  roles.push_back(msg::Role::plant().to_string());
   return roles;
 }
 
@@ -30,13 +31,11 @@ std::vector<std::string> common_node_args(const Deployment& d, const std::string
 
 std::filesystem::path node_log_path(const std::filesystem::path& out, const std::string& role,
                                     const std::string& suffix) {
-  std::string name = role;
-  std::replace(name.begin(), name.end(), '/', '-');
-  return out / "logs" / (name + suffix + ".log");
+  return out / "logs" / (msg::Role::parse(role).file_name() + suffix + ".log");
 }
 
 std::filesystem::path node_status_path(const std::filesystem::path& out, const std::string& role) {
-  return role == "plant" ? out / "summary.failed.json" : node_summary_path(out, role);
+  return msg::Role::parse(role).kind() == msg::RoleKind::kPlant ? out / "summary.failed.json" : node_summary_path(out, role);
 }
 
 namespace {
@@ -44,10 +43,10 @@ namespace {
 // The executable and the role's own flags.
 std::vector<std::string> node_argv(const Deployment& d, const std::string& role) {
   const std::string out = d.out_dir.string();
-  if (role == "plant") return {(d.bin / "tdswitch-plant").string(), "--out", out, "--quiet"};
-  const auto slash = role.find('/');
-  const std::string kind = role.substr(0, slash), who = role.substr(slash + 1);
-  if (kind == "controller") {
+  const msg::Role r = msg::Role::parse(role);
+  if (r.kind() == msg::RoleKind::kPlant) return {(d.bin / "tdswitch-plant").string(), "--out", out, "--quiet"};
+  const std::string& who = r.name();
+  if (r.kind() == msg::RoleKind::kController) {
     const auto exe = d.controller_exe.find(who);
     return {exe != d.controller_exe.end() ? exe->second : (d.bin / "tdswitch-controller").string(),
             "--agent", who, "--llp", d.llp, "--out", out};

@@ -44,6 +44,7 @@
 #include "experiments/checkpoints.hpp"
 #include "experiments/experiments.hpp"
 #include "experiments/run_output.hpp"
+#include "messages/role.hpp"
 #include "launch/launch_plan.hpp"
 #include "launch/launch_supervisor.hpp"
 #include "launch/launch_watch.hpp"
@@ -143,11 +144,12 @@ std::map<std::string, std::string> controller_executables(const std::vector<std:
   return exes;
 }
 
+std::vector<std::string> checkpoint_roles(const Deployment& d);
+
 // --secure: every identity this launch needs must be there.
 void check_identities(const Deployment& d) {
-  std::vector<std::string> roles{"plant", "launcher"};
-  for (const auto& a : d.names) roles.push_back("controller/" + a);
-  for (const auto& u : d.units) roles.push_back("switch/" + u);
+  std::vector<std::string> roles = checkpoint_roles(d);
+  roles.insert(roles.begin() + 1, msg::Role::launcher().to_string());  // plant, launcher, the others
   for (const auto& r : roles) (void)runtime::security_config_xml(d.secure, runtime::identity_name(r));
 }
 
@@ -165,7 +167,7 @@ void refuse_live_run(const std::string& run, int domain, std::chrono::millisecon
     // Live means another launch or plant: a stray participant claiming some other role of the run
     // is the nodes' to refuse (duplicate roles) or to ignore (the sender gate).
     const auto roles = barrier.present_roles();
-    if (barrier.present("plant") || barrier.present("launcher")) {
+    if (barrier.present(msg::Role::plant().to_string()) || barrier.present(msg::Role::launcher().to_string())) {
       std::string list;
       for (const auto& r : roles) list += (list.empty() ? "" : ", ") + r;
       throw std::invalid_argument("--run " + run + ": this run id is live in domain " + std::to_string(domain) +
@@ -178,7 +180,7 @@ void refuse_live_run(const std::string& run, int domain, std::chrono::millisecon
 // The launcher's own DDS config (the probe below and its presence in the run), as the nodes'.
 void join_domain(const Deployment& d) {
   runtime::DomainConfig dds = runtime::resolve_domain_config(d.dds_config);
-  if (!d.secure.empty()) dds = runtime::with_security(std::move(dds), d.secure, "launcher");
+  if (!d.secure.empty()) dds = runtime::with_security(std::move(dds), d.secure, msg::Role::launcher().to_string());
   runtime::set_default_domain_config(std::move(dds));
   refuse_live_run(d.run, d.domain, kLiveRunWindow);
 }
@@ -222,11 +224,11 @@ Deployment resolve(const LaunchOptions& options) {
 
 // ---- --resume: where the run left off.
 
-// The roles whose checkpoints a resumed launch needs.
+// The roles whose checkpoints a resumed launch needs, the plant first (as the messages list them).
 std::vector<std::string> checkpoint_roles(const Deployment& d) {
-  std::vector<std::string> roles{"plant"};
-  for (const auto& a : d.names) roles.push_back("controller/" + a);
-  for (const auto& u : d.units) roles.push_back("switch/" + u);
+  std::vector<std::string> roles{msg::Role::plant().to_string()};
+  for (const auto& a : d.names) roles.push_back(msg::Role::controller(a).to_string());
+  for (const auto& u : d.units) roles.push_back(msg::Role::switch_unit(u).to_string());
   return roles;
 }
 
@@ -310,7 +312,7 @@ AttemptEnd run_attempt(Deployment& d, WatchState& watched, int attempt, int resu
   for (auto& child : plan_nodes(d, common_node_args(d, run, resume_from), log_suffix)) supervisor.start(std::move(child));
   // The launcher joins the run too, after the last fork (a child must not inherit DDS threads), so
   // that tdswitch-monitor shows every process of the launch, the supervisor included.
-  const runtime::Participant presence(runtime::participant_options(run, "launcher", d.domain));
+  const runtime::Participant presence(runtime::participant_options(run, msg::Role::launcher().to_string(), d.domain));
   write_pids(d.out_dir, supervisor);
   if (!d.quiet || resume_from >= 0)
     std::fprintf(stderr, "tdswitch-launch: run %s: %zu processes%s%s, logs in %s\n", run.c_str(), supervisor.children().size(),
@@ -362,7 +364,7 @@ void merge_node_summaries(const fs::path& out_dir, const std::vector<std::string
     }
     nlohmann::json nodes = nlohmann::json::object();
     for (const auto& role : roles) {
-      if (role == "plant") continue;
+      if (msg::Role::parse(role).kind() == msg::RoleKind::kPlant) continue;
       try {
         std::ifstream in(node_summary_path(out_dir, role));
         if (in) nodes[role] = nlohmann::json::parse(in);

@@ -1,6 +1,6 @@
 #pragma once
 // A process's role in a deployed run: "plant", "controller/<agent>", "switch/<unit>" (an agent, or
-// "team"), "monitor", "launch". Its text is what goes on the wire (the participant's identity in
+// "team"), "monitor", "launcher". Its text is what goes on the wire (the participant's identity in
 // USER_DATA, LoopStats' role, the sender checks) and names the node's files (OUT/nodes/<role>.json,
 // its checkpoints, its log): the same strings everywhere, made and read in one place. No DDS.
 #include <algorithm>
@@ -10,7 +10,7 @@
 
 namespace tdswitch::msg {
 
-enum class RoleKind { kPlant, kController, kSwitch, kMonitor, kLaunch };
+enum class RoleKind { kPlant, kController, kSwitch, kMonitor, kLauncher };
 
 class Role {
  public:
@@ -18,7 +18,7 @@ class Role {
   static Role controller(std::string agent) { return named(RoleKind::kController, std::move(agent)); }
   static Role switch_unit(std::string unit) { return named(RoleKind::kSwitch, std::move(unit)); }
   static Role monitor() { return Role(RoleKind::kMonitor); }
-  static Role launch() { return Role(RoleKind::kLaunch); }
+  static Role launcher() { return Role(RoleKind::kLauncher); }
 
   // The role a text names; std::invalid_argument saying what is wrong otherwise.
   static Role parse(std::string_view text) {
@@ -32,8 +32,8 @@ class Role {
     if (slash != std::string_view::npos) throw malformed(text, "only controller/ and switch/ take a name");
     if (head == "plant") return plant();
     if (head == "monitor") return monitor();
-    if (head == "launch") return launch();
-    throw malformed(text, "is none of plant, controller/<agent>, switch/<unit>, monitor, launch");
+    if (head == "launcher") return launcher();
+    throw malformed(text, "is none of plant, controller/<agent>, switch/<unit>, monitor, launcher");
   }
 
   RoleKind kind() const { return kind_; }
@@ -45,7 +45,7 @@ class Role {
       case RoleKind::kController: return "controller/" + name_;
       case RoleKind::kSwitch: return "switch/" + name_;
       case RoleKind::kMonitor: return "monitor";
-      case RoleKind::kLaunch: return "launch";
+      case RoleKind::kLauncher: return "launcher";
     }
     return {};
   }

@@ -22,6 +22,12 @@ json spread_json(const std::vector<double>& v) { return to_json(spread(v)); }
 
 }  // namespace
 
+const AgentSummary& agent_summary(const RunSummary& s, const std::string& agent) {
+  const auto it = s.agents.find(agent);
+  if (it == s.agents.end()) throw RunError(fmt::format("reproduce: a {} summary without the agent {}", s.experiment, agent));
+  return it->second;
+}
+
 json read_json(const fs::path& p) {
   std::ifstream in(p);
   if (!in) throw RunError(fmt::format("reproduce: cannot read {}", p.string()));
@@ -83,10 +89,10 @@ Series read_series(const fs::path& path) {
 }
 
 json territory_metrics(const fs::path& run) {
-  const json s = read_json(run / "summary.json");
+  const RunSummary s = read_run_summary(run / "summary.json");
   const Series series = read_series(run / "episodes.csv");
   const int d = series.agent("defender");
-  const int first = s["changes"].empty() ? 1 : s["changes"][0]["episode"].get<int>();
+  const int first = s.changes.empty() ? 1 : s.changes[0].episode;
   double abs_mean = 0, std_sum = 0, learning = 0;
   int n = 0;
   for (std::size_t e = static_cast<std::size_t>(first - 1); e < series.td_mean[d].size(); ++e, ++n) {
@@ -98,8 +104,8 @@ json territory_metrics(const fs::path& run) {
           {"abs_td_mean", n ? abs_mean / n : 0.0},
           {"td_std", n ? std_sum / n : 0.0},
           {"learning_fraction", n ? learning / n : 0.0},  // the defender's, as the other two
-          {"team_learning_fraction", s["team"]["learning_episodes"].get<double>() / s["team"]["episodes"].get<double>()},
-          {"invader_win_ratio", s["agents"]["invader"]["success_overall"].get<double>()}};
+          {"team_learning_fraction", static_cast<double>(s.team.learning_episodes) / s.team.episodes},
+          {"invader_win_ratio", agent_summary(s, "invader").success_overall}};
 }
 
 void ChangeStats::add(const ChangeStats& o) {
@@ -114,13 +120,13 @@ void ChangeStats::add(const ChangeStats& o) {
   not_100 += o.not_100;
 }
 
-void add_change_stats(const json& change, const Series& s, ChangeStats& st) {
-  const int begin = change["episode"].get<int>(), end = change["segment_end"].get<int>();
+void add_change_stats(const ChangeSummary& change, const Series& s, ChangeStats& st) {
+  const int begin = change.episode, end = change.segment_end;
   ++st.runs;
   std::optional<int> failure, learning;
-  for (const auto& [name, a] : change["agents"].items()) {
-    if (!a["first_failure"].is_null()) failure = std::min(failure.value_or(1 << 30), a["first_failure"].get<int>());
-    if (!a["first_learning"].is_null()) learning = std::min(learning.value_or(1 << 30), a["first_learning"].get<int>());
+  for (const auto& [name, a] : change.agents) {
+    if (a.first_failure) failure = std::min(failure.value_or(1 << 30), *a.first_failure);
+    if (a.first_learning) learning = std::min(learning.value_or(1 << 30), *a.first_learning);
   }
   for (std::size_t a = 0; a < s.agents.size(); ++a) {
     double spike = 0, before = 0;
@@ -135,7 +141,7 @@ void add_change_stats(const json& change, const Series& s, ChangeStats& st) {
   ++st.failed;
   // The team switch decides for both agents, and success in the hallway is the team's: the first
   // agent of the summary speaks for the team.
-  const std::size_t i0 = static_cast<std::size_t>(s.agent(change["agents"].begin().key()));
+  const std::size_t i0 = static_cast<std::size_t>(s.agent(change.agents.begin()->first));
   if (learning) {
     st.on_after_change.push_back(*learning - begin);
     int on = *failure;  // learning at or after the first failure (0 when it was on already)
@@ -146,14 +152,14 @@ void add_change_stats(const json& change, const Series& s, ChangeStats& st) {
   }
   // Learning episodes from the change until the last-100 success is back at 0.95 (the summary's
   // recovered_episode) and at 1 (100 successes in a row).
-  const json& a0 = change["agents"].begin().value();
+  const AgentChangeSummary& a0 = change.agents.begin()->second;
   auto learning_until = [&](int stop) {
     int n = 0;
     for (int e = begin; e < stop; ++e) n += s.learning[i0][e - 1];
     return static_cast<double>(n);
   };
-  if (a0["recovered_episode"].is_null()) ++st.not_95;
-  else st.learning_to_95.push_back(learning_until(a0["recovered_episode"].get<int>()));
+  if (!a0.recovered_episode) ++st.not_95;
+  else st.learning_to_95.push_back(learning_until(*a0.recovered_episode));
   std::optional<int> dipped, full;
   for (int e = begin; e <= end; ++e) {
     const double r = s.success_ratio[i0][e - 1];

@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "experiments/run_summary.hpp"
+
 namespace tdswitch::app {
 
 // The TD-std spike: the largest td_std in this many episodes after a change (and the level before
@@ -15,6 +17,8 @@ inline constexpr int kSpikeEpisodes = 20;
 
 // RunError naming the file when it cannot be read.
 nlohmann::json read_json(const std::filesystem::path& path);
+// The summary of `agent` in a run's summary; RunError naming both when the run has no such agent.
+const AgentSummary& agent_summary(const RunSummary& summary, const std::string& agent);
 
 // The columns of episodes.csv the report reads, per agent (episode e at index e - 1).
 struct Series {
@@ -39,8 +43,8 @@ struct ChangeStats {
   int runs = 0, failed = 0, never_on = 0, not_95 = 0, not_100 = 0;
   void add(const ChangeStats& other);
 };
-// Adds one run's change (an entry of summary.json's "changes") with that run's episodes.
-void add_change_stats(const nlohmann::json& change, const Series& series, ChangeStats& stats);
+// Adds one run's change (an entry of its summary's changes) with that run's episodes.
+void add_change_stats(const ChangeSummary& change, const Series& series, ChangeStats& stats);
 nlohmann::json change_stats_json(const ChangeStats& stats);
 
 }  // namespace tdswitch::app

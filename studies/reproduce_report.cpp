@@ -182,8 +182,9 @@ std::string territory_pretraining_section(const ReproducePlan& plan, json& repor
       "| seed | invader last-100 win ratio | invader vs pure-pursuit defender | defender vs straight-to-goal invader |\n"
       "|---|---|---|---|\n";
   for (const auto& j : plan.territory_runs.pretrain) {
-    const json s = read_json(j.run.out / "summary.json");
-    json row{{"seed", j.seed}, {"invader_final_win_ratio", s["agents"]["invader"]["final_success_ratio"]}};
+    const RunSummary summary = read_run_summary(j.run.out / "summary.json");
+    const json& s = summary.sections;  // "scripted_evaluation"
+    json row{{"seed", j.seed}, {"invader_final_win_ratio", agent_summary(summary, "invader").final_success_ratio}};
     inv.push_back(row["invader_final_win_ratio"].get<double>());
     std::string a = "-", b = "-";
     if (s.contains("scripted_evaluation")) {

@@ -31,7 +31,7 @@ struct PretrainTally {
 
 // One pretraining run: its JSON row, and its values in `tally` when it is one of the plan's seeds.
 json pretrain_row(const CrossEvaluationJob& j, bool in_plan, std::optional<int>& f95, PretrainTally& tally) {
-  const json s = read_json(j.run.out / "summary.json");
+  const json s = read_run_summary(j.run.out / "summary.json").sections;  // "checkpoints", "greedy_evaluation"
   json row{{"seed", j.seed}, {"curve", json::array()}};
   if (s.contains("checkpoints")) {
     for (const auto& c : s["checkpoints"]["list"]) {
@@ -74,9 +74,10 @@ struct TrainingTally {
   std::vector<std::string> order, variants;
   json runs = json::array();
   void add(const CrossEvaluationJob& j) {
-    const json s = read_json(j.run.out / "summary.json");
-    const double lf = s["team"]["learning_episodes"].get<double>() / s["team"]["episodes"].get<double>();
-    const double su = s["team"]["success_overall"].get<double>();
+    const RunSummary summary = read_run_summary(j.run.out / "summary.json");
+    const json& s = summary.sections;  // the switch training's "validation"
+    const double lf = static_cast<double>(summary.team.learning_episodes) / summary.team.episodes;
+    const double su = summary.team.success_overall;
     json entry{{"run", j.run.out.filename().string()}, {"group", j.group}, {"learning_fraction", lf}, {"success", su}};
     const std::string row = switch_row(j);
     std::vector<TrainingRow*> into{&rows[row]};
@@ -111,13 +112,13 @@ std::vector<ChangeStats> schedule_change_stats(const ReproducePlan& plan, const 
   std::vector<ChangeStats> stats;
   for (const auto& j : plan.hallway_runs.deploy) {
     if (j.schedule != schedule || j.group != "learned") continue;
-    const json s = read_json(j.run.out / "summary.json");
+    const RunSummary s = read_run_summary(j.run.out / "summary.json");
     const Series series = read_series(j.run.out / "episodes.csv");
     if (stats.empty()) {
-      stats.resize(s["changes"].size());
-      for (const auto& c : s["changes"]) changes.push_back({{"episode", c["episode"]}, {"environment", c["environment"]}});
+      stats.resize(s.changes.size());
+      for (const auto& c : s.changes) changes.push_back({{"episode", c.episode}, {"environment", c.environment}});
     }
-    for (std::size_t c = 0; c < stats.size() && c < s["changes"].size(); ++c) add_change_stats(s["changes"][c], series, stats[c]);
+    for (std::size_t c = 0; c < stats.size() && c < s.changes.size(); ++c) add_change_stats(s.changes[c], series, stats[c]);
   }
   return stats;
 }

@@ -14,12 +14,12 @@ TEST(Role, TheTextsAreThoseOnTheWire) {
   EXPECT_EQ(Role::controller("diana").to_string(), "controller/diana");
   EXPECT_EQ(Role::switch_unit("team").to_string(), "switch/team");
   EXPECT_EQ(Role::monitor().to_string(), "monitor");
-  EXPECT_EQ(Role::launch().to_string(), "launch");
+  EXPECT_EQ(Role::launcher().to_string(), "launcher");
 }
 
 TEST(Role, ParseGivesBackTheRoleOfEachText) {
   for (const Role& r : {Role::plant(), Role::controller("diana"), Role::switch_unit("team"), Role::monitor(),
-                        Role::launch()})
+                        Role::launcher()})
     EXPECT_EQ(Role::parse(r.to_string()), r) << r.to_string();
   const Role c = Role::parse("controller/iris");
   EXPECT_EQ(c.kind(), RoleKind::kController);

@@ -136,9 +136,13 @@ TEST(ReproduceChangeStats, ReactionAndRecoveryOfAHandMadeRun) {
   s.td_std = {{0.1, 0.3, 0.5, 0.9, 0.4, 0.2, 0.2, 0.2, 0.2, 0.2}};
   s.learning = {{0, 0, 0, 0, 1, 1, 1, 0, 0, 0}};
   s.success_ratio = {{1, 1, 1, 0.9, 0.9, 0.9, 0.9, 0.96, 1, 1}};
-  const json change{{"episode", 3},
-                    {"segment_end", 10},
-                    {"agents", {{"sharon", {{"first_failure", 4}, {"first_learning", 5}, {"recovered_episode", 8}}}}}};
+  ChangeSummary change;
+  change.episode = 3;
+  change.segment_end = 10;
+  AgentChangeSummary& sharon = change.agents["sharon"];
+  sharon.first_failure = 4;
+  sharon.first_learning = 5;
+  sharon.recovered_episode = 8;
   ChangeStats st;
   add_change_stats(change, s, st);
   EXPECT_EQ(st.runs, 1);
@@ -159,7 +163,10 @@ TEST(ReproduceChangeStats, AChangeSurvivedCountsNoReaction) {
   s.td_std = {{0.1, 0.1, 0.4, 0.1}};
   s.learning = {{0, 0, 0, 0}};
   s.success_ratio = {{1, 1, 1, 1}};
-  const json change{{"episode", 2}, {"segment_end", 4}, {"agents", {{"sharon", {{"first_failure", nullptr}, {"first_learning", nullptr}, {"recovered_episode", nullptr}}}}}};
+  ChangeSummary change;
+  change.episode = 2;
+  change.segment_end = 4;
+  change.agents["sharon"] = AgentChangeSummary{};  // no failure, no learning, never below 0.95
   ChangeStats st;
   add_change_stats(change, s, st);
   EXPECT_EQ(st.runs, 1);
