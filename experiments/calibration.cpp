@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "assembly/parameters.hpp"
 #include "assembly/components.hpp"
 #include "experiments/in_process_ports.hpp"
 #include "experiments/run_output.hpp"
@@ -56,7 +57,7 @@ void play(const GameSetup& setup, std::vector<controllers::LlpAgent>& agents, bo
 LlpCalibration calibrate_llp(const GameSetup& setup, const std::vector<controllers::LlpAgent>& agents,
                              const Config& config) {
   LlpCalibration c;
-  c.episodes = static_cast<int>(config.integer("switch.calibration_episodes"));
+  c.episodes = read_parameters(config).switch_.calibration_episodes;
   // Fresh agents with the LLP's weights and random streams of the calibration's own seed.
   auto copies = make_agents(setup, setup.game->agent_names(), kCalibrationSeed);
   for (size_t a = 0; a < copies.size(); ++a) {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "assembly/parameters.hpp"
 #include "assembly/cli.hpp"
 #include "assembly/components.hpp"
 #include "assembly/game_setup.hpp"
@@ -39,11 +40,11 @@ int ControllerApp::run(const ControllerNodeFactory& make_node) {
   const GameSetup setup = make_game_setup(config_.game(), config_, LearningPhase::kDeployment);
   require_agent(setup, served_.agent);
   if (served_.out.empty() && files_.policy_out.empty()) throw std::invalid_argument("give --out or --policy-out");
-  std::vector<controllers::LlpAgent> agents =
-      make_agents(setup, {served_.agent}, static_cast<std::uint64_t>(config_.integer("seed")));
+  const Parameters parameters = read_parameters(config_);
+  std::vector<controllers::LlpAgent> agents = make_agents(setup, {served_.agent}, parameters.experiment.seed);
   load_llp(agents, {served_.agent}, files_.llp, setup.llp_kind());
   controllers::LlpAgent& agent = agents[0];
-  const int episodes = static_cast<int>(config_.integer("deploy.episodes"));
+  const int episodes = parameters.episodes.deploy;
   const auto save = [&] {
     const std::filesystem::path path = policy_path(served_, files_);
     std::filesystem::create_directories(path.parent_path().empty() ? "." : path.parent_path());
@@ -74,7 +75,7 @@ int ControllerApp::run(const ControllerNodeFactory& make_node) {
                                .period = game_period(setup, config_),
                                .episodes = episodes,
                                .observation_size = setup.game->observation_size(),
-                               .deadline_qos = config_.flag("deploy.deadline_qos"),
+                               .deadline_qos = parameters.deploy.deadline_qos,
                                .resume_after = flags_.resume_from,
                                .on_reported = on_reported});
   const int code = learner.run(*node);

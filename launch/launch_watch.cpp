@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string_view>
 
+#include "assembly/parameters.hpp"
 #include "runtime/cpu_affinity.hpp"
 
 namespace fs = std::filesystem;
@@ -103,7 +104,7 @@ AttemptWatch::AttemptWatch(Deployment& d, WatchState& state, const std::vector<p
       tail_(d.out_dir / "episodes.csv", d.names.front(), std::max(0, resume_from)),
       last_poll_(std::chrono::steady_clock::now()) {
   if (!state_.progress)
-    state_.progress.emplace("deploy " + d.experiment, static_cast<int>(d.config.integer("deploy.episodes")), d.names,
+    state_.progress.emplace("deploy " + d.experiment, read_parameters(d.config).episodes.deploy, d.names,
                             d.quiet, std::max(0, resume_from));
   if (!d.trial_cpus.empty() && !state_.placement_decided) trial_.emplace(std::stoi(d.cpus), d.trial_cpus, nodes);
 }

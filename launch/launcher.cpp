@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "launch/launcher.hpp"
+#include "assembly/parameters.hpp"
 #include "facl/policy_file.hpp"
 
 #include "assembly/cli.hpp"
@@ -186,7 +187,7 @@ void join_domain(const Deployment& d) {
 }
 
 void check_given_policies(const GameSetup& setup, const Deployment& d) {
-  const auto seed = static_cast<std::uint64_t>(d.config.integer("seed"));
+  const std::uint64_t seed = read_parameters(d.config).experiment.seed;
   if (!d.llp.empty()) {
     auto agents = make_agents(setup, d.names, seed);
     load_llp(agents, d.names, d.llp, setup.llp_kind());
@@ -274,14 +275,14 @@ void train_unless_done(const Deployment& d, const RunRequest& sub, const char* w
 void train_prerequisites(Deployment& d) {
   if (d.llp.empty()) {
     RunRequest sub = prerequisite(d, "pretrain");
-    sub.config.set("pretrain.episodes", std::to_string(d.config.integer("auto.pretrain_episodes")), "auto");
+    sub.config.set("pretrain.episodes", std::to_string(read_parameters(d.config).experiment.auto_pretrain_episodes), "auto");
     train_unless_done(d, sub, "no --llp given: pretraining one");
     d.llp = (sub.out / "policies" / "llp.tdp").string();
   }
   if (d.mode == "learned" && d.hlp.empty()) {
     RunRequest sub = prerequisite(d, "switch-train");
     sub.llp = d.llp;
-    sub.config.set("switch_train.episodes", std::to_string(d.config.integer("auto.switch_train_episodes")), "auto");
+    sub.config.set("switch_train.episodes", std::to_string(read_parameters(d.config).experiment.auto_switch_train_episodes), "auto");
     sub.config.set("env.schedule", "default", "auto");
     train_unless_done(d, sub, "no --hlp given: training one");
     d.hlp = (sub.out / "policies" / "hlp.tdp").string();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "assembly/parameters.hpp"
 #include "assembly/components.hpp"
 #include "switch/baseline_switches.hpp"
 
@@ -41,12 +42,12 @@ SwitchPolicyFor make_switch_policy(const Config& config, const GameSetup& setup,
   const std::string& mode = config.choice("switch.mode");
   if (mode == "learned") {
     if (hlp.empty()) throw std::invalid_argument("switch.mode=learned needs --hlp");
-    auto hlps = load_hlp(hlp, {unit}, out.params, static_cast<std::uint64_t>(config.integer("seed")), false,
+    auto hlps = load_hlp(hlp, {unit}, out.params, read_parameters(config).experiment.seed, false,
                          setup.hlp_kind());
     out.learned = hlps[0].get();
     out.policy = std::move(hlps[0]);
   } else if (mode == "threshold") {
-    out.policy = std::make_unique<learning_switch::ThresholdSwitch>(config.real("switch.threshold"), out.params);
+    out.policy = std::make_unique<learning_switch::ThresholdSwitch>(read_parameters(config).experiment.switch_.threshold, out.params);
   } else if (mode == "on" || mode == "off") {
     out.policy = std::make_unique<learning_switch::FixedSwitch>(mode == "on", out.params);
   } else {  // the detectors and the oracle need the LLP's calibration or the schedule

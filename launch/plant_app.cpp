@@ -6,6 +6,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "assembly/parameters.hpp"
 #include "assembly/cli.hpp"
 #include "assembly/components.hpp"
 #include "assembly/game_setup.hpp"
@@ -53,7 +54,8 @@ int PlantApp::run(const PlantPeersFactory& make_peers) {
   }
   const GameSetup setup = make_game_setup(config_.game(), config_);
   const double period_s = config_.real(setup.name + ".dt");
-  if (node_.resume_from >= 0 && node_.resume_from >= config_.integer("deploy.episodes"))
+  const Parameters parameters = read_parameters(config_);
+  if (node_.resume_from >= 0 && node_.resume_from >= parameters.episodes.deploy)
     return finish_without_peers(request, period_s);
   const auto& names = setup.game->agent_names();
   const auto peers = make_peers({.link = {.run = node_.run,
@@ -66,8 +68,8 @@ int PlantApp::run(const PlantPeersFactory& make_peers) {
                                           .observation_size = setup.game->observation_size(),
                                           .action_min = setup.llp.action_min,
                                           .action_max = setup.llp.action_max,
-                                          .deadline_qos = config_.flag("deploy.deadline_qos"),
-                                          .listener_delivery = config_.choice("deploy.plant_delivery") == "listener"}});
+                                          .deadline_qos = parameters.deploy.deadline_qos,
+                                          .listener_delivery = parameters.deploy.plant_delivery == "listener"}});
   return play(request, *peers, period_s);
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "assembly/parameters.hpp"
 #include "assembly/components.hpp"
 #include "assembly/game_setup.hpp"
 #include "experiments/run_output.hpp"
@@ -41,10 +42,11 @@ int SwitchApp::run(const SwitchNodeFactory& make_node) {
   const GameSetup setup = make_game_setup(config_.game(), config_);
   const auto& names = setup.game->agent_names();
   require_switch_unit(config_, names, served_.agent);
-  const int episodes = static_cast<int>(config_.integer("deploy.episodes"));
+  const Parameters parameters = read_parameters(config_);
+  const int episodes = parameters.episodes.deploy;
   SwitchPolicyFor policy = make_switch_policy(config_, setup, served_.agent, hlp_);
   const auto schedule = make_schedule(setup, config_, setup.deploy_schedule, episodes,
-                                      static_cast<int>(config_.integer("env.change_every")));
+                                      parameters.experiment.env_change_every);
   const auto save_policy = [&] {
     if (policy.learned == nullptr || served_.out.empty()) return;  // only a learned switch has a policy file
     const std::filesystem::path dir = std::filesystem::path(served_.out) / "policies";

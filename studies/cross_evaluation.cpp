@@ -1,5 +1,7 @@
 #include "studies/cross_evaluation.hpp"
 
+#include "assembly/parameters.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -361,10 +363,11 @@ std::string learned_group(const std::string& variant) { return variant.empty() ?
 
 // Switch training plays its candidates and their validations too.
 double switch_train_weight(const Config& c) {
-  const double every = static_cast<double>(c.integer("switch_train.validate_every"));
-  const double validation = every > 0 ? c.integer("switch_train.validation_episodes") / every : 0.0;
-  return static_cast<double>(c.integer("switch_train.episodes")) * c.integer("switch_train.candidates") *
-         (1.0 + validation);
+  const Parameters p = read_parameters(c);
+  const auto& validation_settings = p.experiment.switch_train.validation;
+  const double every = static_cast<double>(validation_settings.every);
+  const double validation = every > 0 ? validation_settings.episodes / every : 0.0;
+  return static_cast<double>(p.episodes.switch_train) * p.experiment.switch_train.candidates * (1.0 + validation);
 }
 
 // One switch training over `llps` (one LLP, or the multi-LLP switch's); `variant` null: the default.
@@ -388,7 +391,7 @@ std::vector<Job> plan_pretraining(const CrossEvaluationRequest& r) {
   std::vector<Job> pretrain;
   for (auto p : llps) {
     Job j = base_job(r, r.config, "pretrain", p, r.out / "pretrain" / fmt::format("seed{}", p));
-    j.weight = static_cast<double>(j.run.config.integer("pretrain.episodes"));
+    j.weight = static_cast<double>(read_parameters(j.run.config).episodes.pretrain);
     pretrain.push_back(std::move(j));
   }
   return pretrain;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "assembly/parameters.hpp"
 #include "assembly/embedded_configs.hpp"
 #include "experiments/run_output.hpp"
 #include "studies/reproduce_metrics.hpp"
@@ -131,7 +132,7 @@ nlohmann::json quick_sets_json(bool quick) {
 
 CrossEvaluationJob matched_oracle_job(const CrossEvaluationJob& learned, const fs::path& out) {
   const double fraction = territory_metrics(learned.run.out)["learning_fraction"].get<double>();
-  const auto period = learned.run.config.integer("switch_train.change_every");
+  const auto period = read_parameters(learned.run.config).experiment.switch_train.change_every;
   const auto span = static_cast<std::int64_t>(std::lround(static_cast<double>(period) * fraction));
   CrossEvaluationJob k = learned;
   k.run.out = out;

@@ -9,6 +9,7 @@
 #include <map>
 #include <thread>
 
+#include "assembly/parameters.hpp"
 #include "assembly/source_commit.hpp"
 #include "studies/reproduce_format.hpp"
 #include "studies/reproduce_metrics.hpp"
@@ -207,7 +208,7 @@ std::string territory_pretraining_section(const ReproducePlan& plan, json& repor
 }
 
 std::string territory_fig7_section(const ReproducePlan& plan, json& report) {
-  const auto period = plan.territory.config.integer("switch_train.change_every");
+  const auto period = read_parameters(plan.territory.config).experiment.switch_train.change_every;
   const std::string input = plan.territory.config.choice("switch.input");
   const std::string reward = plan.territory.config.choice("switch.reward");
   const bool sees_outcome = input == "outcome" || input == "outcome-span" || reward == "outcome";
