@@ -363,9 +363,6 @@ void describe_training(V& v, Parameters& x) {
          "validation score = success - this x fraction of episodes with learning on (+ the reaction term)");
   v.real("switch_train.validation_reaction_weight", val.reaction_weight, {.def = 0.1, .lo = 0, .hi = 1e6},
          "validation score + this x the share of screened breaking changes reacted to within 20 episodes");
-  v.real("switch_train.validation_shortfall_weight", val.shortfall_weight, {.def = 0, .lo = 0, .hi = 1e6},
-         "validation score - this x the mean over the validation segments of how far the switch's tail "
-         "(success of the last 100 episodes) falls below the better of `off`'s and `on`'s on the same schedule");
 }
 
 // Deployment, and the budgets of prerequisites a run trains on the way.

@@ -25,7 +25,6 @@ struct ValidationSettings {
   bool screen = false;  // changes screened against the LLP
   int screen_episodes = 0;
   double learning_cost = 0, reaction_weight = 0;  // score = success - cost x learning + weight x reaction
-  double shortfall_weight = 0;  // ... - weight x the mean segment shortfall against `off` and `on`
 };
 
 struct ExperimentSettings {

@@ -79,4 +79,12 @@ LlpCalibration calibrate_llp(const GameSetup& setup, const std::vector<controlle
   return c;
 }
 
+nlohmann::json calibration_json(const LlpCalibration& cal) {
+  nlohmann::json j{{"episodes", cal.episodes}, {"median_td_std", cal.median_td_std}, {"greedy_success", cal.greedy_success}};
+  for (const auto& [mode, t] : {std::pair{"off", &cal.off}, std::pair{"on", &cal.on}})
+    j["td_scale_" + std::string(mode)] = {{"mean_median", t->mean_median}, {"mean_spread", t->mean_spread},
+                                          {"std_median", t->std_median}, {"std_spread", t->std_spread}};
+  return j;
+}
+
 }  // namespace tdswitch::app

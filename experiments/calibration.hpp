@@ -11,6 +11,8 @@
 // calibration of the LLP it actually runs with.
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "assembly/config.hpp"
 #include "assembly/game_setup.hpp"
 #include "controllers/llp_agent.hpp"
@@ -29,5 +31,8 @@ struct LlpCalibration {
 // Throws RunError when the median TD std is 0 (nothing to scale by).
 LlpCalibration calibrate_llp(const GameSetup& setup, const std::vector<controllers::LlpAgent>& agents,
                              const Config& config);
+
+// The calibration as summary.json's "calibration" section shows it.
+nlohmann::json calibration_json(const LlpCalibration& cal);
 
 }  // namespace tdswitch::app

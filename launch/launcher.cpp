@@ -44,6 +44,7 @@
 #include "assembly/game_setup.hpp"
 #include "experiments/checkpoints.hpp"
 #include "experiments/experiments.hpp"
+#include "experiments/prerequisites.hpp"
 #include "experiments/run_output.hpp"
 #include "messages/role.hpp"
 #include "launch/launch_plan.hpp"
@@ -255,38 +256,12 @@ int common_checkpoint(const Deployment& d) {
 
 // ---- The prerequisites, in-process, as `tdswitch run X-deploy` makes them.
 
-RunRequest prerequisite(const Deployment& d, const std::string& phase) {
-  RunRequest sub;
-  sub.experiment = d.game + "-" + phase;
-  sub.out = d.out_dir / phase;
-  sub.config = d.config;
-  sub.quiet = d.quiet;
-  sub.checkpoint_role.clear();
-  return sub;
-}
-
-// A resumed launch reuses a prerequisite that finished: its summary.json is written last.
-void train_unless_done(const Deployment& d, const RunRequest& sub, const char* what) {
-  if (d.resuming && fs::exists(sub.out / "summary.json")) return;
-  if (!d.quiet) std::fprintf(stderr, "%s in %s\n", what, sub.out.c_str());
-  run_experiment(sub);
-}
-
 void train_prerequisites(Deployment& d) {
-  if (d.llp.empty()) {
-    RunRequest sub = prerequisite(d, "pretrain");
-    sub.config.set("pretrain.episodes", std::to_string(read_parameters(d.config).experiment.auto_pretrain_episodes), "auto");
-    train_unless_done(d, sub, "no --llp given: pretraining one");
-    d.llp = (sub.out / "policies" / "llp.tdp").string();
-  }
-  if (d.mode == "learned" && d.hlp.empty()) {
-    RunRequest sub = prerequisite(d, "switch-train");
-    sub.llp = d.llp;
-    sub.config.set("switch_train.episodes", std::to_string(read_parameters(d.config).experiment.auto_switch_train_episodes), "auto");
-    sub.config.set("env.schedule", "default", "auto");
-    train_unless_done(d, sub, "no --hlp given: training one");
-    d.hlp = (sub.out / "policies" / "hlp.tdp").string();
-  }
+  if (d.llp.empty())
+    d.llp = train_prerequisite({Prerequisite::kPretrain, d.config, d.out_dir, std::nullopt, d.resuming, d.quiet}).string();
+  if (d.mode == "learned" && d.hlp.empty())
+    d.hlp = train_prerequisite({Prerequisite::kSwitchTrain, d.config, d.out_dir, fs::path(d.llp), d.resuming, d.quiet})
+                .string();
   d.llp = fs::absolute(d.llp).string();
   if (!d.hlp.empty()) d.hlp = fs::absolute(d.hlp).string();
 }

@@ -110,7 +110,6 @@ TEST(Parameters, ReadFillsEachFieldFromItsOwnKey) {
       {"switch.calibration_a", e.switch_.calibration.a}, {"switch.calibration_d", e.switch_.calibration.d},
       {"switch_train.validation_learning_cost", val.learning_cost},
       {"switch_train.validation_reaction_weight", val.reaction_weight},
-      {"switch_train.validation_shortfall_weight", val.shortfall_weight},
   };
   const std::vector<std::pair<std::string, std::int64_t>> integers = {
       {"seed", static_cast<std::int64_t>(e.seed)}, {"hallway.mfs", p.hallway.mfs},
