@@ -80,6 +80,8 @@ tdswitch_cli_test(bad_input 120)
 tdswitch_cli_test(output_rules 120)
 tdswitch_cli_test(resume 120)
 tdswitch_cli_test(determinism 300)
+# Three small runs' episodes.csv against pinned sha256 (docs/testing.md, Golden values).
+tdswitch_cli_test(golden 120)
 tdswitch_cli_test(learning 300)
 tdswitch_cli_test(switch_modes 300)
 tdswitch_cli_test(switch_reaction 300)
@@ -298,10 +300,41 @@ if(TARGET fuzzylite::fuzzylite)
   target_link_libraries(fll_check PRIVATE tdswitch_fll_export fuzzylite::fuzzylite)
 endif()
 tdswitch_cli_test(fll_export 120)
+# fuzzylite's own evaluation of the exported FLL: a test of its own, skipped (77) without fll_check.
+add_test(NAME cli.fll_export_fuzzylite COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/fll_export_test.sh fuzzylite)
+set_tests_properties(cli.fll_export_fuzzylite PROPERTIES LABELS cli TIMEOUT 120 SKIP_RETURN_CODE 77
+                     ENVIRONMENT "TDSWITCH=$<TARGET_FILE:tdswitch>")
 if(TARGET fll_check)
-  set_property(TEST cli.fll_export APPEND PROPERTY ENVIRONMENT "FLL_CHECK=$<TARGET_FILE:fll_check>")
+  set_property(TEST cli.fll_export_fuzzylite APPEND PROPERTY ENVIRONMENT "FLL_CHECK=$<TARGET_FILE:fll_check>")
 endif()
 
 # `tdswitch` links no DDS (the floors assembly, experiments, studies stand on the domain only).
 add_test(NAME layout.no_dds_link COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layout/no_dds_link.sh $<TARGET_FILE:tdswitch>)
 set_tests_properties(layout.no_dds_link PROPERTIES LABELS unit TIMEOUT 60)
+
+# Tests this configuration does not build (inside the `if(TARGET ...)` blocks above: no DDS, no
+# fuzzylite) are registered all the same, as NAME.not_built exiting 77, which ctest counts as a skip
+# naming the source: a smaller build shows as skips, not as a shorter suite.
+function(tdswitch_not_built_test name label what)
+  add_test(NAME ${name}.not_built COMMAND sh -c "echo 'not built in this configuration: ${what}'; exit 77")
+  set_tests_properties(${name}.not_built PROPERTIES LABELS ${label} SKIP_RETURN_CODE 77 TIMEOUT 10)
+endfunction()
+file(GLOB test_sources RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS */*_test.cpp)
+foreach(source ${test_sources})
+  get_filename_component(name ${source} NAME_WE)
+  get_filename_component(folder ${source} DIRECTORY)
+  if(NOT TARGET ${name} AND NOT TARGET ${folder}_${name})  # runtime/x_test.cpp builds runtime_x_test
+    set(label unit)
+    if(folder MATCHES "^(runtime|deploy|monitor)$")
+      set(label dds)
+    endif()
+    tdswitch_not_built_test(${name} ${label} "tests/${source} (TDSWITCH_WITH_DDS=${TDSWITCH_WITH_DDS}, TDSWITCH_WITH_FUZZYLITE=${TDSWITCH_WITH_FUZZYLITE})")
+  endif()
+endforeach()
+if(NOT TARGET tdswitch_runtime)
+  file(GLOB deploy_scripts RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/deploy CONFIGURE_DEPENDS deploy/*_test.sh)
+  foreach(script ${deploy_scripts})
+    string(REGEX REPLACE "_test\\.sh$" "" name ${script})
+    tdswitch_not_built_test(deploy.${name} dds "tests/deploy/${script} (no DDS runtime: TDSWITCH_WITH_DDS=${TDSWITCH_WITH_DDS})")
+  endforeach()
+endif()

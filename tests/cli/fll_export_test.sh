@@ -1,7 +1,15 @@
 #!/usr/bin/env bash
-# `tdswitch export --fll`: a policy file from a short real run exports every entry as FLL that
-# fuzzylite evaluates like our inference (fll_check, when built with fuzzylite); bad input is
-# refused with exit code 2 and one line on stderr that names the problem.
+# `tdswitch export --fll`: a policy file from a short real run exports every entry as FLL of the
+# expected shape; bad input is refused with exit code 2 and one line on stderr that names the
+# problem. With the argument `fuzzylite` (cli.fll_export_fuzzylite): fuzzylite evaluates every
+# exported entry like our inference (fll_check); without fll_check (built without fuzzylite) that
+# test exits 77, a skip, never a pass.
+mode=${1:-export}
+case "$mode" in export|fuzzylite) ;; *) echo "usage: fll_export_test.sh [fuzzylite]" >&2; exit 2 ;; esac
+if [ "$mode" = fuzzylite ] && [ -z "${FLL_CHECK:-}" ]; then
+  echo "SKIP: fll_check not built (TDSWITCH_WITH_FUZZYLITE=OFF or libfuzzylite-dev missing): FLL not evaluated by fuzzylite"
+  exit 77
+fi
 source "$(dirname "$0")/common.sh"
 
 expect_refusal() {  # expect_refusal "what" "fragment" cmd...
@@ -38,12 +46,17 @@ for entry in $ENTRIES; do
   # Trained weights, not the initial zeros.
   grep -q '^  term: r[0-9]* Constant -\?[1-9]' "$fll" || grep -q '^  term: r[0-9]* Constant -\?0\.[0-9]*[1-9]' "$fll" ||
     fail "$entry: every consequent is 0"
-  if [ -n "${FLL_CHECK:-}" ]; then
+  if [ "$mode" = fuzzylite ]; then
     run_t 60 "$FLL_CHECK" "$POLICY" "$entry" "$fll" || fail "$entry: fuzzylite disagrees with our inference"
+    echo "ok: $entry, fuzzylite agrees"
+  else
+    echo "ok: $entry"
   fi
-  echo "ok: $entry"
 done
-[ -n "${FLL_CHECK:-}" ] || echo "note: built without fuzzylite (TDSWITCH_WITH_FUZZYLITE=OFF): FLL not evaluated"
+if [ "$mode" = fuzzylite ]; then
+  echo "fuzzylite evaluates every exported entry like our inference"
+  exit 0
+fi
 
 expect_refusal "missing policy file" "cannot open policy file $WORK/none.tdp" "$TDSWITCH" export --fll "$WORK/none.tdp"
 head -c 300 /dev/urandom >"$WORK/junk.tdp"

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -82,6 +84,29 @@ TEST(ZigguratNormal, DeterministicPerSeed) {
     differs = differs || x != z(c);
   }
   EXPECT_TRUE(differs);
+}
+
+// Golden values (docs/testing.md, "Golden values"): the first draws from Rng(5), bit for bit, and an
+// FNV-1a of the bits of its first 10,000 (about 1 % of which take the slow path, wedges and tail),
+// so that a change to the layers, the wedge test or the tail shows here rather than as
+// every seeded result shifting. Today's outputs on x86-64 (glibc's exp and log build the table).
+TEST(ZigguratNormal, FirstDrawsKnownValues) {
+  const ZigguratNormal& z = standard_normal();
+  Rng rng(5);
+  EXPECT_EQ(z(rng), 0x1.9e4b4fdb189a6p-2);
+  EXPECT_EQ(z(rng), -0x1.a0360d04f74a1p+0);
+  EXPECT_EQ(z(rng), -0x1.def6562a4de59p-1);
+  EXPECT_EQ(z(rng), 0x1.21a9b9aa5653cp-2);
+  EXPECT_EQ(z(rng), -0x1.dbf4cfc6c5e4cp-2);
+  Rng again(5);
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (int i = 0; i < 10'000; ++i) {
+    const double x = z(again);
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &x, sizeof bits);
+    for (int k = 0; k < 8; ++k) hash = (hash ^ ((bits >> (8 * k)) & 0xff)) * 0x100000001b3ULL;
+  }
+  EXPECT_EQ(hash, 0xe2eddd180a4542d2ULL);
 }
 
 // "one 64-bit draw of the generator per attempt (99% of draws need exactly one)"

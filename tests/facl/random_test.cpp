@@ -32,5 +32,22 @@ TEST(Random, MakeRngReproducesTheSameSequence) {
 // splitmix64 finaliser of 0 (the first output of splitmix64 seeded with 0), a published constant.
 TEST(Random, Mix64KnownValue) { EXPECT_EQ(mix64(0), 0xe220a8397b1dcdafULL); }
 
+// Golden values: every seeded result of the project goes through stream_seed and mt19937_64, so a
+// change to either (the FNV-1a of the name, the mixing, the generator) shifts every run silently.
+// These are today's outputs; change them only with a change of seeding that is meant (and then the
+// golden run of cli.golden changes too: docs/testing.md, "Golden values").
+TEST(Random, StreamSeedKnownValues) {
+  EXPECT_EQ(stream_seed(1, "diana"), 0xdfe6212de5240a8aULL);
+  EXPECT_EQ(stream_seed(42, "switch/diana"), 0x1bf734082f633303ULL);
+  EXPECT_EQ(stream_seed(0, ""), 0x21fa69a58f3d62f5ULL);
+}
+
+TEST(Random, MakeRngFirstOutputsKnownValues) {
+  Rng rng = make_rng(42, "switch/diana");
+  EXPECT_EQ(rng(), 0x653060a192c687f0ULL);
+  EXPECT_EQ(rng(), 0x6b964e80efcdf978ULL);
+  EXPECT_EQ(rng(), 0x6cd752a59aa9315eULL);
+}
+
 }  // namespace
 }  // namespace tdswitch::facl

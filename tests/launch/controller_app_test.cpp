@@ -1,7 +1,8 @@
 // launch/controller_app (with launch/node_app's sequence) against a fake node: a completed run
-// saves the policy and says "complete"; a stopped one says "interrupted", keeps its last checkpoint
-// and exits 130; a failed one writes the error and rethrows; a resumed one starts from the
-// checkpoint the launcher chose; one resumed after the last episode makes no node.
+// saves the last episode's weights and says "complete"; a stopped one says "interrupted", keeps
+// its last episode's weights in a checkpoint and exits 130; a failed one writes the error and
+// rethrows; a resumed one starts from the checkpoint the launcher chose; one resumed after the
+// last episode makes no node.
 #include "launch/controller_app.hpp"
 
 #include <filesystem>
@@ -14,6 +15,7 @@
 
 #include "assembly/cli.hpp"
 #include "deploy/drop_counters.hpp"
+#include "facl/checkpoint.hpp"
 
 namespace tdswitch::app {
 namespace {
@@ -91,13 +93,34 @@ struct ControllerAppTest : ::testing::Test {
                       kEpisodes);
     return c.load(e);
   }
+  // The actor weights the saved policy file holds for the served agent.
+  Eigen::VectorXd saved_actor() const {
+    return facl::read_policy_file(policy()).entry(served.agent + "/actor", policy().string()).params;
+  }
+  // The actor weights of episode e's checkpoint, loaded into a fresh agent as a resume would.
+  Eigen::VectorXd checkpointed_actor(int e) const {
+    const GameSetup setup = make_game_setup(config.game(), config, LearningPhase::kDeployment);
+    auto agents = make_agents(setup, {served.agent}, 1);
+    const std::string bytes = checkpoint(e);
+    facl::StateReader in(bytes, "checkpoint " + std::to_string(e));
+    agents[0].load_state(in);
+    return agents[0].policy().actor();
+  }
 };
+
+// Every weight equal to the mark of episode e (see mark()).
+void expect_marked(const Eigen::VectorXd& actor, int e) {
+  ASSERT_GT(actor.size(), 0);
+  EXPECT_DOUBLE_EQ(actor.minCoeff(), e / 100.0);
+  EXPECT_DOUBLE_EQ(actor.maxCoeff(), e / 100.0);
+}
 
 TEST_F(ControllerAppTest, ACompletedRunSavesThePolicyAndSaysComplete) {
   Made made;
   EXPECT_EQ(run(kEpisodes, End::kComplete, made), kExitOk);
   EXPECT_EQ(made.resume_after, -1);
-  EXPECT_TRUE(fs::exists(policy()));
+  ASSERT_TRUE(fs::exists(policy()));
+  expect_marked(saved_actor(), kEpisodes);  // the last episode's weights, not the LLP file's
   EXPECT_EQ(summary()["status"], "complete");
   EXPECT_EQ(summary()["role"], "controller/" + served.agent);
   EXPECT_EQ(summary()["dropped"]["stale"], 3);
@@ -109,7 +132,7 @@ TEST_F(ControllerAppTest, AStoppedNodeSaysInterruptedKeepsItsLastEpisodeAndExits
   EXPECT_EQ(run(3, End::kStopped, made), kExitSignal);
   EXPECT_EQ(summary()["status"], "interrupted");
   EXPECT_FALSE(fs::exists(policy()));
-  EXPECT_NO_THROW(checkpoint(3));
+  expect_marked(checkpointed_actor(3), 3);
 }
 
 TEST_F(ControllerAppTest, AFailedNodeWritesTheErrorAndRethrows) {

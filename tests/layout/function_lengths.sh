@@ -9,7 +9,15 @@ max=${2:-80}
 cd "$root"
 ctags=$(command -v ctags-universal || command -v ctags) || { echo "function_lengths: universal-ctags is not installed" >&2; exit 2; }
 mapfile -t files < <(git ls-files '*.cpp' '*.hpp' | grep -vE '^(tests|bench|tools)/')
-long=$("$ctags" --languages=C++ --kinds-C++=f --fields=+ne -o - "${files[@]}" |
+tags=$("$ctags" --languages=C++ --kinds-C++=f --fields=+ne -o - "${files[@]}")
+# A definition without end: (a declaration-like entry) is not measured; but a ctags that emits no
+# end: at all would make every function pass, so that fails.
+measured=$(printf '%s\n' "$tags" | awk -F'\t' '{ for (i = 4; i <= NF; i++) if ($i ~ /^end:/) { n++; break } } END { print n + 0 }')
+if [ "$measured" -eq 0 ]; then
+  echo "function_lengths: ctags gave no function an end: line ($(printf '%s\n' "$tags" | grep -c . || true) entries): nothing measured" >&2
+  exit 1
+fi
+long=$(printf '%s\n' "$tags" |
   awk -F'\t' -v max="$max" '{
     start = ""; end = ""
     for (i = 4; i <= NF; i++) { if ($i ~ /^line:/) start = substr($i, 6); if ($i ~ /^end:/) end = substr($i, 5) }
@@ -20,4 +28,4 @@ if [ -n "$long" ]; then
   echo "function_lengths: $(echo "$long" | wc -l) function(s) over $max lines"
   exit 1
 fi
-echo "function_lengths: no production function over $max lines (${#files[@]} files)"
+echo "function_lengths: no production function over $max lines ($measured functions measured in ${#files[@]} files)"
