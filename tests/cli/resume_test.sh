@@ -10,23 +10,43 @@ RANDOM=$seed
 
 # kill_and_resume NAME DELAY_MS ARGS...: a twin, then the same run killed with -9 after DELAY_MS
 # and resumed (again, until it completes: a kill may come before the first episode's checkpoint).
+# The kill must interrupt the run (run.json not complete, episodes.csv shorter than the twin's): a
+# finished run resumes as "nothing to do" and would compare equal. When the run ended first, it is
+# tried again with half the delay (not under 5 ms), up to 6 times; when it was killed before it
+# wrote run.json, with twice the delay. The test fails if no kill interrupts it.
 kill_and_resume() {
   local name=$1 delay=$2; shift 2
   run_t 120 "$TDSWITCH" run "$@" --out "$WORK/$name-twin" --quiet
-  "$TDSWITCH" run "$@" --out "$WORK/$name" --quiet --checkpoint-seconds 0.05 &
-  local pid=$!
-  sleep "$(awk -v ms="$delay" 'BEGIN { printf "%.3f", ms / 1000 }')"
-  kill -9 "$pid" 2>/dev/null || true
-  wait "$pid" 2>/dev/null || true
-  local rows_at_kill
-  rows_at_kill=$(wc -l < "$WORK/$name/episodes.csv" 2>/dev/null || echo 0)
+  local full rows_at_kill="" attempt pid
+  full=$(wc -l < "$WORK/$name-twin/episodes.csv")
+  for attempt in 1 2 3 4 5 6; do
+    rm -rf "$WORK/$name"
+    "$TDSWITCH" run "$@" --out "$WORK/$name" --quiet --checkpoint-seconds 0.05 &  # not under timeout: its pid is tdswitch's
+    pid=$!
+    sleep "$(awk -v ms="$delay" 'BEGIN { printf "%.3f", ms / 1000 }')"
+    kill -9 "$pid" 2>/dev/null || true
+    wait "$pid" 2>/dev/null || true
+    if [ ! -f "$WORK/$name/run.json" ]; then
+      echo "attempt $attempt: killed after $delay ms, before the run wrote run.json; again with twice the delay"
+      delay=$(( delay * 2 ))
+      continue
+    fi
+    rows_at_kill=$(wc -l < "$WORK/$name/episodes.csv" 2>/dev/null || echo 0)
+    if ! grep -q '"status": "complete"' "$WORK/$name/run.json" && [ "$rows_at_kill" -lt "$full" ]; then
+      break
+    fi
+    echo "attempt $attempt: the kill after $delay ms did not interrupt the run ($rows_at_kill of $full rows); again with half the delay"
+    rows_at_kill=""
+    delay=$(( delay / 2 > 5 ? delay / 2 : 5 ))
+  done
+  [ -n "$rows_at_kill" ] || fail "$name: no kill -9 interrupted the run in 6 attempts"
   run_t 120 "$TDSWITCH" run "$@" --resume "$WORK/$name" --quiet 2> "$WORK/$name.err" || { cat "$WORK/$name.err" >&2; fail "$name: --resume failed"; }
   cmp "$WORK/$name-twin/episodes.csv" "$WORK/$name/episodes.csv" || fail "$name: episodes.csv differs from the twin's"
   for f in "$WORK/$name-twin"/policies/*.tdp; do
     cmp "$f" "$WORK/$name/policies/$(basename "$f")" || fail "$name: policies/$(basename "$f") differs from the twin's"
   done
   grep -q '"status": "complete"' "$WORK/$name/run.json" || fail "$name: run.json does not say complete"
-  echo "ok: $name killed -9 after $delay ms ($rows_at_kill rows), resumed: byte-identical to its twin ($(tail -n 1 "$WORK/$name.err"))"
+  echo "ok: $name killed -9 after $delay ms ($rows_at_kill of $full rows, attempt $attempt), resumed: byte-identical to its twin ($(tail -n 1 "$WORK/$name.err"))"
 }
 
 kill_and_resume pretrain $(( 100 + RANDOM % 700 )) hallway-pretrain --episodes 3000 --seed 4
