@@ -160,6 +160,7 @@ if(TARGET tdswitch_runtime)
   tdswitch_runtime_test(runtime/cpu_affinity_test.cpp)
   tdswitch_runtime_test(runtime/timing_series_test.cpp)
   tdswitch_runtime_test(runtime/fixed_rate_loop_test.cpp TIMING)
+  target_link_libraries(runtime_fixed_rate_loop_test PRIVATE nlohmann_json::nlohmann_json)  # cyclictest's JSON
 
   # The driver's DDS ports against a fake peer in the same process (label dds).
   add_executable(dds_ports_test deploy/dds_ports_test.cpp)

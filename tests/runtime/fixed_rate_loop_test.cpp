@@ -1,12 +1,16 @@
-// The fixed-rate loop: the average period over 2 s, an overrun skips (and counts) the periods it
-// overran instead of catching up in a burst, statistics are ordered, stop/validation/timer slack.
-// The average period is judged against the machine in the same run (issue 23): cyclictest runs on
-// the loop's CPU at its period meanwhile, and its worst wake-up widens the tolerance by what one such
-// wake-up at the first or last tick can shift an average over the run.
+// The fixed-rate loop: the average period over 2 s, its wake-up lateness, an overrun skips (and
+// counts) the periods it overran instead of catching up in a burst, statistics are ordered,
+// stop/validation/timer slack. Both are judged against the machine in the same run (issue 23):
+// cyclictest runs on the loop's CPU at its period meanwhile. Its worst wake-up widens the average's
+// tolerance by what one such wake-up at the first or last tick can shift an average over the run.
+// The average alone cannot see a loop that always wakes late (absolute deadlines keep the period),
+// so the loop's lateness is bounded by cyclictest's wake-up latency, which measures the same thing
+// (an absolute clock_nanosleep on the same CPU): see kLatenessMedianOverMachineUs.
 #include "runtime/fixed_rate_loop.hpp"
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -16,12 +20,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -52,7 +55,7 @@ class MachineBaseline {
       dup2(out, 1);
       dup2(out, 2);
       execlp("cyclictest", "cyclictest", "-q", "--default-system", "-a", a.c_str(), "-i", i.c_str(), "-D", "60",
-             json.c_str(), static_cast<char*>(nullptr));
+             "-h", "100000", json.c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
     std::this_thread::sleep_for(std::chrono::seconds(1));  // its first wake-ups before the loop's
@@ -65,24 +68,45 @@ class MachineBaseline {
     if (!dir_.empty()) std::filesystem::remove_all(dir_);
     sched_setaffinity(0, sizeof before_, &before_);
   }
-  // Its worst wake-up latency in ns, or -1 when cyclictest is missing or failed.
-  std::int64_t stop_max_ns() {
-    if (pid_ <= 0) return -1;
+  // Its wake-up latencies (ns): max_ns -1 when cyclictest is missing or failed.
+  struct Latency {
+    std::int64_t median_ns = -1, p99_ns = -1, max_ns = -1;
+  };
+  Latency stop() {
+    Latency l;
+    if (pid_ <= 0) return l;
     // cyclictest takes SIGINT (and writes its JSON) only once set up: give it 3 s.
     std::this_thread::sleep_until(started_ + std::chrono::milliseconds(3500));
     kill(pid_, SIGINT);
     int status = 0;
     for (int i = 0; i < 100 && waitpid(pid_, &status, WNOHANG) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    if (kill(pid_, 0) == 0) return -1;  // the destructor kills it
+    if (kill(pid_, 0) == 0) return l;  // the destructor kills it
     pid_ = -1;
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return l;
     std::ifstream in(dir_ + "/c.json");
-    std::stringstream text;
-    text << in.rdbuf();
-    std::smatch m;
-    const std::string t = text.str();
-    if (!std::regex_search(t, m, std::regex("\"max\": *([0-9]+)"))) return -1;
-    return std::stoll(m[1]) * 1000;
+    const nlohmann::json thread = nlohmann::json::parse(in, nullptr, false)["thread"]["0"];
+    if (!thread.is_object() || !thread.contains("histogram")) return l;
+    // The histogram (1 us buckets up to -h) by latency; wake-ups beyond it count as the max.
+    std::vector<std::pair<std::int64_t, std::int64_t>> buckets;
+    std::int64_t listed = 0;
+    for (const auto& [us, n] : thread["histogram"].items()) {
+      buckets.emplace_back(std::stoll(us), n.get<std::int64_t>());
+      listed += n.get<std::int64_t>();
+    }
+    std::sort(buckets.begin(), buckets.end());
+    const std::int64_t cycles = std::max(thread["cycles"].get<std::int64_t>(), listed);
+    if (cycles == 0) return l;
+    l.max_ns = thread["max"].get<std::int64_t>() * 1000;
+    const auto percentile = [&](double q) {  // nearest rank, as the loop's statistics
+      const auto rank = static_cast<std::int64_t>(std::ceil(q * static_cast<double>(cycles)));
+      std::int64_t seen = 0;
+      for (const auto& [us, n] : buckets)
+        if ((seen += n) >= rank) return us * 1000;
+      return l.max_ns;
+    };
+    l.median_ns = percentile(0.5);
+    l.p99_ns = percentile(0.99);
+    return l;
   }
 
  private:
@@ -114,6 +138,19 @@ void expect_ordered(const LoopPercentiles& p, const char* what) {
   EXPECT_LE(p.mean_ns, static_cast<double>(p.max_ns)) << what;
 }
 
+// The loop's wake-up lateness against cyclictest's wake-up latency in the same 2 s (same CPU, same
+// period, both an absolute clock_nanosleep, both SCHED_OTHER). Measured on the shared 2-vCPU VM
+// (24 Dec, six other helpers compiling; 6 runs): the loop's lateness median 42-67 us against
+// cyclictest's 87-94 us (the loop's 1 ns timer slack wakes it earlier); its p99 0.9-110 ms against
+// cyclictest's p99 1.8-78 ms and max 3.3-155 ms (the machine stalled for up to 155 ms). So the
+// median may exceed cyclictest's by 250 us: far above that noise, and a loop that wakes a steady
+// 0.5 ms late fails (measured: median 540-560 us). The p99 of 200 (or 20) wake-ups is the 2nd
+// worst (or the worst) and follows the machine's stalls, which cyclictest sees once and the loop
+// maybe twice: it may reach 2 x cyclictest's p99 or cyclictest's worst wake-up, whichever is
+// larger, plus 2 ms; beyond that the loop's own tail is wrong.
+constexpr double kLatenessMedianOverMachineUs = 250;
+constexpr double kLatenessP99OverMachineUs = 2000;
+
 // Runs a loop of `period` for 2 s; checks the average period (first to last wake-up) and the
 // statistics' mean within `tolerance`, as ros2_control's loop tests do, plus the machine's share:
 // cyclictest's worst wake-up in the same 2 s, on the same CPU at the same period, over the
@@ -135,7 +172,8 @@ void expect_average_period(std::chrono::milliseconds period, double tolerance_ms
     return wakeups.size() == static_cast<std::size_t>(iterations) ? LoopControl::kStop : LoopControl::kContinue;
   });
   const double nominal_ms = static_cast<double>(period.count());
-  const std::int64_t machine_max_ns = machine.stop_max_ns();
+  const MachineBaseline::Latency machine_latency = machine.stop();
+  const std::int64_t machine_max_ns = machine_latency.max_ns;
   ASSERT_GE(machine_max_ns, 0) << "cyclictest did not run (apt-get install rt-tests)";
   tolerance_ms += machine_max_ns / 1e6 / (iterations - 1);
   std::printf("%.0f ms loop, 2 s; cyclictest alongside (same CPU, same period): worst wake-up %.3f ms, tolerance %.4f ms\n",
@@ -148,6 +186,14 @@ void expect_average_period(std::chrono::milliseconds period, double tolerance_ms
   EXPECT_NEAR(s.period.mean_ns / 1e6, nominal_ms, tolerance_ms);
   EXPECT_NEAR(s.period.median_ns / 1e6, nominal_ms, 10 * tolerance_ms);
   EXPECT_GE(s.lateness.min_ns, 0);
+  const double median_bound_us = machine_latency.median_ns / 1e3 + kLatenessMedianOverMachineUs;
+  const double p99_bound_us =
+      std::max(2 * machine_latency.p99_ns, machine_latency.max_ns) / 1e3 + kLatenessP99OverMachineUs;
+  std::printf("  lateness median %.0f us (cyclictest %.0f us, bound %.0f), p99 %.0f us (cyclictest %.0f us, bound %.0f)\n",
+              s.lateness.median_ns / 1e3, machine_latency.median_ns / 1e3, median_bound_us, s.lateness.p99_ns / 1e3,
+              machine_latency.p99_ns / 1e3, p99_bound_us);
+  EXPECT_LE(s.lateness.median_ns / 1e3, median_bound_us) << "the loop wakes later than the machine explains";
+  EXPECT_LE(s.lateness.p99_ns / 1e3, p99_bound_us) << "the loop's late tail is beyond the machine's";
   expect_ordered(s.period, "period");
   expect_ordered(s.lateness, "lateness");
   expect_ordered(s.exec, "exec");
