@@ -213,6 +213,11 @@ if(TARGET tdswitch_runtime)
   add_executable(loop_observer deploy/loop_observer.cpp)
   set_target_properties(loop_observer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_link_libraries(loop_observer PRIVATE tdswitch_runtime nlohmann_json::nlohmann_json)
+  # A test-only LD_PRELOAD shim: one process's sends delayed (loop_timing_test.sh's slower stack).
+  add_library(slow_send_shim SHARED deploy/slow_send_shim.c)
+  set_target_properties(slow_send_shim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(slow_send_shim PRIVATE ${CMAKE_DL_LIBS})
+  target_compile_options(slow_send_shim PRIVATE -Wno-pedantic)  # dlsym returns functions as void *
   add_executable(secure_probe deploy/secure_probe.cpp)
   set_target_properties(secure_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_link_libraries(secure_probe PRIVATE tdswitch_runtime)
@@ -279,8 +284,12 @@ if(TARGET tdswitch_runtime)
   tdswitch_deploy_test(loop_timing_hallway loop_timing 200 latency hallway 11 2 2000)
   tdswitch_deploy_test(loop_timing_territory loop_timing 200 latency territory 2 11 200)
   tdswitch_deploy_test(loop_stats_hallway loop_timing 120 loopstats hallway 5 2 1000)
+  # The same latency check on a slower stack (the controller's sends delayed 1 ms by slow_send_shim)
+  # must fail: this test passes only when it does.
+  tdswitch_deploy_test(loop_timing_slow_stack loop_timing 120 latency-slow hallway 6 2 1000)
   set_tests_properties(deploy.loop_timing_hallway deploy.loop_timing_territory deploy.loop_stats_hallway
-                       PROPERTIES LABELS "dds;timing" RUN_SERIAL TRUE)
+                       deploy.loop_timing_slow_stack PROPERTIES LABELS "dds;timing" RUN_SERIAL TRUE)
+  set_property(TEST deploy.loop_timing_slow_stack APPEND PROPERTY ENVIRONMENT "SLOW_SEND_SHIM=$<TARGET_FILE:slow_send_shim>")
   # tdswitch-monitor against real-time launches (hz checks a rate: alone on the machine too).
   if(TARGET tdswitch-monitor)
     tdswitch_deploy_test(monitor_hallway monitor_hallway 90)
@@ -324,7 +333,16 @@ file(GLOB test_sources RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS */
 foreach(source ${test_sources})
   get_filename_component(name ${source} NAME_WE)
   get_filename_component(folder ${source} DIRECTORY)
-  if(NOT TARGET ${name} AND NOT TARGET ${folder}_${name})  # runtime/x_test.cpp builds runtime_x_test
+  set(built FALSE)
+  foreach(target ${name} ${folder}_${name})  # runtime/x_test.cpp builds runtime_x_test
+    if(TARGET ${target})
+      get_target_property(target_sources ${target} SOURCES)
+      if(source IN_LIST target_sources)  # not assembly/config_test for runtime/config_test
+        set(built TRUE)
+      endif()
+    endif()
+  endforeach()
+  if(NOT built)
     set(label unit)
     if(folder MATCHES "^(runtime|deploy|monitor)$")
       set(label dds)

@@ -5,13 +5,14 @@
 #   latency GAME EPISODES HORIZON MIN_TICKS: a real-time run of at least 20 s, every node pinned to
 #     one CPU (tdswitch-launch's realtime default), nothing else watching. Only what the stack adds
 #     counts: no miss that cyclictest's wake-ups do not explain (within one period, at least as
-#     late), the plant -> controller -> plant round trip's median at most 0.9 ms above cyclictest's
-#     median wake-up latency, and its p99 at most 2 ms + 3 x cyclictest's p99 (a round trip
-#     is three wake-ups on this CPU: plant, controller, plant) or 10 % of the period above
-#     cyclictest's p99, whichever is larger (at 10 Hz the round trip starts from an idle machine, a
-#     cold path cyclictest does not take: p99 2-6.6 ms against cyclictest's 0.24-2.4 ms, with no
-#     miss). A 1 ms sleep in the controller's answer fails the median bound (its round trip's
-#     median then exceeds 1.3 ms).
+#     late), the plant -> controller -> plant round trip's median at most 300 us (100 Hz) or 450 us
+#     (10 Hz) above cyclictest's median wake-up latency, and its p99 at most 3 x cyclictest's p99
+#     (a round trip is three wake-ups on this CPU: plant, controller, plant) + 1.5 ms (100 Hz) or
+#     + 5 ms (10 Hz); BOUNDS below says from what.
+#   latency-slow GAME EPISODES HORIZON MIN_TICKS: the same run with the controller's sends delayed
+#     1 ms each (tests/deploy/slow_send_shim.c in LD_PRELOAD, for tdswitch-controller only: a slower
+#     stack; this kernel has no netem): the latency check must fail (exit 3) on its median bound,
+#     and this test passes only when it does. One attempt.
 #   loopstats GAME EPISODES HORIZON MIN_TICKS: the same kind of run with a watcher (loop_observer)
 #     subscribed to the observations and the plant's LoopStats: the median period between the
 #     observations it received within 0.5 ms of the published median, both within 0.5 ms of the
@@ -21,11 +22,30 @@
 #     round trip's median from about 0.35 to 0.7 ms. This run also sets deploy.deadline_qos=true, so
 #     the DDS deadline QoS on the step path (off by default) keeps matching. Agreement, not speed:
 #     cyclictest runs alongside only to print the machine's figures next to the loop's.
-# An attempt that fails a bound is printed and the run tried again, up to three times; a LoopStats
-# disagreement fails at once.
+# BOUNDS, from what this machine measured (24 Dec, the shared 2-vCPU VM with six other helpers
+# compiling, so noisier than CI; the round trip's median over cyclictest's median, its p99 against
+# cyclictest's p99):
+#   hallway (100 Hz): median 74-87 us over cyclictest's (88-91 us), p99 0.8-1.0 ms (cyclictest's
+#     4.2-7.8 ms). Bounds: median 300 us over, p99 3 x cyclictest's + 1.5 ms.
+#   territory (10 Hz): median 204-254 us over (quiet: about 150 us; each round trip starts from
+#     an idle machine, a cold path cyclictest does not take), p99 10-12.5 ms (cyclictest's 61-83
+#     ms; quiet, 2-6.6 ms against 0.24-2.4 ms). Bounds: median 450 us over, p99 3 x cyclictest's + 5 ms.
+#   A steady 0.5 ms more per round trip fails the median bound at either rate; the controller's
+#   sends delayed 1 ms gave a median 1156 us over (deploy.loop_timing_slow_stack).
+# The latency check must pass in two attempts of at most three (one attempt lost to the machine is
+# forgiven, a steady regression is not); a LoopStats disagreement fails at once.
 source "$(dirname "$0")/common.sh"
 check=$1 game=$2 episodes=$3 horizon=$4 min_ticks=$5
-case "$check" in latency|loopstats) ;; *) fail "usage: loop_timing_test.sh latency|loopstats GAME EPISODES HORIZON MIN_TICKS" ;; esac
+case "$check" in latency|latency-slow|loopstats) ;; *) fail "usage: loop_timing_test.sh latency|latency-slow|loopstats GAME EPISODES HORIZON MIN_TICKS" ;; esac
+preload=()
+attempts=(1 2 3)
+if [ "$check" = latency-slow ]; then
+  [ -f "${SLOW_SEND_SHIM:-}" ] || fail "SLOW_SEND_SHIM (the slow_send_shim library) is not set"
+  slow_us=${SLOW_SEND_US:-1000}  # SLOW_SEND_US=500 ctest -R slow_stack: a 0.5 ms slower stack fails too
+  preload=(env "LD_PRELOAD=$SLOW_SEND_SHIM" SLOW_SEND_PROCESS=tdswitch-controller "SLOW_SEND_US=$slow_us")
+  attempts=(1)
+fi
+passed=0
 agent=$([ "$game" = hallway ] && echo diana || echo defender)
 make_policies "$game"
 extra=()
@@ -33,11 +53,11 @@ extra=()
 watcher_cpu=$(python3 -c "import os; print(sorted(os.sched_getaffinity(0))[0])")
 deploy_cpu=$(python3 -c "import os; print(sorted(os.sched_getaffinity(0))[-1])")  # the launch's realtime 'auto'
 period_us=$([ "$game" = hallway ] && echo 10000 || echo 100000)  # hallway.dt, territory.dt
-for attempt in 1 2 3; do
+for attempt in "${attempts[@]}"; do
   run="$RUN_PREFIX-lt$attempt"
   out="$T/rt$attempt"
   start_cyclictest "$deploy_cpu" "$period_us" 150 "$T/cyc$attempt"
-  timeout 120 "$TDSWITCH_BIN/tdswitch-launch" "$game-deploy" --out "$out" --pace realtime --run "$run" \
+  timeout 120 "${preload[@]}" "$TDSWITCH_BIN/tdswitch-launch" "$game-deploy" --out "$out" --pace realtime --run "$run" \
     --episodes "$episodes" --set "$game.horizon=$horizon" --llp "$LLP" --hlp "$HLP" --quiet "${extra[@]}" &
   STARTED+=($!)
   launch=$!
@@ -70,16 +90,21 @@ cyc_med, cyc_p99 = base.percentile_ns(0.5) / 1e3, base.percentile_ns(0.99) / 1e3
 print("  machine (cyclictest, same CPU, same period, same run): %d wake-ups, latency median %.0f us, p99 %.0f us, max %.0f us"
       % (base.cycles, cyc_med, cyc_p99, base.sorted[-1] / 1e3))
 assert r["ticks"] >= min_ticks, "only %d ticks (want %d)" % (r["ticks"], min_ticks)
-if check == "latency":
+if check.startswith("latency"):
     assert len(r["misses"]) < 1024, "more misses than the plant keeps times of"
     machine, stack = machine_baseline.split_misses(s, base)
     over_median = r["round_trip_median_us"] - cyc_med
-    p99_bound = max(2000 + 3 * cyc_p99, 100 * r["period_s"] * 1e3 + cyc_p99)
-    print("  misses: %d the machine's, %d the stack's; round trip median %.0f us over the machine's (bound 900), p99 %.0f us (bound %.0f)"
-          % (len(machine), len(stack), over_median, r["round_trip_p99_us"], p99_bound))
+    median_bound = 300 if r["period_s"] < 0.05 else 450
+    p99_bound = 3 * cyc_p99 + (1500 if r["period_s"] < 0.05 else 5000)
+    median_ok, p99_ok = over_median <= median_bound, r["round_trip_p99_us"] <= p99_bound
+    print("  misses: %d the machine's, %d the stack's; round trip median %.0f us over the machine's (bound %d%s), p99 %.0f us (bound %.0f%s)"
+          % (len(machine), len(stack), over_median, median_bound, "" if median_ok else ": FAILED", r["round_trip_p99_us"], p99_bound,
+             "" if p99_ok else ": FAILED"))
     for m in stack[:5]:
         print("  the stack's miss: %s at %.6f s, %.2f ms" % (m["kind"], m["at_ns"] / 1e9, m["span_ns"] / 1e6))
-    sys.exit(0 if not stack and over_median <= 900 and r["round_trip_p99_us"] <= p99_bound else 3)
+    if check == "latency-slow":  # exit 4: only the median bound passed, which a 1 ms slower stack must fail
+        sys.exit(3 if not median_ok else 4)
+    sys.exit(0 if not stack and median_ok and p99_ok else 3)
 first, last, seen = o["loop_stats_first"], o["loop_stats_last"], o["observed"]
 assert first and last, "no LoopStats from the plant"
 counted = last["iterations"] - first["iterations"]
@@ -95,12 +120,24 @@ assert abs(observed_ms - published_ms) < 0.5, "watcher saw %.3f ms, LoopStats sa
 assert abs(counted - seen["between_loop_stats"]) <= 3 + 0.005 * counted, "LoopStats counted %d iterations, the watcher saw %d" % (counted, seen["between_loop_stats"])
 PY
   then
-    echo "OK: $game real time, attempt $attempt: $([ "$check" = latency ] && echo "nothing the machine does not explain" || echo "LoopStats agrees with the watcher")"
-    exit 0
+    [ "$check" != latency-slow ] || fail "the latency check passed with the controller's sends delayed $slow_us us: it cannot see a slower stack"
+    [ "$check" = latency ] || { echo "OK: $game real time, attempt $attempt: LoopStats agrees with the watcher"; exit 0; }
+    passed=$(( passed + 1 ))
+    echo "attempt $attempt passed ($passed of the 2 needed)"
+    if [ "$passed" -ge 2 ]; then
+      echo "OK: $game real time, $passed of $attempt attempts: nothing the machine does not explain"
+      exit 0
+    fi
   else
     rc=$?
+    if [ "$check" = latency-slow ]; then
+      [ "$rc" -eq 3 ] || fail "with the controller's sends delayed $slow_us us the median bound still held (exit $rc): it cannot see a slower stack"
+      echo "OK: with the controller's sends delayed $slow_us us ($game), the latency check fails on its median bound, as it must"
+      exit 0
+    fi
     [ "$rc" -eq 3 ] || fail "a check failed (see above)"
     grep -h "deadline miss" "$out/logs/plant.log" || true
   fi
 done
-fail "misses of the stack's own, or a round trip beyond the machine's baseline, in all three attempts"
+[ "$check" = latency ] || fail "misses of the stack's own, or a round trip beyond the machine's baseline, in all attempts"
+fail "misses of the stack's own, or a round trip beyond the machine's baseline: $passed passing attempt(s) of three, 2 needed"
