@@ -131,7 +131,8 @@ PY
   else
     rc=$?
     if [ "$check" = latency-slow ]; then
-      [ "$rc" -eq 3 ] || fail "with the controller's sends delayed $slow_us us the median bound still held (exit $rc): it cannot see a slower stack"
+      [ "$rc" -ne 4 ] || fail "with the controller's sends delayed $slow_us us the median bound still held: it cannot see a slower stack"
+      [ "$rc" -eq 3 ] || fail "a check failed (see above)"
       echo "OK: with the controller's sends delayed $slow_us us ($game), the latency check fails on its median bound, as it must"
       exit 0
     fi
