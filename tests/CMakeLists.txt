@@ -20,6 +20,11 @@ set_tests_properties(layout.function_lengths PROPERTIES LABELS unit TIMEOUT 60)
 # No floor holds more than 25 % of the production lines.
 add_test(NAME layout.floor_sizes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/floor_sizes.sh ${PROJECT_SOURCE_DIR} 25)
 set_tests_properties(layout.floor_sizes PROPERTIES LABELS unit TIMEOUT 60)
+# docs/architecture.md's targets table names every library and executable outside tests/, in its
+# folder, and no target that does not exist (read from the CMakeLists.txt files).
+add_test(NAME layout.architecture_targets
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/architecture_targets.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layout.architecture_targets PROPERTIES LABELS unit TIMEOUT 60)
 
 # LINKS names the libraries when the folder's default (tdswitch_<folder>) is more than the unit needs.
 function(tdswitch_unit_test source)
