@@ -68,6 +68,25 @@ add_subdirectory(launch)
 add_subdirectory(bin)
 add_subdirectory(tools)
 
+# `cmake --install build --prefix P`: the executables, scripts and Python tools into P/bin (they find
+# each other beside themselves, as in build/bin), the configurations into P/share/tdswitch/configs
+# (the executables embed them; these are for reading and copying). tests/cli/install_test.sh runs them.
+include(GNUInstallDirs)
+foreach(exe tdswitch tdswitch-launch tdswitch-plant tdswitch-controller tdswitch-switch tdswitch-monitor
+            tdswitch-controller-fastdds)
+  if(TARGET ${exe})
+    install(TARGETS ${exe} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()
+foreach(script tdswitch-certs tdswitch-plot tdswitch-plot-fig7 tdswitch-plot-report tdswitch-plot-segments
+               tdswitch-bootstrap)
+  install(PROGRAMS ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${script} DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()
+# The modules the Python tools import from their own folder.
+install(FILES ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch_plots.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch_version.py
+        DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tdswitch/configs FILES_MATCHING PATTERN "*.yaml")
+
 # fuzzylite is the reference for the FLL export in tests and bench only; tdswitch never links it.
 if(TDSWITCH_WITH_FUZZYLITE AND (TDSWITCH_BUILD_TESTS OR TDSWITCH_BUILD_BENCH))
   list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)

@@ -1,9 +1,12 @@
 # The git commit of the sources, written at every build (cmake/source_commit.cmake).
 set(TDSWITCH_COMMIT_CPP ${CMAKE_CURRENT_BINARY_DIR}/source_commit.cpp)
-add_custom_target(tdswitch_source_commit
-  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${TDSWITCH_COMMIT_CPP}
-          -P ${PROJECT_SOURCE_DIR}/cmake/source_commit.cmake
-  BYPRODUCTS ${TDSWITCH_COMMIT_CPP}
+# The version and commit of the Python tools and tdswitch-certs (beside them in bin/).
+set(TDSWITCH_VERSION_PY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch_version.py)
+add_custom_target(tdswitch_source_commit ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${TDSWITCH_COMMIT_CPP} -DPY=${TDSWITCH_VERSION_PY}
+          -DPY_TEMPLATE=${PROJECT_SOURCE_DIR}/tools/tdswitch_version.py.in
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/source_commit.cmake
+  BYPRODUCTS ${TDSWITCH_COMMIT_CPP} ${TDSWITCH_VERSION_PY}
   COMMENT "source commit")
 
 # The YAML files of configs/, compiled in (assembly/embedded_configs.hpp).

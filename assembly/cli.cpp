@@ -4,6 +4,7 @@
 #include <exception>
 
 
+#include "assembly/source_commit.hpp"
 #include "facl/checkpoint.hpp"
 #include "facl/policy_file.hpp"
 
@@ -30,7 +31,12 @@ void print_error(const char* tool, const std::string& message) {
   std::fprintf(stderr, "%s: error: %s\n", tool, message.c_str());
 }
 
+std::string version_line(const char* tool) {
+  return std::string(tool) + " " + project_version() + " (commit " + source_commit() + ")";
+}
+
 int run_tool(const char* tool, CLI::App& cli, int argc, char** argv, const std::function<int()>& body) {
+  cli.set_version_flag("--version", version_line(tool), "print the version and the commit, and exit");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -49,9 +49,12 @@ struct ConfigOptions {
 // "<tool>: error: <message>" on stderr, one line.
 void print_error(const char* tool, const std::string& message);
 
+// "<tool> <version> (commit <sha>)": what --version prints (assembly/source_commit.hpp).
+std::string version_line(const char* tool);
+
 // Parses argv into `cli`, then runs `body`, whose result is the exit code. CLI11's errors and a
 // std::invalid_argument, ConfigError or facl::PolicyFileError from the body exit 2; Interrupted 130;
-// any other exception 1. --help prints and exits 0.
+// any other exception 1. --help and --version (version_line) print and exit 0.
 int run_tool(const char* tool, CLI::App& cli, int argc, char** argv, const std::function<int()>& body);
 
 }  // namespace tdswitch::app

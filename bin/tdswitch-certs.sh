@@ -31,9 +31,17 @@
 # governance, identities and permissions (renewal, a new agent) and the nodes keep trusting it.
 set -eu
 
-usage() { echo "usage: tdswitch-certs DIR [--days N] [--agents a,b,...] [--org NAME] [--keep-ca]" >&2; exit 2; }
+usage() { echo "usage: tdswitch-certs DIR [--days N] [--agents a,b,...] [--org NAME] [--keep-ca] | --version" >&2; exit 2; }
+# The version and commit, from tdswitch_version.py, which the build writes beside the executables.
+version() {
+  f="$(dirname "$0")/tdswitch_version.py"
+  v=$(sed -n 's/^VERSION = "\(.*\)"$/\1/p' "$f" 2>/dev/null || true)
+  c=$(sed -n 's/^COMMIT = "\(.*\)"$/\1/p' "$f" 2>/dev/null || true)
+  if [ -z "$v" ]; then echo "tdswitch-certs: error: cannot read the version from $f" >&2; exit 1; fi
+  echo "tdswitch-certs $v (commit $c)"
+}
 [ $# -ge 1 ] || usage
-case "$1" in -h|--help) sed -n '2,31p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; -*) usage ;; esac
+case "$1" in -h|--help) sed -n '2,31p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; --version) version; exit 0 ;; -*) usage ;; esac
 DIR=$1; shift
 DAYS=365
 AGENTS=diana,sharon,invader,defender

@@ -15,12 +15,10 @@ using namespace tdswitch::runtime;
 
 namespace {
 
-// Deeper than the topic's keep-last 1 (history is not request-offered, so it still matches): the
-// EpisodeStart instance is the run's, so a burst of foreign samples on it must not push out the
-// plant's before they are refused.
+// Deeper than the topic's keep-last 1 (kControllerReaderDepth, deploy/controller_protocol.hpp).
 Qos deep(TopicKind kind, Pacing pacing, std::chrono::nanoseconds period) {
   QosProfile p = topic_profile(kind, pacing, period);
-  p.depth = std::max(p.depth, 8);
+  p.depth = std::max(p.depth, kControllerReaderDepth);
   return make_qos(p);
 }
 
@@ -226,8 +224,9 @@ NodeResult ControllerNode::run() {
 void ControllerNode::shutdown() {
   if (listener_) listener_->detach_all();
   if (!endpoints_) return;
-  endpoints_->command_writer.wait_for_acks(std::chrono::seconds(2));
-  endpoints_->report_writer.wait_for_acks(std::chrono::seconds(2));
+  // The plant needs the last command and report: not acknowledged in time is an error.
+  endpoints_->command_writer.require_acks(std::chrono::seconds(2));
+  endpoints_->report_writer.require_acks(std::chrono::seconds(2));
   if (endpoints_->stats) endpoints_->stats->stop();
 }
 

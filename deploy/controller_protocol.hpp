@@ -25,6 +25,11 @@
 
 namespace tdswitch::deploy {
 
+// Both controllers (Cyclone's and Fast DDS's) read EpisodeStart and AgentObservation with this
+// keep-last depth, deeper than the topics' 1 (history is not request-offered, so it still matches):
+// a burst of foreign samples on an instance must not push out the plant's before they are refused.
+inline constexpr std::int32_t kControllerReaderDepth = 8;
+
 struct Observation {
   int episode = 0;
   int step = 0;

@@ -22,9 +22,8 @@ struct EndpointAudit::Seen {
 namespace {
 
 dds_entity_t builtin_reader(const runtime::Participant& participant, dds_entity_t topic, const char* what) {
-  const dds_entity_t r = dds_create_reader(participant.handle(), topic, nullptr, nullptr);
-  if (r < 0) throw std::runtime_error(std::string("endpoint audit: cannot read ") + what + ": " + dds_strretcode(-r));
-  return r;
+  return runtime::check(dds_create_reader(participant.handle(), topic, nullptr, nullptr), "dds_create_reader",
+                        std::string("endpoint audit: reading ") + what);
 }
 
 std::string representation_name(dds_data_representation_id_t r) {
@@ -56,8 +55,9 @@ EndpointAudit::EndpointAudit(const runtime::Participant& participant, runtime::D
 }
 
 EndpointAudit::~EndpointAudit() {
-  if (publications_ > 0) dds_delete(publications_);
-  if (subscriptions_ > 0) dds_delete(subscriptions_);
+  // The readers go with the participant when it went first.
+  if (publications_ > 0) runtime::report_dds_error(dds_delete(publications_), "dds_delete", "endpoint audit", true);
+  if (subscriptions_ > 0) runtime::report_dds_error(dds_delete(subscriptions_), "dds_delete", "endpoint audit", true);
 }
 
 void EndpointAudit::update() {
@@ -66,8 +66,9 @@ void EndpointAudit::update() {
     for (;;) {
       void* samples[kBatch] = {nullptr};
       dds_sample_info_t infos[kBatch];
-      const dds_return_t n = dds_take(reader, samples, infos, kBatch, kBatch);
-      if (n <= 0) break;
+      const dds_return_t n = runtime::check(dds_take(reader, samples, infos, kBatch, kBatch), "dds_take",
+                                            "endpoint audit: taking discovered endpoints");
+      if (n == 0) break;
       for (int i = 0; i < n; ++i) {
         const auto& info = infos[i];
         const auto gone = std::remove_if(seen_.begin(), seen_.end(),
@@ -91,10 +92,12 @@ void EndpointAudit::update() {
           }
           dds_free(ps);
         }
-        dds_reliability_kind_t rel = s.writer ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT;  // the DDS defaults
-        if (e->qos) dds_qget_reliability(e->qos, &rel, nullptr);
+        // A policy the peer did not announce (dds_qget_* false) has the DDS default.
+        dds_reliability_kind_t rel = s.writer ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT;
+        if (e->qos && !dds_qget_reliability(e->qos, &rel, nullptr))
+          rel = s.writer ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT;
         s.reliable = rel == DDS_RELIABILITY_RELIABLE;
-        if (e->qos) dds_qget_durability(e->qos, &s.durability);
+        if (e->qos && !dds_qget_durability(e->qos, &s.durability)) s.durability = DDS_DURABILITY_VOLATILE;
         uint32_t nr = 0;
         dds_data_representation_id_t* rs = nullptr;
         if (e->qos && dds_qget_data_representation(e->qos, &nr, &rs)) {
@@ -103,7 +106,7 @@ void EndpointAudit::update() {
         }
         seen_.push_back(std::move(s));
       }
-      dds_return_loan(reader, samples, n);
+      runtime::check(dds_return_loan(reader, samples, n), "dds_return_loan", "endpoint audit: returning a loan");
       if (n < kBatch) break;
     }
   }

@@ -154,7 +154,8 @@ NodeResult SwitchNode::run() {
 
 void SwitchNode::shutdown() {
   if (!endpoints_) return;
-  endpoints_->decision_writer.wait_for_acks(std::chrono::seconds(2));
+  // The plant needs the last decision: not acknowledged in time is an error.
+  endpoints_->decision_writer.require_acks(std::chrono::seconds(2));
   endpoints_->stats.stop();
 }
 

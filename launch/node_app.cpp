@@ -44,6 +44,8 @@ int LearnerNode::run(DeployedNode& node) {
   deploy::NodeResult result;
   try {
     result = node.run();
+    // The last samples acknowledged (an error otherwise, which fails the node like one in run()).
+    if (result == deploy::NodeResult::kDone) node.shutdown();
   } catch (const std::exception& e) {
     summarise("failed", node.drops(), e.what());
     throw;
@@ -55,7 +57,6 @@ int LearnerNode::run(DeployedNode& node) {
     summarise("interrupted", node.drops());
     return kExitSignal;
   }
-  node.shutdown();
   summarise("complete", node.drops());
   learner_.save_policy();
   return kExitOk;

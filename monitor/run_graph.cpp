@@ -103,7 +103,7 @@ RunGraph::RunGraph(const runtime::Participant& participant)
       subscriptions_reader_(participant.handle(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr,
                             "the built-in DCPSSubscription topic") {
   dds_guid_t g;
-  runtime::check(dds_get_guid(participant.handle(), &g), "reading the monitor's participant GUID");
+  runtime::check(dds_get_guid(participant.handle(), &g), "dds_get_guid", "reading the monitor's participant GUID");
   self_ = to_guid(g);
 }
 

@@ -10,6 +10,10 @@ tdswitch_folder_includes(tdswitch_cpu runtime PUBLIC)
 add_library(tdswitch_stop_signal stop_signal.cpp)
 tdswitch_folder_includes(tdswitch_stop_signal runtime PUBLIC)
 target_link_libraries(tdswitch_stop_signal PUBLIC Threads::Threads)
+# The topics' names, QoS policy values and partitions as data (topic_table.hpp): no vendor header,
+# so that runtime/qos (Cyclone) and the Fast DDS controller build their QoS from the same table.
+add_library(tdswitch_topic_table INTERFACE)
+tdswitch_folder_includes(tdswitch_topic_table runtime INTERFACE)
 
 if(NOT TDSWITCH_WITH_DDS)
   return()
@@ -23,4 +27,4 @@ tdswitch_folder_includes(tdswitch_runtime runtime PUBLIC)
 target_include_directories(tdswitch_runtime PUBLIC
   # The generated tdswitch.h, without linking tdswitch_idl (which would compile tdswitch.c again).
   $<TARGET_PROPERTY:tdswitch_idl,INTERFACE_INCLUDE_DIRECTORIES>)
-target_link_libraries(tdswitch_runtime PRIVATE tdswitch_idl OpenSSL::Crypto PUBLIC tdswitch_cpu tdswitch_stop_signal CycloneDDS::ddsc Threads::Threads)
+target_link_libraries(tdswitch_runtime PRIVATE tdswitch_idl OpenSSL::Crypto PUBLIC tdswitch_cpu tdswitch_stop_signal tdswitch_topic_table CycloneDDS::ddsc Threads::Threads)

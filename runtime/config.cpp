@@ -119,9 +119,9 @@ DomainHandle::DomainHandle(dds_domainid_t id, dds_entity_t handle, DomainConfig 
     : id_(id), handle_(handle), config_(std::move(config)) {}
 
 DomainHandle::~DomainHandle() {
-  // Every participant of the domain is gone already; a destructor cannot report anyway.
+  // Every participant of the domain is gone already.
   const std::lock_guard lock(registry_mutex());
-  (void)dds_delete(handle_);
+  report_dds_error(dds_delete(handle_), "dds_delete", "deleting a domain");
 }
 
 std::shared_ptr<const DomainHandle> acquire_domain(dds_domainid_t id, const DomainConfig& config) {
@@ -137,7 +137,7 @@ std::shared_ptr<const DomainHandle> acquire_domain(dds_domainid_t id, const Doma
   if (handle == DDS_RETCODE_PRECONDITION_NOT_MET)
     throw std::runtime_error("dds: domain " + std::to_string(id) +
                              " was created outside tdswitch::runtime (its config is unknown)");
-  check(handle, "creating domain " + std::to_string(id) + " with " + config.describe());
+  check(handle, "dds_create_domain", "creating domain " + std::to_string(id) + " with " + config.describe());
   auto created = std::make_shared<const DomainHandle>(id, handle, config);
   slot = created;
   return created;

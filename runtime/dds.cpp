@@ -2,15 +2,26 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cstdio>
 #include <stdexcept>
 
 namespace tdswitch::runtime {
 
-void throw_dds_error(dds_return_t rc, std::string_view what) {
-  throw std::runtime_error("dds: " + std::string(what) + ": " + retcode_name(rc));
+void throw_dds_error(dds_return_t rc, std::string_view call, std::string_view what) {
+  throw std::runtime_error("dds: " + std::string(what) + ": " + std::string(call) + ": " + retcode_name(rc));
 }
 
 std::string retcode_name(dds_return_t rc) { return dds_strretcode(-rc); }
+
+void report_dds_error(dds_return_t rc, std::string_view call, std::string_view what, bool gone_is_ok) noexcept {
+  if (rc >= 0) return;
+  // PRECONDITION_NOT_MET: the library itself was torn down with the last participant.
+  if (gone_is_ok && (rc == DDS_RETCODE_BAD_PARAMETER || rc == DDS_RETCODE_ALREADY_DELETED ||
+                     rc == DDS_RETCODE_PRECONDITION_NOT_MET))
+    return;
+  std::fprintf(stderr, "dds: %.*s: %.*s: %s\n", static_cast<int>(what.size()), what.data(), static_cast<int>(call.size()),
+               call.data(), dds_strretcode(-rc));
+}
 
 dds_duration_t to_dds_duration(std::chrono::nanoseconds d) {
   if (d == std::chrono::nanoseconds::max()) return DDS_INFINITY;
@@ -33,7 +44,7 @@ Qos::~Qos() {
 }
 Qos::Qos(const Qos& other) : qos_(new_qos()) {
   try {
-    check(dds_copy_qos(qos_, other.qos_), "copying a QoS");
+    check(dds_copy_qos(qos_, other.qos_), "dds_copy_qos", "copying a QoS");
   } catch (...) {
     dds_delete_qos(qos_);
     throw;
@@ -54,7 +65,7 @@ Qos& Qos::operator=(Qos&& other) noexcept {
 
 Qos Qos::of(dds_entity_t entity) {
   Qos q;
-  check(dds_get_qos(entity, q.get()), "reading the QoS of entity " + std::to_string(entity));
+  check(dds_get_qos(entity, q.get()), "dds_get_qos", "reading the QoS of entity " + std::to_string(entity));
   return q;
 }
 
@@ -70,8 +81,8 @@ Entity& Entity::operator=(Entity&& other) noexcept {
 
 void Entity::reset() noexcept {
   if (handle_ > 0) {
-    // BAD_PARAMETER / ALREADY_DELETED: it went with its parent; nothing else can fail here.
-    (void)dds_delete(handle_);
+    // BAD_PARAMETER / ALREADY_DELETED: it went with its parent.
+    report_dds_error(dds_delete(handle_), "dds_delete", "deleting an entity", true);
   }
   handle_ = 0;
 }
@@ -88,54 +99,54 @@ Participant::Participant(const ParticipantOptions& options)
   }
   const std::string what = "creating a participant in domain " + std::to_string(options.domain) +
                            (identity_.empty() ? std::string() : " as '" + identity_ + "'");
-  entity_ = Entity(check(dds_create_participant(options.domain, qos.get(), nullptr), what));
+  entity_ = Entity(check(dds_create_participant(options.domain, qos.get(), nullptr), "dds_create_participant", what));
   if (sealed) {
     // Under DDS Security the identity is sealed for this participant's GUID, which exists only now
     // (the security plugin adjusts it to the certificate); until the QoS is set the participant
     // announces no user data, and no entity name ever (it would carry the run id in clear).
     dds_guid_t guid;
-    check(dds_get_guid(entity_.handle(), &guid), what);
+    check(dds_get_guid(entity_.handle(), &guid), "dds_get_guid", what);
     const std::string user_data = seal_identity(identity_, guid, secret);
     Qos update;
     dds_qset_userdata(update.get(), user_data.data(), user_data.size());
-    check(dds_set_qos(entity_.handle(), update.get()), what + ": setting its sealed identity");
+    check(dds_set_qos(entity_.handle(), update.get()), "dds_set_qos", what + ": setting its sealed identity");
   }
 }
 
 Publisher::Publisher(const Participant& participant, const Qos& qos)
-    : entity_(check(dds_create_publisher(participant.handle(), qos.get(), nullptr), "creating a publisher")) {}
+    : entity_(check(dds_create_publisher(participant.handle(), qos.get(), nullptr), "dds_create_publisher", "creating a publisher")) {}
 
 Subscriber::Subscriber(const Participant& participant, const Qos& qos)
-    : entity_(check(dds_create_subscriber(participant.handle(), qos.get(), nullptr), "creating a subscriber")) {}
+    : entity_(check(dds_create_subscriber(participant.handle(), qos.get(), nullptr), "dds_create_subscriber", "creating a subscriber")) {}
 
 dds_entity_t create_topic(dds_entity_t participant, const dds_topic_descriptor_t& descriptor,
                           const std::string& name, const dds_qos_t* qos) {
-  return check(dds_create_topic(participant, &descriptor, name.c_str(), qos, nullptr), "creating topic " + name);
+  return check(dds_create_topic(participant, &descriptor, name.c_str(), qos, nullptr), "dds_create_topic", "creating topic " + name);
 }
 
 dds_entity_t create_writer(dds_entity_t publisher, dds_entity_t topic, const dds_qos_t* qos, const std::string& what) {
-  return check(dds_create_writer(publisher, topic, qos, nullptr), "creating a writer of " + what);
+  return check(dds_create_writer(publisher, topic, qos, nullptr), "dds_create_writer", "creating a writer of " + what);
 }
 
 dds_entity_t create_reader(dds_entity_t subscriber, dds_entity_t topic, const dds_qos_t* qos, const std::string& what) {
-  return check(dds_create_reader(subscriber, topic, qos, nullptr), "creating a reader of " + what);
+  return check(dds_create_reader(subscriber, topic, qos, nullptr), "dds_create_reader", "creating a reader of " + what);
 }
 
 dds_entity_t create_read_condition(dds_entity_t reader, const std::string& what) {
-  return check(dds_create_readcondition(reader, DDS_ANY_STATE), "creating a read condition on " + what);
+  return check(dds_create_readcondition(reader, DDS_ANY_STATE), "dds_create_readcondition", "creating a read condition on " + what);
 }
 
 // ---- matched-endpoint waits ---------------------------------------------------------------------
 
 std::uint32_t matched_readers(dds_entity_t writer) {
   dds_publication_matched_status_t s;
-  check(dds_get_publication_matched_status(writer, &s), "reading the publication-matched status");
+  check(dds_get_publication_matched_status(writer, &s), "dds_get_publication_matched_status", "reading the publication-matched status");
   return s.current_count;
 }
 
 std::uint32_t matched_writers(dds_entity_t reader) {
   dds_subscription_matched_status_t s;
-  check(dds_get_subscription_matched_status(reader, &s), "reading the subscription-matched status");
+  check(dds_get_subscription_matched_status(reader, &s), "dds_get_subscription_matched_status", "reading the subscription-matched status");
   return s.current_count;
 }
 
@@ -147,24 +158,24 @@ bool wait_for_matched(dds_entity_t entity, std::uint32_t status_bit, std::uint32
                       std::chrono::nanoseconds timeout, std::uint32_t (*current)(dds_entity_t)) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
-  const dds_entity_t participant = check(dds_get_participant(entity), "finding the participant of an endpoint");
-  Entity waitset(check(dds_create_waitset(participant), "creating a waitset for a matched-status wait"));
+  const dds_entity_t participant = check(dds_get_participant(entity), "dds_get_participant", "finding the participant of an endpoint");
+  Entity waitset(check(dds_create_waitset(participant), "dds_create_waitset", "creating a waitset for a matched-status wait"));
   std::uint32_t old_mask = 0;
-  check(dds_get_status_mask(entity, &old_mask), "reading a status mask");
-  check(dds_set_status_mask(entity, old_mask | status_bit), "setting a status mask");
+  check(dds_get_status_mask(entity, &old_mask), "dds_get_status_mask", "reading a status mask");
+  check(dds_set_status_mask(entity, old_mask | status_bit), "dds_set_status_mask", "setting a status mask");
   struct RestoreMask {
     dds_entity_t entity;
     std::uint32_t mask;
-    ~RestoreMask() { (void)dds_set_status_mask(entity, mask); }
+    ~RestoreMask() { report_dds_error(dds_set_status_mask(entity, mask), "dds_set_status_mask", "restoring a status mask"); }
   } restore{entity, old_mask};
-  check(dds_waitset_attach(waitset.handle(), entity, 0), "attaching an endpoint to a waitset");
+  check(dds_waitset_attach(waitset.handle(), entity, 0), "dds_waitset_attach", "attaching an endpoint to a waitset");
   for (;;) {
     if (current(entity) >= count) return true;
     const auto elapsed = Clock::now() - start;
     if (elapsed >= timeout) return false;
     // Capped: a status condition is an optimisation here, the count is the truth.
     const auto slice = std::min<std::chrono::nanoseconds>(timeout - elapsed, std::chrono::milliseconds(100));
-    check(dds_waitset_wait(waitset.handle(), nullptr, 0, to_dds_duration(slice)), "waiting for matching endpoints");
+    check(dds_waitset_wait(waitset.handle(), nullptr, 0, to_dds_duration(slice)), "dds_waitset_wait", "waiting for matching endpoints");
   }
 }
 
@@ -189,41 +200,41 @@ std::optional<WriterParticipant> writer_participant(dds_entity_t reader, dds_ins
 // ---- conditions and waitsets ----------------------------------------------------------------------
 
 GuardCondition::GuardCondition(const Participant& participant)
-    : entity_(check(dds_create_guardcondition(participant.handle()), "creating a guard condition")) {}
+    : entity_(check(dds_create_guardcondition(participant.handle()), "dds_create_guardcondition", "creating a guard condition")) {}
 
 void GuardCondition::set(bool triggered) {
-  check(dds_set_guardcondition(entity_.handle(), triggered), "setting a guard condition");
+  check(dds_set_guardcondition(entity_.handle(), triggered), "dds_set_guardcondition", "setting a guard condition");
 }
 
 bool GuardCondition::triggered() const {
   bool t = false;
-  check(dds_read_guardcondition(entity_.handle(), &t), "reading a guard condition");
+  check(dds_read_guardcondition(entity_.handle(), &t), "dds_read_guardcondition", "reading a guard condition");
   return t;
 }
 
 bool GuardCondition::take() {
   bool t = false;
-  check(dds_take_guardcondition(entity_.handle(), &t), "taking a guard condition");
+  check(dds_take_guardcondition(entity_.handle(), &t), "dds_take_guardcondition", "taking a guard condition");
   return t;
 }
 
 WaitSet::WaitSet(const Participant& participant)
-    : entity_(check(dds_create_waitset(participant.handle()), "creating a waitset")),
-      shutdown_(check(dds_create_guardcondition(participant.handle()), "creating a shutdown guard")) {
+    : entity_(check(dds_create_waitset(participant.handle()), "dds_create_waitset", "creating a waitset")),
+      shutdown_(check(dds_create_guardcondition(participant.handle()), "dds_create_guardcondition", "creating a shutdown guard")) {
   attach(shutdown_.handle(), kShutdownToken);
 }
 
 void WaitSet::attach(dds_entity_t entity, dds_attach_t token) {
-  check(dds_waitset_attach(entity_.handle(), entity, token), "attaching to a waitset");
+  check(dds_waitset_attach(entity_.handle(), entity, token), "dds_waitset_attach", "attaching to a waitset");
 }
 
 void WaitSet::detach(dds_entity_t entity) {
-  check(dds_waitset_detach(entity_.handle(), entity), "detaching from a waitset");
+  check(dds_waitset_detach(entity_.handle(), entity), "dds_waitset_detach", "detaching from a waitset");
 }
 
 WaitResult WaitSet::wait(std::chrono::nanoseconds timeout) {
   const dds_return_t n = check(
-      dds_waitset_wait(entity_.handle(), triggered_.data(), triggered_.size(), to_dds_duration(timeout)),
+      dds_waitset_wait(entity_.handle(), triggered_.data(), triggered_.size(), to_dds_duration(timeout)), "dds_waitset_wait",
       "waiting on a waitset");
   const std::size_t returned = std::min(static_cast<std::size_t>(n), triggered_.size());
   WaitResult result;
@@ -241,12 +252,12 @@ WaitResult WaitSet::wait(std::chrono::nanoseconds timeout) {
 }
 
 void WaitSet::request_shutdown() {
-  check(dds_set_guardcondition(shutdown_.handle(), true), "requesting shutdown");
+  check(dds_set_guardcondition(shutdown_.handle(), true), "dds_set_guardcondition", "requesting shutdown");
 }
 
 bool WaitSet::shutdown_requested() const {
   bool t = false;
-  check(dds_read_guardcondition(shutdown_.handle(), &t), "reading the shutdown guard");
+  check(dds_read_guardcondition(shutdown_.handle(), &t), "dds_read_guardcondition", "reading the shutdown guard");
   return t;
 }
 
@@ -257,12 +268,15 @@ ShutdownOnSignal::ShutdownOnSignal(StopToken stop) : stop_(stop), on_stop_(stop_
 void ShutdownOnSignal::notify(const WaitSet& waitset) {
   const std::lock_guard lock(mutex_);
   guards_.push_back(waitset.shutdown_guard());
-  if (stop_.stop_requested()) (void)dds_set_guardcondition(waitset.shutdown_guard(), true);
+  if (stop_.stop_requested())
+    check(dds_set_guardcondition(waitset.shutdown_guard(), true), "dds_set_guardcondition", "requesting shutdown on a stop");
 }
 
 void ShutdownOnSignal::set_guards() {
   const std::lock_guard lock(mutex_);
-  for (const dds_entity_t guard : guards_) (void)dds_set_guardcondition(guard, true);  // gone: skipped
+  // On the stop signal's watcher thread: nothing to throw to. A waitset already gone is skipped.
+  for (const dds_entity_t guard : guards_)
+    report_dds_error(dds_set_guardcondition(guard, true), "dds_set_guardcondition", "requesting shutdown on a stop", true);
 }
 
 // ---- Listener ------------------------------------------------------------------------------------
@@ -274,12 +288,13 @@ Listener::Listener(std::function<void()> on_data) : on_data_(std::move(on_data))
 }
 
 Listener::~Listener() {
-  for (const dds_entity_t r : readers_) (void)dds_set_listener(r, nullptr);  // cannot report here
+  for (const dds_entity_t r : readers_)
+    report_dds_error(dds_set_listener(r, nullptr), "dds_set_listener", "unsetting a listener", true);  // gone: skipped
   dds_delete_listener(listener_);
 }
 
 void Listener::attach(dds_entity_t reader) {
-  check(dds_set_listener(reader, listener_), "setting a data-available listener on reader " + std::to_string(reader));
+  check(dds_set_listener(reader, listener_), "dds_set_listener", "setting a data-available listener on reader " + std::to_string(reader));
   readers_.push_back(reader);
 }
 
@@ -287,7 +302,7 @@ void Listener::detach_all() {
   while (!readers_.empty()) {
     const dds_entity_t r = readers_.back();
     readers_.pop_back();
-    check(dds_set_listener(r, nullptr), "unsetting the listener of reader " + std::to_string(r));
+    check(dds_set_listener(r, nullptr), "dds_set_listener", "unsetting the listener of reader " + std::to_string(r));
   }
 }
 

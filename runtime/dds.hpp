@@ -4,9 +4,9 @@
 // Listener (data-available callbacks, RAII), ShutdownOnSignal (the stop signal -> the waitsets' shutdown guards, as Cyclone's pong example does).
 //
 // Error policy: every dds_* result is checked and a failure throws std::runtime_error
-//   "dds: <what was being done>: <dds_strretcode(-rc)>".
+//   "dds: <what was being done>: <the dds_* call>: <dds_strretcode(-rc)>".
 // Two exceptions: the try_* calls, meant for the real-time path, return the code instead; and
-// destructors, which cannot report. Deleting a parent (dds_delete is recursive) deletes its children,
+// destructors, which cannot throw: they say a failure on stderr (report_dds_error). Deleting a parent (dds_delete is recursive) deletes its children,
 // so an owner whose entity went with its parent deletes nothing; still, declare children after their
 // parents so that they go first.
 //
@@ -38,14 +38,18 @@ namespace tdswitch::runtime {
 
 // ---- errors -------------------------------------------------------------------------------------
 
-[[noreturn]] void throw_dds_error(dds_return_t rc, std::string_view what);
-// `rc` when it is not an error; else throws (see above). Cheap on success: pass a literal or a
-// prepared string as `what` on hot paths.
-inline dds_return_t check(dds_return_t rc, std::string_view what) {
-  if (rc < 0) throw_dds_error(rc, what);
+[[noreturn]] void throw_dds_error(dds_return_t rc, std::string_view call, std::string_view what);
+// `rc` when it is not an error; else throws (see above), naming `call` (the dds_* function, a
+// literal). Cheap on success: pass a literal or a prepared string as `what` on hot paths.
+inline dds_return_t check(dds_return_t rc, std::string_view call, std::string_view what) {
+  if (rc < 0) throw_dds_error(rc, call, what);
   return rc;
 }
 std::string retcode_name(dds_return_t rc);  // dds_strretcode(-rc)
+// Where nothing may be thrown (destructors, callbacks): a failure said on stderr, in check()'s
+// words. An entity that went with its parent (dds_delete is recursive) is not a failure there:
+// pass `gone_is_ok` and BAD_PARAMETER / ALREADY_DELETED / PRECONDITION_NOT_MET are skipped.
+void report_dds_error(dds_return_t rc, std::string_view call, std::string_view what, bool gone_is_ok = false) noexcept;
 
 // Nanoseconds as a DDS duration (DDS_INFINITY for nanoseconds::max(), 0 for negative values).
 dds_duration_t to_dds_duration(std::chrono::nanoseconds d);
@@ -183,7 +187,7 @@ class Writer final {
         what_("writing " + topic_),
         entity_(create_writer(publisher.handle(), topic.handle(), qos.get(), topic_)) {}
 
-  void write(const T& sample) { check(dds_write(entity_.handle(), &sample), what_); }
+  void write(const T& sample) { check(dds_write(entity_.handle(), &sample), "dds_write", what_); }
   // Real-time path: no throw, the DDS return code (DDS_RETCODE_OK = 0).
   dds_return_t try_write(const T& sample) noexcept { return dds_write(entity_.handle(), &sample); }
   // For watchers only (LoopStats): nothing is written while no reader is matched.
@@ -192,8 +196,9 @@ class Writer final {
   // half hour of a run that nobody watched (bench/soak.py). Returns DDS_RETCODE_OK when skipped.
   dds_return_t write_if_watched(const T& sample) noexcept {
     dds_publication_matched_status_t status{};
-    if (dds_get_publication_matched_status(entity_.handle(), &status) == DDS_RETCODE_OK && status.current_count == 0)
-      return DDS_RETCODE_OK;
+    const dds_return_t rc = dds_get_publication_matched_status(entity_.handle(), &status);
+    if (rc != DDS_RETCODE_OK) return rc;
+    if (status.current_count == 0) return DDS_RETCODE_OK;
     return dds_write(entity_.handle(), &sample);
   }
 
@@ -203,6 +208,8 @@ class Writer final {
   }
   // Every matched reliable reader acknowledged everything written; false when `timeout` passed.
   bool wait_for_acks(std::chrono::nanoseconds timeout) const;
+  // The same, and a timeout is an error too (a node's last samples, which its peers need).
+  void require_acks(std::chrono::nanoseconds timeout) const;
 
   dds_entity_t handle() const noexcept { return entity_.handle(); }
 
@@ -238,7 +245,7 @@ class Reader final {
   }
 
   // Whether the reader holds a sample: a cheap check (the read condition's trigger), no take.
-  bool has_samples() const { return dds_triggered(condition_.handle()) > 0; }
+  bool has_samples() const { return check(dds_triggered(condition_.handle()), "dds_triggered", what_) > 0; }
 
   std::uint32_t matched_writers() const { return runtime::matched_writers(entity_.handle()); }
   bool wait_for_writers(std::uint32_t count, std::chrono::nanoseconds timeout) const {
@@ -360,8 +367,16 @@ template <class T>
 bool Writer<T>::wait_for_acks(std::chrono::nanoseconds timeout) const {
   const dds_return_t rc = dds_wait_for_acks(entity_.handle(), to_dds_duration(timeout));
   if (rc == DDS_RETCODE_TIMEOUT) return false;
-  check(rc, "waiting for acknowledgements on " + topic_);
+  check(rc, "dds_wait_for_acks", "waiting for acknowledgements on " + topic_);
   return true;
+}
+
+template <class T>
+void Writer<T>::require_acks(std::chrono::nanoseconds timeout) const {
+  const dds_return_t rc = dds_wait_for_acks(entity_.handle(), to_dds_duration(timeout));
+  check(rc, "dds_wait_for_acks",
+        "the last samples of " + topic_ + ", not acknowledged by every matched reader within " +
+            std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(timeout).count()) + " ms");
 }
 
 template <class T>
@@ -373,14 +388,15 @@ std::size_t Reader<T>::take_each(OnSample&& on_sample, OnState&& on_state) {
     std::array<void*, kBatch> samples{};
     dds_return_t count = 0;
     ~Loan() {
-      if (count > 0) (void)dds_return_loan(reader, samples.data(), count);
+      // Only when a callback threw: the loan goes back, a failure is said (no second throw).
+      if (count > 0) report_dds_error(dds_return_loan(reader, samples.data(), count), "dds_return_loan", "returning a loan");
     }
   };
   std::array<dds_sample_info_t, kBatch> infos;
   std::size_t valid = 0;
   for (;;) {
     Loan loan{entity_.handle()};
-    loan.count = check(dds_take(entity_.handle(), loan.samples.data(), infos.data(), kBatch, kBatch), what_);
+    loan.count = check(dds_take(entity_.handle(), loan.samples.data(), infos.data(), kBatch, kBatch), "dds_take", what_);
     for (dds_return_t i = 0; i < loan.count; ++i) {
       const auto& info = infos[static_cast<std::size_t>(i)];
       if (info.valid_data) {
@@ -391,7 +407,7 @@ std::size_t Reader<T>::take_each(OnSample&& on_sample, OnState&& on_state) {
       }
     }
     const dds_return_t taken = std::exchange(loan.count, 0);
-    if (taken > 0) check(dds_return_loan(entity_.handle(), loan.samples.data(), taken), what_);
+    if (taken > 0) check(dds_return_loan(entity_.handle(), loan.samples.data(), taken), "dds_return_loan", what_);
     if (static_cast<std::size_t>(taken) < kBatch) return valid;
   }
 }

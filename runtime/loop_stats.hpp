@@ -98,8 +98,15 @@ class LoopStatsPublisher final {
       s.dropped = {drops_.invalid, drops_.wrong_run,  drops_.stale,         drops_.future,
                    drops_.duplicate, drops_.unknown_agent, drops_.foreign_writer};
     }
-    writer_.write_if_watched(s);  // best effort: a lost sample is replaced a second later
+    // For watchers only: a failed write is said once on stderr (the call and its code), and the
+    // node's run goes on; the next sample a second later tries again.
+    const dds_return_t rc = writer_.write_if_watched(s);
+    if (rc != DDS_RETCODE_OK && !write_failed_) {
+      write_failed_ = true;
+      report_dds_error(rc, "dds_write", "writing tdswitch_LoopStats of " + role_);
+    }
   }
+  bool write_failed_ = false;  // the publishing thread's own
 
   std::string run_, role_, process_;
   std::int64_t period_;

@@ -91,6 +91,10 @@ tdswitch_cli_test(switch_reaction 300)
 tdswitch_cli_test(switch_collapse 300)
 tdswitch_cli_test(cross_llp 600)
 tdswitch_cli_test(reproduce 600)
+# `cmake --install` into a temporary prefix: --version of every installed executable, an installed run.
+tdswitch_cli_test(install 300)
+set_property(TEST cli.install APPEND PROPERTY ENVIRONMENT "BUILD_DIR=${CMAKE_BINARY_DIR}" "CMAKE=${CMAKE_COMMAND}"
+             "SOURCE_DIR=${PROJECT_SOURCE_DIR}" "VERSION=${PROJECT_VERSION}")
 tdswitch_unit_test(plant/territory_test.cpp)
 tdswitch_unit_test(assembly/config_test.cpp)
 tdswitch_unit_test(assembly/parameters_test.cpp)
@@ -112,6 +116,10 @@ if(TARGET tdswitch_deploy_protocol)
 endif()
 if(TARGET tdswitch_monitor_rate)
   tdswitch_unit_test(monitor/rate_test.cpp LINKS tdswitch_monitor_rate)
+endif()
+# The Fast DDS controller's QoS against the table runtime/qos builds Cyclone's from (no DDS traffic).
+if(TARGET tdswitch_deploy_fastdds)
+  tdswitch_unit_test(deploy/fastdds_qos_test.cpp LINKS tdswitch_deploy_fastdds)
 endif()
 # tdswitch-launch's supervision, with `sh -c` commands as children, and the nodes' status files;
 # the plan of a launch's nodes (their argv) needs the launcher's library, hence DDS to build.

@@ -16,6 +16,8 @@ import json
 import random
 import sys
 
+import tdswitch_version  # the build writes it beside the tools in bin/ (cmake/source_commit.cmake)
+
 
 def mode_of(label):
     """'learned-st2' -> 'learned'; 'learned-td-st1' -> 'learned-td'; other labels are their mode."""
@@ -55,6 +57,7 @@ def main():
     p.add_argument("--against", help="the same mode in this other folder instead")
     p.add_argument("--resamples", type=int, default=4000)
     p.add_argument("--seed", type=int, default=1)
+    tdswitch_version.add_flag(p, "tdswitch-bootstrap")
     a = p.parse_args()
     if (a.other is None) == (a.against is None):
         p.error("give either a second mode or --against FOLDER")

@@ -9,6 +9,7 @@ Errors: one line on stderr starting with "plot_fig7: ", exit 2.
 import argparse
 import os
 
+import tdswitch_version  # the build writes it beside the tools in bin/ (cmake/source_commit.cmake)
 from tdswitch_plots import draw_fig7, fail, load
 
 TOOL = "plot_fig7"
@@ -20,6 +21,7 @@ def main():
     p.add_argument("off")
     p.add_argument("--agent", default="defender")
     p.add_argument("--out")
+    tdswitch_version.add_flag(p, "tdswitch-plot-fig7")
     p.add_argument("--smooth", type=int, default=50, help="moving average over N episodes (the signal is faint)")
     a = p.parse_args()
     if a.smooth < 1:

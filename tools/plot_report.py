@@ -15,6 +15,7 @@ import json
 import os
 import sys
 
+import tdswitch_version  # the build writes it beside the tools in bin/ (cmake/source_commit.cmake)
 import tdswitch_plots  # first: it selects matplotlib's Agg backend
 from tdswitch_plots import draw_fig7
 import matplotlib.pyplot as plt  # noqa: E402
@@ -61,6 +62,9 @@ def three_panels(cols, changes, title, out, lo=None, hi=None):
 
 
 def main():
+    if sys.argv[1:] == ["--version"]:
+        print(tdswitch_version.line("tdswitch-plot-report"))
+        return
     if len(sys.argv) != 2:
         fail("usage: tdswitch-plot-report DIR")
     root = sys.argv[1]

@@ -30,6 +30,8 @@ import math
 import os
 import sys
 
+import tdswitch_version  # the build writes it beside the tools in bin/ (cmake/source_commit.cmake)
+
 WINDOW = 100  # episodes in the success / win ratio window (kSuccessWindow)
 REQUIRED = ["episode", "agent", "learning_on", "td_mean", "td_std", "outcome",
             "success_ratio", "hlp_output"]
@@ -261,6 +263,7 @@ def main(argv):
     p.add_argument("--out", help="output PNG (default RUN_DIR/plot.png; with --agent all, "
                                  "FILE_<agent>.png)")
     p.add_argument("--title", help="figure title (default: run dir name and agent)")
+    tdswitch_version.add_flag(p, "tdswitch-plot")
     args = p.parse_args(argv)
 
     run_dir = args.run_dir

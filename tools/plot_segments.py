@@ -11,6 +11,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import tdswitch_plots as tp  # noqa: E402
+import tdswitch_version  # noqa: E402 (the build writes it beside the tools in bin/)
 
 TOOL = "tdswitch-plot-segments"
 COLOURS = ("tab:red", "tab:blue", "tab:green", "tab:orange")
@@ -24,6 +25,7 @@ def main():
     ap.add_argument("--from", dest="first", type=int, default=1, help="first episode drawn")
     ap.add_argument("--to", dest="last", type=int, default=0, help="last episode drawn (0: the end)")
     ap.add_argument("--title", default="")
+    tdswitch_version.add_flag(ap, TOOL)
     a = ap.parse_args()
     if len(a.runs) > len(COLOURS):
         tp.fail(TOOL, f"at most {len(COLOURS)} runs")

@@ -24,9 +24,9 @@ add_custom_command(OUTPUT ${generated} ${gen}/tdswitch.h ${gen}/tdswitchPubSubTy
   DEPENDS ${idl} ${CMAKE_CURRENT_SOURCE_DIR}/wire_module.cmake
   COMMENT "fastddsgen idl/tdswitch.idl")
 
-add_library(tdswitch_deploy_fastdds fastdds_controller_node.cpp ${generated})
+add_library(tdswitch_deploy_fastdds fastdds_controller_node.cpp fastdds_qos.cpp ${generated})
 # Generated code: its own warnings are not ours.
 set_source_files_properties(${generated} PROPERTIES COMPILE_OPTIONS "-w")
 tdswitch_folder_includes(tdswitch_deploy_fastdds deploy PUBLIC)
 target_include_directories(tdswitch_deploy_fastdds PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gen)
-target_link_libraries(tdswitch_deploy_fastdds PUBLIC tdswitch_deploy_protocol tdswitch_stop_signal PRIVATE fastrtps fastcdr)
+target_link_libraries(tdswitch_deploy_fastdds PUBLIC tdswitch_deploy_protocol tdswitch_stop_signal tdswitch_topic_table fastrtps PRIVATE fastcdr)

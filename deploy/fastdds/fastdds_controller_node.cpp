@@ -14,12 +14,10 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -27,7 +25,9 @@
 
 // fastddsgen's output of idl/tdswitch.idl (deploy/fastdds/CMakeLists.txt); never idlc's tdswitch.h.
 #include "fastdds_types/tdswitchPubSubTypes.h"
+#include "deploy/fastdds/fastdds_qos.hpp"
 #include "messages/role.hpp"
+#include "runtime/topic_table.hpp"
 
 namespace tdswitch::deploy::fastdds {
 
@@ -39,94 +39,48 @@ namespace wire = ::tdswitch_wire::msg;  // fastddsgen's classes (the IDL's modul
 
 namespace {
 
-// docs/protocol.md, "Discovery": the topic names and the identity.
-constexpr const char* kEpisodeStart = "tdswitch_EpisodeStart";
-constexpr const char* kAgentObservation = "tdswitch_AgentObservation";
-constexpr const char* kAgentCommand = "tdswitch_AgentCommand";
-constexpr const char* kEpisodeReport = "tdswitch_EpisodeReport";
-constexpr const char* kLoopStats = "tdswitch_LoopStats";
 // The RTPS port mapping both vendors use: PB 7400, DG 250, PG 2, d1 10 (SPDP unicast). Cyclone's
 // embedded config lets participant indices 0..32 (MaxAutoParticipantIndex).
 constexpr int kMaxParticipantIndex = 32;
-constexpr std::chrono::milliseconds kMaxBlocking{100};
+// What shutdown() waits for the last samples' acknowledgements (as the Cyclone controller).
+constexpr int kAckWaitSeconds = 2;
 
-Duration_t duration(std::chrono::nanoseconds d) {
-  if (d == std::chrono::nanoseconds::max()) return eprosima::fastrtps::c_TimeInfinite;
-  return Duration_t(static_cast<int32_t>(d.count() / 1000000000), static_cast<uint32_t>(d.count() % 1000000000));
+using runtime::TopicKind;
+
+std::string type_name(TopicKind kind) { return std::string(runtime::topic_spec(kind).type_name); }
+
+// Fast DDS's return codes by name (fastrtps/types/TypesBase.h); it has no strretcode of its own.
+std::string retcode_name(const ReturnCode_t& rc) {
+  static constexpr const char* kNames[] = {"RETCODE_OK", "RETCODE_ERROR", "RETCODE_UNSUPPORTED",
+                                           "RETCODE_BAD_PARAMETER", "RETCODE_PRECONDITION_NOT_MET",
+                                           "RETCODE_OUT_OF_RESOURCES", "RETCODE_NOT_ENABLED",
+                                           "RETCODE_IMMUTABLE_POLICY", "RETCODE_INCONSISTENT_POLICY",
+                                           "RETCODE_ALREADY_DELETED", "RETCODE_TIMEOUT", "RETCODE_NO_DATA",
+                                           "RETCODE_ILLEGAL_OPERATION", "RETCODE_NOT_ALLOWED_BY_SECURITY"};
+  const std::uint32_t value = rc();
+  return value < std::size(kNames) ? kNames[value] : "return code " + std::to_string(value);
 }
 
-// One topic's profile (docs/protocol.md, "QoS"; runtime/qos.cpp on the Cyclone side).
-struct Profile {
-  bool reliable = true;
-  bool transient_local = false;
-  int32_t depth = 1;
-  std::chrono::nanoseconds deadline = std::chrono::nanoseconds::max();
-};
-
-// Every policy that is announced in discovery, set explicitly: Fast DDS's defaults differ from
-// Cyclone's (a Fast DDS writer is transient-local by default, a reader best-effort).
-dds::DataWriterQos writer_qos(const Profile& p) {
-  dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
-  q.reliability().kind = p.reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
-  q.reliability().max_blocking_time = duration(kMaxBlocking);
-  q.durability().kind = p.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = p.depth;
-  q.durability_service().history_kind = dds::KEEP_LAST_HISTORY_QOS;
-  q.durability_service().history_depth = p.depth;
-  q.durability_service().service_cleanup_delay = Duration_t(0, 0);
-  q.resource_limits().max_instances = 64;
-  q.resource_limits().max_samples_per_instance = std::max(p.depth, 1);
-  q.resource_limits().max_samples = 5000 * std::max(p.depth, 1);
-  q.resource_limits().allocated_samples = std::max(p.depth, 1);
-  q.deadline().period = duration(p.deadline);
-  q.latency_budget().duration = Duration_t(0, 0);
-  q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
-  q.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
-  q.ownership().kind = dds::SHARED_OWNERSHIP_QOS;
-  q.destination_order().kind = dds::BY_RECEPTION_TIMESTAMP_DESTINATIONORDER_QOS;
-  q.lifespan().duration = eprosima::fastrtps::c_TimeInfinite;
-  q.transport_priority().value = 0;
-  q.writer_data_lifecycle().autodispose_unregistered_instances = true;
-  q.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
-  q.representation().m_value = {dds::XCDR_DATA_REPRESENTATION};  // XCDR1: what Cyclone writes for @final types
-  // Fast DDS 2.9 does not announce it (no PID_DATA_REPRESENTATION on the wire), so peers assume
-  // the default, XCDR1, which is also what it writes.
-  q.data_sharing().off();
-  // A lost sample is repaired after the writer's next heartbeat: Fast DDS's default period is 3 s,
-  // longer than the plant's 2 s step timeout; Cyclone's own writers heartbeat every 100 ms.
-  q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100000000);
-  q.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 0);
-  return q;
+// A Fast DDS call that failed: an error naming the call and its return code.
+[[noreturn]] void fail(const std::string& call, const ReturnCode_t& rc) {
+  throw std::runtime_error("Fast DDS: " + call + ": " + retcode_name(rc));
 }
 
-dds::DataReaderQos reader_qos(const Profile& p) {
-  dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
-  q.reliability().kind = p.reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
-  q.reliability().max_blocking_time = duration(kMaxBlocking);
-  q.durability().kind = p.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = p.depth;
-  q.resource_limits().max_instances = 64;
-  q.resource_limits().max_samples_per_instance = std::max(p.depth, 1);
-  q.resource_limits().max_samples = 5000 * std::max(p.depth, 1);
-  q.resource_limits().allocated_samples = std::max(p.depth, 1);
-  q.deadline().period = duration(p.deadline);
-  q.latency_budget().duration = Duration_t(0, 0);
-  q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
-  q.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
-  q.ownership().kind = dds::SHARED_OWNERSHIP_QOS;
-  q.destination_order().kind = dds::BY_RECEPTION_TIMESTAMP_DESTINATIONORDER_QOS;
-  q.lifespan().duration = eprosima::fastrtps::c_TimeInfinite;
-  q.time_based_filter().minimum_separation = Duration_t(0, 0);
-  q.reader_data_lifecycle().autopurge_no_writer_samples_delay = eprosima::fastrtps::c_TimeInfinite;
-  q.reader_data_lifecycle().autopurge_disposed_samples_delay = eprosima::fastrtps::c_TimeInfinite;
-  q.type_consistency().representation.m_value = {dds::XCDR_DATA_REPRESENTATION};
-  q.type_consistency().type_consistency.m_force_type_validation = false;
-  q.data_sharing().off();
-  // heartbeatResponseDelay: Fast DDS's default (5 ms). 0, an ACKNACK for every heartbeat Cyclone
-  // piggybacks, was slower: 3.3-3.5k against 4.0-4.9k lockstep exchanges/s (hallway, 30 episodes).
-  return q;
+void check(const ReturnCode_t& rc, const std::string& call) {
+  if (rc != ReturnCode_t::RETCODE_OK) fail(call, rc);
+}
+
+// take_next_sample: true with a sample, false when the reader is empty (RETCODE_NO_DATA).
+bool took(const ReturnCode_t& rc, TopicKind kind) {
+  if (rc == ReturnCode_t::RETCODE_NO_DATA) return false;
+  check(rc, "DataReader::take_next_sample " + std::string(runtime::topic_name(kind)));
+  return true;
+}
+
+// Where nothing can be thrown (the destructor, LoopStats for watchers only): said on stderr.
+void report(const ReturnCode_t& rc, const std::string& call) {
+  if (rc != ReturnCode_t::RETCODE_OK)
+    std::fprintf(stderr, "tdswitch-controller-fastdds: Fast DDS: %s: %s\n", call.c_str(), retcode_name(rc).c_str());
 }
 
 std::optional<std::pair<std::string, std::string>> parse_identity(const std::string& s) {
@@ -300,73 +254,85 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
     // on_data_available, and the samples would wait for run()'s 20 ms poll.
     participant = dds::DomainParticipantFactory::get_instance()->create_participant(o_.domain, pq, this,
                                                                                      dds::StatusMask::none());
-    if (participant == nullptr) throw std::runtime_error("Fast DDS: cannot create the participant of " + identity);
+    if (participant == nullptr)
+      throw std::runtime_error("Fast DDS: DomainParticipantFactory::create_participant failed for " + identity);
   }
 
   // The types under their IDL names (or, for --wrong-qos type, AgentCommand under another name).
-  void register_types() {
-    const auto reg = [&](dds::TypeSupport type, const std::string& name) {
-      if (type.register_type(participant, name) != ReturnCode_t::RETCODE_OK)
-        throw std::runtime_error("Fast DDS: cannot register type " + name);
-    };
-    reg(dds::TypeSupport(new wire::EpisodeStartPubSubType()), "tdswitch::msg::EpisodeStart");
-    reg(dds::TypeSupport(new wire::AgentObservationPubSubType()), "tdswitch::msg::AgentObservation");
-    reg(dds::TypeSupport(new wire::AgentCommandPubSubType()),
-        o_.wrong == WrongQos::kType ? "tdswitch::msg::AgentCommandV2" : "tdswitch::msg::AgentCommand");
-    reg(dds::TypeSupport(new wire::EpisodeReportPubSubType()), "tdswitch::msg::EpisodeReport");
-    reg(dds::TypeSupport(new wire::LoopStatsPubSubType()), "tdswitch::msg::LoopStats");
+  std::string command_type() const {
+    return type_name(TopicKind::kAgentCommand) + (o_.wrong == WrongQos::kType ? "V2" : "");
   }
 
-  dds::Topic* topic(const char* name, const std::string& type) {
-    dds::TopicQos tq = dds::TOPIC_QOS_DEFAULT;
-    dds::Topic* t = participant->create_topic(name, type, tq);
-    if (t == nullptr) throw std::runtime_error(std::string("Fast DDS: cannot create topic ") + name);
-    return t;
+  void register_types() {
+    const auto reg = [&](dds::TypeSupport type, const std::string& name) {
+      check(type.register_type(participant, name), "TypeSupport::register_type " + name);
+    };
+    reg(dds::TypeSupport(new wire::EpisodeStartPubSubType()), type_name(TopicKind::kEpisodeStart));
+    reg(dds::TypeSupport(new wire::AgentObservationPubSubType()), type_name(TopicKind::kAgentObservation));
+    reg(dds::TypeSupport(new wire::AgentCommandPubSubType()), command_type());
+    reg(dds::TypeSupport(new wire::EpisodeReportPubSubType()), type_name(TopicKind::kEpisodeReport));
+    reg(dds::TypeSupport(new wire::LoopStatsPubSubType()), type_name(TopicKind::kLoopStats));
+  }
+
+  // Fast DDS's create_* return nullptr on failure.
+  template <class T>
+  static T* created(T* entity, const std::string& call) {
+    if (entity == nullptr) throw std::runtime_error("Fast DDS: " + call + " failed");
+    return entity;
+  }
+
+  dds::Topic* topic(TopicKind kind, const std::string& type) {
+    const std::string name(runtime::topic_name(kind));
+    return created(participant->create_topic(name, type, dds::TOPIC_QOS_DEFAULT),
+                   "DomainParticipant::create_topic " + name);
+  }
+
+  void create_publishers_and_subscribers() {
+    const std::string run_partition = runtime::partition_name(o_.run);
+    const std::string agent_partition = runtime::agent_partition_name(o_.run, o_.agent);
+    const auto in = [](const std::string& partition) { return " (partition " + partition + ")"; };
+    dds::PublisherQos pub = dds::PUBLISHER_QOS_DEFAULT;
+    const std::string own = o_.wrong == WrongQos::kPartition ? run_partition + ".agents." + o_.agent : agent_partition;
+    pub.partition().push_back(own.c_str());
+    publisher = created(participant->create_publisher(pub), "DomainParticipant::create_publisher" + in(own));
+    dds::PublisherQos run_pub = dds::PUBLISHER_QOS_DEFAULT;
+    run_pub.partition().push_back(run_partition.c_str());
+    run_publisher =
+        created(participant->create_publisher(run_pub), "DomainParticipant::create_publisher" + in(run_partition));
+    dds::SubscriberQos sub = dds::SUBSCRIBER_QOS_DEFAULT;
+    sub.partition().push_back(run_partition.c_str());
+    subscriber = created(participant->create_subscriber(sub), "DomainParticipant::create_subscriber" + in(run_partition));
+    dds::SubscriberQos agent_sub = dds::SUBSCRIBER_QOS_DEFAULT;
+    agent_sub.partition().push_back(agent_partition.c_str());
+    agent_subscriber =
+        created(participant->create_subscriber(agent_sub), "DomainParticipant::create_subscriber" + in(agent_partition));
   }
 
   void create_endpoints() {
     register_types();
-    const std::string run_partition = "tdswitch." + o_.run;
-    const std::string agent_partition = run_partition + ".agent." + o_.agent;
-    dds::PublisherQos pub = dds::PUBLISHER_QOS_DEFAULT;
-    pub.partition().push_back(
-        (o_.wrong == WrongQos::kPartition ? run_partition + ".agents." + o_.agent : agent_partition).c_str());
-    publisher = participant->create_publisher(pub);
-    dds::PublisherQos run_pub = dds::PUBLISHER_QOS_DEFAULT;
-    run_pub.partition().push_back(run_partition.c_str());
-    run_publisher = participant->create_publisher(run_pub);
-    dds::SubscriberQos sub = dds::SUBSCRIBER_QOS_DEFAULT;
-    sub.partition().push_back(run_partition.c_str());
-    subscriber = participant->create_subscriber(sub);
-    dds::SubscriberQos agent_sub = dds::SUBSCRIBER_QOS_DEFAULT;
-    agent_sub.partition().push_back(agent_partition.c_str());
-    agent_subscriber = participant->create_subscriber(agent_sub);
-    if (!publisher || !run_publisher || !subscriber || !agent_subscriber)
-      throw std::runtime_error("Fast DDS: cannot create the publishers and subscribers");
-
-    const auto step_deadline = o_.realtime && o_.deadline_qos ? o_.period : std::chrono::nanoseconds::max();
-    // Readers keep 8 (deploy/controller_node.cpp): a burst of foreign samples must not push out the plant's.
-    Profile start{.reliable = true, .transient_local = true, .depth = 8};
-    Profile observation{.reliable = true, .transient_local = false, .depth = 8, .deadline = step_deadline};
-    Profile command{.reliable = true, .transient_local = false, .depth = 1, .deadline = step_deadline};
-    Profile report{.reliable = true, .transient_local = true, .depth = 64};
-    Profile stats{.reliable = false, .transient_local = false, .depth = 1};
-    if (o_.wrong == WrongQos::kReliability) command.reliable = false;
-    if (o_.wrong == WrongQos::kDurability) report.transient_local = false;
-
+    create_publishers_and_subscribers();
+    ControllerProfiles q = controller_profiles(o_.realtime, o_.deadline_qos, o_.period);
+    if (o_.wrong == WrongQos::kReliability) q.command_writer.reliable = false;
+    if (o_.wrong == WrongQos::kDurability) q.report_writer.transient_local = false;
+    const auto reader = [](TopicKind kind) { return "Subscriber::create_datareader " + std::string(runtime::topic_name(kind)); };
+    const auto writer = [](TopicKind kind) { return "Publisher::create_datawriter " + std::string(runtime::topic_name(kind)); };
     // The listeners are set in run(), once the node is ready.
-    start_reader = subscriber->create_datareader(topic(kEpisodeStart, "tdswitch::msg::EpisodeStart"), reader_qos(start),
-                                                 nullptr, dds::StatusMask::none());
-    const dds::DataReaderQos oq = reader_qos(observation);
-    observation_reader = agent_subscriber->create_datareader(
-        topic(kAgentObservation, "tdswitch::msg::AgentObservation"), oq, nullptr, dds::StatusMask::none());
-    const dds::DataWriterQos cq = writer_qos(command);
-    command_writer = publisher->create_datawriter(
-        topic(kAgentCommand, o_.wrong == WrongQos::kType ? "tdswitch::msg::AgentCommandV2" : "tdswitch::msg::AgentCommand"), cq);
-    report_writer = publisher->create_datawriter(topic(kEpisodeReport, "tdswitch::msg::EpisodeReport"), writer_qos(report));
-    stats_writer = run_publisher->create_datawriter(topic(kLoopStats, "tdswitch::msg::LoopStats"), writer_qos(stats));
-    if (!start_reader || !observation_reader || !command_writer || !report_writer || !stats_writer)
-      throw std::runtime_error("Fast DDS: cannot create the readers and writers");
+    start_reader = created(subscriber->create_datareader(topic(TopicKind::kEpisodeStart, type_name(TopicKind::kEpisodeStart)),
+                                                         reader_qos(q.start_reader), nullptr, dds::StatusMask::none()),
+                           reader(TopicKind::kEpisodeStart));
+    observation_reader = created(
+        agent_subscriber->create_datareader(topic(TopicKind::kAgentObservation, type_name(TopicKind::kAgentObservation)),
+                                            reader_qos(q.observation_reader), nullptr, dds::StatusMask::none()),
+        reader(TopicKind::kAgentObservation));
+    command_writer = created(
+        publisher->create_datawriter(topic(TopicKind::kAgentCommand, command_type()), writer_qos(q.command_writer)),
+        writer(TopicKind::kAgentCommand));
+    report_writer = created(publisher->create_datawriter(topic(TopicKind::kEpisodeReport, type_name(TopicKind::kEpisodeReport)),
+                                                         writer_qos(q.report_writer)),
+                            writer(TopicKind::kEpisodeReport));
+    stats_writer = created(run_publisher->create_datawriter(topic(TopicKind::kLoopStats, type_name(TopicKind::kLoopStats)),
+                                                            writer_qos(q.stats_writer)),
+                           writer(TopicKind::kLoopStats));
   }
 
   struct ReaderListener final : dds::DataReaderListener {
@@ -396,7 +362,7 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
     ControllerProtocol& protocol = node_.protocol_;
     DropCounters& drops = protocol.drops();
     dds::SampleInfo info;
-    while (starts && start_reader->take_next_sample(&start_sample, &info) == ReturnCode_t::RETCODE_OK) {
+    while (starts && took(start_reader->take_next_sample(&start_sample, &info), TopicKind::kEpisodeStart)) {
       if (!info.valid_data || !from_plant(info, drops)) continue;
       if (start_sample.run() != o_.run) {
         ++drops.wrong_run;
@@ -410,7 +376,8 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
       if (debug) std::fprintf(stderr, "EpisodeStart %d learning %d: %s\n", start_sample.episode(), learning, started ? "started" : "refused");
     }
     if (const auto reply = protocol.replay_deferred()) act(*reply);
-    while (observations && observation_reader->take_next_sample(&observation_sample, &info) == ReturnCode_t::RETCODE_OK) {
+    while (observations &&
+           took(observation_reader->take_next_sample(&observation_sample, &info), TopicKind::kAgentObservation)) {
       if (!info.valid_data || !from_plant(info, drops)) continue;
       const auto& o = observation_sample;
       if (o.agent() != o_.agent) {
@@ -444,7 +411,7 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
     command_sample.step(c.step);
     command_sample.action(c.action);
     command_sample.td(c.td);
-    if (!command_writer->write(&command_sample)) throw std::runtime_error("Fast DDS: AgentCommand write failed");
+    if (!command_writer->write(&command_sample)) throw std::runtime_error("Fast DDS: DataWriter::write tdswitch_AgentCommand failed");
     if (reply == Reply::kResend) return;
     ++iterations;
     if (reply != Reply::kCommandAndReport) return;
@@ -460,12 +427,17 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
     report_sample.outcome("");
     report_sample.success(false);
     report_sample.learning_on(r.learning_on);
-    if (!report_writer->write(&report_sample)) throw std::runtime_error("Fast DDS: EpisodeReport write failed");
+    if (!report_writer->write(&report_sample)) throw std::runtime_error("Fast DDS: DataWriter::write tdswitch_EpisodeReport failed");
   }
 
   void publish_stats() {
     dds::PublicationMatchedStatus st;
-    stats_writer->get_publication_matched_status(st);
+    const ReturnCode_t matched = stats_writer->get_publication_matched_status(st);
+    if (matched != ReturnCode_t::RETCODE_OK) {
+      if (!stats_failed) report(matched, "DataWriter::get_publication_matched_status tdswitch_LoopStats");
+      stats_failed = true;
+      return;
+    }
     if (st.current_count <= 0) return;  // written only while watched, as LoopStatsPublisher does
     wire::LoopStats s;
     {
@@ -485,14 +457,19 @@ struct FastDdsControllerNode::Impl final : dds::DomainParticipantListener {
     s.process(o_.process);
     s.pid(static_cast<int32_t>(::getpid()));
     s.nominal_period_ns(o_.realtime ? o_.period.count() : 0);
-    stats_writer->write(&s);
+    if (!stats_writer->write(&s) && !stats_failed) {
+      std::fprintf(stderr, "tdswitch-controller-fastdds: Fast DDS: DataWriter::write tdswitch_LoopStats failed\n");
+      stats_failed = true;  // said once: LoopStats is for watchers, the run goes on
+    }
   }
+  bool stats_failed = false;
 
   void destroy() {
     if (participant == nullptr) return;
-    participant->set_listener(nullptr);
-    participant->delete_contained_entities();
-    dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+    report(participant->set_listener(nullptr), "DomainParticipant::set_listener(nullptr)");
+    report(participant->delete_contained_entities(), "DomainParticipant::delete_contained_entities");
+    report(dds::DomainParticipantFactory::get_instance()->delete_participant(participant),
+           "DomainParticipantFactory::delete_participant");
     participant = nullptr;
   }
 };
@@ -528,7 +505,8 @@ NodeResult FastDdsControllerNode::configure() {
   impl_->create_endpoints();
   while (true) {
     dds::PublicationMatchedStatus st;
-    impl_->command_writer->get_publication_matched_status(st);
+    check(impl_->command_writer->get_publication_matched_status(st),
+          "DataWriter::get_publication_matched_status tdswitch_AgentCommand");
     if (st.current_count >= 1) break;
     if (options_.stop.stop_requested()) return NodeResult::kInterrupted;
     if (std::chrono::steady_clock::now() > deadline)
@@ -551,8 +529,10 @@ NodeResult FastDdsControllerNode::run() {
   // mutex deadlocks: seen here as a stall after a few hundred steps. A sample that arrives between
   // the take above and the listener being set waits for the next one (the plant re-sends after
   // 100 ms in lockstep; in real time the next tick brings one).
-  e.start_reader->set_listener(&e.reader_listener, dds::StatusMask::data_available());
-  e.observation_reader->set_listener(&e.reader_listener, dds::StatusMask::data_available());
+  check(e.start_reader->set_listener(&e.reader_listener, dds::StatusMask::data_available()),
+        "DataReader::set_listener tdswitch_EpisodeStart");
+  check(e.observation_reader->set_listener(&e.reader_listener, dds::StatusMask::data_available()),
+        "DataReader::set_listener tdswitch_AgentObservation");
   auto next_stats = std::chrono::steady_clock::now();
   while (true) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -588,8 +568,20 @@ void FastDdsControllerNode::shutdown() {
     std::lock_guard lock(impl_->mutex);
     impl_->ready = false;
   }
-  impl_->command_writer->wait_for_acknowledgments(Duration_t(2, 0));
-  impl_->report_writer->wait_for_acknowledgments(Duration_t(2, 0));
+  // The last samples acknowledged by every matched reader. Fast DDS 2.9 says a timeout as
+  // RETCODE_ERROR, and meets one whenever the plant leaves before acknowledging the last report:
+  // it keeps that Cyclone reader matched until the lease ends (seen in deploy.mixed_vendor_*; the
+  // plant had the report, the run was complete). So a timeout is said on stderr, not fatal; any
+  // other code is an error.
+  for (dds::DataWriter* writer : {impl_->command_writer, impl_->report_writer}) {
+    const ReturnCode_t rc = writer->wait_for_acknowledgments(Duration_t(kAckWaitSeconds, 0));
+    const std::string call = "DataWriter::wait_for_acknowledgments " + writer->get_topic()->get_name();
+    if (rc == ReturnCode_t::RETCODE_ERROR || rc == ReturnCode_t::RETCODE_TIMEOUT)
+      std::fprintf(stderr, "%s: warning: Fast DDS: %s: %s: not every matched reader acknowledged within %d s\n",
+                   options_.process.c_str(), call.c_str(), retcode_name(rc).c_str(), kAckWaitSeconds);
+    else
+      check(rc, call);
+  }
 }
 
 }  // namespace tdswitch::deploy::fastdds

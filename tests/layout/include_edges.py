@@ -47,11 +47,11 @@ DDS_USERS = {"runtime", "deploy", "monitor", "launch", "bin", "bench"}
 # fastddsgen's (Fast DDS, deploy/fastdds/CMakeLists.txt), which only deploy/fastdds/ includes, as
 # "fastdds_types/...". The Fast DDS controller reaches no Cyclone: from its sources (FASTDDS_ROOTS),
 # following includes through the tree, no idlc tdswitch.h, no <dds/...>, and of runtime/ only the
-# DDS-free CPU pinning.
+# DDS-free CPU pinning, the stop signal and the topic table (names and QoS values).
 FASTDDS_GENERATED_DIR = "fastdds_types/"
 FASTDDS_DIR = ("deploy", "fastdds")
 FASTDDS_ROOTS = ("deploy/fastdds", "bin/controller_fastdds_main.cpp")
-FASTDDS_RUNTIME_OK = {"runtime/cpu_affinity.hpp", "runtime/stop_signal.hpp"}
+FASTDDS_RUNTIME_OK = {"runtime/cpu_affinity.hpp", "runtime/stop_signal.hpp", "runtime/topic_table.hpp"}
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 SOURCES = (".cpp", ".hpp", ".h", ".cc")

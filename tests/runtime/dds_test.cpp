@@ -383,18 +383,23 @@ TEST(DdsSignals, AWaitsetNotifiedAfterTheStopIsShutAtOnce) {
   EXPECT_TRUE(waitset.wait(10s).shutdown);
 }
 
-TEST(DdsErrors, FailuresNameWhatWasBeingDoneAndTheReturnCode) {
+TEST(DdsErrors, FailuresNameWhatWasBeingDoneTheCallAndTheReturnCode) {
   Participant p;
   try {
     Topic<tdswitch_msg_AgentCommand> bad(p, tdswitch_msg_AgentCommand_desc, "bad*name");
     FAIL() << "an invalid topic name was accepted";
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("dds: creating topic bad*name: "), std::string::npos) << what;
+    EXPECT_NE(what.find("dds: creating topic bad*name: dds_create_topic: "), std::string::npos) << what;
     EXPECT_NE(what.find(retcode_name(DDS_RETCODE_BAD_PARAMETER)), std::string::npos) << what;
   }
-  EXPECT_THROW(check(DDS_RETCODE_TIMEOUT, "x"), std::runtime_error);
-  EXPECT_EQ(check(5, "x"), 5);
+  try {
+    check(DDS_RETCODE_TIMEOUT, "dds_wait_for_acks", "x");
+    FAIL() << "a negative return code passed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "dds: x: dds_wait_for_acks: " + retcode_name(DDS_RETCODE_TIMEOUT));
+  }
+  EXPECT_EQ(check(5, "dds_take", "x"), 5);
 }
 
 TEST(DdsParticipant, IdentityIsUserDataAndEntityName) {

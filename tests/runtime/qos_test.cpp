@@ -19,39 +19,31 @@ namespace {
 using namespace std::chrono_literals;
 using testing::unique_run_id;
 
-struct Expected {
-  TopicKind kind;
-  dds_reliability_kind_t reliability;
-  dds_durability_kind_t durability;
-  int32_t depth;
-  bool deadline_is_period_when_realtime;
-};
+// The one table (runtime/topic_table.hpp) in Cyclone's terms: what every entity must read back.
+dds_reliability_kind_t reliability_of(const TopicSpec& s) {
+  return s.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT;
+}
+dds_durability_kind_t durability_of(const TopicSpec& s) {
+  return s.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE;
+}
 
-// docs/design.md 8.2.
-const std::vector<Expected> kTable = {
-    {TopicKind::kEpisodeStart, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, 1, false},
-    {TopicKind::kAgentObservation, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_VOLATILE, 1, true},
-    {TopicKind::kAgentCommand, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_VOLATILE, 1, true},
-    {TopicKind::kEpisodeReport, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, 64, false},
-    {TopicKind::kSwitchDecision, DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, 1, false},
-    {TopicKind::kLoopStats, DDS_RELIABILITY_BEST_EFFORT, DDS_DURABILITY_VOLATILE, 1, false},
-};
-
-void expect_profile(const dds_qos_t* qos, const Expected& e, dds_duration_t deadline, const std::string& where) {
-  SCOPED_TRACE(where + " " + std::string(topic_name(e.kind)));
+// Every policy runtime/qos sets, read back with dds_qget_* and compared with the table's values.
+void expect_profile(const dds_qos_t* qos, const TopicSpec& e, dds_duration_t deadline, const std::string& where) {
+  SCOPED_TRACE(where + " " + std::string(e.name));
   dds_reliability_kind_t reliability{};
   dds_duration_t blocking = 0;
   ASSERT_TRUE(dds_qget_reliability(qos, &reliability, &blocking));
-  EXPECT_EQ(reliability, e.reliability);
+  EXPECT_EQ(reliability, reliability_of(e));
+  EXPECT_EQ(blocking, to_dds_duration(kReliableMaxBlocking));
   dds_durability_kind_t durability{};
   ASSERT_TRUE(dds_qget_durability(qos, &durability));
-  EXPECT_EQ(durability, e.durability);
+  EXPECT_EQ(durability, durability_of(e));
   dds_history_kind_t history{};
   int32_t depth = 0;
   ASSERT_TRUE(dds_qget_history(qos, &history, &depth));
   EXPECT_EQ(history, DDS_HISTORY_KEEP_LAST);
   EXPECT_EQ(depth, e.depth);
-  if (e.durability == DDS_DURABILITY_TRANSIENT_LOCAL && where.find("reader") == std::string::npos) {
+  if (e.transient_local && where.find("reader") == std::string::npos) {
     // What late joiners get (Cyclone keeps durability_service.history for them).
     dds_duration_t cleanup = -1;
     dds_history_kind_t service_history{};
@@ -67,6 +59,16 @@ void expect_profile(const dds_qos_t* qos, const Expected& e, dds_duration_t dead
   dds_duration_t budget = -1;
   ASSERT_TRUE(dds_qget_latency_budget(qos, &budget));
   EXPECT_EQ(budget, 0);
+  uint32_t representations = 0;
+  dds_data_representation_id_t* ids = nullptr;
+  ASSERT_TRUE(dds_qget_data_representation(qos, &representations, &ids));
+  ASSERT_EQ(representations, 1u);
+  EXPECT_EQ(ids[0], DDS_DATA_REPRESENTATION_XCDR1);
+  dds_free(ids);
+}
+
+dds_duration_t expected_deadline(const TopicSpec& e, Pacing pacing, std::chrono::nanoseconds period) {
+  return pacing == Pacing::kRealtime && e.deadline_in_realtime ? period.count() : DDS_INFINITY;
 }
 
 std::vector<std::string> partitions_of(dds_entity_t entity) {
@@ -87,10 +89,8 @@ std::vector<std::string> partitions_of(dds_entity_t entity) {
 template <class T>
 void check_entities(const Participant& p, const Publisher& pub, const Subscriber& sub, Pacing pacing,
                     std::chrono::nanoseconds period) {
-  const auto& e = *std::find_if(kTable.begin(), kTable.end(),
-                                [](const Expected& x) { return x.kind == TopicTraits<T>::kind; });
-  const dds_duration_t deadline =
-      (pacing == Pacing::kRealtime && e.deadline_is_period_when_realtime) ? period.count() : DDS_INFINITY;
+  const TopicSpec& e = topic_spec(TopicTraits<T>::kind);
+  const dds_duration_t deadline = expected_deadline(e, pacing, period);
   auto topic = make_topic<T>(p, pacing, period);
   auto writer = make_writer(pub, topic, pacing, period);
   auto reader = make_reader(sub, topic, pacing, period);
@@ -98,7 +98,8 @@ void check_entities(const Participant& p, const Publisher& pub, const Subscriber
   expect_profile(Qos::of(topic.handle()).get(), e, deadline, mode + " topic");
   expect_profile(Qos::of(writer.handle()).get(), e, deadline, mode + " writer");
   expect_profile(Qos::of(reader.handle()).get(), e, deadline, mode + " reader");
-  EXPECT_EQ(topic.name(), topic_name(e.kind));
+  EXPECT_EQ(topic.name(), e.name);
+  EXPECT_EQ(std::string_view(TopicTraits<T>::descriptor().m_typename), e.type_name) << "the IDL's type name";
 }
 
 void check_all(Pacing pacing, std::chrono::nanoseconds period) {
@@ -112,6 +113,7 @@ void check_all(Pacing pacing, std::chrono::nanoseconds period) {
   check_entities<tdswitch_msg_EpisodeReport>(p, pub, sub, pacing, period);
   check_entities<tdswitch_msg_SwitchDecision>(p, pub, sub, pacing, period);
   check_entities<tdswitch_msg_LoopStats>(p, pub, sub, pacing, period);
+  check_entities<tdswitch_msg_EpisodeResult>(p, pub, sub, pacing, period);
   EXPECT_EQ(partitions_of(pub.handle()), std::vector<std::string>{"tdswitch." + run});
   EXPECT_EQ(partitions_of(sub.handle()), std::vector<std::string>{"tdswitch." + run});
 }
@@ -128,17 +130,32 @@ TEST(QosProfiles, RealtimeNeedsAPeriod) {
   EXPECT_NO_THROW(topic_profile(TopicKind::kEpisodeStart, Pacing::kRealtime, {}));  // no deadline there
 }
 
-TEST(QosProfiles, ProfileTable) {
-  for (const auto& e : kTable) {
-    const QosProfile p = topic_profile(e.kind);
-    EXPECT_EQ(p.reliable, e.reliability == DDS_RELIABILITY_RELIABLE) << topic_name(e.kind);
-    EXPECT_EQ(p.transient_local, e.durability == DDS_DURABILITY_TRANSIENT_LOCAL) << topic_name(e.kind);
-    EXPECT_EQ(p.depth, e.depth) << topic_name(e.kind);
-    EXPECT_EQ(p.deadline, kNoDeadline) << topic_name(e.kind);
+// make_qos of each topic's profile, read back: the table's values, in both pacings.
+TEST(QosProfiles, CycloneQosEqualsTheTable) {
+  ASSERT_EQ(kTopicTable.size(), kAllTopicKinds.size());
+  for (const TopicSpec& e : kTopicTable) {
+    for (const Pacing pacing : {Pacing::kLockstep, Pacing::kRealtime}) {
+      const auto period = std::chrono::milliseconds(10);
+      const Qos qos = make_qos(topic_profile(e.kind, pacing, period));
+      expect_profile(qos.get(), e, expected_deadline(e, pacing, period),
+                     pacing == Pacing::kRealtime ? "realtime qos" : "lockstep qos");
+    }
   }
-  std::set<std::string_view> names;
-  for (const auto kind : kAllTopicKinds) names.insert(topic_name(kind));
-  EXPECT_EQ(names.size(), kAllTopicKinds.size());
+  std::set<std::string_view> names, types;
+  for (const TopicSpec& e : kTopicTable) {
+    names.insert(e.name);
+    types.insert(e.type_name);
+  }
+  EXPECT_EQ(names.size(), kTopicTable.size());
+  EXPECT_EQ(types.size(), kTopicTable.size());
+}
+
+// The deadline the table gives the step topics comes from step_qos_pacing: off without deploy.deadline_qos.
+TEST(QosProfiles, StepDeadlineOnlyWithTheDeadlineQos) {
+  EXPECT_EQ(topic_profile(TopicKind::kAgentCommand, step_qos_pacing(Pacing::kRealtime, false), 10ms).deadline,
+            kNoDeadline);
+  EXPECT_EQ(topic_profile(TopicKind::kAgentCommand, step_qos_pacing(Pacing::kRealtime, true), 10ms).deadline,
+            std::chrono::nanoseconds(10ms));
 }
 
 TEST(QosRunId, ValidatedBecauseItBecomesAPartitionName) {
