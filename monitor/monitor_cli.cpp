@@ -16,6 +16,20 @@ MonitorCli::MonitorCli(CLI::App& cli) {
   dash_ = cli.add_subcommand(
       "dash", "live full-screen view of the run (q or Ctrl-C quits); plain lines when stdout is not a terminal");
   add_record(cli);
+  add_serve(cli);
+}
+
+void MonitorCli::add_serve(CLI::App& cli) {
+  serve_command_ = cli.add_subcommand(
+      "serve",
+      "a live view in the browser: one page with the runs on the domain (participants, the paper's\n"
+      "per-episode panes, loop timing) and, with --runs, recorded runs; read-only (docs/monitor.md)");
+  serve_command_->add_option("--port", serve_.port, "TCP port (default 8080; 0: any free one)")->check(CLI::Range(0, 65535));
+  serve_command_->add_option("--bind", serve_.bind, "address to listen on (default 127.0.0.1; another needs --token)");
+  serve_command_->add_option("--token", serve_.token, "every request must carry it (?token=T or Authorization: Bearer T)");
+  serve_command_->add_option("--runs", serve_.runs, "folder of recorded runs (run folders, evaluation folders) to serve too");
+  serve_command_->add_option("--max-streams", serve_.max_streams, "live streams at once (default 8); more get 503")
+      ->check(CLI::Range(1, 256));
 }
 
 void MonitorCli::add_echo(CLI::App& cli) {
@@ -52,6 +66,7 @@ int MonitorCli::run(const runtime::StopToken& stop) {
   if (*echo_command_) return echo_command(common_, echo_);
   if (*hz_command_) return hz_command(common_, hz_);
   if (*dash_) return dash_command(common_);
+  if (*serve_command_) return serve_command(common_, serve_);
   return record_command(common_, record_);  // require_subcommand(1): the one left
 }
 

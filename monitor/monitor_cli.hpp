@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "monitor/commands.hpp"
+#include "monitor/web_server.hpp"
 #include "runtime/stop_signal.hpp"
 
 namespace tdswitch::monitor {
@@ -18,10 +19,13 @@ class MonitorCli final {
   void add_echo(CLI::App& cli);
   void add_hz(CLI::App& cli);
   void add_record(CLI::App& cli);
+  void add_serve(CLI::App& cli);
   CommonOptions common_;
   EchoOptions echo_;
   HzOptions hz_;
   RecordOptions record_;
+  ServeOptions serve_;
+  CLI::App* serve_command_ = nullptr;
   CLI::App* list_ = nullptr;
   CLI::App* echo_command_ = nullptr;
   CLI::App* hz_command_ = nullptr;
