@@ -27,6 +27,7 @@ void MonitorCli::add_serve(CLI::App& cli) {
   serve_command_->add_option("--port", serve_.port, "TCP port (default 8080; 0: any free one)")->check(CLI::Range(0, 65535));
   serve_command_->add_option("--bind", serve_.bind, "address to listen on (default 127.0.0.1; another needs --token)");
   serve_command_->add_option("--token", serve_.token, "every request must carry it (?token=T or Authorization: Bearer T)");
+  serve_command_->add_option("--run", common_.run, "only this live run (as the global --run)");
   serve_command_->add_option("--runs", serve_.runs, "folder of recorded runs (run folders, evaluation folders) to serve too");
   serve_command_->add_option("--max-streams", serve_.max_streams, "live streams at once (default 8); more get 503")
       ->check(CLI::Range(1, 256));

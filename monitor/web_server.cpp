@@ -57,7 +57,7 @@ std::optional<std::int64_t> query_number(const httplib::Request& req, const char
     if (used == v.size()) return n;
   } catch (const std::exception&) {
   }
-  throw std::invalid_argument(fmt::format("query {}: '{}' is not an integer", name, v));
+  throw std::domain_error(fmt::format("query {}: '{}' is not an integer", name, v));
 }
 
 // One live stream's hold on a worker: counted while its content provider lives.
@@ -147,7 +147,7 @@ class Server final {
     http_.Get("/api/run", [this](const httplib::Request& req, httplib::Response& res) {
       recorded(res, [&] {
         const auto max_points = query_number(req, "max").value_or(4000);
-        if (max_points < 1 || max_points > 1000000) throw std::invalid_argument("query max: not in [1, 1000000]");
+        if (max_points < 1 || max_points > 1000000) throw std::domain_error("query max: not in [1, 1000000]");
         return runs_->series(req.get_param_value("path"), query_number(req, "from"), query_number(req, "to"),
                              static_cast<std::size_t>(max_points));
       });
@@ -168,6 +168,8 @@ class Server final {
       res.set_content(make().dump(), "application/json");
     } catch (const BadRunFile& e) {
       error_json(res, 422, e.what());
+    } catch (const std::domain_error& e) {  // a malformed query
+      error_json(res, 400, e.what());
     } catch (const std::exception& e) {
       error_json(res, 404, e.what());
     }

@@ -284,6 +284,12 @@ if(TARGET tdswitch_runtime)
     tdswitch_deploy_test(monitor_territory monitor_territory 60)
     tdswitch_deploy_test(monitor_dash monitor_dash 60)
     set_tests_properties(deploy.monitor_hallway deploy.monitor_territory deploy.monitor_dash PROPERTIES RUN_SERIAL TRUE)
+    # tdswitch-monitor serve: bad requests (no run), and the page in headless Chromium during and
+    # after a lockstep run (skipped, 77, only without chromium/chromedriver; CI installs them).
+    tdswitch_deploy_test(monitor_serve_requests monitor_serve_requests 240)
+    tdswitch_deploy_test(monitor_serve_browser monitor_serve_browser 600)
+    set_property(TEST deploy.monitor_serve_browser APPEND PROPERTY ENVIRONMENT "SHOTS=${CMAKE_BINARY_DIR}/test-output/monitor_serve")
+    set_tests_properties(deploy.monitor_serve_browser PROPERTIES SKIP_RETURN_CODE 77)
   endif()
 endif()
 tdswitch_cli_test(territory_learning 300)
