@@ -24,12 +24,13 @@ std::vector<std::string> split_line(const std::string& line) {
   return cells;
 }
 
-double number(const std::string& cell, const std::string& column, const std::string& where) {
+// A cell as a number; `name` and `line` name it in the error.
+double number(const std::string& cell, const char* column, const std::string& name, std::size_t line) {
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(cell.c_str(), &end);
   if (cell.empty() || end != cell.c_str() + cell.size() || errno == ERANGE)
-    throw BadRunFile(fmt::format("{}: column {}: '{}' is not a number", where, column, cell));
+    throw BadRunFile(fmt::format("{} line {}: column {}: '{}' is not a number", name, line, column, cell));
   return v;
 }
 
@@ -68,32 +69,33 @@ RecordedRun parse_episodes_csv(const std::string& text, const std::string& name)
   const auto header = split_line(line);
   const Columns c = find_columns(header, name);
   RecordedRun run;
-  Json last_environment;
-  for (std::size_t number_of_line = 2; std::getline(in, line); ++number_of_line) {
+  std::vector<double> environment(c.environment.size()), last_environment;
+  for (std::size_t at = 2; std::getline(in, line); ++at) {
     if (line.empty()) continue;
-    const std::string where = fmt::format("{} line {}", name, number_of_line);
     const auto cells = split_line(line);
     if (cells.size() != header.size())
-      throw BadRunFile(fmt::format("{}: {} fields, the header has {}", where, cells.size(), header.size()));
+      throw BadRunFile(fmt::format("{} line {}: {} fields, the header has {}", name, at, cells.size(), header.size()));
     EpisodeRow r;
-    r.episode = static_cast<std::int64_t>(number(cells[c.episode], "episode", where));
-    if (r.episode < 1) throw BadRunFile(where + ": column episode: not a positive episode");
-    r.learning_on = number(cells[c.learning_on], "learning_on", where) != 0;
-    r.td_mean = number(cells[c.td_mean], "td_mean", where);
-    r.td_std = number(cells[c.td_std], "td_std", where);
-    r.success_ratio = number(cells[c.success_ratio], "success_ratio", where);
+    r.episode = static_cast<std::int64_t>(number(cells[c.episode], "episode", name, at));
+    if (r.episode < 1) throw BadRunFile(fmt::format("{} line {}: column episode: not a positive episode", name, at));
+    r.learning_on = number(cells[c.learning_on], "learning_on", name, at) != 0;
+    r.td_mean = number(cells[c.td_mean], "td_mean", name, at);
+    r.td_std = number(cells[c.td_std], "td_std", name, at);
+    r.success_ratio = number(cells[c.success_ratio], "success_ratio", name, at);
     const std::string& agent = cells[c.agent];
     auto& rows = run.rows[agent];
     if (rows.empty()) run.agents.push_back(agent);
     if (!rows.empty() && r.episode <= rows.back().episode)
-      throw BadRunFile(fmt::format("{}: episode {} of {} after episode {}", where, r.episode, agent, rows.back().episode));
+      throw BadRunFile(fmt::format("{} line {}: episode {} of {} after episode {}", name, at, r.episode, agent, rows.back().episode));
     rows.push_back(r);
     run.episodes = std::max(run.episodes, r.episode);
-    Json environment = Json::object();
-    for (const auto& [i, column] : c.environment) environment[column] = number(cells[i], column, where);
-    if (!last_environment.is_null() && environment != last_environment && run.changes.back()["episode"] != r.episode)
-      run.changes.push_back({{"episode", r.episode}, {"environment", environment}});
-    if (last_environment.is_null()) run.changes.push_back({{"episode", r.episode}, {"environment", environment}});
+    for (std::size_t k = 0; k < c.environment.size(); ++k)
+      environment[k] = number(cells[c.environment[k].first], c.environment[k].second.c_str(), name, at);
+    if (environment == last_environment) continue;
+    // The first environment, then each change (the first row of the episode that brings it).
+    Json values = Json::object();
+    for (std::size_t k = 0; k < c.environment.size(); ++k) values[c.environment[k].second] = environment[k];
+    run.changes.push_back({{"episode", r.episode}, {"environment", values}});
     last_environment = environment;
   }
   if (run.agents.empty()) throw BadRunFile(name + " line 2: no episodes");

@@ -12,9 +12,11 @@ case "$what" in main|test) ;; *) echo "usage: $0 main|test" >&2; exit 2 ;; esac
 packages=(cmake make g++ libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
           cyclonedds-dev cyclonedds-tools libboost-context-dev libfuzzylite-dev tmux rt-tests
           libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib openssl libssl-dev iproute2
-          fastddsgen libfastrtps-dev default-jre-headless)  # the Fast DDS controller (docs/protocol.md)
-# The tests also capture the wire (deploy.wire) and count function lengths (layout.function_lengths).
-[ "$what" = test ] && packages+=(tshark universal-ctags)
+          fastddsgen libfastrtps-dev default-jre-headless  # the Fast DDS controller (docs/protocol.md)
+          libcpp-httplib-dev libjs-dygraphs)  # tdswitch-monitor serve: its HTTP server and its charts
+# The tests also capture the wire (deploy.wire), count function lengths (layout.function_lengths)
+# and drive serve's page in headless Chromium (deploy.monitor_serve_browser).
+[ "$what" = test ] && packages+=(tshark universal-ctags chromium chromium-driver python3-selenium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

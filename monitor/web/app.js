@@ -159,21 +159,25 @@ function marks(data) {  // vertical lines at the changes with their parameters, 
       canvas.fillStyle = '#a00';
       canvas.fillText(b.verdict, x0 + 2, area.y + area.h - 4);
     }
-    for (const c of data.changes) {
-      if (c.episode === first && !c.joined) continue;
+    data.changes.forEach((c, i) => {
       const x = g.toDomXCoord(c.episode);
-      canvas.strokeStyle = '#c60';
-      canvas.beginPath(); canvas.moveTo(x, area.y); canvas.lineTo(x, area.y + area.h); canvas.stroke();
+      if (c.episode !== first || c.joined) {
+        canvas.strokeStyle = '#c60';
+        canvas.beginPath(); canvas.moveTo(x, area.y); canvas.lineTo(x, area.y + area.h); canvas.stroke();
+      }
       canvas.fillStyle = '#c60';
       const text = Object.keys(c.environment).map((k) => k + '=' + (+c.environment[k]).toPrecision(3)).join(' ');
-      canvas.fillText(text, x + 3, area.y + 10);
-    }
+      canvas.fillText(text, Math.max(x, area.x) + 3, area.y + 10 + 11 * (i % 2));  // staggered: close changes stay legible
+    });
     canvas.restore();
   };
 }
+const short = (v) => (Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-2 && v !== 0)) ? v.toExponential(1) : String(+v.toPrecision(3));
 function makeGraph(id, labels, extra) {
-  const g = new Dygraph($(id), [[0, null]], Object.assign({ labels: labels, connectSeparatedPoints: true, legend: 'always',
-    labelsSeparateLines: false, animatedZooms: false, interactionModel: Dygraph.defaultInteractionModel }, extra || {}));
+  const g = new Dygraph($(id), [[0, null]], Object.assign({ labels: labels, connectSeparatedPoints: true, legend: 'onmouseover',
+    labelsSeparateLines: false, animatedZooms: false, interactionModel: Dygraph.defaultInteractionModel,
+    axes: { y: { axisLabelWidth: 60, axisLabelFormatter: short }, y2: { axisLabelWidth: 40, axisLabelFormatter: short } } },
+  extra || {}));
   T.graphs[id] = g;
   return g;
 }
@@ -235,11 +239,14 @@ function drawTime(run) {
   const panes = { period: two(1), lateness: two(3) };
   const misses = joinByTime(loop, 5);
   panes.misses = { rows: misses.rows, labels: ['t'].concat(misses.roles) };
-  panes.rates = { rows: (run && run.rates) || [], labels: ['t', 'episodes/s', 'exchanges/s'] };
+  panes.rates = { rows: (run && run.rates) || [], labels: ['t', 'episodes/s', 'exchanges/s'],
+                  series: { 'episodes/s': { axis: 'y2' } } };
+  $('time-panes').classList.toggle('hidden', !run);  // a recorded run has no loop timing
   for (const id of Object.keys(panes)) {
     const p = panes[id];
     T.plotted[id] = p;
-    if (p.rows.length && p.labels.length > 1) T.graphs[id].updateOptions({ file: p.rows, labels: p.labels });
+    const empty = !p.rows.length || p.labels.length < 2;
+    T.graphs[id].updateOptions({ file: empty ? [[0, null]] : p.rows, labels: empty ? ['t', id] : p.labels, series: p.series || {} });
   }
 }
 function drawInfo(run) {

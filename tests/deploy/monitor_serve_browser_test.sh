@@ -12,7 +12,9 @@ done
 DRIVER="$(dirname "$0")/../monitor/serve_browser.py"
 SHOTS=${SHOTS:-$T/shots}
 mkdir -p "$SHOTS" "$T/runs"
-pretrain hallway
+# An LLP that reaches the goal now and then (the success pane is not flat at 0).
+timeout 120 "$TDSWITCH_BIN/tdswitch" run hallway-pretrain --out "$T/pre-hallway" --episodes 1500 --quiet
+LLP="$T/pre-hallway/policies/llp.tdp"
 RUN="$RUN_PREFIX-serve"
 PORT=$(/usr/bin/python3 -c "import socket; s = socket.socket(); s.bind(('127.0.0.1', 0)); print(s.getsockname()[1])")
 "$MON" serve --port "$PORT" --run "$RUN" --runs "$T/runs" > "$T/serve.log" 2>&1 &
@@ -21,10 +23,10 @@ SERVE=$!
 for i in $(seq 50); do grep -q "serving http" "$T/serve.log" && break; sleep 0.2; done
 grep -q "serving http://127.0.0.1:$PORT/" "$T/serve.log" || { cat "$T/serve.log"; fail "serve did not start"; }
 
-# A lockstep run with a change every 60 episodes; the threshold switch turns learning on after them.
+# A lockstep run with a change every 60 episodes; the oracle switch learns for 10 episodes after each.
 OUT="$T/runs/live"
 ( timeout 400 "$TDSWITCH_BIN/tdswitch-launch" hallway-deploy --out "$OUT" --pace lockstep --run "$RUN" --episodes 240 \
-    --llp "$LLP" --set switch.mode=threshold --set env.schedule=random --set env.change_every=60 --set hallway.horizon=5 \
+    --llp "$LLP" --set switch.mode=oracle --set switch.min_on=10 --set env.schedule=random --set env.change_every=60 --set hallway.horizon=5 \
     --quiet > "$T/launch.log" 2>&1; echo $? > "$T/launch.rc"; touch "$T/launch.done" ) &
 STARTED+=($!)
 /usr/bin/python3 "$DRIVER" live "http://127.0.0.1:$PORT/" "$RUN" "$OUT/episodes.csv" "$T/launch.done" "$SHOTS/live.png" \

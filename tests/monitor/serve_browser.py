@@ -33,8 +33,8 @@ def browser():
                  "--window-size=1400,1300", "--user-data-dir=" + tempfile.mkdtemp(prefix="tdswitch-chromium-")):
         o.add_argument(flag)
     d = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
-    d.set_page_load_timeout(30)
-    d.set_script_timeout(30)
+    d.set_page_load_timeout(120)  # a loaded 2-core machine starts Chromium slowly
+    d.set_script_timeout(60)
     return d
 
 
