@@ -235,13 +235,14 @@ Json RecordedRuns::bad_segments(const fs::path& folder, const RecordedRun& run) 
         return out;  // a broken evaluation: the run shows without its marks
       }
       const std::string rel = fs::relative(folder, dir).generic_string();
-      const Json* me = nullptr;
+      Json me;
       for (const auto& r : eval.value("runs", Json::array()))
-        if (r.value("out", "") == rel) me = &r;
-      if (me == nullptr) return out;
+        if (r.is_object() && r.value("out", "") == rel) me = r;
+      if (me.is_null()) return out;
       for (const auto& b : eval.value("bad_segments", Json::array())) {
         bool same = true;
-        for (const char* key : {"llp", "schedule", "label", "seed"}) same = same && b.value(key, Json()) == me->value(key, Json());
+        for (const char* key : {"llp", "schedule", "label", "seed"})
+          same = same && b.is_object() && b.value(key, Json()) == me.value(key, Json());
         if (!same) continue;
         const std::int64_t first = b.value("episode", 1);
         std::int64_t last = run.episodes;

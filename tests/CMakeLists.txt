@@ -108,6 +108,10 @@ endif()
 if(TARGET tdswitch_monitor_rate)
   tdswitch_unit_test(monitor/rate_test.cpp LINKS tdswitch_monitor_rate)
 endif()
+# serve's recorded runs (files only; the library links DDS, so only where the monitor is built).
+if(TARGET tdswitch_monitor)
+  tdswitch_unit_test(monitor/recorded_runs_test.cpp LINKS tdswitch_monitor)
+endif()
 # tdswitch-launch's supervision, with `sh -c` commands as children, and the nodes' status files;
 # the plan of a launch's nodes (their argv) needs the launcher's library, hence DDS to build.
 tdswitch_unit_test(launch/launcher_supervisor_test.cpp LINKS tdswitch_launch_supervisor)
