@@ -21,13 +21,16 @@ constexpr std::size_t kKeptBatches = 64;
 
 double ms(const Json& ns) { return static_cast<double>(ns.get<std::int64_t>()) * 1e-6; }
 
-// Appends the arrays of `delta` to `full` and replaces everything else (the format of live_feed.hpp).
+// Appends the arrays of `delta` to `full`, updates the processes by role and replaces everything else
+// (the format of live_feed.hpp).
 void merge(Json& full, const Json& delta) {
   for (auto it = delta.begin(); it != delta.end(); ++it) {
     const std::string& key = it.key();
     if (key == "episodes" || key == "loop") {
       for (auto a = it->begin(); a != it->end(); ++a)
         for (const auto& row : *a) full[key][a.key()].push_back(row);
+    } else if (key == "processes") {
+      for (auto p = it->begin(); p != it->end(); ++p) full[key][p.key()] = *p;
     } else if (key == "changes" || key == "rates") {
       for (const auto& row : *it) full[key].push_back(row);
     } else {

@@ -8,7 +8,8 @@
 // A batch or snapshot: {"seq": n, "runs": {RUN: {"ended", "participants": [...], "mismatches": [...],
 //   "processes": {ROLE: {...}}, "episodes": {AGENT: [[episode, td_std, td_mean, success_ratio, on]]},
 //   "changes": [{episode, environment}], "loop": {ROLE: [[t_s, period p50, p99, lateness p50, p99 (ms),
-//   misses]]}, "rates": [[t_s, episodes/s, exchanges/s]]}}}; arrays in a batch are what is new.
+//   misses]]}, "rates": [[t_s, episodes/s, exchanges/s]]}}}; arrays in a batch are what is new, and
+//   "processes" holds the roles whose LoopStats came.
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>

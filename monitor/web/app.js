@@ -20,11 +20,13 @@ function table(head, rows) {
 }
 
 // ---- the live feed -----------------------------------------------------------------------------
-function merge(full, delta) {  // as monitor/live_feed.cpp merges: arrays appended, the rest replaced
+function merge(full, delta) {  // as monitor/live_feed.cpp merges: arrays appended, processes by role, the rest replaced
   for (const key of Object.keys(delta)) {
     if (key === 'episodes' || key === 'loop') {
       full[key] = full[key] || {};
       for (const k of Object.keys(delta[key])) full[key][k] = (full[key][k] || []).concat(delta[key][k]);
+    } else if (key === 'processes') {
+      full[key] = Object.assign(full[key] || {}, delta[key]);
     } else if (key === 'changes' || key === 'rates') {
       full[key] = (full[key] || []).concat(delta[key]);
     } else {
@@ -246,6 +248,8 @@ function drawTime(run) {
     const p = panes[id];
     T.plotted[id] = p;
     const empty = !p.rows.length || p.labels.length < 2;
+    $(id).parentNode.classList.toggle('hidden', empty);  // lockstep has no loop timing, real time no rates
+    if (!empty) T.graphs[id].resize();
     T.graphs[id].updateOptions({ file: empty ? [[0, null]] : p.rows, labels: empty ? ['t', id] : p.labels, series: p.series || {} });
   }
 }
