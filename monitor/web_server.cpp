@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <atomic>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -132,6 +133,13 @@ class Server final {
   }
 
   void routes() {
+    if (!options_.token.empty()) {
+      // The page's own scripts and style carry the token too (it was in the page's URL already).
+      std::string& page = assets_["/"].first;
+      for (const char* ext : {".js\"", ".css\""})
+        for (auto at = page.find(ext); at != std::string::npos; at = page.find(ext, at + 1))
+          page.insert(at + std::strlen(ext) - 1, "?token=" + options_.token);
+    }
     for (const auto& [path, asset] : assets_)
       http_.Get(path, [&asset = asset](const httplib::Request&, httplib::Response& res) {
         res.set_content(asset.first, asset.second.c_str());
@@ -231,6 +239,8 @@ std::string serve_refusal(const ServeOptions& o) {
   if (!loopback(o.bind) && o.token.empty())
     return fmt::format("--bind {}: not a loopback address, so anyone on the network could read the runs; give "
                        "--token T (every request must then carry it)", o.bind);
+  if (o.token.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._~-") != std::string::npos)
+    return "--token: only letters, digits and . _ ~ - (it goes into URLs as it is)";
   if (o.port < 0 || o.port > 65535) return fmt::format("--port {}: not in [0, 65535]", o.port);
   if (!o.runs.empty() && !fs::is_directory(o.runs)) return "--runs " + o.runs + ": not a folder";
   return {};

@@ -54,6 +54,12 @@ def check(name, raw, want):
 
 
 check("GET / (token)", get("/"), {200})
+_, page = exchange(get("/"))
+for script in (b'src="app.js?token=', b'src="dygraph.min.js?token=', b'href="dygraph.min.css?token='):
+    ok = script + TOKEN.encode() + b'"' in page
+    TABLE.append(("  the page's " + script.decode().split('"')[1].split("?")[0] + " carries the token", "yes" if ok else "no", "ok" if ok else "WRONG"))
+    if not ok:
+        FAILED.append("the page's scripts without the token")
 check("GET / no token", get("/", None), {401})
 check("GET / wrong token", get("/", "x" + TOKEN), {401})
 check("GET /?token=wrong", get("/?token=nope", None), {401})
