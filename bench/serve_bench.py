@@ -125,18 +125,19 @@ def make_long_run(folder, episodes=80000):
 def open_times(bin_dir, tmp, repeats):
     make_long_run(tmp / "runs" / "switch-train-80k")
     serve, port = start_serve(bin_dir, ["--runs", str(tmp / "runs")], tmp / "serve-open.log")
-    times = []
+    times, zooms = [], []
     try:
         for _ in range(repeats):
             out = subprocess.run(["/usr/bin/python3", str(ROOT / "tests/monitor/serve_browser.py"), "open_time",
                                   f"http://127.0.0.1:{port}/", "switch-train-80k"], capture_output=True, text=True, timeout=300)
             print(out.stdout.strip(), out.stderr.strip()[-300:], file=sys.stderr)
             times.append(float(out.stdout.split(": ")[1].split(" s")[0]))
+            zooms.append(float(out.stdout.split("zoom to episodes 40001-40500: ")[1].split(" s")[0]))
     finally:
         serve.terminate()
         serve.wait(10)
     return {"episodes": 80000, "rows": 160000, "csv_mb": round((tmp / "runs/switch-train-80k/episodes.csv").stat().st_size / 1e6, 1),
-            "open_s": times}
+            "open_s": times, "zoom_to_full_resolution_s": zooms}
 
 
 def main():

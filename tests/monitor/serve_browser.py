@@ -165,6 +165,11 @@ def open_time(url, path):
         rows = d.execute_script("return tdswitch.graphs.td_std.numRows();")
         print(f"open {path}: {s:.3f} s in headless Chromium ({rows} points in the TD std pane, decimated:"
               f" {d.execute_script('return tdswitch.recorded.view.decimated;')})")
+        t0 = time.monotonic()
+        d.execute_script("zoomed(40001, 40500);")  # as a zoom by the mouse calls it
+        until("the zoomed window at full resolution", lambda: d.execute_script(
+            "const v = tdswitch.recorded.view; return v.from === 40001 && !v.decimated && tdswitch.graphs.td_std.numRows() === 500;"), 60, 0.02)
+        print(f"zoom to episodes 40001-40500: {time.monotonic() - t0:.3f} s to full resolution (500 points)")
     finally:
         d.quit()
 
