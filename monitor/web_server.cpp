@@ -44,9 +44,15 @@ std::string read_file(const fs::path& p) {
   return s.str();
 }
 
+// Debian's cpp-httplib compresses application/json, application/javascript and text/* (brotli at
+// its slowest quality when the browser accepts it: 2.6 s for a 0.5 MB series on a loaded machine).
+// With a charset the types are not on its list, so the larger answers go as they are.
+constexpr const char* kJson = "application/json; charset=utf-8";
+constexpr const char* kJavaScript = "application/javascript; charset=utf-8";
+
 void error_json(httplib::Response& res, int status, const std::string& message) {
   res.status = status;
-  res.set_content(Json{{"error", message}}.dump(), "application/json");
+  res.set_content(Json{{"error", message}}.dump(), kJson);
 }
 
 std::optional<std::int64_t> query_number(const httplib::Request& req, const char* name) {
@@ -85,10 +91,10 @@ class Server final {
     if (!options.runs.empty()) runs_.emplace(options.runs);
     const fs::path d(options.dygraphs);
     assets_["/"] = {kIndexHtml, "text/html; charset=utf-8"};
-    assets_["/app.js"] = {kAppJs, "text/javascript"};
-    assets_["/dygraph.min.js"] = {read_file(d / "dygraph.min.js"), "text/javascript"};
+    assets_["/app.js"] = {kAppJs, kJavaScript};
+    assets_["/dygraph.min.js"] = {read_file(d / "dygraph.min.js"), kJavaScript};
     assets_["/dygraph.min.css"] = {read_file(d / "dygraph.min.css"), "text/css"};
-    assets_["/synchronizer.js"] = {read_file(d / "extras" / "synchronizer.js"), "text/javascript"};
+    assets_["/synchronizer.js"] = {read_file(d / "extras" / "synchronizer.js"), kJavaScript};
     http_.new_task_queue = [this] { return new httplib::ThreadPool(pool_size_); };
     http_.set_read_timeout(5, 0);
     http_.set_write_timeout(5, 0);
@@ -146,7 +152,7 @@ class Server final {
         res.set_header("Cache-Control", "no-store");
       });
     http_.Get("/api/snapshot", [this](const httplib::Request&, httplib::Response& res) {
-      res.set_content(feed_.snapshot().second, "application/json");
+      res.set_content(feed_.snapshot().second, kJson);
     });
     http_.Get("/api/live", [this](const httplib::Request&, httplib::Response& res) { live(res); });
     http_.Get("/api/runs", [this](const httplib::Request&, httplib::Response& res) {
@@ -154,7 +160,7 @@ class Server final {
     });
     http_.Get("/api/run", [this](const httplib::Request& req, httplib::Response& res) {
       recorded(res, [&] {
-        const auto max_points = query_number(req, "max").value_or(4000);
+        const auto max_points = query_number(req, "max").value_or(2000);
         if (max_points < 1 || max_points > 1000000) throw std::domain_error("query max: not in [1, 1000000]");
         return runs_->series(req.get_param_value("path"), query_number(req, "from"), query_number(req, "to"),
                              static_cast<std::size_t>(max_points));
@@ -173,7 +179,7 @@ class Server final {
   void recorded(httplib::Response& res, Make&& make) {
     if (!runs_) return error_json(res, 404, "no recorded runs: serve was started without --runs");
     try {
-      res.set_content(make().dump(), "application/json");
+      res.set_content(make().dump(), kJson);
     } catch (const BadRunFile& e) {
       error_json(res, 422, e.what());
     } catch (const std::domain_error& e) {  // a malformed query
@@ -190,7 +196,7 @@ class Server final {
         !(fs::exists(path->parent_path() / "episodes.csv") || fs::exists(path->parent_path() / "cross_evaluation.json")))
       return error_json(res, 404, "no such file of a run folder");
     const std::string ext = path->extension().string();
-    res.set_content(read_file(*path), ext == ".json" ? "application/json" : "text/plain; charset=utf-8");
+    res.set_content(read_file(*path), ext == ".json" ? kJson : "application/octet-stream");
   }
   fs::path runs_root() const { return fs::canonical(options_.runs); }
 

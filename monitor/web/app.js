@@ -101,15 +101,16 @@ async function getJson(path) {
 async function openRecorded(path, from, to) {
   const started = performance.now();
   try {
-    let q = '/api/run?path=' + encodeURIComponent(path) + '&max=' + (T.maxPoints || 4000);
+    let q = '/api/run?path=' + encodeURIComponent(path) + '&max=' + (T.maxPoints || 2000);
     if (from !== undefined) q += '&from=' + Math.floor(from) + '&to=' + Math.ceil(to);
     const data = await getJson(q);
+    const fetched = performance.now();
     if (from === undefined) T.recorded = { path: path, overview: data, view: data };
     else if (T.recorded && T.recorded.path === path) T.recorded.view = data;
     else return;
-    T.recorded.openMs = performance.now() - started;
     status('recorded ' + path + ': ' + data.episodes + ' episodes' + (data.decimated ? ' (decimated; zoom for every episode)' : ''));
     draw(from === undefined ? null : [from, to]);
+    T.recorded.timing = { fetch_ms: fetched - started, draw_ms: performance.now() - fetched };
   } catch (e) {
     T.recorded = { path: path, error: e.message };
     status(e.message, true);
@@ -161,15 +162,21 @@ function marks(data) {  // vertical lines at the changes with their parameters, 
       canvas.fillStyle = '#a00';
       canvas.fillText(b.verdict, x0 + 2, area.y + area.h - 4);
     }
-    data.changes.forEach((c, i) => {
+    let labelEnd = -1e9, row = 0;
+    data.changes.forEach((c) => {
       const x = g.toDomXCoord(c.episode);
+      if (x < area.x - 1 || x > area.x + area.w + 1) return;
       if (c.episode !== first || c.joined) {
         canvas.strokeStyle = '#c60';
         canvas.beginPath(); canvas.moveTo(x, area.y); canvas.lineTo(x, area.y + area.h); canvas.stroke();
       }
+      const at = Math.max(x, area.x) + 3;
+      if (at < labelEnd + 4 && row === 1) return;  // no room for its parameters: the line alone
+      row = at < labelEnd + 4 ? 1 : 0;  // staggered: two close changes stay legible
       canvas.fillStyle = '#c60';
       const text = Object.keys(c.environment).map((k) => k + '=' + (+c.environment[k]).toPrecision(3)).join(' ');
-      canvas.fillText(text, Math.max(x, area.x) + 3, area.y + 10 + 11 * (i % 2));  // staggered: close changes stay legible
+      canvas.fillText(text, at, area.y + 10 + 11 * row);
+      if (row === 0) labelEnd = at + canvas.measureText(text).width;
     });
     canvas.restore();
   };

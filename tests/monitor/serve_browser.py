@@ -164,7 +164,8 @@ def open_time(url, path):
         s = open_recorded(d, url, path)
         rows = d.execute_script("return tdswitch.graphs.td_std.numRows();")
         print(f"open {path}: {s:.3f} s in headless Chromium ({rows} points in the TD std pane, decimated:"
-              f" {d.execute_script('return tdswitch.recorded.view.decimated;')})")
+              f" {d.execute_script('return tdswitch.recorded.view.decimated;')}; in the page:"
+              f" {d.execute_script('return JSON.stringify(tdswitch.recorded.timing);')})")
         t0 = time.monotonic()
         d.execute_script("zoomed(40001, 40500);")  # as a zoom by the mouse calls it
         until("the zoomed window at full resolution", lambda: d.execute_script(
