@@ -26,7 +26,7 @@ grep -q "serving http://127.0.0.1:$PORT/" "$T/serve.log" || { cat "$T/serve.log"
 # A lockstep run with a change every 60 episodes; the threshold switch (set low) turns learning on after them.
 OUT="$T/runs/live"
 ( timeout 400 "$TDSWITCH_BIN/tdswitch-launch" hallway-deploy --out "$OUT" --pace lockstep --run "$RUN" --episodes 240 \
-    --llp "$LLP" --set switch.mode=threshold --set switch.threshold=0.005 --set env.schedule=random --set env.change_every=60 --set hallway.horizon=5 \
+    --llp "$LLP" --set switch.mode=threshold --set switch.threshold=0.0025 --set env.schedule=random --set env.change_every=60 --set hallway.horizon=5 \
     --quiet > "$T/launch.log" 2>&1; echo $? > "$T/launch.rc"; touch "$T/launch.done" ) &
 STARTED+=($!)
 /usr/bin/python3 "$DRIVER" live "http://127.0.0.1:$PORT/" "$RUN" "$OUT/episodes.csv" "$T/launch.done" "$SHOTS/live.png" \
