@@ -106,11 +106,13 @@ class Server final {
   }
 
   int listen() {
-    if (!http_.bind_to_port(options_.bind, options_.port)) {
+    // Port 0: any free one, which the message then names.
+    const int port = options_.port == 0 ? http_.bind_to_any_port(options_.bind) : options_.port;
+    if (port <= 0 || (options_.port != 0 && !http_.bind_to_port(options_.bind, port))) {
       std::fprintf(stderr, "%s: error: serve: cannot listen on %s port %d\n", kTool, options_.bind.c_str(), options_.port);
       return 1;
     }
-    std::fprintf(stderr, "%s: serving http://%s:%d/%s\n", kTool, options_.bind.c_str(), options_.port,
+    std::fprintf(stderr, "%s: serving http://%s:%d/%s\n", kTool, options_.bind.c_str(), port,
                  options_.token.empty() ? "" : " (token required)");
     std::fflush(stderr);
     http_.listen_after_bind();
