@@ -6,6 +6,7 @@ option(TDSWITCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TDSWITCH_BUILD_BENCH "Build the benchmarks" ON)
 option(TDSWITCH_WITH_DDS "Build the DDS runtime (Cyclone DDS C API) and the topic types" ON)
 option(TDSWITCH_WITH_FUZZYLITE "Check `tdswitch export --fll` against fuzzylite (libfuzzylite-dev) in tests and bench" ON)
+option(TDSWITCH_WITH_PYTHON "Build the Python package tdswitch (pybind11, numpy; docs/python.md; the interpreter: TDSWITCH_PYTHON)" ON)
 option(TDSWITCH_FUZZ "Build the libFuzzer targets, everything with ASan and UBSan (clang: CC=clang CXX=clang++; bench/fuzz.sh)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -67,6 +68,9 @@ add_subdirectory(studies)
 add_subdirectory(launch)
 add_subdirectory(bin)
 add_subdirectory(tools)
+if(TDSWITCH_WITH_PYTHON)
+  add_subdirectory(python)  # above the floors it binds, linking no DDS
+endif()
 
 # fuzzylite is the reference for the FLL export in tests and bench only; tdswitch never links it.
 if(TDSWITCH_WITH_FUZZYLITE AND (TDSWITCH_BUILD_TESTS OR TDSWITCH_BUILD_BENCH))

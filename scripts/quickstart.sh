@@ -12,6 +12,7 @@ case "$what" in main|test) ;; *) echo "usage: $0 main|test" >&2; exit 2 ;; esac
 packages=(cmake make g++ libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
           cyclonedds-dev cyclonedds-tools libboost-context-dev libfuzzylite-dev tmux rt-tests
           libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib openssl libssl-dev iproute2
+          pybind11-dev python3-dev python3-numpy python3-pytest  # the Python package (docs/python.md)
           fastddsgen libfastrtps-dev default-jre-headless)  # the Fast DDS controller (docs/protocol.md)
 # The tests also capture the wire (deploy.wire) and count function lengths (layout.function_lengths).
 [ "$what" = test ] && packages+=(tshark universal-ctags)

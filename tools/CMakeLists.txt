@@ -1,35 +1,37 @@
-# Plotting tool: tools/plot_run.py, installed into the runtime output directory as tdswitch-plot.
-# configure_file makes CMake re-run (and re-copy) whenever plot_run.py changes.
+# The plot commands are small launchers (tools/launcher.py.in) of modules of the Python package
+# tdswitch (python/tdswitch/plots/, bootstrap.py), which is copied into build/python/ at every build
+# and installed with it (python/CMakeLists.txt). The plots need matplotlib, not the C++ core.
+set(TDSWITCH_PYTHON_BUILD_DIR ${CMAKE_BINARY_DIR}/python)
+add_custom_target(tdswitch_python_package ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/python/tdswitch ${TDSWITCH_PYTHON_BUILD_DIR}/tdswitch
+  COMMENT "tdswitch Python package")
+if(NOT DEFINED TDSWITCH_PYTHON)
+  set(TDSWITCH_PYTHON /usr/bin/python3 CACHE FILEPATH "The Python interpreter the tdswitch package is built for")
+endif()
+if(NOT DEFINED TDSWITCH_PYTHON_INSTALL_DIR)
+  execute_process(COMMAND ${TDSWITCH_PYTHON} -c "import sys; print('%d.%d' % sys.version_info[:2])"
+    OUTPUT_VARIABLE tdswitch_python_version OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(TDSWITCH_PYTHON_INSTALL_DIR lib/python${tdswitch_python_version}/site-packages CACHE STRING
+      "Where the tdswitch package is installed, relative to the install prefix")
+endif()
+set(TDSWITCH_PLOT_PYTHON ${TDSWITCH_PYTHON})
+# tdswitch-plot: one run (Fig. 4/6); -fig7: the territory's Fig. 7; -report: the figures of
+# `tdswitch reproduce`; -segments: runs side by side; tdswitch-bootstrap: the paired bootstrap of an
+# evaluation's modes.
+foreach(tool_module tdswitch-plot=plots.run tdswitch-plot-fig7=plots.fig7 tdswitch-plot-report=plots.report
+                    tdswitch-plot-segments=plots.segments tdswitch-bootstrap=bootstrap)
+  string(REPLACE "=" ";" pair ${tool_module})
+  list(GET pair 0 TDSWITCH_TOOL)
+  list(GET pair 1 TDSWITCH_MODULE)
+  configure_file(launcher.py.in ${CMAKE_CURRENT_BINARY_DIR}/${TDSWITCH_TOOL} @ONLY)
+  file(COPY ${CMAKE_CURRENT_BINARY_DIR}/${TDSWITCH_TOOL} DESTINATION ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+       FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+  install(PROGRAMS ${CMAKE_CURRENT_BINARY_DIR}/${TDSWITCH_TOOL} DESTINATION bin)
+endforeach()
 set(TDSWITCH_PLOT ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-plot)
-configure_file(plot_run.py ${TDSWITCH_PLOT} COPYONLY
-  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
-                   GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
-
-# tools/tdswitch_plots.py: what the two below share (a module beside them: Python finds it in the
-# script's own directory).
-configure_file(tdswitch_plots.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch_plots.py COPYONLY)
-
-# tools/plot_fig7.py: the territory's Fig. 7 (learned switch against learning off), as tdswitch-plot-fig7.
-configure_file(plot_fig7.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-plot-fig7 COPYONLY
-  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
-                   GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
-
-# tools/plot_report.py: the figures of `tdswitch reproduce`, as tdswitch-plot-report.
-configure_file(plot_report.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-plot-report COPYONLY
-  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
-                   GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
-
-# tools/plot_segments.py: runs of one LLP and seed side by side (TD std, success, switch state), as
-# tdswitch-plot-segments.
-configure_file(plot_segments.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-plot-segments COPYONLY
-  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
-                   GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
-
-# tools/paired_bootstrap.py: how large a difference between two modes of an evaluation is, as
-# tdswitch-bootstrap.
-configure_file(paired_bootstrap.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-bootstrap COPYONLY
-  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE
-                   GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+if(NOT TDSWITCH_WITH_PYTHON)  # the package's pure-Python part still installs, for the plots
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/tdswitch DESTINATION ${TDSWITCH_PYTHON_INSTALL_DIR} PATTERN __pycache__ EXCLUDE)
+endif()
 
 if(TDSWITCH_BUILD_TESTS)
   # The top-level file calls enable_testing() only after this directory; enabling it here too

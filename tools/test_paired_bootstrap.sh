@@ -1,11 +1,11 @@
 #!/bin/bash
-# Test of tdswitch-bootstrap (tools/paired_bootstrap.py) on synthetic cross-evaluations:
+# Test of tdswitch-bootstrap (python/tdswitch/bootstrap.py) on synthetic cross-evaluations:
 # - A = B + 0.01 in every run: the difference and both ends of its interval are +0.0100;
 # - a difference on one LLP only: the interval holds 0 and the observed value, and is not a point;
 # - the same mode in two folders; collapses per switch seed;
 # - an unknown mode and a missing folder are refused by name.
 set -euo pipefail
-tool="${1:-$(dirname "$0")/paired_bootstrap.py}"
+tool="${1:-$(dirname "$0")/../build/bin/tdswitch-bootstrap}"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 failures=0

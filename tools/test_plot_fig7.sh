@@ -1,5 +1,5 @@
 #!/bin/bash
-# Test of tdswitch-plot-fig7 (tools/plot_fig7.py, with tools/tdswitch_plots.py): draws Fig. 7 from
+# Test of tdswitch-plot-fig7 (python/tdswitch/plots/fig7.py, with plots/common.py): draws Fig. 7 from
 # two synthetic territory runs, and each bad input is one line naming it, exit 2.
 # Usage: test_plot_fig7.sh PATH_TO_tdswitch-plot-fig7
 set -euo pipefail

@@ -1,9 +1,9 @@
 #!/bin/bash
-# Test of tdswitch-plot (tools/plot_run.py): plots a synthetic run and checks the error cases.
-# Usage: test_plot_run.sh [PATH_TO_tdswitch-plot]   (default: plot_run.py next to this script)
+# Test of tdswitch-plot (python/tdswitch/plots/run.py): plots a synthetic run and checks the error cases.
+# Usage: test_plot_run.sh [PATH_TO_tdswitch-plot]   (default: build/bin/tdswitch-plot)
 set -euo pipefail
 
-plot="${1:-$(dirname "$0")/plot_run.py}"
+plot="${1:-$(dirname "$0")/../build/bin/tdswitch-plot}"
 [[ -x "$plot" ]] || { echo "FAIL: $plot is not an executable file" >&2; exit 1; }
 
 tmp="$(mktemp -d)"

@@ -19,6 +19,7 @@ import sys
 #   floor 5  experiments                          (the three protocols in one process, run outputs)
 #   floor 6  studies, launch                      (many runs and their verdicts; a deployed run's nodes)
 #   floor 7  bin                                  (every executable's main)
+#            python                               (the Python package's C++ module: no DDS)
 # assembly, experiments and studies stand on the domain only: `tdswitch` links no DDS.
 FLOOR_1 = {"facl", "runtime"}
 DOMAIN = {"messages", "plant", "controllers", "switch"}
@@ -36,10 +37,11 @@ ALLOWED = {
     "studies": {"facl", "assembly", "experiments"} | DOMAIN,
     "launch": FLOOR_1 | DOMAIN | {"deploy", "monitor", "assembly", "experiments"},
     "bin": FLOOR_1 | DOMAIN | {"deploy", "monitor", "assembly", "experiments", "studies", "launch"},
+    "python": {"facl", "assembly", "experiments", "studies"} | DOMAIN,
     "bench": FLOOR_1 | DOMAIN | {"deploy", "monitor", "assembly", "experiments", "studies", "launch"},
 }
 # The floors without the middleware: no DDS header, no generated topic type.
-NO_DDS = {"facl", "messages", "plant", "controllers", "switch", "assembly", "experiments", "studies"}
+NO_DDS = {"facl", "messages", "plant", "controllers", "switch", "assembly", "experiments", "studies", "python"}
 GENERATED = {"tdswitch.h"}  # idlc's output (idl/), reached through tdswitch_runtime only
 DDS_USERS = {"runtime", "deploy", "monitor", "launch", "bin", "bench"}
 

@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """Plot one tdswitch run the way the paper's Fig. 4/6 does.
 
 Usage: plot_run.py RUN_DIR [--agent NAME|all] [--out FILE.png] [--title T]
@@ -254,7 +253,8 @@ def per_agent_path(out, agent):
     return "%s_%s%s" % (root, agent, ext or ".png")
 
 
-def main(argv):
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
     p = Parser(prog="plot_run.py", description="Plot a tdswitch run (paper Fig. 4/6 layout).")
     p.add_argument("run_dir", metavar="RUN_DIR")
     p.add_argument("--agent", help="agent to plot (default: the first in the file), or 'all'")

@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """The figures of `tdswitch reproduce`: reads DIR/report.json and the runs it names, writes
 DIR/figures/pretrain.png, fig4.png, fig5.png, fig6.png and fig7.png, shaped like the paper's:
   pretrain  the hallway LLPs' greedy success at every pretraining checkpoint, one line per seed
@@ -15,8 +14,8 @@ import json
 import os
 import sys
 
-import tdswitch_plots  # first: it selects matplotlib's Agg backend
-from tdswitch_plots import draw_fig7
+from . import common as tdswitch_plots  # first: it selects matplotlib's Agg backend
+from .common import draw_fig7
 import matplotlib.pyplot as plt  # noqa: E402
 
 TOOL = "plot_report"
@@ -60,10 +59,11 @@ def three_panels(cols, changes, title, out, lo=None, hi=None):
     plt.close(fig)
 
 
-def main():
-    if len(sys.argv) != 2:
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) != 1:
         fail("usage: tdswitch-plot-report DIR")
-    root = sys.argv[1]
+    root = argv[0]
     try:
         with open(os.path.join(root, "report.json")) as f:
             report = json.load(f)

@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """How large is a difference between two modes of `tdswitch evaluate` (several LLPs)?
 
 A paired bootstrap over the (LLP, deployment seed) blocks of one or two cross-evaluation folders:
@@ -47,7 +46,7 @@ def interval(values):
     return values[int(0.025 * len(values))], values[int(0.975 * len(values)) - 1]
 
 
-def main():
+def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("folder")
     p.add_argument("mode", help="mode A, e.g. learned")
@@ -55,7 +54,7 @@ def main():
     p.add_argument("--against", help="the same mode in this other folder instead")
     p.add_argument("--resamples", type=int, default=4000)
     p.add_argument("--seed", type=int, default=1)
-    a = p.parse_args()
+    a = p.parse_args(argv)
     if (a.other is None) == (a.against is None):
         p.error("give either a second mode or --against FOLDER")
     schedules, sa, ca = load(a.folder, a.mode)

@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """Fig. 7 of the paper for the territory: one agent's (default: the defender's) TD standard deviation
 and TD mean per episode with the learned switch against learning off on the same schedule and seeds,
 and the switch state of the learned run. Environment changes are marked.
@@ -9,19 +8,19 @@ Errors: one line on stderr starting with "plot_fig7: ", exit 2.
 import argparse
 import os
 
-from tdswitch_plots import draw_fig7, fail, load
+from .common import draw_fig7, fail, load
 
 TOOL = "plot_fig7"
 
 
-def main():
+def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("learned")
     p.add_argument("off")
     p.add_argument("--agent", default="defender")
     p.add_argument("--out")
     p.add_argument("--smooth", type=int, default=50, help="moving average over N episodes (the signal is faint)")
-    a = p.parse_args()
+    a = p.parse_args(argv)
     if a.smooth < 1:
         fail(TOOL, f"--smooth must be at least 1, got {a.smooth}")
     learned, changes = load(TOOL, a.learned, a.agent)

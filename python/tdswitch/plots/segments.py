@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """tdswitch-plot-segments: several hallway runs of the same LLP and seed, episode by episode, in one
 figure: (a) TD std, (b) success (a 20-episode mean, and the success ratio of the last 100), (c) the
 switch state. Made to show a collapsed segment next to the run that does not collapse.
@@ -9,14 +8,13 @@ import argparse
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import tdswitch_plots as tp  # noqa: E402
+from . import common as tp  # noqa: E402
 
 TOOL = "tdswitch-plot-segments"
 COLOURS = ("tab:red", "tab:blue", "tab:green", "tab:orange")
 
 
-def main():
+def main(argv=None):
     ap = argparse.ArgumentParser(prog=TOOL, description=__doc__.split("\n\n")[0])
     ap.add_argument("runs", nargs="+", help="run folders, each RUN or RUN=LABEL")
     ap.add_argument("--out", required=True, help="the PNG to write")
@@ -24,7 +22,7 @@ def main():
     ap.add_argument("--from", dest="first", type=int, default=1, help="first episode drawn")
     ap.add_argument("--to", dest="last", type=int, default=0, help="last episode drawn (0: the end)")
     ap.add_argument("--title", default="")
-    a = ap.parse_args()
+    a = ap.parse_args(argv)
     if len(a.runs) > len(COLOURS):
         tp.fail(TOOL, f"at most {len(COLOURS)} runs")
     runs, changes = [], []

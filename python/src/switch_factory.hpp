@@ -1,0 +1,30 @@
+#pragma once
+// The binding's own switch factory, until the one mode table (issue 37) lands: the switches of a
+// deployed run for switch.mode, built as experiments/ builds them for `tdswitch run <game>-deploy`
+// (the HLP file, the calibration where the mode needs one). Kept small so that the mode table's
+// factory replaces it in one place.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "binding.hpp"
+#include "experiments/calibration.hpp"
+#include "switch/switch_policy.hpp"
+#include "switch/team.hpp"
+
+namespace tdswitch::python {
+
+struct BuiltSwitches {
+  std::vector<std::string> units;  // the agents' names, or {"team"}
+  std::vector<std::unique_ptr<learning_switch::SwitchPolicy>> policies;  // one per unit
+  learning_switch::TeamCombine combine = learning_switch::TeamCombine::kMean;
+};
+
+// Whether switch.mode needs the LLP's calibration (app::calibrate_llp) in this configuration.
+bool needs_calibration(const app::Config& config);
+// Throws ValueError when the mode needs a file or a calibration that is not given.
+BuiltSwitches build_switches(const app::Config& config, const app::GameSetup& setup, std::uint64_t seed,
+                             const std::optional<std::string>& hlp, const std::optional<app::LlpCalibration>& calibration);
+
+}  // namespace tdswitch::python
