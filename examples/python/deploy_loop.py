@@ -12,12 +12,15 @@ import sys
 import tdswitch
 
 
-def deploy(game, llp_file, hlp_file, out, episodes, seed=1, set=None):
+def deploy(game, llp_file, hlp_file, out, episodes, seed=1, set=None, switch=None):
+    """Plays `episodes` and writes OUT/episodes.csv; `switch` (a user's switch object) replaces the
+    one of switch.mode."""
     config = tdswitch.make_config(game, set=set, seed=seed, episodes=episodes)
     env = tdswitch.ParallelEnv(config=config)
     llp = tdswitch.LLP(config=config, file=llp_file)
-    calibration = tdswitch.calibrate(llp)  # what the deployed switch is scaled by, as the C++ run makes it
-    switch = tdswitch.Switch(config=config, hlp=hlp_file, calibration=calibration)
+    if switch is None:
+        calibration = tdswitch.calibrate(llp)  # what the deployed switch is scaled by, as the C++ run makes it
+        switch = tdswitch.Switch(config=config, hlp=hlp_file, calibration=calibration)
     os.makedirs(out, exist_ok=True)
     log = tdswitch.EpisodeLog(os.path.join(out, "episodes.csv"), env)
 
