@@ -10,6 +10,7 @@
 #include "experiments/run_output.hpp"
 #include "facl/policy_file.hpp"
 #include "plant/episode_driver.hpp"
+#include "switch/change_detectors.hpp"
 
 namespace tdswitch::python {
 
@@ -121,6 +122,24 @@ void bind_td_summary(py::module_& m) {
       });
 }
 
+// A user's agent calibrated as calibrate_llp calibrates the LLP: from its TD statistics in greedy and
+// in learning episodes of the nominal environment, and its greedy success.
+app::LlpCalibration calibration_from(const std::vector<facl::TdSummary>& greedy, const std::vector<facl::TdSummary>& learning,
+                                     double greedy_success) {
+  if (greedy.size() < 2 || learning.size() < 2) throw py::value_error("calibration_from: at least 2 episodes of each");
+  if (!(greedy_success >= 0 && greedy_success <= 1)) throw py::value_error("calibration_from: greedy_success in [0, 1]");
+  app::LlpCalibration c;
+  c.episodes = static_cast<int>(greedy.size());
+  std::vector<double> stds;
+  for (const auto& t : greedy) stds.push_back(t.std);
+  c.median_td_std = learning_switch::median_of(stds);
+  if (!(c.median_td_std > 0)) throw py::value_error("calibration_from: the median TD std is 0; cannot scale the switch");
+  c.off = learning_switch::calibrate_td(greedy);
+  c.on = learning_switch::calibrate_td(learning);
+  c.greedy_success = greedy_success;
+  return c;
+}
+
 }  // namespace
 
 void bind_agents(py::module_& m) {
@@ -145,6 +164,7 @@ void bind_agents(py::module_& m) {
       .def_readonly("episodes", &app::LlpCalibration::episodes)
       .def_readonly("median_td_std", &app::LlpCalibration::median_td_std)
       .def_readonly("greedy_success", &app::LlpCalibration::greedy_success);
+  m.def("calibration_from", &calibration_from, py::arg("greedy"), py::arg("learning"), py::arg("greedy_success"));
   m.def("calibrate", [](LlpTeam& team) { return app::calibrate_llp(team.setup(), team.agents(), team.config()); },
         py::call_guard<py::gil_scoped_release>());
   py::class_<EpisodeLog>(m, "EpisodeLog", "episodes.csv as the runs write it")

@@ -7,13 +7,13 @@ The compiled core (tdswitch._core) is loaded on first use, so that tdswitch.plot
 import importlib
 
 __all__ = [
-    "make_config", "config_keys", "Box", "ParallelEnv", "LLP", "Agent", "calibrate", "Decision",
+    "make_config", "config_keys", "Box", "ParallelEnv", "LLP", "Agent", "calibrate", "calibration_from", "Decision",
     "EpisodeResult", "Switch", "EpisodeLog", "run", "evaluate", "read_run", "TdSummary",
 ]
 
 _WHERE = {
     "make_config": "config", "config_keys": "config", "Box": "spaces", "ParallelEnv": "env", "LLP": "agents",
-    "Agent": "agents", "calibrate": "agents", "TdSummary": "agents", "Decision": "switches",
+    "Agent": "agents", "calibrate": "agents", "calibration_from": "agents", "TdSummary": "agents", "Decision": "switches",
     "EpisodeResult": "switches", "Switch": "switches", "EpisodeLog": "runs", "run": "runs", "evaluate": "runs",
     "read_run": "runs",
 }

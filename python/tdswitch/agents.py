@@ -86,3 +86,10 @@ def calibrate(llp):
     if not isinstance(llp, LLP):
         raise TypeError(f"calibrate: expected a tdswitch.LLP, not {type(llp).__name__}")
     return _core.calibrate(llp._team)
+
+
+def calibration_from(greedy, learning, greedy_success):
+    """A user's own agent calibrated as calibrate() calibrates the LLP: its TD statistics
+    (TdSummary per agent and episode) in greedy and in learning episodes of the nominal
+    environment, and its greedy success ratio."""
+    return _core.calibration_from(list(greedy), list(learning), float(greedy_success))
