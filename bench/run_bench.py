@@ -16,6 +16,9 @@ Measured in one run on this machine, each against its baseline:
      lockstep with 1, 2, 4 and 8 controllers (lockstep_scaling);
   4. lockstep placements: 300-episode launches with --cpus auto (its trial included), the last
      CPU and none, alternated, 3 rounds;
+  4b. the Python package (bench/python_bench.py, run by /usr/bin/python3 or $TDSWITCH_PYTHON):
+     agent-steps/s of the Python dict loop and the batched loop against the C++ loop, tdswitch.run
+     from Python against the executable (--python-only: these rows alone);
   5. real time: the plant's lateness and command round trip at 100 Hz (hallway) and 10 Hz
      (territory), against cyclictest's wake-up latency at the same period on the same CPU, run
      alongside for the whole launch, and the hallway's command round trip again with --secure.
@@ -297,6 +300,27 @@ def placements(bin_dir, tmp, llp, hlp, episodes, rounds):
     return r
 
 
+def python_package(build, bin_dir, hallway, episodes=300):
+    """bench/python_bench.py's rows (the interpreter the package was built for)."""
+    python = os.environ.get("TDSWITCH_PYTHON", "/usr/bin/python3")
+    env = dict(os.environ, PYTHONPATH=str(Path(build) / "python"))
+    out = run([python, str(ROOT / "bench" / "python_bench.py"), str(bin_dir), *hallway, str(episodes)], 1800, env=env)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def python_rows(p):
+    return [("Python dict loop, hallway-deploy (env + LLP agents + switch, one call per agent per step)",
+             fmt(p["python_dict_agent_steps_per_s"] / 1e3, " k agent-steps/s"),
+             "%s of the C++ loop (%s M agent-steps/s, same run)" % (fmt(p["python_dict_over_cpp"]),
+                                                                    fmt(p["cpp_loop_agent_steps_per_s"] / 1e6))),
+            ("  batched form (one array of all agents' actions per step)",
+             fmt(p["python_batched_agent_steps_per_s"] / 1e3, " k agent-steps/s"),
+             "%s of the C++ loop (target >= 0.05)" % fmt(p["python_batched_over_cpp"])),
+            ("  tdswitch.run from Python / the tdswitch executable (median of 3 alternated)",
+             fmt(p["tdswitch_run_over_executable"]), "target >= 0.95"),
+            ("  a user's game in Python under the C++ driver", "-", "not built (docs/python.md)")]
+
+
 def fmt(v, unit=""):
     if v is None:
         return "-"
@@ -347,6 +371,8 @@ def table(res):
              fmt(ls["agent_round_trips_over_ddsperf_pinned_listener"], " of ddsperf")),
             ("  the same with --secure (DDS Security: authenticated, encrypted, access control)",
              fmt(ls.get("secure_exchanges_per_s"), " exchanges/s"), fmt(ls.get("secure_over_plain"), " of plain"))]
+    if res.get("python"):
+        rows += python_rows(res["python"])
     for name, b in ls["breakdown"].items():
         rows.append(("  per exchange, %s" % name, "%s us wall, %s us CPU" % (fmt(b["us_per_exchange"]), fmt(b["cpu_us_per_exchange"])),
                      "%s context switches, %s datagrams" % (fmt(b["context_switches_per_exchange"]), fmt(b["datagrams_per_exchange"]))))
@@ -414,6 +440,8 @@ def measure_the_rest(res, bin_dir, tmp, quick, hallway):
     res["lockstep"] = lockstep(bin_dir, tmp, *hallway, 10 if quick else 30, 1 if quick else 3, quick)
     if quick:
         return
+    print("bench: the Python package ...", file=sys.stderr)
+    res["python"] = python_package(res["build"], bin_dir, hallway)
     print("bench: lockstep scaling with the number of controllers ...", file=sys.stderr)
     res["scaling"] = scaling(bin_dir, 20000)
     print("bench: lockstep placements (auto, the last CPU, none) ...", file=sys.stderr)
@@ -428,7 +456,17 @@ def main():
                     help="only the ratios to the baselines of the same run, in a few minutes (a smoke run)")
     ap.add_argument("--realtime-only", action="store_true",
                     help="measure only the real-time runs; the other sections are kept from --out")
+    ap.add_argument("--python-only", action="store_true", help="measure only the Python package's rows")
     a = ap.parse_args()
+    if a.python_only:
+        with tempfile.TemporaryDirectory(prefix="tdswitch-bench.") as d:
+            bin_dir = Path(a.build).resolve() / "bin"
+            p = python_package(a.build, bin_dir, policies(bin_dir, Path(d), "hallway"))
+        print(json.dumps(p))
+        for row in python_rows(p):
+            print(" | ".join(row))
+        print("machine: %s, %d CPUs, load %.2f" % (machine()["cpu"], machine()["cpus"], machine()["load_1min_at_start"]))
+        return
     if a.out is None and not a.quick:
         a.out = str(ROOT / "bench" / "results.json")
     bin_dir = Path(a.build).resolve() / "bin"
@@ -439,7 +477,7 @@ def main():
         if not shutil.which(tool):
             sys.exit("bench: %s not found (apt-get install %s)" % (tool, package))
     started = time.monotonic()
-    res = {"machine": machine()}
+    res = {"machine": machine(), "build": a.build}
     if a.realtime_only:
         kept = json.loads(Path(a.out).read_text())
         res = {k: v for k, v in kept.items() if k not in ("realtime", "table")}
