@@ -88,6 +88,12 @@ class GameCore final {
     return out;
   }
 
+  std::vector<int> change_episodes() const {
+    std::vector<int> out;
+    for (const auto& c : schedule_->changes()) out.push_back(c.episode);
+    return out;
+  }
+
   bool succeeded(int agent, const std::string& outcome) const { return game_.succeeded(agent, parse_outcome(outcome)); }
 
   const app::GameSetup& setup() const { return setup_; }
@@ -164,6 +170,7 @@ void bind_game(py::module_& m) {
       .def_property_readonly("action_min", [](const GameCore& g) { return g.setup().llp.action_min; })
       .def_property_readonly("action_max", [](const GameCore& g) { return g.setup().llp.action_max; })
       .def_property_readonly("environment_names", [](const GameCore& g) { return g.setup().env_names(); })
+      .def_property_readonly("change_episodes", &GameCore::change_episodes)
       .def_property_readonly("episode", &GameCore::episode)
       .def_property_readonly("changed", &GameCore::changed)
       .def_property_readonly("period_ends", &GameCore::period_ends)

@@ -63,6 +63,11 @@ class ParallelEnv:
         self._core.set_environment(values)
 
     @property
+    def change_episodes(self):
+        """The episodes at which the named schedule (env.schedule) changes the environment."""
+        return list(self._core.change_episodes)
+
+    @property
     def episode(self):
         return self._core.episode
 
@@ -76,7 +81,8 @@ class ParallelEnv:
         """The next episode; with `seed`, episode 1 of the run with that seed."""
         obs = self.reset_batch(seed)
         self.agents = list(self.possible_agents)
-        info = {"episode": self._core.episode, "environment": self.environment, "changed": self._core.changed}
+        info = {"episode": self._core.episode, "environment": self.environment, "changed": self._core.changed,
+                "change_episodes": self.change_episodes}
         return ({a: obs[i] for i, a in enumerate(self.possible_agents)}, {a: dict(info) for a in self.possible_agents})
 
     def step(self, actions):

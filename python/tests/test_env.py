@@ -58,12 +58,13 @@ def test_dynamics_between_episodes_and_schedule_changes_in_infos():
         _, infos = env.reset(seed=1 if e == 1 else None)
         if infos["sharon"]["changed"]:
             changes.append(e)
-    assert changes == [4, 7, 10]
+    assert changes == [4, 7, 10] and infos["diana"]["change_episodes"] == [4, 7, 10] == env.change_episodes
     env.set_environment(mass=2.5)
     _, infos = env.reset()
     assert infos["sharon"]["environment"]["mass"] == 2.5 and infos["sharon"]["changed"]
     _, infos = env.reset()
     assert infos["sharon"]["environment"]["mass"] == 2.5 and not infos["sharon"]["changed"]
+    assert tdswitch.ParallelEnv("hallway", schedule="hard").change_episodes == [501, 1001, 1501]
     t = tdswitch.ParallelEnv("territory", schedule="shifts")
     t.reset(seed=1)
     assert set(t.environment) == set(t.environment_ranges)
