@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """Plot one tdswitch run the way the paper's Fig. 4/6 does.
 
 Usage: plot_run.py RUN_DIR [--agent NAME|all] [--out FILE.png] [--title T]
@@ -30,7 +29,6 @@ import math
 import os
 import sys
 
-import tdswitch_version  # the build writes it beside the tools in bin/ (cmake/source_commit.cmake)
 
 WINDOW = 100  # episodes in the success / win ratio window (kSuccessWindow)
 REQUIRED = ["episode", "agent", "learning_on", "td_mean", "td_std", "outcome",
@@ -256,14 +254,14 @@ def per_agent_path(out, agent):
     return "%s_%s%s" % (root, agent, ext or ".png")
 
 
-def main(argv):
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
     p = Parser(prog="plot_run.py", description="Plot a tdswitch run (paper Fig. 4/6 layout).")
     p.add_argument("run_dir", metavar="RUN_DIR")
     p.add_argument("--agent", help="agent to plot (default: the first in the file), or 'all'")
     p.add_argument("--out", help="output PNG (default RUN_DIR/plot.png; with --agent all, "
                                  "FILE_<agent>.png)")
     p.add_argument("--title", help="figure title (default: run dir name and agent)")
-    tdswitch_version.add_flag(p, "tdswitch-plot")
     args = p.parse_args(argv)
 
     run_dir = args.run_dir

@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """How large is a difference between two modes of `tdswitch evaluate` (several LLPs)?
 
 A paired bootstrap over the (LLP, deployment seed) blocks of one or two cross-evaluation folders:
@@ -16,7 +15,6 @@ import json
 import random
 import sys
 
-import tdswitch_version  # the build writes it beside the tools in bin/ (cmake/source_commit.cmake)
 
 
 def mode_of(label):
@@ -49,7 +47,7 @@ def interval(values):
     return values[int(0.025 * len(values))], values[int(0.975 * len(values)) - 1]
 
 
-def main():
+def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("folder")
     p.add_argument("mode", help="mode A, e.g. learned")
@@ -57,8 +55,7 @@ def main():
     p.add_argument("--against", help="the same mode in this other folder instead")
     p.add_argument("--resamples", type=int, default=4000)
     p.add_argument("--seed", type=int, default=1)
-    tdswitch_version.add_flag(p, "tdswitch-bootstrap")
-    a = p.parse_args()
+    a = p.parse_args(argv)
     if (a.other is None) == (a.against is None):
         p.error("give either a second mode or --against FOLDER")
     schedules, sa, ca = load(a.folder, a.mode)
