@@ -140,17 +140,17 @@ void describe_env(V& v, Parameters& x) {
 }
 
 // The learning switch (docs/design.md 4): its modes and baselines.
+// switch.mode's names, from the mode table.
+ChoiceKey<SwitchMode> switch_mode_key() {
+  ChoiceKey<SwitchMode> key{.def = std::string(learning_switch::switch_mode_name(SwitchMode::kLearned)), .names = {}};
+  for (const auto& m : learning_switch::switch_modes()) key.names.emplace_back(std::string(m.name), m.mode);
+  return key;
+}
+
 template <class V>
 void describe_switch_modes(V& v, Parameters& x) {
-  using M = SwitchMode;
   auto& s = x.switch_;
-  v.choice("switch.mode", x.experiment.switch_.mode,
-           ChoiceKey<M>{.def = "learned",
-                        .names = {{"learned", M::kLearned}, {"off", M::kOff}, {"on", M::kOn},
-                                  {"threshold", M::kThreshold}, {"oracle", M::kOracle},
-                                  {"scaled-threshold", M::kDetector}, {"cusum", M::kDetector},
-                                  {"page-hinkley", M::kDetector}, {"adwin", M::kDetector},
-                                  {"success-threshold", M::kSuccessThreshold}}},
+  v.choice("switch.mode", x.experiment.switch_.mode, switch_mode_key(),
            "learned: the HLP decides; off: LLP learning never; on: always; threshold: on while the "
            "filtered TD std exceeds switch.threshold; oracle: on for the first switch.min_on episodes "
            "after each scheduled change (a reference that knows the schedule); change detectors, "

@@ -8,10 +8,11 @@
 #include <cstdint>
 
 #include "assembly/config.hpp"
+#include "switch/switch_modes.hpp"
 
 namespace tdswitch::app {
 
-enum class SwitchMode { kLearned, kOff, kOn, kThreshold, kOracle, kDetector, kSuccessThreshold };
+using learning_switch::SwitchMode;  // one value per mode (switch/switch_modes)
 
 struct CalibrationSettings {
   bool calibrate = true;

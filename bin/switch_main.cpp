@@ -17,8 +17,10 @@ int main(int argc, char** argv) {
   app::AgentNodeOptions served{.agent = {}, .out = {}, .idle_timeout_s = 60.0};
   served.add_to(command.cli, "the agent, or 'team' with switch.scope=team",
                 "output folder: a learned switch saves OUT/policies/hlp_<unit>.tdp", "a report");
-  std::string hlp;
+  std::string hlp, llp;
   command.cli.add_option("--hlp", hlp, "trained HLP policy file (switch.mode=learned)");
+  command.cli.add_option("--llp", llp, "the run's pretrained LLP file: the modes calibrated on the LLP (the change "
+                                       "detectors, success-threshold) calibrate on it as the in-process run does");
 
   return command.run(argc, argv, [&] {
     runtime::StopSignal stop;  // SIGINT, SIGTERM: the node's waits end, the run stops
@@ -26,7 +28,7 @@ int main(int argc, char** argv) {
     app::pin_cpus(node.cpus);
     app::apply_scheduling(node.sched, node.realtime());
     runtime::set_default_domain_config(node.domain_config(msg::Role::switch_unit(served.agent)));
-    app::SwitchApp app(node, served, hlp, config);
+    app::SwitchApp app(node, served, hlp, llp, config);
     return app.run([&](const app::SwitchNodeSpec& spec) {
       return std::make_unique<app::NodeAdapter<deploy::SwitchNode>>(
           deploy::SwitchNodeOptions{.run = node.run,

@@ -9,13 +9,11 @@
 #include "experiments/main_run.hpp"
 #include "experiments/prerequisites.hpp"
 #include "facl/policy_file.hpp"
-#include "switch/change_detectors.hpp"
+#include "switch/switch_modes.hpp"
 
 namespace tdswitch::app {
 
 namespace fs = std::filesystem;
-using learning_switch::LearningSwitch;
-using learning_switch::SwitchParams;
 
 void deploy(const ExperimentContext& x, RunSummary& summary) {
   if (x.request.remote_agents && x.request.remote_switches) {
@@ -27,27 +25,12 @@ void deploy(const ExperimentContext& x, RunSummary& summary) {
   auto agents = make_agents(x.setup, x.names, x.seed);
   load_llp(agents, x.names, llp, x.setup.llp_kind());
   InProcessAgents agent_port(agents, x.game.observation_size());
-  SwitchParams params = switch_params_from(x.config);
-  const std::string& mode = x.config.choice("switch.mode");
-  std::vector<std::unique_ptr<LearningSwitch>> hlps;
-  if (mode == "learned") {
-    hlps = load_hlp(given_or_trained_hlp(x, summary, llp), switch_units(x.config, x.names), params, x.seed, false, x.setup.hlp_kind());
-    // A scaled switch reads the statistics in units of the LLP it runs with, which need not be the
-    // one it was trained with.
-    if (x.settings.switch_.scaled) {  // calibrate is on (experiment_settings)
-      const LlpCalibration cal = calibrate_llp(x.setup, agents, x.config);
-      for (auto& h : hlps) h->set_calibration(params.a, params.d, cal.off, cal.on);
-      params.scale_off = cal.off;
-      params.scale_on = cal.on;
-      summary.sections["calibration"] = calibration_json(cal);
-    }
-  }
-  // The threshold baseline's absolute level; the detectors calibrate on the LLP.
-  const SwitchScales scales = learning_switch::is_detector_mode(mode) || mode == "success-threshold"
-                                  ? switch_scales(x, agents, params, summary)
-                                  : SwitchScales{0, 0, x.settings.switch_.threshold};
-  std::vector<LearningSwitch*> learned;
-  InProcessSwitches switches = make_switches(x, mode, std::move(hlps), params, scales, learned);
+  const bool learned = learning_switch::switch_mode_info(x.settings.switch_.mode).needs_hlp;
+  const auto hlp = learned ? std::optional(given_or_trained_hlp(x, summary, llp)) : std::nullopt;
+  const auto units = switch_units(x.config, x.names);
+  RunSwitches made = deployed_switches(x.setup, x.config, units, agents, hlp, x.seed);
+  if (!made.calibration.is_null()) summary.sections["calibration"] = made.calibration;
+  InProcessSwitches switches(std::move(made.policies), x.agent_count(), team_combine_from(x.config));
   const auto schedule = x.main_schedule();
   MainRunSteps steps;
   steps.save = [&](facl::Checkpoint& c) {
@@ -61,9 +44,9 @@ void deploy(const ExperimentContext& x, RunSummary& summary) {
     r.expect_end();
   };
   play_main(x, &agents, agent_port, switches, schedule, summary, steps);
-  if (!learned.empty())
+  if (!made.learned.empty())
     facl::write_policy_file(x.request.out / "policies" / "hlp.tdp",
-                            hlp_file(learned, switch_units(x.config, x.names), params, x.setup.hlp_kind()));
+                            hlp_file(made.learned, units, made.params, x.setup.hlp_kind()));
 }
 
 }  // namespace tdswitch::app

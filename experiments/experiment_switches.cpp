@@ -1,63 +1,107 @@
 #include "experiments/experiment_switches.hpp"
 
 #include "assembly/components.hpp"
-#include "experiments/calibration.hpp"
-#include "switch/baseline_switches.hpp"
-#include "switch/change_detectors.hpp"
+#include "assembly/config.hpp"
+#include "assembly/parameters.hpp"
 
 namespace tdswitch::app {
 
 using learning_switch::LearningSwitch;
 using learning_switch::SwitchParams;
 
-SwitchScales switch_scales(const ExperimentContext& x, std::vector<controllers::LlpAgent>& agents, SwitchParams& params,
-                           RunSummary& summary) {
-  const auto& sw = x.settings.switch_;
-  SwitchScales scales{sw.mu_range, sw.sigma_max, sw.threshold};
-  const bool detector = sw.mode == SwitchMode::kDetector || sw.mode == SwitchMode::kSuccessThreshold;
-  if (!sw.calibration.calibrate && !detector) return scales;
-  const LlpCalibration cal = calibrate_llp(x.setup, agents, x.config);
-  scales.td = cal.off;
-  scales.success_level = cal.greedy_success - sw.success_margin;
-  summary.sections["calibration"] = calibration_json(cal);
-  if (!sw.calibration.calibrate) return scales;  // the detectors' calibration only
-  const double median = cal.median_td_std;
-  params.a = sw.calibration.a * median;
-  params.d = sw.calibration.d * median;
-  params.scale_off = cal.off;
-  params.scale_on = cal.on;
-  params.normal_failure = 1.0 - cal.greedy_success;
-  scales.mu_range = sw.calibration.mu_range * median;
-  scales.sigma_max = sw.calibration.sigma_range * median;
-  summary.sections["calibration"].update({{"a", params.a}, {"d", params.d}, {"mu_range", scales.mu_range},
-                                 {"sigma_max", scales.sigma_max}});
+SwitchScales switch_scales(const Config& config, const ExperimentSettings& settings,
+                           const std::optional<LlpCalibration>& calibration, SwitchParams& params,
+                           nlohmann::json& summary) {
+  const auto& sw = settings.switch_;
+  SwitchScales scales{sw.mu_range, sw.sigma_max, {}};
+  scales.inputs.threshold = sw.threshold;
+  scales.inputs.detector = detector_params_from(config);
+  scales.inputs.success_window = sw.success_window;
+  summary = nullptr;
+  if (calibration) {
+    const LlpCalibration& cal = *calibration;
+    scales.inputs.td = cal.off;
+    scales.inputs.success_level = cal.greedy_success - sw.success_margin;
+    summary = calibration_json(cal);
+    if (sw.calibration.calibrate) {
+      const double median = cal.median_td_std;
+      params.a = sw.calibration.a * median;
+      params.d = sw.calibration.d * median;
+      params.scale_off = cal.off;
+      params.scale_on = cal.on;
+      params.normal_failure = 1.0 - cal.greedy_success;
+      scales.mu_range = sw.calibration.mu_range * median;
+      scales.sigma_max = sw.calibration.sigma_range * median;
+      summary.update({{"a", params.a}, {"d", params.d}, {"mu_range", scales.mu_range}, {"sigma_max", scales.sigma_max}});
+    }
+  }
+  scales.inputs.params = params;
   return scales;
 }
 
-// The switch port for switch.mode; `learned` receives the learned switches (to be saved).
-InProcessSwitches make_switches(const ExperimentContext& x, const std::string& mode,
-                                std::vector<std::unique_ptr<LearningSwitch>> hlps, const SwitchParams& params,
-                                const SwitchScales& scales, std::vector<LearningSwitch*>& learned) {
-  const auto units = switch_units(x.config, x.names);
-  std::vector<std::unique_ptr<learning_switch::SwitchPolicy>> policies;
-  for (size_t u = 0; u < units.size(); ++u) {
-    if (mode == "learned") {
-      learned.push_back(hlps[u].get());
-      policies.push_back(std::move(hlps[u]));
-    } else if (mode == "threshold") {
-      policies.push_back(std::make_unique<learning_switch::ThresholdSwitch>(scales.threshold, params));
-    } else if (mode == "oracle") {
-      policies.push_back(std::make_unique<learning_switch::OracleSwitch>(params));
-    } else if (mode == "success-threshold") {
-      policies.push_back(std::make_unique<learning_switch::SuccessThresholdSwitch>(
-          scales.success_level, x.settings.switch_.success_window, params));
-    } else if (learning_switch::is_detector_mode(mode)) {
-      policies.push_back(learning_switch::make_detector_switch(mode, scales.td, detector_params_from(x.config), params));
-    } else {
-      policies.push_back(std::make_unique<learning_switch::FixedSwitch>(mode == "on", params));
+bool switch_calibrates_on_llp(const Config& config) {
+  const ExperimentSettings settings = experiment_settings(config, parse_experiment(config.game() + "-deploy"));
+  const auto& info = learning_switch::switch_mode_info(settings.switch_.mode);
+  return info.needs_calibration || (info.needs_hlp && settings.switch_.scaled);
+}
+
+void require_switch_policy_files(const Config& config, const std::string& hlp, const std::string& llp) {
+  const SwitchMode mode = read_parameters(config).experiment.switch_.mode;
+  const std::string name(learning_switch::switch_mode_name(mode));
+  if (learning_switch::switch_mode_info(mode).needs_hlp && hlp.empty())
+    throw std::invalid_argument("switch.mode=" + name + " needs --hlp (a trained HLP file)");
+  if (switch_calibrates_on_llp(config) && llp.empty())
+    throw std::invalid_argument("switch.mode=" + name + " calibrates on the LLP: it needs --llp (the pretrained LLP file)");
+}
+
+RunSwitches deployed_switches(const GameSetup& setup, const Config& config, const std::vector<std::string>& units,
+                              const std::vector<controllers::LlpAgent>& llp, const std::optional<std::filesystem::path>& hlp,
+                              std::uint64_t seed) {
+  const ExperimentSettings settings = experiment_settings(config, parse_experiment(setup.name + "-deploy"));
+  const SwitchMode mode = settings.switch_.mode;
+  const auto& info = learning_switch::switch_mode_info(mode);
+  RunSwitches out;
+  out.params = switch_params_from(config);
+  std::vector<std::unique_ptr<LearningSwitch>> hlps;
+  SwitchScales scales;
+  if (info.needs_hlp) {
+    if (!hlp) throw std::invalid_argument("switch.mode=learned needs --hlp (a trained HLP file)");
+    hlps = load_hlp(*hlp, units, out.params, seed, false, setup.hlp_kind());
+    // A scaled switch reads the statistics in units of the LLP it runs with, which need not be the
+    // one it was trained with.
+    if (settings.switch_.scaled) {  // calibrate is on (experiment_settings)
+      const LlpCalibration cal = calibrate_llp(setup, llp, config);
+      for (auto& h : hlps) h->set_calibration(out.params.a, out.params.d, cal.off, cal.on);
+      out.params.scale_off = cal.off;
+      out.params.scale_on = cal.on;
+      out.calibration = calibration_json(cal);
     }
+    scales.inputs.params = out.params;
+  } else {
+    std::optional<LlpCalibration> cal;
+    if (info.needs_calibration) cal = calibrate_llp(setup, llp, config);
+    scales = switch_scales(config, settings, cal, out.params, out.calibration);
   }
-  return InProcessSwitches(std::move(policies), x.agent_count(), team_combine_from(x.config));
+  for (size_t u = 0; u < units.size(); ++u) {
+    if (info.needs_hlp) out.learned.push_back(hlps[u].get());
+    out.policies.push_back(learning_switch::make_switch_policy(mode, scales.inputs, info.needs_hlp ? std::move(hlps[u]) : nullptr));
+  }
+  return out;
+}
+
+RunSwitches training_switches(const Config& config, std::vector<std::unique_ptr<LearningSwitch>> hlps,
+                              const SwitchParams& params, const SwitchScales& scales, size_t units) {
+  const SwitchMode mode = read_parameters(config).experiment.switch_.mode;
+  const bool learned = learning_switch::switch_mode_info(mode).needs_hlp;
+  RunSwitches out;
+  out.params = params;
+  learning_switch::SwitchInputs inputs = scales.inputs;
+  inputs.params = params;
+  for (size_t u = 0; u < units; ++u) {
+    if (learned) out.learned.push_back(hlps[u].get());
+    out.policies.push_back(learning_switch::make_switch_policy(mode, inputs, learned ? std::move(hlps[u]) : nullptr));
+  }
+  return out;
 }
 
 }  // namespace tdswitch::app

@@ -109,11 +109,13 @@ std::vector<std::unique_ptr<LearningSwitch>> train_candidate(const ExperimentCon
     for (size_t a = 0; a < trained.size(); ++a)
       trained[a].reset_weights(t.pretrained[a].policy().actor(), t.pretrained[a].policy().critic());
   }
+  const auto units = switch_units(x.config, x.names);
   std::vector<std::unique_ptr<LearningSwitch>> hlps;
-  for (const auto& u : switch_units(x.config, x.names))
+  for (const auto& u : units)
     hlps.push_back(std::make_unique<LearningSwitch>(facl::RuleBase(t.inputs), t.params, facl::make_rng(seed, "hlp/" + u), true));
-  std::vector<LearningSwitch*> learned;
-  InProcessSwitches switches = make_switches(x, x.config.choice("switch.mode"), std::move(hlps), t.params, t.scales, learned);
+  RunSwitches made = training_switches(x.config, std::move(hlps), t.params, t.scales, units.size());
+  const std::vector<LearningSwitch*> learned = made.learned;
+  InProcessSwitches switches(std::move(made.policies), x.agent_count(), team_combine_from(x.config));
   InProcessAgents agent_port(trained, x.game.observation_size());
   if (x.settings.switch_train.reset_llp)
     agent_port.reset_at_changes(t.llps.weights, [&](size_t set) {
@@ -168,7 +170,13 @@ void switch_train(const ExperimentContext& x, RunSummary& summary) {
   auto agents = make_agents(x.setup, x.names, x.seed);
   load_llp(agents, x.names, llp, x.setup.llp_kind());
   SwitchParams params = switch_params_from(x.config);
-  const SwitchScales scales = switch_scales(x, agents, params, summary);
+  // The LLP's calibration, for a scaled or calibrated switch and for the modes that need it.
+  std::optional<LlpCalibration> calibration;
+  if (x.settings.switch_.calibration.calibrate || learning_switch::switch_mode_info(x.settings.switch_.mode).needs_calibration)
+    calibration = calibrate_llp(x.setup, agents, x.config);
+  nlohmann::json calibration_summary;
+  const SwitchScales scales = switch_scales(x.config, x.settings, calibration, params, calibration_summary);
+  if (!calibration_summary.is_null()) summary.sections["calibration"] = calibration_summary;
   // Validation: every switch_train.validate_every episodes the frozen switch is deployed with the
   // (first) pretrained LLP on a validation schedule of its own; the best one is kept. With
   // switch_train.candidates = K > 1, K switches are trained from independent streams (the first one

@@ -52,7 +52,8 @@ std::vector<std::string> node_argv(const Deployment& d, const std::string& role)
             "--agent", who, "--llp", d.llp, "--out", out};
   }
   std::vector<std::string> argv{(d.bin / "tdswitch-switch").string(), "--agent", who, "--out", out};
-  if (d.mode == "learned") argv.insert(argv.end(), {"--hlp", d.hlp});
+  if (learning_switch::switch_mode_info(d.mode).needs_hlp) argv.insert(argv.end(), {"--hlp", d.hlp});
+  if (d.switch_calibrates) argv.insert(argv.end(), {"--llp", d.llp});
   return argv;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "assembly/config.hpp"
+#include "switch/switch_modes.hpp"
 #include "launch/launch_supervisor.hpp"
 
 namespace tdswitch::app {
@@ -35,7 +36,8 @@ struct Deployment {
   std::string dds_config;  // absolute, or empty
   std::string secure;      // absolute, or empty
   std::string llp, hlp;    // as given until the prerequisites exist, then absolute
-  std::string mode;        // switch.mode
+  learning_switch::SwitchMode mode = learning_switch::SwitchMode::kLearned;  // switch.mode
+  bool switch_calibrates = false;  // the switch nodes calibrate on the LLP: they get --llp too
   std::vector<std::string> names;  // the game's agents
   std::vector<std::string> units;  // the switch units: the agents, or "team"
   std::map<std::string, std::string> controller_exe;  // --controller-exe: agent -> absolute path

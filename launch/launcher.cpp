@@ -44,6 +44,7 @@
 #include "assembly/game_setup.hpp"
 #include "experiments/checkpoints.hpp"
 #include "experiments/experiments.hpp"
+#include "experiments/experiment_switches.hpp"
 #include "experiments/prerequisites.hpp"
 #include "experiments/run_output.hpp"
 #include "messages/role.hpp"
@@ -193,7 +194,7 @@ void check_given_policies(const GameSetup& setup, const Deployment& d) {
     auto agents = make_agents(setup, d.names, seed);
     load_llp(agents, d.names, d.llp, setup.llp_kind());
   }
-  if (!d.hlp.empty() && d.mode == "learned") {
+  if (!d.hlp.empty() && learning_switch::switch_mode_info(d.mode).needs_hlp) {
     learning_switch::SwitchParams params = switch_params_from(d.config);
     load_hlp(d.hlp, d.units, params, seed, false, setup.hlp_kind());
   }
@@ -213,7 +214,8 @@ Deployment resolve(const LaunchOptions& options) {
   d.game = setup.name;
   d.names = setup.game->agent_names();
   d.units = switch_units(d.config, d.names);
-  d.mode = d.config.choice("switch.mode");
+  d.mode = read_parameters(d.config).experiment.switch_.mode;
+  d.switch_calibrates = switch_calibrates_on_llp(d.config);
   d.controller_exe = controller_executables(options.controller_exe, d);
   if (!options.deploy.secure.empty()) {
     d.secure = fs::absolute(options.deploy.secure).string();
@@ -259,7 +261,7 @@ int common_checkpoint(const Deployment& d) {
 void train_prerequisites(Deployment& d) {
   if (d.llp.empty())
     d.llp = train_prerequisite({Prerequisite::kPretrain, d.config, d.out_dir, std::nullopt, d.resuming, d.quiet}).string();
-  if (d.mode == "learned" && d.hlp.empty())
+  if (learning_switch::switch_mode_info(d.mode).needs_hlp && d.hlp.empty())
     d.hlp = train_prerequisite({Prerequisite::kSwitchTrain, d.config, d.out_dir, fs::path(d.llp), d.resuming, d.quiet})
                 .string();
   d.llp = fs::absolute(d.llp).string();
@@ -393,7 +395,7 @@ void conclude(const Deployment& d, const WatchState& watched, const AttemptEnd& 
                        {{"cpus", d.cpus == "none" ? "not pinned" : d.cpus}, {"placement", watched.placement_note}});
   if (!stop.stop_requested() && end.failure.empty()) {
     merge_policy_parts(d.out_dir / "policies", "llp", d.names);
-    if (d.mode == "learned") merge_policy_parts(d.out_dir / "policies", "hlp", d.units);
+    if (learning_switch::switch_mode_info(d.mode).needs_hlp) merge_policy_parts(d.out_dir / "policies", "hlp", d.units);
   }
   if (stop.stop_requested()) {
     status = "interrupted";

@@ -1,7 +1,6 @@
 #pragma once
 // What a deployed node builds from the run's config, besides the components of assembly/components:
-// the checks of its --agent, the game's period, the switch policy of switch.mode. Written once for
-// tdswitch-plant, -controller and -switch.
+// the checks of its --agent, the game's period. Written once for tdswitch-plant, -controller and -switch.
 #include <chrono>
 #include <memory>
 #include <string>
@@ -9,8 +8,6 @@
 
 #include "assembly/config.hpp"
 #include "assembly/game_setup.hpp"
-#include "switch/learning_switch.hpp"
-#include "switch/switch_policy.hpp"
 
 namespace tdswitch::app {
 
@@ -21,16 +18,5 @@ void require_switch_unit(const Config& config, const std::vector<std::string>& a
 
 // The game's step period (<game>.dt): the plant's tick in real time, the topics' deadline.
 std::chrono::nanoseconds game_period(const GameSetup& setup, const Config& config);
-
-struct SwitchPolicyFor {
-  std::unique_ptr<learning_switch::SwitchPolicy> policy;
-  learning_switch::LearningSwitch* learned = nullptr;  // the policy, when switch.mode=learned
-  learning_switch::SwitchParams params;  // with a learned one, as its HLP file set them
-};
-
-// switch.mode's policy for `unit`: "learned" loads `hlp` (rng stream "hlp/<unit>"; required),
-// "threshold" a ThresholdSwitch at switch.threshold, "on"/"off" a FixedSwitch.
-SwitchPolicyFor make_switch_policy(const Config& config, const GameSetup& setup, const std::string& unit,
-                                   const std::string& hlp);
 
 }  // namespace tdswitch::app

@@ -8,6 +8,7 @@
 #include "assembly/game_setup.hpp"
 #include "experiments/run_output.hpp"
 #include "facl/policy_file.hpp"
+#include "experiments/experiment_switches.hpp"
 #include "launch/node_setup.hpp"
 
 namespace tdswitch::app {
@@ -33,10 +34,43 @@ class CheckpointedSwitch final : public learning_switch::SwitchPolicy {
   int episode_;
 };
 
+struct SwitchPolicyFor {
+  std::unique_ptr<learning_switch::SwitchPolicy> policy;
+  learning_switch::LearningSwitch* learned = nullptr;  // the policy, when switch.mode=learned
+  learning_switch::SwitchParams params;  // as the switch reports its reward (and saves its HLP)
+};
+
+// switch.mode's policy for `unit`, built as the in-process deployment builds it
+// (experiments/experiment_switches, the mode table's factory): `hlp` for the learned switch (rng
+// stream "hlp/<unit>"), `llp` (the run's LLP file) for the modes calibrated on the LLP; the oracle
+// is told the schedule's changes by the node. Throws std::invalid_argument naming what is missing.
+SwitchPolicyFor make_switch_policy(const Config& config, const GameSetup& setup, const std::string& unit,
+                                   const std::string& hlp, const std::string& llp) {
+  require_switch_policy_files(config, hlp, llp);
+  const std::uint64_t seed = read_parameters(config).experiment.seed;
+  const auto names = setup.game->agent_names();
+  // The switch node itself calibrates on the LLP file, with calibrate_llp as the in-process run
+  // does: the calibration is a function of the LLP and the configuration alone (its own seed), so
+  // the numbers are the same bits without a file format to carry them.
+  std::vector<controllers::LlpAgent> agents;
+  if (switch_calibrates_on_llp(config)) {
+    agents = make_agents(setup, names, seed);
+    load_llp(agents, names, llp, setup.llp_kind());
+  }
+  RunSwitches made = deployed_switches(setup, config, {unit}, agents,
+                                       hlp.empty() ? std::nullopt : std::optional<std::filesystem::path>(hlp), seed);
+  SwitchPolicyFor out;
+  out.policy = std::move(made.policies[0]);
+  out.learned = made.learned.empty() ? nullptr : made.learned[0];
+  out.params = made.params;
+  return out;
+}
+
 }  // namespace
 
-SwitchApp::SwitchApp(const NodeFlags& flags, const AgentNodeOptions& served, std::string hlp, const Config& config)
-    : flags_(flags), served_(served), hlp_(std::move(hlp)), config_(config) {}
+SwitchApp::SwitchApp(const NodeFlags& flags, const AgentNodeOptions& served, std::string hlp, std::string llp,
+                     const Config& config)
+    : flags_(flags), served_(served), hlp_(std::move(hlp)), llp_(std::move(llp)), config_(config) {}
 
 int SwitchApp::run(const SwitchNodeFactory& make_node) {
   const GameSetup setup = make_game_setup(config_.game(), config_);
@@ -44,7 +78,7 @@ int SwitchApp::run(const SwitchNodeFactory& make_node) {
   require_switch_unit(config_, names, served_.agent);
   const Parameters parameters = read_parameters(config_);
   const int episodes = parameters.episodes.deploy;
-  SwitchPolicyFor policy = make_switch_policy(config_, setup, served_.agent, hlp_);
+  SwitchPolicyFor policy = make_switch_policy(config_, setup, served_.agent, hlp_, llp_);
   const auto schedule = make_schedule(setup, config_, setup.deploy_schedule, episodes,
                                       parameters.experiment.env_change_every);
   const auto save_policy = [&] {

@@ -1,7 +1,7 @@
 #pragma once
 // tdswitch-switch's application: the switch of one agent (or, with switch.scope=team, of the
-// team), switch.mode's SwitchPolicy built as in-process (app::make_switch_policy: "learned" loads
-// --hlp, rng stream "hlp/<unit>"), behind the node its factory makes (deploy's SwitchNode; a fake in
+// team), switch.mode's SwitchPolicy built as in-process (app::make_switch_policy: the learned one
+// loads --hlp, rng stream "hlp/<unit>"; the calibrated modes calibrate on --llp), behind the node its factory makes (deploy's SwitchNode; a fake in
 // tests). Whether the next episode starts a scheduled change it computes from the same schedule as
 // the plant. Resumes, checkpoints and summarises as launch/node_app says; a learned switch saves
 // OUT/policies/hlp_<unit>.tdp after the last episode.
@@ -33,15 +33,16 @@ using SwitchNodeFactory = std::function<std::unique_ptr<DeployedNode>(const Swit
 
 class SwitchApp final {
  public:
-  // `config`: the run's, from NodeOptions::make_config. `hlp`: the trained HLP (switch.mode=learned).
-  SwitchApp(const NodeFlags& flags, const AgentNodeOptions& served, std::string hlp, const Config& config);
+  // `config`: the run's, from NodeOptions::make_config. `hlp`: the trained HLP (switch.mode=learned);
+  // `llp`: the run's LLP, for the modes calibrated on it (empty: not given).
+  SwitchApp(const NodeFlags& flags, const AgentNodeOptions& served, std::string hlp, std::string llp, const Config& config);
   // The process's exit code: kExitOk, or kExitSignal when stopped; rethrows the node's error.
   int run(const SwitchNodeFactory& make_node);
 
  private:
   const NodeFlags& flags_;
   const AgentNodeOptions& served_;
-  std::string hlp_;
+  std::string hlp_, llp_;
   const Config& config_;
 };
 

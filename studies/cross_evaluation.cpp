@@ -1,5 +1,6 @@
 #include "studies/cross_evaluation.hpp"
 
+#include "switch/switch_modes.hpp"
 #include "assembly/parameters.hpp"
 
 #include <algorithm>
@@ -24,6 +25,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using learning_switch::is_learned_mode;
+using learning_switch::mode_name;
+using learning_switch::SwitchMode;
 
 using Job = CrossEvaluationJob;
 
@@ -160,8 +164,8 @@ Tally score_run(const Job& j, const RunSummary& s, const std::vector<SegmentView
 Scores score_deployments(const std::vector<Job>& deploy, const fs::path& out) {
   std::map<RunKey, std::vector<SegmentView>> off, on;
   for (const auto& j : deploy) {
-    if (j.label == "off") off[{j.llp, j.schedule, j.seed}] = segments_of(read_run_summary(j.run.out / "summary.json"));
-    if (j.label == "on") on[{j.llp, j.schedule, j.seed}] = segments_of(read_run_summary(j.run.out / "summary.json"));
+    if (j.label == mode_name(SwitchMode::kOff)) off[{j.llp, j.schedule, j.seed}] = segments_of(read_run_summary(j.run.out / "summary.json"));
+    if (j.label == mode_name(SwitchMode::kOn)) on[{j.llp, j.schedule, j.seed}] = segments_of(read_run_summary(j.run.out / "summary.json"));
   }
   Scores scores;
   for (const auto& j : deploy) {
@@ -325,7 +329,7 @@ void check_request(const CrossEvaluationRequest& r) {
   if (r.seeds.empty()) throw ConfigError("evaluate: --seeds is empty");
   if (r.schedules.empty()) throw ConfigError("evaluate: --schedules is empty");
   if (r.modes.empty()) throw ConfigError("evaluate: --modes is empty");
-  const bool learned = std::find(r.modes.begin(), r.modes.end(), "learned") != r.modes.end();
+  const bool learned = std::any_of(r.modes.begin(), r.modes.end(), is_learned_mode);
   if (learned && r.switch_seeds.empty()) throw ConfigError("evaluate: mode 'learned' needs --switch-seeds");
   if (!r.train_llps.empty() && !learned) throw ConfigError("evaluate: --train-llps needs mode 'learned'");
   check_variants(r, learned);
@@ -401,7 +405,7 @@ std::vector<Job> plan_pretraining(const CrossEvaluationRequest& r) {
 std::vector<Job> plan_switch_training(const CrossEvaluationRequest& r) {
   std::vector<Job> train;
   // Only mode `learned` deploys a trained switch; the others need none.
-  if (std::find(r.modes.begin(), r.modes.end(), "learned") == r.modes.end()) return train;
+  if (std::none_of(r.modes.begin(), r.modes.end(), is_learned_mode)) return train;
   auto per_llp = [&](std::int64_t s, const SwitchVariant* v) {
     for (auto p : r.pretrain_seeds) {
       train.push_back(switch_train_job(r, fmt::format("llp{}", p), {p}, s, v));
@@ -462,18 +466,18 @@ void add_learned_deployments(const CrossEvaluationRequest& r, std::int64_t p, co
 }
 
 std::vector<Job> plan_deployments(const CrossEvaluationRequest& r) {
-  const auto has = [&](const char* m) { return std::find(r.modes.begin(), r.modes.end(), m) != r.modes.end(); };
+  const auto has = [&](SwitchMode m) { return std::find(r.modes.begin(), r.modes.end(), mode_name(m)) != r.modes.end(); };
   std::vector<Job> deploy;
   for (auto p : r.pretrain_seeds)
     for (const auto& name : r.schedules) {
       const DeploymentSchedule& sc = schedule_named(name, r.game);
       for (auto d : r.seeds) {
         for (const auto& m : r.modes)
-          if (m == "learned") add_learned_deployments(r, p, sc, d, deploy);
+          if (is_learned_mode(m)) add_learned_deployments(r, p, sc, d, deploy);
           else deploy.push_back(deploy_job(r, r.config, p, sc, d, m, m));
         // The segment judgement compares every mode with `off` and `on` of the same LLP and seed.
-        if (!has("off")) deploy.push_back(deploy_job(r, r.config, p, sc, d, "off", "off"));
-        if (!has("on")) deploy.push_back(deploy_job(r, r.config, p, sc, d, "on", "on"));
+        for (const SwitchMode fixed : {SwitchMode::kOff, SwitchMode::kOn})
+          if (!has(fixed)) deploy.push_back(deploy_job(r, r.config, p, sc, d, mode_name(fixed), mode_name(fixed)));
       }
     }
   return deploy;

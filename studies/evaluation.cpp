@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "switch/switch_modes.hpp"
 #include "experiments/experiments.hpp"
 #include "studies/parallel_runs.hpp"
 #include "experiments/run_output.hpp"
@@ -17,6 +18,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using learning_switch::is_learned_mode;
+using learning_switch::mode_name;
+using learning_switch::SwitchMode;
 
 struct Job {
   std::string mode;
@@ -55,7 +59,7 @@ void check_request(const EvaluationRequest& r) {
   if (r.seeds.empty()) throw ConfigError("evaluate: no --seeds given");
   if (r.modes.empty()) throw ConfigError("evaluate: no --modes given");
   for (const auto& m : r.modes) Config(r.config).set("switch.mode", m, "evaluate --modes");  // refuses a bad one
-  const bool wants_learned = std::find(r.modes.begin(), r.modes.end(), "learned") != r.modes.end();
+  const bool wants_learned = std::any_of(r.modes.begin(), r.modes.end(), is_learned_mode);
   if (wants_learned && r.hlps.empty()) throw ConfigError("evaluate: mode 'learned' needs at least one --hlp");
 }
 
@@ -63,18 +67,18 @@ void check_request(const EvaluationRequest& r) {
 // (experiments/segment_judgement.hpp); the learned mode once per HLP.
 std::vector<Job> plan_jobs(const EvaluationRequest& r) {
   std::vector<std::string> modes = r.modes;
-  for (const char* fixed : {"off", "on"})
+  for (const std::string fixed : {mode_name(SwitchMode::kOff), mode_name(SwitchMode::kOn)})
     if (std::find(modes.begin(), modes.end(), fixed) == modes.end()) modes.push_back(fixed);
   std::vector<Job> jobs;
   for (const auto& mode : modes) {
-    const size_t variants = mode == "learned" ? r.hlps.size() : 1;
+    const size_t variants = is_learned_mode(mode) ? r.hlps.size() : 1;
     for (size_t h = 0; h < variants; ++h) {
-      const bool numbered = mode == "learned" && r.hlps.size() > 1;
+      const bool numbered = is_learned_mode(mode) && r.hlps.size() > 1;
       const std::string label = numbered ? fmt::format("learned:{}", h + 1) : mode;
       const std::string folder = numbered ? fmt::format("learned{}", h + 1) : mode;
       for (const auto seed : r.seeds) {
         Job j{mode, label, {}, seed, r.out / "runs" / fmt::format("{}-seed{}", folder, seed)};
-        if (mode == "learned") j.hlp = r.hlps[h];
+        if (is_learned_mode(mode)) j.hlp = r.hlps[h];
         jobs.push_back(std::move(j));
       }
     }
@@ -185,7 +189,7 @@ json mode_json(const std::vector<RunRow>& rows, const std::string& label) {
 void score_reactions(const std::vector<RunRow>& rows, const std::string& label, json& mode) {
   std::map<std::pair<std::int64_t, size_t>, bool> breaking;
   for (const auto& row : rows)
-    if (row.job->label == "off")
+    if (row.job->label == mode_name(SwitchMode::kOff))
       for (size_t c = 0; c < row.changes.size(); ++c)
         breaking[{row.job->seed, c}] = row.changes[c].segment_success < kCriteria.breaking;
   int broken = 0, reacted = 0, segments = 0;
@@ -213,8 +217,8 @@ void score_reactions(const std::vector<RunRow>& rows, const std::string& label, 
 std::map<std::string, SegmentTally> judge_segments(const std::vector<RunRow>& rows, json& bad) {
   std::map<std::int64_t, std::vector<SegmentView>> off_segments, on_segments;
   for (const auto& row : rows) {
-    if (row.job->label == "off") off_segments[row.job->seed] = segments_of(row.summary);
-    if (row.job->label == "on") on_segments[row.job->seed] = segments_of(row.summary);
+    if (row.job->label == mode_name(SwitchMode::kOff)) off_segments[row.job->seed] = segments_of(row.summary);
+    if (row.job->label == mode_name(SwitchMode::kOn)) on_segments[row.job->seed] = segments_of(row.summary);
   }
   std::map<std::string, SegmentTally> tallies;
   for (const auto& row : rows)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "switch/switch_modes.hpp"
 #include "assembly/parameters.hpp"
 #include "assembly/embedded_configs.hpp"
 #include "experiments/run_output.hpp"
@@ -12,6 +13,8 @@ namespace tdswitch::app {
 namespace {
 
 namespace fs = std::filesystem;
+using learning_switch::mode_name;
+using learning_switch::SwitchMode;
 
 // The quick budget (--quick): the same plan with shorter training, for CI.
 const std::vector<std::pair<std::string, std::string>> kQuickSets{
@@ -62,13 +65,14 @@ void plan_fig7(ReproducePlan& plan) {
     const CrossEvaluationJob& j = train[i];
     auto& runs = plan.fig7_runs[{j.llp, j.seed}];
     runs["learned"] = j.run.out;
-    for (const std::string mode : {"off", "on", "oracle"}) {
+    for (const SwitchMode m : {SwitchMode::kOff, SwitchMode::kOn, SwitchMode::kOracle}) {
+      const std::string mode = mode_name(m);
       CrossEvaluationJob k = j;
       k.run.out = plan.territory.out / "fig7" / fmt::format("llp{}-seed{}-{}", j.llp, j.seed, mode);
       k.run.config.set("switch.mode", mode, "reproduce");
       // The oracle knows the schedule: on for the first 600 of every 1,000 episodes after a change,
       // the most a switch learning 60 % of the time could do (docs/results/cross-llp.md).
-      if (mode == "oracle") k.run.config.set("switch.min_on", std::to_string(kFig7OracleSpan), "reproduce");
+      if (m == SwitchMode::kOracle) k.run.config.set("switch.min_on", std::to_string(kFig7OracleSpan), "reproduce");
       k.label = mode;
       runs[mode] = k.run.out;
       plan.fig7.push_back(std::move(k));
@@ -95,8 +99,9 @@ ReproducePlan plan_reproduce(const ReproduceRequest& r) {
   for (int i = 0; i < (r.quick ? 1 : r.seeds); ++i) plan.pretrain_seeds.push_back(6 + i);
   plan.switch_seeds = r.quick ? std::vector<std::int64_t>{1} : std::vector<std::int64_t>{1, 2, 3};
   plan.deploy_seeds = r.quick ? std::vector<std::int64_t>{11} : std::vector<std::int64_t>{11, 12, 13};
-  plan.hallway_modes = {"learned",      "off",   "on",           "threshold", "scaled-threshold",
-                        "cusum",        "page-hinkley", "adwin", "success-threshold"};
+  plan.hallway_modes.clear();  // every mode but the oracle (a reference for the territory's figure 7)
+  for (const auto& m : learning_switch::switch_modes())
+    if (m.mode != SwitchMode::kOracle) plan.hallway_modes.emplace_back(m.name);
   plan.hallway_schedules = {"fig6", "hard", "random500", "every300"};
 
   plan.hallway = game_request(plan, "hallway");
@@ -136,7 +141,7 @@ CrossEvaluationJob matched_oracle_job(const CrossEvaluationJob& learned, const f
   const auto span = static_cast<std::int64_t>(std::lround(static_cast<double>(period) * fraction));
   CrossEvaluationJob k = learned;
   k.run.out = out;
-  k.run.config.set("switch.mode", span > 0 ? "oracle" : "off", "reproduce");
+  k.run.config.set("switch.mode", mode_name(span > 0 ? SwitchMode::kOracle : SwitchMode::kOff), "reproduce");
   if (span > 0) k.run.config.set("switch.min_on", std::to_string(span), "reproduce");
   k.label = "oracle-matched";
   return k;

@@ -43,7 +43,7 @@ struct ReproducePlan {
   // learned switch's training of the same LLP and seed; then the budget-matched oracles.
   std::vector<CrossEvaluationJob> fig7;
   std::vector<MatchedOracle> fig7_matched;
-  // (LLP, switch seed) -> mode ("learned", "off", "on", "oracle", "oracle-matched") -> run folder.
+  // (LLP, switch seed) -> mode (learned, off, on, oracle, oracle-matched) -> run folder.
   std::map<std::pair<std::int64_t, std::int64_t>, std::map<std::string, std::filesystem::path>> fig7_runs;
 };
 

@@ -1,5 +1,6 @@
 // The reproduction report: its title and plan, the territory's sections (pretraining, the Fig. 7
 // protocol, deployment), the figures and the timing; the hallway's are in reproduce_report_hallway.cpp.
+#include "switch/switch_modes.hpp"
 #include "studies/reproduce_report.hpp"
 
 #include <algorithm>
@@ -19,6 +20,8 @@ namespace {
 
 using nlohmann::json;
 using namespace report_format;
+// The oracle's column: its mode name (switch/switch_modes).
+const std::string kOracle = learning_switch::mode_name(learning_switch::SwitchMode::kOracle);
 
 // Territory Fig. 7, issue 24's criteria for the learned switch, per run: its defender |TD mean| at
 // most 1 % above the oracle's at the same learning budget, its TD std no higher than off's, and
@@ -81,8 +84,8 @@ std::string fig7_intro(std::int64_t period, const std::string& input, const std:
 json fig7_row(std::pair<std::int64_t, std::int64_t> key, const std::map<std::string, std::filesystem::path>& runs,
               std::int64_t period, Fig7Tally& tally, std::string& md) {
   json row{{"llp", key.first}, {"seed", key.second}};
-  for (const auto& [mode, run] : runs) {
-    const std::string name = mode == "oracle-matched" ? "oracle_matched" : mode;
+  for (const auto& [label, run] : runs) {  // the modes, and the matched oracle's run
+    const std::string name = label == "oracle-matched" ? "oracle_matched" : label;
     row[name] = territory_metrics(run);
     tally.abs_td_mean[name].push_back(row[name]["abs_td_mean"].get<double>());
     tally.td_std[name].push_back(row[name]["td_std"].get<double>());
@@ -94,7 +97,7 @@ json fig7_row(std::pair<std::int64_t, std::int64_t> key, const std::map<std::str
   tally.vs_on.push_back(rel_on);
   tally.within2 += rel_on <= 0.02;
   row["learned_vs_on"] = rel_on;
-  const double oracle = row["oracle"]["abs_td_mean"].get<double>(), oracle_vs_on = o > 0 ? oracle / o - 1 : 0.0;
+  const double oracle = row[kOracle]["abs_td_mean"].get<double>(), oracle_vs_on = o > 0 ? oracle / o - 1 : 0.0;
   row["oracle_vs_on"] = oracle_vs_on;
   tally.oracle_within2 += oracle_vs_on <= 0.02;
   // Issue 24's criteria.
@@ -120,7 +123,7 @@ json fig7_row(std::pair<std::int64_t, std::int64_t> key, const std::map<std::str
       "| {} | {} | {:.4f} / {:.4f} / {:.1f} % | {:.4f} / {:.4f} | {:.4f} / {:.4f} | {:.4f} / {:.4f} | {} / {:.4f} / "
       "{:.4f} | {:+.2f} % {} | {:+.4f} {} | {} | {} |\n",
       key.first, key.second, l, learned["td_std"].get<double>(), 100 * lfrac, off["abs_td_mean"].get<double>(),
-      off["td_std"].get<double>(), o, on["td_std"].get<double>(), oracle, row["oracle"]["td_std"].get<double>(), span, mo,
+      off["td_std"].get<double>(), o, on["td_std"].get<double>(), oracle, row[kOracle]["td_std"].get<double>(), span, mo,
       matched["td_std"].get<double>(), 100 * rel_matched, yn(ok_a), std_minus_off, yn(ok_b),
       ok_c ? std::string("yes") : fmt::format("**no** (+{:.1f} points)", 100 * (lfrac - kMaxLearningFraction)),
       yn(ok_a && ok_b && ok_c));
@@ -130,14 +133,15 @@ json fig7_row(std::pair<std::int64_t, std::int64_t> key, const std::map<std::str
 // The modes' table over runs and the criteria's counts, as Markdown; the modes' JSON in `modes`.
 std::string fig7_summary(const Fig7Tally& t, int n, json& modes) {
   std::string md = "\n| mode | abs TD mean | TD std | learning fraction |\n|---|---|---|---|\n";
-  for (const std::string mode : {"learned", "on", "off", "oracle", "oracle_matched"}) {
-    const auto& m = values_of(t.abs_td_mean, mode);
-    const auto& sd = values_of(t.td_std, mode);
-    const auto& lf = values_of(t.learning, mode);
+  const std::string columns[] = {"learned", "on", "off", kOracle, "oracle_matched"};
+  for (const std::string& column : columns) {
+    const auto& m = values_of(t.abs_td_mean, column);
+    const auto& sd = values_of(t.td_std, column);
+    const auto& lf = values_of(t.learning, column);
     md += fmt::format("| {} | {} | {} | {} |\n",
-                      mode == "oracle_matched" ? "matched oracle" : mode == "oracle" ? "oracle 600" : mode,
+                      column == "oracle_matched" ? "matched oracle" : column == kOracle ? "oracle 600" : column,
                       ms(m, "{:.4f}"), ms(sd, "{:.4f}"), ms(lf));
-    modes[mode] = {{"abs_td_mean", spread_json(m)}, {"td_std", spread_json(sd)}, {"learning_fraction", spread_json(lf)}};
+    modes[column] = {{"abs_td_mean", spread_json(m)}, {"td_std", spread_json(sd)}, {"learning_fraction", spread_json(lf)}};
   }
   const Spread vm = spread(t.vs_matched);
   md += fmt::format(

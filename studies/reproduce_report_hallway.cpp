@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 
+#include "switch/switch_modes.hpp"
 #include "experiments/segment_judgement.hpp"
 #include "studies/paper_reference.hpp"
 #include "studies/reproduce_format.hpp"
@@ -16,6 +17,7 @@ namespace {
 
 using nlohmann::json;
 using namespace report_format;
+using learning_switch::is_learned_mode;
 
 const std::string kMultiLlp = "learned, multi-LLP";
 
@@ -111,7 +113,7 @@ std::string change_cell(const std::vector<double>& v, const char* f) {
 std::vector<ChangeStats> schedule_change_stats(const ReproducePlan& plan, const std::string& schedule, json& changes) {
   std::vector<ChangeStats> stats;
   for (const auto& j : plan.hallway_runs.deploy) {
-    if (j.schedule != schedule || j.group != "learned") continue;
+    if (j.schedule != schedule || !is_learned_mode(j.group)) continue;
     const RunSummary s = read_run_summary(j.run.out / "summary.json");
     const Series series = read_series(j.run.out / "episodes.csv");
     if (stats.empty()) {
@@ -224,7 +226,7 @@ std::vector<std::string> hallway_deployment_groups(const std::vector<std::string
   std::vector<std::string> groups;
   for (const auto& m : modes) {
     if (overall.contains(m)) groups.push_back(m);
-    if (m != "learned") continue;
+    if (!is_learned_mode(m)) continue;
     if (overall.contains(kMultiLlp)) groups.push_back(kMultiLlp);
     for (const auto& v : variants) groups.push_back("learned, " + v.name);
   }
@@ -263,7 +265,7 @@ std::string hallway_per_llp_table(const json& per_llp, const std::vector<std::in
     for (const auto& g : groups) {
       const json& v = per_llp[std::to_string(p)][g];
       md += fmt::format(" {:.3f}", v["success"]["mean"].get<double>());
-      if (g.rfind("learned", 0) == 0)
+      if (g.starts_with(learning_switch::mode_name(learning_switch::SwitchMode::kLearned)))  // its variants too
         md += fmt::format(", reacted {}/{}", v["reacted_within_20"].get<int>(), v["breaking_changes"].get<int>());
       md += " |";
     }

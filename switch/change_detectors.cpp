@@ -129,28 +129,4 @@ SwitchStep DetectorSwitch::after_episode(const EpisodeSummary& episode, bool) {
   return {reward, {on_, detector_->statistic()}};
 }
 
-bool is_detector_mode(std::string_view mode) {
-  return mode == "scaled-threshold" || mode == "cusum" || mode == "page-hinkley" || mode == "adwin";
-}
-
-std::unique_ptr<SwitchPolicy> make_detector_switch(std::string_view mode, const TdCalibration& c,
-                                                   const DetectorParams& p, const SwitchParams& reward) {
-  std::unique_ptr<DriftDetector> d;
-  double offset = 0.0, scale = 1.0;  // raw sigma_e
-  if (mode == "scaled-threshold") {
-    d = std::make_unique<ScaledThresholdDetector>(p.scaled_threshold, c.std_median, p.filter);
-  } else if (mode == "cusum" || mode == "page-hinkley") {
-    offset = c.std_median;
-    scale = c.std_spread;
-    if (mode == "cusum") d = std::make_unique<CusumDetector>(p.cusum_k, p.cusum_h);
-    else d = std::make_unique<PageHinkleyDetector>(p.ph_delta, p.ph_lambda);
-  } else if (mode == "adwin") {
-    d = std::make_unique<AdwinDetector>(p.adwin_delta);
-    if (p.adwin_scaled) scale = c.std_median;
-  } else {
-    throw std::invalid_argument("not a detector mode: " + std::string(mode));
-  }
-  return std::make_unique<DetectorSwitch>(std::move(d), offset, scale, p.span, reward);
-}
-
 }  // namespace tdswitch::learning_switch

@@ -201,9 +201,6 @@ class DetectorSwitch final : public SwitchPolicy {
   int left_ = 0;     // span episodes still to play, the one being played included
 };
 
-// The switch.mode names of the detectors.
-bool is_detector_mode(std::string_view mode);
-
 struct DetectorParams {
   int span = 20;
   double scaled_threshold = 4.0;  // k of the scaled threshold, in units of std_median
@@ -213,10 +210,5 @@ struct DetectorParams {
   double adwin_delta = 0.002;
   bool adwin_scaled = false;  // ADWIN on sigma_e / std_median instead of the raw sigma_e
 };
-
-// The DetectorSwitch of a detector mode ("scaled-threshold", "cusum", "page-hinkley", "adwin");
-// throws std::invalid_argument for another mode.
-std::unique_ptr<SwitchPolicy> make_detector_switch(std::string_view mode, const TdCalibration& calibration,
-                                                   const DetectorParams& p, const SwitchParams& reward);
 
 }  // namespace tdswitch::learning_switch

@@ -20,6 +20,11 @@ set_tests_properties(layout.function_lengths PROPERTIES LABELS unit TIMEOUT 60)
 # No floor holds more than 25 % of the production lines.
 add_test(NAME layout.floor_sizes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/floor_sizes.sh ${PROJECT_SOURCE_DIR} 25)
 set_tests_properties(layout.floor_sizes PROPERTIES LABELS unit TIMEOUT 60)
+# Switch modes are chosen through the mode table (switch/switch_modes): their names appear nowhere
+# else in production C++, and no mode is compared as a string.
+add_test(NAME layout.mode_table
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/mode_table.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layout.mode_table PROPERTIES LABELS unit TIMEOUT 60)
 
 # LINKS names the libraries when the folder's default (tdswitch_<folder>) is more than the unit needs.
 function(tdswitch_unit_test source)
@@ -225,6 +230,17 @@ if(TARGET tdswitch_runtime)
   tdswitch_deploy_test(equivalence_waitset equivalence 90 hallway 10 deploy.plant_delivery=waitset)
   # The deployed controllers learn with llp.deploy_sigma, as the in-process deploy run does.
   tdswitch_deploy_test(equivalence_deploy_sigma equivalence 90 hallway 10 switch.mode=on llp.deploy_sigma=0.6)
+  # Every switch mode deployed (issue 37): the lockstep run of each mode is byte-identical to its
+  # in-process twin (episodes.csv, policies), so a switch node that decided otherwise fails it. The
+  # learned mode is equivalence_hallway and equivalence_territory; a random schedule with changes
+  # every 4 episodes gives the calibrated modes something to react to.
+  foreach(game hallway territory)
+    foreach(mode off on threshold scaled-threshold cusum page-hinkley adwin success-threshold oracle)
+      tdswitch_deploy_test(equivalence_${game}_${mode} equivalence 120 ${game} 12 switch.mode=${mode}
+                           env.schedule=random env.change_every=4 switch.detector_span=3 switch.min_on=2
+                           switch.calibration_episodes=20)
+    endforeach()
+  endforeach()
   tdswitch_deploy_test(isolation isolation 90)
   # Mixed vendors (issue 25): tdswitch-controller-fastdds for the second agent, by the launcher and
   # by hand (with tdswitch-monitor list); the five wrong settings named by the plant; the flags.

@@ -173,7 +173,7 @@ TEST(Parameters, ChoicesReadIntoTheirEnums) {
   Config c("hallway");
   const std::pair<const char*, SwitchMode> modes[] = {
       {"learned", SwitchMode::kLearned}, {"on", SwitchMode::kOn}, {"threshold", SwitchMode::kThreshold},
-      {"oracle", SwitchMode::kOracle}, {"cusum", SwitchMode::kDetector}, {"adwin", SwitchMode::kDetector},
+      {"oracle", SwitchMode::kOracle}, {"cusum", SwitchMode::kCusum}, {"adwin", SwitchMode::kAdwin},
       {"success-threshold", SwitchMode::kSuccessThreshold}};
   for (const auto& [name, mode] : modes) {
     c.set("switch.mode", name);

@@ -21,7 +21,7 @@ Deployment hallway() {
   d.cpus = "3";
   d.llp = "/p/llp.tdp";
   d.hlp = "/p/hlp.tdp";
-  d.mode = "learned";
+  d.mode = learning_switch::SwitchMode::kLearned;
   d.names = {"diana", "sharon"};
   d.units = {"team"};
   d.controller_exe = {{"sharon", "/x/tdswitch-controller-fastdds"}};
@@ -63,7 +63,7 @@ TEST(LaunchPlan, EachNodeGetsItsExecutableTheCommonFlagsAndItsOwn) {
 
 TEST(LaunchPlan, ASwitchGetsAnHlpOnlyWhenItLearns) {
   Deployment d = hallway();
-  d.mode = "threshold";
+  d.mode = learning_switch::SwitchMode::kThreshold;
   EXPECT_FALSE(has(plan_nodes(d, {}, "")[2].argv, "--hlp"));
 }
 

@@ -58,7 +58,7 @@ struct SwitchAppTest : ::testing::Test {
   int resume_after = -99;
 
   int run(int last, End end) {
-    SwitchApp app(flags, served, "", config);
+    SwitchApp app(flags, served, "", "", config);
     return app.run([&](const SwitchNodeSpec& spec) -> std::unique_ptr<DeployedNode> {
       ++made;
       resume_after = spec.resume_after;

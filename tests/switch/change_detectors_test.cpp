@@ -1,6 +1,7 @@
 // The change-detector baselines: the calibration's median and MAD, the detectors' update laws on
 // hand-computed sequences, ADWIN's cut bound on seeded streams, and DetectorSwitch's learning span.
 #include "switch/change_detectors.hpp"
+#include "switch/switch_modes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -170,6 +171,16 @@ SwitchParams reward_params() {
   return p;
 }
 
+// A detector mode's switch, built by the mode table's factory.
+std::unique_ptr<SwitchPolicy> make_detector_switch(SwitchMode mode, const TdCalibration& c, const DetectorParams& dp,
+                                                   const SwitchParams& reward) {
+  SwitchInputs in;
+  in.params = reward;
+  in.td = c;
+  in.detector = dp;
+  return make_switch_policy(mode, in);
+}
+
 TEST(DetectorSwitch, SpanExactDetectorFrozenThenRearmedRewardAsTheBaselines) {
   Counts counts;
   const SwitchParams p = reward_params();
@@ -212,7 +223,7 @@ TEST(DetectorSwitch, CusumRestartsFromScratchAfterTheSpan) {
   dp.span = 2;
   dp.cusum_k = 0.5;
   dp.cusum_h = 2.0;
-  auto sw = make_detector_switch("cusum", c, dp, reward_params());
+  auto sw = make_detector_switch(SwitchMode::kCusum, c, dp, reward_params());
   sw->first_decision();
   const facl::TdSummary td{0.0, 0.75, 10};
   std::vector<int> on;
@@ -222,18 +233,17 @@ TEST(DetectorSwitch, CusumRestartsFromScratchAfterTheSpan) {
 }
 
 TEST(DetectorSwitch, ModesAndTheirScales) {
-  EXPECT_TRUE(is_detector_mode("scaled-threshold"));
-  EXPECT_TRUE(is_detector_mode("adwin"));
-  EXPECT_FALSE(is_detector_mode("threshold"));
+  EXPECT_TRUE(switch_mode_info(SwitchMode::kScaledThreshold).detector);
+  EXPECT_TRUE(switch_mode_info(SwitchMode::kAdwin).detector);
+  EXPECT_FALSE(switch_mode_info(SwitchMode::kThreshold).detector);
   const TdCalibration c{0.03, 0.01, 0.0, 0.01};
   const DetectorParams dp;
-  for (const char* m : {"scaled-threshold", "cusum", "page-hinkley", "adwin"})
-    EXPECT_NE(make_detector_switch(m, c, dp, reward_params()), nullptr) << m;
-  EXPECT_THROW(make_detector_switch("threshold", c, dp, reward_params()), std::invalid_argument);
+  for (const auto m : {SwitchMode::kScaledThreshold, SwitchMode::kCusum, SwitchMode::kPageHinkley, SwitchMode::kAdwin})
+    EXPECT_NE(make_detector_switch(m, c, dp, reward_params()), nullptr) << switch_mode_name(m);
   // scaled-threshold at k = 4: 0.12 is not above 4 x 0.03, 0.13 is.
-  auto sw = make_detector_switch("scaled-threshold", c, dp, reward_params());
+  auto sw = make_detector_switch(SwitchMode::kScaledThreshold, c, dp, reward_params());
   EXPECT_FALSE(sw->after_episode(facl::TdSummary{0.0, 0.12, 10}, false).next.learning_on);
-  auto sw2 = make_detector_switch("scaled-threshold", c, dp, reward_params());
+  auto sw2 = make_detector_switch(SwitchMode::kScaledThreshold, c, dp, reward_params());
   EXPECT_TRUE(sw2->after_episode(facl::TdSummary{0.0, 0.13, 10}, false).next.learning_on);
 }
 
@@ -244,7 +254,7 @@ TEST(DetectorSwitch, ScaledAdwinSeesTheStdInUnitsOfTheMedian) {
   for (const bool scaled : {false, true}) {
     DetectorParams dp;
     dp.adwin_scaled = scaled;
-    auto sw = make_detector_switch("adwin", c, dp, reward_params());
+    auto sw = make_detector_switch(SwitchMode::kAdwin, c, dp, reward_params());
     for (int e = 0; e < 200; ++e) ASSERT_FALSE(sw->after_episode(facl::TdSummary{0.0, 0.03, 10}, false).next.learning_on);
     int alarm = 0;
     for (int e = 1; e <= 60 && !alarm; ++e)
