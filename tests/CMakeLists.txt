@@ -241,6 +241,8 @@ if(TARGET tdswitch_runtime)
                            switch.calibration_episodes=20)
     endforeach()
   endforeach()
+  # The launcher refuses a bad --hlp or --llp before it trains or starts anything.
+  tdswitch_deploy_test(launcher_refusals launcher_refusals 120)
   tdswitch_deploy_test(isolation isolation 90)
   # Mixed vendors (issue 25): tdswitch-controller-fastdds for the second agent, by the launcher and
   # by hand (with tdswitch-monitor list); the five wrong settings named by the plant; the flags.
