@@ -6,6 +6,7 @@ option(TDSWITCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TDSWITCH_BUILD_BENCH "Build the benchmarks" ON)
 option(TDSWITCH_WITH_DDS "Build the DDS runtime (Cyclone DDS C API) and the topic types" ON)
 option(TDSWITCH_WITH_FUZZYLITE "Check `tdswitch export --fll` against fuzzylite (libfuzzylite-dev) in tests and bench" ON)
+option(TDSWITCH_WITH_PYTHON "Build the Python package tdswitch (pybind11, numpy; docs/python.md; the interpreter: TDSWITCH_PYTHON)" ON)
 option(TDSWITCH_FUZZ "Build the libFuzzer targets, everything with ASan and UBSan (clang: CC=clang CXX=clang++; bench/fuzz.sh)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -67,6 +68,25 @@ add_subdirectory(studies)
 add_subdirectory(launch)
 add_subdirectory(bin)
 add_subdirectory(tools)
+if(TDSWITCH_WITH_PYTHON)
+  add_subdirectory(python)  # above the floors it binds, linking no DDS
+endif()
+
+# `cmake --install build --prefix P`: the executables, scripts and Python tools into P/bin (they find
+# each other beside themselves, as in build/bin), the configurations into P/share/tdswitch/configs
+# (the executables embed them; these are for reading and copying). tests/cli/install_test.sh runs them.
+include(GNUInstallDirs)
+foreach(exe tdswitch tdswitch-launch tdswitch-plant tdswitch-controller tdswitch-switch tdswitch-monitor
+            tdswitch-controller-fastdds)
+  if(TARGET ${exe})
+    install(TARGETS ${exe} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()
+# The plot and bootstrap launchers install from tools/CMakeLists.txt, the package from python/.
+install(PROGRAMS ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-certs DESTINATION ${CMAKE_INSTALL_BINDIR})
+# What --version prints for the launchers and tdswitch-certs, imported from their own folder.
+install(FILES ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch_version.py DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tdswitch/configs FILES_MATCHING PATTERN "*.yaml")
 
 # fuzzylite is the reference for the FLL export in tests and bench only; tdswitch never links it.
 if(TDSWITCH_WITH_FUZZYLITE AND (TDSWITCH_BUILD_TESTS OR TDSWITCH_BUILD_BENCH))

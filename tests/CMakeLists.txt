@@ -25,6 +25,11 @@ set_tests_properties(layout.floor_sizes PROPERTIES LABELS unit TIMEOUT 60)
 add_test(NAME layout.mode_table
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/mode_table.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(layout.mode_table PROPERTIES LABELS unit TIMEOUT 60)
+# docs/architecture.md's targets table names every library and executable outside tests/, in its
+# folder, and no target that does not exist (read from the CMakeLists.txt files).
+add_test(NAME layout.architecture_targets
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/architecture_targets.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layout.architecture_targets PROPERTIES LABELS unit TIMEOUT 60)
 
 # LINKS names the libraries when the folder's default (tdswitch_<folder>) is more than the unit needs.
 function(tdswitch_unit_test source)
@@ -85,12 +90,18 @@ tdswitch_cli_test(bad_input 120)
 tdswitch_cli_test(output_rules 120)
 tdswitch_cli_test(resume 120)
 tdswitch_cli_test(determinism 300)
+# Three small runs' episodes.csv against pinned sha256 (docs/testing.md, Golden values).
+tdswitch_cli_test(golden 120)
 tdswitch_cli_test(learning 300)
 tdswitch_cli_test(switch_modes 300)
 tdswitch_cli_test(switch_reaction 300)
 tdswitch_cli_test(switch_collapse 300)
 tdswitch_cli_test(cross_llp 600)
 tdswitch_cli_test(reproduce 600)
+# `cmake --install` into a temporary prefix: --version of every installed executable, an installed run.
+tdswitch_cli_test(install 300)
+set_property(TEST cli.install APPEND PROPERTY ENVIRONMENT "BUILD_DIR=${CMAKE_BINARY_DIR}" "CMAKE=${CMAKE_COMMAND}"
+             "SOURCE_DIR=${PROJECT_SOURCE_DIR}" "VERSION=${PROJECT_VERSION}")
 tdswitch_unit_test(plant/territory_test.cpp)
 tdswitch_unit_test(assembly/config_test.cpp)
 tdswitch_unit_test(assembly/parameters_test.cpp)
@@ -112,6 +123,14 @@ if(TARGET tdswitch_deploy_protocol)
 endif()
 if(TARGET tdswitch_monitor_rate)
   tdswitch_unit_test(monitor/rate_test.cpp LINKS tdswitch_monitor_rate)
+endif()
+# The Fast DDS controller's QoS against the table runtime/qos builds Cyclone's from (no DDS traffic).
+if(TARGET tdswitch_deploy_fastdds)
+  tdswitch_unit_test(deploy/fastdds_qos_test.cpp LINKS tdswitch_deploy_fastdds)
+endif()
+# serve's recorded runs (files only; the library links DDS, so only where the monitor is built).
+if(TARGET tdswitch_monitor)
+  tdswitch_unit_test(monitor/recorded_runs_test.cpp LINKS tdswitch_monitor)
 endif()
 # tdswitch-launch's supervision, with `sh -c` commands as children, and the nodes' status files;
 # the plan of a launch's nodes (their argv) needs the launcher's library, hence DDS to build.
@@ -163,6 +182,7 @@ if(TARGET tdswitch_runtime)
   tdswitch_runtime_test(runtime/cpu_affinity_test.cpp)
   tdswitch_runtime_test(runtime/timing_series_test.cpp)
   tdswitch_runtime_test(runtime/fixed_rate_loop_test.cpp TIMING)
+  target_link_libraries(runtime_fixed_rate_loop_test PRIVATE nlohmann_json::nlohmann_json)  # cyclictest's JSON
 
   # The driver's DDS ports against a fake peer in the same process (label dds).
   add_executable(dds_ports_test deploy/dds_ports_test.cpp)
@@ -215,6 +235,11 @@ if(TARGET tdswitch_runtime)
   add_executable(loop_observer deploy/loop_observer.cpp)
   set_target_properties(loop_observer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_link_libraries(loop_observer PRIVATE tdswitch_runtime nlohmann_json::nlohmann_json)
+  # A test-only LD_PRELOAD shim: one process's sends delayed (loop_timing_test.sh's slower stack).
+  add_library(slow_send_shim SHARED deploy/slow_send_shim.c)
+  set_target_properties(slow_send_shim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(slow_send_shim PRIVATE ${CMAKE_DL_LIBS})
+  target_compile_options(slow_send_shim PRIVATE -Wno-pedantic)  # dlsym returns functions as void *
   add_executable(secure_probe deploy/secure_probe.cpp)
   set_target_properties(secure_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_link_libraries(secure_probe PRIVATE tdswitch_runtime)
@@ -294,14 +319,24 @@ if(TARGET tdswitch_runtime)
   tdswitch_deploy_test(loop_timing_hallway loop_timing 200 latency hallway 11 2 2000)
   tdswitch_deploy_test(loop_timing_territory loop_timing 200 latency territory 2 11 200)
   tdswitch_deploy_test(loop_stats_hallway loop_timing 120 loopstats hallway 5 2 1000)
+  # The same latency check on a slower stack (the controller's sends delayed 1 ms by slow_send_shim)
+  # must fail: this test passes only when it does.
+  tdswitch_deploy_test(loop_timing_slow_stack loop_timing 120 latency-slow hallway 6 2 1000)
   set_tests_properties(deploy.loop_timing_hallway deploy.loop_timing_territory deploy.loop_stats_hallway
-                       PROPERTIES LABELS "dds;timing" RUN_SERIAL TRUE)
+                       deploy.loop_timing_slow_stack PROPERTIES LABELS "dds;timing" RUN_SERIAL TRUE)
+  set_property(TEST deploy.loop_timing_slow_stack APPEND PROPERTY ENVIRONMENT "SLOW_SEND_SHIM=$<TARGET_FILE:slow_send_shim>")
   # tdswitch-monitor against real-time launches (hz checks a rate: alone on the machine too).
   if(TARGET tdswitch-monitor)
     tdswitch_deploy_test(monitor_hallway monitor_hallway 90)
     tdswitch_deploy_test(monitor_territory monitor_territory 60)
     tdswitch_deploy_test(monitor_dash monitor_dash 60)
     set_tests_properties(deploy.monitor_hallway deploy.monitor_territory deploy.monitor_dash PROPERTIES RUN_SERIAL TRUE)
+    # tdswitch-monitor serve: bad requests (no run), and the page in headless Chromium during and
+    # after a lockstep run (skipped, 77, only without chromium/chromedriver; CI installs them).
+    tdswitch_deploy_test(monitor_serve_requests monitor_serve_requests 240)
+    tdswitch_deploy_test(monitor_serve_browser monitor_serve_browser 600)
+    set_property(TEST deploy.monitor_serve_browser APPEND PROPERTY ENVIRONMENT "SHOTS=${CMAKE_BINARY_DIR}/test-output/monitor_serve")
+    set_tests_properties(deploy.monitor_serve_browser PROPERTIES SKIP_RETURN_CODE 77)
   endif()
 endif()
 tdswitch_cli_test(territory_learning 300)
@@ -316,10 +351,50 @@ if(TARGET fuzzylite::fuzzylite)
   target_link_libraries(fll_check PRIVATE tdswitch_fll_export fuzzylite::fuzzylite)
 endif()
 tdswitch_cli_test(fll_export 120)
+# fuzzylite's own evaluation of the exported FLL: a test of its own, skipped (77) without fll_check.
+add_test(NAME cli.fll_export_fuzzylite COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/fll_export_test.sh fuzzylite)
+set_tests_properties(cli.fll_export_fuzzylite PROPERTIES LABELS cli TIMEOUT 120 SKIP_RETURN_CODE 77
+                     ENVIRONMENT "TDSWITCH=$<TARGET_FILE:tdswitch>")
 if(TARGET fll_check)
-  set_property(TEST cli.fll_export APPEND PROPERTY ENVIRONMENT "FLL_CHECK=$<TARGET_FILE:fll_check>")
+  set_property(TEST cli.fll_export_fuzzylite APPEND PROPERTY ENVIRONMENT "FLL_CHECK=$<TARGET_FILE:fll_check>")
 endif()
 
 # `tdswitch` links no DDS (the floors assembly, experiments, studies stand on the domain only).
 add_test(NAME layout.no_dds_link COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layout/no_dds_link.sh $<TARGET_FILE:tdswitch>)
 set_tests_properties(layout.no_dds_link PROPERTIES LABELS unit TIMEOUT 60)
+
+# Tests this configuration does not build (inside the `if(TARGET ...)` blocks above: no DDS, no
+# fuzzylite) are registered all the same, as NAME.not_built exiting 77, which ctest counts as a skip
+# naming the source: a smaller build shows as skips, not as a shorter suite.
+function(tdswitch_not_built_test name label what)
+  add_test(NAME ${name}.not_built COMMAND sh -c "echo 'not built in this configuration: ${what}'; exit 77")
+  set_tests_properties(${name}.not_built PROPERTIES LABELS ${label} SKIP_RETURN_CODE 77 TIMEOUT 10)
+endfunction()
+file(GLOB test_sources RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS */*_test.cpp)
+foreach(source ${test_sources})
+  get_filename_component(name ${source} NAME_WE)
+  get_filename_component(folder ${source} DIRECTORY)
+  set(built FALSE)
+  foreach(target ${name} ${folder}_${name})  # runtime/x_test.cpp builds runtime_x_test
+    if(TARGET ${target})
+      get_target_property(target_sources ${target} SOURCES)
+      if(source IN_LIST target_sources)  # not assembly/config_test for runtime/config_test
+        set(built TRUE)
+      endif()
+    endif()
+  endforeach()
+  if(NOT built)
+    set(label unit)
+    if(folder MATCHES "^(runtime|deploy|monitor)$")
+      set(label dds)
+    endif()
+    tdswitch_not_built_test(${name} ${label} "tests/${source} (TDSWITCH_WITH_DDS=${TDSWITCH_WITH_DDS}, TDSWITCH_WITH_FUZZYLITE=${TDSWITCH_WITH_FUZZYLITE})")
+  endif()
+endforeach()
+if(NOT TARGET tdswitch_runtime)
+  file(GLOB deploy_scripts RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/deploy CONFIGURE_DEPENDS deploy/*_test.sh)
+  foreach(script ${deploy_scripts})
+    string(REGEX REPLACE "_test\\.sh$" "" name ${script})
+    tdswitch_not_built_test(deploy.${name} dds "tests/deploy/${script} (no DDS runtime: TDSWITCH_WITH_DDS=${TDSWITCH_WITH_DDS})")
+  endforeach()
+endif()
