@@ -9,8 +9,14 @@ P="$WORK/prefix"
 run_t 120 "$CMAKE" --install "$BUILD_DIR" --prefix "$P" > "$WORK/install.log" \
   || { cat "$WORK/install.log" >&2; fail "cmake --install failed"; }
 
-# The commit the executables must name: HEAD of the sources ("-dirty" when the tree was dirty at build).
-commit=$(git -C "$SOURCE_DIR" rev-parse HEAD 2>/dev/null || echo unknown)
+# The commit the executables must name: the one the build recorded (build/bin/tdswitch_version.py,
+# written with source_commit.cpp), "-dirty" when the tree was dirty then; a commit of the sources.
+commit=$(sed -n 's/^COMMIT = "\(.*\)"$/\1/p' "$BUILD_DIR/bin/tdswitch_version.py")
+[ -n "$commit" ] || fail "no COMMIT in $BUILD_DIR/bin/tdswitch_version.py"
+if git -C "$SOURCE_DIR" rev-parse --git-dir > /dev/null 2>&1; then
+  git -C "$SOURCE_DIR" cat-file -e "${commit%-dirty}^{commit}" 2>/dev/null \
+    || fail "the build names commit '$commit', which is not a commit of $SOURCE_DIR"
+fi
 programs=(tdswitch tdswitch-launch tdswitch-plant tdswitch-controller tdswitch-switch tdswitch-monitor
           tdswitch-certs tdswitch-plot tdswitch-plot-fig7 tdswitch-plot-report tdswitch-plot-segments tdswitch-bootstrap)
 # Built only where Fast DDS is installed: then it must be installed too.
@@ -18,7 +24,7 @@ programs=(tdswitch tdswitch-launch tdswitch-plant tdswitch-controller tdswitch-s
 for program in "${programs[@]}"; do
   [ -x "$P/bin/$program" ] || fail "$program is not installed in $P/bin (install log: $(tr '\n' ' ' < "$WORK/install.log"))"
   out=$(run_t 30 "$P/bin/$program" --version 2>"$WORK/err") || { cat "$WORK/err" >&2; fail "$program --version failed"; }
-  [[ "$out" =~ ^"$program $VERSION (commit $commit"(-dirty)?")"$ ]] \
+  [ "$out" = "$program $VERSION (commit $commit)" ] \
     || fail "$program --version printed '$out', expected '$program $VERSION (commit $commit)'"
   echo "ok: $out"
 done
