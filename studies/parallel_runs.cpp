@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "experiments/run_output.hpp"
+#include "facl/checkpoint.hpp"
 
 namespace tdswitch::app {
 
@@ -39,41 +40,68 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string marker_text(const RunRequest& r) {
-  std::string text = "experiment: " + r.experiment + "\n";
-  if (r.llp) text += "llp: " + r.llp->string() + "\n";
-  for (const auto& p : r.more_llps) text += "llp: " + p.string() + "\n";
-  if (r.hlp) text += "hlp: " + r.hlp->string() + "\n";
-  return text + "---\n" + r.config.to_yaml();
-}
-
 std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
+  std::ifstream in(p, std::ios::binary);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
 }
 
+std::string input_line(const fs::path& p) {
+  std::error_code ec;
+  const std::string hash = fs::is_regular_file(p, ec) ? config_hash(read_text(p)) : "missing";
+  return "input: " + p.string() + " " + hash + "\n";
+}
+
+// A stopped run of this request in its own folder, with a checkpoint to continue from.
+bool can_resume(const RunRequest& r) {
+  if (!r.claim_output || r.checkpoint_role.empty() || !resumable(r.experiment)) return false;
+  const auto status = read_run_status(r.out);
+  if (!status || status->experiment != r.experiment || status->config_hash != config_hash(r.config.to_yaml())) return false;
+  std::error_code ec;
+  const fs::path dir = r.out / "checkpoints" / r.checkpoint_role;
+  return fs::is_directory(dir, ec) && !fs::is_empty(dir, ec);
+}
+
 }  // namespace
+
+std::string completion_marker_text(const RunRequest& r) {
+  std::string text = "experiment: " + r.experiment + "\n";
+  if (r.llp) text += input_line(*r.llp);
+  for (const auto& p : r.more_llps) text += input_line(p);
+  if (r.hlp) text += input_line(*r.hlp);
+  return text + "---\n" + r.config.to_yaml();
+}
 
 bool run_is_complete(const RunRequest& r) {
   const fs::path marker = r.out / "complete";
   std::error_code ec;
-  if (!fs::exists(marker, ec) || read_text(marker) != marker_text(r)) return false;
-  std::vector<fs::path> inputs = r.more_llps;
-  if (r.llp) inputs.push_back(*r.llp);
-  if (r.hlp) inputs.push_back(*r.hlp);
-  const auto done = fs::last_write_time(marker);
-  return std::all_of(inputs.begin(), inputs.end(),
-                     [&](const fs::path& p) { return fs::exists(p) && fs::last_write_time(p) <= done; });
+  if (!fs::is_regular_file(marker, ec)) return false;
+  const std::string text = completion_marker_text(r);
+  return text.find(" missing\n") == std::string::npos && read_text(marker) == text;
 }
 
 void run_unless_complete(const RunRequest& r) {
   if (run_is_complete(r)) return;
   std::error_code ec;
   fs::remove(r.out / "complete", ec);
-  run_experiment(r);
-  write_file_atomically(r.out / "complete", marker_text(r));
+  RunRequest go = r;
+  bool resumed = false;
+  if (can_resume(r)) {
+    go.resume = true;
+    try {
+      run_experiment(go);
+      resumed = true;
+    } catch (const facl::CheckpointError& e) {
+      fmt::print(stderr, "{}: cannot resume ({}); running it again from the start\n", r.out.string(), e.what());
+    }
+  }
+  if (!resumed) {
+    go.resume = false;
+    go.force = r.claim_output;  // a half-written run of this folder is removed first
+    run_experiment(go);
+  }
+  write_file_atomically(r.out / "complete", completion_marker_text(r));
 }
 
 void run_in_parallel(std::size_t count, int threads, const std::function<void(std::size_t)>& run,

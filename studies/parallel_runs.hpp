@@ -28,12 +28,19 @@ class RunsProgress final {
   Clock::time_point start_ = Clock::now();
 };
 
-// A run is complete when OUT/complete exists, holds what this request would run (experiment,
-// configuration, input policy files) and is newer than those policy files (as make does: a
-// retrained LLP or switch invalidates what used it). The marker is written atomically after the
-// run has written everything else, so a run interrupted at any moment is not complete.
+// A run is complete when OUT/complete exists and records what this request would run: the
+// experiment, the effective configuration and a hash of each input policy file's bytes (a retrained
+// LLP or switch with other bytes invalidates what used it; one rewritten with the same bytes does
+// not). No file times are compared, so a shared file system whose clocks disagree cannot reorder
+// it. The marker is written atomically after the run has written everything else, so a run
+// interrupted at any moment is not complete. An input that is missing makes the run incomplete.
 bool run_is_complete(const RunRequest& request);
-// Runs `request` unless it is complete: removes a stale marker, runs, writes the marker.
+// The marker's text for `request` (reads and hashes its input files; a missing one is "missing").
+std::string completion_marker_text(const RunRequest& request);
+// Runs `request` unless it is complete: removes a stale marker, runs, writes the marker. A command's
+// own run (claim_output) whose folder holds a stopped run of the same configuration with a
+// checkpoint resumes from it (the result equals an uninterrupted run's); any other half-written
+// output is removed and the run starts from scratch.
 void run_unless_complete(const RunRequest& request);
 
 // Calls run(i) for i in [0, count) on `threads` threads, and progress.finished(weight(i)) after each.

@@ -97,6 +97,7 @@ tdswitch_unit_test(assembly/cli_test.cpp LINKS tdswitch_cli)
 tdswitch_unit_test(studies/cross_evaluation_test.cpp)
 target_compile_definitions(cross_evaluation_test PRIVATE TDSWITCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 tdswitch_unit_test(studies/reproduce_test.cpp)
+tdswitch_unit_test(studies/completion_test.cpp)
 tdswitch_unit_test(plant/scripted_opponents_test.cpp)
 # The deployed nodes' protocols, without DDS (deploy/ is built only with TDSWITCH_WITH_DDS).
 if(TARGET tdswitch_deploy_protocol)
