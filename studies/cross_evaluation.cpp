@@ -18,6 +18,7 @@
 #include "experiments/run_summary.hpp"
 #include "experiments/segment_judgement.hpp"
 #include "studies/spread.hpp"
+#include "studies/sweep_studies.hpp"
 
 namespace tdswitch::app {
 namespace {
@@ -32,13 +33,6 @@ std::string read_text(const fs::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-// Runs the jobs that are not done yet; the first failure stops the rest and is rethrown.
-void run_all(const std::vector<Job>& jobs, int threads, RunsProgress& progress) {
-  run_in_parallel(
-      jobs.size(), threads, [&](std::size_t i) { run_unless_complete(jobs[i].run); },
-      [&](std::size_t i) { return jobs[i].weight; }, [&](std::size_t i) { return jobs[i].run.out.string(); }, progress);
 }
 
 const DeploymentSchedule& schedule_named(const std::string& name, const std::string& game) {
@@ -520,25 +514,16 @@ CrossEvaluationPlan plan_cross_evaluation(const CrossEvaluationRequest& r) {
 }
 
 void run_cross_evaluation(const CrossEvaluationRequest& r) {
-  const CrossEvaluationPlan plan = plan_cross_evaluation(r);
-  double total = 0;
-  for (const auto* list : {&plan.pretrain, &plan.train, &plan.deploy})
-    for (const auto& j : *list) total += j.weight;
-  const int count = static_cast<int>(plan.pretrain.size() + plan.train.size() + plan.deploy.size());
-  RunsProgress progress(total, count, r.quiet);
+  const SweepPlan sweep = cross_evaluation_sweep(r, this_executable());
+  write_sweep_plan(sweep);
   const auto start = std::chrono::steady_clock::now();
-  run_all(plan.pretrain, r.jobs, progress);
-  run_all(plan.train, r.jobs, progress);
-  run_all(plan.deploy, r.jobs, progress);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  score_cross_evaluation(r, plan, wall);
-  if (!r.quiet) {
-    const std::string md = read_text(r.out / "cross_evaluation.md");
-    fmt::print(stderr, "{}", md.substr(0, md.find("\n## Per LLP and schedule")) + "\n");
-  }
+  LocalExecution local{run_sweep_locally(sweep, r.jobs, r.quiet, "evaluate"), 0, r.jobs};
+  local.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  collect_sweep(sweep, local, r.quiet);
 }
 
-json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluationPlan& plan, double wall) {
+json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluationPlan& plan, double wall,
+                            const std::string& timing) {
   const int count = static_cast<int>(plan.pretrain.size() + plan.train.size() + plan.deploy.size());
   const Scores scores = score_deployments(plan.deploy, r.out);
   json out{{"game", r.game},
@@ -555,7 +540,7 @@ json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluati
   std::string md = introduction_md(r);
   md += grouped_tables_md(r, scores, out);
   md += bad_segments_md(scores.bad_segments);
-  md += fmt::format("\nWall time {:.0f} s ({} runs, {} threads).\n", wall, count, r.jobs);
+  md += fmt::format("\nWall time {:.0f} s ({} runs, {} threads{}).\n", wall, count, r.jobs, timing);
   write_file_atomically(r.out / "cross_evaluation.json", out.dump(2) + "\n");
   write_file_atomically(r.out / "cross_evaluation.md", md);
   return out;

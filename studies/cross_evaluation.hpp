@@ -88,10 +88,12 @@ struct CrossEvaluationPlan {
 // plans of both games in one pool.
 CrossEvaluationPlan plan_cross_evaluation(const CrossEvaluationRequest& request);
 // Scores the finished deployments of `plan`, writes OUT/cross_evaluation.md and .json and returns
-// the JSON (run folders relative to OUT; the wall time only under "wall_time_s").
+// the JSON (run folders relative to OUT; the wall time only under "wall_time_s"). `timing` is
+// added to the wall-time line (the jobs' CPU time and hosts, studies/sweep_studies).
 nlohmann::json score_cross_evaluation(const CrossEvaluationRequest& request, const CrossEvaluationPlan& plan,
-                                      double wall_seconds);
-// Plan, run (reusing what is done), score.
+                                      double wall_seconds, const std::string& timing = "");
+// Plan (written into OUT/plan, studies/sweep_studies), run on the local pool (reusing what is
+// done), score.
 void run_cross_evaluation(const CrossEvaluationRequest& request);
 
 }  // namespace tdswitch::app

@@ -36,7 +36,14 @@ struct ReproduceRequest {
   bool quiet = false;
 };
 
-// Throws ConfigError (bad request), RunError (a run or the figures failed).
+// Throws ConfigError (bad request), RunError (a run or the figures failed). The plan is written into
+// OUT/plan and run on the local pool (studies/sweep_studies).
 void run_reproduce(const ReproduceRequest& request);
+
+struct ReproducePlan;
+struct ExecutionRecord;
+// The report of `plan` (every run complete): report.md, report.json and, with request.figures, the
+// figures.
+void write_reproduce_report(const ReproducePlan& plan, const ExecutionRecord& execution, const ReproduceRequest& request);
 
 }  // namespace tdswitch::app

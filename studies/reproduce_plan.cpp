@@ -7,6 +7,7 @@
 #include "assembly/embedded_configs.hpp"
 #include "experiments/run_output.hpp"
 #include "studies/reproduce_metrics.hpp"
+#include "studies/run_job.hpp"
 
 namespace tdswitch::app {
 namespace {
@@ -131,13 +132,9 @@ nlohmann::json quick_sets_json(bool quick) {
 }
 
 CrossEvaluationJob matched_oracle_job(const CrossEvaluationJob& learned, const fs::path& out) {
-  const double fraction = territory_metrics(learned.run.out)["learning_fraction"].get<double>();
-  const auto period = read_parameters(learned.run.config).experiment.switch_train.change_every;
-  const auto span = static_cast<std::int64_t>(std::lround(static_cast<double>(period) * fraction));
   CrossEvaluationJob k = learned;
   k.run.out = out;
-  k.run.config.set("switch.mode", span > 0 ? "oracle" : "off", "reproduce");
-  if (span > 0) k.run.config.set("switch.min_on", std::to_string(span), "reproduce");
+  match_oracle_budget(k.run.config, learned.run.out);
   k.label = "oracle-matched";
   return k;
 }

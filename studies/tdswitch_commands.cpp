@@ -8,6 +8,7 @@
 #include "experiments/run_output.hpp"
 #include "facl/fll_export.hpp"
 #include "facl/policy_file.hpp"
+#include "studies/parallel_runs.hpp"
 
 namespace tdswitch::app {
 
@@ -24,50 +25,15 @@ std::string experiment_list() {
 // ---- run ------------------------------------------------------------------------------------------
 
 RunCommand::RunCommand(CLI::App& cli) {
-  const std::string names = experiment_list();
-  command_ = cli.add_subcommand("run", "run an experiment: " + names);
-  command_->add_option("name", experiment_, "experiment: " + names)->required();
-  command_->add_option("--out", out_, "output folder (created if missing)");
-  command_->add_option("--resume", resume_,
-                       "continue the interrupted run in this folder from its last checkpoint (*-pretrain, *-deploy; "
-                       "give the original run's options)");
-  command_->add_option("--checkpoint-seconds", checkpoint_seconds_,
-                       "save a checkpoint at the first episode end this many seconds after the last (default 1)")
-      ->check(CLI::Range(0.0, 86400.0));
-  config_.add_to(*command_, "episodes of this experiment (e.g. pretrain.episodes)");
-  command_->add_option("--llp", llps_,
-                       "pretrained LLP policy file (*-switch-train: repeat to train one switch over several)");
-  command_->add_option("--hlp", hlp_, "trained HLP (learning switch) policy file");
-  command_->add_flag("--plot", plot_, "also draw OUT/plot.png (TD std, TD mean, success and switch state)");
-  command_->add_flag("--quiet", quiet_, "no progress lines");
-  command_->add_flag("--force", force_, "run into an --out that holds another run: its results are removed first");
+  command_ = cli.add_subcommand("run", "run an experiment: " + experiment_list());
+  options_.add_to(*command_);
 }
 
 int RunCommand::execute() const {
-  if (out_.empty() && resume_.empty()) throw ConfigError("run: give --out DIR (or --resume DIR)");
-  if (!out_.empty() && !resume_.empty() && out_ != resume_)
-    throw ConfigError("run: --out " + out_ + " and --resume " + resume_ + " name different folders; give one");
-  if (!resume_.empty() && force_) throw ConfigError("run: --resume keeps what the run wrote; --force would remove it");
-  RunRequest request;
-  request.experiment = experiment_;
-  request.out = resume_.empty() ? out_ : resume_;
-  request.resume = !resume_.empty();
-  request.checkpoint_role = "run";
-  request.checkpoint_cadence.every_seconds = checkpoint_seconds_;
-  request.plot = plot_;
-  request.quiet = quiet_;
-  request.claim_output = true;
-  request.force = force_;
-  request.config = config_.assemble(experiment_);
-  if (llps_.size() > 1 && parse_experiment(experiment_).stage != Stage::kSwitchTrain)
-    throw ConfigError("--llp: several are accepted by *-switch-train only");
-  for (const auto& l : llps_)
-    if (l.empty()) throw ConfigError("--llp: an empty path");
-  if (!llps_.empty()) request.llp = llps_[0];
-  for (size_t i = 1; i < llps_.size(); ++i) request.more_llps.emplace_back(llps_[i]);
-  if (!hlp_.empty()) request.hlp = hlp_;
+  const RunRequest request = options_.request();
   try {
-    run_experiment(request);
+    if (options_.unless_complete) run_unless_complete(request);
+    else run_experiment(request);
   } catch (const RunInterrupted& e) {
     throw Interrupted(e.what());
   }

@@ -18,6 +18,7 @@
 #include "studies/cross_evaluation.hpp"
 #include "studies/evaluation.hpp"
 #include "studies/reproduce.hpp"
+#include "studies/run_job.hpp"
 
 namespace tdswitch::app {
 
@@ -30,11 +31,7 @@ class RunCommand final {
 
  private:
   CLI::App* command_;
-  std::string experiment_, out_, resume_, hlp_;
-  std::vector<std::string> llps_;
-  double checkpoint_seconds_ = 1.0;
-  ConfigOptions config_;
-  bool plot_ = false, quiet_ = false, force_ = false;
+  RunJobOptions options_;
 };
 
 class EvaluateCommand final {
