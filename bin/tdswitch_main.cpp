@@ -6,6 +6,7 @@
 #include "assembly/cli.hpp"
 #include "experiments/run_output.hpp"
 #include "runtime/stop_signal.hpp"
+#include "studies/sweep_command.hpp"
 #include "studies/tdswitch_commands.hpp"
 
 using namespace tdswitch;
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   app::ReproduceCommand reproduce(cli);
   app::ConfigCommand config(cli);
   app::ExportCommand export_fll(cli);
+  app::SweepCommand sweep(cli);
 
   return app::run_tool("tdswitch", cli, argc, argv, [&] {
     if (config.parsed()) return config.execute();
@@ -30,6 +32,7 @@ int main(int argc, char** argv) {
     runtime::StopSignal stop;
     const runtime::StopToken token = stop.token();
     runtime::StopCallback forward(token, [token] { app::stop_signal().store(token.signal_number()); });
+    if (sweep.parsed()) return sweep.execute();  // a task stops as `run` does (a Slurm job at its time limit)
     return run.execute();
   });
 }

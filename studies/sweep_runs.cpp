@@ -1,5 +1,9 @@
 #include "studies/sweep_runs.hpp"
 
+#include <signal.h>
+#include <sys/resource.h>
+
+#include <cerrno>
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,13 +30,20 @@ std::string host_name() {
   return ::gethostname(name, sizeof name - 1) == 0 ? std::string(name) : std::string("unknown");
 }
 
+// The CPU time of the calling thread (a job runs on one thread).
+double thread_cpu_seconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_THREAD, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
+}
+
 double unix_now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 // The job's own record: where and when it ran, and under which Slurm ids.
 json base_record(const std::string& status) {
-  json r{{"status", status}, {"host", host_name()}};
+  json r{{"status", status}, {"host", host_name()}, {"pid", ::getpid()}};
   for (const auto& [env, key] : {std::pair{"SLURM_JOB_ID", "slurm_job_id"},
                                  {"SLURM_ARRAY_JOB_ID", "slurm_array_job_id"},
                                  {"SLURM_ARRAY_TASK_ID", "slurm_array_task_id"}})
@@ -52,7 +63,9 @@ fs::path job_record_path(const SweepPlan& plan, std::size_t s, std::size_t i) {
 }
 
 fs::path job_log_path(const SweepPlan& plan, std::size_t s, std::size_t i) {
-  return plan.dir / "plan" / "logs" / plan.stages[s].name / fmt::format("{}.log", i);
+  // As submit_to_slurm names them: arrays of 1,000 tasks, each index relative to its array's first job.
+  const fs::path dir = plan.dir / "plan" / "logs" / plan.stages[s].name;
+  return i < 1000 ? dir / fmt::format("{}.log", i) : dir / fmt::format("chunk{}-{}.log", i / 1000 * 1000, i % 1000);
 }
 
 std::optional<json> read_job_record(const SweepPlan& plan, std::size_t s, std::size_t i) {
@@ -77,6 +90,7 @@ void run_sweep_job(const SweepPlan& plan, std::size_t s, std::size_t i) {
   record["started"] = unix_now();
   write_file_atomically(record_file, record.dump(2) + "\n");
   const auto t0 = Clock::now();
+  const double cpu0 = thread_cpu_seconds();
   try {
     run_unless_complete(job_request(plan, s, i));
     record["status"] = "done";
@@ -88,6 +102,7 @@ void run_sweep_job(const SweepPlan& plan, std::size_t s, std::size_t i) {
     record["error"] = e.what();
   }
   record["seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
+  record["cpu_seconds"] = thread_cpu_seconds() - cpu0;
   record["finished"] = unix_now();
   write_file_atomically(record_file, record.dump(2) + "\n");
   if (record["status"] == "stopped") throw RunInterrupted(record["error"].get<std::string>());
@@ -147,8 +162,14 @@ SweepStatus sweep_status(const SweepPlan& plan) {
       const std::string status = record ? record->value("status", "") : "";
       const std::string name = fmt::format("{} ({})", job_name(plan.stages[s], i), plan.stages[s].jobs[i].out.string());
       st.not_done.push_back(name);
-      if (status == "running") ++st.running;
-      else if (status == "failed" || status == "stopped" || status == "done") {
+      // A job killed outright leaves "running": on this host, its process is gone.
+      const bool gone = status == "running" && record->value("host", "") == host_name() &&
+                        ::kill(record->value("pid", 0), 0) != 0 && errno == ESRCH;
+      if (status == "running" && !gone) ++st.running;
+      else if (gone) {
+        ++st.failed;
+        st.failed_jobs.push_back(fmt::format("{}: ended while running (killed?)", name));
+      } else if (status == "failed" || status == "stopped" || status == "done") {
         ++st.failed;
         const fs::path log = job_log_path(plan, s, i);
         st.failed_jobs.push_back(fmt::format("{}: {}: {}{}", name, status, record->value("error", "(no error recorded)"),
@@ -167,6 +188,7 @@ SweepTiming sweep_timing(const SweepPlan& plan) {
       const auto r = read_job_record(plan, s, i);
       if (!r || r->value("status", "") != "done") continue;
       t.job_seconds += r->value("seconds", 0.0);
+      t.cpu_seconds += r->value("cpu_seconds", 0.0);
       const double a = r->value("started", 0.0), b = r->value("finished", 0.0);
       if (first == 0 || a < first) first = a;
       last = std::max(last, b);

@@ -4,7 +4,7 @@
 // and what each job's state is.
 //
 // A job's timing record, DIR/plan/state/<stage>/<index>.json: status (running, done, failed,
-// stopped), host, seconds, started and finished (Unix time), the Slurm job and array task ids when
+// stopped), host, seconds, cpu_seconds (the job's thread), pid, started and finished (Unix time), the Slurm job and array task ids when
 // SLURM_JOB_ID and SLURM_ARRAY_TASK_ID are set, and the error of a failed job. Whether a job is
 // done is the completion rule's answer (studies/parallel_runs), never the record's.
 #include <cstddef>
@@ -50,10 +50,10 @@ SweepStatus sweep_status(const SweepPlan& plan);
 // The log file of a Slurm task of the job.
 std::filesystem::path job_log_path(const SweepPlan& plan, std::size_t stage, std::size_t index);
 
-// The sweep's total job seconds (over the timing records of the done jobs), its wall time (first
-// start to last finish) and its hosts, for the reports.
+// The sweep's total job seconds and CPU seconds (over the timing records of the done jobs), its
+// wall time (first start to last finish) and its hosts, for the reports.
 struct SweepTiming {
-  double job_seconds = 0, wall_seconds = 0;
+  double job_seconds = 0, cpu_seconds = 0, wall_seconds = 0;
   std::vector<std::string> hosts;
 };
 SweepTiming sweep_timing(const SweepPlan& plan);

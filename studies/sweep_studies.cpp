@@ -206,7 +206,8 @@ ExecutionRecord execution_of(const SweepPlan& plan, const std::optional<LocalExe
 
 std::string timing_note(const SweepPlan& plan) {
   const SweepTiming t = sweep_timing(plan);
-  return fmt::format("; the jobs took {:.0f} s of CPU in all, on {}", t.job_seconds, fmt::join(t.hosts, ", "));
+  return fmt::format("; the jobs took {:.0f} s of CPU and {:.0f} s of job time in all, on {}", t.cpu_seconds,
+                     t.job_seconds, fmt::join(t.hosts, ", "));
 }
 
 }  // namespace

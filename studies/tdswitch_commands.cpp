@@ -9,6 +9,7 @@
 #include "facl/fll_export.hpp"
 #include "facl/policy_file.hpp"
 #include "studies/parallel_runs.hpp"
+#include "studies/sweep_studies.hpp"
 
 namespace tdswitch::app {
 
@@ -45,7 +46,10 @@ int RunCommand::execute() const {
 EvaluateCommand::EvaluateCommand(CLI::App& cli) {
   command_ = cli.add_subcommand("evaluate", "hallway-deploy for several seeds and switch modes, one table");
   CLI::App& c = *command_;
-  c.add_option("--out", out_, "output folder: evaluation.md, evaluation.json, runs/")->required();
+  c.add_option("--out", out_, "output folder: evaluation.md, evaluation.json, runs/ (or give --plan)");
+  c.add_option("--plan", plan_,
+               "cross-LLP: run nothing; write the plan of every run into this folder (its output folder) for "
+               "`tdswitch sweep` (docs/cluster.md)");
   c.add_option("--llp", llp_, "pretrained LLP policy file (one LLP; or give --pretrain-seeds)");
   c.add_option("--pretrain-seeds", cross_.pretrain_seeds,
                "cross-LLP protocol: pretrain an LLP per seed, train switches, deploy every mode")
@@ -70,7 +74,32 @@ EvaluateCommand::EvaluateCommand(CLI::App& cli) {
   c.add_flag("--quiet", eval_.quiet, "no progress bar or table on stderr");
 }
 
-int EvaluateCommand::execute() { return cross_.pretrain_seeds.empty() ? one_llp() : cross_llp(); }
+namespace {
+
+// --plan DIR names the output folder too; --out, when also given, must name the same.
+std::string plan_output(const std::string& command, const std::string& out, const std::string& plan) {
+  if (out.empty() && plan.empty()) throw ConfigError(command + ": give --out DIR (or --plan DIR)");
+  if (!out.empty() && !plan.empty() && std::filesystem::path(out) != std::filesystem::path(plan))
+    throw ConfigError(command + ": --out " + out + " and --plan " + plan + " name different folders; give one");
+  return plan.empty() ? out : plan;
+}
+
+void print_plan(const SweepPlan& plan) {
+  write_sweep_plan(plan);
+  std::size_t jobs = 0;
+  for (const auto& s : plan.stages) jobs += s.jobs.size();
+  std::fprintf(stdout, "wrote the plan of %zu jobs in %zu stages to %s\n", jobs, plan.stages.size(),
+               (plan.dir / "plan" / "plan.json").c_str());
+}
+
+}  // namespace
+
+int EvaluateCommand::execute() {
+  out_ = plan_output("evaluate", out_, plan_);
+  if (!plan_.empty() && cross_.pretrain_seeds.empty())
+    throw ConfigError("evaluate: --plan is for the cross-LLP protocol (--pretrain-seeds)");
+  return cross_.pretrain_seeds.empty() ? one_llp() : cross_llp();
+}
 
 int EvaluateCommand::cross_llp() {
   if (!llp_.empty() || !hlps_.empty())
@@ -88,7 +117,8 @@ int EvaluateCommand::cross_llp() {
                                                 : std::vector<std::string>{"shifts"};
   cross_.jobs = eval_.jobs;
   cross_.quiet = eval_.quiet;
-  run_cross_evaluation(cross_);
+  if (!plan_.empty()) print_plan(cross_evaluation_sweep(cross_, this_executable()));
+  else run_cross_evaluation(cross_);
   return kExitOk;
 }
 
@@ -112,7 +142,9 @@ int EvaluateCommand::one_llp() {
 ReproduceCommand::ReproduceCommand(CLI::App& cli) {
   command_ = cli.add_subcommand("reproduce", "every experiment of docs/design.md 5 for both games, one report");
   CLI::App& c = *command_;
-  c.add_option("--out", out_, "output folder: report.md, report.json, figures/, the runs")->required();
+  c.add_option("--out", out_, "output folder: report.md, report.json, figures/, the runs (or give --plan)");
+  c.add_option("--plan", plan_,
+               "run nothing; write the plan of every run into this folder (its output folder) for `tdswitch sweep`");
   c.add_option("--seeds", request_.seeds, "pretraining seeds per game (6 .. 5+N)")->default_val(5);
   c.add_option("--jobs", request_.jobs, "runs in parallel")->default_val(2);
   c.add_flag("--quick", request_.quick, "a reduced budget (1 seed of each kind, short training), for CI");
@@ -122,8 +154,9 @@ ReproduceCommand::ReproduceCommand(CLI::App& cli) {
 }
 
 int ReproduceCommand::execute() {
-  request_.out = out_;
-  run_reproduce(request_);
+  request_.out = plan_output("reproduce", out_, plan_);
+  if (!plan_.empty()) print_plan(reproduce_sweep(request_, this_executable()));
+  else run_reproduce(request_);
   return kExitOk;
 }
 

@@ -46,7 +46,7 @@ class EvaluateCommand final {
   CLI::App* command_;
   EvaluationRequest eval_;
   CrossEvaluationRequest cross_;
-  std::string out_, llp_, config_file_;
+  std::string out_, plan_, llp_, config_file_;
   std::vector<std::string> sets_, hlps_, variants_;
   std::optional<std::int64_t> episodes_;
 };
@@ -60,7 +60,7 @@ class ReproduceCommand final {
  private:
   CLI::App* command_;
   ReproduceRequest request_;
-  std::string out_;
+  std::string out_, plan_;
 };
 
 class ConfigCommand final {
