@@ -1,0 +1,167 @@
+#!/usr/bin/env bash
+# A cross-LLP evaluate plan on a real one-node Slurm cluster (Debian's slurm-wlm and munge), started
+# in a temporary folder on 127.0.0.1 with its own munge key and socket, ports, state and spool:
+# submitted, one job of the last stage cancelled mid-run (status names it, collect refuses, a second
+# submit runs only that job and resumes it from its checkpoint), collected, and compared with the
+# same plan run by the local pool: every episodes.csv and policy file and the tables identical. Each
+# job's timing record holds its Slurm job and array task ids. Then slurmctld is stopped and submit
+# fails within its timeout naming sbatch's message. Needs root (slurmd): skipped (77) otherwise.
+source "$(dirname "$0")/common.sh"
+[ "$(id -u)" = 0 ] || { echo "SKIP: slurmd needs root"; exit 77; }
+for b in munged mungekey slurmctld slurmd sbatch squeue scancel sinfo; do
+  command -v "$b" >/dev/null || [ -x "/usr/sbin/$b" ] || { echo "SKIP: $b is not installed (slurm-wlm, munge)"; exit 77; }
+done
+export PATH=$PATH:/usr/sbin
+chmod 755 "$WORK"
+C=$WORK/cluster; mkdir -p "$C/munge" "$C/munge-key" "$C/state" "$C/spool" "$C/log"
+chown munge:munge "$C/munge" "$C/munge-key"; chmod 755 "$C/munge"; chmod 700 "$C/munge-key"
+pids=()
+stop_cluster() {
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  for p in "${pids[@]}"; do for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done; kill -9 "$p" 2>/dev/null || true; done
+  pids=()
+}
+trap 'stop_cluster; rm -rf "$WORK"' EXIT
+
+# munged: its own key, socket, pid, log and seed files, as user munge.
+mungekey -c -k "$C/munge-key/munge.key" >/dev/null 2>&1
+chown munge:munge "$C/munge-key/munge.key"; chmod 600 "$C/munge-key/munge.key"
+SOCK=$C/munge/munge.socket
+run_t 10 runuser -u munge -- munged --socket="$SOCK" --key-file="$C/munge-key/munge.key" --pid-file="$C/munge/munged.pid" \
+  --log-file="$C/munge/munged.log" --seed-file="$C/munge/munged.seed"
+for _ in $(seq 100); do [ -s "$C/munge/munged.pid" ] && break; sleep 0.1; done
+[ -s "$C/munge/munged.pid" ] || fail "munged did not start: $(cat "$C/munge/munged.log" 2>/dev/null)"
+pids+=("$(cat "$C/munge/munged.pid")")
+
+HOST=$(hostname -s)
+PORT=$(( 20000 + ($$ % 20000) ))
+export SLURM_CONF=$C/slurm.conf
+cat > "$SLURM_CONF" <<CONF
+ClusterName=tdswitchtest
+SlurmctldHost=$HOST(127.0.0.1)
+SlurmUser=root
+SlurmctldPort=$PORT
+SlurmdPort=$((PORT + 1))
+AuthType=auth/munge
+CredType=cred/munge
+AuthInfo=socket=$SOCK
+StateSaveLocation=$C/state
+SlurmdSpoolDir=$C/spool
+SlurmctldPidFile=$C/slurmctld.pid
+SlurmdPidFile=$C/slurmd.pid
+SlurmctldLogFile=$C/log/slurmctld.log
+SlurmdLogFile=$C/log/slurmd.log
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+JobAcctGatherType=jobacct_gather/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_CPU
+ReturnToService=2
+MpiDefault=none
+KillWait=10
+MinJobAge=600
+MessageTimeout=5
+NodeName=$HOST NodeAddr=127.0.0.1 CPUs=$(nproc) RealMemory=4000
+PartitionName=test Nodes=$HOST Default=YES MaxTime=INFINITE State=UP
+CONF
+slurmctld -D -f "$SLURM_CONF" >"$C/log/slurmctld.out" 2>&1 & pids+=($!)
+slurmd -D -f "$SLURM_CONF" >"$C/log/slurmd.out" 2>&1 & pids+=($!)
+for _ in $(seq 60); do [ "$(sinfo -h -o %t 2>/dev/null)" = idle ] && break; sleep 0.5; done
+[ "$(sinfo -h -o %t 2>/dev/null)" = idle ] || fail "the node is not idle: $(sinfo 2>&1); $(tail -5 "$C/log/slurmctld.log")"
+echo "cluster: up (slurmctld port $PORT, munge socket $SOCK)"
+
+ARGS=(--pretrain-seeds 1,2 --switch-seeds 1 --seeds 1,2 --schedules hard,random500 --modes learned,off,success-threshold
+      --set pretrain.episodes=600 --set pretrain.eval_episodes=0 --set switch_train.episodes=1000
+      --set switch_train.candidates=1 --set switch_train.validate_every=500 --set switch_train.validation_episodes=100
+      --set switch_train.screen_episodes=5 --set switch.calibration_episodes=20 --quiet)
+S=$WORK/slurm; L=$WORK/local
+run_t 60 "$TDSWITCH" evaluate --plan "$S" "${ARGS[@]}"
+run_t 600 "$TDSWITCH" evaluate --out "$L" "${ARGS[@]}"
+
+# Waits until the plan's Slurm jobs have left the queue.
+wait_queue_empty() {
+  for _ in $(seq 600); do [ -z "$(squeue -h --me 2>/dev/null)" ] && return 0; sleep 0.5; done
+  fail "Slurm jobs still queued after 300 s: $(squeue --me)"
+}
+record() { python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(r.get(sys.argv[2],''))" "$1" "$2" 2>/dev/null || true; }
+
+run_t 60 "$TDSWITCH" sweep submit "$S" --slurm --max-running 2 --sbatch-arg=--open-mode=append | tee "$WORK/submit1"
+grep -q "^pretraining: 2 jobs as Slurm array" "$WORK/submit1" || fail "first submit: $(cat "$WORK/submit1")"
+grep -q "^deployment: 32 jobs as Slurm array .* (after " "$WORK/submit1" || fail "no chained deployment array"
+
+# Cancel a random500 deployment (5,000 episodes) while it runs. One that ends before the cancel lands
+# is done (checked below); then the next one is tried.
+victim=; tried=" "
+for _ in $(seq 1200); do
+  for i in 8 9 10 11 12 13 14 15 24 25 26 27 28 29 30 31; do
+    f=$S/plan/state/deployment/$i.json
+    case "$tried" in *" $i "*) continue ;; esac
+    [ "$(record "$f" status)" = running ] || continue
+    tried="$tried$i "
+    task="$(record "$f" slurm_array_job_id)_$i"
+    scancel "$task"
+    for _ in $(seq 300); do [ "$(record "$f" status)" != running ] && break; sleep 0.1; done
+    if [ "$(record "$f" status)" = stopped ]; then victim=$i; break 2; fi
+    echo "deployment/$i ended before the cancel of $task landed ($(record "$f" status)); trying another"
+  done
+  sleep 0.05
+done
+[ -n "$victim" ] || fail "no random500 deployment could be cancelled while it ran (tried:$tried)"
+echo "cancelled: deployment/$victim (Slurm task $task) mid-run"
+wait_queue_empty
+status=$(run_t 60 "$TDSWITCH" sweep status "$S")
+echo "$status"
+echo "$status" | grep -q "35 done, 0 running, 1 failed, 0 missing" || fail "status after the cancel: $status"
+echo "$status" | grep -q "^failed: deployment/$victim " || fail "status does not name deployment/$victim"
+set +e; out=$(run_t 60 "$TDSWITCH" sweep collect "$S" --quiet 2>&1); rc=$?; set -e
+[ $rc -ne 0 ] && echo "$out" | grep -q "deployment/$victim" || fail "collect did not refuse naming the job: $out"
+echo "collect refused: $(echo "$out" | head -1)"
+
+run_t 60 "$TDSWITCH" sweep submit "$S" --slurm --sbatch-arg=--open-mode=append | tee "$WORK/submit2"
+[ "$(wc -l < "$WORK/submit2")" = 1 ] && grep -q "^deployment: 1 jobs as Slurm array" "$WORK/submit2" \
+  || fail "the second submit did not submit only the cancelled job: $(cat "$WORK/submit2")"
+wait_queue_empty
+grep -q "resuming hallway-deploy after episode" "$S/plan/logs/deployment/$victim.log" \
+  || fail "the resubmitted job did not resume from its checkpoint: $(cat "$S/plan/logs/deployment/$victim.log")"
+echo "resubmitted: deployment/$victim resumed from its checkpoint"
+run_t 120 "$TDSWITCH" sweep collect "$S" --quiet
+echo "collected"
+
+# The cluster ran every job: each record holds its Slurm ids, the task id being the job's index.
+for st in pretraining switch-training deployment; do
+  for f in "$S/plan/state/$st"/*.json; do
+    i=$(basename "$f" .json)
+    [ -n "$(record "$f" slurm_job_id)" ] || fail "$f: no SLURM_JOB_ID"
+    [ "$(record "$f" slurm_array_task_id)" = "$i" ] || fail "$f: SLURM_ARRAY_TASK_ID is not $i"
+  done
+done
+echo "records: every job has its SLURM_JOB_ID and SLURM_ARRAY_TASK_ID"
+
+# The same bytes as the local pool's: runs and tables (apart from the timing line and keys).
+n=0
+while IFS= read -r f; do
+  cmp -s "$S/$f" "$L/$f" || fail "$f differs between Slurm and the local pool"; n=$((n + 1))
+done < <(cd "$L" && find . \( -name episodes.csv -o -name '*.tdp' \) -not -path '*/checkpoints/*' | sort)
+[ "$n" = 82 ] || fail "compared $n run files, expected 82 (episodes.csv and policies of 36 runs)"
+diff <(grep -v '^Wall time' "$S/cross_evaluation.md") <(grep -v '^Wall time' "$L/cross_evaluation.md") \
+  || fail "cross_evaluation.md differs"
+/usr/bin/python3 - "$S/cross_evaluation.json" "$L/cross_evaluation.json" <<'PY' || fail "cross_evaluation.json differs"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+for t in (a, b):
+    for k in ("wall_time_s", "job_seconds", "cpu_seconds", "hosts"):
+        t.pop(k, None)
+sys.exit(0 if a == b else 1)
+PY
+echo "identical: $n run files, cross_evaluation.md and .json (apart from timing)"
+
+# slurmctld unreachable: submit fails within its timeout, naming sbatch's message.
+rm -rf "$S/runs/llp1/hard/off-seed1/complete"
+kill "${pids[1]}"; wait "${pids[1]}" 2>/dev/null || true
+start=$(date +%s)
+set +e; out=$(run_t 60 "$TDSWITCH" sweep submit "$S" --slurm --timeout 15 --force 2>&1); rc=$?; set -e
+took=$(( $(date +%s) - start ))
+[ $rc -ne 0 ] && [ $took -le 35 ] || fail "submit without slurmctld: exit $rc after $took s: $out"
+echo "$out" | grep -q "sbatch\|squeue" || fail "the message does not name sbatch: $out"
+echo "slurmctld down: submit failed after $took s: $out"
+echo "slurm sweep: ok"
