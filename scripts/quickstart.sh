@@ -13,8 +13,9 @@ packages=(cmake make g++ libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-jso
           cyclonedds-dev cyclonedds-tools libboost-context-dev libfuzzylite-dev tmux rt-tests
           libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib openssl libssl-dev iproute2
           fastddsgen libfastrtps-dev default-jre-headless)  # the Fast DDS controller (docs/protocol.md)
-# The tests also capture the wire (deploy.wire) and count function lengths (layout.function_lengths).
-[ "$what" = test ] && packages+=(tshark universal-ctags)
+# The tests also capture the wire (deploy.wire), count function lengths (layout.function_lengths) and
+# run a sweep on a one-node Slurm cluster (cli.slurm_sweep).
+[ "$what" = test ] && packages+=(tshark universal-ctags slurm-wlm munge)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -53,9 +53,12 @@ CommandOutput slurm_call(const std::vector<std::string>& argv, double timeout) {
 }
 
 // "<task id>|<array job id>|<state>|<reason>" of every job squeue lists for this user.
-std::optional<std::vector<std::vector<std::string>>> squeue_rows(double timeout) {
+std::optional<std::vector<std::vector<std::string>>> squeue_rows(double timeout, std::string* error = nullptr) {
   const CommandOutput out = slurm_call({"squeue", "--noheader", "--me", "--array", "--format=%i|%F|%T|%r"}, timeout);
-  if (out.exit_code != 0) return std::nullopt;
+  if (out.exit_code != 0) {
+    if (error) *error = out.text.empty() ? fmt::format("no answer within {:.0f} s", timeout) : out.text;
+    return std::nullopt;
+  }
   std::vector<std::vector<std::string>> rows;
   std::istringstream lines(out.text);
   for (std::string line; std::getline(lines, line);) {
@@ -72,8 +75,11 @@ std::optional<std::vector<std::vector<std::string>>> squeue_rows(double timeout)
 void settle_earlier_submission(const SweepPlan& plan, const json& submissions, const SlurmOptions& o) {
   const auto ids = last_submission_ids(submissions);
   if (ids.empty()) return;
-  const auto rows = squeue_rows(o.timeout_seconds);
-  if (!rows) throw RunError("sweep submit: squeue does not answer; cannot tell whether the earlier submission still runs");
+  std::string error;
+  const auto rows = squeue_rows(o.timeout_seconds, &error);
+  if (!rows)
+    throw RunError(fmt::format("sweep submit: squeue failed ({}); cannot tell whether the earlier submission still runs",
+                               error));
   std::vector<std::string> live;
   for (const auto& r : *rows) {
     if (!ids.count(r[1])) continue;
@@ -206,7 +212,16 @@ std::vector<std::string> submit_to_slurm(const SweepPlan& plan, const SlurmOptio
       std::vector<std::size_t> chunk;
       const std::size_t base = todo[k] / kArrayChunk;
       for (; k < todo.size() && todo[k] / kArrayChunk == base; ++k) chunk.push_back(todo[k]);
-      const std::string id = sbatch(plan, s, chunk, previous, o);
+      std::string id;
+      try {
+        id = sbatch(plan, s, chunk, previous, o);
+      } catch (const RunError&) {
+        if (!arrays.empty()) {  // what was submitted before is the plan's, for the next submit to see
+          submissions["submissions"].push_back({{"arrays", arrays}});
+          write_file_atomically(submissions_file(plan), submissions.dump(2) + "\n");
+        }
+        throw;
+      }
       ids.push_back(id);
       arrays.push_back({{"stage", plan.stages[s].name}, {"job_id", id}, {"offset", base * kArrayChunk},
                         {"jobs", chunk}});

@@ -11,63 +11,8 @@ source "$(dirname "$0")/common.sh"
 for b in munged mungekey slurmctld slurmd sbatch squeue scancel sinfo; do
   command -v "$b" >/dev/null || [ -x "/usr/sbin/$b" ] || { echo "SKIP: $b is not installed (slurm-wlm, munge)"; exit 77; }
 done
-export PATH=$PATH:/usr/sbin
-chmod 755 "$WORK"
-C=$WORK/cluster; mkdir -p "$C/munge" "$C/munge-key" "$C/state" "$C/spool" "$C/log"
-chown munge:munge "$C/munge" "$C/munge-key"; chmod 755 "$C/munge"; chmod 700 "$C/munge-key"
-pids=()
-stop_cluster() {
-  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done; kill -9 "$p" 2>/dev/null || true; done
-  pids=()
-}
-trap 'stop_cluster; rm -rf "$WORK"' EXIT
-
-# munged: its own key, socket, pid, log and seed files, as user munge.
-mungekey -c -k "$C/munge-key/munge.key" >/dev/null 2>&1
-chown munge:munge "$C/munge-key/munge.key"; chmod 600 "$C/munge-key/munge.key"
-SOCK=$C/munge/munge.socket
-run_t 10 runuser -u munge -- munged --socket="$SOCK" --key-file="$C/munge-key/munge.key" --pid-file="$C/munge/munged.pid" \
-  --log-file="$C/munge/munged.log" --seed-file="$C/munge/munged.seed"
-for _ in $(seq 100); do [ -s "$C/munge/munged.pid" ] && break; sleep 0.1; done
-[ -s "$C/munge/munged.pid" ] || fail "munged did not start: $(cat "$C/munge/munged.log" 2>/dev/null)"
-pids+=("$(cat "$C/munge/munged.pid")")
-
-HOST=$(hostname -s)
-PORT=$(( 20000 + ($$ % 20000) ))
-export SLURM_CONF=$C/slurm.conf
-cat > "$SLURM_CONF" <<CONF
-ClusterName=tdswitchtest
-SlurmctldHost=$HOST(127.0.0.1)
-SlurmUser=root
-SlurmctldPort=$PORT
-SlurmdPort=$((PORT + 1))
-AuthType=auth/munge
-CredType=cred/munge
-AuthInfo=socket=$SOCK
-StateSaveLocation=$C/state
-SlurmdSpoolDir=$C/spool
-SlurmctldPidFile=$C/slurmctld.pid
-SlurmdPidFile=$C/slurmd.pid
-SlurmctldLogFile=$C/log/slurmctld.log
-SlurmdLogFile=$C/log/slurmd.log
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-JobAcctGatherType=jobacct_gather/none
-SelectType=select/cons_tres
-SelectTypeParameters=CR_CPU
-ReturnToService=2
-MpiDefault=none
-KillWait=10
-MinJobAge=600
-MessageTimeout=5
-NodeName=$HOST NodeAddr=127.0.0.1 CPUs=$(nproc) RealMemory=4000
-PartitionName=test Nodes=$HOST Default=YES MaxTime=INFINITE State=UP
-CONF
-slurmctld -D -f "$SLURM_CONF" >"$C/log/slurmctld.out" 2>&1 & pids+=($!)
-slurmd -D -f "$SLURM_CONF" >"$C/log/slurmd.out" 2>&1 & pids+=($!)
-for _ in $(seq 60); do [ "$(sinfo -h -o %t 2>/dev/null)" = idle ] && break; sleep 0.5; done
-[ "$(sinfo -h -o %t 2>/dev/null)" = idle ] || fail "the node is not idle: $(sinfo 2>&1); $(tail -5 "$C/log/slurmctld.log")"
+source "$(dirname "$0")/slurm_cluster.sh"
+start_slurm_cluster "$WORK/cluster"
 echo "cluster: up (slurmctld port $PORT, munge socket $SOCK)"
 
 ARGS=(--pretrain-seeds 1,2 --switch-seeds 1 --seeds 1,2 --schedules hard,random500 --modes learned,off,success-threshold
@@ -155,13 +100,15 @@ sys.exit(0 if a == b else 1)
 PY
 echo "identical: $n run files, cross_evaluation.md and .json (apart from timing)"
 
-# slurmctld unreachable: submit fails within its timeout, naming sbatch's message.
-rm -rf "$S/runs/llp1/hard/off-seed1/complete"
+# slurmctld unreachable: submit fails within its timeout, naming sbatch's own message (a fresh plan:
+# no earlier submission to ask squeue about).
+run_t 60 "$TDSWITCH" evaluate --plan "$WORK/fresh" "${ARGS[@]}" >/dev/null
 kill "${pids[1]}"; wait "${pids[1]}" 2>/dev/null || true
 start=$(date +%s)
-set +e; out=$(run_t 60 "$TDSWITCH" sweep submit "$S" --slurm --timeout 15 --force 2>&1); rc=$?; set -e
+set +e; out=$(run_t 90 "$TDSWITCH" sweep submit "$WORK/fresh" --slurm --timeout 20 2>&1); rc=$?; set -e
 took=$(( $(date +%s) - start ))
-[ $rc -ne 0 ] && [ $took -le 35 ] || fail "submit without slurmctld: exit $rc after $took s: $out"
-echo "$out" | grep -q "sbatch\|squeue" || fail "the message does not name sbatch: $out"
+[ $rc -ne 0 ] && [ $took -le 40 ] || fail "submit without slurmctld: exit $rc after $took s: $out"
+echo "$out" | grep -q "sbatch" || fail "the message does not name sbatch: $out"
+[ ! -e "$WORK/fresh/plan/slurm.json" ] || fail "a failed submit recorded a submission"
 echo "slurmctld down: submit failed after $took s: $out"
 echo "slurm sweep: ok"
