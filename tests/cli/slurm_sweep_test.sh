@@ -37,19 +37,23 @@ grep -q "^deployment: 32 jobs as Slurm array .* (after " "$WORK/submit1" || fail
 # Cancel a random500 deployment (5,000 episodes) while it runs. One that ends before the cancel lands
 # is done (checked below); then the next one is tried.
 victim=; tried=" "
-for _ in $(seq 1200); do
-  for i in 8 9 10 11 12 13 14 15 24 25 26 27 28 29 30 31; do
-    f=$S/plan/state/deployment/$i.json
+candidates=(8 9 10 11 12 13 14 15 24 25 26 27 28 29 30 31)
+for _ in $(seq 6000); do
+  running=$(cd "$S/plan/state/deployment" 2>/dev/null && grep -l '"status": "running"' \
+            $(printf '%s.json ' "${candidates[@]}") 2>/dev/null || true)
+  for f in $running; do
+    i=${f%.json}
     case "$tried" in *" $i "*) continue ;; esac
-    [ "$(record "$f" status)" = running ] || continue
     tried="$tried$i "
+    f=$S/plan/state/deployment/$f
     task="$(record "$f" slurm_array_job_id)_$i"
     scancel "$task"
     for _ in $(seq 300); do [ "$(record "$f" status)" != running ] && break; sleep 0.1; done
     if [ "$(record "$f" status)" = stopped ]; then victim=$i; break 2; fi
     echo "deployment/$i ended before the cancel of $task landed ($(record "$f" status)); trying another"
   done
-  sleep 0.05
+  [ "$(ls "$S/plan/state/deployment" 2>/dev/null | wc -l)" -lt 32 ] || [ -n "$(squeue -h --me)" ] || break
+  sleep 0.02
 done
 [ -n "$victim" ] || fail "no random500 deployment could be cancelled while it ran (tried:$tried)"
 echo "cancelled: deployment/$victim (Slurm task $task) mid-run"
