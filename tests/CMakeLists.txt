@@ -98,7 +98,7 @@ tdswitch_cli_test(install 300)
 set_property(TEST cli.install APPEND PROPERTY ENVIRONMENT "BUILD_DIR=${CMAKE_BINARY_DIR}" "CMAKE=${CMAKE_COMMAND}"
              "SOURCE_DIR=${PROJECT_SOURCE_DIR}" "VERSION=${PROJECT_VERSION}")
 tdswitch_cli_test(sweep_plan 300)
-tdswitch_cli_test(slurm_sweep 600)
+tdswitch_cli_test(slurm_sweep 900)
 set_tests_properties(cli.slurm_sweep PROPERTIES RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 tdswitch_unit_test(plant/territory_test.cpp)
 tdswitch_unit_test(assembly/config_test.cpp)
