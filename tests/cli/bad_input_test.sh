@@ -57,7 +57,7 @@ touch "$WORK/a-file"
 expect_error "unwritable output folder" "cannot create output folder" "$TDSWITCH" run hallway-pretrain --out "$WORK/a-file/sub" --episodes 1
 
 # Messages that used to be wrong or unbounded: each names the key, file or value, on one line.
-expect_error "unknown command" "unknown command 'replay' (known: run, evaluate, reproduce, config, export)" "$TDSWITCH" replay
+expect_error "unknown command" "unknown command 'replay' (known: run, evaluate, reproduce, config, export, sweep)" "$TDSWITCH" replay
 printf 'llp:\n  alpha: 0.4\n  alpha: 0.3\n' >"$WORK/dup.yaml"
 expect_error "duplicate YAML key" "key 'llp.alpha' is given twice" "$TDSWITCH" run hallway-pretrain --out "$OUT" --config "$WORK/dup.yaml"
 printf '[1, 2]: 3\n' >"$WORK/list-key.yaml"
