@@ -1,8 +1,7 @@
 #pragma once
-// The binding's own switch factory, until the one mode table (issue 37) lands: the switches of a
-// deployed run for switch.mode, built as experiments/ builds them for `tdswitch run <game>-deploy`
-// (the HLP file, the calibration where the mode needs one). Kept small so that the mode table's
-// factory replaces it in one place.
+// The switches of a deployed run for switch.mode through the one mode table (switch/switch_modes), as
+// experiments/ builds them for `tdswitch run <game>-deploy`
+// (the HLP file, the calibration where the mode needs one), with the calibration given by the caller.
 #include <memory>
 #include <optional>
 #include <string>
