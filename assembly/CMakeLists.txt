@@ -18,7 +18,7 @@ add_custom_command(OUTPUT ${TDSWITCH_CONFIGS_CPP}
 
 # The configuration and what it assembles: settings, the game, the agents' and switches' components.
 add_library(tdswitch_assembly ${TDSWITCH_COMMIT_CPP} ${TDSWITCH_CONFIGS_CPP} embedded_configs.cpp config.cpp
-  key_visitors.cpp parameters.cpp settings.cpp game_setup.cpp components.cpp)
+  key_visitors.cpp parameters.cpp removed_keys.cpp settings.cpp game_setup.cpp components.cpp)
 tdswitch_folder_includes(tdswitch_assembly assembly PUBLIC)
 add_dependencies(tdswitch_assembly tdswitch_source_commit)
 target_link_libraries(tdswitch_assembly

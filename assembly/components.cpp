@@ -25,7 +25,7 @@ facl::PolicyFile policy_file_of(const std::string& kind, const std::vector<std::
   return file;
 }
 
-// The reward scales, and the calibrated TD scales of both modes (used by input or reward "scaled").
+// The reward scales, the input kind, and the LLP's calibration (carried: see TdCalibration).
 std::vector<std::pair<std::string, double>> hlp_meta(const SwitchParams& p) {
   // What the HLP's two inputs are (SwitchInputKind): a file trained on one kind is refused for another.
   std::vector<std::pair<std::string, double>> meta{
@@ -35,17 +35,6 @@ std::vector<std::pair<std::string, double>> hlp_meta(const SwitchParams& p) {
                                   std::pair{"std_median", t->std_median}, std::pair{"std_spread", t->std_spread}})
       meta.emplace_back(fmt::format("{}_{}", mode, what), v);
   return meta;
-}
-
-const char* input_name(int kind) {
-  switch (static_cast<learning_switch::SwitchInputKind>(kind)) {
-    case learning_switch::SwitchInputKind::kLevel: return "level";
-    case learning_switch::SwitchInputKind::kChange: return "change";
-    case learning_switch::SwitchInputKind::kScaled: return "scaled";
-    case learning_switch::SwitchInputKind::kOutcome: return "outcome";
-    case learning_switch::SwitchInputKind::kOutcomeSpan: return "outcome-span";
-  }
-  return "unknown";
 }
 
 bool has_meta(const facl::PolicyFile& f, const std::string& key) {
@@ -61,11 +50,6 @@ SwitchParams switch_params_from(const Config& c) {
     p.learning.weight_min = -x.switch_.weight_clip;
     p.learning.weight_max = x.switch_.weight_clip;
   }
-  // switch.input=scaled has always reached the switch as kLevel (with the inputs' ranges of
-  // switch.scaled_range); kept so that no run changes.
-  p.input = x.switch_.input == learning_switch::SwitchInputKind::kScaled ? learning_switch::SwitchInputKind::kLevel
-                                                                         : x.switch_.input;
-  p.span_window = 5 * p.outcome_window;  // how long learning has been on, over several failure windows
   return p;
 }
 
@@ -80,19 +64,13 @@ std::vector<facl::FuzzyPartition> switch_inputs_from(const Config& c, double mu_
   using learning_switch::SwitchInputKind;
   const Parameters x = read_parameters(c);
   const int k = x.switch_.mfs;
-  switch (x.switch_.input) {
-    case SwitchInputKind::kScaled: {
-      const double r = x.switch_.scaled_range;
-      return {facl::FuzzyPartition(-r, r, k), facl::FuzzyPartition(-r, r, k)};
-    }
+  switch (x.switch_.params.input) {
     case SwitchInputKind::kChange: {
       const double r = x.switch_.change_range;
       return {facl::FuzzyPartition(-r, r, k), facl::FuzzyPartition(-r, r, k)};
     }
     case SwitchInputKind::kOutcome:  // the failure ratio, the filtered TD std
       return {facl::FuzzyPartition(0.0, 1.0, k), facl::FuzzyPartition(0.0, sigma_max, k)};
-    case SwitchInputKind::kOutcomeSpan:  // the failure ratio, the share played learning
-      return {facl::FuzzyPartition(0.0, 1.0, k), facl::FuzzyPartition(0.0, 1.0, k)};
     case SwitchInputKind::kLevel: break;
   }
   return {facl::FuzzyPartition(-mu_range, mu_range, k), facl::FuzzyPartition(0.0, sigma_max, k)};
@@ -164,6 +142,10 @@ std::vector<std::unique_ptr<LearningSwitch>> load_hlp(const fs::path& path, cons
   if (has_meta(file, "normal_failure")) params.normal_failure = file.meta_value("normal_failure", source);
   // Files written before the input kind was recorded were all trained on kLevel or kChange inputs.
   const auto trained_input = has_meta(file, "input") ? static_cast<int>(file.meta_value("input", source)) : -1;
+  if (trained_input >= 0 && !learning_switch::input_kind_runs(trained_input))
+    throw facl::PolicyFileError(fmt::format("policy file {}: the HLP was trained with switch.input={}, which was "
+                                            "removed (CHANGES.md; docs/results/removed-variants.md says which commit "
+                                            "runs it)", source, learning_switch::input_kind_name(trained_input)));
   const auto input = static_cast<int>(params.input);
   const bool td_only = params.input == learning_switch::SwitchInputKind::kLevel ||
                        params.input == learning_switch::SwitchInputKind::kChange;
@@ -171,14 +153,9 @@ std::vector<std::unique_ptr<LearningSwitch>> load_hlp(const fs::path& path, cons
     throw facl::PolicyFileError(fmt::format("policy file {}: the HLP was trained with switch.input={}, this run has "
                                             "switch.input={} (give the same switch.input, e.g. --config "
                                             "configs/td-switch.yaml for a TD-only switch)", source,
-                                            trained_input >= 0 ? input_name(trained_input) : "level or change",
-                                            input_name(input)));
-  const bool scaled = params.input == learning_switch::SwitchInputKind::kScaled ||
-                      params.reward == learning_switch::SwitchRewardKind::kScaled ||
-                      params.reward == learning_switch::SwitchRewardKind::kAnomaly;
-  if (scaled && !has_meta(file, "off_std_spread"))
-    throw facl::PolicyFileError(fmt::format("policy file {}: switch.input or switch.reward is 'scaled', but the file "
-                                            "has no calibrated TD scales (was it trained with them?)", source));
+                                            trained_input >= 0 ? learning_switch::input_kind_name(trained_input)
+                                                               : "level or change",
+                                            learning_switch::input_kind_name(input)));
   if (has_meta(file, "off_std_spread")) {  // files written before the TD scales were recorded have none
     for (auto& [mode, t] : {std::pair{"off", &params.scale_off}, std::pair{"on", &params.scale_on}}) {
       t->mean_median = file.meta_value(fmt::format("{}_mean_median", mode), source);

@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "assembly/parameters.hpp"
+#include "assembly/removed_keys.hpp"
 
 namespace tdswitch::app {
 namespace {
@@ -42,9 +43,10 @@ std::string quoted(const std::string& text) {
   return fmt::format("{}... ({} characters)", out, text.size());
 }
 
-const KeySpec& spec_of(const std::string& key) {
+const KeySpec& spec_of(const std::string& key, const std::string& origin) {
   for (const auto& s : config_schema())
     if (s.name == key) return s;
+  if (const auto removed = removed_key(key)) throw ConfigError(fmt::format("config ({}): {}", origin, *removed));
   // Only an unknown key pays for the edit distances (a whole config file is a hundred look-ups).
   const KeySpec* nearest = nullptr;
   size_t best = 4;  // suggest only close spellings
@@ -74,6 +76,7 @@ std::string allowed(const KeySpec& s) {
 
 Config::Value parse(const KeySpec& s, const std::string& text, const std::string& origin) {
   auto fail = [&] {
+    if (const auto removed = removed_value(s.name, text)) return ConfigError(fmt::format("config ({}): {}", origin, *removed));
     return ConfigError(fmt::format("config ({}): key '{}': value '{}' is not allowed; expected {}", origin, s.name,
                                    quoted(text), allowed(s)));
   };
@@ -132,7 +135,7 @@ void load_node(Config& config, const YAML::Node& node, const std::string& prefix
     } else if (item.second.IsScalar()) {
       config.set(key, item.second.Scalar(), origin);
     } else {
-      spec_of(key);  // unknown keys are named as such first
+      spec_of(key, origin);  // unknown and removed keys are named as such first
       throw ConfigError(fmt::format("config ({}): key '{}' must be a single value", origin, quoted(key)));
     }
   }
@@ -189,7 +192,7 @@ std::string episodes_key(const std::string& experiment) {
 bool resumable(const std::string& experiment) { return parse_experiment(experiment).stage != Stage::kSwitchTrain; }
 
 void Config::set(const std::string& key, const std::string& text, const std::string& origin) {
-  const KeySpec& s = spec_of(key);
+  const KeySpec& s = spec_of(key, origin);
   values_[key] = parse(s, text, origin);
 }
 

@@ -112,11 +112,10 @@ GameSetup make_game_setup(const std::string& game, const Config& config, Learnin
   if (game != "hallway" && game != "territory") throw std::invalid_argument("unknown game '" + game + "'");
   const Parameters x = read_parameters(config);
   GameSetup s = game == "hallway" ? hallway(x) : territory(x);
-  if (phase == LearningPhase::kDeployment) {
-    if (x.llp.deploy_sigma >= 0.0) s.llp.sigma = x.llp.deploy_sigma;
-    if (x.llp.deploy_fallback) s.llp.review.fallback = true;
-    if (x.llp.deploy_review_probe_every >= 0) s.llp.review.probe_every = x.llp.deploy_review_probe_every;
-  }
+  const bool deployed = phase == LearningPhase::kDeployment;
+  if (deployed) s.llp.sigma = x.llp.deploy_sigma;
+  s.llp.review.fallback = x.llp.review_fallback_in == FallbackPhases::kTrainingAndDeployment ||
+                          (deployed && x.llp.review_fallback_in == FallbackPhases::kDeployment);
   return s;
 }
 

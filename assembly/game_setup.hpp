@@ -29,9 +29,8 @@ struct GameSetup {
 };
 
 // Where the LLP will learn: in pretraining and switch training it explores with llp.sigma; deployed
-// (*-deploy runs, their calibration and the deployed controllers) with llp.deploy_sigma, and with
-// llp.deploy_fallback its span review falls back to the deployed weights, with llp.deploy_review_probe_every
-// it judges a span that goes on by greedy probes (an option).
+// (*-deploy runs, their calibration and the deployed controllers) with llp.deploy_sigma; and
+// llp.review_fallback_in says in which phases its span review falls back to the deployed weights.
 enum class LearningPhase { kTraining, kDeployment };
 
 // Throws ConfigError for values that are valid alone but not together.

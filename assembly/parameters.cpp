@@ -6,7 +6,6 @@ namespace tdswitch::app {
 namespace {
 
 using learning_switch::DecisionRule;
-using learning_switch::SwitchGuard;
 using learning_switch::SwitchInputKind;
 using learning_switch::SwitchRewardKind;
 using learning_switch::TeamCombine;
@@ -54,12 +53,9 @@ void describe_llp(V& v, Parameters& x) {
          "LLP actor rate (paper; territory 0.05)");
   v.real("llp.sigma", p.sigma, {.def = 0.9, .lo = 0, .hi = 100, .territory = 0.5},
          "LLP exploration noise (paper; territory 0.5)");
-  v.real("llp.deploy_sigma", x.llp.deploy_sigma, {.def = 0.6, .lo = -1, .hi = 100, .territory = -1},
+  v.real("llp.deploy_sigma", x.llp.deploy_sigma, {.def = 0.6, .lo = 0, .hi = 100, .territory = 0.5},
          "LLP exploration noise while it learns deployed (*-deploy runs and the deployed controllers); "
-         "pretraining and switch training use llp.sigma; negative: llp.sigma (territory -1)");
-  v.flag("llp.deploy_fallback", x.llp.deploy_fallback, {.def = true},
-         "llp.review_fallback while the LLP learns deployed only (*-deploy runs and the deployed controllers; "
-         "switch training's LLP then learns without it)");
+         "pretraining and switch training use llp.sigma (territory 0.5, llp.sigma's)");
   v.real("llp.gamma", p.learning.gamma, {.def = 0.995, .lo = 0, .hi = 1, .territory = 0.7},
          "LLP discount (paper; territory 0.7)");
   // The span review (controllers/span_review.hpp; ours): undo a learning span that lowered the return.
@@ -71,20 +67,15 @@ void describe_llp(V& v, Parameters& x) {
          "a span is undone when its after-mean return is this far below");
   v.flag("llp.review_during", p.review.during, {.def = true},
          "also undo a span that goes on, when its last learning returns fall below its first");
-  v.flag("llp.review_restart", p.review.restart, {.def = false},
-         "a reviewed span learns from the deployed LLP's weights, not the current ones (undone: back to these)");
-  v.flag("llp.review_fallback", p.review.fallback, {.def = false},
-         "a reviewed span whose first llp.review_after learning returns fall below the median greedy level "
-         "learns on from the deployed LLP's weights (llp.review_restart overrides it)");
-  v.integer("llp.review_probe_every", p.review.probe_every, {.def = 0, .lo = 0, .hi = 1e6},
-            "a span that goes on is judged by greedy probes: every this-many-th episode it would learn, it plays "
-            "its current weights and then its start weights greedily, and goes back to its start when the "
-            "current ones fall llp.review_margin below (replaces llp.review_during's check); 0: no probes");
-  v.integer("llp.review_probe_pairs", p.review.probe_pairs, {.def = 3, .lo = 1, .hi = 1e6},
-            "probe pairs whose mean returns judge a span");
-  v.integer("llp.deploy_review_probe_every", x.llp.deploy_review_probe_every, {.def = -1, .lo = -1, .hi = 1e6},
-            "llp.review_probe_every while the LLP learns deployed (*-deploy runs and the deployed controllers); "
-            "-1: llp.review_probe_every (measured with 5: docs/results/outcome-switch.md, ninth round)");
+  v.choice("llp.review_fallback_in", x.llp.review_fallback_in,
+           ChoiceKey<FallbackPhases>{.def = "deployment",
+                                     .names = {{"none", FallbackPhases::kNone},
+                                               {"deployment", FallbackPhases::kDeployment},
+                                               {"training-and-deployment", FallbackPhases::kTrainingAndDeployment}}},
+           "where a reviewed span whose first llp.review_after learning returns fall below the median greedy "
+           "level learns on from the deployed LLP's weights: nowhere, only where the LLP learns deployed "
+           "(*-deploy runs and the deployed controllers; switch training's LLP learns without it), or also "
+           "in pretraining and switch training");
 }
 
 // The territory (docs/design.md 3).
@@ -152,7 +143,7 @@ void describe_switch_modes(V& v, Parameters& x) {
                                   {"page-hinkley", M::kDetector}, {"adwin", M::kDetector},
                                   {"success-threshold", M::kSuccessThreshold}}},
            "learned: the HLP decides; off: LLP learning never; on: always; threshold: on while the "
-           "filtered TD std exceeds switch.threshold; oracle: on for the first switch.min_on episodes "
+           "filtered TD std exceeds switch.threshold; oracle: on for the first switch.oracle_span episodes "
            "after each scheduled change (a reference that knows the schedule); change detectors, "
            "calibrated on the LLP, each on for switch.detector_span episodes when it fires: "
            "scaled-threshold (filtered TD std > switch.scaled_threshold x calibrated median), cusum, "
@@ -171,10 +162,12 @@ void describe_switch_modes(V& v, Parameters& x) {
   v.real("switch.threshold", x.experiment.switch_.threshold, {.def = 0.12, .lo = 0, .hi = 1e6},
          "threshold baseline: learning on while the filtered TD std exceeds it");
   // Tuned on the LLPs of pretraining seeds 1-5 for its own best success (docs/switch.md).
-  v.integer("switch.success_window", s.params.guard_window, {.def = 10, .lo = 1, .hi = 100000},
+  v.integer("switch.success_window", x.experiment.switch_.success_window, {.def = 10, .lo = 1, .hi = 100000},
             "success-threshold: episodes of the success ratio");
-  v.real("switch.success_margin", s.params.guard_margin, {.def = 0.2, .lo = 0, .hi = 1},
+  v.real("switch.success_margin", x.experiment.switch_.success_margin, {.def = 0.2, .lo = 0, .hi = 1},
          "success-threshold: on while the success ratio is below the calibrated greedy success minus this");
+  v.integer("switch.oracle_span", x.experiment.switch_.oracle_span, {.def = 1, .lo = 1, .hi = 1e9, .territory = 100},
+            "oracle: learning episodes after each scheduled change (territory: 100)");
 }
 
 // Change-detector baselines (docs/design.md 4.7; laws in switch/change_detectors.hpp).
@@ -199,9 +192,6 @@ void describe_switch_detectors(V& v, Parameters& x) {
          "page-hinkley: alarm when either cumulative deviation exceeds lambda (river's default)");
   v.real("switch.adwin_delta", d.adwin_delta, {.def = 0.002, .lo = 0, .hi = 0.5, .lo_open = true},
          "adwin: confidence delta of the cut bound (Bifet & Gavalda 2007)");
-  v.flag("switch.adwin_scaled", d.adwin_scaled, {.def = false},
-         "adwin: watch the TD std in units of its calibrated median instead of the raw std (the cut "
-         "bound's 2/3 term assumes values in [0, 1]; raw TD stds of ~0.03 make ADWIN slow)");
 }
 
 // The HLP: its decision rule, inputs and reward (docs/design.md 4).
@@ -227,34 +217,27 @@ void describe_switch_hlp(V& v, Parameters& x) {
          "exponential TD filter factor lambda; 0 = off (territory: 0.95)");
   v.integer("switch.min_on", p.min_on, {.def = 1, .lo = 1, .hi = 1e9, .territory = 100},
             "learned and threshold switches: once learning is switched on it stays on for at least this "
-            "many episodes (a learning span; 1 = decide every episode; territory: 100); oracle: the span "
-            "after each change");
+            "many episodes (a learning span; 1 = decide every episode; territory: 100)");
   using In = SwitchInputKind;
-  v.choice("switch.input", s.input,
+  v.choice("switch.input", p.input,
            ChoiceKey<In>{.def = "outcome",
-                         .names = {{"level", In::kLevel}, {"change", In::kChange}, {"scaled", In::kScaled},
-                                   {"outcome", In::kOutcome}, {"outcome-span", In::kOutcomeSpan}},
+                         .names = {{"level", In::kLevel}, {"change", In::kChange}, {"outcome", In::kOutcome}},
                          .territory = "change"},
            "what the HLP (and threshold) sees: level: the filtered TD mean and std; change: their z-scores "
-           "(switch.filter-filtered minus a switch.baseline-filtered baseline, over its spread; territory); scaled: "
-           "the filtered TD mean and std in units of the LLP's calibrated spread, per mode (learning on or off); "
+           "(switch.filter-filtered minus a switch.baseline-filtered baseline, over its spread; territory); "
            "outcome: the failure ratio of the last switch.outcome_window episodes and the filtered TD std "
-           "(hallway default; configs/td-switch.yaml restores level); outcome-span: the failure ratio and "
-           "the share of the last 5 x switch.outcome_window episodes played learning");
+           "(hallway default; configs/td-switch.yaml restores level)");
   using R = SwitchRewardKind;
   v.choice("switch.reward", p.reward,
            ChoiceKey<R>{.def = "outcome",
-                        .names = {{"td", R::kTd}, {"scaled", R::kScaled}, {"anomaly", R::kAnomaly},
-                                  {"outcome", R::kOutcome}},
+                        .names = {{"td", R::kTd}, {"outcome", R::kOutcome}},
                         .territory = "td"},
-           "td: reward (18) on the raw TD statistics (scales switch.a, switch.d); scaled: on the standardised "
-           "ones (scales switch.scaled_a, switch.scaled_d; needs switch.calibrate); anomaly: scaled, but a "
-           "learning episode is not charged for its TD std (learning pays while the std is anomalous); outcome: "
-           "1 for a success (minus switch.cost_on when learning), -switch.failure_cost for a failure played "
-           "greedily, -switch.cost_on for one played learning (hallway default)");
+           "td: reward (18) on the raw TD statistics (scales switch.a, switch.d); outcome: 1 for a success "
+           "(minus switch.cost_on when learning), -switch.failure_cost for a failure played greedily, "
+           "-switch.cost_on for one played learning (hallway default)");
 }
 
-// The outcome input and reward, the guard, and the other inputs' ranges.
+// The outcome input and reward, and the change input.
 template <class V>
 void describe_switch_outcome(V& v, Parameters& x) {
   auto& s = x.switch_;
@@ -263,31 +246,6 @@ void describe_switch_outcome(V& v, Parameters& x) {
             "switch.input=outcome: episodes of the failure ratio");
   v.real("switch.failure_cost", p.failure_cost, {.def = 1, .lo = 0, .hi = 1e6},
          "switch.reward=outcome: charge of a failure played with learning off");
-  v.real("switch.learning_failure_cost", p.learning_failure_cost, {.def = 0, .lo = 0, .hi = 1e6},
-         "switch.reward=outcome: charge of a failure played learning, beside switch.cost_on");
-  using G = SwitchGuard;
-  v.choice("switch.guard", p.guard,
-           ChoiceKey<G>{.def = "none",
-                        .names = {{"none", G::kNone}, {"floor", G::kFloor}, {"floor-quiet", G::kFloorQuiet},
-                                  {"floor-hold", G::kFloorHold}, {"floor-veto", G::kFloorVeto}}},
-           "learned switch: none: the HLP decides every episode; floor: learning is on while the "
-           "success-threshold rule (switch.success_window, switch.success_margin) says so, the HLP "
-           "decides elsewhere; floor-quiet: floor, and learning is off while none of the last "
-           "switch.success_window episodes failed; floor-hold: learning starts only by the floor, and once the "
-           "floor lets go the HLP decides whether it goes on (off is then off until the floor fires again); "
-           "floor-veto: learning is off outside the floor, and the HLP decides inside it");
-  v.flag("switch.outcome_excess", p.outcome_excess, {.def = false},
-         "switch.input=outcome: the failure ratio above the LLP's calibrated greedy failure rate (clamped at 0)");
-  v.real("switch.outcome_prior", p.outcome_prior, {.def = 0, .lo = 0, .hi = 5},
-         "switch.input=outcome: the HLP actor starts at u = this x (2 f - 1) over the failure ratio f (0: at zero)");
-  v.real("switch.explore_floor", p.explore_floor, {.def = 0, .lo = 0, .hi = 0.49},
-         "bernoulli rule in switch training: the probability of either decision is at least this");
-  v.real("switch.scaled_a", p.scaled_a, {.def = 3, .lo = 0, .hi = 1e6, .lo_open = true},
-         "switch.reward=scaled: scale of the standardised TD mean");
-  v.real("switch.scaled_d", p.scaled_d, {.def = 3, .lo = 0, .hi = 1e6, .lo_open = true},
-         "switch.reward=scaled: scale of the standardised TD std");
-  v.real("switch.scaled_range", s.scaled_range, {.def = 10, .lo = 0, .hi = 1e6, .lo_open = true},
-         "switch.input=scaled: HLP inputs range over [-r, r] spreads");
   v.real("switch.baseline", p.baseline, {.def = 0.995, .lo = 0, .hi = 0.999999, .lo_open = true},
          "switch.input=change: lambda of the slow baseline filter");
   v.real("switch.change_range", s.change_range, {.def = 1, .lo = 0, .hi = 1e6, .lo_open = true},

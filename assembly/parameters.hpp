@@ -24,14 +24,15 @@
 namespace tdswitch::app {
 
 enum class SwitchScope { kAgent, kTeam };
+// Where the LLP's span review falls back to the deployed weights (llp.review_fallback_in).
+enum class FallbackPhases { kNone, kDeployment, kTrainingAndDeployment };
 
 // The parameter structs as the keys fill them, and beside each the values that are no field of
 // one (a horizon in seconds becomes max_steps, masses become the nominal environment, ...).
 struct Parameters {
   // seed, env.change_every, pretrain.*, switch_train.*, auto.*, and of switch.*: mode, the
-  // uncalibrated ranges, threshold and calibration. experiment_settings() sets the rest from other
-  // keys: episodes (the experiment's), scaled, success_* (the guard's, in switch_.params) and
-  // territory_steer_max.
+  // uncalibrated ranges, threshold, success_*, oracle_span and calibration. experiment_settings()
+  // sets the rest from other keys: episodes (the experiment's) and territory_steer_max.
   ExperimentSettings experiment;
   struct {
     int pretrain = 0, switch_train = 0, deploy = 0;
@@ -45,8 +46,7 @@ struct Parameters {
   struct {
     controllers::LlpParams params;  // all but the action range (the game's)
     double deploy_sigma = 0;
-    bool deploy_fallback = false;
-    int deploy_review_probe_every = 0;
+    FallbackPhases review_fallback_in = FallbackPhases::kDeployment;  // fills params.review.fallback per phase
   } llp;
   struct {
     plant::TerritoryParams game;  // all but max_steps and nominal_speed
@@ -61,15 +61,14 @@ struct Parameters {
     std::uint64_t seed = 0;
   } env;
   struct {
-    // All but the weight clip, span_window and the HLP's input kind (see `input`), which
-    // switch_params_from() derives, and what an HLP file or the calibration brings.
+    // All but the weight clip, which switch_params_from() derives, and what an HLP file or the
+    // calibration brings.
     learning_switch::SwitchParams params;
     learning_switch::DetectorParams detectors;  // all but filter (switch.filter, in params)
     SwitchScope scope = SwitchScope::kAgent;
     learning_switch::TeamCombine team_combine = learning_switch::TeamCombine::kMean;
-    learning_switch::SwitchInputKind input = learning_switch::SwitchInputKind::kLevel;
     int mfs = 0;
-    double scaled_range = 0, change_range = 0, weight_clip = 0;
+    double change_range = 0, weight_clip = 0;
     int calibration_episodes = 0;
   } switch_;
   struct {

@@ -48,6 +48,7 @@ struct ExperimentSettings {
     double mu_range = 0, sigma_max = 0, threshold = 0;  // uncalibrated input ranges; the threshold's level
     int success_window = 0;  // success-threshold: its window, and its level below the greedy success
     double success_margin = 0;
+    int oracle_span = 0;  // oracle: learning episodes after each scheduled change
     CalibrationSettings calibration;
   } switch_;
   double territory_steer_max = 0;  // the scripted opponents' steering limit

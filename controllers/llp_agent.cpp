@@ -44,19 +44,9 @@ LlpAgent::Weights LlpAgent::get(facl::StateReader& in) const {
 
 void LlpAgent::start_episode(bool learning) {
   if (review_.keeps_first() && anchor_.actor.size() == 0) anchor_ = weights();
-  bool probe = false;
   switch (review_.start(learning)) {
-    case SpanReview::Verdict::kProbeCurrent:
-      probe = true;
-      break;
-    case SpanReview::Verdict::kProbeStart:  // played with the span's start weights; ours come back after it
-      probe = true;
-      after_probe_ = weights();
-      use(span_start_);
-      break;
     case SpanReview::Verdict::kSnapshot:
       span_start_ = weights();
-      if (review_.restarts()) use(anchor_);
       break;
     case SpanReview::Verdict::kUndo:
       use(span_start_);
@@ -68,7 +58,7 @@ void LlpAgent::start_episode(bool learning) {
     case SpanReview::Verdict::kKeep:
       break;
   }
-  learning_ = learning && !probe;
+  learning_ = learning;
   return_ = 0.0;
   td_.clear();
 }
@@ -86,7 +76,6 @@ double LlpAgent::observe(std::span<const double> observation, double reward, msg
     return_ += reward;
     if (msg::episode_over(status)) {
       review_.finish(learning_, return_);
-      if (after_probe_.actor.size() != 0) use(std::exchange(after_probe_, Weights{}));
       return 0.0;
     }
   }
@@ -100,7 +89,6 @@ double LlpAgent::observe(std::span<const double> observation, double reward, msg
 
 void LlpAgent::reset_weights(const Eigen::VectorXd& actor, const Eigen::VectorXd& critic) {
   use({actor, critic});
-  after_probe_ = Weights{};
   review_.forget();
   if (review_.keeps_first()) anchor_ = weights();
 }

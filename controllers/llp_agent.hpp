@@ -80,8 +80,7 @@ class LlpAgent final {
   Weights get(facl::StateReader& in) const;
   SpanReview review_;
   Weights span_start_;  // the weights when the span under review began
-  Weights anchor_;  // review.restart / fallback: those of the first episode (or of the last reset)
-  Weights after_probe_;  // during a probe of the span's start weights: the current ones, back at its end
+  Weights anchor_;  // review.fallback: those of the first episode (or of the last reset)
 };
 
 }  // namespace tdswitch::controllers

@@ -11,8 +11,6 @@ SpanReview::SpanReview(const SpanReviewParams& params) : params_(params) {
   if (params.before < 1) throw std::invalid_argument("LLP span review: 'before' must be >= 1 episode");
   if (params.after < 0) throw std::invalid_argument("LLP span review: 'after' must be >= 0 episodes");
   if (!(params.margin >= 0.0)) throw std::invalid_argument("LLP span review: the margin must be >= 0");
-  if (params.probe_every < 0) throw std::invalid_argument("LLP span review: 'probe_every' must be >= 0 episodes");
-  if (params.probe_pairs < 1) throw std::invalid_argument("LLP span review: 'probe_pairs' must be >= 1");
 }
 
 double SpanReview::mean(const std::deque<double>& v) {
@@ -28,29 +26,18 @@ double SpanReview::median(const std::deque<double>& v) {
 }
 
 bool SpanReview::first_episodes_fail() {
-  if (!(params_.restart || params_.fallback) || first_checked_ || first_count_ != params_.after) return false;
+  if (!params_.fallback || first_checked_ || first_count_ != params_.after) return false;
   first_checked_ = true;  // the span's own first learning episodes, judged once, against the level
   return first_sum_ / first_count_ < median(at_start_) - params_.margin;
-}
-
-bool SpanReview::probes_fail() const {
-  const auto pairs = static_cast<std::size_t>(params_.probe_pairs);
-  return probe_current_.size() == pairs && probe_start_.size() == pairs &&
-         mean(probe_current_) < mean(probe_start_) - params_.margin;
 }
 
 void SpanReview::clear_span_measures() {
   first_sum_ = 0.0;
   first_count_ = 0;
   last_learning_.clear();
-  probe_ = Probe::kNone;
-  since_probe_ = 1;  // where the span (re)starts, its first episode learns
-  probe_current_.clear();
-  probe_start_.clear();
 }
 
 bool SpanReview::last_episodes_fail() {
-  if (params_.probe_every > 0) return probes_fail();  // the probes judge a span that goes on
   return params_.during && static_cast<int>(last_learning_.size()) == params_.after &&
          mean(last_learning_) < first_sum_ / first_count_ - params_.margin;
 }
@@ -61,22 +48,13 @@ SpanReview::Verdict SpanReview::start(bool learning) {
     if (pending_) {  // learning again before the verdict: one longer span
       after_sum_ = 0.0;
       after_count_ = 0;
-      if (probe_ == Probe::kCurrentDone) {  // the pair's second half
-        probe_ = Probe::kStart;
-        return Verdict::kProbeStart;
-      }
       // (the last learning episodes are kept only after the first `after`: never both at once)
       const bool first_fail = first_episodes_fail();
-      if (!first_fail && !last_episodes_fail()) {
-        if (params_.probe_every == 0 || ++since_probe_ < params_.probe_every) return Verdict::kNone;
-        since_probe_ = 0;
-        probe_ = Probe::kCurrent;
-        return Verdict::kProbeCurrent;
-      }
+      if (!first_fail && !last_episodes_fail()) return Verdict::kNone;
       clear_span_measures();  // back to the span's start (or the first weights); the span goes on from there
       recent_ = at_start_;
       ++undone_;
-      return first_fail && params_.fallback && !params_.restart ? Verdict::kToFirst : Verdict::kUndo;
+      return first_fail ? Verdict::kToFirst : Verdict::kUndo;  // only `fallback` judges the first episodes
     }
     if (static_cast<int>(recent_.size()) < params_.before) return Verdict::kNone;
     pending_ = true;
@@ -87,7 +65,6 @@ SpanReview::Verdict SpanReview::start(bool learning) {
     after_count_ = 0;
     return Verdict::kSnapshot;
   }
-  probe_ = Probe::kNone;  // a pair cut short by a greedy episode is dropped
   if (!pending_ || after_count_ < params_.after) return Verdict::kNone;
   pending_ = false;
   if (after_sum_ / after_count_ < mean(at_start_) - params_.margin) {
@@ -101,15 +78,8 @@ SpanReview::Verdict SpanReview::start(bool learning) {
 
 void SpanReview::finish(bool learned, double episode_return) {
   if (!enabled()) return;
-  if (probe_ == Probe::kCurrent || probe_ == Probe::kStart) {  // a probe: neither learning nor the level
-    auto& returns = probe_ == Probe::kCurrent ? probe_current_ : probe_start_;
-    returns.push_back(episode_return);
-    if (static_cast<int>(returns.size()) > params_.probe_pairs) returns.pop_front();
-    probe_ = probe_ == Probe::kCurrent ? Probe::kCurrentDone : Probe::kNone;
-    return;
-  }
   if (learned) {
-    if (!pending_ || !(params_.during || params_.restart || params_.fallback)) return;
+    if (!pending_ || !(params_.during || params_.fallback)) return;
     if (first_count_ < params_.after) {
       first_sum_ += episode_return;
       ++first_count_;
@@ -149,10 +119,6 @@ void SpanReview::save_state(facl::StateWriter& out) const {
   out.put<std::int32_t>(after_count_);
   out.put(kept_);
   out.put(undone_);
-  out.put<std::uint8_t>(static_cast<std::uint8_t>(probe_));
-  out.put<std::int32_t>(since_probe_);
-  out.put_doubles(std::vector<double>(probe_current_.begin(), probe_current_.end()));
-  out.put_doubles(std::vector<double>(probe_start_.begin(), probe_start_.end()));
 }
 
 void SpanReview::load_state(facl::StateReader& in) {
@@ -176,17 +142,6 @@ void SpanReview::load_state(facl::StateReader& in) {
   if (after_count_ < 0 || kept_ < 0 || undone_ < 0) in.fail("span review: a negative count");
   if (pending_ && static_cast<int>(at_start_.size()) != params_.before)
     in.fail("span review: a pending span without its level");
-  const auto probe = in.get<std::uint8_t>();
-  if (probe > static_cast<std::uint8_t>(Probe::kStart)) in.fail("span review: a bad probe phase");
-  probe_ = static_cast<Probe>(probe);
-  if (probe_ == Probe::kCurrent || probe_ == Probe::kStart)
-    in.fail("span review: a checkpoint in the middle of a probe");  // written between episodes only
-  since_probe_ = in.get<std::int32_t>();
-  if (since_probe_ < 0 || since_probe_ > std::max(1, params_.probe_every)) in.fail("span review: a bad count of learning episodes since a probe");
-  probe_current_ = ring("probe", params_.probe_pairs);
-  probe_start_ = ring("probe", params_.probe_pairs);
-  if (!pending_ && (probe_ != Probe::kNone || !probe_current_.empty() || !probe_start_.empty()))
-    in.fail("span review: probes without a pending span");
 }
 
 }  // namespace tdswitch::controllers

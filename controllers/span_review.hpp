@@ -12,30 +12,19 @@
 //
 // A learning episode's return says as much about its exploration noise as about the weights, so it
 // is never held to the greedy level (tried: spans that were adapting were undone over and over,
-// docs/results/outcome-switch.md, fourth round). With `during`, a span that goes on is compared with
+// docs/results/notes/outcome-switch-rounds.md, fourth round). With `during`, a span that goes on is compared with
 // itself instead: the mean return of its last `after` learning episodes against that of its first
 // `after`, both exploring. Fallen by more than `margin`, the weights of the span's start come back
 // and learning goes on from them (a span that never ends can otherwise never be judged).
 //
-// With `restart`, a span does not go on from the current weights but from the agent's first ones
-// (the deployed LLP): weights that drifted through many small spans are not carried into the next.
-// Where the first weights fail, the span's first `after` learning episodes show it: if their mean
-// falls more than `margin` below the level (here the median of the `before` greedy returns, which
-// a failure or two that started the span does not drag down), the span goes back to the weights it
-// began with and learns on from those, as without `restart` (judged once per span).
+// With `fallback`, a span goes on from the current weights (adaptation carries over), but if the
+// mean of its first `after` learning episodes falls more than `margin` below the level (here the
+// median of the `before` greedy returns, which a failure or two that started the span does not drag
+// down), it goes back to the agent's first weights (the deployed LLP) and learns on from those
+// (judged once per span). Deployed runs turn it on (llp.review_fallback_in, assembly/parameters.cpp).
 //
-// With `fallback` (an option), a span goes on from the current weights (adaptation carries
-// over), and the same check of its first `after` learning episodes sends it to the first weights
-// instead. `restart` overrides it.
-//
-// With `probe_every` (> 0), a span that goes on is judged by greedy probes instead of its learning
-// returns: after every `probe_every` - 1 episodes it learned (counted from its start, or from its
-// return to its start), the next is played greedily with the current weights and the one after it
-// greedily with the span's start weights, both in the environment of the moment, neither learning. Once `probe_pairs` pairs are in, a mean return of
-// the current weights more than `margin` below that of the start weights undoes the span (it goes on
-// from its start). Learning returns held to each other mostly measure exploration, and in an
-// environment where exploring fails they undo spans that were adapting; the probes compare weights
-// with weights.
+// (A `restart` from the first weights and greedy probes that judged a span that goes on were tried
+// and removed: docs/results/removed-variants.md.)
 //
 // Pure bookkeeping on returns: the agent owns the weights and acts on the verdicts.
 #include <cstdint>
@@ -50,29 +39,22 @@ struct SpanReviewParams {
   int after = 0;        // greedy episodes after it that judge it; 0: no review
   double margin = 1.5;  // return units the after-mean may fall below the before-mean
   bool during = false;  // also judge a span that goes on: its last learning episodes against its first
-  bool restart = false;  // spans learn from the agent's first weights; their first learning episodes must hold the level
   bool fallback = false;  // spans learn from the current weights; if their first learning episodes fall below the level, from the first weights
-  int probe_every = 0;  // during a span, a pair of greedy probes after every probe_every - 1 learning episodes; 0: none
-  int probe_pairs = 3;  // pairs that judge the span
 };
 
 class SpanReview final {
  public:
-  enum class Verdict { kNone, kSnapshot, kKeep, kUndo, kToFirst, kProbeCurrent, kProbeStart };
+  enum class Verdict { kNone, kSnapshot, kKeep, kUndo, kToFirst };
 
   explicit SpanReview(const SpanReviewParams& params);
 
   bool enabled() const { return params_.after > 0; }
-  bool restarts() const { return enabled() && params_.restart; }  // spans learn from the first weights
-  bool keeps_first() const { return enabled() && (params_.restart || params_.fallback); }  // the agent keeps them
+  bool keeps_first() const { return enabled() && params_.fallback; }  // the agent keeps its first weights
   // At the start of every episode, whether the agent learns in it. kSnapshot: a reviewed span
   // begins, save the weights; kUndo: the last span failed its review, restore them; kToFirst
   // (`fallback`): the span's first learning episodes fell below the level, go on from the first weights.
-  // kProbeCurrent / kProbeStart (`probe_every`): play this episode greedily, without learning, with
-  // the current weights / with the span's start weights (and come back to the current ones after it).
   Verdict start(bool learning);
-  // At the end of every episode: whether the agent learned in it, and its return (a probe is told
-  // apart by the review itself).
+  // At the end of every episode: whether the agent learned in it, and its return.
   void finish(bool learned, double episode_return);
   // New weights from outside (a reset): the level and any pending span no longer apply.
   void forget();
@@ -87,9 +69,8 @@ class SpanReview final {
  private:
   static double mean(const std::deque<double>& v);
   static double median(const std::deque<double>& v);
-  bool first_episodes_fail();  // `restart`/`fallback`: the span's first learning episodes, judged once
+  bool first_episodes_fail();  // `fallback`: the span's first learning episodes, judged once
   bool last_episodes_fail();   // `during`: its last learning episodes against its first
-  bool probes_fail() const;    // `probe_every`: the current weights' probes against the start weights'
   void clear_span_measures();  // the measures of the pending span, at its start and when it goes back to it
 
   SpanReviewParams params_;
@@ -98,12 +79,8 @@ class SpanReview final {
   double first_sum_ = 0.0;  // `during`: the sum of the pending span's first `after` learning returns ...
   int first_count_ = 0;
   std::deque<double> last_learning_;  // ... and its last `after` after those
-  enum class Probe : std::uint8_t { kNone, kCurrent, kCurrentDone, kStart };
-  Probe probe_ = Probe::kNone;     // where the pending span is in a pair of probes
-  int since_probe_ = 0;            // learning episodes of the pending span since its start, return or last pair
-  std::deque<double> probe_current_, probe_start_;  // the last `probe_pairs` probe returns of each
   bool pending_ = false;         // a span began and has no verdict yet
-  bool first_checked_ = false;  // `restart`/`fallback`: the pending span's first learning episodes were judged
+  bool first_checked_ = false;  // `fallback`: the pending span's first learning episodes were judged
   double after_sum_ = 0.0;
   int after_count_ = 0;
   std::int64_t kept_ = 0;

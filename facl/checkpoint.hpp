@@ -21,7 +21,7 @@
 
 namespace tdswitch::facl {
 
-inline constexpr std::uint32_t kCheckpointVersion = 4;  // 2: the LLP span review; 3: its restart; 4: its probes
+inline constexpr std::uint32_t kCheckpointVersion = 5;  // 2: the LLP span review; 3: its restart; 4: its probes; 5: both removed
 
 class CheckpointError : public std::runtime_error {
  public:

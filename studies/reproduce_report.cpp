@@ -211,7 +211,7 @@ std::string territory_fig7_section(const ReproducePlan& plan, json& report) {
   const auto period = read_parameters(plan.territory.config).experiment.switch_train.change_every;
   const std::string input = plan.territory.config.choice("switch.input");
   const std::string reward = plan.territory.config.choice("switch.reward");
-  const bool sees_outcome = input == "outcome" || input == "outcome-span" || reward == "outcome";
+  const bool sees_outcome = input == "outcome" || reward == "outcome";
   std::string md = fig7_intro(period, input, reward, sees_outcome);
   json rows = json::array();
   Fig7Tally tally;

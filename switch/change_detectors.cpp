@@ -146,7 +146,6 @@ std::unique_ptr<SwitchPolicy> make_detector_switch(std::string_view mode, const 
     else d = std::make_unique<PageHinkleyDetector>(p.ph_delta, p.ph_lambda);
   } else if (mode == "adwin") {
     d = std::make_unique<AdwinDetector>(p.adwin_delta);
-    if (p.adwin_scaled) scale = c.std_median;
   } else {
     throw std::invalid_argument("not a detector mode: " + std::string(mode));
   }

@@ -23,8 +23,7 @@
 //                            Statistic: the larger of the two. Its reference is the running mean, so
 //                            it reacts to a change of level, not to a level: a stream that stays high
 //                            after a reset raises no alarm again (unlike CUSUM and the threshold).
-//   AdwinDetector            x = sigma_e (raw: ADWIN needs no scale; or, with adwin_scaled,
-//                            sigma_e / std_median). ADWIN (Bifet & Gavalda 2007,
+//   AdwinDetector            x = sigma_e (raw: ADWIN needs no scale). ADWIN (Bifet & Gavalda 2007,
 //                            "Learning from time-changing data with adaptive windowing"), the
 //                            variance-based (Bernstein) cut bound as in MOA's and river's ADWIN:
 //                            window W of the last n values; for every split W = W0 . W1 (W0 older,
@@ -211,7 +210,6 @@ struct DetectorParams {
   double cusum_k = 2.0, cusum_h = 50.0;  // the config defaults (assembly/config.cpp says why)
   double ph_delta = 0.5, ph_lambda = 50.0;
   double adwin_delta = 0.002;
-  bool adwin_scaled = false;  // ADWIN on sigma_e / std_median instead of the raw sigma_e
 };
 
 // The DetectorSwitch of a detector mode ("scaled-threshold", "cusum", "page-hinkley", "adwin");

@@ -2,23 +2,32 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <stdexcept>
 
 namespace tdswitch::learning_switch {
+
+const char* input_kind_name(int stored) {
+  switch (stored) {
+    case 0: return "level";
+    case 1: return "change";
+    case 2: return "scaled";
+    case 3: return "outcome";
+    case 4: return "outcome-span";
+    default: return "unknown";
+  }
+}
+
+bool input_kind_runs(int stored) {
+  for (const SwitchInputKind k : {SwitchInputKind::kLevel, SwitchInputKind::kChange, SwitchInputKind::kOutcome})
+    if (stored == static_cast<int>(k)) return true;
+  return false;
+}
 
 double switch_reward(const EpisodeSummary& episode, bool learning_was_on, const SwitchParams& p) {
   const facl::TdSummary& td = episode.td;
   if (p.reward == SwitchRewardKind::kOutcome) {
     if (episode.success) return 1.0 - (learning_was_on ? p.cost_on : 0.0);
-    return learning_was_on ? -p.learning_failure_cost - p.cost_on : -p.failure_cost;
-  }
-  if (p.reward != SwitchRewardKind::kTd) {
-    const facl::TdSummary z = (learning_was_on ? p.scale_on : p.scale_off).standardise(td);
-    const double m = z.mean / p.scaled_a;
-    const double s = std::max(0.0, z.std) / p.scaled_d;  // a std below its usual level is no penalty
-    const double std_term = p.reward == SwitchRewardKind::kAnomaly && learning_was_on ? 1.0 : std::exp(-s * s);
-    return std::exp(-m * m) + std_term - (learning_was_on ? p.cost_on : 0.0);
+    return learning_was_on ? -p.cost_on : -p.failure_cost;
   }
   const double m = td.mean / p.a;
   const double s = td.std / p.d;
@@ -67,9 +76,7 @@ LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params,
       rng_(rng),
       training_(training),
       detector_(params.filter, params.baseline),
-      outcomes_(params.outcome_window),
-      guarded_(params.guard_window),
-      learned_(params.span_window) {
+      outcomes_(params.outcome_window) {
   if (policy_.rules().input_count() != 2)
     throw std::invalid_argument("learning switch: the rule base must have 2 inputs (TD mean, TD std)");
   if (!(params.a > 0.0) || !(params.d > 0.0))
@@ -80,21 +87,7 @@ LearningSwitch::LearningSwitch(facl::RuleBase rules, const SwitchParams& params,
   for (const TdCalibration* t : {&params.scale_off, &params.scale_on})
     if (!(t->mean_spread > 0.0) || !(t->std_spread > 0.0))
       throw std::invalid_argument("learning switch: calibrated TD spreads must be > 0");
-  if (!(params.explore_floor >= 0.0 && params.explore_floor < 0.5))
-    throw std::invalid_argument("learning switch: explore_floor must be in [0, 0.5)");
-  if (!(params.scaled_a > 0.0) || !(params.scaled_d > 0.0))
-    throw std::invalid_argument("learning switch: scaled reward scales must be > 0");
   if (!(params.failure_cost >= 0.0)) throw std::invalid_argument("learning switch: failure_cost must be >= 0");
-  if (!(params.learning_failure_cost >= 0.0))
-    throw std::invalid_argument("learning switch: learning_failure_cost must be >= 0");
-  if (sees_outcome(params.input) && params.outcome_prior != 0.0) {
-    // Rule l's failure-ratio MF is l mod K0 (the first input varies fastest).
-    const facl::FuzzyPartition& failure = policy_.rules().inputs()[0];
-    auto& w = policy_.actor();
-    for (Eigen::Index l = 0; l < w.size(); ++l)
-      w[l] = params.outcome_prior * (2.0 * failure.centre(static_cast<int>(l % failure.count())) - 1.0);
-  }
-  if (params.guard_window < 1) throw std::invalid_argument("learning switch: the guard's window must be >= 1");
   if (!(params.baseline > 0.0 && params.baseline < 1.0))
     throw std::invalid_argument("learning switch: baseline must be in (0, 1)");
 }
@@ -105,9 +98,6 @@ Decision LearningSwitch::first_decision() {
   held_ = 0;
   detector_.reset();
   outcomes_.clear();
-  guarded_.clear();
-  learned_.clear();
-  engaged_ = false;
   policy_.rules().fire(state_, firing_);
   return decide();
 }
@@ -117,23 +107,14 @@ SwitchStep LearningSwitch::after_episode(const EpisodeSummary& episode, bool per
   const double reward = switch_reward(episode, learning_on_, params_);
   const double lambda = filter_started_ ? params_.filter : 0.0;
   filter_started_ = true;
-  if (params_.guard != SwitchGuard::kNone) guarded_.add(episode.success);
   std::array<double, 2> next_state;
   if (params_.input == SwitchInputKind::kChange) {
     next_state = detector_.update(td);
-  } else if (sees_outcome(params_.input)) {
+  } else if (params_.input == SwitchInputKind::kOutcome) {
     outcomes_.add(episode.success);
-    const double f = outcomes_.failure_ratio();
-    double second = lambda * state_[1] + (1.0 - lambda) * td.std;
-    if (params_.input == SwitchInputKind::kOutcomeSpan) {
-      learned_.add(!learning_on_);
-      second = learned_.failure_ratio();
-    }
-    next_state = {params_.outcome_excess ? std::max(0.0, f - params_.normal_failure) : f, second};
+    next_state = {outcomes_.failure_ratio(), lambda * state_[1] + (1.0 - lambda) * td.std};
   } else {
-    const facl::TdSummary x =
-        params_.input == SwitchInputKind::kScaled ? (learning_on_ ? params_.scale_on : params_.scale_off).standardise(td) : td;
-    next_state = {lambda * state_[0] + (1.0 - lambda) * x.mean, lambda * state_[1] + (1.0 - lambda) * x.std};
+    next_state = {lambda * state_[0] + (1.0 - lambda) * td.mean, lambda * state_[1] + (1.0 - lambda) * td.std};
   }
   facl::Firing next;
   policy_.rules().fire(next_state, next);
@@ -161,12 +142,7 @@ void LearningSwitch::save_state(facl::StateWriter& out) const {
   out.put(direction_);
   out.put(held_);
   detector_.save_state(out);
-  if (sees_outcome(params_.input)) outcomes_.save_state(out);
-  if (params_.input == SwitchInputKind::kOutcomeSpan) learned_.save_state(out);
-  if (params_.guard != SwitchGuard::kNone) {
-    guarded_.save_state(out);
-    out.put(engaged_);
-  }
+  if (params_.input == SwitchInputKind::kOutcome) outcomes_.save_state(out);
 }
 
 void LearningSwitch::load_state(facl::StateReader& in) {
@@ -188,38 +164,8 @@ void LearningSwitch::load_state(facl::StateReader& in) {
   direction_ = in.get<double>();
   held_ = in.get<int>();
   detector_.load_state(in);
-  if (sees_outcome(params_.input)) outcomes_.load_state(in);
-  if (params_.input == SwitchInputKind::kOutcomeSpan) learned_.load_state(in);
-  if (params_.guard != SwitchGuard::kNone) {
-    guarded_.load_state(in);
-    engaged_ = in.get<bool>();
-  }
+  if (params_.input == SwitchInputKind::kOutcome) outcomes_.load_state(in);
   policy_.rules().fire(state_, firing_);  // firing_ is always that of state_
-}
-
-std::optional<bool> LearningSwitch::guard_decision() {
-  if (params_.guard == SwitchGuard::kNone) return std::nullopt;
-  const double success = guarded_.success_ratio();  // 1 before the first episode
-  const bool floor = success < 1.0 - params_.normal_failure - params_.guard_margin;
-  if (floor) engaged_ = true;
-  switch (params_.guard) {
-    case SwitchGuard::kNone: break;
-    case SwitchGuard::kFloor:
-      if (floor) return true;
-      break;
-    case SwitchGuard::kFloorQuiet:
-      if (floor) return true;
-      if (success == 1.0) return false;
-      break;
-    case SwitchGuard::kFloorHold:
-      if (floor) return true;
-      if (!engaged_) return false;
-      break;
-    case SwitchGuard::kFloorVeto:
-      if (!floor) return false;
-      break;
-  }
-  return std::nullopt;
 }
 
 Decision LearningSwitch::decide() {
@@ -230,12 +176,6 @@ Decision LearningSwitch::decide() {
     direction_ = 0.0;
     return {true, u};
   }
-  if (const std::optional<bool> forced = guard_decision()) {
-    learning_on_ = *forced;
-    direction_ = 0.0;
-    if (learning_on_) held_ = params_.min_on - 1;
-    return {learning_on_, u};
-  }
   if (!training_) {
     learning_on_ = u > 0.0;
     direction_ = 0.0;
@@ -244,12 +184,11 @@ Decision LearningSwitch::decide() {
     learning_on_ = explored > 0.0;
     direction_ = explored - u;
   } else {
-    const double p_on = std::clamp(1.0 / (1.0 + std::exp(-u)), params_.explore_floor, 1.0 - params_.explore_floor);
+    const double p_on = 1.0 / (1.0 + std::exp(-u));
     learning_on_ = uniform_(rng_) < p_on;
     direction_ = (learning_on_ ? 1.0 : 0.0) - p_on;
   }
   if (learning_on_) held_ = params_.min_on - 1;
-  else engaged_ = false;
   return {learning_on_, u};
 }
 

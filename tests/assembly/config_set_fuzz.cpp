@@ -4,7 +4,7 @@
 // Input: lines. Each line is given to Config::set_assignment as `--set` gives it, and as a value
 // (the whole line) to one key of each kind: an integer with a wide range (seed), one with a narrow
 // range (hallway.mfs), a real with an open lower end (hallway.dt), one with a closed range
-// (hallway.w), a flag (switch.adwin_scaled) and a choice (switch.mode).
+// (hallway.w), a flag (switch.calibrate) and a choice (switch.mode).
 // Invariants: only ConfigError escapes, with a bounded one-line message; an accepted value is one
 // the key allows, a refused one leaves the configuration as it was; at the end every key holds an
 // allowed value, and the configuration reads back from its own to_yaml.
@@ -38,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace tdswitch::app;
   static const std::vector<KeySpec> kKeys = [] {
     std::vector<KeySpec> keys;
-    for (const char* name : {"seed", "hallway.mfs", "hallway.dt", "hallway.w", "switch.adwin_scaled", "switch.mode"})
+    for (const char* name : {"seed", "hallway.mfs", "hallway.dt", "hallway.w", "switch.calibrate", "switch.mode"})
       for (const auto& s : config_schema())
         if (s.name == name) keys.push_back(s);
     return keys;

@@ -61,6 +61,43 @@ TEST(Config, SetValidatesTypeAndRange) {
   EXPECT_DOUBLE_EQ(c.real("llp.gamma"), 0.995);  // a refused value changes nothing
 }
 
+// Removed keys and values (CHANGES.md) are refused by name, with what replaces them, from --set
+// and from a file alike; no removed key is still described.
+TEST(Config, RemovedKeysAndValuesAreRefusedByNameWithWhatReplacesThem) {
+  Config c;
+  const std::string key = error_of([&] { c.set_assignment("llp.deploy_fallback=false"); });
+  EXPECT_NE(key.find("config (--set): key 'llp.deploy_fallback' was removed"), std::string::npos) << key;
+  EXPECT_NE(key.find("use llp.review_fallback_in"), std::string::npos) << key;
+  const std::string file = error_of([&] { c.load_yaml_text("switch:\n  explore_floor: 0.1\n", "old.yaml"); });
+  EXPECT_NE(file.find("config (old.yaml): key 'switch.explore_floor' was removed"), std::string::npos) << file;
+  EXPECT_NE(file.find("nothing replaces it"), std::string::npos) << file;
+  const std::string value = error_of([&] { c.set("switch.input", "outcome-span"); });
+  EXPECT_NE(value.find("value 'outcome-span' of key 'switch.input' was removed"), std::string::npos) << value;
+  EXPECT_NE(value.find("use switch.input=outcome"), std::string::npos) << value;
+  const std::string reward = error_of([&] { c.load_yaml_text("switch:\n  reward: anomaly\n", "old.yaml"); });
+  EXPECT_NE(reward.find("value 'anomaly' of key 'switch.reward' was removed"), std::string::npos) << reward;
+  const std::string sigma = error_of([&] { c.set("llp.deploy_sigma", "-1"); });
+  EXPECT_NE(sigma.find("value '-1' of key 'llp.deploy_sigma'"), std::string::npos) << sigma;
+  EXPECT_NE(sigma.find("was removed"), std::string::npos) << sigma;
+  // Each one, and a value still allowed is not caught by the table.
+  for (const char* k : {"switch.scaled_a", "switch.scaled_d", "switch.scaled_range", "switch.explore_floor",
+                        "switch.learning_failure_cost", "switch.outcome_prior", "switch.outcome_excess",
+                        "switch.adwin_scaled", "switch.guard", "llp.review_restart", "llp.review_probe_every",
+                        "llp.deploy_review_probe_every", "llp.review_probe_pairs", "llp.review_fallback",
+                        "llp.deploy_fallback"}) {
+    const std::string m = error_of([&] { c.set(k, "1"); });
+    EXPECT_NE(m.find(std::string("key '") + k + "' was removed"), std::string::npos) << m;
+    for (const auto& s : config_schema()) EXPECT_NE(s.name, k);
+  }
+  for (const auto& [k, v] : {std::pair{"switch.input", "scaled"}, std::pair{"switch.reward", "scaled"}}) {
+    const std::string m = error_of([&] { c.set(k, v); });
+    EXPECT_NE(m.find(std::string("value '") + v + "' of key '" + k + "' was removed"), std::string::npos) << m;
+  }
+  EXPECT_NE(error_of([&] { c.set("llp.deploy_sigma", "101"); }).find("is not allowed"), std::string::npos);
+  EXPECT_EQ(c.choice("switch.input"), "outcome");  // nothing refused changed anything
+  EXPECT_DOUBLE_EQ(c.real("llp.deploy_sigma"), 0.6);
+}
+
 // Each message is one bounded line (docs/fuzzing.md; the config fuzz targets check it on every
 // refusal): long values and keys are cut, control characters escaped.
 TEST(Config, MessagesQuoteLongOrMultiLineTextOnOneShortLine) {

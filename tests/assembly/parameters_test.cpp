@@ -16,7 +16,6 @@ namespace tdswitch::app {
 namespace {
 
 using learning_switch::DecisionRule;
-using learning_switch::SwitchGuard;
 using learning_switch::SwitchInputKind;
 using learning_switch::SwitchRewardKind;
 using learning_switch::TeamCombine;
@@ -93,15 +92,13 @@ TEST(Parameters, ReadFillsEachFieldFromItsOwnKey) {
       {"env.friction_min", p.env.friction_min}, {"env.friction_max", p.env.friction_max},
       {"env.speed_min", p.env.speed_min}, {"env.speed_max", p.env.speed_max},
       {"env.l_min", p.env.l_min}, {"env.l_max", p.env.l_max},
-      {"switch.threshold", e.switch_.threshold}, {"switch.success_margin", sw.guard_margin},
+      {"switch.threshold", e.switch_.threshold}, {"switch.success_margin", e.switch_.success_margin},
       {"switch.scaled_threshold", det.scaled_threshold}, {"switch.cusum_k", det.cusum_k},
       {"switch.cusum_h", det.cusum_h}, {"switch.ph_delta", det.ph_delta}, {"switch.ph_lambda", det.ph_lambda},
       {"switch.adwin_delta", det.adwin_delta}, {"switch.mu_range", e.switch_.mu_range},
       {"switch.sigma_max", e.switch_.sigma_max}, {"switch.a", sw.a}, {"switch.d", sw.d},
       {"switch.cost_on", sw.cost_on}, {"switch.filter", sw.filter}, {"switch.failure_cost", sw.failure_cost},
-      {"switch.learning_failure_cost", sw.learning_failure_cost}, {"switch.outcome_prior", sw.outcome_prior},
-      {"switch.explore_floor", sw.explore_floor}, {"switch.scaled_a", sw.scaled_a}, {"switch.scaled_d", sw.scaled_d},
-      {"switch.scaled_range", p.switch_.scaled_range}, {"switch.baseline", sw.baseline},
+      {"switch.baseline", sw.baseline},
       {"switch.change_range", p.switch_.change_range}, {"switch.gamma", sw.learning.gamma},
       {"switch.alpha", sw.learning.alpha}, {"switch.beta", sw.learning.beta}, {"switch.sigma", sw.sigma},
       {"switch.weight_clip", p.switch_.weight_clip},
@@ -115,11 +112,11 @@ TEST(Parameters, ReadFillsEachFieldFromItsOwnKey) {
   const std::vector<std::pair<std::string, std::int64_t>> integers = {
       {"seed", static_cast<std::int64_t>(e.seed)}, {"hallway.mfs", p.hallway.mfs},
       {"llp.review_after", review.after}, {"llp.review_before", review.before},
-      {"llp.review_probe_every", review.probe_every}, {"llp.review_probe_pairs", review.probe_pairs},
-      {"llp.deploy_review_probe_every", p.llp.deploy_review_probe_every}, {"territory.mfs", p.territory.mfs},
+      {"territory.mfs", p.territory.mfs},
       {"env.change_every", e.env_change_every}, {"env.seed", static_cast<std::int64_t>(p.env.seed)},
-      {"switch.success_window", sw.guard_window}, {"switch.detector_span", det.span}, {"switch.mfs", p.switch_.mfs},
-      {"switch.min_on", sw.min_on}, {"switch.outcome_window", sw.outcome_window},
+      {"switch.success_window", e.switch_.success_window}, {"switch.detector_span", det.span}, {"switch.mfs", p.switch_.mfs},
+      {"switch.min_on", sw.min_on}, {"switch.oracle_span", e.switch_.oracle_span},
+      {"switch.outcome_window", sw.outcome_window},
       {"switch.calibration_episodes", p.switch_.calibration_episodes}, {"pretrain.episodes", p.episodes.pretrain},
       {"pretrain.eval_episodes", e.pretrain.eval_episodes}, {"pretrain.checkpoint_every", e.pretrain.checkpoint_every},
       {"pretrain.checkpoint_episodes", e.pretrain.checkpoint_episodes},
@@ -131,9 +128,7 @@ TEST(Parameters, ReadFillsEachFieldFromItsOwnKey) {
       {"auto.switch_train_episodes", e.auto_switch_train_episodes},
   };
   const std::vector<std::pair<std::string, bool>> flags = {
-      {"llp.deploy_fallback", p.llp.deploy_fallback}, {"llp.review_during", review.during},
-      {"llp.review_restart", review.restart}, {"llp.review_fallback", review.fallback},
-      {"switch.adwin_scaled", det.adwin_scaled}, {"switch.outcome_excess", sw.outcome_excess},
+      {"llp.review_during", review.during},
       {"switch.calibrate", e.switch_.calibration.calibrate}, {"switch_train.reset_llp", e.switch_train.reset_llp},
       {"switch_train.validation_screen", val.screen}, {"deploy.deadline_qos", p.deploy.deadline_qos},
   };
@@ -157,12 +152,12 @@ TEST(Parameters, ReadFillsEachFieldFromItsOwnKey) {
   EXPECT_EQ(p.switch_.scope, SwitchScope::kAgent);
   EXPECT_EQ(p.switch_.team_combine, TeamCombine::kWorst);
   EXPECT_EQ(sw.rule, DecisionRule::kPaper);
-  EXPECT_EQ(p.switch_.input, SwitchInputKind::kOutcomeSpan);
+  EXPECT_EQ(sw.input, SwitchInputKind::kLevel);
   EXPECT_EQ(sw.reward, SwitchRewardKind::kTd);
-  EXPECT_EQ(sw.guard, SwitchGuard::kFloor);
+  EXPECT_EQ(p.llp.review_fallback_in, FallbackPhases::kTrainingAndDeployment);
   EXPECT_EQ(p.deploy.plant_delivery, "waitset");
   for (const char* key : {"env.schedule", "switch.mode", "switch.scope", "switch.team_combine", "switch.rule",
-                          "switch.input", "switch.reward", "switch.guard", "deploy.plant_delivery"})
+                          "switch.input", "switch.reward", "llp.review_fallback_in", "deploy.plant_delivery"})
     checked.insert(key);
 
   std::set<std::string> described;
@@ -180,20 +175,22 @@ TEST(Parameters, ChoicesReadIntoTheirEnums) {
     c.set("switch.mode", name);
     EXPECT_EQ(read_parameters(c).experiment.switch_.mode, mode) << name;
   }
-  c.set("switch.guard", "floor-veto");
-  c.set("switch.input", "scaled");
-  c.set("switch.reward", "anomaly");
+  c.set("switch.input", "change");
+  c.set("switch.reward", "td");
+  c.set("llp.review_fallback_in", "none");
   const Parameters p = read_parameters(c);
-  EXPECT_EQ(p.switch_.params.guard, SwitchGuard::kFloorVeto);
-  EXPECT_EQ(p.switch_.input, SwitchInputKind::kScaled);
-  EXPECT_EQ(p.switch_.params.reward, SwitchRewardKind::kAnomaly);
+  EXPECT_EQ(p.switch_.params.input, SwitchInputKind::kChange);
+  EXPECT_EQ(p.switch_.params.reward, SwitchRewardKind::kTd);
+  EXPECT_EQ(p.llp.review_fallback_in, FallbackPhases::kNone);
 }
 
 TEST(Parameters, TerritoryDefaultsComeFromTheDescription) {
   const Parameters p = read_parameters(Config("territory"));
   EXPECT_DOUBLE_EQ(p.llp.params.learning.alpha, 0.1);
   EXPECT_EQ(p.switch_.scope, SwitchScope::kAgent);
-  EXPECT_EQ(p.switch_.input, SwitchInputKind::kChange);
+  EXPECT_EQ(p.switch_.params.input, SwitchInputKind::kChange);
+  EXPECT_DOUBLE_EQ(p.llp.deploy_sigma, 0.5);  // llp.sigma's territory value, as "-1" gave before
+  EXPECT_EQ(p.experiment.switch_.oracle_span, 100);  // switch.min_on's, which the oracle used before
   EXPECT_FALSE(p.experiment.switch_train.reset_llp);
   EXPECT_EQ(p.episodes.deploy, 2500);
   const Parameters h = read_parameters(Config("hallway"));

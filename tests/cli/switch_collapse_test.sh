@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A TD-only switch collapses where the default switch (outcome-aware, with the LLP's span review) does
-# not, at the same small budget, on a tuning LLP (pretraining seed 2; docs/results/outcome-switch.md).
+# not, at the same small budget, on a tuning LLP (pretraining seed 2; docs/results/notes/outcome-switch-rounds.md).
 # The switches are trained for 20,000 episodes with one candidate (switch seed 1) and deployed on
 # `hard` with seed 13. In the segment after the third change (episode 1501: m 0.1, b 0.01) the TD-only
 # switch without the review, learning deployed with llp.sigma (as the first waves ran it) must end its last 100
@@ -14,8 +14,8 @@ here=$(cd "$(dirname "$0")/../.." && pwd)
 run_t 300 "$TDSWITCH" run hallway-pretrain --out "$WORK/pre" --seed 2 --quiet
 llp="$WORK/pre/policies/llp.tdp"
 budget=(--set switch_train.episodes=20000 --set switch_train.candidates=1 --seed 1 --quiet)
-td=(--config "$here/configs/td-switch.yaml" --set llp.review_after=0 --set llp.deploy_fallback=false
-  --set llp.deploy_sigma=-1)
+td=(--config "$here/configs/td-switch.yaml" --set llp.review_after=0 --set llp.review_fallback_in=none
+  --set llp.deploy_sigma=0.9)
 review=(--set llp.review_after=20)
 run_t 300 "$TDSWITCH" run hallway-switch-train --out "$WORK/st-default" --llp "$llp" "${budget[@]}"
 run_t 300 "$TDSWITCH" run hallway-switch-train --out "$WORK/st-td" --llp "$llp" "${td[@]}" "${budget[@]}"

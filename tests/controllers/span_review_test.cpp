@@ -107,74 +107,14 @@ TEST(SpanReview, NoReviewWithoutALevelOrWhenOff) {
 // Probes: after every two episodes a span learned, one plays the current weights greedily and the next
 // one the span's start weights; two pairs judge it. Learning returns that fall far below each other (which
 // `during` alone would undo) judge nothing.
-TEST(SpanReview, ProbesJudgeASpanThatGoesOnByItsWeightsNotByItsLearningReturns) {
-  SpanReview r({2, 2, 1.0, true, false, false, 3, 2});
-  greedy(r, {15, 15});
-  EXPECT_EQ(r.start(true), Verdict::kSnapshot);
-  double learning_return = 10.0;
-  auto learn = [&](Verdict expected) {
-    EXPECT_EQ(r.start(true), expected);
-    r.finish(true, learning_return -= 2.0);  // falling: 8, 6, 4, ...
-  };
-  auto pair = [&](double current, double start) {
-    EXPECT_EQ(r.start(true), Verdict::kProbeCurrent);
-    r.finish(false, current);
-    EXPECT_EQ(r.start(true), Verdict::kProbeStart);
-    r.finish(false, start);
-  };
-  r.finish(true, 9.0);
-  learn(Verdict::kNone);
-  pair(14.5, 15.0);  // the span's third episode starts a pair; one pair is not yet a verdict
-  learn(Verdict::kNone);
-  learn(Verdict::kNone);
-  pair(14.0, 15.0);          // current 14.25 against start 15: within the margin
-  learn(Verdict::kNone);     // kept going, whatever its learning returns did
-  learn(Verdict::kNone);
-  pair(12.0, 15.0);          // the last two pairs: 13 against 15
-  EXPECT_EQ(r.start(true), Verdict::kUndo);  // back to the span's start, and on from there
-  EXPECT_TRUE(r.pending());
-  EXPECT_EQ(r.undone(), 1);
-  r.finish(true, 0.0);       // that episode learns: counted as the span's first again
-  learn(Verdict::kNone);
-  pair(0.0, 15.0);  // measured afresh: one pair after the undo is not enough
-  EXPECT_EQ(r.start(true), Verdict::kNone);
-  r.finish(true, 0.0);
-  // The probes never entered the level: a span judged after its end holds 15, the greedy returns before it.
-  greedy(r, {14.5});
-  EXPECT_EQ(r.start(false), Verdict::kNone);
-  r.finish(false, 13.9);  // 14.2 >= 15 - 1
-  EXPECT_EQ(r.start(false), Verdict::kKeep);
-  EXPECT_THROW(SpanReview({2, 2, 1.0, false, false, false, -1, 2}), std::invalid_argument);
-  EXPECT_THROW(SpanReview({2, 2, 1.0, false, false, false, 3, 0}), std::invalid_argument);
-}
-
-TEST(SpanReview, APairCutShortByAGreedyEpisodeIsDropped) {
-  SpanReview r({2, 3, 1.0, true, false, false, 2, 1});
-  greedy(r, {15, 15});
-  EXPECT_EQ(r.start(true), Verdict::kSnapshot);
-  r.finish(true, 5.0);
-  EXPECT_EQ(r.start(true), Verdict::kProbeCurrent);  // every second episode the span would learn
-  r.finish(false, 0.0);
-  EXPECT_EQ(r.start(false), Verdict::kNone);  // the switch turned learning off: no second half
-  r.finish(false, 15.0);
-  EXPECT_EQ(r.start(true), Verdict::kNone);  // learning again: counted afresh, not the start probe
-  r.finish(true, 5.0);
-  EXPECT_EQ(r.start(true), Verdict::kProbeCurrent);
-  r.finish(false, 15.0);
-  EXPECT_EQ(r.start(true), Verdict::kProbeStart);
-  r.finish(false, 15.0);  // the pair: 15 against 15 (the dropped 0 is not in it)
-  EXPECT_EQ(r.start(true), Verdict::kNone);
-  EXPECT_EQ(r.undone(), 0);
-}
-
 // One input, 2 MFs on [0, 1]. An episode: first observation at 0, a terminal one at 1 with `reward`.
-LlpAgent two_rule_agent(int after, bool restart_from_anchor = false, bool fallback = false, int probe_every = 0) {
+LlpAgent two_rule_agent(int after, bool fallback = false) {
   LlpParams p;
   p.learning = {0.5, 0.5, 0.9};
   p.sigma = 0.3;
   p.action_min = -1.0;
   p.action_max = 1.0;
-  p.review = {2, after, 0.5, false, restart_from_anchor, fallback, probe_every, 1};
+  p.review = {2, after, 0.5, false, fallback};
   return LlpAgent(facl::RuleBase({facl::FuzzyPartition(0.0, 1.0, 2)}), p, facl::Rng(3));
 }
 
@@ -223,74 +163,12 @@ TEST(SpanReview, TheAgentRestoresTheWeightsOfTheSpansStartExactly) {
   EXPECT_EQ(b.policy().critic(), learned_critic);
 }
 
-TEST(SpanReview, ARestartedSpanLearnsFromTheAnchorAndIsUndoneToTheWeightsBeforeIt) {
-  LlpAgent a = two_rule_agent(2, true);
-  const Eigen::VectorXd anchor = a.policy().critic();
-  play(a, false, 1.0);
-  play(a, true, 5.0);  // not reviewed (the level needs two greedy episodes): learns from the current weights
-  const Eigen::VectorXd drifted = a.policy().critic();
-  ASSERT_NE(drifted, anchor);
-  play(a, false, 1.0);
-  play(a, false, 1.0);  // level 1, with the drifted weights
-  a.start_episode(true);  // a reviewed span: back to the anchor before it learns
-  EXPECT_EQ(a.policy().critic(), anchor);
-  const double first[] = {0.0}, last[] = {1.0};
-  a.observe(first, 0.0, msg::StepStatus::kFirst);
-  a.observe(last, 5.0, msg::StepStatus::kTerminal);
-  play(a, false, 0.0);
-  play(a, false, 0.0);  // after-mean 0 < 1 - 0.5: undone, to the weights the span began with
-  a.start_episode(false);
-  EXPECT_EQ(a.review().undone(), 1);
-  EXPECT_EQ(a.policy().critic(), drifted);
-
-  // The anchor is part of the checkpoint: a resumed agent restarts from the same weights.
-  LlpAgent b = two_rule_agent(2, true), resumed = two_rule_agent(2, true);
-  play(b, false, 1.0);
-  const Eigen::VectorXd b_anchor = b.policy().critic();
-  play(b, true, 5.0);
-  resumed.reset_weights(Eigen::VectorXd::Zero(b.policy().actor().size()), Eigen::VectorXd::Zero(b_anchor.size()));
-  resume_from(b, resumed);
-  for (LlpAgent* x : {&b, &resumed}) {
-    play(*x, false, 1.0);
-    play(*x, false, 1.0);
-    x->start_episode(true);
-    EXPECT_EQ(x->policy().critic(), b_anchor);
-  }
-}
-
-TEST(SpanReview, ARestartedSpanWhoseFirstLearningEpisodesFallBelowTheLevelGoesOnFromItsStartWeights) {
-  for (const double first_returns : {0.0, 1.0}) {
-    LlpAgent a = two_rule_agent(2, true);
-    play(a, false, 1.0);
-    play(a, true, 5.0);  // not reviewed: drifts from the anchor
-    const Eigen::VectorXd drifted = a.policy().critic();
-    play(a, false, 1.0);
-    play(a, false, 1.0);  // level 1
-    play(a, true, first_returns);  // from the anchor
-    play(a, true, first_returns);
-    a.start_episode(true);
-    if (first_returns == 0.0) {  // 0 < 1 - 0.5: back to the drifted weights, learning goes on
-      EXPECT_EQ(a.review().undone(), 1);
-      EXPECT_EQ(a.policy().critic(), drifted);
-    } else {  // 1 >= 0.5: the anchor's span goes on
-      EXPECT_EQ(a.review().undone(), 0);
-      EXPECT_NE(a.policy().critic(), drifted);
-    }
-    const double first[] = {0.0}, last[] = {1.0};
-    a.observe(first, 0.0, msg::StepStatus::kFirst);
-    a.observe(last, 0.0, msg::StepStatus::kTerminal);
-    for (int i = 0; i < 3; ++i) play(a, true, 0.0);
-    a.start_episode(true);  // judged once per span: the same returns again undo nothing more
-    EXPECT_EQ(a.review().undone(), first_returns == 0.0 ? 1 : 0);
-  }
-}
-
 // `fallback`: a span goes on from the current (drifted) weights; if its first two learning returns
 // fall below the level, it goes on from the first weights instead (once per span); otherwise it keeps
 // what it learned.
 TEST(SpanReview, AFallbackSpanWhoseFirstLearningEpisodesFallBelowTheLevelGoesOnFromTheFirstWeights) {
   for (const double first_returns : {0.0, 1.0}) {
-    LlpAgent a = two_rule_agent(2, false, true);
+    LlpAgent a = two_rule_agent(2, true);
     const Eigen::VectorXd anchor = a.policy().critic();
     play(a, false, 1.0);
     play(a, true, 5.0);  // not reviewed: drifts
@@ -321,59 +199,22 @@ TEST(SpanReview, AFallbackSpanWhoseFirstLearningEpisodesFallBelowTheLevelGoesOnF
   }
 }
 
-// A probe plays greedily and learns nothing; the start weights' probe plays exactly the weights the
-// span began with, and the agent's own come back after it. One pair (current 0 against start 1)
-// undoes the span.
-TEST(SpanReview, TheAgentPlaysTheSpansStartWeightsInAProbeAndComesBackToItsOwn) {
-  LlpAgent a = two_rule_agent(2, false, false, 2);
+// The first weights are part of the checkpoint: a resumed agent falls back to the same ones.
+TEST(SpanReview, TheFallbackWeightsSurviveACheckpoint) {
+  LlpAgent a = two_rule_agent(2, true), resumed = two_rule_agent(2, true);
   play(a, false, 1.0);
-  play(a, false, 1.0);  // level 1
-  const Eigen::VectorXd start_critic = a.policy().critic();
-  play(a, true, 5.0);  // the span begins and learns
-  ASSERT_NE(a.policy().critic(), start_critic);
-  const Eigen::VectorXd learned = a.policy().critic();
-  const double first[] = {0.0}, last[] = {1.0};
-  a.start_episode(true);  // the second episode the span would learn: the current weights' probe
-  EXPECT_FALSE(a.learning());
-  a.observe(first, 0.0, msg::StepStatus::kFirst);
-  a.observe(last, 0.0, msg::StepStatus::kTerminal);
-  EXPECT_EQ(a.policy().critic(), learned);  // nothing learned
-  a.start_episode(true);  // the start weights' probe
-  EXPECT_FALSE(a.learning());
-  EXPECT_EQ(a.policy().critic(), start_critic);
-  a.observe(first, 0.0, msg::StepStatus::kFirst);
-  a.observe(last, 1.0, msg::StepStatus::kTerminal);
-  EXPECT_EQ(a.policy().critic(), learned);  // ours again
-  a.start_episode(true);  // 0 < 1 - 0.5: undone, and the span goes on from its start
-  EXPECT_TRUE(a.learning());
-  EXPECT_EQ(a.review().undone(), 1);
-  EXPECT_EQ(a.policy().critic(), start_critic);
-
-  // The same span whose probes hold the level keeps what it learned.
-  LlpAgent b = two_rule_agent(2, false, false, 2);
-  play(b, false, 1.0);
-  play(b, false, 1.0);
-  play(b, true, 5.0);
-  play(b, true, 1.0);  // current: 1
-  play(b, true, 1.0);  // start: 1
-  b.start_episode(true);
-  EXPECT_EQ(b.review().undone(), 0);
-  EXPECT_EQ(b.policy().critic(), learned);
-}
-
-// Between the two probes of a pair, a checkpoint: the resumed agent plays the start weights' probe next.
-TEST(SpanReview, APairOfProbesSurvivesACheckpoint) {
-  LlpAgent a = two_rule_agent(2, false, false, 2), resumed = two_rule_agent(2, false, false, 2);
-  play(a, false, 1.0);
-  play(a, false, 1.0);
-  const Eigen::VectorXd start_critic = a.policy().critic();
-  play(a, true, 5.0);
-  play(a, true, 0.0);  // the current weights' probe
+  const Eigen::VectorXd anchor = a.policy().critic();
+  play(a, true, 5.0);  // not reviewed: drifts
+  resumed.reset_weights(Eigen::VectorXd::Zero(a.policy().actor().size()), Eigen::VectorXd::Zero(anchor.size()));
   resume_from(a, resumed);
   for (LlpAgent* x : {&a, &resumed}) {
+    play(*x, false, 1.0);
+    play(*x, false, 1.0);  // level 1
+    play(*x, true, 0.0);   // a reviewed span whose first two learning returns fall below it
+    play(*x, true, 0.0);
     x->start_episode(true);
-    EXPECT_FALSE(x->learning());
-    EXPECT_EQ(x->policy().critic(), start_critic);
+    EXPECT_EQ(x->review().undone(), 1);
+    EXPECT_EQ(x->policy().critic(), anchor);
   }
 }
 

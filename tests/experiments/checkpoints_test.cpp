@@ -111,27 +111,19 @@ TEST_P(ResumedDeploy, EqualsAnUninterruptedOne) {
   RunRequest twin = request("hallway-deploy", t.path / "twin");
   twin.config.set("deploy.episodes", "30", "test");
   const std::string mode = GetParam();
-  // oracle-probes: learning spans of 3 after each change, each one with a pair of the span review's
-  // greedy probes (after every learning episode, with a level of 3 greedy episodes).
-  const bool probes = mode == "oracle-probes";
-  twin.config.set("switch.mode", probes ? "oracle" : mode, "test");
-  if (probes) {
-    twin.config.set("switch.min_on", "3", "test");
+  // oracle-review: learning spans of 3 after each change, each one reviewed by the LLP (a level of 3
+  // greedy episodes), so that checkpoints fall inside pending spans with the fallback's weights.
+  const bool review = mode == "oracle-review";
+  twin.config.set("switch.mode", review ? "oracle" : mode, "test");
+  if (review) {
+    twin.config.set("switch.oracle_span", "3", "test");
     twin.config.set("llp.review_before", "3", "test");
-    twin.config.set("llp.deploy_review_probe_every", "2", "test");
   }
   twin.config.set("env.schedule", "random", "test");
   twin.config.set("env.change_every", "7", "test");
   twin.llp = st.llp;
   if (mode == "learned") twin.hlp = t.path / "st" / "policies" / "hlp.tdp";
   run_experiment(twin);
-  if (probes) {  // the probes played here: the run is not the one without them
-    RunRequest plain = twin;
-    plain.out = t.path / "plain";
-    plain.config.set("llp.deploy_review_probe_every", "0", "test");
-    run_experiment(plain);
-    ASSERT_NE(bytes(plain.out / "episodes.csv"), bytes(twin.out / "episodes.csv"));
-  }
   RunRequest cut = twin;
   cut.out = t.path / "cut";
   cut.checkpoint_cadence.every_seconds = 0.0;  // after every episode
@@ -148,7 +140,7 @@ TEST_P(ResumedDeploy, EqualsAnUninterruptedOne) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, ResumedDeploy,
-                         ::testing::Values("learned", "oracle-probes", "cusum", "threshold", "adwin"));
+                         ::testing::Values("learned", "oracle-review", "cusum", "threshold", "adwin"));
 
 TEST(Checkpoints, ResumeRefusesAnotherConfigNoCheckpointsAndSwitchTraining) {
   TempDir t;

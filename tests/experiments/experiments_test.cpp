@@ -278,9 +278,7 @@ TEST(Experiments, TheDeployedLearningNoiseAppliesToDeployRunsOnly) {
   };
   const std::string by_default = deploy("default", nullptr);
   EXPECT_EQ(deploy("less-noise", "0.6"), by_default);
-  const std::string as_llp_sigma = deploy("as-llp-sigma", "-1");
-  EXPECT_EQ(deploy("paper-noise", "0.9"), as_llp_sigma);
-  EXPECT_NE(as_llp_sigma, by_default);
+  EXPECT_NE(deploy("paper-noise", "0.9"), by_default);
 
   RunRequest r = small_pretraining(t.path / "pre-deploy-sigma");
   r.config.set("llp.deploy_sigma", "0.2", "test");
@@ -293,27 +291,19 @@ TEST(Experiments, TheDeployedLearningSettingsAreThoseOfTheDeploymentPhaseOnly) {
   const GameSetup training = make_game_setup("hallway", c), deployed = make_game_setup("hallway", c, LearningPhase::kDeployment);
   EXPECT_DOUBLE_EQ(training.llp.sigma, 0.9);
   EXPECT_FALSE(training.llp.review.fallback);
-  EXPECT_EQ(training.llp.review.probe_every, 0);
   EXPECT_DOUBLE_EQ(deployed.llp.sigma, 0.6);
   EXPECT_TRUE(deployed.llp.review.fallback);
-  EXPECT_EQ(deployed.llp.review.probe_every, 0);  // probes are an option (not the default)
-  EXPECT_EQ(deployed.llp.review.probe_pairs, 3);
-  c.set("llp.deploy_fallback", "false", "test");
-  c.set("llp.deploy_sigma", "-1", "test");
-  c.set("llp.deploy_review_probe_every", "5", "test");
-  EXPECT_EQ(make_game_setup("hallway", c, LearningPhase::kDeployment).llp.review.probe_every, 5);
-  EXPECT_EQ(make_game_setup("hallway", c).llp.review.probe_every, 0);
-  c.set("llp.deploy_review_probe_every", "-1", "test");
+  c.set("llp.review_fallback_in", "none", "test");
+  c.set("llp.deploy_sigma", "0.9", "test");
   const GameSetup as_trained = make_game_setup("hallway", c, LearningPhase::kDeployment);
   EXPECT_DOUBLE_EQ(as_trained.llp.sigma, 0.9);
   EXPECT_FALSE(as_trained.llp.review.fallback);
-  EXPECT_EQ(as_trained.llp.review.probe_every, 0);
-  c.set("llp.review_fallback", "true", "test");  // everywhere
-  c.set("llp.review_probe_every", "4", "test");
+  c.set("llp.review_fallback_in", "training-and-deployment", "test");  // everywhere
   EXPECT_TRUE(make_game_setup("hallway", c).llp.review.fallback);
-  EXPECT_EQ(make_game_setup("hallway", c).llp.review.probe_every, 4);
-  EXPECT_EQ(make_game_setup("hallway", c, LearningPhase::kDeployment).llp.review.probe_every, 4);
-  EXPECT_EQ(make_game_setup("territory", Config{"territory"}, LearningPhase::kDeployment).llp.review.probe_every, 0);
+  EXPECT_TRUE(make_game_setup("hallway", c, LearningPhase::kDeployment).llp.review.fallback);
+  const GameSetup territory = make_game_setup("territory", Config{"territory"}, LearningPhase::kDeployment);
+  EXPECT_DOUBLE_EQ(territory.llp.sigma, 0.5);  // its own default, llp.sigma's (it was "-1": use llp.sigma)
+  EXPECT_TRUE(territory.llp.review.fallback);
 }
 
 TEST(Experiments, AnLlpWhoseActorLeavesTheActionRangeIsRefused) {
@@ -340,10 +330,9 @@ TEST(Experiments, Refusals) {
   RunRequest r = request("hallway-pretrain", t.path / "x");
   r.config = Config("territory");  // a territory configuration for a hallway experiment
   EXPECT_THROW(run_experiment(r), std::invalid_argument);
-  RunRequest scaled = request("hallway-switch-train", t.path / "y");
-  scaled.config.set("switch.input", "scaled", "test");
-  scaled.config.set("switch.calibrate", "false", "test");
-  EXPECT_THROW(run_experiment(scaled), ConfigError);
+  RunRequest clash = request("hallway-switch-train", t.path / "y");  // valid alone, not together
+  clash.config.set("hallway.start_max", "20", "test");
+  EXPECT_THROW(run_experiment(clash), ConfigError);
   EXPECT_FALSE(fs::exists(t.path / "y")) << "refused before anything was written";
 }
 

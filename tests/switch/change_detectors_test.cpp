@@ -237,25 +237,13 @@ TEST(DetectorSwitch, ModesAndTheirScales) {
   EXPECT_TRUE(sw2->after_episode(facl::TdSummary{0.0, 0.13, 10}, false).next.learning_on);
 }
 
-TEST(DetectorSwitch, ScaledAdwinSeesTheStdInUnitsOfTheMedian) {
-  // 200 episodes at std 0.03, then 0.06. Raw, the shift (0.03) is small against the bound's 2/3
-  // term (about 6 / n1): no alarm within 60 episodes. In units of the median (1 -> 2) it is found.
+TEST(DetectorSwitch, AdwinOnTheRawStdIsSlowForASmallShift) {
+  // 200 episodes at std 0.03, then 0.06: the shift (0.03) is small against the cut bound's 2/3 term
+  // (about 6 / n1), so no alarm within 60 episodes (what switch.adwin_scaled, removed, tried to fix).
   const TdCalibration c{0.03, 0.01, 0.0, 0.01};
-  for (const bool scaled : {false, true}) {
-    DetectorParams dp;
-    dp.adwin_scaled = scaled;
-    auto sw = make_detector_switch("adwin", c, dp, reward_params());
-    for (int e = 0; e < 200; ++e) ASSERT_FALSE(sw->after_episode(facl::TdSummary{0.0, 0.03, 10}, false).next.learning_on);
-    int alarm = 0;
-    for (int e = 1; e <= 60 && !alarm; ++e)
-      if (sw->after_episode(facl::TdSummary{0.0, 0.06, 10}, false).next.learning_on) alarm = e;
-    if (scaled) {
-      EXPECT_GT(alarm, 0);
-      EXPECT_LE(alarm, 20);
-    } else {
-      EXPECT_EQ(alarm, 0);
-    }
-  }
+  auto sw = make_detector_switch("adwin", c, DetectorParams{}, reward_params());
+  for (int e = 0; e < 200; ++e) ASSERT_FALSE(sw->after_episode(facl::TdSummary{0.0, 0.03, 10}, false).next.learning_on);
+  for (int e = 1; e <= 60; ++e) EXPECT_FALSE(sw->after_episode(facl::TdSummary{0.0, 0.06, 10}, false).next.learning_on);
 }
 
 }  // namespace

@@ -388,22 +388,6 @@ TEST(SwitchReward, OutcomeChargesAFailurePlayedGreedilyMoreThanOnePlayedLearning
   EXPECT_DOUBLE_EQ(switch_reward({loud, false}, true, p), -0.1);
 }
 
-TEST(SwitchReward, OutcomeChargesAFailurePlayedLearningItsOwnCostBesideTheLearning) {
-  SwitchParams p;
-  p.reward = SwitchRewardKind::kOutcome;
-  p.cost_on = 0.1;
-  p.failure_cost = 1.0;
-  p.learning_failure_cost = 0.75;
-  const facl::TdSummary quiet{0.0, 0.01, 10};
-  EXPECT_DOUBLE_EQ(switch_reward({quiet, false}, true, p), -0.85);
-  EXPECT_DOUBLE_EQ(switch_reward({quiet, false}, false, p), -1.0);
-  EXPECT_DOUBLE_EQ(switch_reward({quiet, true}, true, p), 0.9);  // a success is not charged for it
-  p.learning_failure_cost = -0.5;
-  EXPECT_THROW(LearningSwitch(facl::RuleBase({facl::FuzzyPartition(0.0, 1.0, 3), facl::FuzzyPartition(0.0, 1.0, 3)}),
-                              p, facl::Rng(1), false),
-               std::invalid_argument);
-}
-
 TEST(LearningSwitch, OutcomeInputIsTheFailureRatioAndTheFilteredStd) {
   SwitchParams p;
   p.input = SwitchInputKind::kOutcome;
@@ -423,137 +407,13 @@ TEST(LearningSwitch, OutcomeInputIsTheFailureRatioAndTheFilteredStd) {
   EXPECT_DOUBLE_EQ(sw.state()[1], 0.25);
 }
 
-// switch.input=outcome-span: the failure ratio and the share of the last span_window episodes that
-// were played learning (deployed greedy, so the decisions follow the actor's sign).
-TEST(LearningSwitch, OutcomeSpanInputIsTheFailureRatioAndTheShareLearned) {
+// The LLP's calibration travels with the switch (HLP files, checkpoints): a spread of 0 is refused.
+TEST(LearningSwitch, RefusesANonPositiveCalibratedSpread) {
   SwitchParams p;
-  p.input = SwitchInputKind::kOutcomeSpan;
-  p.outcome_window = 2;
-  p.span_window = 4;
-  LearningSwitch sw(facl::RuleBase({facl::FuzzyPartition(0.0, 1.0, 3), facl::FuzzyPartition(0.0, 1.0, 3)}), p,
-                    facl::Rng(1), false);
-  sw.policy().actor().setConstant(1.0);  // on everywhere
-  EXPECT_TRUE(sw.first_decision().learning_on);
-  sw.after_episode({facl::TdSummary{0.0, 0.4, 10}, false}, false);  // played learning
-  EXPECT_DOUBLE_EQ(sw.state()[0], 1.0);
-  EXPECT_DOUBLE_EQ(sw.state()[1], 1.0);
-  sw.policy().actor().setConstant(-1.0);  // off from the third episode on
-  sw.after_episode({facl::TdSummary{0.0, 0.4, 10}, true}, false);  // played learning
-  EXPECT_DOUBLE_EQ(sw.state()[0], 0.5);
-  EXPECT_DOUBLE_EQ(sw.state()[1], 1.0);
-  sw.after_episode({facl::TdSummary{0.0, 0.4, 10}, true}, false);  // played greedily
-  EXPECT_DOUBLE_EQ(sw.state()[1], 2.0 / 3);
-  for (int e = 0; e < 3; ++e) sw.after_episode({facl::TdSummary{0.0, 0.4, 10}, true}, false);
-  EXPECT_DOUBLE_EQ(sw.state()[1], 0.0);  // the two learning episodes have left the window of 4
-  EXPECT_DOUBLE_EQ(sw.state()[0], 0.0);
-}
-
-TEST(LearningSwitch, OutcomePriorLearnsWhileFailingWhereTrainingNeverWent) {
-  SwitchParams p;
-  p.input = SwitchInputKind::kOutcome;
-  p.outcome_window = 1;
-  p.outcome_prior = 0.5;
-  LearningSwitch sw(facl::RuleBase({facl::FuzzyPartition(0.0, 1.0, 3), facl::FuzzyPartition(0.0, 1.0, 2)}), p,
-                    facl::Rng(1), false);
-  // Rules: failure MF fastest; centres 0, 0.5, 1 -> u = -0.5, 0, +0.5 whatever the std.
-  EXPECT_DOUBLE_EQ(sw.policy().actor()[0], -0.5);
-  EXPECT_DOUBLE_EQ(sw.policy().actor()[1], 0.0);
-  EXPECT_DOUBLE_EQ(sw.policy().actor()[5], 0.5);
-  EXPECT_FALSE(sw.first_decision().learning_on);  // state (0, 0): no failure yet
-  EXPECT_TRUE(sw.after_episode({facl::TdSummary{0.0, 0.9, 10}, false}, false).next.learning_on);
-  EXPECT_FALSE(sw.after_episode({facl::TdSummary{0.0, 0.9, 10}, true}, false).next.learning_on);
-}
-
-// switch.guard: the success-threshold rule as a floor under the HLP; floor-quiet: also off while
-// nothing failed; floor-hold: the HLP only says how long learning goes on after the floor; floor-veto:
-// the HLP only says whether the floor's learning happens. A guarded decision moves no actor weight.
-TEST(LearningSwitch, GuardOverridesTheHlpWhereTheOutcomeIsClear) {
-  SwitchParams p = params(DecisionRule::kBernoulli);
-  p.guard = SwitchGuard::kFloorQuiet;
-  p.guard_window = 4;
-  p.normal_failure = 0.05;
-  p.guard_margin = 0.2;  // floor: success ratio below 0.75, i.e. 2 or more failures in 4
-  LearningSwitch sw(switch_rules(), p, facl::Rng(1), false);
-  sw.policy().actor().setConstant(1.0);  // the HLP alone would learn everywhere
-  EXPECT_FALSE(sw.first_decision().learning_on);  // nothing failed yet: quiet, whatever the HLP says
-  for (int e = 0; e < 4; ++e)
-    EXPECT_FALSE(sw.after_episode({kTd1, true}, false).next.learning_on);
-  EXPECT_TRUE(sw.after_episode({kTd1, false}, false).next.learning_on);   // 1 failure in 4: the HLP, on
-  sw.policy().actor().setConstant(-1.0);  // the HLP now says off everywhere
-  EXPECT_FALSE(sw.after_episode({kTd1, true}, false).next.learning_on);   // 1 in 4: the HLP, off
-  EXPECT_TRUE(sw.after_episode({kTd1, false}, false).next.learning_on);   // 2 in 4 (0.5 < 0.75): floor
-  EXPECT_TRUE(sw.after_episode({kTd1, true}, false).next.learning_on);    // still 2 in the last 4
-  sw.policy().actor().setConstant(1.0);
-  EXPECT_TRUE(sw.after_episode({kTd1, true}, false).next.learning_on);    // 1 in 4: the HLP, on
-  EXPECT_TRUE(sw.after_episode({kTd1, true}, false).next.learning_on);    // 1 in 4
-  EXPECT_FALSE(sw.after_episode({kTd1, true}, false).next.learning_on);   // 0 in 4: quiet
-
-  p.guard = SwitchGuard::kFloor;  // no quiet zone: the HLP decides while nothing fails
-  LearningSwitch floor(switch_rules(), p, facl::Rng(1), false);
-  floor.policy().actor().setConstant(1.0);
-  floor.first_decision();
-  EXPECT_TRUE(floor.after_episode({kTd1, true}, false).next.learning_on);
-
-  p.guard = SwitchGuard::kFloorHold;  // learning starts by the floor only; the HLP says how long it goes on
-  LearningSwitch hold(switch_rules(), p, facl::Rng(1), false);
-  hold.policy().actor().setConstant(1.0);
-  EXPECT_FALSE(hold.first_decision().learning_on);
-  for (int e = 0; e < 3; ++e) hold.after_episode({kTd1, true}, false);
-  EXPECT_FALSE(hold.after_episode({kTd1, false}, false).next.learning_on);  // 1 in 4: not engaged, off
-  EXPECT_TRUE(hold.after_episode({kTd1, false}, false).next.learning_on);   // 2 in 4: floor
-  EXPECT_TRUE(hold.after_episode({kTd1, true}, false).next.learning_on);    // 2 in 4: floor
-  EXPECT_TRUE(hold.after_episode({kTd1, true}, false).next.learning_on);    // 2 in 4: floor
-  EXPECT_TRUE(hold.after_episode({kTd1, true}, false).next.learning_on);    // 1 in 4: the HLP goes on
-  hold.policy().actor().setConstant(-1.0);
-  EXPECT_FALSE(hold.after_episode({kTd1, true}, false).next.learning_on);   // 0 in 4: the HLP stops
-  hold.policy().actor().setConstant(1.0);
-  EXPECT_FALSE(hold.after_episode({kTd1, false}, false).next.learning_on);  // 1 in 4: off stays off
-
-  p.guard = SwitchGuard::kFloorVeto;  // off outside the floor; inside it the HLP may veto the learning
-  LearningSwitch veto(switch_rules(), p, facl::Rng(1), false);
-  veto.policy().actor().setConstant(1.0);
-  EXPECT_FALSE(veto.first_decision().learning_on);
-  for (int e = 0; e < 3; ++e) veto.after_episode({kTd1, true}, false);
-  EXPECT_FALSE(veto.after_episode({kTd1, false}, false).next.learning_on);  // 1 in 4: outside the floor
-  EXPECT_TRUE(veto.after_episode({kTd1, false}, false).next.learning_on);   // 2 in 4: the HLP, on
-  veto.policy().actor().setConstant(-1.0);
-  EXPECT_FALSE(veto.after_episode({kTd1, false}, false).next.learning_on);  // 3 in 4: the HLP vetoes
-
-  p.guard = SwitchGuard::kFloorQuiet;  // in training, the guard's decisions carry no actor update
-  LearningSwitch trained(switch_rules(), p, facl::Rng(1), true);
-  trained.first_decision();
-  for (int e = 0; e < 4; ++e) trained.after_episode({kTd1, false}, false);  // every one failed: floor
-  const Eigen::VectorXd actor = trained.policy().actor();
-  const Eigen::VectorXd critic = trained.policy().critic();
-  EXPECT_TRUE(trained.after_episode({kTd2, false}, false).next.learning_on);
-  EXPECT_EQ(trained.policy().actor(), actor);
-  EXPECT_NE(trained.policy().critic(), critic);
-}
-
-// A checkpoint between episodes keeps the guard's window and floor-hold's engagement: the restored
-// switch decides as the original does.
-TEST(LearningSwitch, GuardStateSurvivesACheckpoint) {
-  SwitchParams p = params(DecisionRule::kBernoulli);
-  p.guard = SwitchGuard::kFloorHold;
-  p.guard_window = 4;
-  p.normal_failure = 0.05;
-  p.guard_margin = 0.2;  // floor: 2 or more failures in 4
-  LearningSwitch a(switch_rules(), p, facl::Rng(3), true);
-  a.policy().actor().setConstant(5.0);  // p_on 0.993: on wherever the HLP decides
-  a.first_decision();
-  for (const bool success : {true, false, false, true, true})  // the floor fired; now the HLP holds it
-    a.after_episode({kTd1, success}, false);
-  facl::StateWriter out;
-  a.save_state(out);
-  LearningSwitch b(switch_rules(), p, facl::Rng(99), true);
-  facl::StateReader in(out.bytes(), "test");
-  b.load_state(in);
-  EXPECT_TRUE(b.after_episode({kTd2, true}, false).next.learning_on);  // 1 in 4, still engaged: the HLP
-  EXPECT_TRUE(a.after_episode({kTd2, true}, false).next.learning_on);
-  for (const bool success : {true, true, false, true, false, false, true, true, true, true})
-    EXPECT_EQ(a.after_episode({kTd2, success}, false).next.learning_on,
-              b.after_episode({kTd2, success}, false).next.learning_on);
-  EXPECT_EQ(a.policy().actor(), b.policy().actor());
+  p.scale_on.std_spread = 0.0;
+  EXPECT_THROW(LearningSwitch(facl::RuleBase({facl::FuzzyPartition(0.0, 1.0, 3), facl::FuzzyPartition(0.0, 1.0, 3)}),
+                              p, facl::Rng(1), false),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -19,7 +19,13 @@ llp:
   alpha: 0.1
   beta: 0.05
   sigma: 0.5
+  deploy_sigma: 0.5
   gamma: 0.7
+  review_after: 0
+  review_before: 10
+  review_margin: 1.5
+  review_during: true
+  review_fallback_in: deployment
 territory:
   field: 10
   dt: 0.1
@@ -52,6 +58,9 @@ switch:
   scope: agent
   team_combine: mean
   threshold: 0.12
+  success_window: 10
+  success_margin: 0.2
+  oracle_span: 100
   detector_span: 20
   scaled_threshold: 6
   cusum_k: 2
@@ -59,7 +68,6 @@ switch:
   ph_delta: 1
   ph_lambda: 50
   adwin_delta: 0.002
-  adwin_scaled: false
   rule: bernoulli
   mfs: 11
   mu_range: 0.02
@@ -71,10 +79,8 @@ switch:
   min_on: 100
   input: change
   reward: td
-  explore_floor: 0
-  scaled_a: 3
-  scaled_d: 3
-  scaled_range: 10
+  outcome_window: 10
+  failure_cost: 1
   baseline: 0.995
   change_range: 1
   gamma: 0.995
@@ -105,8 +111,11 @@ switch_train:
   screen_episodes: 20
   validation_learning_cost: 0.1
   validation_reaction_weight: 0.1
+  validation_shortfall_weight: 0
 deploy:
   episodes: 2500
+  deadline_qos: false
+  plant_delivery: listener
 auto:
   pretrain_episodes: 50000
   switch_train_episodes: 50000
