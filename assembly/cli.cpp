@@ -53,7 +53,7 @@ int run_tool(const char* tool, CLI::App& cli, int argc, char** argv, const std::
   }
   try {
     return body();
-  } catch (const Interrupted& e) {
+  } catch (const facl::Interrupted& e) {
     print_error(tool, e.what());
     return kExitSignal;
   } catch (const std::invalid_argument& e) {  // bad flags or values

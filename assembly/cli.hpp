@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "assembly/config.hpp"
+#include "facl/interrupted.hpp"
 
 namespace tdswitch::app {
 
@@ -25,11 +26,6 @@ inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitSignal = 130;
 
-// A tool's body throws this when a signal ended it, so that run_tool exits 130 with the message.
-class Interrupted final : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // --config FILE --set key=value --seed N --episodes N, as every tool that runs an experiment takes
 // them (the `evaluate` subcommand has its own: --episodes there means deploy episodes per run).
@@ -50,7 +46,8 @@ struct ConfigOptions {
 void print_error(const char* tool, const std::string& message);
 
 // Parses argv into `cli`, then runs `body`, whose result is the exit code. CLI11's errors and a
-// std::invalid_argument, ConfigError or facl::PolicyFileError from the body exit 2; Interrupted 130;
+// std::invalid_argument, ConfigError or facl::PolicyFileError from the body exit 2; facl::Interrupted
+// (a signal ended it) 130;
 // any other exception 1. --help prints and exits 0.
 int run_tool(const char* tool, CLI::App& cli, int argc, char** argv, const std::function<int()>& body);
 

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "deploy/plant_checks.hpp"
+#include "facl/interrupted.hpp"
 #include "messages/role.hpp"
 #include "runtime/fixed_rate_loop.hpp"
 
@@ -163,7 +164,7 @@ void PlantLink::to_plant_thread() {
 }
 
 void PlantLink::check_tick(int episode, int step) {
-  if (commands_.shutdown_requested()) throw std::runtime_error("interrupted");
+  if (commands_.shutdown_requested()) throw facl::Interrupted("interrupted");
   const std::string lost = lost_roles(peer_roles_);
   if (!lost.empty())
     throw std::runtime_error("lost participant " + lost + " (dead, or stalled longer than its lease) (run " +
@@ -185,7 +186,7 @@ void PlantLink::await_all(runtime::WaitSet& waitset, nanoseconds timeout, int ep
                                where());
     }
     const auto w = waitset.wait(std::min(kSlice, timeout - waited));
-    if (w.shutdown) throw std::runtime_error("interrupted");
+    if (w.shutdown) throw facl::Interrupted("interrupted");
     if (w.timed_out()) {
       // Only a peer still owed counts: one that has answered the run's last episode may leave. And
       // what arrived since the wait timed out is taken first: a peer leaves once its answer is
@@ -322,7 +323,7 @@ void DdsAgentPort::await_commands(const plant::StepMessage& m, std::span<double>
       last_send = now;
     }
     const auto w = link_.commands_.wait(std::min(kResendAfter, o.step_timeout - waited));
-    if (w.shutdown) throw std::runtime_error("interrupted");
+    if (w.shutdown) throw facl::Interrupted("interrupted");
   }
 }
 
@@ -335,7 +336,7 @@ void DdsAgentPort::await_commands_until(const plant::StepMessage& m, std::span<d
       hold_missing_commands(m, actions);
       return;
     }
-    if (link_.commands_.wait(nanoseconds(deadline - t)).shutdown) throw std::runtime_error("interrupted");
+    if (link_.commands_.wait(nanoseconds(deadline - t)).shutdown) throw facl::Interrupted("interrupted");
   }
 }
 

@@ -422,7 +422,7 @@ void conclude(const Deployment& d, const WatchState& watched, const AttemptEnd& 
   }
   if (stop.stop_requested()) {
     status = "interrupted";
-    throw Interrupted("stopped by signal " + std::to_string(stop.signal_number()));
+    throw facl::Interrupted("stopped by signal " + std::to_string(stop.signal_number()));
   }
   if (!end.failure.empty()) throw std::runtime_error(end.failure);
   status = "complete";

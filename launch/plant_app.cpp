@@ -95,7 +95,7 @@ int PlantApp::finish_without_peers(RunRequest& request, double period_s) {
 }
 
 int PlantApp::play(RunRequest& request, PlantPeers& peers, double period_s) {
-  if (peers.configure() == deploy::NodeResult::kInterrupted) throw Interrupted("interrupted");
+  if (peers.configure() == deploy::NodeResult::kInterrupted) throw facl::Interrupted("interrupted");
   request.remote_agents = &peers.agents();
   request.remote_switches = &peers.switches();
   request.on_episode = [&](std::span<const plant::EpisodeRecord>) { peers.after_episode(); };
@@ -120,7 +120,7 @@ int PlantApp::play(RunRequest& request, PlantPeers& peers, double period_s) {
                                                              .misses = peers.ticks().misses()});
   write_file_atomically(failure.empty() ? summary_path : std::filesystem::path(flags_.out) / "summary.failed.json",
                         summary.dump(2) + "\n");
-  if (!failure.empty() && peers.interrupted()) throw Interrupted(failure);
+  if (!failure.empty() && peers.interrupted()) throw facl::Interrupted(failure);
   if (!failure.empty()) throw std::runtime_error(failure);
   return kExitOk;
 }

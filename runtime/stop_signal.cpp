@@ -25,11 +25,13 @@ struct StopState {
   int pipe_read = -1;
   struct sigaction old_int {};
   struct sigaction old_term {};
-  std::mutex mutex;  // callbacks
+  std::mutex mutex;  // callbacks, and the source while a StopSignal is installed
   std::vector<StopCallback*> callbacks;
+  std::stop_source source;  // requested by the watcher, a fresh one per StopSignal
 
   void run_callbacks() {
     const std::lock_guard lock(mutex);
+    source.request_stop();
     for (StopCallback* c : callbacks) run(*c);
   }
   static void run(StopCallback& c) {
@@ -85,6 +87,12 @@ void watch(int pipe_read) {
 
 int StopToken::signal_number() const noexcept { return state_ == nullptr ? 0 : state_->signal.load(); }
 
+std::stop_token StopToken::stop_token() const noexcept {
+  if (state_ == nullptr) return {};
+  const std::lock_guard lock(state_->mutex);
+  return state_->source.get_token();
+}
+
 StopSignal::StopSignal() {
   detail::StopState& s = state();
   if (s.installed.exchange(true)) throw std::logic_error("StopSignal: one is installed already");
@@ -96,6 +104,10 @@ StopSignal::StopSignal() {
   (void)::fcntl(fds[1], F_SETFL, O_NONBLOCK);  // the handler must never block
   s.pipe_read = fds[0];
   s.signal = 0;
+  {
+    const std::lock_guard lock(s.mutex);
+    s.source = std::stop_source();  // a stop requested of an earlier StopSignal does not carry over
+  }
   s.pipe_write = fds[1];
   watcher_ = std::thread(watch, fds[0]);
 

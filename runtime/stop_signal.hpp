@@ -9,6 +9,7 @@
 // locks (dds_* calls do; a signal handler must not). The handlers are one-shot (SA_RESETHAND): a
 // second Ctrl-C ends a process that does not stop.
 #include <functional>
+#include <stop_token>
 #include <thread>
 
 namespace tdswitch::runtime {
@@ -18,12 +19,16 @@ struct StopState;
 }
 
 // A cheap, copyable view of the stop request. A default-constructed token never stops (a node
-// built by a test, or by a tool that handles no signals).
+// built by a test, or by a tool that handles no signals). The floors below runtime/ (assembly/,
+// experiments/, studies/) may not include this header: they take the same request as a
+// std::stop_token (stop_token()), which the watcher thread requests before the callbacks run.
 class StopToken {
  public:
   StopToken() = default;
   bool stop_requested() const noexcept { return signal_number() != 0; }
   int signal_number() const noexcept;  // the signal received, 0 while none
+  // The request as the standard type; never stops for a default token.
+  std::stop_token stop_token() const noexcept;
 
  private:
   friend class StopSignal;

@@ -69,7 +69,7 @@ int RunCommand::execute() const {
   try {
     run_experiment(request);
   } catch (const RunInterrupted& e) {
-    throw Interrupted(e.what());
+    throw facl::Interrupted(e.what());
   }
   return kExitOk;
 }

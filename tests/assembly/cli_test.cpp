@@ -26,7 +26,7 @@ TEST(RunTool, MapsWhatWentWrongToOneExitCode) {
   EXPECT_EQ(run([]() -> int { throw ConfigError("bad key"); }), kExitBadInput);
   EXPECT_EQ(run([]() -> int { throw facl::PolicyFileError("bad file"); }), kExitBadInput);
   EXPECT_EQ(run([]() -> int { throw std::runtime_error("lost participant plant"); }), kExitFailure);
-  EXPECT_EQ(run([]() -> int { throw Interrupted("stopped by signal 2"); }), kExitSignal);
+  EXPECT_EQ(run([]() -> int { throw facl::Interrupted("stopped by signal 2"); }), kExitSignal);
   EXPECT_EQ(run([] { return kExitSignal; }), 130);
 }
 

@@ -39,6 +39,18 @@ TEST(StopSignal, ARaisedSigtermSetsTheTokenAndItsCopies) {
   EXPECT_EQ(copy.signal_number(), SIGTERM);
 }
 
+// The floors that cannot include runtime/ take the request as a std::stop_token, which the watcher
+// thread requests (so it is waited for, with a timeout).
+TEST(StopSignal, ARaisedSigintRequestsTheStandardStopToken) {
+  StopSignal stop;
+  const std::stop_token token = stop.token().stop_token();
+  EXPECT_TRUE(token.stop_possible());
+  EXPECT_FALSE(token.stop_requested());
+  ASSERT_EQ(::raise(SIGINT), 0);
+  for (int i = 0; i < 5000 && !token.stop_requested(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_TRUE(token.stop_requested());
+}
+
 TEST(StopSignal, ASigintRunsTheCallbackOnce) {
   StopSignal stop;
   std::atomic<int> calls{0};
@@ -67,6 +79,7 @@ TEST(StopSignal, ANewOneStartsWithoutAStop) {
   }
   StopSignal second;
   EXPECT_FALSE(second.token().stop_requested());
+  EXPECT_FALSE(second.token().stop_token().stop_requested());
 }
 
 TEST(StopSignal, ThePreviousHandlersComeBackWhenItGoes) {
@@ -98,6 +111,7 @@ TEST(StopToken, ADefaultOneNeverStopsAndRunsNoCallback) {
   StopCallback callback(never, [&] { called = true; });
   ASSERT_EQ(::raise(SIGTERM), 0);
   EXPECT_FALSE(never.stop_requested());
+  EXPECT_FALSE(never.stop_token().stop_possible());
   EXPECT_FALSE(called);
 }
 
