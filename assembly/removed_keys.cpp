@@ -28,6 +28,8 @@ constexpr std::array kRemoved{
     Removed{"switch.adwin_scaled", "", "nothing replaces it: adwin watches the raw TD std"},
     Removed{"switch.guard", "",
             "nothing replaces it: the learned switch decides every episode (the rule alone is switch.mode=success-threshold)"},
+    Removed{"switch_train.validation_shortfall_weight", "",
+            "nothing replaces it: validation scores success, the learning cost and the reaction term"},
     Removed{"llp.review_restart", "", "nothing replaces it: a reviewed span learns on from the current weights"},
     Removed{"llp.review_probe_every", "", "nothing replaces it: llp.review_during judges a span that goes on"},
     Removed{"llp.deploy_review_probe_every", "", "nothing replaces it: llp.review_during judges a span that goes on"},

@@ -43,7 +43,6 @@ struct ExperimentSettings {
   } switch_train;
   struct {
     SwitchMode mode = SwitchMode::kLearned;
-    bool scaled = false;  // input or reward in units of the calibrated spread: needs both modes' scales
     double mu_range = 0, sigma_max = 0, threshold = 0;  // uncalibrated input ranges; the threshold's level
     int success_window = 0;  // success-threshold: its window, and its level below the greedy success
     double success_margin = 0;

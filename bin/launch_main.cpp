@@ -1,7 +1,6 @@
 // tdswitch-launch NAME [the options of tdswitch run] --pace lockstep|realtime [--run ID]
 //   [--domain N] [--dds-config FILE]: a deployed run's nodes as child processes (launch/launcher).
 #include "assembly/cli.hpp"
-#include "experiments/run_output.hpp"
 #include "launch/launcher.hpp"
 #include "runtime/stop_signal.hpp"
 
@@ -10,12 +9,10 @@ int main(int argc, char** argv) {
   tdswitch::app::LaunchOptions options;
   options.add_to(cli);
   return tdswitch::app::run_tool("tdswitch-launch", cli, argc, argv, [&] {
-    // SIGINT/SIGTERM: the launcher stops its children (they checkpoint) and exits 130. The
-    // prerequisites it trains in-process see the stop through stop_signal(), as `tdswitch run` does.
-    tdswitch::runtime::StopSignal stop;
-    const tdswitch::runtime::StopToken token = stop.token();
-    tdswitch::runtime::StopCallback forward(token, [token] { tdswitch::app::stop_signal().store(token.signal_number()); });
-    tdswitch::app::launch(options, token);
+    // SIGINT/SIGTERM: the launcher stops its children (they checkpoint) and exits 130; the
+    // prerequisites it trains in-process stop after an episode, as `tdswitch run` does.
+    const tdswitch::runtime::StopSignal stop;
+    tdswitch::app::launch(options, stop.token());
     return tdswitch::app::kExitOk;
   });
 }

@@ -4,7 +4,6 @@
 #include <CLI/CLI.hpp>
 
 #include "assembly/cli.hpp"
-#include "experiments/run_output.hpp"
 #include "runtime/stop_signal.hpp"
 #include "studies/tdswitch_commands.hpp"
 
@@ -25,11 +24,9 @@ int main(int argc, char** argv) {
     if (reproduce.parsed()) return reproduce.execute();
     if (evaluate.parsed()) return evaluate.execute();
     // run: SIGINT/SIGTERM end the run after the current episode; what is finished stays, run.json
-    // says "interrupted" (a second signal kills at once). The experiments see the stop through
-    // stop_signal(), set from the stop signal's watcher thread.
-    runtime::StopSignal stop;
-    const runtime::StopToken token = stop.token();
-    runtime::StopCallback forward(token, [token] { app::stop_signal().store(token.signal_number()); });
-    return run.execute();
+    // says "interrupted" (a second signal kills at once). The run takes the stop request as a
+    // std::stop_token (experiments/ cannot include runtime/).
+    const runtime::StopSignal stop;
+    return run.execute(stop.token().stop_token());
   });
 }

@@ -2,8 +2,8 @@
 // What the TD statistics of a pretrained LLP look like in the environment it was trained for
 // (docs/design.md 4.5): the median per-episode TD std, which scales reward (18) and the
 // HLP's level inputs, and the robust centre and spread of the statistics a switch unit sees, with
-// learning off and with learning on, which make the scaled input, the scaled reward and the change
-// detectors independent of the LLP's TD scale.
+// learning off and with learning on, which make the change detectors independent of the LLP's TD
+// scale (and travel with the HLP, learning_switch::TdCalibration).
 //
 // It is a function of the LLP and the configuration alone: the episodes are played on copies of
 // the agents (neither their weights nor their random streams move), from a fixed stream. So a

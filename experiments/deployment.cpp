@@ -32,15 +32,6 @@ void deploy(const ExperimentContext& x, RunSummary& summary) {
   std::vector<std::unique_ptr<LearningSwitch>> hlps;
   if (mode == "learned") {
     hlps = load_hlp(given_or_trained_hlp(x, summary, llp), switch_units(x.config, x.names), params, x.seed, false, x.setup.hlp_kind());
-    // A scaled switch reads the statistics in units of the LLP it runs with, which need not be the
-    // one it was trained with.
-    if (x.settings.switch_.scaled) {  // calibrate is on (experiment_settings)
-      const LlpCalibration cal = calibrate_llp(x.setup, agents, x.config);
-      for (auto& h : hlps) h->set_calibration(params.a, params.d, cal.off, cal.on);
-      params.scale_off = cal.off;
-      params.scale_on = cal.on;
-      summary.sections["calibration"] = calibration_json(cal);
-    }
   }
   // The threshold baseline's absolute level; the detectors calibrate on the LLP.
   const SwitchScales scales = learning_switch::is_detector_mode(mode) || mode == "success-threshold"

@@ -5,7 +5,7 @@
 
 namespace tdswitch::app {
 
-Played play(plant::EpisodeDriver& driver, int episodes, EpisodeCsv* csv, History* history, Progress* progress,
+Played play(plant::EpisodeDriver& driver, const std::stop_token& stop, int episodes, EpisodeCsv* csv, History* history, Progress* progress,
             const std::function<void(int)>& after_episode,
             const std::function<void(std::span<const plant::EpisodeRecord>)>& on_records, Checkpointing* checkpoints) {
   const auto start = std::chrono::steady_clock::now();
@@ -24,9 +24,9 @@ Played play(plant::EpisodeDriver& driver, int episodes, EpisodeCsv* csv, History
     if (after_episode) after_episode(e + 1);
     if (on_records) on_records(last);
     if (checkpoints) checkpoints->after_episode(e + 1, driver, e + 1 == episodes);
-    if (const int sig = stop_signal().load(std::memory_order_relaxed); sig != 0 && e + 1 < episodes) {
+    if (stop.stop_requested() && e + 1 < episodes) {
       if (checkpoints) checkpoints->stopped(e + 1, driver);
-      throw RunInterrupted("stopped by signal " + std::to_string(sig) + " after episode " + std::to_string(e + 1));
+      throw facl::Interrupted("stopped by a signal after episode " + std::to_string(e + 1));
     }
   }
   if (checkpoints) checkpoints->finish();

@@ -46,7 +46,7 @@ double ExperimentContext::greedy_success(const std::vector<controllers::LlpAgent
   const auto fixed = plant::EnvironmentSchedule::fixed(env, {});
   plant::EpisodeDriver driver(game, fixed, port, off, facl::stream_seed(seed, stream));
   History history(names.size());
-  play(driver, episodes, nullptr, &history, nullptr);
+  play(driver, request.stop, episodes, nullptr, &history, nullptr);
   const auto& s = history.success[0];
   return static_cast<double>(std::count(s.begin(), s.end(), 1)) / episodes;
 }

@@ -47,7 +47,7 @@ InProcessSwitches make_switches(const ExperimentContext& x, const std::string& m
     } else if (mode == "threshold") {
       policies.push_back(std::make_unique<learning_switch::ThresholdSwitch>(scales.threshold, params));
     } else if (mode == "oracle") {
-      policies.push_back(std::make_unique<learning_switch::OracleSwitch>(params));
+      policies.push_back(std::make_unique<learning_switch::OracleSwitch>(x.settings.switch_.oracle_span, params));
     } else if (mode == "success-threshold") {
       policies.push_back(std::make_unique<learning_switch::SuccessThresholdSwitch>(
           scales.success_level, x.settings.switch_.success_window, params));

@@ -11,6 +11,7 @@
 #include "experiments/run_output.hpp"
 #include "experiments/run_summary.hpp"
 #include "experiments/switch_training.hpp"
+#include "facl/interrupted.hpp"
 
 namespace tdswitch::app {
 namespace {
@@ -69,7 +70,7 @@ void run(const ExperimentContext& x) {
     }
     write_run_summary(x.request.out / "summary.json", summary);
     if (x.request.plot) run_plot(x.request.out);
-  } catch (const RunInterrupted&) {
+  } catch (const facl::Interrupted&) {
     if (record) record->finish("interrupted");
     throw;
   } catch (...) {

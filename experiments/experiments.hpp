@@ -5,6 +5,7 @@
 #include <functional>
 #include <optional>
 #include <span>
+#include <stop_token>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,10 @@ struct RunRequest {
   // (a deployed plant: the episode the launcher chose for every node).
   bool resume = false;
   std::optional<int> resume_episode;
+  // The process's stop request (SIGINT, SIGTERM: runtime::StopToken::stop_token() of the main's
+  // StopSignal): the run stops after the episode in play, checkpointed, run.json "interrupted", and
+  // throws facl::Interrupted. A default token never stops.
+  std::stop_token stop;
   // Called after each episode of the main run with its records (the deployed plant publishes them
   // for tdswitch-monitor); empty: nothing.
   std::function<void(std::span<const plant::EpisodeRecord>)> on_episode;

@@ -70,7 +70,7 @@ void play_main(const ExperimentContext& x, std::vector<controllers::LlpAgent>* a
   EpisodeCsv csv(x.request.out / "episodes.csv", x.names, x.env_names, keep_rows);
   if (checkpoints && !x.request.resume) checkpoints->save(0, Checkpointing::bytes_of(driver));
   Progress progress(x.request.experiment, x.episodes(), x.names, x.request.quiet);
-  const Played played = play(driver, x.episodes(), &csv, &history, &progress, steps.after_episode, x.request.on_episode,
+  const Played played = play(driver, x.request.stop, x.episodes(), &csv, &history, &progress, steps.after_episode, x.request.on_episode,
                              checkpoints ? &*checkpoints : nullptr);
   if (steps.after_last_episode) steps.after_last_episode();
   summary.episodes = x.episodes();

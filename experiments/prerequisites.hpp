@@ -5,6 +5,7 @@
 // both train them here.
 #include <filesystem>
 #include <optional>
+#include <stop_token>
 
 #include "assembly/config.hpp"
 #include "experiments/experiment_context.hpp"
@@ -21,6 +22,7 @@ struct PrerequisiteRequest {
   std::optional<std::filesystem::path> llp;  // switch training: the pretrained LLP
   bool resuming = false;  // a prerequisite that finished (its summary.json is written last) is kept
   bool quiet = false;
+  std::stop_token stop;  // the run's stop request: the prerequisite stops with it
 };
 
 // The prerequisite's folder: run_out/pretrain or run_out/switch-train.

@@ -39,7 +39,7 @@ json scripted_evaluation(const ExperimentContext& x, std::vector<controllers::Ll
       const auto fixed = plant::EnvironmentSchedule::fixed(x.setup.nominal, {});
       plant::EpisodeDriver driver(x.game, fixed, port, off, facl::stream_seed(x.seed, "plant/scripted"));
       History history(x.names.size());
-      play(driver, episodes, nullptr, &history, nullptr);
+      play(driver, x.request.stop, episodes, nullptr, &history, nullptr);
       const auto& wins = history.success[m.learner];
       out[m.name][is_trained ? "trained" : "untrained"] =
           static_cast<double>(std::count(wins.begin(), wins.end(), 1)) / episodes;

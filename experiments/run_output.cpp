@@ -41,11 +41,6 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   }
 }
 
-std::atomic<int>& stop_signal() {
-  static std::atomic<int> signal{0};
-  return signal;
-}
-
 std::string config_hash(const std::string& config_yaml) {
   std::uint64_t h = 1469598103934665603ull;
   for (const unsigned char c : config_yaml) h = (h ^ c) * 1099511628211ull;

@@ -21,14 +21,6 @@ class RunError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// An in-process run stopped between two episodes because stop_signal() was set (tdswitch run's
-// SIGINT/SIGTERM handler): every finished episode is on disk, run.json says "interrupted".
-class RunInterrupted : public RunError {
- public:
-  using RunError::RunError;
-};
-// Set (to the signal's number) by a signal handler; checked after every episode of a main run.
-std::atomic<int>& stop_signal();
 
 // Creates `dir` (and parents) and checks that a file can be written in it; throws RunError otherwise.
 void prepare_output_folder(const std::filesystem::path& dir);

@@ -25,7 +25,7 @@ using learning_switch::LearningSwitch;
 using learning_switch::SwitchParams;
 
 // Switch training over several LLPs: at each change the next LLP plays, and every switch takes
-// that LLP's calibration (so the scaled input and reward stay in the units of the LLP in play).
+// that LLP's calibration (a, d and the TD scales of the LLP in play).
 struct Calibrated {
   double a, d;
   learning_switch::TdCalibration off, on;
@@ -135,7 +135,7 @@ std::vector<std::unique_ptr<LearningSwitch>> train_candidate(const ExperimentCon
     const auto schedule = make_schedule(x.setup, other, "random", x.episodes(), x.settings.switch_train.change_every);
     plant::EpisodeDriver driver(x.game, schedule, agent_port, switches, facl::stream_seed(seed, "plant"));
     Progress progress(fmt::format("{} (candidate {})", x.request.experiment, k + 1), x.episodes(), x.names, x.request.quiet);
-    play(driver, x.episodes(), nullptr, nullptr, &progress, validate);
+    play(driver, x.request.stop, x.episodes(), nullptr, nullptr, &progress, validate);
   }
   // The switches of the last candidate hold the best weights in the end (their other state is
   // the same for every candidate).

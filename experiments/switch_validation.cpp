@@ -23,7 +23,7 @@ History play_validation(const ExperimentContext& x, const std::vector<controller
   InProcessAgents port(agents, x.game.observation_size());
   plant::EpisodeDriver driver(x.game, schedule, port, switches, facl::stream_seed(x.seed, "validation/plant"));
   History history(x.names.size());
-  play(driver, x.settings.switch_train.validation.episodes, nullptr, &history, nullptr);
+  play(driver, x.request.stop, x.settings.switch_train.validation.episodes, nullptr, &history, nullptr);
   return history;
 }
 

@@ -256,11 +256,11 @@ int common_checkpoint(const Deployment& d) {
 
 // ---- The prerequisites, in-process, as `tdswitch run X-deploy` makes them.
 
-void train_prerequisites(Deployment& d) {
+void train_prerequisites(Deployment& d, const std::stop_token& stop) {
   if (d.llp.empty())
-    d.llp = train_prerequisite({Prerequisite::kPretrain, d.config, d.out_dir, std::nullopt, d.resuming, d.quiet}).string();
+    d.llp = train_prerequisite({Prerequisite::kPretrain, d.config, d.out_dir, std::nullopt, d.resuming, d.quiet, stop}).string();
   if (d.mode == "learned" && d.hlp.empty())
-    d.hlp = train_prerequisite({Prerequisite::kSwitchTrain, d.config, d.out_dir, fs::path(d.llp), d.resuming, d.quiet})
+    d.hlp = train_prerequisite({Prerequisite::kSwitchTrain, d.config, d.out_dir, fs::path(d.llp), d.resuming, d.quiet, stop})
                 .string();
   d.llp = fs::absolute(d.llp).string();
   if (!d.hlp.empty()) d.hlp = fs::absolute(d.hlp).string();
@@ -464,7 +464,7 @@ void launch(LaunchOptions options, const runtime::StopToken& stop) {
   RecordFinish finish{*record};
   prepare_output_folder(d.out_dir);
   prepare_output_folder(d.out_dir / "logs");
-  train_prerequisites(d);
+  train_prerequisites(d, stop.stop_token());  // a stop ends them after an episode (facl::Interrupted)
   write_file_atomically(d.out_dir / "config.yaml", d.config.to_yaml());
   WatchState watched;
   const AttemptEnd end = run_attempts(d, watched, resume_from, stop);

@@ -68,7 +68,7 @@ void plan_fig7(ReproducePlan& plan) {
       k.run.config.set("switch.mode", mode, "reproduce");
       // The oracle knows the schedule: on for the first 600 of every 1,000 episodes after a change,
       // the most a switch learning 60 % of the time could do (docs/results/cross-llp.md).
-      if (mode == "oracle") k.run.config.set("switch.min_on", std::to_string(kFig7OracleSpan), "reproduce");
+      if (mode == "oracle") k.run.config.set("switch.oracle_span", std::to_string(kFig7OracleSpan), "reproduce");
       k.label = mode;
       runs[mode] = k.run.out;
       plan.fig7.push_back(std::move(k));
@@ -137,7 +137,7 @@ CrossEvaluationJob matched_oracle_job(const CrossEvaluationJob& learned, const f
   CrossEvaluationJob k = learned;
   k.run.out = out;
   k.run.config.set("switch.mode", span > 0 ? "oracle" : "off", "reproduce");
-  if (span > 0) k.run.config.set("switch.min_on", std::to_string(span), "reproduce");
+  if (span > 0) k.run.config.set("switch.oracle_span", std::to_string(span), "reproduce");
   k.label = "oracle-matched";
   return k;
 }

@@ -43,7 +43,7 @@ RunCommand::RunCommand(CLI::App& cli) {
   command_->add_flag("--force", force_, "run into an --out that holds another run: its results are removed first");
 }
 
-int RunCommand::execute() const {
+int RunCommand::execute(const std::stop_token& stop) const {
   if (out_.empty() && resume_.empty()) throw ConfigError("run: give --out DIR (or --resume DIR)");
   if (!out_.empty() && !resume_.empty() && out_ != resume_)
     throw ConfigError("run: --out " + out_ + " and --resume " + resume_ + " name different folders; give one");
@@ -66,11 +66,8 @@ int RunCommand::execute() const {
   if (!llps_.empty()) request.llp = llps_[0];
   for (size_t i = 1; i < llps_.size(); ++i) request.more_llps.emplace_back(llps_[i]);
   if (!hlp_.empty()) request.hlp = hlp_;
-  try {
-    run_experiment(request);
-  } catch (const RunInterrupted& e) {
-    throw facl::Interrupted(e.what());
-  }
+  request.stop = stop;
+  run_experiment(request);  // a stop throws facl::Interrupted: exit 130
   return kExitOk;
 }
 

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <stop_token>
 #include <string>
 #include <vector>
 
@@ -25,8 +26,8 @@ class RunCommand final {
  public:
   explicit RunCommand(CLI::App& cli);
   bool parsed() const { return command_->parsed(); }
-  // Stops after the current episode when stop_signal() is set: throws Interrupted (exit 130).
-  int execute() const;
+  // Stops after the current episode when `stop` is requested: throws facl::Interrupted (exit 130).
+  int execute(const std::stop_token& stop) const;
 
  private:
   CLI::App* command_;

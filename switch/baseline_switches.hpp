@@ -2,7 +2,7 @@
 // The switches a learned one is measured against: learning always off or always on
 // (switch.mode=off|on), switch.mode=threshold: learning on while the filtered TD std of the last
 // episode exceeds a level (and, with min_on = K, for at least K episodes once on), and
-// switch.mode=oracle: learning on for the first min_on episodes after each scheduled change, a
+// switch.mode=oracle: learning on for the first `span` episodes after each scheduled change, a
 // reference that knows the schedule (no TD-based switch can), and switch.mode=success-threshold:
 // learning on while the success ratio of the last k episodes is below a level (calibrated from the
 // LLP's own greedy success). All report reward (18) for the episodes they decided, for comparison.
@@ -109,12 +109,12 @@ class SuccessThresholdSwitch final : public SwitchPolicy {
 
 class OracleSwitch final : public SwitchPolicy {
  public:
-  // On for the first reward.min_on episodes of every period after a scheduled change.
-  explicit OracleSwitch(const SwitchParams& reward) : reward_(reward) {}
+  // On for the first `span` episodes of every period after a scheduled change (switch.oracle_span).
+  OracleSwitch(int span, const SwitchParams& reward) : span_(span), reward_(reward) {}
   Decision first_decision() override { return {false, 0.0}; }
   SwitchStep after_episode(const EpisodeSummary& episode, bool period_ends) override {
     const double reward = switch_reward(episode, on_, reward_);
-    if (period_ends) left_ = reward_.min_on;
+    if (period_ends) left_ = span_;
     on_ = left_ > 0;
     if (left_ > 0) --left_;
     return {reward, {on_, 0.0}};
@@ -129,6 +129,7 @@ class OracleSwitch final : public SwitchPolicy {
   }
 
  private:
+  int span_;
   SwitchParams reward_;
   bool on_ = false;
   int left_ = 0;

@@ -82,7 +82,7 @@ TEST(Config, RemovedKeysAndValuesAreRefusedByNameWithWhatReplacesThem) {
   // Each one, and a value still allowed is not caught by the table.
   for (const char* k : {"switch.scaled_a", "switch.scaled_d", "switch.scaled_range", "switch.explore_floor",
                         "switch.learning_failure_cost", "switch.outcome_prior", "switch.outcome_excess",
-                        "switch.adwin_scaled", "switch.guard", "llp.review_restart", "llp.review_probe_every",
+                        "switch.adwin_scaled", "switch.guard", "switch_train.validation_shortfall_weight", "llp.review_restart", "llp.review_probe_every",
                         "llp.deploy_review_probe_every", "llp.review_probe_pairs", "llp.review_fallback",
                         "llp.deploy_fallback"}) {
     const std::string m = error_of([&] { c.set(k, "1"); });

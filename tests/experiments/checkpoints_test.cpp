@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <stop_token>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -17,6 +18,7 @@
 
 #include "experiments/experiments.hpp"
 #include "experiments/run_output.hpp"
+#include "facl/interrupted.hpp"
 
 namespace tdswitch::app {
 namespace {
@@ -41,11 +43,12 @@ RunRequest request(const std::string& experiment, const fs::path& out) {
 
 // Runs `r` but stops it (as SIGINT does) after episode `stop_at`.
 void run_stopped_at(RunRequest r, int stop_at) {
-  r.on_episode = [stop_at](std::span<const plant::EpisodeRecord> records) {
-    if (records[0].episode == stop_at) stop_signal().store(2);
+  std::stop_source source;
+  r.stop = source.get_token();
+  r.on_episode = [stop_at, &source](std::span<const plant::EpisodeRecord> records) {
+    if (records[0].episode == stop_at) source.request_stop();
   };
-  EXPECT_THROW(run_experiment(r), RunInterrupted);
-  stop_signal().store(0);
+  EXPECT_THROW(run_experiment(r), facl::Interrupted);
 }
 
 void expect_same_outputs(const fs::path& a, const fs::path& b) {

@@ -163,7 +163,7 @@ TEST(Experiments, EachSegmentTailIsSplitIntoGreedyAndLearningEpisodes) {
   r.config.set("env.schedule", "random", "test");
   r.config.set("env.change_every", "40", "test");
   r.config.set("switch.mode", "oracle", "test");
-  r.config.set("switch.min_on", "10", "test");
+  r.config.set("switch.oracle_span", "10", "test");
   r.config.set("hallway.tolerance", "2", "test");  // so that this short-trained LLP succeeds now and then
   run_experiment(r);
   const json s = read_json(t.path / "oracle" / "summary.json");

@@ -106,7 +106,7 @@ TEST(ReproducePlan, Fig7HasOffOnAndTheOracleBesideEachTerritorySwitchTraining) {
     EXPECT_EQ(j.run.llp, train[0].run.llp);  // the learned switch's LLP
     EXPECT_EQ(j.run.out.parent_path(), dir.path / "territory" / "fig7");
     if (j.label == "oracle") {
-      EXPECT_EQ(j.run.config.integer("switch.min_on"), kFig7OracleSpan);
+      EXPECT_EQ(j.run.config.integer("switch.oracle_span"), kFig7OracleSpan);
     }
   }
   EXPECT_EQ(modes, (std::set<std::string>{"off", "on", "oracle"}));

@@ -93,10 +93,10 @@ TEST(ThresholdSwitch, ChangeInputComparesTheLargerZ) {
   EXPECT_TRUE(s.next.learning_on);
 }
 
-TEST(OracleSwitch, OnForTheFirstMinOnEpisodesAfterEachChange) {
+TEST(OracleSwitch, OnForTheFirstSpanEpisodesAfterEachChange) {
   SwitchParams p = reward_params();
-  p.min_on = 2;
-  OracleSwitch sw(p);
+  p.min_on = 5;  // the learned and threshold switches' span: not the oracle's
+  OracleSwitch sw(2, p);
   EXPECT_FALSE(sw.first_decision().learning_on);
   EXPECT_FALSE(sw.after_episode(kTd, false).next.learning_on);
   EXPECT_TRUE(sw.after_episode(kTd, true).next.learning_on);  // the next episode starts a change
