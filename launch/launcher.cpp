@@ -385,7 +385,7 @@ void report_rate(const fs::path& out_dir, bool quiet) {
                s.value("episodes", 0), s["wall_time_s"].get<double>(), s["exchanges_per_s"].get<double>());
 }
 
-// Merges what the nodes wrote and sets the run's `status` for run.json, or throws: Interrupted
+// Merges what the nodes wrote and sets the run's `status` for run.json, or throws: facl::Interrupted
 // after a signal, std::runtime_error naming the failed node.
 void conclude(const Deployment& d, const WatchState& watched, const AttemptEnd& end, const runtime::StopToken& stop,
               const char*& status) {

@@ -117,7 +117,7 @@ TEST_F(PlantAppTest, ACompletedRunWritesItsEpisodesAndTheTransportsSummary) {
 }
 
 TEST_F(PlantAppTest, AStoppedRunWritesTheFailedSummaryAndThrowsInterrupted) {
-  EXPECT_THROW(run(2, true), Interrupted);
+  EXPECT_THROW(run(2, true), facl::Interrupted);
   EXPECT_TRUE(seen.shut_down);
   EXPECT_EQ(json("summary.failed.json")["error"], "stopped while waiting for the commands");
 }
@@ -126,7 +126,7 @@ TEST_F(PlantAppTest, ALostPeersErrorIsThrownAsItIs) {
   try {
     run(2, false);
     FAIL() << "the run did not fail";
-  } catch (const Interrupted&) {
+  } catch (const facl::Interrupted&) {
     FAIL() << "a failure was reported as a stop";
   } catch (const std::runtime_error& e) {
     EXPECT_STREQ(e.what(), "stopped while waiting for the commands");
