@@ -96,6 +96,7 @@ void run_jobs(const EvaluationRequest& r, const std::vector<Job>& jobs) {
         run.llp = r.llp;
         run.hlp = jobs[i].hlp;
         run.quiet = true;
+        run.stop = r.stop;
         run_experiment(run);
       },
       [](std::size_t) { return 1.0; },

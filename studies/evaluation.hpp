@@ -6,6 +6,7 @@
 // (EvaluationCriteria, experiments/segment_judgement.hpp); means and spread over seeds. The
 // learned mode runs once per given HLP (one per switch-training seed).
 #include <filesystem>
+#include <stop_token>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@ struct EvaluationRequest {
   std::vector<std::string> modes;  // learned, off, on, threshold
   int jobs = 2;
   bool quiet = false;
+  std::stop_token stop;  // the process's stop request: every run stops after an episode (facl::Interrupted)
 };
 
 void run_evaluation(const EvaluationRequest& request);

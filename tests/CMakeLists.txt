@@ -20,6 +20,11 @@ set_tests_properties(layout.function_lengths PROPERTIES LABELS unit TIMEOUT 60)
 # No floor holds more than 25 % of the production lines.
 add_test(NAME layout.floor_sizes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/floor_sizes.sh ${PROJECT_SOURCE_DIR} 25)
 set_tests_properties(layout.floor_sizes PROPERTIES LABELS unit TIMEOUT 60)
+# docs/architecture.md's targets table names every library and executable outside tests/, in its
+# folder, and no target that does not exist (read from the CMakeLists.txt files).
+add_test(NAME layout.architecture_targets
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/architecture_targets.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layout.architecture_targets PROPERTIES LABELS unit TIMEOUT 60)
 
 # LINKS names the libraries when the folder's default (tdswitch_<folder>) is more than the unit needs.
 function(tdswitch_unit_test source)
@@ -87,6 +92,10 @@ tdswitch_cli_test(switch_reaction 300)
 tdswitch_cli_test(switch_collapse 300)
 tdswitch_cli_test(cross_llp 600)
 tdswitch_cli_test(reproduce 600)
+# `cmake --install` into a temporary prefix: --version of every installed executable, an installed run.
+tdswitch_cli_test(install 300)
+set_property(TEST cli.install APPEND PROPERTY ENVIRONMENT "BUILD_DIR=${CMAKE_BINARY_DIR}" "CMAKE=${CMAKE_COMMAND}"
+             "SOURCE_DIR=${PROJECT_SOURCE_DIR}" "VERSION=${PROJECT_VERSION}")
 tdswitch_unit_test(plant/territory_test.cpp)
 tdswitch_unit_test(assembly/config_test.cpp)
 tdswitch_unit_test(assembly/parameters_test.cpp)
@@ -109,6 +118,14 @@ if(TARGET tdswitch_deploy_protocol)
 endif()
 if(TARGET tdswitch_monitor_rate)
   tdswitch_unit_test(monitor/rate_test.cpp LINKS tdswitch_monitor_rate)
+endif()
+# The Fast DDS controller's QoS against the table runtime/qos builds Cyclone's from (no DDS traffic).
+if(TARGET tdswitch_deploy_fastdds)
+  tdswitch_unit_test(deploy/fastdds_qos_test.cpp LINKS tdswitch_deploy_fastdds)
+endif()
+# serve's recorded runs (files only; the library links DDS, so only where the monitor is built).
+if(TARGET tdswitch_monitor)
+  tdswitch_unit_test(monitor/recorded_runs_test.cpp LINKS tdswitch_monitor)
 endif()
 # tdswitch-launch's supervision, with `sh -c` commands as children, and the nodes' status files;
 # the plan of a launch's nodes (their argv) needs the launcher's library, hence DDS to build.
@@ -296,6 +313,12 @@ if(TARGET tdswitch_runtime)
     tdswitch_deploy_test(monitor_territory monitor_territory 60)
     tdswitch_deploy_test(monitor_dash monitor_dash 60)
     set_tests_properties(deploy.monitor_hallway deploy.monitor_territory deploy.monitor_dash PROPERTIES RUN_SERIAL TRUE)
+    # tdswitch-monitor serve: bad requests (no run), and the page in headless Chromium during and
+    # after a lockstep run (skipped, 77, only without chromium/chromedriver; CI installs them).
+    tdswitch_deploy_test(monitor_serve_requests monitor_serve_requests 240)
+    tdswitch_deploy_test(monitor_serve_browser monitor_serve_browser 600)
+    set_property(TEST deploy.monitor_serve_browser APPEND PROPERTY ENVIRONMENT "SHOTS=${CMAKE_BINARY_DIR}/test-output/monitor_serve")
+    set_tests_properties(deploy.monitor_serve_browser PROPERTIES SKIP_RETURN_CODE 77)
   endif()
 endif()
 tdswitch_cli_test(territory_learning 300)
