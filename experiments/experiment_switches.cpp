@@ -17,6 +17,7 @@ SwitchScales switch_scales(const Config& config, const ExperimentSettings& setti
   scales.inputs.threshold = sw.threshold;
   scales.inputs.detector = detector_params_from(config);
   scales.inputs.success_window = sw.success_window;
+  scales.inputs.oracle_span = sw.oracle_span;
   summary = nullptr;
   if (calibration) {
     const LlpCalibration& cal = *calibration;
@@ -42,7 +43,7 @@ SwitchScales switch_scales(const Config& config, const ExperimentSettings& setti
 bool switch_calibrates_on_llp(const Config& config) {
   const ExperimentSettings settings = experiment_settings(config, parse_experiment(config.game() + "-deploy"));
   const auto& info = learning_switch::switch_mode_info(settings.switch_.mode);
-  return info.needs_calibration || (info.needs_hlp && settings.switch_.scaled);
+  return info.needs_calibration;
 }
 
 void require_switch_policy_files(const Config& config, const std::string& hlp, const std::string& llp) {
@@ -67,15 +68,6 @@ RunSwitches deployed_switches(const GameSetup& setup, const Config& config, cons
   if (info.needs_hlp) {
     if (!hlp) throw std::invalid_argument("switch.mode=learned needs --hlp (a trained HLP file)");
     hlps = load_hlp(*hlp, units, out.params, seed, false, setup.hlp_kind());
-    // A scaled switch reads the statistics in units of the LLP it runs with, which need not be the
-    // one it was trained with.
-    if (settings.switch_.scaled) {  // calibrate is on (experiment_settings)
-      const LlpCalibration cal = calibrate_llp(setup, llp, config);
-      for (auto& h : hlps) h->set_calibration(out.params.a, out.params.d, cal.off, cal.on);
-      out.params.scale_off = cal.off;
-      out.params.scale_on = cal.on;
-      out.calibration = calibration_json(cal);
-    }
     scales.inputs.params = out.params;
   } else {
     std::optional<LlpCalibration> cal;

@@ -258,11 +258,11 @@ int common_checkpoint(const Deployment& d) {
 
 // ---- The prerequisites, in-process, as `tdswitch run X-deploy` makes them.
 
-void train_prerequisites(Deployment& d) {
+void train_prerequisites(Deployment& d, const std::stop_token& stop) {
   if (d.llp.empty())
-    d.llp = train_prerequisite({Prerequisite::kPretrain, d.config, d.out_dir, std::nullopt, d.resuming, d.quiet}).string();
+    d.llp = train_prerequisite({Prerequisite::kPretrain, d.config, d.out_dir, std::nullopt, d.resuming, d.quiet, stop}).string();
   if (learning_switch::switch_mode_info(d.mode).needs_hlp && d.hlp.empty())
-    d.hlp = train_prerequisite({Prerequisite::kSwitchTrain, d.config, d.out_dir, fs::path(d.llp), d.resuming, d.quiet})
+    d.hlp = train_prerequisite({Prerequisite::kSwitchTrain, d.config, d.out_dir, fs::path(d.llp), d.resuming, d.quiet, stop})
                 .string();
   d.llp = fs::absolute(d.llp).string();
   if (!d.hlp.empty()) d.hlp = fs::absolute(d.hlp).string();
@@ -387,7 +387,7 @@ void report_rate(const fs::path& out_dir, bool quiet) {
                s.value("episodes", 0), s["wall_time_s"].get<double>(), s["exchanges_per_s"].get<double>());
 }
 
-// Merges what the nodes wrote and sets the run's `status` for run.json, or throws: Interrupted
+// Merges what the nodes wrote and sets the run's `status` for run.json, or throws: facl::Interrupted
 // after a signal, std::runtime_error naming the failed node.
 void conclude(const Deployment& d, const WatchState& watched, const AttemptEnd& end, const runtime::StopToken& stop,
               const char*& status) {
@@ -399,7 +399,7 @@ void conclude(const Deployment& d, const WatchState& watched, const AttemptEnd& 
   }
   if (stop.stop_requested()) {
     status = "interrupted";
-    throw Interrupted("stopped by signal " + std::to_string(stop.signal_number()));
+    throw facl::Interrupted("stopped by signal " + std::to_string(stop.signal_number()));
   }
   if (!end.failure.empty()) throw std::runtime_error(end.failure);
   status = "complete";
@@ -466,7 +466,7 @@ void launch(LaunchOptions options, const runtime::StopToken& stop) {
   RecordFinish finish{*record};
   prepare_output_folder(d.out_dir);
   prepare_output_folder(d.out_dir / "logs");
-  train_prerequisites(d);
+  train_prerequisites(d, stop.stop_token());  // a stop ends them after an episode (facl::Interrupted)
   write_file_atomically(d.out_dir / "config.yaml", d.config.to_yaml());
   WatchState watched;
   const AttemptEnd end = run_attempts(d, watched, resume_from, stop);

@@ -145,7 +145,7 @@ void match_oracle_budget(Config& config, const fs::path& learned_out) {
   const auto period = read_parameters(config).experiment.switch_train.change_every;
   const auto span = static_cast<std::int64_t>(std::lround(static_cast<double>(period) * fraction));
   config.set("switch.mode", learning_switch::mode_name(span > 0 ? learning_switch::SwitchMode::kOracle : learning_switch::SwitchMode::kOff), "reproduce");
-  if (span > 0) config.set("switch.min_on", std::to_string(span), "reproduce");
+  if (span > 0) config.set("switch.oracle_span", std::to_string(span), "reproduce");
 }
 
 }  // namespace tdswitch::app

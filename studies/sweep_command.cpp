@@ -52,7 +52,7 @@ int SweepCommand::status() const {
   return kExitOk;
 }
 
-int SweepCommand::execute() {
+int SweepCommand::execute(const std::stop_token& stop) {
   if (status_->parsed()) return status();
   const SweepPlan plan = read_sweep_plan(dir_, force_);
   if (run_->parsed()) {
@@ -64,11 +64,7 @@ int SweepCommand::execute() {
   } else {
     if (stage_ >= plan.stages.size() || offset_ + index_ >= plan.stages[stage_].jobs.size())
       throw ConfigError(fmt::format("sweep task: stage {} job {}: not in the plan", stage_, offset_ + index_));
-    try {
-      run_sweep_job(plan, stage_, offset_ + index_);
-    } catch (const RunInterrupted& e) {
-      throw Interrupted(e.what());
-    }
+    run_sweep_job(plan, stage_, offset_ + index_, stop);  // a stop throws facl::Interrupted: exit 130
   }
   return kExitOk;
 }

@@ -6,6 +6,7 @@
 //   status DIR              done, running, failed and missing jobs; the Slurm states
 //   collect DIR             the report, once every job is done
 //   task DIR STAGE OFFSET I one job (what a Slurm array task runs)
+#include <stop_token>
 #include <CLI/CLI.hpp>
 
 #include <string>
@@ -18,7 +19,7 @@ class SweepCommand final {
  public:
   explicit SweepCommand(CLI::App& cli);
   bool parsed() const { return command_->parsed(); }
-  int execute();
+  int execute(const std::stop_token& stop);
 
  private:
   int status() const;

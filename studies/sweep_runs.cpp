@@ -14,6 +14,7 @@
 #include <numeric>
 #include <set>
 
+#include "facl/interrupted.hpp"
 #include "experiments/run_output.hpp"
 #include "studies/parallel_runs.hpp"
 #include "studies/run_job.hpp"
@@ -78,7 +79,7 @@ std::optional<json> read_job_record(const SweepPlan& plan, std::size_t s, std::s
   }
 }
 
-void run_sweep_job(const SweepPlan& plan, std::size_t s, std::size_t i) {
+void run_sweep_job(const SweepPlan& plan, std::size_t s, std::size_t i, const std::stop_token& stop) {
   const SweepJob& job = plan.stages[s].jobs[i];
   for (const auto& need : job.needs)
     if (!fs::exists(need))
@@ -92,9 +93,11 @@ void run_sweep_job(const SweepPlan& plan, std::size_t s, std::size_t i) {
   const auto t0 = Clock::now();
   const double cpu0 = thread_cpu_seconds();
   try {
-    run_unless_complete(job_request(plan, s, i));
+    RunRequest request = job_request(plan, s, i);
+    request.stop = stop;
+    run_unless_complete(request);
     record["status"] = "done";
-  } catch (const RunInterrupted& e) {
+  } catch (const facl::Interrupted& e) {
     record["status"] = "stopped";
     record["error"] = e.what();
   } catch (const std::exception& e) {
@@ -105,7 +108,7 @@ void run_sweep_job(const SweepPlan& plan, std::size_t s, std::size_t i) {
   record["cpu_seconds"] = thread_cpu_seconds() - cpu0;
   record["finished"] = unix_now();
   write_file_atomically(record_file, record.dump(2) + "\n");
-  if (record["status"] == "stopped") throw RunInterrupted(record["error"].get<std::string>());
+  if (record["status"] == "stopped") throw facl::Interrupted(record["error"].get<std::string>());
   if (record["status"] == "failed") throw RunError(record["error"].get<std::string>());
 }
 

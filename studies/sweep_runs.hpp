@@ -7,6 +7,7 @@
 // stopped), host, seconds, cpu_seconds (the job's thread), pid, started and finished (Unix time), the Slurm job and array task ids when
 // SLURM_JOB_ID and SLURM_ARRAY_TASK_ID are set, and the error of a failed job. Whether a job is
 // done is the completion rule's answer (studies/parallel_runs), never the record's.
+#include <stop_token>
 #include <cstddef>
 #include <filesystem>
 #include <optional>
@@ -23,9 +24,9 @@ std::filesystem::path job_record_path(const SweepPlan& plan, std::size_t stage, 
 std::optional<nlohmann::json> read_job_record(const SweepPlan& plan, std::size_t stage, std::size_t index);
 
 // Runs job `index` of stage `stage` unless it is complete (resuming a stopped one), writing its
-// timing record. Throws what the run throws (RunInterrupted when stopped); ConfigError when a file
+// timing record. Throws what the run throws (facl::Interrupted when stopped); ConfigError when a file
 // it needs from an earlier stage is missing.
-void run_sweep_job(const SweepPlan& plan, std::size_t stage, std::size_t index);
+void run_sweep_job(const SweepPlan& plan, std::size_t stage, std::size_t index, const std::stop_token& stop = {});
 
 // Whether the job's output is complete (its command line's request, by the completion rule).
 bool sweep_job_done(const SweepPlan& plan, std::size_t stage, std::size_t index);

@@ -30,14 +30,11 @@ RunCommand::RunCommand(CLI::App& cli) {
   options_.add_to(*command_);
 }
 
-int RunCommand::execute() const {
-  const RunRequest request = options_.request();
-  try {
-    if (options_.unless_complete) run_unless_complete(request);
-    else run_experiment(request);
-  } catch (const RunInterrupted& e) {
-    throw Interrupted(e.what());
-  }
+int RunCommand::execute(const std::stop_token& stop) const {
+  RunRequest request = options_.request();
+  request.stop = stop;
+  if (options_.unless_complete) run_unless_complete(request);
+  else run_experiment(request);  // a stop throws facl::Interrupted: exit 130
   return kExitOk;
 }
 

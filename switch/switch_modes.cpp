@@ -39,7 +39,6 @@ std::unique_ptr<SwitchPolicy> detector_switch(SwitchMode mode, const SwitchInput
       break;
     case M::kAdwin:
       d = std::make_unique<AdwinDetector>(p.adwin_delta);
-      if (p.adwin_scaled) scale = c.std_median;
       break;
     default: throw std::invalid_argument("not a detector mode: " + std::string(switch_mode_name(mode)));
   }
@@ -91,7 +90,7 @@ std::unique_ptr<SwitchPolicy> make_switch_policy(SwitchMode mode, const SwitchIn
     case M::kThreshold: return std::make_unique<ThresholdSwitch>(in.threshold, in.params);
     case M::kSuccessThreshold:
       return std::make_unique<SuccessThresholdSwitch>(in.success_level, in.success_window, in.params);
-    case M::kOracle: return std::make_unique<OracleSwitch>(in.params);
+    case M::kOracle: return std::make_unique<OracleSwitch>(in.oracle_span, in.params);
     default: break;
   }
   throw std::invalid_argument("switch.mode=" + std::string(info.name) + ": no factory");  // unreachable

@@ -25,7 +25,7 @@ enum class SwitchMode {
   kPageHinkley,
   kAdwin,
   kSuccessThreshold,  // on while the recent success ratio is below the LLP's calibrated level
-  kOracle,            // on for switch.min_on episodes after each scheduled change (knows the schedule)
+  kOracle,            // on for switch.oracle_span episodes after each scheduled change (knows the schedule)
 };
 
 struct SwitchModeInfo {
@@ -53,7 +53,8 @@ std::string switch_mode_list();
 
 // What a switch policy is built from. The caller fills what its mode needs (switch_mode_info).
 struct SwitchInputs {
-  SwitchParams params;  // the reward (18) every mode reports, min_on (the threshold's and oracle's span)
+  SwitchParams params;  // the reward (18) every mode reports, min_on (the threshold's span)
+  int oracle_span = 1;   // oracle: learning episodes after each scheduled change (switch.oracle_span)
   double threshold = 0;  // threshold: the absolute level of the filtered TD std
   TdCalibration td{};    // detectors: the LLP's TD statistics, as a switch unit sees them
   DetectorParams detector;

@@ -66,7 +66,6 @@ tdswitch_unit_test(switch/learning_switch_test.cpp)
 tdswitch_unit_test(switch/baseline_switches_test.cpp)
 tdswitch_unit_test(switch/team_test.cpp)
 tdswitch_unit_test(switch/change_detectors_test.cpp)
-tdswitch_unit_test(switch/scaled_switch_test.cpp)
 tdswitch_unit_test(runtime/stop_signal_test.cpp LINKS tdswitch_stop_signal)
 tdswitch_unit_test(messages/role_test.cpp)
 # The role applications of tdswitch-controller, -switch and -plant against fake nodes and peers.
@@ -108,6 +107,7 @@ set_tests_properties(cli.slurm_sweep PROPERTIES RUN_SERIAL TRUE SKIP_RETURN_CODE
 tdswitch_unit_test(plant/territory_test.cpp)
 tdswitch_unit_test(assembly/config_test.cpp)
 tdswitch_unit_test(assembly/parameters_test.cpp)
+tdswitch_unit_test(assembly/hlp_file_test.cpp)
 tdswitch_unit_test(experiments/calibration_test.cpp)
 tdswitch_unit_test(experiments/experiments_test.cpp)
 tdswitch_unit_test(experiments/checkpoints_test.cpp)
@@ -266,7 +266,7 @@ if(TARGET tdswitch_runtime)
   foreach(game hallway territory)
     foreach(mode off on threshold scaled-threshold cusum page-hinkley adwin success-threshold oracle)
       tdswitch_deploy_test(equivalence_${game}_${mode} equivalence 120 ${game} 12 switch.mode=${mode}
-                           env.schedule=random env.change_every=4 switch.detector_span=3 switch.min_on=2
+                           env.schedule=random env.change_every=4 switch.detector_span=3 switch.min_on=2 switch.oracle_span=2
                            switch.calibration_episodes=20)
     endforeach()
   endforeach()

@@ -2,39 +2,60 @@
 // run_evaluation), with the GIL released and the same progress on stderr. A Ctrl-C stops the run
 // between episodes as it stops `tdswitch run` (KeyboardInterrupt). A user's switch (a Python
 // object) replaces the built-in one through the deployed run's ports.
+#include <atomic>
+#include <chrono>
 #include <csignal>
 #include <optional>
+#include <stop_token>
+#include <thread>
 
 #include "assembly/components.hpp"
 #include "binding.hpp"
 #include "experiments/experiments.hpp"
 #include "experiments/in_process_ports.hpp"
-#include "experiments/run_output.hpp"
 #include "studies/evaluation.hpp"
 
 namespace tdswitch::python {
 namespace {
 
-// SIGINT/SIGTERM set the runs' stop signal while a run is in C++ (Python's own handler would only
-// note it for when the run returns).
+// SIGINT/SIGTERM stop the run while it is in C++ (Python's own handler would only note it for when
+// the run returns). The handler may only store a lock-free flag; a watcher thread turns the flag into
+// the run's stop request (RunRequest::stop), which std::stop_source::request_stop is not safe to be
+// in a handler. (python/ may not include runtime/, whose StopSignal does the same for the mains.)
 class StopOnSignal final {
  public:
   StopOnSignal() {
+    signalled() = 0;
     struct sigaction sa {};
-    sa.sa_handler = [](int sig) { app::stop_signal().store(sig); };
+    sa.sa_handler = [](int sig) { signalled() = sig; };
     sigemptyset(&sa.sa_mask);
     ::sigaction(SIGINT, &sa, &old_int_);
     ::sigaction(SIGTERM, &sa, &old_term_);
-    app::stop_signal().store(0);
+    watcher_ = std::jthread([this](std::stop_token done) {
+      while (!done.stop_requested()) {
+        if (signalled() != 0) {
+          source_.request_stop();
+          return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    });
   }
   ~StopOnSignal() {
+    watcher_ = {};  // requests the watcher's end and joins it
     ::sigaction(SIGINT, &old_int_, nullptr);
     ::sigaction(SIGTERM, &old_term_, nullptr);
-    app::stop_signal().store(0);
   }
+  std::stop_token token() const { return source_.get_token(); }
 
  private:
+  static std::atomic<int>& signalled() {
+    static std::atomic<int> sig{0};
+    return sig;
+  }
   struct sigaction old_int_ {}, old_term_ {};
+  std::stop_source source_;
+  std::jthread watcher_;
 };
 
 // The switch port over a Python object with first_decisions() and decide(episode, td, learning,
@@ -100,6 +121,7 @@ void run(const std::string& experiment, const std::string& out, const app::Confi
     request.remote_switches = &*switch_port;
   }
   StopOnSignal stop;
+  request.stop = stop.token();
   py::gil_scoped_release release;
   app::run_experiment(request);
 }
@@ -109,6 +131,7 @@ void evaluate(const std::string& out, const app::Config& config, const std::stri
   app::EvaluationRequest request{out, config, llp, {}, seeds, modes, jobs, quiet};
   for (const auto& h : hlps) request.hlps.emplace_back(h);
   StopOnSignal stop;
+  request.stop = stop.token();
   py::gil_scoped_release release;
   app::run_evaluation(request);
 }

@@ -5,6 +5,7 @@
 
 #include "experiments/run_output.hpp"
 #include "facl/checkpoint.hpp"
+#include "facl/interrupted.hpp"
 #include "facl/policy_file.hpp"
 
 namespace tdswitch::python {
@@ -22,7 +23,7 @@ void translate_errors() {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const facl::CheckpointError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const app::RunInterrupted& e) {
+    } catch (const facl::Interrupted& e) {
       PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
     } catch (const app::RunError& e) {
       PyErr_SetString(PyExc_RuntimeError, e.what());

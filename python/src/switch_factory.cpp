@@ -37,12 +37,6 @@ BuiltSwitches build_switches(const app::Config& config, const app::GameSetup& se
   if (info.needs_hlp) {
     if (!hlp) throw py::value_error("switch.mode=" + name + " needs an HLP file: pass hlp=PATH");
     hlps = app::load_hlp(*hlp, out.units, params, seed, false, setup.hlp_kind());
-    if (settings.switch_.scaled) {  // a scaled switch reads the statistics in units of this LLP
-      const auto& cal = need(calibration, name);
-      for (auto& h : hlps) h->set_calibration(params.a, params.d, cal.off, cal.on);
-      params.scale_off = cal.off;
-      params.scale_on = cal.on;
-    }
     scales.inputs.params = params;
   } else {
     if (info.needs_calibration) need(calibration, name);

@@ -82,7 +82,7 @@ class LLP:
 
 def calibrate(llp):
     """The LLP's TD statistics in its nominal environment (greedy and learning episodes on copies of
-    the agents): what the learned (scaled), success-threshold and detector switches are scaled by."""
+    the agents): what the success-threshold and detector switches are scaled by."""
     if not isinstance(llp, LLP):
         raise TypeError(f"calibrate: expected a tdswitch.LLP, not {type(llp).__name__}")
     return _core.calibrate(llp._team)

@@ -21,11 +21,11 @@ CASES = [
     ("hallway", 45, 7, {"env.schedule": "random", "env.change_every": 15}),
     ("hallway", 40, 2, dict(RANDOM, **{"switch.mode": "success-threshold"})),
     ("hallway", 40, 4, dict(RANDOM, **{"switch.mode": "cusum"})),
-    ("hallway", 60, 4, dict(RANDOM, **{"switch.mode": "oracle", "switch.min_on": 4})),
+    ("hallway", 60, 4, dict(RANDOM, **{"switch.mode": "oracle", "switch.oracle_span": 4})),
     ("hallway", 60, 4, dict(RANDOM, **{"switch.mode": "threshold", "switch.threshold": 0.004})),
     ("territory", 30, 5, {}),
     ("territory", 45, 7, {"env.schedule": "random", "env.change_every": 15}),
-    ("territory", 60, 4, dict(RANDOM, **{"switch.mode": "oracle", "switch.min_on": 4})),
+    ("territory", 60, 4, dict(RANDOM, **{"switch.mode": "oracle", "switch.oracle_span": 4})),
 ]
 BOTH_WAYS = {"oracle", "threshold"}
 

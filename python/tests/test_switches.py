@@ -29,7 +29,7 @@ def test_every_mode_decides(policies, calibrated, mode):
         result = tdswitch.EpisodeResult(e, td, {a: d.learning_on for a, d in first.items()},
                                         dict.fromkeys(first, False), "timeout", 100, e == 3)
         first = switch.decide(result)
-    if mode == "oracle":  # on for switch.min_on episodes after the change announced at episode 3
+    if mode == "oracle":  # on for switch.oracle_span episodes after the change announced at episode 3
         assert all(d.learning_on for d in first.values()) is False
     if mode == "success-threshold":  # five failures in a row: below the calibrated level
         assert all(d.learning_on for d in first.values())

@@ -2,8 +2,10 @@
 // of what it read, never by file times; a run killed before its marker is never complete; running
 // it again gives the same bytes; a stopped run with a checkpoint resumes to an uninterrupted run's
 // bytes.
+#include "facl/interrupted.hpp"
 #include "studies/parallel_runs.hpp"
 
+#include <stop_token>
 #include <chrono>
 #include <fstream>
 
@@ -116,11 +118,13 @@ TEST(Completion, AStoppedCommandRunResumesToAnUninterruptedRunsBytes) {
   };
   run_unless_complete(command_run(t.path / "whole"));
   RunRequest stopped = command_run(t.path / "stopped");
-  stopped.on_episode = [](std::span<const plant::EpisodeRecord> records) {
-    if (!records.empty() && records.front().episode == 120) stop_signal().store(15);
+  std::stop_source stop;
+  stopped.stop = stop.get_token();
+  stopped.on_episode = [&stop](std::span<const plant::EpisodeRecord> records) {
+    if (!records.empty() && records.front().episode == 120) stop.request_stop();
   };
-  EXPECT_THROW(run_unless_complete(stopped), RunInterrupted);
-  stop_signal().store(0);
+  EXPECT_THROW(run_unless_complete(stopped), facl::Interrupted);
+  stopped.stop = {};
   EXPECT_FALSE(run_is_complete(stopped));
   ASSERT_EQ(read_run_status(t.path / "stopped")->status, "interrupted");
   stopped.on_episode = nullptr;
