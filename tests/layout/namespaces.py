@@ -29,11 +29,12 @@ NAMESPACES = {
     "experiments": "tdswitch::experiments",
     "studies": "tdswitch::studies",
     "launch": "tdswitch::launch",
+    "python": "tdswitch::python",
 }
 # Folders of mains and benchmarks: no namespace of their own (they may open none, or an anonymous one).
 NO_NAMESPACE = {"bin", "bench"}
 
-TOP_LEVEL = re.compile(r"^\s*namespace\s+(tdswitch(?:::[A-Za-z0-9_:]*)?)\s*\{")
+TOP_LEVEL = re.compile(r"^\s*namespace\s+(tdswitch(?:::[A-Za-z0-9_:]*)?)\s*\{(?!\s*\})")
 SOURCES = (".cpp", ".hpp", ".h", ".cc")
 
 
