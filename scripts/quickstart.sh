@@ -16,8 +16,10 @@ packages=(cmake make g++ libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-jso
           fastddsgen libfastrtps-dev default-jre-headless  # the Fast DDS controller (docs/protocol.md)
           libcpp-httplib-dev libjs-dygraphs)  # tdswitch-monitor serve: its HTTP server and its charts
 # The tests also capture the wire (deploy.wire), count function lengths (layout.function_lengths)
-# and drive serve's page in headless Chromium (deploy.monitor_serve_browser).
-[ "$what" = test ] && packages+=(tshark universal-ctags chromium chromium-driver python3-selenium)
+# drive serve's page in headless Chromium (deploy.monitor_serve_browser) and run a sweep on a one-node
+# Slurm cluster (cli.slurm_sweep).
+[ "$what" = test ] && packages+=(tshark universal-ctags chromium chromium-driver python3-selenium
+                                  slurm-wlm munge)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

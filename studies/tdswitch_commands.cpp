@@ -8,6 +8,8 @@
 #include "experiments/run_output.hpp"
 #include "facl/fll_export.hpp"
 #include "facl/policy_file.hpp"
+#include "studies/parallel_runs.hpp"
+#include "studies/sweep_studies.hpp"
 
 namespace tdswitch::app {
 
@@ -24,50 +26,15 @@ std::string experiment_list() {
 // ---- run ------------------------------------------------------------------------------------------
 
 RunCommand::RunCommand(CLI::App& cli) {
-  const std::string names = experiment_list();
-  command_ = cli.add_subcommand("run", "run an experiment: " + names);
-  command_->add_option("name", experiment_, "experiment: " + names)->required();
-  command_->add_option("--out", out_, "output folder (created if missing)");
-  command_->add_option("--resume", resume_,
-                       "continue the interrupted run in this folder from its last checkpoint (*-pretrain, *-deploy; "
-                       "give the original run's options)");
-  command_->add_option("--checkpoint-seconds", checkpoint_seconds_,
-                       "save a checkpoint at the first episode end this many seconds after the last (default 1)")
-      ->check(CLI::Range(0.0, 86400.0));
-  config_.add_to(*command_, "episodes of this experiment (e.g. pretrain.episodes)");
-  command_->add_option("--llp", llps_,
-                       "pretrained LLP policy file (*-switch-train: repeat to train one switch over several)");
-  command_->add_option("--hlp", hlp_, "trained HLP (learning switch) policy file");
-  command_->add_flag("--plot", plot_, "also draw OUT/plot.png (TD std, TD mean, success and switch state)");
-  command_->add_flag("--quiet", quiet_, "no progress lines");
-  command_->add_flag("--force", force_, "run into an --out that holds another run: its results are removed first");
+  command_ = cli.add_subcommand("run", "run an experiment: " + experiment_list());
+  options_.add_to(*command_);
 }
 
 int RunCommand::execute() const {
-  if (out_.empty() && resume_.empty()) throw ConfigError("run: give --out DIR (or --resume DIR)");
-  if (!out_.empty() && !resume_.empty() && out_ != resume_)
-    throw ConfigError("run: --out " + out_ + " and --resume " + resume_ + " name different folders; give one");
-  if (!resume_.empty() && force_) throw ConfigError("run: --resume keeps what the run wrote; --force would remove it");
-  RunRequest request;
-  request.experiment = experiment_;
-  request.out = resume_.empty() ? out_ : resume_;
-  request.resume = !resume_.empty();
-  request.checkpoint_role = "run";
-  request.checkpoint_cadence.every_seconds = checkpoint_seconds_;
-  request.plot = plot_;
-  request.quiet = quiet_;
-  request.claim_output = true;
-  request.force = force_;
-  request.config = config_.assemble(experiment_);
-  if (llps_.size() > 1 && parse_experiment(experiment_).stage != Stage::kSwitchTrain)
-    throw ConfigError("--llp: several are accepted by *-switch-train only");
-  for (const auto& l : llps_)
-    if (l.empty()) throw ConfigError("--llp: an empty path");
-  if (!llps_.empty()) request.llp = llps_[0];
-  for (size_t i = 1; i < llps_.size(); ++i) request.more_llps.emplace_back(llps_[i]);
-  if (!hlp_.empty()) request.hlp = hlp_;
+  const RunRequest request = options_.request();
   try {
-    run_experiment(request);
+    if (options_.unless_complete) run_unless_complete(request);
+    else run_experiment(request);
   } catch (const RunInterrupted& e) {
     throw Interrupted(e.what());
   }
@@ -79,7 +46,10 @@ int RunCommand::execute() const {
 EvaluateCommand::EvaluateCommand(CLI::App& cli) {
   command_ = cli.add_subcommand("evaluate", "hallway-deploy for several seeds and switch modes, one table");
   CLI::App& c = *command_;
-  c.add_option("--out", out_, "output folder: evaluation.md, evaluation.json, runs/")->required();
+  c.add_option("--out", out_, "output folder: evaluation.md, evaluation.json, runs/ (or give --plan)");
+  c.add_option("--plan", plan_,
+               "cross-LLP: run nothing; write the plan of every run into this folder (its output folder) for "
+               "`tdswitch sweep` (docs/cluster.md)");
   c.add_option("--llp", llp_, "pretrained LLP policy file (one LLP; or give --pretrain-seeds)");
   c.add_option("--pretrain-seeds", cross_.pretrain_seeds,
                "cross-LLP protocol: pretrain an LLP per seed, train switches, deploy every mode")
@@ -104,7 +74,32 @@ EvaluateCommand::EvaluateCommand(CLI::App& cli) {
   c.add_flag("--quiet", eval_.quiet, "no progress bar or table on stderr");
 }
 
-int EvaluateCommand::execute() { return cross_.pretrain_seeds.empty() ? one_llp() : cross_llp(); }
+namespace {
+
+// --plan DIR names the output folder too; --out, when also given, must name the same.
+std::string plan_output(const std::string& command, const std::string& out, const std::string& plan) {
+  if (out.empty() && plan.empty()) throw ConfigError(command + ": give --out DIR (or --plan DIR)");
+  if (!out.empty() && !plan.empty() && std::filesystem::path(out) != std::filesystem::path(plan))
+    throw ConfigError(command + ": --out " + out + " and --plan " + plan + " name different folders; give one");
+  return plan.empty() ? out : plan;
+}
+
+void print_plan(const SweepPlan& plan) {
+  write_sweep_plan(plan);
+  std::size_t jobs = 0;
+  for (const auto& s : plan.stages) jobs += s.jobs.size();
+  std::fprintf(stdout, "wrote the plan of %zu jobs in %zu stages to %s\n", jobs, plan.stages.size(),
+               (plan.dir / "plan" / "plan.json").c_str());
+}
+
+}  // namespace
+
+int EvaluateCommand::execute() {
+  out_ = plan_output("evaluate", out_, plan_);
+  if (!plan_.empty() && cross_.pretrain_seeds.empty())
+    throw ConfigError("evaluate: --plan is for the cross-LLP protocol (--pretrain-seeds)");
+  return cross_.pretrain_seeds.empty() ? one_llp() : cross_llp();
+}
 
 int EvaluateCommand::cross_llp() {
   if (!llp_.empty() || !hlps_.empty())
@@ -122,7 +117,8 @@ int EvaluateCommand::cross_llp() {
                                                 : std::vector<std::string>{"shifts"};
   cross_.jobs = eval_.jobs;
   cross_.quiet = eval_.quiet;
-  run_cross_evaluation(cross_);
+  if (!plan_.empty()) print_plan(cross_evaluation_sweep(cross_, this_executable()));
+  else run_cross_evaluation(cross_);
   return kExitOk;
 }
 
@@ -146,7 +142,9 @@ int EvaluateCommand::one_llp() {
 ReproduceCommand::ReproduceCommand(CLI::App& cli) {
   command_ = cli.add_subcommand("reproduce", "every experiment of docs/design.md 5 for both games, one report");
   CLI::App& c = *command_;
-  c.add_option("--out", out_, "output folder: report.md, report.json, figures/, the runs")->required();
+  c.add_option("--out", out_, "output folder: report.md, report.json, figures/, the runs (or give --plan)");
+  c.add_option("--plan", plan_,
+               "run nothing; write the plan of every run into this folder (its output folder) for `tdswitch sweep`");
   c.add_option("--seeds", request_.seeds, "pretraining seeds per game (6 .. 5+N)")->default_val(5);
   c.add_option("--jobs", request_.jobs, "runs in parallel")->default_val(2);
   c.add_flag("--quick", request_.quick, "a reduced budget (1 seed of each kind, short training), for CI");
@@ -156,8 +154,9 @@ ReproduceCommand::ReproduceCommand(CLI::App& cli) {
 }
 
 int ReproduceCommand::execute() {
-  request_.out = out_;
-  run_reproduce(request_);
+  request_.out = plan_output("reproduce", out_, plan_);
+  if (!plan_.empty()) print_plan(reproduce_sweep(request_, this_executable()));
+  else run_reproduce(request_);
   return kExitOk;
 }
 

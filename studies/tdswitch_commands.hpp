@@ -18,6 +18,7 @@
 #include "studies/cross_evaluation.hpp"
 #include "studies/evaluation.hpp"
 #include "studies/reproduce.hpp"
+#include "studies/run_job.hpp"
 
 namespace tdswitch::app {
 
@@ -30,11 +31,7 @@ class RunCommand final {
 
  private:
   CLI::App* command_;
-  std::string experiment_, out_, resume_, hlp_;
-  std::vector<std::string> llps_;
-  double checkpoint_seconds_ = 1.0;
-  ConfigOptions config_;
-  bool plot_ = false, quiet_ = false, force_ = false;
+  RunJobOptions options_;
 };
 
 class EvaluateCommand final {
@@ -49,7 +46,7 @@ class EvaluateCommand final {
   CLI::App* command_;
   EvaluationRequest eval_;
   CrossEvaluationRequest cross_;
-  std::string out_, llp_, config_file_;
+  std::string out_, plan_, llp_, config_file_;
   std::vector<std::string> sets_, hlps_, variants_;
   std::optional<std::int64_t> episodes_;
 };
@@ -63,7 +60,7 @@ class ReproduceCommand final {
  private:
   CLI::App* command_;
   ReproduceRequest request_;
-  std::string out_;
+  std::string out_, plan_;
 };
 
 class ConfigCommand final {
