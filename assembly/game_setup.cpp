@@ -108,15 +108,50 @@ std::vector<std::string> GameSetup::env_names() const {
   return names;
 }
 
-GameSetup make_game_setup(const std::string& game, const Config& config, LearningPhase phase) {
-  if (game != "hallway" && game != "territory") throw std::invalid_argument("unknown game '" + game + "'");
-  const Parameters x = read_parameters(config);
-  GameSetup s = game == "hallway" ? hallway(x) : territory(x);
+namespace {
+
+void apply_phase(const Parameters& x, GameSetup& s, LearningPhase phase) {
   if (phase == LearningPhase::kDeployment) {
     if (x.llp.deploy_sigma >= 0.0) s.llp.sigma = x.llp.deploy_sigma;
     if (x.llp.deploy_fallback) s.llp.review.fallback = true;
     if (x.llp.deploy_review_probe_every >= 0) s.llp.review.probe_every = x.llp.deploy_review_probe_every;
   }
+}
+
+}  // namespace
+
+GameSetup make_game_setup(const std::string& game, const Config& config, LearningPhase phase) {
+  if (game != "hallway" && game != "territory") throw std::invalid_argument("unknown game '" + game + "'");
+  const Parameters x = read_parameters(config);
+  GameSetup s = game == "hallway" ? hallway(x) : territory(x);
+  apply_phase(x, s, phase);
+  return s;
+}
+
+GameSetup own_game_setup(OwnGame own, const Config& config, LearningPhase phase) {
+  const int size = own.game->observation_size();
+  if (static_cast<int>(own.observation_ranges.size()) != size)
+    throw ConfigError(fmt::format("game '{}': {} observation ranges for observations of size {}", own.name,
+                                  own.observation_ranges.size(), size));
+  if (own.mfs < 2) throw ConfigError(fmt::format("game '{}': {} fuzzy sets per input; at least 2", own.name, own.mfs));
+  if (!(own.action_max > 0.0) || !std::isfinite(own.action_max))
+    throw ConfigError(fmt::format("game '{}': action bound {} must be positive and finite", own.name, own.action_max));
+  GameSetup s;
+  s.name = own.name;
+  s.game = std::move(own.game);
+  for (const auto& [lo, hi] : own.observation_ranges) {
+    if (!(lo < hi) || !std::isfinite(lo) || !std::isfinite(hi))
+      throw ConfigError(fmt::format("game '{}': observation range [{}, {}] is empty or not finite", s.name, lo, hi));
+    s.llp_inputs.emplace_back(lo, hi, own.mfs);
+  }
+  const Parameters x = read_parameters(config);
+  s.llp = llp_params(x, own.action_max);
+  s.nominal = std::move(own.nominal);
+  s.random_ranges = std::move(own.random_ranges);
+  s.own_changes = std::move(own.deploy_changes);
+  s.deploy_schedule = "own";
+  s.cooperative = true;
+  apply_phase(x, s, phase);
   return s;
 }
 
@@ -130,6 +165,11 @@ plant::EnvironmentSchedule make_schedule(const GameSetup& setup, const Config& c
     throw ConfigError(fmt::format("config: key 'env.schedule': '{}' is a schedule of the {}, not of the {}", name,
                                   hallway_only ? "hallway" : "territory", setup.name));
   if (name == "fixed") return plant::EnvironmentSchedule::fixed(setup.nominal, {});
+  if (name == "own") {
+    if (setup.deploy_schedule != "own")
+      throw ConfigError("config: key 'env.schedule': 'own' is the schedule of a game from outside, not of the " + setup.name);
+    return plant::EnvironmentSchedule::fixed(setup.nominal, setup.own_changes);
+  }
   // docs/design.md 5.2.
   if (name == "fig6")
     return plant::EnvironmentSchedule::fixed(

@@ -3,7 +3,9 @@
 per second of hallway-deploy played four ways in the same run, with the same LLP, HLP and seed:
   the C++ loop (`tdswitch run`, in process), the Python dict loop (examples/python/deploy_loop.py:
   one call per agent per step, dicts), the batched Python loop (one array of all agents' actions per
-  step), and tdswitch.run from Python against the executable.
+  step), and tdswitch.run from Python against the executable; and a user's game in Python
+  (examples/python/cart_game.py) played by the C++ episode driver with the FACL LLP (tdswitch.run
+  pretrain, learning on every episode: the game's methods are the Python part of each step).
 
   PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py BUILD_BIN LLP HLP [EPISODES]
 
@@ -24,6 +26,9 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 spec = importlib.util.spec_from_file_location("deploy_loop", ROOT / "examples" / "python" / "deploy_loop.py")
 deploy_loop = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(deploy_loop)
+spec = importlib.util.spec_from_file_location("cart_game", ROOT / "examples" / "python" / "cart_game.py")
+cart_game = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(cart_game)
 SEED = 1
 
 
@@ -57,6 +62,13 @@ def batched(llp_file, hlp_file, episodes):
     return steps_total / (time.perf_counter() - started)
 
 
+def user_game(tmp, episodes):
+    """agent-steps/s of the cart (a Python class) under the C++ driver: tdswitch.run pretrain."""
+    run = tdswitch.run("pretrain", tmp / "cart", game=cart_game.CartGame(), episodes=episodes, seed=SEED, quiet=True,
+                       set={"pretrain.checkpoint_every": 0, "pretrain.eval_episodes": 0})
+    return run.summary["agent_steps_per_s"]
+
+
 def main():
     bin_dir, llp, hlp = sys.argv[1:4]
     episodes = int(sys.argv[4]) if len(sys.argv) > 4 else 200
@@ -80,7 +92,7 @@ def main():
         "python_dict_agent_steps_per_s": dict_rate, "python_dict_over_cpp": dict_rate / cpp,
         "python_batched_agent_steps_per_s": batch_rate, "python_batched_over_cpp": batch_rate / cpp,
         "tdswitch_run_over_executable": float(np.median(ratios)), "tdswitch_run_over_executable_pairs": ratios,
-        "user_game_under_cpp_driver": None}))
+        "user_game_agent_steps_per_s": user_game(tmp, 4 * episodes)}))
 
 
 if __name__ == "__main__":

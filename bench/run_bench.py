@@ -318,7 +318,9 @@ def python_rows(p):
              "%s of the C++ loop (target >= 0.05)" % fmt(p["python_batched_over_cpp"])),
             ("  tdswitch.run from Python / the tdswitch executable (median of 3 alternated)",
              fmt(p["tdswitch_run_over_executable"]), "target >= 0.95"),
-            ("  a user's game in Python under the C++ driver", "-", "not built (docs/python.md)")]
+            ("  a user's game in Python under the C++ driver (examples/python/cart_game.py, pretrain)",
+             fmt(p["user_game_agent_steps_per_s"] / 1e3, " k agent-steps/s"),
+             "%s of the C++ loop over the hallway" % fmt(p["user_game_agent_steps_per_s"] / p["cpp_loop_agent_steps_per_s"]))]
 
 
 def fmt(v, unit=""):

@@ -9,6 +9,14 @@
 #include "facl/random.hpp"
 
 namespace tdswitch::app {
+namespace {
+
+GameSetup game_setup(const RunRequest& r, const Experiment& kind, const Config& config) {
+  const auto phase = kind.stage == Stage::kDeploy ? LearningPhase::kDeployment : LearningPhase::kTraining;
+  return r.game_setup ? r.game_setup(config, phase) : make_game_setup(game_name(kind.game), config, phase);
+}
+
+}  // namespace
 
 ExperimentContext::ExperimentContext(const RunRequest& r)
     : request(r),
@@ -16,8 +24,7 @@ ExperimentContext::ExperimentContext(const RunRequest& r)
       config(r.config),
       settings(experiment_settings(config, kind)),
       seed(settings.seed),
-      setup(make_game_setup(game_name(kind.game), config,
-                            kind.stage == Stage::kDeploy ? LearningPhase::kDeployment : LearningPhase::kTraining)),
+      setup(game_setup(r, kind, config)),
       game(*setup.game),
       names(game.agent_names()),
       env_names(setup.env_names()) {}

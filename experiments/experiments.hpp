@@ -10,6 +10,7 @@
 
 #include "experiments/checkpoints.hpp"
 #include "assembly/config.hpp"
+#include "assembly/game_setup.hpp"
 #include "plant/episode_driver.hpp"
 #include "plant/ports.hpp"
 
@@ -49,6 +50,9 @@ struct RunRequest {
   // Called after each episode of the main run with its records (the deployed plant publishes them
   // for tdswitch-monitor); empty: nothing.
   std::function<void(std::span<const plant::EpisodeRecord>)> on_episode;
+  // A game from outside (own_game_setup: a user's game in the Python package) in place of the
+  // experiment's: called once with the run's configuration; empty: the experiment's own game.
+  std::function<GameSetup(const Config&, LearningPhase)> game_setup;
 };
 
 // Throws ConfigError (bad values), RunError (output, policy files) or std::invalid_argument.

@@ -21,6 +21,7 @@ fs::path train_prerequisite(const PrerequisiteRequest& p) {
   sub.out = prerequisite_dir(p.run_out, p.what);
   sub.config = p.config;
   sub.quiet = p.quiet;
+  sub.game_setup = p.game_setup;
   const fs::path policy = sub.out / "policies" / (pretrain ? "llp.tdp" : "hlp.tdp");
   if (p.resuming && fs::exists(sub.out / "summary.json")) return policy;
   const auto& budgets = read_parameters(p.config).experiment;
@@ -42,7 +43,7 @@ fs::path train_prerequisite(const PrerequisiteRequest& p) {
 fs::path given_or_pretrained_llp(const ExperimentContext& x, RunSummary& summary) {
   if (x.request.llp) return *x.request.llp;
   const auto& r = x.request;
-  const fs::path file = train_prerequisite({Prerequisite::kPretrain, r.config, r.out, std::nullopt, r.resume, r.quiet});
+  const fs::path file = train_prerequisite({Prerequisite::kPretrain, r.config, r.out, std::nullopt, r.resume, r.quiet, r.game_setup});
   summary.sections["prerequisites"]["pretrain"] = prerequisite_dir(r.out, Prerequisite::kPretrain).string();
   return file;
 }
@@ -50,7 +51,7 @@ fs::path given_or_pretrained_llp(const ExperimentContext& x, RunSummary& summary
 fs::path given_or_trained_hlp(const ExperimentContext& x, RunSummary& summary, const fs::path& llp) {
   if (x.request.hlp) return *x.request.hlp;
   const auto& r = x.request;
-  const fs::path file = train_prerequisite({Prerequisite::kSwitchTrain, r.config, r.out, llp, r.resume, r.quiet});
+  const fs::path file = train_prerequisite({Prerequisite::kSwitchTrain, r.config, r.out, llp, r.resume, r.quiet, r.game_setup});
   summary.sections["prerequisites"]["switch_train"] = prerequisite_dir(r.out, Prerequisite::kSwitchTrain).string();
   return file;
 }

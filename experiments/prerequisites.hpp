@@ -4,6 +4,7 @@
 // budget (auto.pretrain_episodes, auto.switch_train_episodes). The in-process runs and the launcher
 // both train them here.
 #include <filesystem>
+#include <functional>
 #include <optional>
 
 #include "assembly/config.hpp"
@@ -21,6 +22,7 @@ struct PrerequisiteRequest {
   std::optional<std::filesystem::path> llp;  // switch training: the pretrained LLP
   bool resuming = false;  // a prerequisite that finished (its summary.json is written last) is kept
   bool quiet = false;
+  std::function<GameSetup(const Config&, LearningPhase)> game_setup;  // the run's RunRequest::game_setup
 };
 
 // The prerequisite's folder: run_out/pretrain or run_out/switch-train.

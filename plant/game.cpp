@@ -10,6 +10,7 @@ std::string_view outcome_name(Outcome o) {
     case Outcome::kTimeout: return "timeout";
     case Outcome::kInvaderWin: return "invader_win";
     case Outcome::kDefenderWin: return "defender_win";
+    case Outcome::kFailure: return "failure";
   }
   return "unknown";
 }

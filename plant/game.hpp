@@ -11,7 +11,8 @@
 
 namespace tdswitch::plant {
 
-enum class Outcome { kRunning, kSuccess, kAlone, kTimeout, kInvaderWin, kDefenderWin };
+// kFailure: a game from outside (a user's game) ended the episode without every agent's success.
+enum class Outcome { kRunning, kSuccess, kAlone, kTimeout, kInvaderWin, kDefenderWin, kFailure };
 
 std::string_view outcome_name(Outcome o);
 

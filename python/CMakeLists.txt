@@ -42,7 +42,7 @@ set(TDSWITCH_PYTHON_INSTALL_DIR lib/python${tdswitch_python_version}/site-packag
 
 set(TDSWITCH_PYTHON_BUILD_DIR ${CMAKE_BINARY_DIR}/python)
 pybind11_add_module(tdswitch_python_core MODULE src/module.cpp src/bind_config.cpp src/bind_game.cpp
-  src/bind_agents.cpp src/bind_switches.cpp src/switch_factory.cpp src/bind_runs.cpp)
+  src/bind_agents.cpp src/bind_switches.cpp src/switch_factory.cpp src/bind_runs.cpp src/user_game.cpp)
 set_target_properties(tdswitch_python_core PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${TDSWITCH_PYTHON_BUILD_DIR}/tdswitch)
 target_link_libraries(tdswitch_python_core PRIVATE tdswitch_studies tdswitch_cli fmt::fmt)

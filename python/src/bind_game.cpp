@@ -148,9 +148,9 @@ msg::StepStatus parse_status(const std::string& name) {
 
 plant::Outcome parse_outcome(const std::string& name) {
   for (auto o : {plant::Outcome::kRunning, plant::Outcome::kSuccess, plant::Outcome::kAlone, plant::Outcome::kTimeout,
-                 plant::Outcome::kInvaderWin, plant::Outcome::kDefenderWin})
+                 plant::Outcome::kInvaderWin, plant::Outcome::kDefenderWin, plant::Outcome::kFailure})
     if (plant::outcome_name(o) == name) return o;
-  throw py::value_error("outcome '" + name + "': one of running, success, alone, timeout, invader_win, defender_win");
+  throw py::value_error("outcome '" + name + "': one of running, success, alone, timeout, invader_win, defender_win, failure");
 }
 
 void bind_game(py::module_& m) {

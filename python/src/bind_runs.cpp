@@ -11,6 +11,7 @@
 #include "experiments/in_process_ports.hpp"
 #include "experiments/run_output.hpp"
 #include "studies/evaluation.hpp"
+#include "user_game.hpp"
 
 namespace tdswitch::python {
 namespace {
@@ -72,7 +73,7 @@ class PythonSwitchPort final : public plant::SwitchPort {
 
 void run(const std::string& experiment, const std::string& out, const app::Config& config,
          const std::optional<std::string>& llp, const std::optional<std::string>& hlp, bool quiet, bool force, bool plot,
-         const py::object& user_switch) {
+         const py::object& user_switch, const py::object& user_game) {
   app::RunRequest request;
   request.experiment = experiment;
   request.out = out;
@@ -84,13 +85,20 @@ void run(const std::string& experiment, const std::string& out, const app::Confi
   request.plot = plot;
   request.claim_output = true;
   request.checkpoint_role = "run";
+  if (!user_game.is_none()) {  // a user's game in place of the experiment's (called with the GIL released)
+    request.game_setup = [&user_game](const app::Config& c, app::LearningPhase phase) {
+      py::gil_scoped_acquire gil;
+      return app::own_game_setup(own_game(user_game), c, phase);
+    };
+  }
   std::optional<app::GameSetup> setup;
   std::vector<controllers::LlpAgent> agents;
   std::optional<app::InProcessAgents> agent_port;
   std::optional<PythonSwitchPort> switch_port;
   if (!user_switch.is_none()) {  // the agents as the run builds them, the user's switch over them
     if (!llp) throw py::value_error("run: a user's switch needs llp=PATH (the agents it switches)");
-    setup.emplace(app::make_game_setup(config.game(), config, app::LearningPhase::kDeployment));
+    setup.emplace(request.game_setup ? request.game_setup(config, app::LearningPhase::kDeployment)
+                                     : app::make_game_setup(config.game(), config, app::LearningPhase::kDeployment));
     const auto names = setup->game->agent_names();
     agents = app::make_agents(*setup, names, deploy_settings(config).seed);
     app::load_llp(agents, names, *llp, setup->llp_kind());
@@ -118,7 +126,7 @@ void evaluate(const std::string& out, const app::Config& config, const std::stri
 void bind_runs(py::module_& m) {
   m.def("run", &run, py::arg("experiment"), py::arg("out"), py::arg("config"), py::arg("llp") = py::none(),
         py::arg("hlp") = py::none(), py::arg("quiet") = false, py::arg("force") = false, py::arg("plot") = false,
-        py::arg("switch") = py::none());
+        py::arg("switch") = py::none(), py::arg("game") = py::none());
   m.def("evaluate", &evaluate, py::arg("out"), py::arg("config"), py::arg("llp"), py::arg("hlps"), py::arg("seeds"),
         py::arg("modes"), py::arg("jobs") = 2, py::arg("quiet") = false);
 }

@@ -41,12 +41,22 @@ def _config(experiment, config, set, seed, episodes, file):
     return config
 
 
+_STAGES = ("pretrain", "switch-train", "deploy")
+
+
 def run(experiment, out, *, seed=None, set=None, episodes=None, config=None, config_file=None, llp=None, hlp=None,
-        switch=None, quiet=False, force=False, plot=False):
+        switch=None, game=None, quiet=False, force=False, plot=False):
     """`tdswitch run EXPERIMENT --out OUT [--seed] [--set k=v ...] [--episodes] [--llp] [--hlp]` in
     this process; returns read_run(out). `switch` (a user's switch object, *-deploy with llp only)
     replaces switch.mode's switch; an exception it raises stops the run and is raised here, and
-    what the run wrote stays (run.json says failed)."""
+    what the run wrote stays (run.json says failed). `game` (a user's game object, docs/python.md)
+    is played in place of the experiment's: EXPERIMENT is then a stage (pretrain, switch-train,
+    deploy), run as the hallway's with the llp.*, switch.* and stage keys of the configuration."""
+    if game is not None:
+        stage = experiment.split("-", 1)[1] if experiment.startswith("hallway-") else experiment
+        if stage not in _STAGES:
+            raise ValueError(f"run: with a game, the experiment is one of {', '.join(_STAGES)}, not {experiment!r}")
+        experiment = "hallway-" + stage
     cfg = _config(experiment, config, set, seed, episodes, config_file)
     if episodes is not None and config is not None:
         raise ValueError("run: give episodes in the config or as episodes=, not both")
@@ -55,10 +65,14 @@ def run(experiment, out, *, seed=None, set=None, episodes=None, config=None, con
         for method in ("first_decisions", "decide"):
             if not callable(getattr(switch, method, None)):
                 raise TypeError(f"run: the switch has no method {method}()")
-        from .env import ParallelEnv
-        adapter = PortAdapter(switch, ParallelEnv(config=cfg, episodes=1).possible_agents)
+        if game is not None:
+            agents = list(game.agent_names())
+        else:
+            from .env import ParallelEnv
+            agents = ParallelEnv(config=cfg, episodes=1).possible_agents
+        adapter = PortAdapter(switch, agents)
     _core.run(experiment, str(out), cfg, None if llp is None else str(llp), None if hlp is None else str(hlp),
-              quiet, force, plot, adapter)
+              quiet, force, plot, adapter, game)
     return read_run(out)
 
 

@@ -1,11 +1,17 @@
 """Bad input from Python: each case is a ValueError, KeyError or TypeError whose message names
 what was wrong, never a crash or a silent clip. Prints the table of cases and messages."""
+import importlib.util
 import math
 
 import numpy as np
 import pytest
 
 import tdswitch
+from conftest import ROOT
+
+spec = importlib.util.spec_from_file_location("cart_game", ROOT / "examples" / "python" / "cart_game.py")
+cart_game = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(cart_game)
 
 ROWS = []
 
@@ -62,6 +68,31 @@ FILE_CASES = [
 ]
 
 
+class NaNStep(cart_game.CartGame):
+    """A user game whose step returns NaN once the cart moves."""
+    def step(self, actions):
+        obs, rewards, done = super().step(actions)
+        return [math.nan, obs[1]], rewards, done
+
+
+class WrongSize(cart_game.CartGame):
+    """A user game whose step returns three observations where it declares two."""
+    def step(self, actions):
+        obs, rewards, done = super().step(actions)
+        return obs + [0.0], rewards, done
+
+
+def user_game_run(game, tmp_path):
+    return lambda: tdswitch.run("pretrain", tmp_path / "run", game=game, episodes=3, quiet=True)
+
+
+GAME_CASES = [
+    ("a user game's step returns NaN", ValueError, "NaNStep.step", NaNStep()),
+    ("a user game's step returns an observation of the wrong size", ValueError, "WrongSize.step returned an observation of shape (3,)",
+     WrongSize()),
+]
+
+
 def check(name, kind, needle, call):
     with pytest.raises(kind) as caught:
         call()
@@ -78,6 +109,12 @@ def test_bad_input(name, kind, needle, call):
 @pytest.mark.parametrize("name,kind,needle,make", FILE_CASES, ids=[c[0] for c in FILE_CASES])
 def test_bad_policy_file(policies, tmp_path, name, kind, needle, make):
     check(name, kind, needle, make(policies, tmp_path))
+
+
+@pytest.mark.parametrize("name,kind,needle,game", GAME_CASES, ids=[c[0] for c in GAME_CASES])
+def test_bad_user_game(tmp_path, name, kind, needle, game):
+    check(name, kind, needle, user_game_run(game, tmp_path))
+    assert "failed" in (tmp_path / "run" / "run.json").read_text(), "the run says it failed"
 
 
 def teardown_module(module):
