@@ -3,7 +3,7 @@
 outside tests/ has a row, in the folder whose CMakeLists.txt defines it, and no row names a target
 that does not exist.
 
-The targets are read from the CMakeLists.txt files (add_library, add_executable, idlc_generate),
+The targets are read from the CMakeLists.txt files (add_library, add_executable, idlc_generate, pybind11_add_module),
 conditional ones included, so the check does not depend on what this machine can build.
 
 Usage: architecture_targets.py SOURCE_ROOT. Prints what to add or remove and exits 1, or exits 0.
@@ -13,7 +13,7 @@ import re
 import sys
 
 DOC = "docs/architecture.md"
-DEFINITION = re.compile(r"^\s*(add_library|add_executable|idlc_generate)\s*\(\s*(?:TARGET\s+)?([A-Za-z0-9_.+-]+)(.*)$")
+DEFINITION = re.compile(r"^\s*(add_library|add_executable|idlc_generate|pybind11_add_module)\s*\(\s*(?:TARGET\s+)?([A-Za-z0-9_.+-]+)(.*)$")
 TABLE_HEADER = re.compile(r"^\|\s*target\s*\|\s*folder\s*\|")
 NAME = re.compile(r"^`?([A-Za-z0-9_.+-]+)`?")
 
