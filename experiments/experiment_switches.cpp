@@ -57,7 +57,7 @@ void require_switch_policy_files(const Config& config, const std::string& hlp, c
 RunSwitches deployed_switches(const GameSetup& setup, const Config& config, const std::vector<std::string>& units,
                               const std::vector<controllers::LlpAgent>& llp, const std::optional<std::filesystem::path>& hlp,
                               std::uint64_t seed) {
-  const ExperimentSettings settings = experiment_settings(config, parse_experiment(setup.name + "-deploy"));
+  const ExperimentSettings settings = experiment_settings(config, parse_experiment(config.game() + "-deploy"));
   const SwitchMode mode = settings.switch_.mode;
   const auto& info = learning_switch::switch_mode_info(mode);
   RunSwitches out;

@@ -1,8 +1,8 @@
 #pragma once
-// The binding's own switch factory, until the one mode table (issue 37) lands: the switches of a
-// deployed run for switch.mode, built as experiments/ builds them for `tdswitch run <game>-deploy`
-// (the HLP file, the calibration where the mode needs one). Kept small so that the mode table's
-// factory replaces it in one place.
+// The switches of a deployed run for switch.mode, built by the mode table's factory
+// (switch/switch_modes: make_switch_policy) from the scales experiments/ computes
+// (app::switch_scales), as `tdswitch run <game>-deploy` builds them; the LLP's calibration is given
+// (tdswitch.calibrate) where the mode needs one.
 #include <memory>
 #include <optional>
 #include <string>
