@@ -48,7 +48,7 @@ class CartGame:
         return abs(self.x) < self.STOP_AT and abs(self.v) < self.STOP_SPEED
 
 
-def main(out, pretrain_episodes=3000):
+def main(out, pretrain_episodes=3000, plot=True):
     game = CartGame()
     pre = tdswitch.run("pretrain", f"{out}/pretrain", game=game, episodes=pretrain_episodes, seed=1, quiet=True,
                        set={"pretrain.checkpoint_every": 500})
@@ -60,6 +60,12 @@ def main(out, pretrain_episodes=3000):
         rows = e[(e.episode >= lo) & (e.episode < hi)]
         print(f"episodes {lo}-{hi - 1}: learning", "".join("1" if on else "." for on in rows.learning_on),
               " success", "".join("1" if s else "." for s in rows.success))
+    if plot:
+        import matplotlib
+        matplotlib.use("Agg")
+        from tdswitch.plots import run as plot_run
+        plot_run.main([f"{out}/deploy", "--out", f"{out}/deploy.png", "--title",
+                       f"cart: mass 1 -> {game.changed_mass:g} kg at episode {game.change_at}, success-threshold switch"])
     return pre, dep
 
 

@@ -19,6 +19,7 @@ def column(episodes, name):
 
 def test_pretraining_learns_the_cart_and_the_switch_turns_learning_on_after_the_mass_change(tmp_path):
     pre, dep = cart_game.main(tmp_path)
+    assert (tmp_path / "deploy.png").stat().st_size > 10000, "the example's plot"
     assert pre.summary["greedy_evaluation"]["success_ratio"] > 0.9
     episode, on = column(dep.episodes, "episode"), column(dep.episodes, "learning_on").astype(bool)
     success, mass = column(dep.episodes, "success").astype(bool), column(dep.episodes, "mass")
