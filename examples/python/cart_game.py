@@ -5,7 +5,8 @@ A cart on a track must stop at the origin: it starts at rest somewhere in [-1, 1
 force in [-1, 1] N, and succeeds once it is within 5 cm of the origin at under 5 cm/s. It fails by
 leaving the track (|x| > 2 m); after 80 steps of 0.1 s it has run out of time. Its mass (kg) is
 the environment parameter that changes. The C++ episode driver plays it with the FACL LLP: first
-pretraining, then deployed under the success-threshold switch through a mass change.
+pretraining, then deployed under the success-threshold switch through a mass change, plotted
+to OUT/deploy.png.
 
     PYTHONPATH=build/python /usr/bin/python3 examples/python/cart_game.py OUT [PRETRAIN_EPISODES]
 """
