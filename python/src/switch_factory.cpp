@@ -1,37 +1,26 @@
 #include "switch_factory.hpp"
 
 #include "assembly/components.hpp"
-#include "assembly/parameters.hpp"
 #include "experiments/experiment_switches.hpp"
-#include "switch/learning_switch.hpp"
 #include "switch/switch_modes.hpp"
 
 namespace tdswitch::python {
-namespace {
-
-using learning_switch::SwitchParams;
-
-const app::LlpCalibration& need(const std::optional<app::LlpCalibration>& c, const std::string& mode) {
-  if (!c) throw py::value_error("switch.mode=" + mode + " needs the LLP's calibration: pass calibration=tdswitch.calibrate(llp)");
-  return *c;
-}
-
-}  // namespace
 
 bool needs_calibration(const app::Config& config) { return app::switch_calibrates_on_llp(config); }
 
-// As experiments' deployed_switches, with the calibration given instead of computed here: the mode
-// table's factory over the same inputs.
+// As experiments' deployed_switches, with the calibration given (tdswitch.calibrate) instead of made.
 BuiltSwitches build_switches(const app::Config& config, const app::GameSetup& setup, std::uint64_t seed,
                              const std::optional<std::string>& hlp, const std::optional<app::LlpCalibration>& calibration) {
   const auto settings = deploy_settings(config);
-  const learning_switch::SwitchMode mode = settings.switch_.mode;
+  const auto mode = settings.switch_.mode;
   const auto& info = learning_switch::switch_mode_info(mode);
   const std::string name(info.name);
+  if (needs_calibration(config) && !calibration)
+    throw py::value_error("switch.mode=" + name + " needs the LLP's calibration: pass calibration=tdswitch.calibrate(llp)");
   BuiltSwitches out;
   out.units = app::switch_units(config, setup.game->agent_names());
   out.combine = app::team_combine_from(config);
-  SwitchParams params = app::switch_params_from(config);
+  learning_switch::SwitchParams params = app::switch_params_from(config);
   std::vector<std::unique_ptr<learning_switch::LearningSwitch>> hlps;
   app::SwitchScales scales;
   if (info.needs_hlp) {
@@ -39,7 +28,6 @@ BuiltSwitches build_switches(const app::Config& config, const app::GameSetup& se
     hlps = app::load_hlp(*hlp, out.units, params, seed, false, setup.hlp_kind());
     scales.inputs.params = params;
   } else {
-    if (info.needs_calibration) need(calibration, name);
     nlohmann::json summary;
     scales = app::switch_scales(config, settings, info.needs_calibration ? calibration : std::nullopt, params, summary);
   }

@@ -1,7 +1,8 @@
 #pragma once
-// The switches of a deployed run for switch.mode through the one mode table (switch/switch_modes), as
-// experiments/ builds them for `tdswitch run <game>-deploy`
-// (the HLP file, the calibration where the mode needs one), with the calibration given by the caller.
+// The switches of a deployed run for switch.mode, built by the mode table's factory
+// (switch/switch_modes: make_switch_policy) from the scales experiments/ computes
+// (app::switch_scales), as `tdswitch run <game>-deploy` builds them; the LLP's calibration is given
+// (tdswitch.calibrate) where the mode needs one.
 #include <memory>
 #include <optional>
 #include <string>
