@@ -2,22 +2,17 @@
 // (studies/reproduce_report).
 #include "studies/reproduce.hpp"
 
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <fmt/format.h>
 #include <utility>
 
+#include "experiments/plotting.hpp"
 #include "experiments/run_output.hpp"
 #include "studies/reproduce_metrics.hpp"
 #include "studies/reproduce_plan.hpp"
 #include "studies/reproduce_report.hpp"
 #include "studies/sweep_studies.hpp"
-
-extern char** environ;
 
 namespace tdswitch::app {
 namespace {
@@ -27,20 +22,6 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-void run_figures(const fs::path& out) {
-  const fs::path self = fs::read_symlink("/proc/self/exe");
-  const std::string tool = (self.parent_path() / "tdswitch-plot-report").string();
-  const std::string dir = out.string();
-  std::vector<char*> argv{const_cast<char*>(tool.c_str()), const_cast<char*>(dir.c_str()), nullptr};
-  pid_t pid = 0;
-  if (::posix_spawn(&pid, tool.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
-    throw RunError(fmt::format("reproduce: cannot start '{}'", tool));
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw RunError(fmt::format("reproduce: '{}' failed (exit status {})", tool, WEXITSTATUS(status)));
-}
 
 void write_report(const fs::path& out, const ReproduceReport& report) {
   write_file_atomically(out / "report.json", report.json.dump(2) + "\n");
@@ -54,7 +35,7 @@ void write_reproduce_report(const ReproducePlan& plan, const ExecutionRecord& ex
   write_report(plan.out, report);
   if (r.figures) {
     const auto t0 = Clock::now();
-    run_figures(plan.out);
+    run_plot_tool("tdswitch-plot-report", plan.out, "reproduce");
     const double s = seconds_since(t0);
     report.json["timing"]["figures_seconds"] = s;
     report.markdown += fmt::format("Figures: {:.1f} s.\n", s);
