@@ -373,10 +373,10 @@ bool Writer<T>::wait_for_acks(std::chrono::nanoseconds timeout) const {
 
 template <class T>
 void Writer<T>::require_acks(std::chrono::nanoseconds timeout) const {
-  const dds_return_t rc = dds_wait_for_acks(entity_.handle(), to_dds_duration(timeout));
-  check(rc, "dds_wait_for_acks",
-        "the last samples of " + topic_ + ", not acknowledged by every matched reader within " +
-            std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(timeout).count()) + " ms");
+  if (wait_for_acks(timeout)) return;
+  throw_dds_error(DDS_RETCODE_TIMEOUT, "dds_wait_for_acks",
+                  "the last samples of " + topic_ + ", not acknowledged by every matched reader within " +
+                      std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(timeout).count()) + " ms");
 }
 
 template <class T>
