@@ -59,3 +59,21 @@ stop_cyclictest() {
   wait "$CYCLICTEST" || fail "cyclictest failed: $(cat "$CYC_OUT.err")"
 }
 BASELINE_PY="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+
+# The plant's refused samples in a clean run ($1: its summary.json). A stale or duplicate command is
+# a controller's second answer to an observation the plant re-sent after a stall (one re-send goes
+# to every agent still pending, so at most one extra answer per agent and re-send); nothing may be
+# invalid, foreign, from another run, from the future or for an unknown agent.
+check_plant_drops() {
+  /usr/bin/python3 - "$1" <<'PY' || fail "the plant refused samples a clean run cannot explain ($1)"
+import json, sys
+s = json.load(open(sys.argv[1]))
+d, drop = s["dds"], s["dds"]["dropped"]
+agents = sum(1 for role in s.get("nodes", {}) if role.startswith("controller/")) or 1
+extra = drop["stale"] + drop["duplicate"]
+bad = {k: drop[k] for k in ("invalid", "wrong_run", "future", "unknown_agent", "foreign_writer") if drop[k]}
+if bad or extra > d["resent_observations"] * agents:
+    print(f"dropped {drop}, {d['resent_observations']} observations re-sent to {agents} agents", file=sys.stderr)
+    sys.exit(1)
+PY
+}

@@ -20,10 +20,10 @@ for f in "$T"/inproc/policies/*.tdp; do
   cmp "$f" "$T/dds/policies/$(basename "$f")" || fail "policies/$(basename "$f") differs from tdswitch run's"
 done
 ls "$T"/dds/policies/llp_*.tdp >/dev/null 2>&1 && fail "per-agent policy parts left behind"
+check_plant_drops "$T/dds/summary.json"
 python3 - "$T/dds/summary.json" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
-assert s["dds"]["dropped"]["foreign_writer"] == 0 and s["dds"]["dropped_stale"] < 10, s["dds"]
 for role, n in s["nodes"].items():
     assert n["status"] == "complete" and n["dropped"]["foreign_writer"] == 0 and n["dropped"]["invalid"] == 0, (role, n)
 PY

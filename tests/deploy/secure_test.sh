@@ -53,14 +53,7 @@ wait "$ctl" || fail "the controller probe failed: $(cat "$T/ctl.err")"
 
 cmp "$T/inproc/episodes.csv" "$T/dds/episodes.csv" || fail "secure lockstep episodes.csv differs from in-process"
 grep -q '"dropped_invalid": 0' "$T/dds/summary.json" || fail "the plant received foreign samples (dropped_invalid)"
-# A stale command is a controller's second answer to an observation the plant re-sent (a 100 ms
-# stall on a loaded machine): at most one per re-send, and never from a foreign participant.
-python3 - "$T/dds/summary.json" <<'PY' || fail "the plant received foreign samples: $(grep -A12 '"dropped"' "$T/dds/summary.json")"
-import json, sys
-d = json.load(open(sys.argv[1]))["dds"]
-drop = d["dropped"]
-sys.exit(0 if drop["stale"] <= d["resent_observations"] and drop["wrong_run"] == 0 and drop["foreign_writer"] == 0 else 1)
-PY
+check_plant_drops "$T/dds/summary.json"
 
 # Without credentials: 7 topics, each with a reader and a writer that wrote, none matched, nothing read.
 for f in anon anon2; do
