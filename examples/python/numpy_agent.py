@@ -2,9 +2,9 @@
 """A user's own agent under the learning switch (docs/python.md, "A user's own agent").
 
 The agent is plain numpy: per hallway agent, a linear Gaussian policy and a linear TD(0) critic over
-normalised Gaussian RBF features of the observation, with its own actor-critic update. It starts
-from the FACL LLP's greedy actions (a least-squares fit), its critic from an LSTD fit on its own
-greedy episodes. Deployed on the `hard` schedule, it reports its per-step TD errors and each
+normalised Gaussian RBF features of the observation (plus a few gains over the observation itself),
+with its own actor-critic update (NumpyAgent). It starts from the FACL LLP's greedy actions (a
+least-squares fit), its critic from an LSTD fit on its own greedy episodes. Deployed on the `hard` schedule, it reports its per-step TD errors and each
 episode's outcome to the learned switch (an HLP file), which decides after every episode whether
 it updates in the next one.
 
@@ -23,13 +23,12 @@ class RbfFeatures:
     """Normalised Gaussian RBFs on a grid over the observation's ranges, `per_input` centres on each
     input (the features sum to 1: each input's Gaussians are normalised, then multiplied out)."""
 
-    def __init__(self, low, high, per_input, linear=True):
+    def __init__(self, low, high, per_input):
         low, high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
         self.centers = np.array([np.linspace(lo, hi, per_input) for lo, hi in zip(low, high)])
         self.widths = ((high - low) / (per_input - 1))[:, None]
-        self.mid, self.half, self.linear = (high + low) / 2, (high - low) / 2, linear
-        self.inputs = len(low)
-        self.size = per_input ** len(low) + (len(low) if linear else 0)
+        self.mid, self.half = (high + low) / 2, (high - low) / 2  # the observation scaled to [-1, 1]
+        self.inputs, self.size = len(low), per_input ** len(low)
 
     def __call__(self, observations):
         """(agents, inputs) -> (agents, size)."""
@@ -38,39 +37,50 @@ class RbfFeatures:
         out = g[:, 0]
         for d in range(1, self.inputs):
             out = (out[:, :, None] * g[:, d, None, :]).reshape(len(observations), -1)
-        if self.linear:  # and the observation itself, scaled to [-1, 1]: what generalises across states
-            out = np.concatenate([out, (observations - self.mid) / self.half], axis=1)
         return out
 
 
 class NumpyAgent:
-    """Every agent's linear actor-critic, as one batch: weights (agents, features).
+    """Every agent's linear actor-critic, as one batch (weights (agents, features)).
+
+    The policy is mu(s) = w . phi(s) + g . [x(s), 1]: an RBF part w (fit to the FACL LLP) and a few
+    gains g over the observation x scaled to [-1, 1] and a bias, which the agent's own update moves.
+    The critic is V(s) = v . phi(s), learned by TD(0).
 
     Per episode: start_episode(learning), then observe() at every step (the LLP's protocol: the
     observation reached, the reward of the step that reached it, and its status), then
-    td_summary(). With learning on it explores (Gaussian noise sigma) and updates
-        critic  v += critic_rate * clip(delta) * phi(s)
-        actor   w += actor_rate * clip(delta) * (a - mu(s)) * phi(s)
-    with delta = r + gamma V(s') - V(s) (V(s') = 0 at a terminal state); with it off it plays mu(s)
-    and only measures delta."""
+    td_summary(). With learning off it plays mu(s) and only measures delta = r + gamma V(s') - V(s)
+    (V(s') = 0 at a terminal state). With learning on:
+        critic, every step  v += critic_rate * clip(delta) * phi(s) / |phi(s)|^2
+        actor, per episode  it plays g + eps (eps ~ N(0, sigma^2), held for the episode), then
+                            g += actor_rate * clip(A - b) * eps / sigma
+    a parameter-exploring policy gradient: A, the sum of the episode's deltas, is how much better
+    the episode went than the critic expected, step by step; b its running mean (the critic's bias). Exploring in the gains for a whole episode, not in each 10 ms action, keeps
+    the noise of the update small enough for a policy that must be precise (both agents at the end
+    within 25 cm)."""
 
-    def __init__(self, features, agents, bound, gamma=0.995, actor_rate=0.5, critic_rate=0.2, sigma=0.4,
-                 td_clip=1.0, noise_hold=10, trace=0.99, seed=1):
+    def __init__(self, features, agents, bound, gamma=0.995, actor_rate=0.003, critic_rate=0.2, sigma=0.1,
+                 td_clip=1.0, advantage_clip=10.0, seed=1):
         self.features, self.bound, self.gamma = features, bound, gamma
-        self.actor_rate, self.critic_rate, self.sigma, self.td_clip = actor_rate, critic_rate, sigma, td_clip
+        self.actor_rate, self.critic_rate, self.sigma = actor_rate, critic_rate, sigma
+        self.td_clip, self.advantage_clip = td_clip, advantage_clip
         self.actor = np.zeros((agents, features.size))
+        self.gains = np.zeros((agents, features.inputs + 1))
+        self.baseline = np.zeros(agents)
         self.critic = np.zeros((agents, features.size))
-        self.noise_hold, self.noise, self.steps, self.trace = noise_hold, np.zeros(agents), 0, trace
         self.rng = np.random.default_rng(seed)
         self.learning = False
 
     def start_episode(self, learning):
         self.learning = bool(learning)
         self.tds = []
-        self.eligibility = np.zeros_like(self.actor)
+        self.epsilon = self.sigma * self.rng.standard_normal(self.gains.shape) if self.learning else 0.0 * self.gains
 
-    def greedy(self, phi):
-        return np.clip((self.actor * phi).sum(axis=1), -self.bound, self.bound)
+    def greedy(self, phi, x=None, gains=None):
+        mu = (self.actor * phi).sum(axis=1)
+        if x is not None:
+            mu += (gains[:, :-1] * x).sum(axis=1) + gains[:, -1]
+        return np.clip(mu, -self.bound, self.bound)
 
     def observe(self, observations, rewards, status):
         """The TD of the step that reached `observations` (learning from it when on); the next actions."""
@@ -80,21 +90,16 @@ class NumpyAgent:
             delta = rewards + (0.0 if status == "terminal" else self.gamma * value) - self.value
             self.tds.append(delta)
             if self.learning:
-                # Normalised steps (by |phi|^2): the value at s moves by critic_rate * delta, whatever
-                # the RBF widths.
-                clipped = np.clip(delta, -self.td_clip, self.td_clip)[:, None]
-                self.critic += self.critic_rate * clipped * self.phi / (self.phi * self.phi).sum(axis=1, keepdims=True)
-                self.eligibility = self.gamma * self.trace * self.eligibility + (self.action - self.mu)[:, None] * self.phi
-                self.actor += self.actor_rate * clipped * self.eligibility
+                step = self.critic_rate * np.clip(delta, -self.td_clip, self.td_clip)
+                self.critic += (step / (self.phi * self.phi).sum(axis=1))[:, None] * self.phi
                 value = (self.critic * phi).sum(axis=1)
-        self.phi, self.value, self.mu = phi, value, self.greedy(phi)
-        self.action = self.mu
-        if self.learning:
-            if self.steps % self.noise_hold == 0:  # exploration held for noise_hold steps
-                self.noise = self.sigma * self.rng.standard_normal(len(self.mu))
-            self.steps += 1
-            self.action = np.clip(self.mu + self.noise, -self.bound, self.bound)
-        return self.action
+            if status != "running" and self.learning:
+                advantage = np.clip(np.sum(self.tds, axis=0) - self.baseline, -self.advantage_clip, self.advantage_clip)
+                self.baseline += 0.1 * advantage  # the critic's bias: its running mean
+                self.gains += self.actor_rate * advantage[:, None] * self.epsilon / self.sigma
+        self.phi, self.value = phi, value
+        x = (observations - self.features.mid) / self.features.half
+        return self.greedy(phi, x, self.gains + self.epsilon)
 
     def td_summary(self):
         """Per agent, the episode's TD mean, std (n - 1) and count: what the switch decides from."""
@@ -236,7 +241,7 @@ def deploy(agent, config, hlp, calibration, out, episodes=2000, segment=500, swi
 
 
 def prepare(out, config, llp=None, hlp=None, pretrain_episodes=20000, switch_episodes=20000, clone_episodes=30,
-            calibration_episodes=40):
+            critic_episodes=30, calibration_episodes=40):
     """The FACL LLP and the learned switch (trained through the package unless given), and the
     user's agent: its policy fit to the LLP's greedy actions, its critic by LSTD, its calibration."""
     seed = config["seed"]
@@ -250,10 +255,10 @@ def prepare(out, config, llp=None, hlp=None, pretrain_episodes=20000, switch_epi
         hlp = f"{out}/switch-train/policies/hlp.tdp"
     env = tdswitch.ParallelEnv(config=config, schedule="fixed")
     space = env.observation_space(env.possible_agents[0])
-    agent = NumpyAgent(RbfFeatures(space.low, space.high, 5, linear=False), len(env.possible_agents),
+    agent = NumpyAgent(RbfFeatures(space.low, space.high, 5), len(env.possible_agents),
                        env.action_space(env.possible_agents[0]).high, seed=seed)
     clone_llp(agent, llp, config, episodes=clone_episodes, seed=seed)
-    fit_critic(agent, env, seed=seed + 1)
+    fit_critic(agent, env, episodes=critic_episodes, seed=seed + 1)
     calibration, greedy_success = calibrate(agent, config, episodes=calibration_episodes)
     return agent, hlp, calibration, greedy_success
 
