@@ -263,9 +263,19 @@ def prepare(out, config, llp=None, hlp=None, pretrain_episodes=20000, switch_epi
     return agent, hlp, calibration, greedy_success
 
 
-def learning_strings(episodes, lo, hi):
-    rows = episodes[(episodes.agent == episodes.agent.iloc[0]) & (episodes.episode >= lo) & (episodes.episode <= hi)]
-    return ("".join("1" if on else "." for on in rows.learning_on), "".join("1" if s else "." for s in rows.success))
+def print_changes(episodes, segment):
+    """The switch's decisions (1: learning on) and the outcomes (1: success) from 10 episodes before
+    each change to 59 after, and the learning episodes of each segment."""
+    e = episodes[episodes.agent == episodes.agent.iloc[0]]
+    changes = [1 + k * segment for k in (1, 2, 3)]
+    for change in changes:
+        rows = e[(e.episode >= change - 10) & (e.episode <= change + 59)]
+        prefix = f"episodes {change - 10}-{change + 59}: "
+        print(prefix + "learning", "".join("1" if on else "." for on in rows.learning_on))
+        print(" " * len(prefix) + "success ", "".join("1" if s else "." for s in rows.success))
+    for lo, hi in zip([1] + changes, changes + [e.episode.max() + 1]):
+        rows = e[(e.episode >= lo) & (e.episode < hi)]
+        print(f"episodes {lo}-{hi - 1}: {int(rows.learning_on.sum())} learning, success {rows.success.mean():.2f}")
 
 
 def main(argv=None):
@@ -282,17 +292,13 @@ def main(argv=None):
     print(f"the numpy agent: {agent.features.size} features, nominal greedy success {greedy_success:.2f}, "
           f"median TD std {calibration.median_td_std:.4f}")
     run = deploy(agent, config, hlp, calibration, f"{a.out}/deploy", episodes=4 * a.segment, segment=a.segment)
-    e = run.episodes
-    for change in [1 + k * a.segment for k in (1, 2, 3)]:
-        on, ok = learning_strings(e, change - 10, change + 59)
-        print(f"episodes {change - 10}-{change + 59}: learning {on}\n{' ' * (len(str(change)) * 2 + 12)}  success {ok}")
+    print_changes(run.episodes, a.segment)
     if not a.no_plot:
         import matplotlib
         matplotlib.use("Agg")
         from tdswitch.plots import run as plot_run
         plot_run.main([f"{a.out}/deploy", "--out", f"{a.out}/deploy.png", "--title",
                        "hallway, hard schedule: a numpy linear actor-critic under the learned switch"])
-        print(f"{a.out}/deploy.png")
     return run
 
 
