@@ -241,7 +241,7 @@ def deploy(agent, config, hlp, calibration, out, episodes=2000, segment=500, swi
 
 
 def prepare(out, config, llp=None, hlp=None, pretrain_episodes=20000, switch_episodes=20000, clone_episodes=30,
-            critic_episodes=30, calibration_episodes=40):
+            critic_episodes=60, calibration_episodes=40):
     """The FACL LLP and the learned switch (trained through the package unless given), and the
     user's agent: its policy fit to the LLP's greedy actions, its critic by LSTD, its calibration."""
     seed = config["seed"]

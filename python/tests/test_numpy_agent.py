@@ -1,6 +1,6 @@
 """A user's own agent under the learning switch (examples/python/numpy_agent.py): a numpy linear
 actor-critic, cloned from a small pretrained FACL LLP, plays the hallway's hard schedule (its
-changes 60 episodes apart) under a learned switch trained here; it reports its own TD errors and
+changes 40 episodes apart) under a learned switch trained here; it reports its own TD errors and
 outcomes. After the first change, which breaks it, learning must go on within 20 episodes of the
 first failure, and off again afterwards with the agent succeeding. Seed 2: the example was tuned
 on seed 1 only."""
