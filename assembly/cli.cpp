@@ -8,7 +8,7 @@
 #include "facl/checkpoint.hpp"
 #include "facl/policy_file.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 
 void ConfigOptions::add_to(CLI::App& cli, const std::string& episodes_help) {
   cli.add_option("--config", config_file, "YAML file overriding the embedded defaults");
@@ -80,4 +80,4 @@ int run_tool(const char* tool, CLI::App& cli, int argc, char** argv, const std::
   }
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

@@ -19,7 +19,7 @@
 #include "assembly/config.hpp"
 #include "facl/interrupted.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
@@ -53,4 +53,4 @@ std::string version_line(const char* tool);
 // (a signal ended it) 130; any other exception 1. --help and --version (version_line) print and exit 0.
 int run_tool(const char* tool, CLI::App& cli, int argc, char** argv, const std::function<int()>& body);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

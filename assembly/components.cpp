@@ -6,7 +6,7 @@
 #include "assembly/parameters.hpp"
 #include "facl/random.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 
 namespace fs = std::filesystem;
 using learning_switch::LearningSwitch;
@@ -184,4 +184,4 @@ std::vector<std::unique_ptr<LearningSwitch>> load_hlp(const fs::path& path, cons
   return switches;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

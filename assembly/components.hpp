@@ -17,7 +17,7 @@
 #include "switch/learning_switch.hpp"
 #include "switch/team.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 
 learning_switch::SwitchParams switch_params_from(const Config& c);
 // The change detectors' keys (switch.detector_span, switch.scaled_threshold, switch.cusum_*, ...).
@@ -47,4 +47,4 @@ std::vector<std::unique_ptr<learning_switch::LearningSwitch>> load_hlp(const std
                                                                        std::uint64_t seed, bool training,
                                                                        const std::string& kind);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

@@ -10,7 +10,7 @@
 #include "assembly/parameters.hpp"
 #include "assembly/removed_keys.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 namespace {
 
 size_t edit_distance(const std::string& a, const std::string& b) {
@@ -277,4 +277,4 @@ std::string Config::to_yaml(bool with_docs) const {
   return out;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

@@ -12,7 +12,7 @@
 #include <variant>
 #include <vector>
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 
 class ConfigError : public std::runtime_error {
  public:
@@ -86,4 +86,4 @@ std::string episodes_key(const std::string& experiment);
 // Whether `experiment` can be checkpointed and resumed (*-pretrain, *-deploy).
 bool resumable(const std::string& experiment);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

@@ -2,7 +2,7 @@
 
 #include "assembly/config.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 
 const std::string& embedded_config(const std::string& name) {
   const auto& configs = embedded_configs();
@@ -13,4 +13,4 @@ const std::string& embedded_config(const std::string& name) {
   throw ConfigError("config: no embedded configs/" + name + " (there are: " + known + ")");
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

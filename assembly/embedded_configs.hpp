@@ -4,7 +4,7 @@
 #include <map>
 #include <string>
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 
 // File name ("td-switch.yaml") -> its text.
 const std::map<std::string, std::string>& embedded_configs();
@@ -12,4 +12,4 @@ const std::map<std::string, std::string>& embedded_configs();
 // The text of configs/<name>; ConfigError naming the files there are when it is not one.
 const std::string& embedded_config(const std::string& name);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

@@ -9,7 +9,7 @@
 #include "plant/hallway.hpp"
 #include "plant/territory.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 namespace {
 
 using plant::EnvChange;
@@ -191,4 +191,4 @@ plant::EnvironmentSchedule make_schedule(const GameSetup& setup, const Config& c
   return plant::EnvironmentSchedule::random(setup.nominal, change_every, setup.random_ranges, seed, episodes);
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

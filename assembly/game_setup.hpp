@@ -12,7 +12,7 @@
 #include "plant/environment.hpp"
 #include "plant/game.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 
 struct GameSetup {
   std::string name;  // "hallway" or "territory"
@@ -62,4 +62,4 @@ GameSetup own_game_setup(OwnGame own, const Config& config, LearningPhase phase 
 plant::EnvironmentSchedule make_schedule(const GameSetup& setup, const Config& config,
                                          const std::string& experiment_default, int episodes, int change_every);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <fmt/format.h>
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 namespace {
 
 // The same refusal as Config's for a value out of range (an open lo excluded).
@@ -79,4 +79,4 @@ void SchemaBuilder::add(KeySpec spec) {
   keys_.push_back(std::move(spec));
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

@@ -13,7 +13,7 @@
 
 #include "assembly/config.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 
 struct RealKey {
   double def = 0;
@@ -109,4 +109,4 @@ class ConfigReader final {
   const Config& config_;
 };
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

@@ -2,7 +2,7 @@
 
 #include "assembly/key_visitors.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 namespace {
 
 using learning_switch::DecisionRule;
@@ -376,4 +376,4 @@ Parameters read_parameters(const Config& config) {
   return values;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

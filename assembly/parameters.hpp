@@ -21,7 +21,7 @@
 #include "switch/learning_switch.hpp"
 #include "switch/team.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 
 enum class SwitchScope { kAgent, kTeam };
 // Where the LLP's span review falls back to the deployed weights (llp.review_fallback_in).
@@ -81,4 +81,4 @@ struct Parameters {
 std::vector<KeySpec> parameter_schema();
 Parameters read_parameters(const Config& config);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

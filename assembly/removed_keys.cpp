@@ -4,7 +4,7 @@
 #include <charconv>
 #include <string_view>
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 namespace {
 
 // Commit 283707c is the last one that runs every variant below.
@@ -77,4 +77,4 @@ std::optional<std::string> removed_value(const std::string& key, const std::stri
   return std::nullopt;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 
 // The removal message for key `key`, or nothing when the key was never removed.
 std::optional<std::string> removed_key(const std::string& key);
@@ -14,4 +14,4 @@ std::optional<std::string> removed_key(const std::string& key);
 // number), or nothing when that value was never removed.
 std::optional<std::string> removed_value(const std::string& key, const std::string& value);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

@@ -2,7 +2,7 @@
 
 #include "assembly/parameters.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 
 ExperimentSettings experiment_settings(const Config& c, const Experiment& experiment) {
   const Parameters x = read_parameters(c);
@@ -14,4 +14,4 @@ ExperimentSettings experiment_settings(const Config& c, const Experiment& experi
   return s;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

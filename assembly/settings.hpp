@@ -10,7 +10,7 @@
 #include "assembly/config.hpp"
 #include "switch/switch_modes.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 
 using learning_switch::SwitchMode;  // one value per mode (switch/switch_modes)
 
@@ -56,4 +56,4 @@ struct ExperimentSettings {
 // Throws ConfigError for values that are valid alone but not together.
 ExperimentSettings experiment_settings(const Config& config, const Experiment& experiment);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

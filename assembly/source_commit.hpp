@@ -4,9 +4,9 @@
 // project's version (CMakeLists.txt, project(VERSION)): what every executable's --version prints.
 // Defined in a file the build writes (cmake/source_commit.cmake).
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 
 const char* source_commit();
 const char* project_version();
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

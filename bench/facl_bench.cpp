@@ -86,7 +86,7 @@ void BM_FuzzyliteInference(benchmark::State& state) {
   const auto rules = hallway_rules();
   const auto obs = observations();
   const facl::PolicyEntry entry{"bench/actor", rules.inputs(), Eigen::VectorXd::LinSpaced(rules.rule_count(), -1, 1)};
-  const std::unique_ptr<fl::Engine> engine(fl::FllImporter().fromString(app::to_fll(entry, "")));
+  const std::unique_ptr<fl::Engine> engine(fl::FllImporter().fromString(facl::to_fll(entry, "")));
   std::array<fl::InputVariable*, 4> in{};
   for (int k = 0; k < 4; ++k) in[k] = engine->getInputVariable(k);
   fl::OutputVariable* out = engine->getOutputVariable(0);

@@ -12,13 +12,13 @@
 using namespace tdswitch;
 
 int main(int argc, char** argv) {
-  app::BasicNodeCommand<app::NodeFlags> command("tdswitch-controller-fastdds",
+  launch::BasicNodeCommand<launch::NodeFlags> command("tdswitch-controller-fastdds",
                                                "tdswitch-controller-fastdds: one agent's LLP in a deployed run, over Fast DDS");
-  const app::NodeFlags& node = command.node;
-  app::AgentNodeOptions served;
+  const launch::NodeFlags& node = command.node;
+  launch::AgentNodeOptions served;
   served.add_to(command.cli, "the agent (as the game names it)",
                 "output folder: the policy goes to OUT/policies/llp_<agent>.tdp", "an observation");
-  app::ControllerFiles files;
+  launch::ControllerFiles files;
   std::string wrong_qos;
   command.cli.add_option("--llp", files.llp, "pretrained LLP policy file")->required();
   command.cli.add_option("--policy-out", files.policy_out, "where to save the policy (instead of OUT/policies/...)");
@@ -30,14 +30,14 @@ int main(int argc, char** argv) {
     runtime::StopSignal stop;  // SIGINT, SIGTERM: the node's waits end, the run stops
     deploy::fastdds::refuse_cyclone_only_flags(node.secure, node.dds_config);
     const auto wrong = deploy::fastdds::parse_wrong_qos(wrong_qos);
-    const app::Config config = node.assemble("a deployed node");
+    const assembly::Config config = node.assemble("a deployed node");
     deploy::fastdds::validate_name("run id", node.run);
     deploy::fastdds::validate_name("agent", served.agent);
-    app::pin_cpus(node.cpus);
-    app::apply_scheduling(node.sched, node.realtime());
-    app::ControllerApp controller(command.tool, node, served, files, config);
-    return controller.run([&](const app::ControllerNodeSpec& spec) {
-      return app::make_controller_node<deploy::fastdds::FastDdsControllerNode>(
+    launch::pin_cpus(node.cpus);
+    launch::apply_scheduling(node.sched, node.realtime());
+    launch::ControllerApp controller(command.tool, node, served, files, config);
+    return controller.run([&](const launch::ControllerNodeSpec& spec) {
+      return launch::make_controller_node<deploy::fastdds::FastDdsControllerNode>(
           deploy::fastdds::FastDdsControllerOptions{
               .run = node.run, .domain = node.domain, .agent = served.agent, .process = command.tool,
               .realtime = node.realtime(), .period = spec.period, .startup_timeout = node.startup_timeout(),

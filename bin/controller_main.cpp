@@ -11,24 +11,24 @@
 using namespace tdswitch;
 
 int main(int argc, char** argv) {
-  app::NodeCommand command("tdswitch-controller", "tdswitch-controller: one agent's LLP in a deployed run");
-  const app::NodeOptions& node = command.node;
-  app::AgentNodeOptions served;
+  launch::NodeCommand command("tdswitch-controller", "tdswitch-controller: one agent's LLP in a deployed run");
+  const launch::NodeOptions& node = command.node;
+  launch::AgentNodeOptions served;
   served.add_to(command.cli, "the agent (as the game names it)",
                 "output folder: the policy goes to OUT/policies/llp_<agent>.tdp", "an observation");
-  app::ControllerFiles files;
+  launch::ControllerFiles files;
   command.cli.add_option("--llp", files.llp, "pretrained LLP policy file")->required();
   command.cli.add_option("--policy-out", files.policy_out, "where to save the policy (instead of OUT/policies/...)");
 
   return command.run(argc, argv, [&] {
     runtime::StopSignal stop;  // SIGINT, SIGTERM: the node's waits end, the run stops
-    const app::Config config = node.make_config();
-    app::pin_cpus(node.cpus);
-    app::apply_scheduling(node.sched, node.realtime());
+    const assembly::Config config = node.make_config();
+    launch::pin_cpus(node.cpus);
+    launch::apply_scheduling(node.sched, node.realtime());
     runtime::set_default_domain_config(node.domain_config(msg::Role::controller(served.agent)));
-    app::ControllerApp controller(command.tool, node, served, files, config);
-    return controller.run([&](const app::ControllerNodeSpec& spec) {
-      return app::make_controller_node<deploy::ControllerNode>(
+    launch::ControllerApp controller(command.tool, node, served, files, config);
+    return controller.run([&](const launch::ControllerNodeSpec& spec) {
+      return launch::make_controller_node<deploy::ControllerNode>(
           deploy::ControllerNodeOptions{.run = node.run,
                                         .domain = node.domain,
                                         .agent = served.agent,

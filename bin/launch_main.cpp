@@ -6,13 +6,13 @@
 
 int main(int argc, char** argv) {
   CLI::App cli{"tdswitch-launch: a deployed run: one plant, one controller per agent and the switches, over DDS"};
-  tdswitch::app::LaunchOptions options;
+  tdswitch::launch::LaunchOptions options;
   options.add_to(cli);
-  return tdswitch::app::run_tool("tdswitch-launch", cli, argc, argv, [&] {
+  return tdswitch::assembly::run_tool("tdswitch-launch", cli, argc, argv, [&] {
     // SIGINT/SIGTERM: the launcher stops its children (they checkpoint) and exits 130; the
     // prerequisites it trains in-process stop after an episode, as `tdswitch run` does.
     const tdswitch::runtime::StopSignal stop;
-    tdswitch::app::launch(options, stop.token());
-    return tdswitch::app::kExitOk;
+    tdswitch::launch::launch(options, stop.token());
+    return tdswitch::assembly::kExitOk;
   });
 }

@@ -11,7 +11,7 @@ using namespace tdswitch;
 int main(int argc, char** argv) {
   CLI::App cli{"tdswitch-monitor: watch a running tdswitch deployment (readers only; never disturbs the run)"};
   monitor::MonitorCli commands(cli);
-  return app::run_tool("tdswitch-monitor", cli, argc, argv, [&] {
+  return assembly::run_tool("tdswitch-monitor", cli, argc, argv, [&] {
     runtime::StopSignal stop;  // Ctrl-C: the command's waits end
     return commands.run(stop.token());
   });

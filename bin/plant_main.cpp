@@ -9,10 +9,10 @@
 using namespace tdswitch;
 
 int main(int argc, char** argv) {
-  app::NodeCommand command("tdswitch-plant",
-                           "tdswitch-plant: the plant of a deployed run (game, schedule, episode driver over DDS)");
-  const app::NodeOptions& node = command.node;
-  app::PlantFlags flags;
+  launch::NodeCommand command("tdswitch-plant",
+                              "tdswitch-plant: the plant of a deployed run (game, schedule, episode driver over DDS)");
+  const launch::NodeOptions& node = command.node;
+  launch::PlantFlags flags;
   command.cli.add_option("--out", flags.out, "output folder")->required();
   command.cli.add_option("--step-timeout", flags.step_timeout_s, "lockstep: seconds to wait for a step's commands")
       ->check(CLI::Range(0.01, 3600.0));
@@ -22,13 +22,13 @@ int main(int argc, char** argv) {
 
   return command.run(argc, argv, [&] {
     runtime::StopSignal stop;  // SIGINT, SIGTERM: the node's waits end, the run stops
-    const app::Config config = node.make_config();
-    app::pin_cpus(node.cpus);
-    app::apply_scheduling(node.sched, node.realtime());
+    const assembly::Config config = node.make_config();
+    launch::pin_cpus(node.cpus);
+    launch::apply_scheduling(node.sched, node.realtime());
     runtime::set_default_domain_config(node.domain_config(msg::Role::plant()));
-    app::PlantApp plant(node, flags, config);
-    return plant.run([&](const app::PlantPeersSpec& spec) {
-      return std::make_unique<app::CyclonePlant>(deploy::PlantNodeOptions{.link = spec.link,
+    launch::PlantApp plant(node, flags, config);
+    return plant.run([&](const launch::PlantPeersSpec& spec) {
+      return std::make_unique<launch::CyclonePlant>(deploy::PlantNodeOptions{.link = spec.link,
                                                                            .domain = node.domain,
                                                                            .process = command.tool,
                                                                            .startup_timeout_s = node.startup_timeout_s,

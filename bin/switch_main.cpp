@@ -11,10 +11,10 @@
 using namespace tdswitch;
 
 int main(int argc, char** argv) {
-  app::NodeCommand command("tdswitch-switch",
-                           "tdswitch-switch: the learning switch (HLP) of one agent, or of the team, in a deployed run");
-  const app::NodeOptions& node = command.node;
-  app::AgentNodeOptions served{.agent = {}, .out = {}, .idle_timeout_s = 60.0};
+  launch::NodeCommand command("tdswitch-switch",
+                              "tdswitch-switch: the learning switch (HLP) of one agent, or of the team, in a deployed run");
+  const launch::NodeOptions& node = command.node;
+  launch::AgentNodeOptions served{.agent = {}, .out = {}, .idle_timeout_s = 60.0};
   served.add_to(command.cli, "the agent, or 'team' with switch.scope=team",
                 "output folder: a learned switch saves OUT/policies/hlp_<unit>.tdp", "a report");
   std::string hlp, llp;
@@ -24,13 +24,13 @@ int main(int argc, char** argv) {
 
   return command.run(argc, argv, [&] {
     runtime::StopSignal stop;  // SIGINT, SIGTERM: the node's waits end, the run stops
-    const app::Config config = node.make_config();
-    app::pin_cpus(node.cpus);
-    app::apply_scheduling(node.sched, node.realtime());
+    const assembly::Config config = node.make_config();
+    launch::pin_cpus(node.cpus);
+    launch::apply_scheduling(node.sched, node.realtime());
     runtime::set_default_domain_config(node.domain_config(msg::Role::switch_unit(served.agent)));
-    app::SwitchApp app(node, served, hlp, llp, config);
-    return app.run([&](const app::SwitchNodeSpec& spec) {
-      return std::make_unique<app::NodeAdapter<deploy::SwitchNode>>(
+    launch::SwitchApp app(node, served, hlp, llp, config);
+    return app.run([&](const launch::SwitchNodeSpec& spec) {
+      return std::make_unique<launch::NodeAdapter<deploy::SwitchNode>>(
           deploy::SwitchNodeOptions{.run = node.run,
                                     .domain = node.domain,
                                     .unit = served.agent,

@@ -13,14 +13,14 @@ using namespace tdswitch;
 int main(int argc, char** argv) {
   CLI::App cli{"tdswitch: hierarchical reinforcement learning with a learning switch (in-process experiments)"};
   cli.require_subcommand(1);
-  app::RunCommand run(cli);
-  app::EvaluateCommand evaluate(cli);
-  app::ReproduceCommand reproduce(cli);
-  app::ConfigCommand config(cli);
-  app::ExportCommand export_fll(cli);
-  app::SweepCommand sweep(cli);
+  studies::RunCommand run(cli);
+  studies::EvaluateCommand evaluate(cli);
+  studies::ReproduceCommand reproduce(cli);
+  studies::ConfigCommand config(cli);
+  studies::ExportCommand export_fll(cli);
+  studies::SweepCommand sweep(cli);
 
-  return app::run_tool("tdswitch", cli, argc, argv, [&] {
+  return assembly::run_tool("tdswitch", cli, argc, argv, [&] {
     if (config.parsed()) return config.execute();
     if (export_fll.parsed()) return export_fll.execute();
     if (reproduce.parsed()) return reproduce.execute();

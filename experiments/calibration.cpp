@@ -12,7 +12,11 @@
 #include "switch/change_detectors.hpp"
 #include "switch/team.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
+
+using assembly::Config;
+using assembly::GameSetup;
+
 namespace {
 
 // The calibration's own seed: it must not depend on the run seed (see the header).
@@ -27,12 +31,12 @@ void play(const GameSetup& setup, std::vector<controllers::LlpAgent>& agents, bo
   const auto names = setup.game->agent_names();
   const int n = static_cast<int>(names.size());
   InProcessAgents port(agents, setup.game->observation_size());
-  InProcessSwitches fixed = fixed_switches(n, learning, switch_params_from(config));
+  InProcessSwitches fixed = fixed_switches(n, learning, assembly::switch_params_from(config));
   const auto schedule = plant::EnvironmentSchedule::fixed(setup.nominal, {});
   plant::EpisodeDriver driver(*setup.game, schedule, port, fixed,
                               facl::stream_seed(kCalibrationSeed, learning ? "calibration/on" : "calibration/off"));
-  const bool team = switch_units(config, names).size() == 1 && n > 1;
-  const auto combine = team_combine_from(config);
+  const bool team = assembly::switch_units(config, names).size() == 1 && n > 1;
+  const auto combine = assembly::team_combine_from(config);
   std::vector<facl::TdSummary> td;
   for (int e = 0; e < episodes; ++e) {
     td.clear();
@@ -57,9 +61,9 @@ void play(const GameSetup& setup, std::vector<controllers::LlpAgent>& agents, bo
 LlpCalibration calibrate_llp(const GameSetup& setup, const std::vector<controllers::LlpAgent>& agents,
                              const Config& config) {
   LlpCalibration c;
-  c.episodes = read_parameters(config).switch_.calibration_episodes;
+  c.episodes = assembly::read_parameters(config).switch_.calibration_episodes;
   // Fresh agents with the LLP's weights and random streams of the calibration's own seed.
-  auto copies = make_agents(setup, setup.game->agent_names(), kCalibrationSeed);
+  auto copies = assembly::make_agents(setup, setup.game->agent_names(), kCalibrationSeed);
   for (size_t a = 0; a < copies.size(); ++a) {
     copies[a].policy().actor() = agents[a].policy().actor();
     copies[a].policy().critic() = agents[a].policy().critic();
@@ -87,4 +91,4 @@ nlohmann::json calibration_json(const LlpCalibration& cal) {
   return j;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -18,7 +18,7 @@
 #include "controllers/llp_agent.hpp"
 #include "switch/learning_switch.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 struct LlpCalibration {
   int episodes = 0;
@@ -29,10 +29,10 @@ struct LlpCalibration {
 
 // Plays switch.calibration_episodes episodes greedily and as many learning, in setup.nominal.
 // Throws RunError when the median TD std is 0 (nothing to scale by).
-LlpCalibration calibrate_llp(const GameSetup& setup, const std::vector<controllers::LlpAgent>& agents,
-                             const Config& config);
+LlpCalibration calibrate_llp(const assembly::GameSetup& setup, const std::vector<controllers::LlpAgent>& agents,
+                             const assembly::Config& config);
 
 // The calibration as summary.json's "calibration" section shows it.
 nlohmann::json calibration_json(const LlpCalibration& cal);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 void Checkpointing::after_episode(int e, const plant::EpisodeDriver& driver, bool last) {
   if (snapshot_) {
@@ -39,4 +39,4 @@ std::string Checkpointing::bytes_of(const plant::EpisodeDriver& driver) {
   return w.bytes();
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

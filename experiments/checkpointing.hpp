@@ -8,7 +8,7 @@
 #include "facl/checkpoint.hpp"
 #include "plant/episode_driver.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 class Checkpointing final {
  public:
@@ -37,4 +37,4 @@ class Checkpointing final {
   int at_ = -1;
 };
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

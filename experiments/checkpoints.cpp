@@ -6,7 +6,7 @@
 #include <utility>
 #include <fmt/format.h>
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 namespace fs = std::filesystem;
 
@@ -189,4 +189,4 @@ void NodeCheckpoints::save_last() noexcept {
   }
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

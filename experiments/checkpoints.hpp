@@ -15,7 +15,7 @@
 
 #include "facl/checkpoint.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 inline constexpr int kKeptCheckpoints = 3;
 
@@ -106,4 +106,4 @@ class NodeCheckpoints final {
   std::string state_;
 };
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -11,7 +11,7 @@
 #include "facl/policy_file.hpp"
 #include "switch/switch_modes.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 namespace fs = std::filesystem;
 
@@ -22,15 +22,15 @@ void deploy(const ExperimentContext& x, RunSummary& summary) {
     return;
   }
   const fs::path llp = given_or_pretrained_llp(x, summary);
-  auto agents = make_agents(x.setup, x.names, x.seed);
-  load_llp(agents, x.names, llp, x.setup.llp_kind());
+  auto agents = assembly::make_agents(x.setup, x.names, x.seed);
+  assembly::load_llp(agents, x.names, llp, x.setup.llp_kind());
   InProcessAgents agent_port(agents, x.game.observation_size());
   const bool learned = learning_switch::switch_mode_info(x.settings.switch_.mode).needs_hlp;
   const auto hlp = learned ? std::optional(given_or_trained_hlp(x, summary, llp)) : std::nullopt;
-  const auto units = switch_units(x.config, x.names);
+  const auto units = assembly::switch_units(x.config, x.names);
   RunSwitches made = deployed_switches(x.setup, x.config, units, agents, hlp, x.seed);
   if (!made.calibration.is_null()) summary.sections["calibration"] = made.calibration;
-  InProcessSwitches switches(std::move(made.policies), x.agent_count(), team_combine_from(x.config));
+  InProcessSwitches switches(std::move(made.policies), x.agent_count(), assembly::team_combine_from(x.config));
   const auto schedule = x.main_schedule();
   MainRunSteps steps;
   steps.save = [&](facl::Checkpoint& c) {
@@ -46,7 +46,7 @@ void deploy(const ExperimentContext& x, RunSummary& summary) {
   play_main(x, &agents, agent_port, switches, schedule, summary, steps);
   if (!made.learned.empty())
     facl::write_policy_file(x.request.out / "policies" / "hlp.tdp",
-                            hlp_file(made.learned, units, made.params, x.setup.hlp_kind()));
+                            assembly::hlp_file(made.learned, units, made.params, x.setup.hlp_kind()));
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -5,8 +5,8 @@
 #include "experiments/experiment_context.hpp"
 #include "experiments/run_summary.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 void deploy(const ExperimentContext& x, RunSummary& summary);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

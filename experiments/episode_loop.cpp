@@ -3,7 +3,7 @@
 #include <chrono>
 #include <string>
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 Played play(plant::EpisodeDriver& driver, const std::stop_token& stop, int episodes, EpisodeCsv* csv, History* history, Progress* progress,
             const std::function<void(int)>& after_episode,
@@ -35,4 +35,4 @@ Played play(plant::EpisodeDriver& driver, const std::stop_token& stop, int episo
           driver.agent_steps() - steps_before};
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

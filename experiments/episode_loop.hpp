@@ -14,7 +14,7 @@
 #include "facl/interrupted.hpp"
 #include "plant/episode_driver.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 struct Played {
   double wall_seconds = 0.0;
@@ -29,4 +29,4 @@ Played play(plant::EpisodeDriver& driver, const std::stop_token& stop, int episo
             const std::function<void(std::span<const plant::EpisodeRecord>)>& on_records = {},
             Checkpointing* checkpoints = nullptr);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -8,10 +8,17 @@
 #include "experiments/run_output.hpp"
 #include "facl/random.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
+
+using assembly::LearningPhase;
+using assembly::Stage;
+using assembly::game_name;
+using assembly::make_game_setup;
+using assembly::make_schedule;
+
 namespace {
 
-GameSetup game_setup(const RunRequest& r, const Experiment& kind, const Config& config) {
+assembly::GameSetup game_setup(const RunRequest& r, const assembly::Experiment& kind, const assembly::Config& config) {
   const auto phase = kind.stage == Stage::kDeploy ? LearningPhase::kDeployment : LearningPhase::kTraining;
   return r.game_setup ? r.game_setup(config, phase) : make_game_setup(game_name(kind.game), config, phase);
 }
@@ -20,9 +27,9 @@ GameSetup game_setup(const RunRequest& r, const Experiment& kind, const Config& 
 
 ExperimentContext::ExperimentContext(const RunRequest& r)
     : request(r),
-      kind(parse_experiment(r.experiment)),
+      kind(assembly::parse_experiment(r.experiment)),
       config(r.config),
-      settings(experiment_settings(config, kind)),
+      settings(assembly::experiment_settings(config, kind)),
       seed(settings.seed),
       setup(game_setup(r, kind, config)),
       game(*setup.game),
@@ -49,7 +56,7 @@ double ExperimentContext::greedy_success(const std::vector<controllers::LlpAgent
                                          const plant::Environment& env, int episodes, const std::string& stream) const {
   std::vector<controllers::LlpAgent> copies = agents;
   InProcessAgents port(copies, game.observation_size());
-  InProcessSwitches off = fixed_switches(agent_count(), false, switch_params_from(config));
+  InProcessSwitches off = fixed_switches(agent_count(), false, assembly::switch_params_from(config));
   const auto fixed = plant::EnvironmentSchedule::fixed(env, {});
   plant::EpisodeDriver driver(game, fixed, port, off, facl::stream_seed(seed, stream));
   History history(names.size());
@@ -58,4 +65,4 @@ double ExperimentContext::greedy_success(const std::vector<controllers::LlpAgent
   return static_cast<double>(std::count(s.begin(), s.end(), 1)) / episodes;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

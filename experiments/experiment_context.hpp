@@ -14,7 +14,7 @@
 #include "experiments/experiments.hpp"
 #include "plant/environment.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 struct ExperimentContext {
   explicit ExperimentContext(const RunRequest& r);
@@ -22,11 +22,11 @@ struct ExperimentContext {
   ExperimentContext& operator=(const ExperimentContext&) = delete;
 
   const RunRequest& request;
-  Experiment kind;
-  Config config;
-  ExperimentSettings settings;
+  assembly::Experiment kind;
+  assembly::Config config;
+  assembly::ExperimentSettings settings;
   std::uint64_t seed;
-  GameSetup setup;
+  assembly::GameSetup setup;
   plant::Game& game;
   std::vector<std::string> names;  // the agents'
   std::vector<std::string> env_names;
@@ -45,4 +45,4 @@ struct ExperimentContext {
                         const std::string& stream) const;
 };
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -4,9 +4,17 @@
 #include "assembly/config.hpp"
 #include "assembly/parameters.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
+
+using assembly::Config;
+using assembly::ExperimentSettings;
+using assembly::GameSetup;
+using assembly::experiment_settings;
+using assembly::parse_experiment;
+using assembly::read_parameters;
 
 using learning_switch::LearningSwitch;
+using learning_switch::SwitchMode;
 using learning_switch::SwitchParams;
 
 SwitchScales switch_scales(const Config& config, const ExperimentSettings& settings,
@@ -15,7 +23,7 @@ SwitchScales switch_scales(const Config& config, const ExperimentSettings& setti
   const auto& sw = settings.switch_;
   SwitchScales scales{sw.mu_range, sw.sigma_max, {}};
   scales.inputs.threshold = sw.threshold;
-  scales.inputs.detector = detector_params_from(config);
+  scales.inputs.detector = assembly::detector_params_from(config);
   scales.inputs.success_window = sw.success_window;
   scales.inputs.oracle_span = sw.oracle_span;
   summary = nullptr;
@@ -62,12 +70,12 @@ RunSwitches deployed_switches(const GameSetup& setup, const Config& config, cons
   const SwitchMode mode = settings.switch_.mode;
   const auto& info = learning_switch::switch_mode_info(mode);
   RunSwitches out;
-  out.params = switch_params_from(config);
+  out.params = assembly::switch_params_from(config);
   std::vector<std::unique_ptr<LearningSwitch>> hlps;
   SwitchScales scales;
   if (info.needs_hlp) {
     if (!hlp) throw std::invalid_argument("switch.mode=learned needs --hlp (a trained HLP file)");
-    hlps = load_hlp(*hlp, units, out.params, seed, false, setup.hlp_kind());
+    hlps = assembly::load_hlp(*hlp, units, out.params, seed, false, setup.hlp_kind());
     scales.inputs.params = out.params;
   } else {
     std::optional<LlpCalibration> cal;
@@ -96,4 +104,4 @@ RunSwitches training_switches(const Config& config, std::vector<std::unique_ptr<
   return out;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

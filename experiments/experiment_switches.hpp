@@ -18,7 +18,7 @@
 #include "switch/learning_switch.hpp"
 #include "switch/switch_modes.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 struct SwitchScales {
   double mu_range = 0, sigma_max = 0;  // the HLP's input ranges
@@ -30,7 +30,7 @@ struct SwitchScales {
 // ranges and the reward's a, d, scales and normal failure (in `params`), each a configured multiple
 // of the median TD std seen. (The threshold baseline keeps its absolute switch.threshold.)
 // `summary`: summary.json's "calibration" when calibrated, else null.
-SwitchScales switch_scales(const Config& config, const ExperimentSettings& settings,
+SwitchScales switch_scales(const assembly::Config& config, const assembly::ExperimentSettings& settings,
                            const std::optional<LlpCalibration>& calibration, learning_switch::SwitchParams& params,
                            nlohmann::json& summary);
 
@@ -43,19 +43,20 @@ struct RunSwitches {
   learning_switch::SwitchParams params;  // as the switches report their reward (and save their HLP)
   nlohmann::json calibration;  // summary.json's "calibration"; null when not calibrated
 };
-RunSwitches deployed_switches(const GameSetup& setup, const Config& config, const std::vector<std::string>& units,
-                              const std::vector<controllers::LlpAgent>& llp,
+RunSwitches deployed_switches(const assembly::GameSetup& setup, const assembly::Config& config,
+                              const std::vector<std::string>& units, const std::vector<controllers::LlpAgent>& llp,
                               const std::optional<std::filesystem::path>& hlp, std::uint64_t seed);
 
 // Whether a deployment's switches calibrate on the LLP (deployed_switches uses `llp`): the modes
 // that need the calibration, and a learned switch that reads scaled statistics.
-bool switch_calibrates_on_llp(const Config& config);
+bool switch_calibrates_on_llp(const assembly::Config& config);
 // What a deployed switch node would refuse for want of a file: switch.mode=learned without `hlp`,
 // a calibrated mode without `llp` (empty: not given). Throws std::invalid_argument.
-void require_switch_policy_files(const Config& config, const std::string& hlp, const std::string& llp);
+void require_switch_policy_files(const assembly::Config& config, const std::string& hlp, const std::string& llp);
 
 // Switch training's switches: `hlps` (fresh, learning) when switch.mode=learned, else the mode's.
-RunSwitches training_switches(const Config& config, std::vector<std::unique_ptr<learning_switch::LearningSwitch>> hlps,
+RunSwitches training_switches(const assembly::Config& config,
+                              std::vector<std::unique_ptr<learning_switch::LearningSwitch>> hlps,
                               const learning_switch::SwitchParams& params, const SwitchScales& scales, size_t units);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

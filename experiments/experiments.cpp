@@ -13,7 +13,14 @@
 #include "experiments/switch_training.hpp"
 #include "facl/interrupted.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
+
+using assembly::Stage;
+using assembly::game_of_experiment;
+using assembly::load_hlp;
+using assembly::parse_experiment;
+using assembly::switch_units;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -21,11 +28,11 @@ namespace fs = std::filesystem;
 // A bad --llp or --hlp is refused before anything is written.
 void check_given_policies(const ExperimentContext& x) {
   if (x.request.llp) {
-    auto agents = make_agents(x.setup, x.names, x.seed);
-    load_llp(agents, x.names, *x.request.llp, x.setup.llp_kind());
+    auto agents = assembly::make_agents(x.setup, x.names, x.seed);
+    assembly::load_llp(agents, x.names, *x.request.llp, x.setup.llp_kind());
   }
   if (x.request.hlp) {
-    learning_switch::SwitchParams params = switch_params_from(x.config);
+    learning_switch::SwitchParams params = assembly::switch_params_from(x.config);
     load_hlp(*x.request.hlp, switch_units(x.config, x.names), params, x.seed, false, x.setup.hlp_kind());
   }
 }
@@ -83,7 +90,7 @@ void run(const ExperimentContext& x) {
 }  // namespace
 
 void run_experiment(const RunRequest& request) {
-  episodes_key(request.experiment);  // refuses an unknown experiment before anything is written
+  assembly::episodes_key(request.experiment);  // refuses an unknown experiment before anything is written
   if ((request.remote_agents || request.remote_switches) && parse_experiment(request.experiment).stage != Stage::kDeploy)
     throw std::invalid_argument("only a *-deploy experiment runs with remote agents and switches");
   if (request.config.game() != game_of_experiment(request.experiment))
@@ -93,4 +100,4 @@ void run_experiment(const RunRequest& request) {
   run(context);
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

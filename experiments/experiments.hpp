@@ -15,12 +15,12 @@
 #include "plant/episode_driver.hpp"
 #include "plant/ports.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 struct RunRequest {
   std::string experiment;
   std::filesystem::path out;
-  Config config;
+  assembly::Config config;
   std::optional<std::filesystem::path> llp;  // pretrained LLP file
   std::optional<std::filesystem::path> hlp;  // trained HLP file
   // *-switch-train only: further pretrained LLPs; the switch is trained over all of them, the
@@ -57,10 +57,10 @@ struct RunRequest {
   std::function<void(std::span<const plant::EpisodeRecord>)> on_episode;
   // A game from outside (own_game_setup: a user's game in the Python package) in place of the
   // experiment's: called once with the run's configuration; empty: the experiment's own game.
-  std::function<GameSetup(const Config&, LearningPhase)> game_setup;
+  std::function<assembly::GameSetup(const assembly::Config&, assembly::LearningPhase)> game_setup;
 };
 
 // Throws ConfigError (bad values), RunError (output, policy files) or std::invalid_argument.
 void run_experiment(const RunRequest& request);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

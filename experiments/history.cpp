@@ -5,7 +5,7 @@
 
 #include "experiments/segment_judgement.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 void History::save_state(facl::StateWriter& out) const {
   for (size_t a = 0; a < learning.size(); ++a) {
@@ -126,4 +126,4 @@ TeamSummary team_summary(const History& h) {
   return {static_cast<int>(episodes), learning, episodes ? static_cast<double>(success) / episodes : 0.0};
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -11,7 +11,7 @@
 #include "facl/checkpoint.hpp"
 #include "plant/episode_driver.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 struct History {
   std::vector<std::vector<std::uint8_t>> learning, success;
@@ -29,4 +29,4 @@ std::map<std::string, AgentSummary> agents_summary(const History& h, const std::
 // The team's view: a success when every agent succeeded, a learning episode when any agent learned.
 TeamSummary team_summary(const History& h);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

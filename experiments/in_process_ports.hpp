@@ -14,7 +14,7 @@
 #include "switch/learning_switch.hpp"
 #include "switch/team.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 class InProcessAgents final : public plant::AgentPort {
  public:
@@ -140,4 +140,4 @@ inline InProcessSwitches fixed_switches(int agents, bool learning_on, const lear
   return InProcessSwitches(std::move(s), agents);
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -8,7 +8,10 @@
 #include "facl/policy_file.hpp"
 #include "facl/random.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
+
+using assembly::llp_file;
+
 namespace {
 
 std::pair<int, facl::Checkpoint> resume_checkpoint(const RunRequest& request, const CheckpointStore& store) {
@@ -87,4 +90,4 @@ void play_main(const ExperimentContext& x, std::vector<controllers::LlpAgent>* a
   if (agents) facl::write_policy_file(x.request.out / "policies" / "llp.tdp", llp_file(*agents, x.names, x.setup.llp_kind()));
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -12,7 +12,7 @@
 #include "facl/checkpoint.hpp"
 #include "plant/ports.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 // What a step adds to the main run beyond the driver, the history and the agents.
 struct MainRunSteps {
@@ -31,4 +31,4 @@ void play_main(const ExperimentContext& x, std::vector<controllers::LlpAgent>* a
                plant::SwitchPort& switches, const plant::EnvironmentSchedule& schedule, RunSummary& summary,
                const MainRunSteps& steps = {});
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -12,7 +12,7 @@
 
 extern char** environ;
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 void run_plot_tool(const std::string& name, const std::filesystem::path& out, const std::string& what) {
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
@@ -28,4 +28,4 @@ void run_plot_tool(const std::string& name, const std::filesystem::path& out, co
     throw RunError(fmt::format("{}: '{}' failed (exit status {})", what, tool, WEXITSTATUS(status)));
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

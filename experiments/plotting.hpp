@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 // Runs the program `tool` (a file name beside this executable) on `out` and waits for it; throws
 // RunError naming `what` (e.g. "--plot") when it cannot start or fails.
@@ -12,4 +12,4 @@ void run_plot_tool(const std::string& tool, const std::filesystem::path& out, co
 // --plot: tdswitch-plot on the run folder `out`.
 inline void run_plot(const std::filesystem::path& out) { run_plot_tool("tdswitch-plot", out, "--plot"); }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

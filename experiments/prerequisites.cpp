@@ -6,7 +6,7 @@
 #include "assembly/parameters.hpp"
 #include "experiments/experiments.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 namespace fs = std::filesystem;
 
@@ -25,7 +25,7 @@ fs::path train_prerequisite(const PrerequisiteRequest& p) {
   sub.game_setup = p.game_setup;
   const fs::path policy = sub.out / "policies" / (pretrain ? "llp.tdp" : "hlp.tdp");
   if (p.resuming && fs::exists(sub.out / "summary.json")) return policy;
-  const auto& budgets = read_parameters(p.config).experiment;
+  const auto& budgets = assembly::read_parameters(p.config).experiment;
   if (pretrain) {
     sub.config.set("pretrain.episodes", std::to_string(budgets.auto_pretrain_episodes), "auto");
   } else {
@@ -57,4 +57,4 @@ fs::path given_or_trained_hlp(const ExperimentContext& x, RunSummary& summary, c
   return file;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -12,19 +12,20 @@
 #include "experiments/experiment_context.hpp"
 #include "experiments/run_summary.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 enum class Prerequisite { kPretrain, kSwitchTrain };
 
 struct PrerequisiteRequest {
   Prerequisite what = Prerequisite::kPretrain;
-  Config config;                 // the run's own
+  assembly::Config config;                 // the run's own
   std::filesystem::path run_out;  // the run's output folder; the prerequisite goes into a folder of it
   std::optional<std::filesystem::path> llp;  // switch training: the pretrained LLP
   bool resuming = false;  // a prerequisite that finished (its summary.json is written last) is kept
   bool quiet = false;
   std::stop_token stop;  // the run's stop request: the prerequisite stops with it
-  std::function<GameSetup(const Config&, LearningPhase)> game_setup;  // the run's RunRequest::game_setup
+  // The run's RunRequest::game_setup.
+  std::function<assembly::GameSetup(const assembly::Config&, assembly::LearningPhase)> game_setup;
 };
 
 // The prerequisite's folder: run_out/pretrain or run_out/switch-train.
@@ -40,4 +41,4 @@ std::filesystem::path given_or_pretrained_llp(const ExperimentContext& x, RunSum
 std::filesystem::path given_or_trained_hlp(const ExperimentContext& x, RunSummary& summary,
                                            const std::filesystem::path& llp);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

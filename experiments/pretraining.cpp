@@ -11,7 +11,11 @@
 #include "plant/scripted_opponents.hpp"
 #include "plant/territory.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
+
+using assembly::make_agents;
+using assembly::switch_params_from;
+
 namespace {
 
 using nlohmann::json;
@@ -86,7 +90,7 @@ struct KeptPolicy {
 // the final evaluation plays fresh episodes with the kept policy.
 void pretrain(const ExperimentContext& x, RunSummary& summary) {
   auto agents = make_agents(x.setup, x.names, x.seed);
-  if (x.request.llp) load_llp(agents, x.names, *x.request.llp, x.setup.llp_kind());
+  if (x.request.llp) assembly::load_llp(agents, x.names, *x.request.llp, x.setup.llp_kind());
   InProcessAgents agent_port(agents, x.game.observation_size());
   InProcessSwitches always_on = fixed_switches(x.agent_count(), true, switch_params_from(x.config));
   const auto schedule = x.main_schedule();
@@ -130,4 +134,4 @@ void pretrain(const ExperimentContext& x, RunSummary& summary) {
         {"success_ratio", x.greedy_success(agents, schedule.at(x.episodes()), eval, "plant/evaluation")}};
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -5,8 +5,8 @@
 #include "experiments/experiment_context.hpp"
 #include "experiments/run_summary.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 void pretrain(const ExperimentContext& x, RunSummary& summary);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

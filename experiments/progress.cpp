@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <fmt/format.h>
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 Progress::Progress(std::string label, int total, std::vector<std::string> agent_names, bool quiet, int first)
     : label_(std::move(label)),
@@ -43,4 +43,4 @@ void Progress::print(int done, std::span<const plant::EpisodeRecord> last, bool 
   std::fflush(stderr);
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

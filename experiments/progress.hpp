@@ -11,7 +11,7 @@
 
 #include "plant/episode_driver.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 class Progress final {
  public:
@@ -34,4 +34,4 @@ class Progress final {
   Clock::time_point last_print_;
 };
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -11,7 +11,7 @@
 #include <fmt/format.h>
 #include <fstream>
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 void prepare_output_folder(const std::filesystem::path& dir) {
   std::error_code ec;
@@ -203,4 +203,4 @@ void EpisodeCsv::write(std::span<const plant::EpisodeRecord> records) {
   if (std::fflush(file_) != 0) throw RunError(fmt::format("cannot write '{}': {}", path_, std::strerror(errno)));
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -14,7 +14,7 @@
 
 #include "plant/episode_driver.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 class RunError : public std::runtime_error {
  public:
@@ -92,4 +92,4 @@ class EpisodeCsv final {
   std::string line_;
 };
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -5,7 +5,7 @@
 
 #include "experiments/run_output.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 using nlohmann::json;
 
@@ -209,4 +209,4 @@ void write_run_summary(const std::filesystem::path& file, const RunSummary& summ
   write_file_atomically(file, json(summary).dump(2) + "\n");
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

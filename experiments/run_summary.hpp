@@ -18,7 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 struct SummaryError : std::runtime_error {
   SummaryError(std::string field, std::string problem);
@@ -104,4 +104,4 @@ void from_json(const nlohmann::json& j, RunSummary& s);
 RunSummary read_run_summary(const std::filesystem::path& file);
 void write_run_summary(const std::filesystem::path& file, const RunSummary& summary);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 using nlohmann::json;
 
@@ -119,4 +119,4 @@ std::string tail_split_text(const json& b) {
                      text(learning));
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -17,7 +17,7 @@
 
 #include "experiments/run_summary.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 struct EvaluationCriteria {
   double breaking = 0.95;     // segment success of `off` below this: a breaking change
@@ -79,4 +79,4 @@ std::string collapses_text(const nlohmann::json& tally);
 // with no episode shows "-"; a run whose summary predates the split, "-" alone).
 std::string tail_split_text(const nlohmann::json& bad_segment);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -16,7 +16,14 @@
 #include "facl/policy_file.hpp"
 #include "facl/random.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
+
+using assembly::hlp_file;
+using assembly::load_llp;
+using assembly::make_agents;
+using assembly::make_schedule;
+using assembly::switch_units;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -60,8 +67,8 @@ TrainingLlps training_llps(const ExperimentContext& x, const std::vector<control
   for (const auto& a : agents) llps.weights[0].emplace_back(a.policy().actor(), a.policy().critic());
   if (x.request.more_llps.empty()) return llps;
   if (!x.settings.switch_train.reset_llp || !x.settings.switch_.calibration.calibrate)
-    throw ConfigError("config: switch training over several --llp needs switch_train.reset_llp=true and "
-                      "switch.calibrate=true");
+    throw assembly::ConfigError("config: switch training over several --llp needs switch_train.reset_llp=true and "
+                                "switch.calibrate=true");
   json list = json::array({llp.string()});
   for (const auto& path : x.request.more_llps) {
     auto other = make_agents(x.setup, x.names, x.seed);
@@ -81,7 +88,7 @@ TrainingLlps training_llps(const ExperimentContext& x, const std::vector<control
 // their weights when they score best so far.
 void validate_checkpoint(const ExperimentContext& x, int k, int e, const std::vector<LearningSwitch*>& learned,
                          SwitchTraining& t) {
-  const ValidationSettings& validation = x.settings.switch_train.validation;
+  const assembly::ValidationSettings& validation = x.settings.switch_train.validation;
   const Validation v = validation_run(x, t.pretrained, learned, t.validation, [&](LearningSwitch& copy) {
     const Calibrated& c = t.llps.calibrations[0];  // the LLP validated with
     copy.set_calibration(c.a, c.d, c.off, c.on);
@@ -115,7 +122,7 @@ std::vector<std::unique_ptr<LearningSwitch>> train_candidate(const ExperimentCon
     hlps.push_back(std::make_unique<LearningSwitch>(facl::RuleBase(t.inputs), t.params, facl::make_rng(seed, "hlp/" + u), true));
   RunSwitches made = training_switches(x.config, std::move(hlps), t.params, t.scales, units.size());
   const std::vector<LearningSwitch*> learned = made.learned;
-  InProcessSwitches switches(std::move(made.policies), x.agent_count(), team_combine_from(x.config));
+  InProcessSwitches switches(std::move(made.policies), x.agent_count(), assembly::team_combine_from(x.config));
   InProcessAgents agent_port(trained, x.game.observation_size());
   if (x.settings.switch_train.reset_llp)
     agent_port.reset_at_changes(t.llps.weights, [&](size_t set) {
@@ -132,7 +139,7 @@ std::vector<std::unique_ptr<LearningSwitch>> train_candidate(const ExperimentCon
     steps.after_episode = validate;
     play_main(x, &trained, agent_port, switches, x.main_schedule(), summary, steps);
   } else {
-    Config other = x.config;
+    assembly::Config other = x.config;
     other.set("seed", std::to_string(seed % 9000000000000000000ULL), "switch_train.candidates");
     const auto schedule = make_schedule(x.setup, other, "random", x.episodes(), x.settings.switch_train.change_every);
     plant::EpisodeDriver driver(x.game, schedule, agent_port, switches, facl::stream_seed(seed, "plant"));
@@ -169,7 +176,7 @@ void switch_train(const ExperimentContext& x, RunSummary& summary) {
   const fs::path llp = given_or_pretrained_llp(x, summary);
   auto agents = make_agents(x.setup, x.names, x.seed);
   load_llp(agents, x.names, llp, x.setup.llp_kind());
-  SwitchParams params = switch_params_from(x.config);
+  SwitchParams params = assembly::switch_params_from(x.config);
   // The LLP's calibration, for a scaled or calibrated switch and for the modes that need it.
   std::optional<LlpCalibration> calibration;
   if (x.settings.switch_.calibration.calibrate || learning_switch::switch_mode_info(x.settings.switch_.mode).needs_calibration)
@@ -189,7 +196,7 @@ void switch_train(const ExperimentContext& x, RunSummary& summary) {
                    training_llps(x, agents, llp, params, summary),
                    params,
                    scales,
-                   switch_inputs_from(x.config, scales.mu_range, scales.sigma_max),
+                   assembly::switch_inputs_from(x.config, scales.mu_range, scales.sigma_max),
                    validating,
                    validating ? make_validation_schedule(x, agents, summary)
                               : ValidationSchedule{plant::EnvironmentSchedule::fixed(x.setup.nominal, {}), {}},
@@ -204,4 +211,4 @@ void switch_train(const ExperimentContext& x, RunSummary& summary) {
                             hlp_file(learned, switch_units(x.config, x.names), params, x.setup.hlp_kind()));
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -4,8 +4,8 @@
 #include "experiments/experiment_context.hpp"
 #include "experiments/run_summary.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 void switch_train(const ExperimentContext& x, RunSummary& summary);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -10,7 +10,7 @@
 #include "experiments/segment_judgement.hpp"
 #include "facl/random.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 namespace {
 
 using learning_switch::LearningSwitch;
@@ -37,7 +37,7 @@ History play_validation(const ExperimentContext& x, const std::vector<controller
 // switch scores by reacting to breaking changes and by staying off through the others.
 ValidationSchedule make_validation_schedule(const ExperimentContext& x,
                                             const std::vector<controllers::LlpAgent>& pretrained, RunSummary& summary) {
-  const ValidationSettings& validation = x.settings.switch_train.validation;
+  const assembly::ValidationSettings& validation = x.settings.switch_train.validation;
   const int episodes = validation.episodes;
   const int every = validation.change_every;
   if (!validation.screen)
@@ -84,7 +84,7 @@ Validation validation_run(const ExperimentContext& x, const std::vector<controll
     prepare(*copy);
     frozen.push_back(std::move(copy));
   }
-  InProcessSwitches switches(std::move(frozen), x.agent_count(), team_combine_from(x.config));
+  InProcessSwitches switches(std::move(frozen), x.agent_count(), assembly::team_combine_from(x.config));
   const plant::EnvironmentSchedule& schedule = validation.schedule;
   const int episodes = x.settings.switch_train.validation.episodes;
   const History history = play_validation(x, pretrained, schedule, switches);
@@ -116,4 +116,4 @@ Validation validation_run(const ExperimentContext& x, const std::vector<controll
           broken ? static_cast<double>(reacted) / broken : 1.0};
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

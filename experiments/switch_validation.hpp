@@ -10,7 +10,7 @@
 #include "plant/environment.hpp"
 #include "switch/learning_switch.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 
 struct ValidationSchedule {
   plant::EnvironmentSchedule schedule;
@@ -35,4 +35,4 @@ Validation validation_run(const ExperimentContext& x, const std::vector<controll
                           const ValidationSchedule& validation,
                           const std::function<void(learning_switch::LearningSwitch&)>& prepare);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

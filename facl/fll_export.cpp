@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace tdswitch::app {
+namespace tdswitch::facl {
 namespace {
 
 // Shortest text that parses back to the same double (fuzzylite reads numbers with operator>>).
@@ -132,4 +132,4 @@ std::string to_fll(const facl::PolicyEntry& entry, const std::string& descriptio
   return out;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::facl

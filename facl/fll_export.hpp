@@ -28,7 +28,7 @@
 
 #include "facl/policy_file.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::facl {
 
 // The entry named `name`, or the only entry when `name` is empty. Throws facl::PolicyFileError
 // naming `source` and the file's entries when the name is unknown, or empty with several entries.
@@ -38,4 +38,4 @@ const facl::PolicyEntry& select_entry(const facl::PolicyFile& file, const std::s
 // The FLL text of `entry`; `description` goes into the engine's description (one line).
 std::string to_fll(const facl::PolicyEntry& entry, const std::string& description);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::facl

@@ -13,7 +13,11 @@
 #include "facl/policy_file.hpp"
 #include "launch/node_setup.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
+
+using assembly::GameSetup;
+using assembly::LearningPhase;
+using assembly::make_game_setup;
 
 namespace {
 
@@ -33,28 +37,28 @@ std::uint64_t dropped_total(const nlohmann::json& drops) {
 }  // namespace
 
 ControllerApp::ControllerApp(const char* tool, const NodeFlags& flags, const AgentNodeOptions& served,
-                             ControllerFiles files, const Config& config)
+                             ControllerFiles files, const assembly::Config& config)
     : tool_(tool), flags_(flags), served_(served), files_(std::move(files)), config_(config) {}
 
 int ControllerApp::run(const ControllerNodeFactory& make_node) {
   const GameSetup setup = make_game_setup(config_.game(), config_, LearningPhase::kDeployment);
   require_agent(setup, served_.agent);
   if (served_.out.empty() && files_.policy_out.empty()) throw std::invalid_argument("give --out or --policy-out");
-  const Parameters parameters = read_parameters(config_);
-  std::vector<controllers::LlpAgent> agents = make_agents(setup, {served_.agent}, parameters.experiment.seed);
-  load_llp(agents, {served_.agent}, files_.llp, setup.llp_kind());
+  const assembly::Parameters parameters = assembly::read_parameters(config_);
+  std::vector<controllers::LlpAgent> agents = assembly::make_agents(setup, {served_.agent}, parameters.experiment.seed);
+  assembly::load_llp(agents, {served_.agent}, files_.llp, setup.llp_kind());
   controllers::LlpAgent& agent = agents[0];
   const int episodes = parameters.episodes.deploy;
   const auto save = [&] {
     const std::filesystem::path path = policy_path(served_, files_);
     std::filesystem::create_directories(path.parent_path().empty() ? "." : path.parent_path());
-    facl::write_policy_file(path, llp_file(agents, {served_.agent}, setup.llp_kind()));
+    facl::write_policy_file(path, assembly::llp_file(agents, {served_.agent}, setup.llp_kind()));
   };
   LearnerNode learner({.role = msg::Role::controller(served_.agent),
                        .run = flags_.run,
                        .experiment = flags_.experiment,
                        .out = served_.out,
-                       .config_hash = config_hash(config_.to_yaml()),
+                       .config_hash = experiments::config_hash(config_.to_yaml()),
                        .checkpoint_every = flags_.checkpoint_every,
                        .resume_from = flags_.resume_from,
                        .episodes = episodes},
@@ -79,7 +83,7 @@ int ControllerApp::run(const ControllerNodeFactory& make_node) {
                                .resume_after = flags_.resume_from,
                                .on_reported = on_reported});
   const int code = learner.run(*node);
-  if (code == kExitOk) print_last_words(*node, agent);
+  if (code == assembly::kExitOk) print_last_words(*node, agent);
   return code;
 }
 
@@ -94,4 +98,4 @@ void ControllerApp::print_last_words(const DeployedNode& node, const controllers
                  drops.dump().c_str());
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -1,6 +1,6 @@
 #pragma once
 // tdswitch-controller's application (and tdswitch-controller-fastdds'): one agent's LLP, built as
-// the in-process agent is (app::make_agents, rng stream "llp/<agent>", the pretrained --llp), behind
+// the in-process agent is (assembly::make_agents, rng stream "llp/<agent>", the pretrained --llp), behind
 // the node its factory makes (a Cyclone or a Fast DDS ControllerNode; a fake in tests). Resumes,
 // checkpoints and summarises as launch/node_app says; after the last episode it saves the policy
 // (OUT/policies/llp_<agent>.tdp or --policy-out, atomically) and prints the span review and drops.
@@ -14,7 +14,7 @@
 #include "launch/node_app.hpp"
 #include "launch/node_flags.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 // What the controller's node is made from.
 struct ControllerNodeSpec {
@@ -47,7 +47,7 @@ class ControllerApp final {
   // `config`: the run's, from NodeOptions::make_config. Throws std::invalid_argument for an agent
   // the game does not have, or without --out and --policy-out.
   ControllerApp(const char* tool, const NodeFlags& flags, const AgentNodeOptions& served, ControllerFiles files,
-                const Config& config);
+                const assembly::Config& config);
   // The process's exit code: kExitOk, or kExitSignal when stopped; rethrows the node's error.
   int run(const ControllerNodeFactory& make_node);
 
@@ -57,7 +57,7 @@ class ControllerApp final {
   const NodeFlags& flags_;
   const AgentNodeOptions& served_;
   ControllerFiles files_;
-  const Config& config_;
+  const assembly::Config& config_;
 };
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -5,7 +5,9 @@
 #include "experiments/run_output.hpp"
 #include "messages/role.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
+
+using experiments::node_summary_path;
 
 std::vector<std::string> node_roles(const Deployment& d) {
   std::vector<std::string> roles;
@@ -70,4 +72,4 @@ std::vector<ChildSpec> plan_nodes(const Deployment& d, const std::vector<std::st
   return plan;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

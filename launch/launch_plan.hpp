@@ -12,10 +12,10 @@
 #include "switch/switch_modes.hpp"
 #include "launch/launch_supervisor.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 struct Deployment {
-  Config config;  // the effective configuration, written to OUT/config.yaml
+  assembly::Config config;  // the effective configuration, written to OUT/config.yaml
   std::string experiment;
   std::string game;  // "hallway" or "territory"
   std::string pace;  // "lockstep" or "realtime"
@@ -61,4 +61,4 @@ std::filesystem::path node_status_path(const std::filesystem::path& out, const s
 std::vector<ChildSpec> plan_nodes(const Deployment& d, const std::vector<std::string>& common,
                                   const std::string& log_suffix);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

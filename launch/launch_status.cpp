@@ -2,7 +2,7 @@
 
 #include <fstream>
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 namespace {
 
@@ -32,4 +32,4 @@ std::optional<NodeStatus> read_node_status(const std::filesystem::path& path) {
   }
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

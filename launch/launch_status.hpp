@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 struct NodeStatus {
   std::string status;  // "complete", "failed" or "interrupted"
@@ -32,4 +32,4 @@ class NodeStatusError : public std::runtime_error {
 // Throws NodeStatusError naming `path` when it does not parse or is not a status.
 std::optional<NodeStatus> read_node_status(const std::filesystem::path& path);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 namespace {
 
@@ -175,4 +175,4 @@ std::string failure_message(const Supervisor& supervisor, std::size_t failed, st
   return text + " (its log: " + supervisor.children().at(failed).spec.log.string() + ")";
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

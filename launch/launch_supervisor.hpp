@@ -16,7 +16,7 @@
 
 #include "launch/launch_status.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 struct ChildSpec {
   std::string role;                   // "plant", "controller/diana", ...
@@ -109,4 +109,4 @@ class Supervisor final {
 // and the failed child's log.
 std::string failure_message(const Supervisor& supervisor, std::size_t failed, std::optional<std::size_t> witness);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

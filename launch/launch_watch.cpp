@@ -13,7 +13,7 @@
 
 namespace fs = std::filesystem;
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 namespace {
 
@@ -104,7 +104,7 @@ AttemptWatch::AttemptWatch(Deployment& d, WatchState& state, const std::vector<p
       tail_(d.out_dir / "episodes.csv", d.names.front(), std::max(0, resume_from)),
       last_poll_(std::chrono::steady_clock::now()) {
   if (!state_.progress)
-    state_.progress.emplace("deploy " + d.experiment, read_parameters(d.config).episodes.deploy, d.names,
+    state_.progress.emplace("deploy " + d.experiment, assembly::read_parameters(d.config).episodes.deploy, d.names,
                             d.quiet, std::max(0, resume_from));
   if (!d.trial_cpus.empty() && !state_.placement_decided) trial_.emplace(std::stoi(d.cpus), d.trial_cpus, nodes);
 }
@@ -147,4 +147,4 @@ void AttemptWatch::finish() {
   }
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -13,7 +13,7 @@
 #include "experiments/progress.hpp"
 #include "launch/launch_plan.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 // The deployed phase's progress, read from the plant's OUT/episodes.csv (flushed after every
 // episode; a row per agent): the rows of the first agent are the episodes, their steps column (+1)
@@ -85,7 +85,7 @@ class PlacementTrial final {
 
 // What carries over from one attempt to the next.
 struct WatchState {
-  std::optional<Progress> progress;  // from the first start of the nodes
+  std::optional<experiments::Progress> progress;  // from the first start of the nodes
   std::uint64_t played_exchanges = 0;  // by the nodes of this launch, every attempt
   bool placement_decided = false;  // --cpus auto in lockstep: a respawn keeps what the trial found
   std::string placement_note;  // how auto chose, for summary.json
@@ -112,4 +112,4 @@ class AttemptWatch final {
   std::chrono::steady_clock::time_point last_poll_;
 };
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -60,7 +60,16 @@
 
 namespace fs = std::filesystem;
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
+
+using assembly::GameSetup;
+using assembly::read_parameters;
+using experiments::Prerequisite;
+using experiments::RunRecord;
+using experiments::latest_common_checkpoint;
+using experiments::prepare_output_folder;
+using experiments::train_prerequisite;
+using experiments::write_file_atomically;
 
 namespace {
 
@@ -191,12 +200,12 @@ void join_domain(const Deployment& d) {
 void check_given_policies(const GameSetup& setup, const Deployment& d) {
   const std::uint64_t seed = read_parameters(d.config).experiment.seed;
   if (!d.llp.empty()) {
-    auto agents = make_agents(setup, d.names, seed);
-    load_llp(agents, d.names, d.llp, setup.llp_kind());
+    auto agents = assembly::make_agents(setup, d.names, seed);
+    assembly::load_llp(agents, d.names, d.llp, setup.llp_kind());
   }
   if (!d.hlp.empty() && learning_switch::switch_mode_info(d.mode).needs_hlp) {
-    learning_switch::SwitchParams params = switch_params_from(d.config);
-    load_hlp(d.hlp, d.units, params, seed, false, setup.hlp_kind());
+    learning_switch::SwitchParams params = assembly::switch_params_from(d.config);
+    assembly::load_hlp(d.hlp, d.units, params, seed, false, setup.hlp_kind());
   }
 }
 
@@ -210,12 +219,12 @@ Deployment resolve(const LaunchOptions& options) {
     runtime::resolve_domain_config(d.dds_config, nullptr);  // refuses an unreadable file now
     d.dds_config = fs::absolute(d.dds_config).string();
   }
-  const GameSetup setup = make_game_setup(d.config.game(), d.config);
+  const GameSetup setup = assembly::make_game_setup(d.config.game(), d.config);
   d.game = setup.name;
   d.names = setup.game->agent_names();
-  d.units = switch_units(d.config, d.names);
+  d.units = assembly::switch_units(d.config, d.names);
   d.mode = read_parameters(d.config).experiment.switch_.mode;
-  d.switch_calibrates = switch_calibrates_on_llp(d.config);
+  d.switch_calibrates = experiments::switch_calibrates_on_llp(d.config);
   d.controller_exe = controller_executables(options.controller_exe, d);
   if (!options.deploy.secure.empty()) {
     d.secure = fs::absolute(options.deploy.secure).string();
@@ -238,7 +247,7 @@ std::vector<std::string> checkpoint_roles(const Deployment& d) {
 
 bool run_is_complete(const Deployment& d) {
   RunRecord::check_resume(d.out_dir, d.experiment, d.config.to_yaml());
-  if (read_run_status(d.out_dir)->status != "complete") return false;
+  if (experiments::read_run_status(d.out_dir)->status != "complete") return false;
   std::fprintf(stderr, "tdswitch-launch: --resume %s: the run is complete already; nothing to do\n", d.out_dir.c_str());
   return true;
 }
@@ -249,7 +258,7 @@ int common_checkpoint(const Deployment& d) {
   if (const auto e = latest_common_checkpoint(d.out_dir, roles)) return *e;
   std::string have;
   for (const auto& r : roles) {
-    const auto list = CheckpointStore(d.out_dir, {d.experiment, "", r}).episodes();
+    const auto list = experiments::CheckpointStore(d.out_dir, {d.experiment, "", r}).episodes();
     have += (have.empty() ? "" : ", ") + r + ": " + (list.empty() ? "none" : std::to_string(list.size()) + " up to " + std::to_string(list.back()));
   }
   throw facl::CheckpointError("--resume " + d.out_dir.string() + ": no episode that every node has a checkpoint of (" +
@@ -344,7 +353,7 @@ void merge_node_summaries(const fs::path& out_dir, const std::vector<std::string
     for (const auto& role : roles) {
       if (msg::Role::parse(role).kind() == msg::RoleKind::kPlant) continue;
       try {
-        std::ifstream in(node_summary_path(out_dir, role));
+        std::ifstream in(experiments::node_summary_path(out_dir, role));
         if (in) nodes[role] = nlohmann::json::parse(in);
       } catch (const std::exception&) {
       }
@@ -473,4 +482,4 @@ void launch(LaunchOptions options, const runtime::StopToken& stop) {
   conclude(d, watched, end, stop, finish.status);
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -9,7 +9,7 @@
 #include "launch/node_options.hpp"
 #include "runtime/stop_signal.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 struct LaunchOptions {
   DeployOptions deploy;
@@ -38,4 +38,4 @@ struct LaunchOptions {
 // it said in its status file (or how it died, when it wrote none) and its log.
 void launch(LaunchOptions options, const runtime::StopToken& stop);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -6,7 +6,11 @@
 #include "deploy/drop_counters.hpp"
 #include "experiments/run_output.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
+
+using assembly::kExitOk;
+using assembly::kExitSignal;
+using experiments::CheckpointIdentity;
 
 LearnerNode::LearnerNode(LearnerNodeOptions options, Learner learner)
     : options_(std::move(options)), learner_(std::move(learner)) {
@@ -66,7 +70,7 @@ void LearnerNode::summarise(const std::string& status, const nlohmann::json& dro
   // Stopped early (a signal, a lost peer): the state as of the last complete episode.
   if (checkpoints_ && status != "complete") checkpoints_->save_last();
   if (!options_.out.empty())
-    write_node_summary(options_.out, options_.role.to_string(), options_.run, status, dropped, error);
+    experiments::write_node_summary(options_.out, options_.role.to_string(), options_.run, status, dropped, error);
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -21,7 +21,7 @@
 #include "facl/checkpoint.hpp"
 #include "messages/role.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 // A deployed node as its application drives it: deploy's ControllerNode, SwitchNode and
 // FastDdsControllerNode through NodeAdapter; fakes in tests.
@@ -93,7 +93,7 @@ class LearnerNode final {
   void summarise(const std::string& status, const nlohmann::json& dropped, const std::string& error = "");
   LearnerNodeOptions options_;
   Learner learner_;
-  std::optional<NodeCheckpoints> checkpoints_;
+  std::optional<experiments::NodeCheckpoints> checkpoints_;
 };
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -17,13 +17,13 @@
 #include "assembly/cli.hpp"
 #include "assembly/config.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 struct DeployFlags {
   std::string experiment;
   int domain = 0;
   std::string dds_config;
-  ConfigOptions config;
+  assembly::ConfigOptions config;
   std::string pace = "lockstep";
   double startup_timeout_s = 10.0;
   std::string secure;  // empty: no DDS Security; else the folder tdswitch-certs made
@@ -42,8 +42,8 @@ struct DeployFlags {
   }
 
   // The experiment's config; `who` says in the error what refuses another experiment.
-  Config assemble(const std::string& who) const {
-    if (parse_experiment(experiment).stage != Stage::kDeploy)
+  assembly::Config assemble(const std::string& who) const {
+    if (assembly::parse_experiment(experiment).stage != assembly::Stage::kDeploy)
       throw std::invalid_argument("experiment '" + experiment + "': " + who + " runs a *-deploy experiment");
     return config.assemble(experiment);
   }
@@ -104,7 +104,7 @@ struct BasicNodeCommand {
   BasicNodeCommand(const char* tool_name, const std::string& description) : tool(tool_name), cli(description) {
     node.add_to(cli);
   }
-  int run(int argc, char** argv, const std::function<int()>& body) { return run_tool(tool, cli, argc, argv, body); }
+  int run(int argc, char** argv, const std::function<int()>& body) { return assembly::run_tool(tool, cli, argc, argv, body); }
 };
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

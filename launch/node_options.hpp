@@ -13,7 +13,7 @@
 #include "runtime/qos.hpp"
 #include "runtime/security.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 struct DeployOptions : DeployFlags {
   runtime::Pacing pacing() const { return realtime() ? runtime::Pacing::kRealtime : runtime::Pacing::kLockstep; }
@@ -24,8 +24,8 @@ struct NodeOptions final : NodeFlags {
 
   // The experiment's config, with the experiment and the run id checked; nothing else. Throws with
   // a clear message.
-  Config make_config() const {
-    Config c = assemble("a deployed node");
+  assembly::Config make_config() const {
+    assembly::Config c = assemble("a deployed node");
     runtime::validate_run_id(run);
     return c;
   }
@@ -40,4 +40,4 @@ struct NodeOptions final : NodeFlags {
 
 using NodeCommand = BasicNodeCommand<NodeOptions>;
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -6,7 +6,10 @@
 #include "assembly/parameters.hpp"
 #include "assembly/components.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
+
+using assembly::Config;
+using assembly::GameSetup;
 
 namespace {
 
@@ -25,7 +28,7 @@ void require_agent(const GameSetup& setup, const std::string& agent) {
 }
 
 void require_switch_unit(const Config& config, const std::vector<std::string>& agents, const std::string& unit) {
-  const auto units = switch_units(config, agents);
+  const auto units = assembly::switch_units(config, agents);
   if (std::find(units.begin(), units.end(), unit) == units.end())
     throw std::invalid_argument("--agent " + unit + ": not a switch unit of this run (" + joined(units) + ")");
 }
@@ -34,4 +37,4 @@ std::chrono::nanoseconds game_period(const GameSetup& setup, const Config& confi
   return std::chrono::nanoseconds(static_cast<std::int64_t>(config.real(setup.name + ".dt") * 1e9));
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -9,14 +9,14 @@
 #include "assembly/config.hpp"
 #include "assembly/game_setup.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 // Throws std::invalid_argument naming the game's agents when `agent` is not one of them.
-void require_agent(const GameSetup& setup, const std::string& agent);
+void require_agent(const assembly::GameSetup& setup, const std::string& agent);
 // Throws std::invalid_argument naming the run's switch units when `unit` is not one of them.
-void require_switch_unit(const Config& config, const std::vector<std::string>& agents, const std::string& unit);
+void require_switch_unit(const assembly::Config& config, const std::vector<std::string>& agents, const std::string& unit);
 
 // The game's step period (<game>.dt): the plant's tick in real time, the topics' deadline.
-std::chrono::nanoseconds game_period(const GameSetup& setup, const Config& config);
+std::chrono::nanoseconds game_period(const assembly::GameSetup& setup, const assembly::Config& config);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -14,7 +14,12 @@
 #include "experiments/run_output.hpp"
 #include "launch/node_setup.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
+
+using assembly::kExitOk;
+using experiments::RunRequest;
+using experiments::run_experiment;
+using experiments::write_file_atomically;
 
 namespace {
 
@@ -37,7 +42,7 @@ std::chrono::nanoseconds seconds(double s) { return std::chrono::nanoseconds(sta
 
 }  // namespace
 
-PlantApp::PlantApp(const NodeOptions& node, const PlantFlags& flags, const Config& config)
+PlantApp::PlantApp(const NodeOptions& node, const PlantFlags& flags, const assembly::Config& config)
     : node_(node), flags_(flags), config_(config) {}
 
 int PlantApp::run(const PlantPeersFactory& make_peers) {
@@ -52,9 +57,9 @@ int PlantApp::run(const PlantPeersFactory& make_peers) {
     request.resume = true;
     request.resume_episode = node_.resume_from;
   }
-  const GameSetup setup = make_game_setup(config_.game(), config_);
+  const assembly::GameSetup setup = assembly::make_game_setup(config_.game(), config_);
   const double period_s = config_.real(setup.name + ".dt");
-  const Parameters parameters = read_parameters(config_);
+  const assembly::Parameters parameters = assembly::read_parameters(config_);
   if (node_.resume_from >= 0 && node_.resume_from >= parameters.episodes.deploy)
     return finish_without_peers(request, period_s);
   const auto& names = setup.game->agent_names();
@@ -64,7 +69,7 @@ int PlantApp::run(const PlantPeersFactory& make_peers) {
                                           .step_timeout = seconds(flags_.step_timeout_s),
                                           .episode_timeout = seconds(flags_.episode_timeout_s),
                                           .agents = names,
-                                          .units = switch_units(config_, names),
+                                          .units = assembly::switch_units(config_, names),
                                           .observation_size = setup.game->observation_size(),
                                           .action_min = setup.llp.action_min,
                                           .action_max = setup.llp.action_max,
@@ -125,4 +130,4 @@ int PlantApp::play(RunRequest& request, PlantPeers& peers, double period_s) {
   return kExitOk;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -1,6 +1,6 @@
 #pragma once
 // tdswitch-plant's application: the game, the environment schedule and the episode driver of a
-// *-deploy experiment (app::run_experiment), playing through its peers' ports (the controllers and
+// *-deploy experiment (experiments::run_experiment), playing through its peers' ports (the controllers and
 // switches behind deploy::PlantNode; in-process fakes in tests). Writes what `tdswitch run` writes
 // (OUT/episodes.csv, OUT/summary.json, OUT/config.yaml), plus the transport's "dds" counters and, in
 // real time, "realtime" statistics in summary.json (deploy/plant_summary); after a failure, those
@@ -18,7 +18,7 @@
 #include "plant/ports.hpp"
 #include "runtime/timing_series.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 // The plant's side of the transport as its application uses it (deploy::PlantNode's interface).
 class PlantPeers {
@@ -68,16 +68,16 @@ struct PlantFlags {
 class PlantApp final {
  public:
   // `config`: the run's, from NodeOptions::make_config.
-  PlantApp(const NodeOptions& node, const PlantFlags& flags, const Config& config);
+  PlantApp(const NodeOptions& node, const PlantFlags& flags, const assembly::Config& config);
   // kExitOk; throws Interrupted when a signal stopped the run, the run's error otherwise.
   int run(const PlantPeersFactory& make_peers);
 
  private:
-  int finish_without_peers(RunRequest& request, double period_s);
-  int play(RunRequest& request, PlantPeers& peers, double period_s);
+  int finish_without_peers(experiments::RunRequest& request, double period_s);
+  int play(experiments::RunRequest& request, PlantPeers& peers, double period_s);
   const NodeOptions& node_;
   const PlantFlags& flags_;
-  const Config& config_;
+  const assembly::Config& config_;
 };
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

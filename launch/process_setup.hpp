@@ -6,7 +6,7 @@
 
 #include "runtime/cpu_affinity.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 // Pins the process to the CPUs of `cpus` (e.g. "1" or "0,2-3"); empty: not pinned.
 inline void pin_cpus(const std::string& cpus) {
@@ -18,4 +18,4 @@ inline void apply_scheduling(const std::string& sched, bool realtime) {
   if (sched == "batch" || (sched == "auto" && !realtime)) runtime::use_batch_scheduling();
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

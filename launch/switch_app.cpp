@@ -11,7 +11,11 @@
 #include "experiments/experiment_switches.hpp"
 #include "launch/node_setup.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
+
+using assembly::Config;
+using assembly::GameSetup;
+using assembly::read_parameters;
 
 namespace {
 
@@ -46,19 +50,19 @@ struct SwitchPolicyFor {
 // is told the schedule's changes by the node. Throws std::invalid_argument naming what is missing.
 SwitchPolicyFor make_switch_policy(const Config& config, const GameSetup& setup, const std::string& unit,
                                    const std::string& hlp, const std::string& llp) {
-  require_switch_policy_files(config, hlp, llp);
+  experiments::require_switch_policy_files(config, hlp, llp);
   const std::uint64_t seed = read_parameters(config).experiment.seed;
   const auto names = setup.game->agent_names();
   // The switch node itself calibrates on the LLP file, with calibrate_llp as the in-process run
   // does: the calibration is a function of the LLP and the configuration alone (its own seed), so
   // the numbers are the same bits without a file format to carry them.
   std::vector<controllers::LlpAgent> agents;
-  if (switch_calibrates_on_llp(config)) {
-    agents = make_agents(setup, names, seed);
-    load_llp(agents, names, llp, setup.llp_kind());
+  if (experiments::switch_calibrates_on_llp(config)) {
+    agents = assembly::make_agents(setup, names, seed);
+    assembly::load_llp(agents, names, llp, setup.llp_kind());
   }
-  RunSwitches made = deployed_switches(setup, config, {unit}, agents,
-                                       hlp.empty() ? std::nullopt : std::optional<std::filesystem::path>(hlp), seed);
+  const auto hlp_path = hlp.empty() ? std::nullopt : std::optional<std::filesystem::path>(hlp);
+  experiments::RunSwitches made = experiments::deployed_switches(setup, config, {unit}, agents, hlp_path, seed);
   SwitchPolicyFor out;
   out.policy = std::move(made.policies[0]);
   out.learned = made.learned.empty() ? nullptr : made.learned[0];
@@ -73,26 +77,26 @@ SwitchApp::SwitchApp(const NodeFlags& flags, const AgentNodeOptions& served, std
     : flags_(flags), served_(served), hlp_(std::move(hlp)), llp_(std::move(llp)), config_(config) {}
 
 int SwitchApp::run(const SwitchNodeFactory& make_node) {
-  const GameSetup setup = make_game_setup(config_.game(), config_);
+  const GameSetup setup = assembly::make_game_setup(config_.game(), config_);
   const auto& names = setup.game->agent_names();
   require_switch_unit(config_, names, served_.agent);
-  const Parameters parameters = read_parameters(config_);
+  const assembly::Parameters parameters = read_parameters(config_);
   const int episodes = parameters.episodes.deploy;
   SwitchPolicyFor policy = make_switch_policy(config_, setup, served_.agent, hlp_, llp_);
-  const auto schedule = make_schedule(setup, config_, setup.deploy_schedule, episodes,
-                                      parameters.experiment.env_change_every);
+  const auto schedule = assembly::make_schedule(setup, config_, setup.deploy_schedule, episodes,
+                                                parameters.experiment.env_change_every);
   const auto save_policy = [&] {
     if (policy.learned == nullptr || served_.out.empty()) return;  // only a learned switch has a policy file
     const std::filesystem::path dir = std::filesystem::path(served_.out) / "policies";
     std::filesystem::create_directories(dir);
     facl::write_policy_file(dir / ("hlp_" + served_.agent + ".tdp"),
-                            hlp_file({policy.learned}, {served_.agent}, policy.params, setup.hlp_kind()));
+                            assembly::hlp_file({policy.learned}, {served_.agent}, policy.params, setup.hlp_kind()));
   };
   LearnerNode learner({.role = msg::Role::switch_unit(served_.agent),
                        .run = flags_.run,
                        .experiment = flags_.experiment,
                        .out = served_.out,
-                       .config_hash = config_hash(config_.to_yaml()),
+                       .config_hash = experiments::config_hash(config_.to_yaml()),
                        .checkpoint_every = flags_.checkpoint_every,
                        .resume_from = flags_.resume_from,
                        .episodes = episodes},
@@ -114,9 +118,9 @@ int SwitchApp::run(const SwitchNodeFactory& make_node) {
                                .served = served_.agent == "team" ? names : std::vector<std::string>{served_.agent},
                                .agents = names,
                                .episodes = episodes,
-                               .combine = team_combine_from(config_),
+                               .combine = assembly::team_combine_from(config_),
                                .resume_after = resume_after});
   return learner.run(*node);
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

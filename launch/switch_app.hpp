@@ -1,6 +1,6 @@
 #pragma once
 // tdswitch-switch's application: the switch of one agent (or, with switch.scope=team, of the
-// team), switch.mode's SwitchPolicy built as in-process (app::make_switch_policy: the learned one
+// team), switch.mode's SwitchPolicy built as in-process (learning_switch::make_switch_policy: the learned one
 // loads --hlp, rng stream "hlp/<unit>"; the calibrated modes calibrate on --llp), behind the node its factory makes (deploy's SwitchNode; a fake in
 // tests). Whether the next episode starts a scheduled change it computes from the same schedule as
 // the plant. Resumes, checkpoints and summarises as launch/node_app says; a learned switch saves
@@ -17,7 +17,7 @@
 #include "switch/switch_policy.hpp"
 #include "switch/team.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 
 // What the switch's node is made from.
 struct SwitchNodeSpec {
@@ -35,7 +35,8 @@ class SwitchApp final {
  public:
   // `config`: the run's, from NodeOptions::make_config. `hlp`: the trained HLP (switch.mode=learned);
   // `llp`: the run's LLP, for the modes calibrated on it (empty: not given).
-  SwitchApp(const NodeFlags& flags, const AgentNodeOptions& served, std::string hlp, std::string llp, const Config& config);
+  SwitchApp(const NodeFlags& flags, const AgentNodeOptions& served, std::string hlp, std::string llp,
+            const assembly::Config& config);
   // The process's exit code: kExitOk, or kExitSignal when stopped; rethrows the node's error.
   int run(const SwitchNodeFactory& make_node);
 
@@ -43,7 +44,7 @@ class SwitchApp final {
   const NodeFlags& flags_;
   const AgentNodeOptions& served_;
   std::string hlp_, llp_;
-  const Config& config_;
+  const assembly::Config& config_;
 };
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -21,7 +21,20 @@
 #include "studies/spread.hpp"
 #include "studies/sweep_studies.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using assembly::Config;
+using assembly::ConfigError;
+using assembly::read_parameters;
+using experiments::RunSummary;
+using experiments::SegmentTally;
+using experiments::SegmentView;
+using experiments::judge_run;
+using experiments::kCriteria;
+using experiments::read_run_summary;
+using experiments::segments_of;
+using experiments::write_file_atomically;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -67,13 +80,13 @@ struct Tally {
   }
   json to_json() const {
     return {{"runs", success.size()},
-            {"success", app::to_json(spread(success))},
-            {"learning_fraction", app::to_json(spread(learning))},
+            {"success", studies::to_json(spread(success))},
+            {"learning_fraction", studies::to_json(spread(learning))},
             {"breaking_changes", breaking},
             {"reacted_within_20", reacted},
             {"runs_with_breaking_change", runs_with_breaking},
             {"never_on_with_breaking_change", zero_with_breaking},
-            {"learning_fraction_without_breaking_change", app::to_json(spread(learning_without_breaking))},
+            {"learning_fraction_without_breaking_change", studies::to_json(spread(learning_without_breaking))},
             {"segments", segments.to_json()}};
   }
 };
@@ -87,7 +100,7 @@ std::string row(const std::string& head, const Tally& t) {
                      t.success.size(), s.mean, s.min, s.max, 100 * l.mean, pct(t.reacted, t.breaking),
                      t.runs_with_breaking ? fmt::format("{}/{}", t.zero_with_breaking, t.runs_with_breaking) : "-",
                      n.n ? fmt::format("{:.2f} % ({} runs)", 100 * n.mean, n.n) : "-", g.segments,
-                     collapses_text(g.to_json()),
+                     experiments::collapses_text(g.to_json()),
                      g.shortfalls_breaking, g.breaking_segments, g.shortfalls - g.shortfalls_breaking, g.stuck);
 }
 
@@ -181,7 +194,7 @@ Scores score_deployments(const std::vector<Job>& deploy, const fs::path& out) {
 // ---- The report -----------------------------------------------------------------------------------
 
 std::string introduction_md(const CrossEvaluationRequest& r) {
-  const EvaluationCriteria& k = kCriteria;
+  const experiments::EvaluationCriteria& k = kCriteria;
   return fmt::format("# Cross-LLP evaluation: {}\n\n", r.game) +
          fmt::format(
              "Pretraining seeds {}; switch-training seeds {}; deployment seeds {}; schedules {}.{} A change is *breaking* "
@@ -266,7 +279,7 @@ std::string bad_segments_md(const json& bad_segments) {
                       b["schedule"].get<std::string>(), b["label"].get<std::string>(), b["seed"].get<std::int64_t>(),
                       b["segment"].get<int>(), b["episode"].get<int>(), b["tail"].get<double>(), b["off_tail"].get<double>(),
                       b["on_tail"].get<double>(), b["off_segment_success"].get<double>(), verdict,
-                      b["learning_in_last20"].get<int>(), tail_split_text(b));
+                      b["learning_in_last20"].get<int>(), experiments::tail_split_text(b));
   }
   return md;
 }
@@ -361,7 +374,7 @@ std::string learned_group(const std::string& variant) { return variant.empty() ?
 
 // Switch training plays its candidates and their validations too.
 double switch_train_weight(const Config& c) {
-  const Parameters p = read_parameters(c);
+  const assembly::Parameters p = read_parameters(c);
   const auto& validation_settings = p.experiment.switch_train.validation;
   const double every = static_cast<double>(validation_settings.every);
   const double validation = every > 0 ? validation_settings.episodes / every : 0.0;
@@ -512,7 +525,7 @@ std::vector<SwitchVariant> read_switch_variants(const std::vector<std::string>& 
 
 CrossEvaluationPlan plan_cross_evaluation(const CrossEvaluationRequest& r) {
   check_request(r);
-  prepare_output_folder(r.out);
+  experiments::prepare_output_folder(r.out);
   // Every pretraining, then every switch training, then every deployment.
   return {plan_pretraining(r), plan_switch_training(r), plan_deployments(r)};
 }
@@ -550,4 +563,4 @@ json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluati
   return out;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -26,7 +26,7 @@
 #include "assembly/config.hpp"
 #include "experiments/experiments.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
 
 // A learned switch reported beside the default one: `overlay` (YAML) is applied on top of the
 // request's config for its switch training and its deployments; the LLPs are the same runs.
@@ -38,14 +38,14 @@ struct SwitchVariant {
 // The variants of `--variant NAME=FILE` arguments, each FILE read and checked on top of `base`.
 // ConfigError naming the argument: no '=', an empty or unusable name, a name given twice, a file
 // that cannot be read or does not hold valid keys and values.
-std::vector<SwitchVariant> read_switch_variants(const std::vector<std::string>& arguments, const Config& base);
+std::vector<SwitchVariant> read_switch_variants(const std::vector<std::string>& arguments, const assembly::Config& base);
 // [{"name": ..., "config": origin}, ...], as the JSON results list them.
 nlohmann::json variants_json(const std::vector<SwitchVariant>& variants);
 
 struct CrossEvaluationRequest {
   std::filesystem::path out;
   std::string game = "hallway";
-  Config config{"hallway"};  // applies to every run; seeds, episodes and switch.mode are set per run
+  assembly::Config config{"hallway"};  // applies to every run; seeds, episodes and switch.mode are set per run
   std::vector<std::int64_t> pretrain_seeds;
   std::vector<std::int64_t> switch_seeds{1, 2, 3};
   std::vector<std::int64_t> seeds{11, 12, 13};  // deployment
@@ -68,7 +68,7 @@ const std::vector<DeploymentSchedule>& deployment_schedules();
 
 // One run of the protocol, with what the tables need to know about it.
 struct CrossEvaluationJob {
-  RunRequest run;
+  experiments::RunRequest run;
   double weight = 1;  // episodes, for the progress bar's ETA
   std::int64_t llp = 0;  // pretraining seed (deployment runs, and switch training for one LLP)
   std::string schedule, label;  // deployment runs
@@ -96,4 +96,4 @@ nlohmann::json score_cross_evaluation(const CrossEvaluationRequest& request, con
 // done), score.
 void run_cross_evaluation(const CrossEvaluationRequest& request);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -13,7 +13,17 @@
 #include "experiments/segment_judgement.hpp"
 #include "studies/spread.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using assembly::Config;
+using assembly::ConfigError;
+using experiments::SegmentTally;
+using experiments::collapses_text;
+using experiments::judge_run;
+using experiments::kCriteria;
+using experiments::segments_of;
+using experiments::write_file_atomically;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -44,7 +54,7 @@ struct TeamChange {
 // A finished run: its summary and, in the team's view, its success, learning and changes.
 struct RunRow {
   const Job* job;
-  RunSummary summary;
+  experiments::RunSummary summary;
   std::vector<TeamChange> changes;
 };
 
@@ -91,7 +101,7 @@ void run_jobs(const EvaluationRequest& r, const std::vector<Job>& jobs) {
   run_in_parallel(
       jobs.size(), r.jobs,
       [&](std::size_t i) {
-        RunRequest run;
+        experiments::RunRequest run;
         run.experiment = "hallway-deploy";
         run.out = jobs[i].out;
         run.config = r.config;
@@ -101,13 +111,13 @@ void run_jobs(const EvaluationRequest& r, const std::vector<Job>& jobs) {
         run.hlp = jobs[i].hlp;
         run.quiet = true;
         run.stop = r.stop;
-        run_experiment(run);
+        experiments::run_experiment(run);
       },
       [](std::size_t) { return 1.0; },
       [&](std::size_t i) { return fmt::format("{} (seed {})", jobs[i].label, jobs[i].seed); }, progress);
 }
 
-TeamChange team_change(const ChangeSummary& c) {
+TeamChange team_change(const experiments::ChangeSummary& c) {
   TeamChange t{c.episode, c.environment, {}, {}, {}, 0, 0, 0};
   bool never_recovered = false;
   for (const auto& [name, a] : c.agents) {
@@ -129,7 +139,7 @@ std::vector<RunRow> read_runs(const std::vector<Job>& jobs, const std::vector<st
   for (const auto& label : labels)
     for (const auto& j : jobs) {
       if (j.label != label) continue;
-      RunRow row{&j, read_run_summary(j.out / "summary.json"), {}};
+      RunRow row{&j, experiments::read_run_summary(j.out / "summary.json"), {}};
       for (const auto& c : row.summary.changes) row.changes.push_back(team_change(c));
       rows.push_back(std::move(row));
     }
@@ -216,7 +226,7 @@ void score_reactions(const std::vector<RunRow>& rows, const std::string& label, 
 // Segment by segment, against off and on of the same seed: the tallies per label, and the bad
 // segments appended to `bad`.
 std::map<std::string, SegmentTally> judge_segments(const std::vector<RunRow>& rows, json& bad) {
-  std::map<std::int64_t, std::vector<SegmentView>> off_segments, on_segments;
+  std::map<std::int64_t, std::vector<experiments::SegmentView>> off_segments, on_segments;
   for (const auto& row : rows) {
     if (row.job->label == mode_name(SwitchMode::kOff)) off_segments[row.job->seed] = segments_of(row.summary);
     if (row.job->label == mode_name(SwitchMode::kOn)) on_segments[row.job->seed] = segments_of(row.summary);
@@ -230,7 +240,7 @@ std::map<std::string, SegmentTally> judge_segments(const std::vector<RunRow>& ro
 
 std::string modes_md(const json& table, const std::vector<std::string>& labels,
                      const std::map<std::string, SegmentTally>& tallies) {
-  const EvaluationCriteria& k = kCriteria;
+  const experiments::EvaluationCriteria& k = kCriteria;
   std::string md = fmt::format(
       "\n| mode | runs | success mean (std, min-max) | learning episodes mean (std, min-max) | "
       "learning on <= {} episodes after the first failure | last {} of each segment | segments: collapsed (summed "
@@ -264,7 +274,7 @@ std::string bad_segments_md(const json& bad) {
                       b["mode"].get<std::string>(), b["seed"].get<std::int64_t>(), b["episode"].get<int>(),
                       b["tail"].get<double>(), b["off_tail"].get<double>(), b["on_tail"].get<double>(),
                       b["collapse"].get<bool>() ? ", collapse" : "", b["shortfall"].get<bool>() ? ", shortfall" : "",
-                      b["stuck"].get<bool>() ? ", stuck" : "", tail_split_text(b));
+                      b["stuck"].get<bool>() ? ", stuck" : "", experiments::tail_split_text(b));
   return md;
 }
 
@@ -272,7 +282,7 @@ std::string bad_segments_md(const json& bad) {
 
 void run_evaluation(const EvaluationRequest& r) {
   check_request(r);
-  prepare_output_folder(r.out);
+  experiments::prepare_output_folder(r.out);
   const std::vector<Job> jobs = plan_jobs(r);
   run_jobs(r, jobs);
 
@@ -303,4 +313,4 @@ void run_evaluation(const EvaluationRequest& r) {
   if (!r.quiet) fmt::print(stderr, "{}", md);
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

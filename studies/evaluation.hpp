@@ -12,11 +12,11 @@
 
 #include "assembly/config.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
 
 struct EvaluationRequest {
   std::filesystem::path out;
-  Config config;  // applies to every run; switch.mode is set per mode
+  assembly::Config config;  // applies to every run; switch.mode is set per mode
   std::filesystem::path llp;
   std::vector<std::filesystem::path> hlps;  // the learned mode is evaluated for each
   std::vector<std::int64_t> seeds;  // deployment seeds
@@ -28,4 +28,4 @@ struct EvaluationRequest {
 
 void run_evaluation(const EvaluationRequest& request);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

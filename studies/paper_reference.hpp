@@ -5,7 +5,7 @@
 #include <array>
 #include <string_view>
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
 
 // A range of episodes the paper gives as "lo-hi".
 struct EpisodeRange {
@@ -50,4 +50,4 @@ constexpr std::string_view paper_fig6_reaction(int change) {
   return "-";
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -13,7 +13,11 @@
 #include "experiments/run_output.hpp"
 #include "facl/checkpoint.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using experiments::RunRequest;
+using experiments::config_hash;
+using experiments::run_experiment;
 
 RunsProgress::RunsProgress(double total_weight, int runs, bool quiet, std::string label)
     : total_(total_weight), runs_(runs), quiet_(quiet), live_(::isatty(STDERR_FILENO)), label_(std::move(label)) {}
@@ -55,8 +59,8 @@ std::string input_line(const fs::path& p) {
 
 // A stopped run of this request in its own folder, with a checkpoint to continue from.
 bool can_resume(const RunRequest& r) {
-  if (!r.claim_output || r.checkpoint_role.empty() || !resumable(r.experiment)) return false;
-  const auto status = read_run_status(r.out);
+  if (!r.claim_output || r.checkpoint_role.empty() || !assembly::resumable(r.experiment)) return false;
+  const auto status = experiments::read_run_status(r.out);
   if (!status || status->experiment != r.experiment || status->config_hash != config_hash(r.config.to_yaml())) return false;
   std::error_code ec;
   const fs::path dir = r.out / "checkpoints" / r.checkpoint_role;
@@ -101,7 +105,7 @@ void run_unless_complete(const RunRequest& r) {
     go.force = r.claim_output;  // a half-written run of this folder is removed first
     run_experiment(go);
   }
-  write_file_atomically(r.out / "complete", completion_marker_text(r));
+  experiments::write_file_atomically(r.out / "complete", completion_marker_text(r));
 }
 
 void run_in_parallel(std::size_t count, int threads, const std::function<void(std::size_t)>& run,
@@ -125,7 +129,7 @@ void run_in_parallel(std::size_t count, int threads, const std::function<void(st
   std::vector<std::thread> pool;
   for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  if (!first_error.empty()) throw RunError("evaluate: " + first_error);
+  if (!first_error.empty()) throw experiments::RunError("evaluate: " + first_error);
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -8,7 +8,7 @@
 
 #include "experiments/experiments.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
 
 // "evaluate [#####.....] done/runs, elapsed, ETA" on stderr: a live line on a terminal, a plain line
 // every 10 s otherwise. Each run has a weight (its episodes), so that the ETA of a mix of long and
@@ -34,14 +34,14 @@ class RunsProgress final {
 // not). No file times are compared, so a shared file system whose clocks disagree cannot reorder
 // it. The marker is written atomically after the run has written everything else, so a run
 // interrupted at any moment is not complete. An input that is missing makes the run incomplete.
-bool run_is_complete(const RunRequest& request);
+bool run_is_complete(const experiments::RunRequest& request);
 // The marker's text for `request` (reads and hashes its input files; a missing one is "missing").
-std::string completion_marker_text(const RunRequest& request);
+std::string completion_marker_text(const experiments::RunRequest& request);
 // Runs `request` unless it is complete: removes a stale marker, runs, writes the marker. A command's
 // own run (claim_output) whose folder holds a stopped run of the same configuration with a
 // checkpoint resumes from it (the result equals an uninterrupted run's); any other half-written
 // output is removed and the run starts from scratch.
-void run_unless_complete(const RunRequest& request);
+void run_unless_complete(const experiments::RunRequest& request);
 
 // Calls run(i) for i in [0, count) on `threads` threads, and progress.finished(weight(i)) after each.
 // The first failure stops what has not started and is rethrown as RunError("evaluate: <what(i)>: ...").
@@ -49,4 +49,4 @@ void run_in_parallel(std::size_t count, int threads, const std::function<void(st
                      const std::function<double(std::size_t)>& weight,
                      const std::function<std::string(std::size_t)>& what, RunsProgress& progress);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -14,7 +14,10 @@
 #include "studies/reproduce_report.hpp"
 #include "studies/sweep_studies.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using experiments::write_file_atomically;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -35,7 +38,7 @@ void write_reproduce_report(const ReproducePlan& plan, const ExecutionRecord& ex
   write_report(plan.out, report);
   if (r.figures) {
     const auto t0 = Clock::now();
-    run_plot_tool("tdswitch-plot-report", plan.out, "reproduce");
+    experiments::run_plot_tool("tdswitch-plot-report", plan.out, "reproduce");
     const double s = seconds_since(t0);
     report.json["timing"]["figures_seconds"] = s;
     report.markdown += fmt::format("Figures: {:.1f} s.\n", s);
@@ -54,4 +57,4 @@ void run_reproduce(const ReproduceRequest& r) {
   collect_sweep(sweep, local, r.quiet);
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

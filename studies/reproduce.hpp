@@ -24,7 +24,7 @@
 // in DIR/hallway/ and DIR/territory/.
 #include <filesystem>
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
 
 struct ReproduceRequest {
   std::filesystem::path out;
@@ -46,4 +46,4 @@ struct ExecutionRecord;
 // figures.
 void write_reproduce_report(const ReproducePlan& plan, const ExecutionRecord& execution, const ReproduceRequest& request);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -11,7 +11,7 @@
 
 #include "studies/spread.hpp"
 
-namespace tdswitch::app::report_format {
+namespace tdswitch::studies::report_format {
 
 inline nlohmann::json spread_json(const std::vector<double>& v) { return to_json(spread(v)); }
 
@@ -43,4 +43,4 @@ inline std::string rel(const std::filesystem::path& p, const std::filesystem::pa
   return p.lexically_relative(base).generic_string();
 }
 
-}  // namespace tdswitch::app::report_format
+}  // namespace tdswitch::studies::report_format

@@ -10,7 +10,11 @@
 #include "experiments/run_output.hpp"
 #include "studies/spread.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using experiments::RunError;
+using experiments::RunSummary;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -22,7 +26,7 @@ json spread_json(const std::vector<double>& v) { return to_json(spread(v)); }
 
 }  // namespace
 
-const AgentSummary& agent_summary(const RunSummary& s, const std::string& agent) {
+const experiments::AgentSummary& agent_summary(const RunSummary& s, const std::string& agent) {
   const auto it = s.agents.find(agent);
   if (it == s.agents.end()) throw RunError(fmt::format("reproduce: a {} summary without the agent {}", s.experiment, agent));
   return it->second;
@@ -89,7 +93,7 @@ Series read_series(const fs::path& path) {
 }
 
 json territory_metrics(const fs::path& run) {
-  const RunSummary s = read_run_summary(run / "summary.json");
+  const RunSummary s = experiments::read_run_summary(run / "summary.json");
   const Series series = read_series(run / "episodes.csv");
   const int d = series.agent("defender");
   const int first = s.changes.empty() ? 1 : s.changes[0].episode;
@@ -120,7 +124,7 @@ void ChangeStats::add(const ChangeStats& o) {
   not_100 += o.not_100;
 }
 
-void add_change_stats(const ChangeSummary& change, const Series& s, ChangeStats& st) {
+void add_change_stats(const experiments::ChangeSummary& change, const Series& s, ChangeStats& st) {
   const int begin = change.episode, end = change.segment_end;
   ++st.runs;
   std::optional<int> failure, learning;
@@ -152,7 +156,7 @@ void add_change_stats(const ChangeSummary& change, const Series& s, ChangeStats&
   }
   // Learning episodes from the change until the last-100 success is back at 0.95 (the summary's
   // recovered_episode) and at 1 (100 successes in a row).
-  const AgentChangeSummary& a0 = change.agents.begin()->second;
+  const experiments::AgentChangeSummary& a0 = change.agents.begin()->second;
   auto learning_until = [&](int stop) {
     int n = 0;
     for (int e = begin; e < stop; ++e) n += s.learning[i0][e - 1];
@@ -185,4 +189,4 @@ json change_stats_json(const ChangeStats& st) {
           {"not_back_at_100", st.not_100}};
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -9,7 +9,7 @@
 
 #include "experiments/run_summary.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
 
 // The TD-std spike: the largest td_std in this many episodes after a change (and the level before
 // it: the mean over as many episodes before).
@@ -18,7 +18,7 @@ inline constexpr int kSpikeEpisodes = 20;
 // RunError naming the file when it cannot be read.
 nlohmann::json read_json(const std::filesystem::path& path);
 // The summary of `agent` in a run's summary; RunError naming both when the run has no such agent.
-const AgentSummary& agent_summary(const RunSummary& summary, const std::string& agent);
+const experiments::AgentSummary& agent_summary(const experiments::RunSummary& summary, const std::string& agent);
 
 // The columns of episodes.csv the report reads, per agent (episode e at index e - 1).
 struct Series {
@@ -44,7 +44,7 @@ struct ChangeStats {
   void add(const ChangeStats& other);
 };
 // Adds one run's change (an entry of its summary's changes) with that run's episodes.
-void add_change_stats(const ChangeSummary& change, const Series& series, ChangeStats& stats);
+void add_change_stats(const experiments::ChangeSummary& change, const Series& series, ChangeStats& stats);
 nlohmann::json change_stats_json(const ChangeStats& stats);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -10,7 +10,10 @@
 #include "studies/reproduce_metrics.hpp"
 #include "studies/run_job.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using assembly::ConfigError;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -33,7 +36,7 @@ const std::pair<std::string, std::string> kQuickTerritorySet{"switch_train.chang
 std::vector<SwitchVariant> hallway_variants() {
   std::vector<SwitchVariant> variants;
   for (const auto& [name, file] : {std::pair{"TD-only", "td-switch.yaml"}, {"paper", "paper-switch.yaml"}})
-    variants.push_back({name, embedded_config(file), std::string("configs/") + file});
+    variants.push_back({name, assembly::embedded_config(file), std::string("configs/") + file});
   return variants;
 }
 
@@ -42,7 +45,7 @@ CrossEvaluationRequest game_request(const ReproducePlan& plan, const std::string
   CrossEvaluationRequest c;
   c.out = plan.out / game;
   c.game = game;
-  c.config = Config(game);
+  c.config = assembly::Config(game);
   if (plan.quick) {
     for (const auto& [k, v] : kQuickSets) c.config.set(k, v, "reproduce --quick");
     if (game == "hallway")
@@ -89,7 +92,7 @@ void plan_fig7(ReproducePlan& plan) {
 ReproducePlan plan_reproduce(const ReproduceRequest& r) {
   if (r.seeds < 1) throw ConfigError("reproduce: --seeds must be at least 1");
   if (r.jobs < 1) throw ConfigError("reproduce: --jobs must be at least 1");
-  prepare_output_folder(r.out);  // before the game folders, so that its own error names it
+  experiments::prepare_output_folder(r.out);  // before the game folders, so that its own error names it
   ReproducePlan plan;
   plan.out = r.out;
   plan.quick = r.quick;
@@ -144,4 +147,4 @@ CrossEvaluationJob matched_oracle_job(const CrossEvaluationJob& learned, const f
   return k;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -15,7 +15,7 @@
 #include "studies/cross_evaluation.hpp"
 #include "studies/reproduce.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
 
 // Territory Fig. 7: the fixed oracle learns in the first this many episodes after each change.
 inline constexpr int kFig7OracleSpan = 600;
@@ -74,4 +74,4 @@ struct ExecutionRecord {
   double run_seconds = 0;
 };
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

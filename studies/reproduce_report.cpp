@@ -15,7 +15,10 @@
 #include "studies/reproduce_format.hpp"
 #include "studies/reproduce_metrics.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using assembly::source_commit;
+
 namespace {
 
 using nlohmann::json;
@@ -187,7 +190,7 @@ std::string territory_pretraining_section(const ReproducePlan& plan, json& repor
       "| seed | invader last-100 win ratio | invader vs pure-pursuit defender | defender vs straight-to-goal invader |\n"
       "|---|---|---|---|\n";
   for (const auto& j : plan.territory_runs.pretrain) {
-    const RunSummary summary = read_run_summary(j.run.out / "summary.json");
+    const experiments::RunSummary summary = experiments::read_run_summary(j.run.out / "summary.json");
     const json& s = summary.sections;  // "scripted_evaluation"
     json row{{"seed", j.seed}, {"invader_final_win_ratio", agent_summary(summary, "invader").final_success_ratio}};
     inv.push_back(row["invader_final_win_ratio"].get<double>());
@@ -212,7 +215,7 @@ std::string territory_pretraining_section(const ReproducePlan& plan, json& repor
 }
 
 std::string territory_fig7_section(const ReproducePlan& plan, json& report) {
-  const auto period = read_parameters(plan.territory.config).experiment.switch_train.change_every;
+  const auto period = assembly::read_parameters(plan.territory.config).experiment.switch_train.change_every;
   const std::string input = plan.territory.config.choice("switch.input");
   const std::string reward = plan.territory.config.choice("switch.reward");
   const bool sees_outcome = input == "outcome" || reward == "outcome";
@@ -345,4 +348,4 @@ ReproduceReport make_reproduce_report(const ReproducePlan& plan, const Execution
   return r;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -10,7 +10,7 @@
 
 #include "studies/reproduce_plan.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
 
 struct ReproduceReport {
   std::string markdown;
@@ -48,4 +48,4 @@ std::string hallway_deployment_table(const nlohmann::json& table, const std::vec
 std::string hallway_per_llp_table(const nlohmann::json& per_llp, const std::vector<std::int64_t>& llps,
                                   const std::vector<std::string>& groups);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -12,7 +12,12 @@
 #include "studies/reproduce_metrics.hpp"
 #include "studies/reproduce_report.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using experiments::RunSummary;
+using experiments::collapses_text;
+using experiments::read_run_summary;
+
 namespace {
 
 using nlohmann::json;
@@ -341,4 +346,4 @@ std::string hallway_per_change_section(const ReproducePlan& plan, json& report) 
   return md;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

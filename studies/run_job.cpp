@@ -10,14 +10,19 @@
 #include "experiments/run_output.hpp"
 #include "studies/reproduce_metrics.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using assembly::Config;
+using assembly::ConfigError;
+using experiments::RunRequest;
+
 namespace {
 
 namespace fs = std::filesystem;
 
 std::string experiment_list() {
   std::string names;
-  for (const auto& n : experiment_names()) names += (names.empty() ? "" : ", ") + n;
+  for (const auto& n : assembly::experiment_names()) names += (names.empty() ? "" : ", ") + n;
   return names;
 }
 
@@ -85,7 +90,7 @@ RunRequest RunJobOptions::request() const {
   request.claim_output = true;
   request.force = force;
   request.config = config.assemble(experiment);
-  if (llps.size() > 1 && parse_experiment(experiment).stage != Stage::kSwitchTrain)
+  if (llps.size() > 1 && assembly::parse_experiment(experiment).stage != assembly::Stage::kSwitchTrain)
     throw ConfigError("--llp: several are accepted by *-switch-train only");
   for (const auto& l : llps)
     if (l.empty()) throw ConfigError("--llp: an empty path");
@@ -140,12 +145,12 @@ std::vector<std::string> run_job_argv(const std::string& executable, const RunRe
 
 void match_oracle_budget(Config& config, const fs::path& learned_out) {
   if (!fs::is_regular_file(learned_out / "complete"))
-    throw RunError(fmt::format("--oracle-budget-of {}: that run is not complete", learned_out.string()));
+    throw experiments::RunError(fmt::format("--oracle-budget-of {}: that run is not complete", learned_out.string()));
   const double fraction = territory_metrics(learned_out)["learning_fraction"].get<double>();
-  const auto period = read_parameters(config).experiment.switch_train.change_every;
+  const auto period = assembly::read_parameters(config).experiment.switch_train.change_every;
   const auto span = static_cast<std::int64_t>(std::lround(static_cast<double>(period) * fraction));
   config.set("switch.mode", learning_switch::mode_name(span > 0 ? learning_switch::SwitchMode::kOracle : learning_switch::SwitchMode::kOff), "reproduce");
   if (span > 0) config.set("switch.oracle_span", std::to_string(span), "reproduce");
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
 
 struct Spread {
   double mean = 0, std = 0, min = 0, max = 0;
@@ -29,4 +29,4 @@ inline nlohmann::json to_json(const Spread& s) {
   return {{"mean", s.mean}, {"std", s.std}, {"min", s.min}, {"max", s.max}, {"n", s.n}};
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

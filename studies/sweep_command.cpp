@@ -6,7 +6,10 @@
 #include "experiments/run_output.hpp"
 #include "studies/sweep_studies.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using assembly::ConfigError;
+using assembly::kExitOk;
 
 SweepCommand::SweepCommand(CLI::App& cli) {
   command_ = cli.add_subcommand("sweep", "run, submit, watch and collect a plan of evaluate --plan or reproduce --plan");
@@ -69,4 +72,4 @@ int SweepCommand::execute(const std::stop_token& stop) {
   return kExitOk;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -13,7 +13,7 @@
 
 #include "studies/sweep_slurm.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
 
 class SweepCommand final {
  public:
@@ -31,4 +31,4 @@ class SweepCommand final {
   std::size_t stage_ = 0, offset_ = 0, index_ = 0;
 };
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -7,7 +7,16 @@
 #include "experiments/run_output.hpp"
 #include "studies/run_job.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using assembly::Config;
+using assembly::ConfigError;
+using assembly::source_commit;
+using experiments::RunError;
+using experiments::RunRequest;
+using experiments::config_hash;
+using experiments::write_file_atomically;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -101,7 +110,7 @@ SweepJob sweep_job(const std::string& executable, const RunRequest& r, double we
 
 void write_sweep_plan(const SweepPlan& plan) {
   const fs::path dir = plan.dir / "plan";
-  prepare_output_folder(dir);
+  experiments::prepare_output_folder(dir);
   json stages = json::array();
   for (const auto& s : plan.stages) {
     json jobs = json::array();
@@ -164,4 +173,4 @@ SweepPlan read_sweep_plan(const fs::path& dir_in, bool force) {
   return plan;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -21,7 +21,7 @@
 
 #include "experiments/experiments.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
 
 struct SweepJob {
   std::vector<std::string> argv;  // [executable, "run", ...]
@@ -51,7 +51,7 @@ std::string this_executable();
 std::string config_schema_hash();
 
 // A stage job for `request` (checked: its command line parses back into the same run).
-SweepJob sweep_job(const std::string& executable, const RunRequest& request, double weight,
+SweepJob sweep_job(const std::string& executable, const experiments::RunRequest& request, double weight,
                    const std::vector<std::string>& extra = {}, std::vector<std::filesystem::path> needs = {});
 
 // Writes the plan's files (atomically, plan.json last). RunError when DIR/plan cannot be written.
@@ -64,4 +64,4 @@ SweepPlan read_sweep_plan(const std::filesystem::path& dir, bool force);
 // "<stage>/<index>", as messages, logs and timing records name a job.
 std::string job_name(const SweepStage& stage, std::size_t index);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -19,7 +19,12 @@
 #include "studies/parallel_runs.hpp"
 #include "studies/run_job.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using assembly::ConfigError;
+using experiments::RunRequest;
+using experiments::write_file_atomically;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -109,7 +114,7 @@ void run_sweep_job(const SweepPlan& plan, std::size_t s, std::size_t i, const st
   record["finished"] = unix_now();
   write_file_atomically(record_file, record.dump(2) + "\n");
   if (record["status"] == "stopped") throw facl::Interrupted(record["error"].get<std::string>());
-  if (record["status"] == "failed") throw RunError(record["error"].get<std::string>());
+  if (record["status"] == "failed") throw experiments::RunError(record["error"].get<std::string>());
 }
 
 bool sweep_job_done(const SweepPlan& plan, std::size_t s, std::size_t i) {
@@ -202,4 +207,4 @@ SweepTiming sweep_timing(const SweepPlan& plan) {
   return t;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -18,7 +18,7 @@
 
 #include "studies/sweep_plan.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
 
 std::filesystem::path job_record_path(const SweepPlan& plan, std::size_t stage, std::size_t index);
 std::optional<nlohmann::json> read_job_record(const SweepPlan& plan, std::size_t stage, std::size_t index);
@@ -59,4 +59,4 @@ struct SweepTiming {
 };
 SweepTiming sweep_timing(const SweepPlan& plan);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -17,7 +17,12 @@
 
 extern char** environ;
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using assembly::ConfigError;
+using experiments::RunError;
+using experiments::write_file_atomically;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -198,7 +203,7 @@ std::optional<std::map<std::string, std::string>> slurm_task_states(const SweepP
 }
 
 std::vector<std::string> submit_to_slurm(const SweepPlan& plan, const SlurmOptions& o) {
-  prepare_output_folder(plan.dir / "plan" / "logs");  // refuses a folder this node cannot write
+  experiments::prepare_output_folder(plan.dir / "plan" / "logs");  // refuses a folder this node cannot write
   json submissions = read_submissions(plan);
   settle_earlier_submission(plan, submissions, o);
   json arrays = json::array();
@@ -236,4 +241,4 @@ std::vector<std::string> submit_to_slurm(const SweepPlan& plan, const SlurmOptio
   return lines;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -17,7 +17,7 @@
 
 #include "studies/sweep_plan.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
 
 struct SlurmOptions {
   std::string partition;
@@ -42,4 +42,4 @@ struct CommandOutput {
 };
 CommandOutput run_command(const std::vector<std::string>& argv, double timeout_seconds);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

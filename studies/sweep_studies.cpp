@@ -14,7 +14,11 @@
 #include "studies/reproduce_metrics.hpp"
 #include "studies/reproduce_plan.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using assembly::ConfigError;
+using experiments::RunError;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -62,7 +66,7 @@ SweepPlan empty_plan(const fs::path& dir, const std::string& kind, const std::st
   p.dir = dir;
   p.kind = kind;
   p.executable = exe;
-  p.commit = source_commit();
+  p.commit = assembly::source_commit();
   p.schema_hash = config_schema_hash();
   p.stages = {stage("pretraining", 512), stage("switch-training", 1024), stage("deployment", 512)};
   return p;
@@ -85,7 +89,7 @@ CrossEvaluationRequest cross_request_of(const json& j, const fs::path& dir) {
   CrossEvaluationRequest r;
   r.out = dir;
   r.game = j.at("game").get<std::string>();
-  r.config = Config(r.game);
+  r.config = assembly::Config(r.game);
   r.config.load_yaml_text(j.at("config").get<std::string>(), "plan.json request.config");
   r.pretrain_seeds = j.at("pretrain_seeds").get<std::vector<std::int64_t>>();
   r.switch_seeds = j.at("switch_seeds").get<std::vector<std::int64_t>>();
@@ -126,7 +130,7 @@ SweepPlan reproduce_sweep_of(const ReproducePlan& rp, const ReproduceRequest& r,
   // The budget-matched oracles read their span from the learned run when they start.
   for (const auto& m : rp.fig7_matched) {
     const CrossEvaluationJob& learned = rp.territory_runs.train[m.learned];
-    RunRequest run = learned.run;
+    experiments::RunRequest run = learned.run;
     run.out = m.out;
     std::vector<fs::path> needs{learned.run.out / "complete", learned.run.out / "summary.json",
                                 learned.run.out / "episodes.csv"};
@@ -195,7 +199,7 @@ ExecutionRecord execution_of(const SweepPlan& plan, const std::optional<LocalExe
   }
   if (local) {
     e.history["sessions"].push_back(session);
-    write_file_atomically(history_file, e.history.dump(2) + "\n");
+    experiments::write_file_atomically(history_file, e.history.dump(2) + "\n");
     e.run_seconds = local->wall_seconds;
   } else {
     e.history = {{"sessions", json::array({session})}};
@@ -256,4 +260,4 @@ void collect_sweep(const SweepPlan& plan, const std::optional<LocalExecution>& l
   }
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

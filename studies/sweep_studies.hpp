@@ -12,7 +12,7 @@
 #include "studies/reproduce.hpp"
 #include "studies/sweep_runs.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
 
 // The plans; the request's output folder is made absolute first. ConfigError for a bad request.
 SweepPlan cross_evaluation_sweep(const CrossEvaluationRequest& request, const std::string& executable);
@@ -31,4 +31,4 @@ struct LocalExecution {
 // longer gives its job lists (a hand-edited one).
 void collect_sweep(const SweepPlan& plan, const std::optional<LocalExecution>& local, bool quiet);
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -11,13 +11,17 @@
 #include "studies/parallel_runs.hpp"
 #include "studies/sweep_studies.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using assembly::Config;
+using assembly::ConfigError;
+using assembly::kExitOk;
 
 namespace {
 
 std::string experiment_list() {
   std::string names;
-  for (const auto& n : experiment_names()) names += (names.empty() ? "" : ", ") + n;
+  for (const auto& n : assembly::experiment_names()) names += (names.empty() ? "" : ", ") + n;
   return names;
 }
 
@@ -31,10 +35,10 @@ RunCommand::RunCommand(CLI::App& cli) {
 }
 
 int RunCommand::execute(const std::stop_token& stop) const {
-  RunRequest request = options_.request();
+  experiments::RunRequest request = options_.request();
   request.stop = stop;
   if (options_.unless_complete) run_unless_complete(request);
-  else run_experiment(request);  // a stop throws facl::Interrupted: exit 130
+  else experiments::run_experiment(request);  // a stop throws facl::Interrupted: exit 130
   return kExitOk;
 }
 
@@ -176,11 +180,11 @@ ExportCommand::ExportCommand(CLI::App& cli) {
 
 int ExportCommand::execute() const {
   const auto file = facl::read_policy_file(file_);
-  const auto& entry = select_entry(file, entry_, file_);
-  const std::string fll = to_fll(entry, "tdswitch policy " + file.kind + ", entry " + entry.name);
+  const auto& entry = facl::select_entry(file, entry_, file_);
+  const std::string fll = facl::to_fll(entry, "tdswitch policy " + file.kind + ", entry " + entry.name);
   if (std::fwrite(fll.data(), 1, fll.size(), stdout) != fll.size() || std::fflush(stdout) != 0)
     throw std::runtime_error("cannot write the FLL to stdout");
   return kExitOk;
 }
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -21,7 +21,7 @@
 #include "studies/reproduce.hpp"
 #include "studies/run_job.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
 
 class RunCommand final {
  public:
@@ -86,4 +86,4 @@ class ExportCommand final {
   std::string file_, entry_;
 };
 
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -30,6 +30,11 @@ set_tests_properties(layout.mode_table PROPERTIES LABELS unit TIMEOUT 60)
 add_test(NAME layout.architecture_targets
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/architecture_targets.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(layout.architecture_targets PROPERTIES LABELS unit TIMEOUT 60)
+# One namespace per folder (tests/<folder> counts as <folder>), none declared in two folders; the
+# folder -> namespace mapping is in the script.
+add_test(NAME layout.namespaces
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/namespaces.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layout.namespaces PROPERTIES LABELS unit TIMEOUT 60)
 
 # LINKS names the libraries when the folder's default (tdswitch_<folder>) is more than the unit needs.
 function(tdswitch_unit_test source)

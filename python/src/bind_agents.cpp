@@ -14,12 +14,12 @@
 
 namespace tdswitch::python {
 
-LlpTeam::LlpTeam(const app::Config& config, std::uint64_t seed)
+LlpTeam::LlpTeam(const assembly::Config& config, std::uint64_t seed)
     : config_(config),
-      setup_(app::make_game_setup(config.game(), config, app::LearningPhase::kDeployment)),
+      setup_(assembly::make_game_setup(config.game(), config, assembly::LearningPhase::kDeployment)),
       names_(setup_.game->agent_names()),
       observation_size_(setup_.game->observation_size()),
-      agents_(app::make_agents(setup_, names_, seed)) {}
+      agents_(assembly::make_agents(setup_, names_, seed)) {}
 
 int LlpTeam::index(const std::string& name) const {
   for (size_t a = 0; a < names_.size(); ++a)
@@ -29,9 +29,9 @@ int LlpTeam::index(const std::string& name) const {
   throw py::key_error("no agent '" + name + "' in the " + config_.game() + " (its agents: " + known + ")");
 }
 
-void LlpTeam::load(const std::string& path) { app::load_llp(agents_, names_, path, setup_.llp_kind()); }
+void LlpTeam::load(const std::string& path) { assembly::load_llp(agents_, names_, path, setup_.llp_kind()); }
 void LlpTeam::save(const std::string& path) const {
-  facl::write_policy_file(path, app::llp_file(agents_, names_, setup_.llp_kind()));
+  facl::write_policy_file(path, assembly::llp_file(agents_, names_, setup_.llp_kind()));
 }
 
 namespace {
@@ -101,7 +101,7 @@ class EpisodeLog final {
   }
 
  private:
-  app::EpisodeCsv csv_;
+  experiments::EpisodeCsv csv_;
   std::vector<std::string> names_;
   std::vector<std::deque<std::uint8_t>> windows_;
   std::vector<int> counts_;
@@ -124,11 +124,11 @@ void bind_td_summary(py::module_& m) {
 
 // A user's agent calibrated as calibrate_llp calibrates the LLP: from its TD statistics in greedy and
 // in learning episodes of the nominal environment, and its greedy success.
-app::LlpCalibration calibration_from(const std::vector<facl::TdSummary>& greedy, const std::vector<facl::TdSummary>& learning,
-                                     double greedy_success) {
+experiments::LlpCalibration calibration_from(const std::vector<facl::TdSummary>& greedy,
+                                             const std::vector<facl::TdSummary>& learning, double greedy_success) {
   if (greedy.size() < 2 || learning.size() < 2) throw py::value_error("calibration_from: at least 2 episodes of each");
   if (!(greedy_success >= 0 && greedy_success <= 1)) throw py::value_error("calibration_from: greedy_success in [0, 1]");
-  app::LlpCalibration c;
+  experiments::LlpCalibration c;
   c.episodes = static_cast<int>(greedy.size());
   std::vector<double> stds;
   for (const auto& t : greedy) stds.push_back(t.std);
@@ -145,7 +145,7 @@ app::LlpCalibration calibration_from(const std::vector<facl::TdSummary>& greedy,
 void bind_agents(py::module_& m) {
   bind_td_summary(m);
   py::class_<LlpTeam>(m, "LlpTeam", "the LLP agents of a game (use tdswitch.LLP)")
-      .def(py::init<const app::Config&, std::uint64_t>())
+      .def(py::init<const assembly::Config&, std::uint64_t>())
       .def_property_readonly("names", &LlpTeam::names)
       .def_property_readonly("observation_size", &LlpTeam::observation_size)
       .def_property_readonly("kind", [](const LlpTeam& t) { return t.setup().llp_kind(); })
@@ -160,12 +160,12 @@ void bind_agents(py::module_& m) {
       .def("td_summary", [](LlpTeam& t, const std::string& n) { return t.agents()[static_cast<size_t>(t.index(n))].td_summary(); })
       .def("last_td", [](LlpTeam& t, const std::string& n) { return t.agents()[static_cast<size_t>(t.index(n))].last_td(); })
       .def("learning", [](LlpTeam& t, const std::string& n) { return t.agents()[static_cast<size_t>(t.index(n))].learning(); });
-  py::class_<app::LlpCalibration>(m, "Calibration", "the LLP's TD statistics in its nominal environment")
-      .def_readonly("episodes", &app::LlpCalibration::episodes)
-      .def_readonly("median_td_std", &app::LlpCalibration::median_td_std)
-      .def_readonly("greedy_success", &app::LlpCalibration::greedy_success);
+  py::class_<experiments::LlpCalibration>(m, "Calibration", "the LLP's TD statistics in its nominal environment")
+      .def_readonly("episodes", &experiments::LlpCalibration::episodes)
+      .def_readonly("median_td_std", &experiments::LlpCalibration::median_td_std)
+      .def_readonly("greedy_success", &experiments::LlpCalibration::greedy_success);
   m.def("calibration_from", &calibration_from, py::arg("greedy"), py::arg("learning"), py::arg("greedy_success"));
-  m.def("calibrate", [](LlpTeam& team) { return app::calibrate_llp(team.setup(), team.agents(), team.config()); },
+  m.def("calibrate", [](LlpTeam& team) { return experiments::calibrate_llp(team.setup(), team.agents(), team.config()); },
         py::call_guard<py::gil_scoped_release>());
   py::class_<EpisodeLog>(m, "EpisodeLog", "episodes.csv as the runs write it")
       .def(py::init<const std::string&, std::vector<std::string>, std::vector<std::string>>())

@@ -12,13 +12,13 @@ namespace {
 
 class GameCore final {
  public:
-  GameCore(const app::Config& config, std::optional<int> episodes)
+  GameCore(const assembly::Config& config, std::optional<int> episodes)
       : config_(config),
-        setup_(app::make_game_setup(config.game(), config, app::LearningPhase::kDeployment)),
+        setup_(assembly::make_game_setup(config.game(), config, assembly::LearningPhase::kDeployment)),
         game_(*setup_.game) {
     const auto settings = deploy_settings(config);
-    schedule_.emplace(app::make_schedule(setup_, config, setup_.deploy_schedule, episodes.value_or(settings.episodes),
-                                         settings.env_change_every));
+    schedule_.emplace(assembly::make_schedule(setup_, config, setup_.deploy_schedule, episodes.value_or(settings.episodes),
+                                              settings.env_change_every));
     seed(settings.seed);
     observations_.resize(static_cast<size_t>(game_.agent_count() * game_.observation_size()));
     rewards_.resize(static_cast<size_t>(game_.agent_count()));
@@ -96,7 +96,7 @@ class GameCore final {
 
   bool succeeded(int agent, const std::string& outcome) const { return game_.succeeded(agent, parse_outcome(outcome)); }
 
-  const app::GameSetup& setup() const { return setup_; }
+  const assembly::GameSetup& setup() const { return setup_; }
   plant::Game& game() { return game_; }
   int episode() const { return episode_; }
   bool changed() const { return changed_; }
@@ -123,8 +123,8 @@ class GameCore final {
     throw py::key_error("environment: the " + config_.game() + " has no parameter '" + name + "'");
   }
 
-  app::Config config_;
-  app::GameSetup setup_;
+  assembly::Config config_;
+  assembly::GameSetup setup_;
   plant::Game& game_;
   std::optional<plant::EnvironmentSchedule> schedule_;
   facl::Rng rng_;
@@ -155,7 +155,7 @@ plant::Outcome parse_outcome(const std::string& name) {
 
 void bind_game(py::module_& m) {
   py::class_<GameCore>(m, "GameCore", "a game as the episode driver plays it (use tdswitch.ParallelEnv)")
-      .def(py::init<const app::Config&, std::optional<int>>(), py::arg("config"), py::arg("episodes") = py::none())
+      .def(py::init<const assembly::Config&, std::optional<int>>(), py::arg("config"), py::arg("episodes") = py::none())
       .def("seed", &GameCore::seed)
       .def("reset", &GameCore::reset)
       .def("step", &GameCore::step)

@@ -92,10 +92,10 @@ class PythonSwitchPort final : public plant::SwitchPort {
   py::object policy_;
 };
 
-void run(const std::string& experiment, const std::string& out, const app::Config& config,
+void run(const std::string& experiment, const std::string& out, const assembly::Config& config,
          const std::optional<std::string>& llp, const std::optional<std::string>& hlp, bool quiet, bool force, bool plot,
          const py::object& user_switch, const py::object& user_game) {
-  app::RunRequest request;
+  experiments::RunRequest request;
   request.experiment = experiment;
   request.out = out;
   request.config = config;
@@ -107,22 +107,22 @@ void run(const std::string& experiment, const std::string& out, const app::Confi
   request.claim_output = true;
   request.checkpoint_role = "run";
   if (!user_game.is_none()) {  // a user's game in place of the experiment's (called with the GIL released)
-    request.game_setup = [&user_game](const app::Config& c, app::LearningPhase phase) {
+    request.game_setup = [&user_game](const assembly::Config& c, assembly::LearningPhase phase) {
       py::gil_scoped_acquire gil;
-      return app::own_game_setup(own_game(user_game), c, phase);
+      return assembly::own_game_setup(own_game(user_game), c, phase);
     };
   }
-  std::optional<app::GameSetup> setup;
+  std::optional<assembly::GameSetup> setup;
   std::vector<controllers::LlpAgent> agents;
-  std::optional<app::InProcessAgents> agent_port;
+  std::optional<experiments::InProcessAgents> agent_port;
   std::optional<PythonSwitchPort> switch_port;
   if (!user_switch.is_none()) {  // the agents as the run builds them, the user's switch over them
     if (!llp) throw py::value_error("run: a user's switch needs llp=PATH (the agents it switches)");
-    setup.emplace(request.game_setup ? request.game_setup(config, app::LearningPhase::kDeployment)
-                                     : app::make_game_setup(config.game(), config, app::LearningPhase::kDeployment));
+    const auto phase = assembly::LearningPhase::kDeployment;
+    setup.emplace(request.game_setup ? request.game_setup(config, phase) : assembly::make_game_setup(config.game(), config, phase));
     const auto names = setup->game->agent_names();
-    agents = app::make_agents(*setup, names, deploy_settings(config).seed);
-    app::load_llp(agents, names, *llp, setup->llp_kind());
+    agents = assembly::make_agents(*setup, names, deploy_settings(config).seed);
+    assembly::load_llp(agents, names, *llp, setup->llp_kind());
     agent_port.emplace(agents, setup->game->observation_size());
     switch_port.emplace(user_switch);
     request.remote_agents = &*agent_port;
@@ -131,17 +131,18 @@ void run(const std::string& experiment, const std::string& out, const app::Confi
   StopOnSignal stop;
   request.stop = stop.token();
   py::gil_scoped_release release;
-  app::run_experiment(request);
+  experiments::run_experiment(request);
 }
 
-void evaluate(const std::string& out, const app::Config& config, const std::string& llp, const std::vector<std::string>& hlps,
-              const std::vector<std::int64_t>& seeds, const std::vector<std::string>& modes, int jobs, bool quiet) {
-  app::EvaluationRequest request{out, config, llp, {}, seeds, modes, jobs, quiet};
+void evaluate(const std::string& out, const assembly::Config& config, const std::string& llp,
+              const std::vector<std::string>& hlps, const std::vector<std::int64_t>& seeds,
+              const std::vector<std::string>& modes, int jobs, bool quiet) {
+  studies::EvaluationRequest request{out, config, llp, {}, seeds, modes, jobs, quiet};
   for (const auto& h : hlps) request.hlps.emplace_back(h);
   StopOnSignal stop;
   request.stop = stop.token();
   py::gil_scoped_release release;
-  app::run_evaluation(request);
+  studies::run_evaluation(request);
 }
 
 }  // namespace

@@ -9,9 +9,9 @@ namespace {
 
 class SwitchSet final {
  public:
-  SwitchSet(const app::Config& config, std::uint64_t seed, const std::optional<std::string>& hlp,
-            const std::optional<app::LlpCalibration>& calibration)
-      : setup_(app::make_game_setup(config.game(), config, app::LearningPhase::kDeployment)),
+  SwitchSet(const assembly::Config& config, std::uint64_t seed, const std::optional<std::string>& hlp,
+            const std::optional<experiments::LlpCalibration>& calibration)
+      : setup_(assembly::make_game_setup(config.game(), config, assembly::LearningPhase::kDeployment)),
         agents_(setup_.game->agent_count()),
         built_(build_switches(config, setup_, seed, hlp, calibration)),
         units_(built_.units),
@@ -47,19 +47,19 @@ class SwitchSet final {
     return out;
   }
 
-  app::GameSetup setup_;
+  assembly::GameSetup setup_;
   int agents_;
   BuiltSwitches built_;
   std::vector<std::string> units_;
-  app::InProcessSwitches port_;
+  experiments::InProcessSwitches port_;
 };
 
 }  // namespace
 
 void bind_switches(py::module_& m) {
   py::class_<SwitchSet>(m, "SwitchSet", "the switches of a deployed run (use tdswitch.Switch)")
-      .def(py::init<const app::Config&, std::uint64_t, const std::optional<std::string>&,
-                    const std::optional<app::LlpCalibration>&>(),
+      .def(py::init<const assembly::Config&, std::uint64_t, const std::optional<std::string>&,
+                    const std::optional<experiments::LlpCalibration>&>(),
            py::arg("config"), py::arg("seed"), py::arg("hlp") = py::none(), py::arg("calibration") = py::none())
       .def_property_readonly("units", &SwitchSet::units)
       .def("first_decisions", &SwitchSet::first_decisions)

@@ -28,7 +28,7 @@ void bind_switches(py::module_& m);
 void bind_runs(py::module_& m);
 
 // The deploy settings of `config` (the schedule length, change cadence, switch settings).
-app::ExperimentSettings deploy_settings(const app::Config& config);
+assembly::ExperimentSettings deploy_settings(const assembly::Config& config);
 // "first", "running", "terminal", "timeout"; throws ValueError naming the others.
 msg::StepStatus parse_status(const std::string& name);
 plant::Outcome parse_outcome(const std::string& name);
@@ -36,19 +36,19 @@ plant::Outcome parse_outcome(const std::string& name);
 // The LLP agents of a game, as `tdswitch run` builds them deployed (make_agents: "llp/<name>").
 class LlpTeam final {
  public:
-  LlpTeam(const app::Config& config, std::uint64_t seed);
+  LlpTeam(const assembly::Config& config, std::uint64_t seed);
   const std::vector<std::string>& names() const { return names_; }
   int index(const std::string& name) const;  // KeyError naming the agents
   void load(const std::string& path);
   void save(const std::string& path) const;
   std::vector<controllers::LlpAgent>& agents() { return agents_; }
-  const app::GameSetup& setup() const { return setup_; }
-  const app::Config& config() const { return config_; }
+  const assembly::GameSetup& setup() const { return setup_; }
+  const assembly::Config& config() const { return config_; }
   int observation_size() const { return observation_size_; }
 
  private:
-  app::Config config_;
-  app::GameSetup setup_;
+  assembly::Config config_;
+  assembly::GameSetup setup_;
   std::vector<std::string> names_;
   int observation_size_;
   std::vector<controllers::LlpAgent> agents_;

@@ -15,7 +15,7 @@ void translate_errors() {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
-    } catch (const app::ConfigError& e) {
+    } catch (const assembly::ConfigError& e) {
       const std::string what = e.what();
       if (what.find("unknown key") != std::string::npos) PyErr_SetString(PyExc_KeyError, e.what());
       else PyErr_SetString(PyExc_ValueError, e.what());
@@ -25,7 +25,7 @@ void translate_errors() {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const facl::Interrupted& e) {
       PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
-    } catch (const app::RunError& e) {
+    } catch (const experiments::RunError& e) {
       PyErr_SetString(PyExc_RuntimeError, e.what());
     } catch (const std::out_of_range& e) {
       PyErr_SetString(PyExc_KeyError, e.what());

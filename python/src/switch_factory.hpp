@@ -1,7 +1,7 @@
 #pragma once
 // The switches of a deployed run for switch.mode, built by the mode table's factory
 // (switch/switch_modes: make_switch_policy) from the scales experiments/ computes
-// (app::switch_scales), as `tdswitch run <game>-deploy` builds them; the LLP's calibration is given
+// (experiments::switch_scales), as `tdswitch run <game>-deploy` builds them; the LLP's calibration is given
 // (tdswitch.calibrate) where the mode needs one.
 #include <memory>
 #include <optional>
@@ -21,10 +21,11 @@ struct BuiltSwitches {
   learning_switch::TeamCombine combine = learning_switch::TeamCombine::kMean;
 };
 
-// Whether switch.mode needs the LLP's calibration (app::calibrate_llp) in this configuration.
-bool needs_calibration(const app::Config& config);
+// Whether switch.mode needs the LLP's calibration (experiments::calibrate_llp) in this configuration.
+bool needs_calibration(const assembly::Config& config);
 // Throws ValueError when the mode needs a file or a calibration that is not given.
-BuiltSwitches build_switches(const app::Config& config, const app::GameSetup& setup, std::uint64_t seed,
-                             const std::optional<std::string>& hlp, const std::optional<app::LlpCalibration>& calibration);
+BuiltSwitches build_switches(const assembly::Config& config, const assembly::GameSetup& setup, std::uint64_t seed,
+                             const std::optional<std::string>& hlp,
+                             const std::optional<experiments::LlpCalibration>& calibration);
 
 }  // namespace tdswitch::python

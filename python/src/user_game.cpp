@@ -108,11 +108,11 @@ py::object method(const py::object& game, const char* name, const std::string& c
 
 }  // namespace
 
-app::OwnGame own_game(const py::object& game) {
+assembly::OwnGame own_game(const py::object& game) {
   const std::string cls = class_name(game);
   for (const char* m : {"reset", "step", "success"})
     if (!py::hasattr(game, m)) throw py::type_error("game " + cls + " has no method " + m + "()");
-  app::OwnGame own;
+  assembly::OwnGame own;
   own.name = py::hasattr(game, "name") ? py::str(game.attr("name")).cast<std::string>() : cls;
   auto names = method(game, "agent_names", cls).cast<std::vector<std::string>>();
   if (names.empty()) throw py::value_error(cls + ".agent_names() is empty");

@@ -9,6 +9,6 @@ namespace tdswitch::python {
 
 // The game's description read once from the object (agent_names, observation_ranges, action_bound,
 // max_steps, environment, optional changes and fuzzy_sets) and the game itself.
-app::OwnGame own_game(const py::object& game);
+assembly::OwnGame own_game(const py::object& game);
 
 }  // namespace tdswitch::python

@@ -8,7 +8,7 @@
 
 #include "facl/policy_file.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 namespace {
 
 int run(const std::function<int()>& body, std::vector<const char*> args = {"tool"}) {
@@ -50,4 +50,4 @@ TEST(ConfigOptions, AssemblesDefaultsThenFileSetsSeedAndEpisodes) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

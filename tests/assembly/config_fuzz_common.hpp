@@ -9,7 +9,7 @@
 #include "assembly/config.hpp"
 #include "fuzz/fuzz_check.hpp"
 
-namespace tdswitch::app::fuzz {
+namespace tdswitch::assembly::fuzz {
 
 // The key's value is one its schema allows.
 inline void check_value(const Config& c, const KeySpec& s) {
@@ -74,4 +74,4 @@ inline void check_round_trip(const Config& c) {
   }
 }
 
-}  // namespace tdswitch::app::fuzz
+}  // namespace tdswitch::assembly::fuzz

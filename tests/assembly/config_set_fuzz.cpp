@@ -19,15 +19,15 @@
 namespace {
 
 // Sets `text` into `key`; true when accepted. A refused value leaves the key as it was.
-bool try_set(tdswitch::app::Config& config, const tdswitch::app::KeySpec& key, const std::string& text) {
-  const auto before = tdswitch::app::fuzz::value_of(config, key);
+bool try_set(tdswitch::assembly::Config& config, const tdswitch::assembly::KeySpec& key, const std::string& text) {
+  const auto before = tdswitch::assembly::fuzz::value_of(config, key);
   try {
     config.set(key.name, text, "--set");
-    tdswitch::app::fuzz::check_value(config, key);
+    tdswitch::assembly::fuzz::check_value(config, key);
     return true;
-  } catch (const tdswitch::app::ConfigError& e) {
+  } catch (const tdswitch::assembly::ConfigError& e) {
     TDSWITCH_FUZZ_CHECK_MESSAGE(e);
-    TDSWITCH_FUZZ_CHECK(tdswitch::app::fuzz::value_of(config, key) == before, "a refused value changed " + key.name);
+    TDSWITCH_FUZZ_CHECK(tdswitch::assembly::fuzz::value_of(config, key) == before, "a refused value changed " + key.name);
     return false;
   }
 }
@@ -35,7 +35,7 @@ bool try_set(tdswitch::app::Config& config, const tdswitch::app::KeySpec& key, c
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace tdswitch::app;
+  using namespace tdswitch::assembly;
   static const std::vector<KeySpec> kKeys = [] {
     std::vector<KeySpec> keys;
     for (const char* name : {"seed", "hallway.mfs", "hallway.dt", "hallway.w", "switch.calibrate", "switch.mode"})

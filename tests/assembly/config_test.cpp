@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 namespace {
 
 std::string error_of(const std::function<void()>& f) {
@@ -166,4 +166,4 @@ TEST(Config, ParseExperiment) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

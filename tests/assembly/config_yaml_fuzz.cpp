@@ -13,7 +13,7 @@
 #include "assembly/config_fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace tdswitch::app;
+  using namespace tdswitch::assembly;
   const std::string_view in(reinterpret_cast<const char*>(data), size);
   const auto nul = in.find('\0');
   const std::string yaml(in.substr(0, nul));

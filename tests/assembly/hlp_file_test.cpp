@@ -9,7 +9,7 @@
 
 #include "facl/policy_file.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 namespace {
 
 namespace fs = std::filesystem;
@@ -62,4 +62,4 @@ TEST(HlpFile, AFileOfARemovedInputIsRefusedByName) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

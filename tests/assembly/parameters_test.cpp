@@ -12,7 +12,7 @@
 
 #include "assembly/key_visitors.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::assembly {
 namespace {
 
 using learning_switch::DecisionRule;
@@ -229,4 +229,4 @@ TEST(Parameters, BrokenDescriptionsAreRefused) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::assembly

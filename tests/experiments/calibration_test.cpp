@@ -7,15 +7,18 @@
 #include "assembly/components.hpp"
 #include "experiments/in_process_ports.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
+
+using assembly::make_game_setup;
+
 namespace {
 
 struct Fixture {
-  Config config{"hallway"};
-  GameSetup setup;
+  assembly::Config config{"hallway"};
+  assembly::GameSetup setup;
   Fixture() : setup((config.set("switch.calibration_episodes", "20", "test"), make_game_setup("hallway", config))) {}
   std::vector<controllers::LlpAgent> agents(std::uint64_t seed, double actor_weight) {
-    auto a = make_agents(setup, setup.game->agent_names(), seed);
+    auto a = assembly::make_agents(setup, setup.game->agent_names(), seed);
     for (auto& x : a) x.policy().actor().setConstant(actor_weight);  // push right: the agents reach the end
     return a;
   }
@@ -84,4 +87,4 @@ TEST(InProcessAgents, ResetsCycleThroughThePretrainedSets) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -20,7 +20,7 @@
 #include "experiments/run_output.hpp"
 #include "facl/interrupted.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 namespace {
 
 namespace fs = std::filesystem;
@@ -188,4 +188,4 @@ TEST(Checkpoints, ResumingACompleteRunDoesNothing) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -20,7 +20,13 @@
 
 #include "test_support.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
+
+using assembly::Config;
+using assembly::GameSetup;
+using assembly::LearningPhase;
+using assembly::make_game_setup;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -332,9 +338,9 @@ TEST(Experiments, Refusals) {
   EXPECT_THROW(run_experiment(r), std::invalid_argument);
   RunRequest clash = request("hallway-switch-train", t.path / "y");  // valid alone, not together
   clash.config.set("hallway.start_max", "20", "test");
-  EXPECT_THROW(run_experiment(clash), ConfigError);
+  EXPECT_THROW(run_experiment(clash), assembly::ConfigError);
   EXPECT_FALSE(fs::exists(t.path / "y")) << "refused before anything was written";
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

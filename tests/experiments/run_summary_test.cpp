@@ -10,7 +10,7 @@
 
 #include "experiments/experiments.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::experiments {
 namespace {
 
 using ::testing::HasSubstr;
@@ -159,4 +159,4 @@ TEST(RunSummary, ReadRunSummaryNamesTheFile) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::experiments

@@ -1,5 +1,6 @@
 #pragma once
-// What the app tests share: a folder of their own per test, a file's bytes, a quiet run request.
+// What the tests of runs share (tests/experiments, tests/studies, tests/launch): a folder of their
+// own per test, a file's bytes, a quiet run request.
 #include <unistd.h>
 
 #include <filesystem>
@@ -11,7 +12,7 @@
 
 #include "experiments/experiments.hpp"
 
-namespace tdswitch::app::testing {
+namespace tdswitch::experiments::testing {
 
 // /tmp/tdswitch-<what>-<pid>-<test name>, empty at the start, removed at the end.
 struct TempDir {
@@ -35,9 +36,9 @@ inline RunRequest quiet_request(const std::string& experiment, const std::filesy
   RunRequest r;
   r.experiment = experiment;
   r.out = out;
-  r.config = Config(game_of_experiment(experiment));
+  r.config = assembly::Config(assembly::game_of_experiment(experiment));
   r.quiet = true;
   return r;
 }
 
-}  // namespace tdswitch::app::testing
+}  // namespace tdswitch::experiments::testing

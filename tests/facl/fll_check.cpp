@@ -19,19 +19,19 @@ int main(int argc, char** argv) {
   }
   try {
     const auto file = facl::read_policy_file(argv[1]);
-    const auto& entry = app::select_entry(file, argv[2], argv[1]);
+    const auto& entry = facl::select_entry(file, argv[2], argv[1]);
     std::ifstream in(argv[3]);
     if (!in) throw std::runtime_error(std::string("cannot open ") + argv[3]);
     const std::string fll((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const auto engine = app::testing::load_fll(fll);
+    const auto engine = facl::testing::load_fll(fll);
     const facl::RuleBase rules(entry.inputs);
-    app::testing::MachepsScope exact(0.0);
-    auto points = app::testing::sample_inputs(entry, 1000, 21);
-    for (int l = 0; l < rules.rule_count(); ++l) points.push_back(app::testing::rule_centre(entry, l));
+    facl::testing::MachepsScope exact(0.0);
+    auto points = facl::testing::sample_inputs(entry, 1000, 21);
+    for (int l = 0; l < rules.rule_count(); ++l) points.push_back(facl::testing::rule_centre(entry, l));
     double worst = 0.0;
     for (const auto& x : points) {
-      const double d = std::fabs(app::testing::fuzzylite_output(*engine, x) -
-                                 app::testing::sparse_output(rules, entry, x));
+      const double d = std::fabs(facl::testing::fuzzylite_output(*engine, x) -
+                                 facl::testing::sparse_output(rules, entry, x));
       worst = std::isnan(d) ? INFINITY : std::fmax(worst, d);
     }
     std::printf("fll_check: %zu inputs, %d rules, worst difference %.3g\n", points.size(), rules.rule_count(), worst);

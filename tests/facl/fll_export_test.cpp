@@ -19,7 +19,7 @@
 
 #include "fll_reference.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::facl {
 namespace {
 
 namespace fs = std::filesystem;
@@ -225,4 +225,4 @@ TEST(ToFll, RefusesAnEntryWhoseParametersDoNotFitItsRules) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::facl

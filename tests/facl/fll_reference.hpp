@@ -16,7 +16,7 @@
 #include "facl/random.hpp"
 #include "facl/rule_base.hpp"
 
-namespace tdswitch::app::testing {
+namespace tdswitch::facl::testing {
 
 // fuzzylite's global comparison tolerance, set for a scope. 0 makes fuzzylite compare exactly, so
 // that it computes the same formulas as we do and differs only by rounding (see fll_export.hpp).
@@ -94,4 +94,4 @@ inline std::vector<double> rule_centre(const facl::PolicyEntry& entry, int l) {
   return x;
 }
 
-}  // namespace tdswitch::app::testing
+}  // namespace tdswitch::facl::testing

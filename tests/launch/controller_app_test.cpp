@@ -17,7 +17,16 @@
 #include "deploy/drop_counters.hpp"
 #include "facl/checkpoint.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
+
+using assembly::GameSetup;
+using assembly::LearningPhase;
+using assembly::kExitOk;
+using assembly::kExitSignal;
+using assembly::make_game_setup;
+using experiments::NodeCheckpoints;
+using experiments::config_hash;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -76,9 +85,9 @@ ControllerNodeFactory fake(Made& made, int last, End end) {
 }
 
 struct ControllerAppTest : ::testing::Test {
-  testing::TempDir dir{"controller-app"};
+  experiments::testing::TempDir dir{"controller-app"};
   NodeFlags flags = testing::deploy_flags();
-  Config config = flags.assemble("test");
+  assembly::Config config = flags.assemble("test");
   AgentNodeOptions served{.agent = testing::first_agent(config), .out = (dir.path / "out").string(), .idle_timeout_s = 30};
   ControllerFiles files{.llp = testing::write_llp(config, dir.path).string(), .policy_out = {}};
 
@@ -100,7 +109,7 @@ struct ControllerAppTest : ::testing::Test {
   // The actor weights of episode e's checkpoint, loaded into a fresh agent as a resume would.
   Eigen::VectorXd checkpointed_actor(int e) const {
     const GameSetup setup = make_game_setup(config.game(), config, LearningPhase::kDeployment);
-    auto agents = make_agents(setup, {served.agent}, 1);
+    auto agents = assembly::make_agents(setup, {served.agent}, 1);
     const std::string bytes = checkpoint(e);
     facl::StateReader in(bytes, "checkpoint " + std::to_string(e));
     agents[0].load_state(in);
@@ -178,4 +187,4 @@ TEST_F(ControllerAppTest, WithoutAnOutFolderItNeedsPolicyOutAndCannotResume) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

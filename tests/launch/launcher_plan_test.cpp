@@ -6,7 +6,7 @@
 
 #include <algorithm>
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 namespace {
 
 Deployment hallway() {
@@ -93,4 +93,4 @@ TEST(LaunchPlan, LogsAndStatusFilesPerRole) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -8,7 +8,11 @@
 
 #include "experiments/run_output.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
+
+using experiments::node_summary_path;
+using experiments::write_node_summary;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -79,4 +83,4 @@ TEST_F(NodeStatusFile, NoErrorFieldWithoutAnError) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

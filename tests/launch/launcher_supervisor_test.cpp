@@ -13,7 +13,7 @@
 #include <fstream>
 #include <string>
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
 namespace {
 
 namespace fs = std::filesystem;
@@ -228,4 +228,4 @@ TEST_F(SupervisorTest, TheDestructorStopsWhatStillRuns) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -12,7 +12,7 @@
 #include "facl/policy_file.hpp"
 #include "launch/node_flags.hpp"
 
-namespace tdswitch::app::testing {
+namespace tdswitch::launch::testing {
 
 inline constexpr int kEpisodes = 4;
 
@@ -26,24 +26,24 @@ inline NodeFlags deploy_flags() {
   return flags;
 }
 
-inline std::string first_agent(const Config& config) {
-  return make_game_setup(config.game(), config).game->agent_names().at(0);
+inline std::string first_agent(const assembly::Config& config) {
+  return assembly::make_game_setup(config.game(), config).game->agent_names().at(0);
 }
 
 // An LLP file for every agent of the game, from freshly made agents.
-inline std::filesystem::path write_llp(const Config& config, const std::filesystem::path& dir) {
-  const GameSetup setup = make_game_setup(config.game(), config, LearningPhase::kDeployment);
+inline std::filesystem::path write_llp(const assembly::Config& config, const std::filesystem::path& dir) {
+  const assembly::GameSetup setup = assembly::make_game_setup(config.game(), config, assembly::LearningPhase::kDeployment);
   const auto& names = setup.game->agent_names();
-  const auto agents = make_agents(setup, names, static_cast<std::uint64_t>(config.integer("seed")));
+  const auto agents = assembly::make_agents(setup, names, static_cast<std::uint64_t>(config.integer("seed")));
   std::filesystem::create_directories(dir);
   const auto path = dir / "llp.tdp";
-  facl::write_policy_file(path, llp_file(agents, names, setup.llp_kind()));
+  facl::write_policy_file(path, assembly::llp_file(agents, names, setup.llp_kind()));
   return path;
 }
 
 // OUT/nodes/<role>.json.
 inline nlohmann::json node_summary(const std::filesystem::path& out, const std::string& file_name) {
-  return nlohmann::json::parse(bytes(out / "nodes" / (file_name + ".json")));
+  return nlohmann::json::parse(experiments::testing::bytes(out / "nodes" / (file_name + ".json")));
 }
 
-}  // namespace tdswitch::app::testing
+}  // namespace tdswitch::launch::testing

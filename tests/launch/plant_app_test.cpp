@@ -17,7 +17,11 @@
 #include "experiments/in_process_ports.hpp"
 #include "switch/baseline_switches.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
+
+using assembly::Config;
+using assembly::kExitOk;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -50,8 +54,8 @@ class InProcessPeers final : public PlantPeers {
  public:
   InProcessPeers(const Config& config, const PlantPeersSpec& spec, int fail_at, bool signalled, Seen& seen)
       : seen_(seen),
-        setup_(make_game_setup(config.game(), config, LearningPhase::kDeployment)),
-        llps_(make_agents(setup_, spec.link.agents, 1)),
+        setup_(assembly::make_game_setup(config.game(), config, assembly::LearningPhase::kDeployment)),
+        llps_(assembly::make_agents(setup_, spec.link.agents, 1)),
         agents_(llps_, spec.link.observation_size),
         failing_(agents_, fail_at),
         switches_(fixed_off(config, spec.link.units.size()), static_cast<int>(spec.link.agents.size())),
@@ -69,22 +73,22 @@ class InProcessPeers final : public PlantPeers {
   static std::vector<std::unique_ptr<learning_switch::SwitchPolicy>> fixed_off(const Config& config, size_t units) {
     std::vector<std::unique_ptr<learning_switch::SwitchPolicy>> s;
     for (size_t u = 0; u < units; ++u)
-      s.push_back(std::make_unique<learning_switch::FixedSwitch>(false, switch_params_from(config)));
+      s.push_back(std::make_unique<learning_switch::FixedSwitch>(false, assembly::switch_params_from(config)));
     return s;
   }
   Seen& seen_;
-  GameSetup setup_;
+  assembly::GameSetup setup_;
   std::vector<controllers::LlpAgent> llps_;
-  InProcessAgents agents_;
+  experiments::InProcessAgents agents_;
   FailingAgents failing_;
-  InProcessSwitches switches_;
+  experiments::InProcessSwitches switches_;
   bool signalled_;
   deploy::PortCounters counters_;
   runtime::LoopRecorder ticks_;
 };
 
 struct PlantAppTest : ::testing::Test {
-  testing::TempDir dir{"plant-app"};
+  experiments::testing::TempDir dir{"plant-app"};
   NodeOptions node = [] {
     NodeOptions n;
     static_cast<NodeFlags&>(n) = testing::deploy_flags();
@@ -103,7 +107,7 @@ struct PlantAppTest : ::testing::Test {
     });
   }
   nlohmann::json json(const std::string& name) const {
-    return nlohmann::json::parse(testing::bytes(fs::path(flags.out) / name));
+    return nlohmann::json::parse(experiments::testing::bytes(fs::path(flags.out) / name));
   }
 };
 
@@ -144,4 +148,4 @@ TEST_F(PlantAppTest, ResumedAfterTheLastEpisodeItMakesNoPeers) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

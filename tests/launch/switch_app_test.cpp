@@ -14,7 +14,13 @@
 #include "assembly/cli.hpp"
 #include "deploy/drop_counters.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::launch {
+
+using assembly::kExitOk;
+using assembly::kExitSignal;
+using experiments::NodeCheckpoints;
+using experiments::config_hash;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -45,13 +51,13 @@ class FakeSwitch final : public DeployedNode {
 };
 
 struct SwitchAppTest : ::testing::Test {
-  testing::TempDir dir{"switch-app"};
+  experiments::testing::TempDir dir{"switch-app"};
   NodeFlags flags = [] {
     NodeFlags f = testing::deploy_flags();
     f.config.sets.push_back("switch.mode=off");
     return f;
   }();
-  Config config = flags.assemble("test");
+  assembly::Config config = flags.assemble("test");
   // hallway's switch.scope is team: one switch decides for both agents.
   AgentNodeOptions served{.agent = "team", .out = (dir.path / "out").string(), .idle_timeout_s = 60};
   int made = 0;
@@ -62,7 +68,7 @@ struct SwitchAppTest : ::testing::Test {
     return app.run([&](const SwitchNodeSpec& spec) -> std::unique_ptr<DeployedNode> {
       ++made;
       resume_after = spec.resume_after;
-      EXPECT_EQ(spec.served, make_game_setup(config.game(), config).game->agent_names());
+      EXPECT_EQ(spec.served, assembly::make_game_setup(config.game(), config).game->agent_names());
       EXPECT_EQ(spec.episodes, kEpisodes);
       return std::make_unique<FakeSwitch>(spec, last, end);
     });
@@ -118,4 +124,4 @@ TEST_F(SwitchAppTest, AnAgentThatIsNoSwitchUnitIsRefused) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::launch

@@ -15,15 +15,19 @@
 #include "experiments/run_output.hpp"
 #include "experiments/test_support.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using experiments::RunRequest;
+using experiments::config_hash;
+
 namespace {
 
 namespace fs = std::filesystem;
-using testing::bytes;
-using testing::TempDir;
+using experiments::testing::bytes;
+using experiments::testing::TempDir;
 
 RunRequest small_pretraining(const fs::path& out) {
-  RunRequest r = testing::quiet_request("hallway-pretrain", out);
+  RunRequest r = experiments::testing::quiet_request("hallway-pretrain", out);
   r.config.set("pretrain.episodes", "200", "test");
   r.config.set("pretrain.checkpoint_every", "100", "test");
   r.config.set("pretrain.checkpoint_episodes", "10", "test");
@@ -32,7 +36,7 @@ RunRequest small_pretraining(const fs::path& out) {
 }
 
 RunRequest small_deployment(const fs::path& out, const fs::path& llp) {
-  RunRequest r = testing::quiet_request("hallway-deploy", out);
+  RunRequest r = experiments::testing::quiet_request("hallway-deploy", out);
   r.llp = llp;
   r.config.set("switch.mode", "threshold", "test");
   r.config.set("deploy.episodes", "300", "test");
@@ -126,7 +130,7 @@ TEST(Completion, AStoppedCommandRunResumesToAnUninterruptedRunsBytes) {
   EXPECT_THROW(run_unless_complete(stopped), facl::Interrupted);
   stopped.stop = {};
   EXPECT_FALSE(run_is_complete(stopped));
-  ASSERT_EQ(read_run_status(t.path / "stopped")->status, "interrupted");
+  ASSERT_EQ(experiments::read_run_status(t.path / "stopped")->status, "interrupted");
   stopped.on_episode = nullptr;
   run_unless_complete(stopped);  // resumes from its checkpoint
   EXPECT_TRUE(run_is_complete(stopped));
@@ -135,4 +139,4 @@ TEST(Completion, AStoppedCommandRunResumesToAnUninterruptedRunsBytes) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

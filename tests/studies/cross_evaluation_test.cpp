@@ -13,10 +13,15 @@
 #include "assembly/embedded_configs.hpp"
 #include "experiments/test_support.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using assembly::Config;
+using assembly::ConfigError;
+using assembly::embedded_config;
+
 namespace {
 
-using testing::TempDir;
+using experiments::testing::TempDir;
 namespace fs = std::filesystem;
 
 const std::string kSource = TDSWITCH_SOURCE_DIR;
@@ -100,7 +105,7 @@ TEST(CrossEvaluationVariants, DeploymentsUseTheVariantsSwitchAndOverlay) {
 
 TEST(CrossEvaluationVariants, TheEmbeddedConfigsAreTheSourceFiles) {
   for (const char* name : {"td-switch.yaml", "paper-switch.yaml"})
-    EXPECT_EQ(embedded_config(name), testing::bytes(kSource + "/configs/" + name)) << name;
+    EXPECT_EQ(embedded_config(name), experiments::testing::bytes(kSource + "/configs/" + name)) << name;
   try {
     embedded_config("nope.yaml");
     FAIL() << "an unknown embedded config was accepted";
@@ -153,4 +158,4 @@ TEST(CrossEvaluationVariants, BadArgumentsAreRefusedByName) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies

@@ -13,10 +13,15 @@
 #include "studies/reproduce_metrics.hpp"
 #include "studies/reproduce_report.hpp"
 
-namespace tdswitch::app {
+namespace tdswitch::studies {
+
+using assembly::ConfigError;
+using experiments::AgentChangeSummary;
+using experiments::ChangeSummary;
+
 namespace {
 
-using testing::TempDir;
+using experiments::testing::TempDir;
 using nlohmann::json;
 using Seeds = std::vector<std::int64_t>;
 
@@ -233,4 +238,4 @@ TEST(PaperReference, Fig6ReactionsInScheduleOrder) {
 }
 
 }  // namespace
-}  // namespace tdswitch::app
+}  // namespace tdswitch::studies
