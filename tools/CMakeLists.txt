@@ -17,9 +17,10 @@ endif()
 set(TDSWITCH_PLOT_PYTHON ${TDSWITCH_PYTHON})
 # tdswitch-plot: one run (Fig. 4/6); -fig7: the territory's Fig. 7; -report: the figures of
 # `tdswitch reproduce`; -segments: runs side by side; tdswitch-bootstrap: the paired bootstrap of an
-# evaluation's modes.
+# evaluation's modes; tdswitch-one-switch: what one switch on one LLP can give (spread, calm, hurt).
 foreach(tool_module tdswitch-plot=plots.run tdswitch-plot-fig7=plots.fig7 tdswitch-plot-report=plots.report
-                    tdswitch-plot-segments=plots.segments tdswitch-bootstrap=bootstrap)
+                    tdswitch-plot-segments=plots.segments tdswitch-bootstrap=bootstrap
+                    tdswitch-one-switch=one_switch)
   string(REPLACE "=" ";" pair ${tool_module})
   list(GET pair 0 TDSWITCH_TOOL)
   list(GET pair 1 TDSWITCH_MODULE)
@@ -45,4 +46,7 @@ if(TDSWITCH_BUILD_TESTS)
   add_test(NAME paired_bootstrap COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_paired_bootstrap.sh
            ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-bootstrap)
   set_tests_properties(paired_bootstrap PROPERTIES LABELS "unit" TIMEOUT 60)
+  add_test(NAME one_switch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_one_switch.sh
+           ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/tdswitch-one-switch)
+  set_tests_properties(one_switch PROPERTIES LABELS "unit" TIMEOUT 60)
 endif()
