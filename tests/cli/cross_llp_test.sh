@@ -40,7 +40,7 @@ expect_refusal() {
   local what=$1; shift
   set +e; out=$(run_t 30 "$TDSWITCH" "$@" 2>&1); rc=$?; set -e
   [ $rc -eq 2 ] || fail "$what: exit $rc, expected 2 ($out)"
-  echo "$out" | grep -q "$what" || fail "message does not name '$what': $out"
+  grep -q "$what" <<<"$out" || fail "message does not name '$what': $out"
 }
 expect_refusal "not a hallway schedule" evaluate --out "$WORK/bad" --pretrain-seeds 7 --schedules nope
 expect_refusal "drop --llp" evaluate --out "$WORK/bad" --pretrain-seeds 7 --llp "$WORK/ev/pretrain/seed7/policies/llp.tdp"

@@ -11,7 +11,7 @@ source "$(dirname "$0")/common.sh"
 for bad in "--seeds 0" "--jobs 0"; do
   set +e; out=$(run_t 30 "$TDSWITCH" reproduce --out "$WORK/bad" $bad 2>&1); rc=$?; set -e
   [ $rc -eq 2 ] || fail "reproduce $bad: exit $rc, expected 2 ($out)"
-  echo "$out" | grep -q -- "${bad% *}" || fail "reproduce $bad: the message does not name ${bad% *}: $out"
+  grep -q -- "${bad% *}" <<<"$out" || fail "reproduce $bad: the message does not name ${bad% *}: $out"
 done
 start=$(date +%s%N)
 run_t 300 "$TDSWITCH" reproduce --out "$WORK/a" --quick --quiet

@@ -60,10 +60,25 @@ echo "cancelled: deployment/$victim (Slurm task $task) mid-run"
 wait_queue_empty
 status=$(run_t 60 "$TDSWITCH" sweep status "$S")
 echo "$status"
-echo "$status" | grep -q "35 done, 0 running, 1 failed, 0 missing" || fail "status after the cancel: $status"
-echo "$status" | grep -q "^failed: deployment/$victim " || fail "status does not name deployment/$victim"
+grep -q "35 done, 0 running, 1 failed, 0 missing" <<<"$status" || fail "status after the cancel: $status"
+grep -q "^failed: deployment/$victim " <<<"$status" || fail "status does not name deployment/$victim"
+# The same job as if killed -9 on another node: its record says running on node-b, and Slurm no longer
+# lists its task. Status judges it ended (not running), but not a job that started after it asked Slurm.
+rec=$S/plan/state/deployment/$victim.json; cp "$rec" "$WORK/victim.json"
+fake_running() {
+  /usr/bin/python3 -c 'import json, sys, time; r = json.load(open(sys.argv[1])); r.update(status="running", host="node-b", pid=1, started=time.time() + float(sys.argv[2])); json.dump(r, open(sys.argv[1], "w"))' "$rec" "$1"
+}
+fake_running -60
+status=$(run_t 60 "$TDSWITCH" sweep status "$S")
+grep -q "35 done, 0 running, 1 failed, 0 missing" <<<"$status" && grep -q "^failed: deployment/$victim .*ended while running" <<<"$status" \
+  || fail "a job killed on another node (its Slurm task gone) is not judged ended: $status"
+fake_running 3600
+status=$(run_t 60 "$TDSWITCH" sweep status "$S")
+grep -q "35 done, 1 running, 0 failed, 0 missing" <<<"$status" || fail "a job started after squeue answered was judged: $status"
+cp "$WORK/victim.json" "$rec"
+echo "killed on another node: judged ended from squeue; one started after squeue answered: still running"
 set +e; out=$(run_t 60 "$TDSWITCH" sweep collect "$S" --quiet 2>&1); rc=$?; set -e
-[ $rc -ne 0 ] && echo "$out" | grep -q "deployment/$victim" || fail "collect did not refuse naming the job: $out"
+[ $rc -ne 0 ] && grep -q "deployment/$victim" <<<"$out" || fail "collect did not refuse naming the job: $out"
 echo "collect refused: $(echo "$out" | head -1)"
 
 run_t 60 "$TDSWITCH" sweep submit "$S" --slurm --sbatch-arg=--open-mode=append | tee "$WORK/submit2"
@@ -112,7 +127,7 @@ start=$(date +%s)
 set +e; out=$(run_t 90 "$TDSWITCH" sweep submit "$WORK/fresh" --slurm --timeout 20 2>&1); rc=$?; set -e
 took=$(( $(date +%s) - start ))
 [ $rc -ne 0 ] && [ $took -le 40 ] || fail "submit without slurmctld: exit $rc after $took s: $out"
-echo "$out" | grep -q "sbatch" || fail "the message does not name sbatch: $out"
+grep -q "sbatch" <<<"$out" || fail "the message does not name sbatch: $out"
 [ ! -e "$WORK/fresh/plan/slurm.json" ] || fail "a failed submit recorded a submission"
 echo "slurmctld down: submit failed after $took s: $out"
 echo "slurm sweep: ok"

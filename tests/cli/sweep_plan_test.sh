@@ -11,7 +11,7 @@ ARGS=(--pretrain-seeds 3 --switch-seeds 1 --seeds 1 --schedules hard --modes lea
       --set switch_train.candidates=1 --set switch_train.validate_every=300 --set switch_train.validation_episodes=50
       --set switch_train.screen_episodes=5 --set switch.calibration_episodes=20 --quiet)
 P=$WORK/plan; L=$WORK/local
-run_t 60 "$TDSWITCH" evaluate --plan "$P" "${ARGS[@]}" | grep -q "wrote the plan of 5 jobs in 3 stages" || fail "plan"
+grep -q "wrote the plan of 5 jobs in 3 stages" <<<"$(run_t 60 "$TDSWITCH" evaluate --plan "$P" "${ARGS[@]}")" || fail "plan"
 [ ! -e "$P/pretrain/seed3/episodes.csv" ] || fail "--plan ran something"
 /usr/bin/python3 - "$P" "$TDSWITCH" <<'PY' || fail "plan.json"
 import json, os, sys
@@ -28,11 +28,11 @@ dep = json.load(open(d + "/plan/deployment.jobs.json"))
 assert any(n.endswith("hlp.tdp") for j in dep for n in j["needs"]), "no deployment needs the trained switch"
 PY
 set +e; out=$(run_t 30 "$TDSWITCH" sweep collect "$P" 2>&1); rc=$?; set -e
-[ $rc -ne 0 ] && echo "$out" | grep -q "5 of 5 jobs are not done" && echo "$out" | grep -q "pretraining/0" \
+[ $rc -ne 0 ] && grep -q "5 of 5 jobs are not done" <<<"$out" && grep -q "pretraining/0" <<<"$out" \
   || fail "collect of an unrun plan: $out"
-run_t 60 "$TDSWITCH" sweep status "$P" | grep -q "0 done, 0 running, 0 failed, 5 missing" || fail "status before"
+grep -q "0 done, 0 running, 0 failed, 5 missing" <<<"$(run_t 60 "$TDSWITCH" sweep status "$P")" || fail "status before"
 run_t 300 "$TDSWITCH" sweep run "$P" --jobs 2 --quiet
-run_t 60 "$TDSWITCH" sweep status "$P" | grep -q "5 done, 0 running, 0 failed, 0 missing" || fail "status after"
+grep -q "5 done, 0 running, 0 failed, 0 missing" <<<"$(run_t 60 "$TDSWITCH" sweep status "$P")" || fail "status after"
 # Two collects at once: one waits for the other's lock; the report is whole.
 run_t 120 "$TDSWITCH" sweep collect "$P" --quiet & c1=$!
 run_t 120 "$TDSWITCH" sweep collect "$P" --quiet & c2=$!
@@ -49,7 +49,7 @@ refused() {  # refused WHAT DIR: sweep run DIR must fail naming WHAT, and change
   before=$(ls -lR --time-style=full-iso "$dir/plan/state" | md5sum)
   set +e; out=$(run_t 30 "$TDSWITCH" sweep run "$dir" --quiet 2>&1); rc=$?; set -e
   [ $rc -eq 2 ] || fail "$what: exit $rc: $out"
-  echo "$out" | grep -q -- "$what" || fail "message does not name '$what': $out"
+  grep -q -- "$what" <<<"$out" || fail "message does not name '$what': $out"
   echo "refused: $out"
   [ "$(ls -lR --time-style=full-iso "$dir/plan/state" | md5sum)" = "$before" ] || fail "$what: a job ran"
 }
@@ -61,7 +61,7 @@ edited; sed -i 's#"commit": "[^"]*"#"commit": "0123abc"#' "$WORK/e/plan/plan.jso
 run_t 120 "$TDSWITCH" sweep run "$WORK/e" --force --quiet || fail "--force did not accept another build's plan"
 edited; sed -i 's#"schema_hash": "[^"]*"#"schema_hash": "ffff"#' "$WORK/e/plan/plan.json"; refused "field schema_hash" "$WORK/e"
 set +e; out=$(cd "$WORK" && run_t 30 "$TDSWITCH" sweep submit plan --slurm 2>&1); rc=$?; set -e
-[ $rc -eq 2 ] && echo "$out" | grep -q "relative path" || fail "submit of a relative folder: $out"
+[ $rc -eq 2 ] && grep -q "relative path" <<<"$out" || fail "submit of a relative folder: $out"
 set +e; out=$(run_t 30 "$TDSWITCH" evaluate --plan "$WORK/x" --llp "$P/pretrain/seed3/policies/llp.tdp" --quiet 2>&1); rc=$?; set -e
-[ $rc -eq 2 ] && echo "$out" | grep -q "cross-LLP" || fail "--plan without --pretrain-seeds: $out"
+[ $rc -eq 2 ] && grep -q "cross-LLP" <<<"$out" || fail "--plan without --pretrain-seeds: $out"
 echo "sweep plans: ok"

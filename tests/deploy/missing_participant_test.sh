@@ -17,6 +17,6 @@ ms=$(( ($(date +%s%N) - start) / 1000000 ))
 cat "$T/plant.err"
 [ "$rc" -eq 1 ] || fail "the plant exited $rc without its switch (a missing peer is a runtime failure: 1)"
 grep -q "switch/team" "$T/plant.err" || fail "the error does not name switch/team"
-grep -o "no participant for [^(]*" "$T/plant.err" | grep -q "controller/" && fail "names a present controller as missing"
+grep -q "controller/" <<<"$(grep -o "no participant for [^(]*" "$T/plant.err")" && fail "names a present controller as missing"
 [ "$ms" -lt 4500 ] || fail "took ${ms} ms with a 2 s start-up timeout"
 echo "OK: missing switch/team named after ${ms} ms (timeout 2 s)"

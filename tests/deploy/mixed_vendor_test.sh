@@ -17,7 +17,7 @@ case $game in  # the agents, and the switch units (switch.scope: team in the hal
   *) fail "unknown game $game" ;;
 esac
 # No Cyclone in the Fast DDS controller.
-if ldd "$FASTDDS" | grep -q libddsc; then fail "tdswitch-controller-fastdds links libddsc"; fi
+if grep -q libddsc <<<"$(ldd "$FASTDDS")"; then fail "tdswitch-controller-fastdds links libddsc"; fi
 
 make_policies "$game"
 args=(--episodes "$episodes" --seed 7 --llp "$LLP" --quiet)

@@ -27,7 +27,7 @@ out=$(timeout 30 "$TDSWITCH_BIN/tdswitch-launch" hallway-deploy --out "$T/bad" -
 rc=$?
 set -e
 [ $rc -eq 2 ] || fail "an empty --secure folder: exit $rc, expected 2 ($out)"
-echo "$out" | grep -q "no identity 'plant'" || fail "an empty --secure folder: unclear message: $out"
+grep -q "no identity 'plant'" <<<"$out" || fail "an empty --secure folder: unclear message: $out"
 
 episodes=30
 args=(--episodes "$episodes" --seed 7 --llp "$LLP" --hlp "$HLP" --quiet)
