@@ -1,5 +1,7 @@
 #include "studies/sweep_command.hpp"
 
+#include <chrono>
+
 #include <fmt/format.h>
 
 #include "assembly/cli.hpp"
@@ -41,11 +43,19 @@ SweepCommand::SweepCommand(CLI::App& cli) {
 
 int SweepCommand::status() const {
   const SweepPlan plan = read_sweep_plan(dir_, force_);
-  const SweepStatus st = sweep_status(plan);
+  // Slurm is asked first: a job that started after the answer is not judged by it.
+  const double asked_at = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const auto states = slurm_task_states(plan, 30);
+  std::optional<SchedulerView> scheduler;
+  if (states) {
+    scheduler.emplace().asked_at = asked_at;
+    for (const auto& [id, state] : *states) scheduler->live_tasks.insert(id);
+  }
+  const SweepStatus st = sweep_status(plan, scheduler);
   fmt::print("{}: {} done, {} running, {} failed, {} missing (of {})\n", plan.dir.string(), st.done, st.running,
              st.failed, st.missing, st.done + st.running + st.failed + st.missing);
   for (const auto& f : st.failed_jobs) fmt::print("failed: {}\n", f);
-  if (const auto states = slurm_task_states(plan, 30)) {
+  if (states) {
     fmt::print("slurm: {} tasks queued or running\n", states->size());
     for (const auto& [id, state] : *states) fmt::print("slurm: {} {}\n", id, state);
   }

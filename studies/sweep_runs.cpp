@@ -153,7 +153,18 @@ std::vector<StageRecord> run_sweep_locally(const SweepPlan& plan, int threads, b
   return records;
 }
 
-SweepStatus sweep_status(const SweepPlan& plan) {
+namespace {
+// A job recorded as running whose process is gone: on this host by its pid; elsewhere when the
+// scheduler, asked after the job started, no longer lists its task.
+bool ended_while_running(const json& record, const std::optional<SchedulerView>& scheduler) {
+  if (record.value("host", "") == host_name()) return ::kill(record.value("pid", 0), 0) != 0 && errno == ESRCH;
+  const std::string array = record.value("slurm_array_job_id", ""), task = record.value("slurm_array_task_id", "");
+  return scheduler && !array.empty() && !task.empty() && record.value("started", 0.0) < scheduler->asked_at &&
+         !scheduler->live_tasks.count(array + "_" + task);
+}
+}  // namespace
+
+SweepStatus sweep_status(const SweepPlan& plan, const std::optional<SchedulerView>& scheduler) {
   SweepStatus st;
   for (std::size_t s = 0; s < plan.stages.size(); ++s)
     for (std::size_t i = 0; i < plan.stages[s].jobs.size(); ++i) {
@@ -165,9 +176,8 @@ SweepStatus sweep_status(const SweepPlan& plan) {
       const std::string status = record ? record->value("status", "") : "";
       const std::string name = fmt::format("{} ({})", job_name(plan.stages[s], i), plan.stages[s].jobs[i].out.string());
       st.not_done.push_back(name);
-      // A job killed outright leaves "running": on this host, its process is gone.
-      const bool gone = status == "running" && record->value("host", "") == host_name() &&
-                        ::kill(record->value("pid", 0), 0) != 0 && errno == ESRCH;
+      // A job killed outright (kill -9, a node lost) leaves "running".
+      const bool gone = status == "running" && ended_while_running(*record, scheduler);
       if (status == "running" && !gone) ++st.running;
       else if (gone) {
         ++st.failed;

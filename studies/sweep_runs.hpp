@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -46,7 +47,13 @@ struct SweepStatus {
   int done = 0, running = 0, failed = 0, missing = 0;
   std::vector<std::string> failed_jobs, not_done;  // "<stage>/<index> (<out>)..." lines
 };
-SweepStatus sweep_status(const SweepPlan& plan);
+// What a scheduler listed as queued or running ("<array job>_<task>"), and when it was asked (Unix
+// seconds): a job recorded as running on another host whose task it no longer lists has ended.
+struct SchedulerView {
+  std::set<std::string> live_tasks;
+  double asked_at = 0;
+};
+SweepStatus sweep_status(const SweepPlan& plan, const std::optional<SchedulerView>& scheduler = std::nullopt);
 
 // The log file of a Slurm task of the job.
 std::filesystem::path job_log_path(const SweepPlan& plan, std::size_t stage, std::size_t index);
