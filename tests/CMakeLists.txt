@@ -270,6 +270,11 @@ if(TARGET tdswitch_runtime)
                            switch.calibration_episodes=20)
     endforeach()
   endforeach()
+  # The calibrated baselines deciding in real time (issue 37): no learning before the schedule's one
+  # change, learning after it, each decision the switch node's. A drastic change each mode can see:
+  # a heavy plant (every episode fails) for success-threshold, a light one (TD std ~15x) for a detector.
+  tdswitch_deploy_test(realtime_switch_success_threshold realtime_switch 150 success-threshold heavy)
+  tdswitch_deploy_test(realtime_switch_page_hinkley realtime_switch 150 page-hinkley light)
   # The launcher refuses a bad --hlp or --llp before it trains or starts anything.
   tdswitch_deploy_test(launcher_refusals launcher_refusals 120)
   tdswitch_deploy_test(isolation isolation 90)
