@@ -3,7 +3,7 @@
 #   heavy  mass 3 kg, friction 0.5: no agent can reach the hallway's end within the horizon, so every
 #          episode after the change fails (what success-threshold watches);
 #   light  mass 0.1 kg, friction 0.5: the episodes still succeed, but the LLP's critic mispredicts
-#          them, its TD std about 15 times the nominal one (what the change detectors watch).
+#          them, its TD std 14-18 times the nominal median (what the change detectors watch).
 # Checks: the launch ends with no error and every node complete; episodes.csv has no learning
 # episode before the change and at least one after it; each of its decisions is the one the switch
 # node published (SwitchDecision, seen by tdswitch-monitor), and the switch's LoopStats counted them.
@@ -36,8 +36,8 @@ LLP="$T/pre/policies/llp.tdp"
 echo "fixture: LLP pretrained in $(( $(date +%s) - t0 )) s"
 run_args=(--episodes "$episodes" --seed 7 --llp "$LLP" "${geometry[@]}" "${schedule[@]}" --quiet)
 
-# The fixture itself, in-process with learning off: nominal episodes succeed, and the change is one
-# this mode can see. A failure here is the fixture's, not the switch's.
+# The fixture itself, in-process with learning off: nominal episodes succeed, and the change does what
+# $change promises. A failure here is the fixture's, not the switch's.
 timeout 60 "$TDSWITCH_BIN/tdswitch" run hallway-deploy --out "$T/greedy" --set switch.mode=off "${run_args[@]}" \
   || fail "the fixture's in-process run failed"
 /usr/bin/python3 - "$T/greedy/episodes.csv" "$change" <<'PY' || fail "the fixture gives no clean pattern (in-process, learning off)"
@@ -47,7 +47,8 @@ first = (rows[0]["mass"], rows[0]["friction"])
 before = [r for r in rows if (r["mass"], r["friction"]) == first]
 after = [r for r in rows if (r["mass"], r["friction"]) != first]
 assert before and after, "no change in the schedule"
-assert all(r["success"] == "1" for r in before), "a nominal episode failed: " + str([r["episode"] for r in before if r["success"] != "1"])
+failed = [r["episode"] for r in before if r["success"] != "1"]
+assert not failed, f"nominal episodes failed: {failed}"
 if sys.argv[2] == "heavy":
     assert all(r["success"] == "0" for r in after), "an episode after the change succeeded"
 else:
