@@ -30,6 +30,11 @@ set_tests_properties(layout.mode_table PROPERTIES LABELS unit TIMEOUT 60)
 add_test(NAME layout.architecture_targets
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/architecture_targets.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(layout.architecture_targets PROPERTIES LABELS unit TIMEOUT 60)
+# One namespace per folder (tests/<folder> counts as <folder>), none declared in two folders; the
+# folder -> namespace mapping is in the script.
+add_test(NAME layout.namespaces
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/namespaces.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layout.namespaces PROPERTIES LABELS unit TIMEOUT 60)
 
 # LINKS names the libraries when the folder's default (tdswitch_<folder>) is more than the unit needs.
 function(tdswitch_unit_test source)
@@ -270,6 +275,11 @@ if(TARGET tdswitch_runtime)
                            switch.calibration_episodes=20)
     endforeach()
   endforeach()
+  # The calibrated baselines deciding in real time (issue 37): no learning before the schedule's one
+  # change, learning after it, each decision the switch node's. A drastic change each mode can see:
+  # a heavy plant (every episode fails) for success-threshold, a light one (TD std ~15x) for a detector.
+  tdswitch_deploy_test(realtime_switch_success_threshold realtime_switch 150 success-threshold heavy)
+  tdswitch_deploy_test(realtime_switch_page_hinkley realtime_switch 150 page-hinkley light)
   # The launcher refuses a bad --hlp or --llp before it trains or starts anything.
   tdswitch_deploy_test(launcher_refusals launcher_refusals 120)
   tdswitch_deploy_test(isolation isolation 90)
