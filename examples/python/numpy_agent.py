@@ -240,7 +240,7 @@ def deploy(agent, config, hlp, calibration, out, episodes=2000, segment=500, swi
     return tdswitch.read_run(out)
 
 
-def prepare(out, config, llp=None, hlp=None, pretrain_episodes=20000, switch_episodes=20000, clone_episodes=30,
+def prepare(out, config, llp=None, hlp=None, pretrain_episodes=10000, switch_episodes=10000, clone_episodes=30,
             critic_episodes=60, calibration_episodes=40):
     """The FACL LLP and the learned switch (trained through the package unless given), and the
     user's agent: its policy fit to the LLP's greedy actions, its critic by LSTD, its calibration."""
@@ -283,12 +283,14 @@ def main(argv=None):
     p.add_argument("out")
     p.add_argument("--llp", help="the FACL LLP the agent starts from (default: pretrained here)")
     p.add_argument("--hlp", help="the learned switch (default: trained here)")
+    p.add_argument("--pretrain-episodes", type=int, default=10000, help="the LLP's pretraining, without --llp")
+    p.add_argument("--switch-episodes", type=int, default=10000, help="the switch training, without --hlp")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--segment", type=int, default=500, help="episodes between the hard schedule's changes (500: as it is)")
     p.add_argument("--no-plot", action="store_true")
     a = p.parse_args(argv)
     config = tdswitch.make_config("hallway", seed=a.seed)
-    agent, hlp, calibration, greedy_success = prepare(a.out, config, a.llp, a.hlp)
+    agent, hlp, calibration, greedy_success = prepare(a.out, config, a.llp, a.hlp, a.pretrain_episodes, a.switch_episodes)
     print(f"the numpy agent: {agent.features.size} features, nominal greedy success {greedy_success:.2f}, "
           f"median TD std {calibration.median_td_std:.4f}")
     run = deploy(agent, config, hlp, calibration, f"{a.out}/deploy", episodes=4 * a.segment, segment=a.segment)
