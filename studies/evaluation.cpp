@@ -1,5 +1,6 @@
 #include "studies/evaluation.hpp"
 
+#include <chrono>
 #include <fmt/format.h>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@
 #include "experiments/run_summary.hpp"
 #include "experiments/segment_judgement.hpp"
 #include "studies/spread.hpp"
+#include "studies/sweep_studies.hpp"
 
 namespace tdswitch::studies {
 
@@ -65,13 +67,6 @@ void earliest(std::optional<int>& slot, const std::optional<int>& v) {
   if (v && (!slot || *v < *slot)) slot = v;
 }
 
-void check_request(const EvaluationRequest& r) {
-  if (r.seeds.empty()) throw ConfigError("evaluate: no --seeds given");
-  if (r.modes.empty()) throw ConfigError("evaluate: no --modes given");
-  for (const auto& m : r.modes) Config(r.config).set("switch.mode", m, "evaluate --modes");  // refuses a bad one
-  const bool wants_learned = std::any_of(r.modes.begin(), r.modes.end(), is_learned_mode);
-  if (wants_learned && r.hlps.empty()) throw ConfigError("evaluate: mode 'learned' needs at least one --hlp");
-}
 
 // Every mode asked for, and `off` and `on`, which every segment is judged against
 // (experiments/segment_judgement.hpp); the learned mode once per HLP.
@@ -96,26 +91,6 @@ std::vector<Job> plan_jobs(const EvaluationRequest& r) {
   return jobs;
 }
 
-void run_jobs(const EvaluationRequest& r, const std::vector<Job>& jobs) {
-  RunsProgress progress(static_cast<double>(jobs.size()), static_cast<int>(jobs.size()), r.quiet);
-  run_in_parallel(
-      jobs.size(), r.jobs,
-      [&](std::size_t i) {
-        experiments::RunRequest run;
-        run.experiment = "hallway-deploy";
-        run.out = jobs[i].out;
-        run.config = r.config;
-        run.config.set("switch.mode", jobs[i].mode, "evaluate");
-        run.config.set("seed", std::to_string(jobs[i].seed), "evaluate");
-        run.llp = r.llp;
-        run.hlp = jobs[i].hlp;
-        run.quiet = true;
-        run.stop = r.stop;
-        experiments::run_experiment(run);
-      },
-      [](std::size_t) { return 1.0; },
-      [&](std::size_t i) { return fmt::format("{} (seed {})", jobs[i].label, jobs[i].seed); }, progress);
-}
 
 TeamChange team_change(const experiments::ChangeSummary& c) {
   TeamChange t{c.episode, c.environment, {}, {}, {}, 0, 0, 0};
@@ -148,10 +123,10 @@ std::vector<RunRow> read_runs(const std::vector<Job>& jobs, const std::vector<st
 
 // Success and learning are the team's (summary.json "team"): the hallway's agents succeed
 // together; a learning episode is one in which any agent learned.
-json run_json(const RunRow& row) {
+json run_json(const RunRow& row, const fs::path& out) {
   json run{{"mode", row.job->label}, {"seed", row.job->seed}, {"success", row.summary.team.success_overall},
            {"learning_episodes", row.summary.team.learning_episodes}, {"changes", json::array()},
-           {"out", row.job->out.string()}};
+           {"out", row.job->out.lexically_relative(out).generic_string()}};
   for (const auto& c : row.changes)
     run["changes"].push_back({{"episode", c.episode}, {"environment", c.environment},
                               {"first_failure", optional_json(c.first_failure)},
@@ -280,12 +255,45 @@ std::string bad_segments_md(const json& bad) {
 
 }  // namespace
 
-void run_evaluation(const EvaluationRequest& r) {
-  check_request(r);
-  experiments::prepare_output_folder(r.out);
-  const std::vector<Job> jobs = plan_jobs(r);
-  run_jobs(r, jobs);
+void check_evaluation_request(const EvaluationRequest& r) {
+  if (r.seeds.empty()) throw ConfigError("evaluate: no --seeds given");
+  if (r.modes.empty()) throw ConfigError("evaluate: no --modes given");
+  for (const auto& m : r.modes) Config(r.config).set("switch.mode", m, "evaluate --modes");  // refuses a bad one
+  const bool wants_learned = std::any_of(r.modes.begin(), r.modes.end(), is_learned_mode);
+  if (wants_learned && r.hlps.empty()) throw ConfigError("evaluate: mode 'learned' needs at least one --hlp");
+}
 
+std::vector<experiments::RunRequest> evaluation_runs(const EvaluationRequest& r) {
+  std::vector<experiments::RunRequest> runs;
+  for (const auto& j : plan_jobs(r)) {
+    experiments::RunRequest run;
+    run.experiment = "hallway-deploy";
+    run.out = j.out;
+    run.config = r.config;
+    run.config.set("switch.mode", j.mode, "evaluate");
+    run.config.set("seed", std::to_string(j.seed), "evaluate");
+    run.llp = r.llp;
+    run.hlp = j.hlp;
+    run.quiet = true;
+    run.stop = r.stop;
+    runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
+void run_evaluation(const EvaluationRequest& request) {
+  check_evaluation_request(request);
+  experiments::prepare_output_folder(request.out);
+  const SweepPlan sweep = evaluation_sweep(request, this_executable());
+  write_sweep_plan(sweep);
+  const auto start = std::chrono::steady_clock::now();
+  LocalExecution local{run_sweep_locally(sweep, request.jobs, request.quiet, "evaluate"), 0, request.jobs};
+  local.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  collect_sweep(sweep, local, request.quiet);
+}
+
+void write_evaluation_report(const EvaluationRequest& r) {
+  const std::vector<Job> jobs = plan_jobs(r);
   std::vector<std::string> labels;
   for (const auto& j : jobs)
     if (std::find(labels.begin(), labels.end(), j.label) == labels.end()) labels.push_back(j.label);
@@ -296,7 +304,7 @@ void run_evaluation(const EvaluationRequest& r) {
   md += fmt::format("| mode | seed | success | learning episodes | per change: first failure / first learning / "
                     "learning episodes / back at {} |\n|---|---|---|---|---|\n", kCriteria.recovered);
   for (const auto& row : rows) {
-    table["runs"].push_back(run_json(row));
+    table["runs"].push_back(run_json(row, r.out));
     md += run_md(row);
   }
   for (const auto& label : labels) {

@@ -1,6 +1,6 @@
 #pragma once
-// `tdswitch evaluate`: hallway-deploy for several seeds and switch modes on one schedule, in
-// parallel, summarised in one table (OUT/evaluation.md, OUT/evaluation.json): per mode and seed the
+// `tdswitch evaluate`: hallway-deploy for several seeds and switch modes on one schedule, as a
+// plan run in parallel (or written by --plan for `tdswitch sweep`), summarised in one table (OUT/evaluation.md, OUT/evaluation.json): per mode and seed the
 // overall success and learning episodes, and per change the first failure, the first learning
 // episode, the learning episodes and the episode the success ratio was back at the recovered level
 // (EvaluationCriteria, experiments/segment_judgement.hpp); means and spread over seeds. The
@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "assembly/config.hpp"
+#include "experiments/experiments.hpp"
 
 namespace tdswitch::studies {
 
@@ -26,6 +27,14 @@ struct EvaluationRequest {
   std::stop_token stop;  // the process's stop request: every run stops after an episode (facl::Interrupted)
 };
 
+// Refuses a request without seeds or modes, with a bad mode, or with `learned` and no HLP.
+void check_evaluation_request(const EvaluationRequest& request);
+// Every run the evaluation makes, in the report's order: each mode asked for and `off` and `on`
+// (which every segment is judged against), the learned mode once per HLP, each for every seed.
+std::vector<experiments::RunRequest> evaluation_runs(const EvaluationRequest& request);
+// OUT/evaluation.md and .json from the finished runs (printed unless quiet).
+void write_evaluation_report(const EvaluationRequest& request);
+// The plan of the runs (studies/sweep_studies.hpp), run on `jobs` threads, then the report.
 void run_evaluation(const EvaluationRequest& request);
 
 }  // namespace tdswitch::studies

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <fmt/format.h>
 
+#include "assembly/parameters.hpp"
 #include "assembly/source_commit.hpp"
 #include "experiments/run_output.hpp"
 #include "studies/reproduce_metrics.hpp"
@@ -17,6 +18,7 @@
 namespace tdswitch::studies {
 
 using assembly::ConfigError;
+using assembly::read_parameters;
 using experiments::RunError;
 
 namespace {
@@ -100,6 +102,27 @@ CrossEvaluationRequest cross_request_of(const json& j, const fs::path& dir) {
   for (const auto& v : j.at("variants"))
     r.variants.push_back({v.at("name").get<std::string>(), v.at("overlay").get<std::string>(),
                           v.at("origin").get<std::string>()});
+  r.jobs = j.at("jobs").get<int>();
+  r.quiet = true;
+  return r;
+}
+
+json request_json(const EvaluationRequest& r) {
+  json hlps = json::array();
+  for (const auto& h : r.hlps) hlps.push_back(h.string());
+  return {{"config", r.config.to_yaml()}, {"llp", r.llp.string()}, {"hlps", hlps},
+          {"seeds", r.seeds},             {"modes", r.modes},      {"jobs", r.jobs}};
+}
+
+EvaluationRequest evaluation_request_of(const json& j, const fs::path& dir) {
+  EvaluationRequest r;
+  r.out = dir;
+  r.config = assembly::Config("hallway");
+  r.config.load_yaml_text(j.at("config").get<std::string>(), "plan.json request.config");
+  r.llp = j.at("llp").get<std::string>();
+  for (const auto& h : j.at("hlps")) r.hlps.emplace_back(h.get<std::string>());
+  r.seeds = j.at("seeds").get<std::vector<std::int64_t>>();
+  r.modes = j.at("modes").get<std::vector<std::string>>();
   r.jobs = j.at("jobs").get<int>();
   r.quiet = true;
   return r;
@@ -216,6 +239,20 @@ std::string timing_note(const SweepPlan& plan) {
 
 }  // namespace
 
+SweepPlan evaluation_sweep(const EvaluationRequest& request, const std::string& exe) {
+  check_evaluation_request(request);
+  EvaluationRequest r = request;
+  r.out = fs::absolute(r.out).lexically_normal();
+  r.llp = fs::absolute(r.llp).lexically_normal();
+  for (auto& h : r.hlps) h = fs::absolute(h).lexically_normal();
+  SweepPlan p = empty_plan(r.out, "evaluation", exe);
+  p.request = request_json(r);
+  for (const auto& run : evaluation_runs(r))
+    p.stages[2].jobs.push_back(sweep_job(exe, run, read_parameters(run.config).episodes.deploy));
+  finish_plan(p);
+  return p;
+}
+
 SweepPlan cross_evaluation_sweep(const CrossEvaluationRequest& request, const std::string& exe) {
   CrossEvaluationRequest r = request;
   r.out = fs::absolute(r.out).lexically_normal();
@@ -238,7 +275,12 @@ SweepPlan reproduce_sweep(const ReproduceRequest& request, const std::string& ex
 void collect_sweep(const SweepPlan& plan, const std::optional<LocalExecution>& local, bool quiet) {
   CollectLock lock(plan.dir / "plan" / "collect.lock");
   refuse_unfinished(plan);
-  if (plan.kind == "cross-evaluation") {
+  if (plan.kind == "evaluation") {
+    EvaluationRequest r = evaluation_request_of(plan.request, plan.dir);
+    check_jobs_match(plan, evaluation_sweep(r, plan.executable));
+    r.quiet = quiet;
+    write_evaluation_report(r);
+  } else if (plan.kind == "cross-evaluation") {
     CrossEvaluationRequest r = cross_request_of(plan.request, plan.dir);
     check_jobs_match(plan, cross_evaluation_sweep(r, plan.executable));
     if (local) r.jobs = local->threads;
@@ -255,8 +297,8 @@ void collect_sweep(const SweepPlan& plan, const std::optional<LocalExecution>& l
     r.quiet = quiet;
     write_reproduce_report(rp, execution_of(plan, local), r);
   } else {
-    throw ConfigError(fmt::format("sweep plan: {}/plan/plan.json field kind: '{}' is neither cross-evaluation nor "
-                                  "reproduce", plan.dir.string(), plan.kind));
+    throw ConfigError(fmt::format("sweep plan: {}/plan/plan.json field kind: '{}' is none of evaluation, "
+                                  "cross-evaluation, reproduce", plan.dir.string(), plan.kind));
   }
 }
 

@@ -49,7 +49,7 @@ EvaluateCommand::EvaluateCommand(CLI::App& cli) {
   CLI::App& c = *command_;
   c.add_option("--out", out_, "output folder: evaluation.md, evaluation.json, runs/ (or give --plan)");
   c.add_option("--plan", plan_,
-               "cross-LLP: run nothing; write the plan of every run into this folder (its output folder) for "
+               "run nothing; write the plan of every run into this folder (its output folder) for "
                "`tdswitch sweep` (docs/cluster.md)");
   c.add_option("--llp", llp_, "pretrained LLP policy file (one LLP; or give --pretrain-seeds)");
   c.add_option("--pretrain-seeds", cross_.pretrain_seeds,
@@ -97,8 +97,6 @@ void print_plan(const SweepPlan& plan) {
 
 int EvaluateCommand::execute() {
   out_ = plan_output("evaluate", out_, plan_);
-  if (!plan_.empty() && cross_.pretrain_seeds.empty())
-    throw ConfigError("evaluate: --plan is for the cross-LLP protocol (--pretrain-seeds)");
   return cross_.pretrain_seeds.empty() ? one_llp() : cross_llp();
 }
 
@@ -134,7 +132,8 @@ int EvaluateCommand::one_llp() {
   if (!config_file_.empty()) eval_.config.load_yaml_file(config_file_);
   for (const auto& s : sets_) eval_.config.set_assignment(s);
   if (episodes_) eval_.config.set("deploy.episodes", std::to_string(*episodes_), "--episodes");
-  run_evaluation(eval_);
+  if (!plan_.empty()) print_plan(evaluation_sweep(eval_, this_executable()));
+  else run_evaluation(eval_);
   return kExitOk;
 }
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Sweep plans without a cluster: `evaluate --plan` runs nothing and writes tdswitch run jobs in three
-# stages; `sweep run` + `sweep collect` give the same runs and tables as `evaluate --out`; collect
+# stages (cross-LLP, and one LLP's deployments); `sweep run` + `sweep collect` give the same runs and tables as `evaluate --out`; collect
 # refuses while jobs are missing; two collects at once both end with a whole report (a lock); a
 # hand-edited plan (a missing file, a job list that does not parse, a job that is not a tdswitch
 # run, a plan of another build) is refused naming the file and field, changing nothing; submit
@@ -62,6 +62,22 @@ run_t 120 "$TDSWITCH" sweep run "$WORK/e" --force --quiet || fail "--force did n
 edited; sed -i 's#"schema_hash": "[^"]*"#"schema_hash": "ffff"#' "$WORK/e/plan/plan.json"; refused "field schema_hash" "$WORK/e"
 set +e; out=$(cd "$WORK" && run_t 30 "$TDSWITCH" sweep submit plan --slurm 2>&1); rc=$?; set -e
 [ $rc -eq 2 ] && grep -q "relative path" <<<"$out" || fail "submit of a relative folder: $out"
+
+# One LLP (`evaluate --llp`): the plan is its deployments; sweep run + collect = evaluate --out.
+ONE=(--llp "$P/pretrain/seed3/policies/llp.tdp" --hlp "$P/switch-train/llp3-seed1/policies/hlp.tdp" --seeds 1,2
+     --modes learned,off --episodes 300 --set switch.calibration_episodes=20 --quiet)
+grep -q "wrote the plan of 6 jobs in 3 stages" <<<"$(run_t 60 "$TDSWITCH" evaluate --plan "$WORK/p1" "${ONE[@]}")" \
+  || fail "one-LLP plan: $(ls "$WORK/p1/plan" 2>&1)"
+[ ! -e "$WORK/p1/runs" ] || fail "one-LLP --plan ran something"
+run_t 300 "$TDSWITCH" sweep run "$WORK/p1" --jobs 2 --quiet
+run_t 60 "$TDSWITCH" sweep collect "$WORK/p1" --quiet
+run_t 300 "$TDSWITCH" evaluate --out "$WORK/l1" "${ONE[@]}"
+[ -s "$WORK/l1/plan/plan.json" ] || fail "evaluate --llp --out did not run through a plan"
+for f in evaluation.md evaluation.json; do cmp -s "$WORK/p1/$f" "$WORK/l1/$f" || fail "one LLP: $f differs"; done
+while IFS= read -r f; do cmp -s "$WORK/p1/$f" "$WORK/l1/$f" || fail "one LLP: $f differs"; done \
+  < <(cd "$WORK/l1" && find . -name episodes.csv)
+echo "one LLP: sweep run + collect = evaluate --out ($(cd "$WORK/l1" && find . -name episodes.csv | wc -l) runs)"
 set +e; out=$(run_t 30 "$TDSWITCH" evaluate --plan "$WORK/x" --llp "$P/pretrain/seed3/policies/llp.tdp" --quiet 2>&1); rc=$?; set -e
-[ $rc -eq 2 ] && grep -q "cross-LLP" <<<"$out" || fail "--plan without --pretrain-seeds: $out"
+[ $rc -eq 2 ] && grep -q "mode 'learned' needs at least one --hlp" <<<"$out" && [ ! -e "$WORK/x/plan/plan.json" ] \
+  || fail "a one-LLP plan of learned without --hlp: $out"
 echo "sweep plans: ok"
