@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
@@ -531,12 +530,7 @@ CrossEvaluationPlan plan_cross_evaluation(const CrossEvaluationRequest& r) {
 }
 
 void run_cross_evaluation(const CrossEvaluationRequest& r) {
-  const SweepPlan sweep = cross_evaluation_sweep(r, this_executable());
-  write_sweep_plan(sweep);
-  const auto start = std::chrono::steady_clock::now();
-  LocalExecution local{run_sweep_locally(sweep, r.jobs, r.quiet, "evaluate"), 0, r.jobs};
-  local.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  collect_sweep(sweep, local, r.quiet);
+  run_and_collect_locally(cross_evaluation_sweep(r, this_executable()), r.jobs, r.quiet, "evaluate");
 }
 
 json score_cross_evaluation(const CrossEvaluationRequest& r, const CrossEvaluationPlan& plan, double wall,

@@ -1,6 +1,5 @@
 #include "studies/evaluation.hpp"
 
-#include <chrono>
 #include <fmt/format.h>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -284,12 +283,7 @@ std::vector<experiments::RunRequest> evaluation_runs(const EvaluationRequest& r)
 void run_evaluation(const EvaluationRequest& request) {
   check_evaluation_request(request);
   experiments::prepare_output_folder(request.out);
-  const SweepPlan sweep = evaluation_sweep(request, this_executable());
-  write_sweep_plan(sweep);
-  const auto start = std::chrono::steady_clock::now();
-  LocalExecution local{run_sweep_locally(sweep, request.jobs, request.quiet, "evaluate"), 0, request.jobs};
-  local.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  collect_sweep(sweep, local, request.quiet);
+  run_and_collect_locally(evaluation_sweep(request, this_executable()), request.jobs, request.quiet, "evaluate");
 }
 
 void write_evaluation_report(const EvaluationRequest& r) {

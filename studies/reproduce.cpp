@@ -49,12 +49,7 @@ void write_reproduce_report(const ReproducePlan& plan, const ExecutionRecord& ex
 }
 
 void run_reproduce(const ReproduceRequest& r) {
-  const SweepPlan sweep = reproduce_sweep(r, this_executable());
-  write_sweep_plan(sweep);
-  const auto start = Clock::now();
-  LocalExecution local{run_sweep_locally(sweep, r.jobs, r.quiet, "reproduce"), 0, r.jobs};
-  local.wall_seconds = seconds_since(start);
-  collect_sweep(sweep, local, r.quiet);
+  run_and_collect_locally(reproduce_sweep(r, this_executable()), r.jobs, r.quiet, "reproduce");
 }
 
 }  // namespace tdswitch::studies

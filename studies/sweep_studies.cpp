@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -300,6 +301,14 @@ void collect_sweep(const SweepPlan& plan, const std::optional<LocalExecution>& l
     throw ConfigError(fmt::format("sweep plan: {}/plan/plan.json field kind: '{}' is none of evaluation, "
                                   "cross-evaluation, reproduce", plan.dir.string(), plan.kind));
   }
+}
+
+void run_and_collect_locally(const SweepPlan& plan, int threads, bool quiet, const std::string& label) {
+  write_sweep_plan(plan);
+  const auto start = std::chrono::steady_clock::now();
+  LocalExecution local{run_sweep_locally(plan, threads, quiet, label), 0, threads};
+  local.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  collect_sweep(plan, local, quiet);
 }
 
 }  // namespace tdswitch::studies

@@ -34,4 +34,8 @@ struct LocalExecution {
 // longer gives its job lists (a hand-edited one).
 void collect_sweep(const SweepPlan& plan, const std::optional<LocalExecution>& local, bool quiet);
 
+// What `evaluate` and `reproduce` without --plan do: write the plan into its folder, run it on this
+// machine's `threads` (a progress bar named `label` unless quiet), and collect it.
+void run_and_collect_locally(const SweepPlan& plan, int threads, bool quiet, const std::string& label);
+
 }  // namespace tdswitch::studies
